@@ -1,0 +1,98 @@
+cmake_minimum_required(VERSION 3.25)
+project(shatter VERSION 0.1.0 LANGUAGES C CXX)  # C: FindHDF5 test-compiles a C file
+
+# shatter: a data-oriented FEM/DEM engine. Every dependency is a Debian package found
+# with find_package (or find_path/find_library for Gmsh); nothing is downloaded.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+# -ffp-contract=off: without it GCC may fuse a*b+c into an FMA on some targets and not
+# others, and results would depend on the compiler's contraction choices. We want
+# bitwise-reproducible results, so contraction is off everywhere.
+add_compile_options(-ffp-contract=off -Wall -Wextra)
+
+option(SHATTER_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SHATTER_BUILD_BENCH "Build the Google Benchmark suite" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(TBB 2021 REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(tomlplusplus 3 REQUIRED)
+find_package(CLI11 2 REQUIRED)
+find_package(spdlog REQUIRED)
+
+find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
+find_library(GMSH_LIBRARY gmsh REQUIRED)
+add_library(gmsh::gmsh UNKNOWN IMPORTED)
+set_target_properties(gmsh::gmsh PROPERTIES IMPORTED_LOCATION "${GMSH_LIBRARY}"
+                      INTERFACE_INCLUDE_DIRECTORIES "${GMSH_INCLUDE_DIR}")
+
+# gitinfo.h is regenerated on every build but rewritten only when the revision or the
+# dirty flag changes, so the revision reaches /meta without needless rebuilds.
+add_custom_target(gitinfo ALL
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/gitinfo.h
+          -P ${CMAKE_SOURCE_DIR}/cmake/gitinfo.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/gitinfo.h)
+
+add_library(shatter_core STATIC
+  engine/scene.cpp
+  engine/scene_override.cpp
+  engine/mesher.cpp
+  engine/builder.cpp
+  engine/reorder.cpp
+  engine/timestep.cpp
+  engine/schedule.cpp
+  engine/simulation.cpp
+  engine/output.cpp
+  engine/hdf5_file.cpp
+  engine/progress.cpp
+  systems/internal_force/elastic.cpp
+  systems/gather/gather.cpp
+  systems/integrator/central_difference.cpp
+  systems/supports/supports.cpp
+  systems/sensors/sensors.cpp
+  systems/energy/energy.cpp
+)
+add_dependencies(shatter_core gitinfo)
+target_include_directories(shatter_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
+target_compile_definitions(shatter_core PUBLIC SHATTER_VERSION="${PROJECT_VERSION}"
+                           SHATTER_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+target_link_libraries(shatter_core PUBLIC Eigen3::Eigen TBB::tbb HDF5::HDF5
+                      tomlplusplus::tomlplusplus spdlog::spdlog gmsh::gmsh)
+
+add_executable(shatter apps/shatter/main.cpp)
+target_link_libraries(shatter PRIVATE shatter_core CLI11::CLI11)
+
+if(SHATTER_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_executable(shatter_tests
+    tests/builders.cpp
+    tests/elastic_test.cpp
+    tests/vibration_test.cpp
+    tests/wave_test.cpp
+    tests/timestep_test.cpp
+    tests/determinism_test.cpp
+    tests/scene_test.cpp
+    tests/mesher_test.cpp
+    tests/output_test.cpp
+  )
+  target_link_libraries(shatter_tests PRIVATE shatter_core GTest::gtest_main)
+  target_compile_definitions(shatter_tests PRIVATE SHATTER_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                             SHATTER_BINARY="$<TARGET_FILE:shatter>")
+  add_dependencies(shatter_tests shatter)
+  gtest_discover_tests(shatter_tests DISCOVERY_TIMEOUT 60)
+endif()
+
+if(SHATTER_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_executable(shatter_bench bench/elastic_bench.cpp bench/step_bench.cpp tests/builders.cpp)
+  target_link_libraries(shatter_bench PRIVATE shatter_core benchmark::benchmark_main)
+endif()

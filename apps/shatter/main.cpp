@@ -1,0 +1,193 @@
+// shatter: the command line (design.md section 6).
+//   shatter run SCENE.toml [-o OUT.h5] [--threads N] [--end-time T] [--set KEY=VALUE]... [--quiet]
+//   shatter check SCENE.toml
+//   shatter info OUT.h5
+// Exit status: 0 success, 2 bad input (file, line and key named), 1 runtime failure.
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/basic_file_sink.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+
+#include "engine/builder.h"
+#include "engine/hdf5_file.h"
+#include "engine/schedule.h"
+#include "engine/simulation.h"
+#include "gitinfo.h"
+
+using namespace shatter;
+
+namespace {
+
+std::string utc_now() {
+  std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+std::string human_bytes(double b) {
+  const char* unit[] = {"B", "KiB", "MiB", "GiB"};
+  int u = 0;
+  while (b >= 1024 && u < 3) {
+    b /= 1024;
+    ++u;
+  }
+  return fmt::format("{:.1f} {}", b, unit[u]);
+}
+
+int cmd_check(const std::string& scene, const std::vector<std::string>& sets) {
+  SceneSpec spec = load_scene_file(scene, sets);
+  World w = build_world(spec);
+  const Model& m = w.model;
+  const Schedule sched(m);
+  const SampleClock clock(m);
+  std::printf("scene %s: valid\n", scene.c_str());
+  std::printf("bodies:\n");
+  for (std::size_t b = 0; b < m.bodies.size(); ++b) {
+    std::size_t nn = 0, nt = 0;
+    for (auto v : m.nodes.body) nn += (v == b);
+    for (auto v : m.triangles.body) nt += (v == b);
+    std::printf("  %-16s material %-12s %8zu nodes %8zu triangles\n", m.bodies.name[b].c_str(),
+                m.materials.name[m.bodies.material[b]].c_str(), nn, nt);
+  }
+  std::printf("entities: %zu nodes, %zu triangles, %zu constrained nodes, %zu sensors\n", m.nodes.size(),
+              m.triangles.size(), m.supports.size(), m.sensors.size());
+  std::printf("time step: estimate %.6g s (limited by %s), used %.6g s (safety %.3g), %llu steps to %.6g s\n",
+              m.dt_stable, m.dt_limiter.c_str(), m.dt, m.dt / m.dt_stable,
+              static_cast<unsigned long long>(clock.last_step + 1), m.end_time);
+  const std::size_t bytes = memory_bytes(m, w.state);
+  std::printf("memory estimate: %s (%.0f bytes per triangle)\n", human_bytes(static_cast<double>(bytes)).c_str(),
+              m.triangles.size() ? static_cast<double>(bytes) / m.triangles.size() : 0.0);
+  std::printf("systems:\n%s", sched.describe().c_str());
+  return 0;
+}
+
+int cmd_run(const std::string& scene, std::vector<std::string> sets, const std::string& out, int threads,
+            double end_time, bool quiet, const std::string& command_line) {
+  if (end_time > 0) sets.push_back(fmt::format("time.end={:.17g}", end_time));
+  if (!out.empty()) sets.push_back("output.file=\"" + out + "\"");
+  SceneSpec spec = load_scene_file(scene, sets);
+  World w = build_world(spec);
+  const std::string result = w.model.output.file;
+  if (auto dir = std::filesystem::path(result).parent_path(); !dir.empty()) std::filesystem::create_directories(dir);
+
+  std::filesystem::path logpath(result);
+  logpath.replace_extension(".log");
+  auto err_sink = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
+  err_sink->set_level(quiet ? spdlog::level::warn : spdlog::level::info);
+  auto file_sink = std::make_shared<spdlog::sinks::basic_file_sink_mt>(logpath.string(), true);
+  spdlog::logger log("shatter", {err_sink, file_sink});
+  log.set_level(spdlog::level::info);
+  log.info("shatter {} ({}{}, {}), scene {}", SHATTER_VERSION, SHATTER_GIT_REVISION, SHATTER_GIT_DIRTY ? "-dirty" : "",
+           SHATTER_BUILD_TYPE, scene);
+  log.info("command: {}", command_line);
+
+  RunOptions opt;
+  opt.threads = threads;
+  opt.quiet = quiet;
+  opt.output = result;
+  opt.meta.command_line = command_line;
+  opt.meta.threads = threads;
+  opt.meta.start_time = utc_now();
+  try {
+    run_simulation(w, opt, &log);
+  } catch (const RuntimeFailure& e) {
+    log.error("{}", e.what());
+    log.flush();
+    throw;
+  }
+  log.info("result: {} (ParaView: {})", result, ResultWriter::xdmf_path(result));
+  log.flush();
+  return 0;
+}
+
+int cmd_info(const std::string& path) {
+  H5File f = H5File::open_read(path);
+  std::printf("%s\n", path.c_str());
+  for (const char* a : {"shatter_version", "git_revision", "build_type", "start_time", "scene_file", "command_line"})
+    std::printf("  %-16s %s\n", a, f.read_attr_string("/meta", a).c_str());
+  const auto nodes = f.shape("/mesh/nodes");
+  const auto tris = f.shape("/mesh/triangles");
+  std::printf("  mesh             %llu nodes, %llu triangles (bodies: %s)\n", static_cast<unsigned long long>(nodes[0]),
+              static_cast<unsigned long long>(tris[0]), f.read_attr_string("/mesh", "body_names").c_str());
+  const auto t = f.read_doubles("/series/time");
+  std::size_t frames = 0;
+  for (const auto& d : list_datasets(f))
+    if (d.rfind("/frames/", 0) == 0 && d.find("/nodes/position") != std::string::npos) ++frames;
+  std::printf("  series           %zu samples, t = %.6g .. %.6g s\n", t.size(), t.empty() ? 0.0 : t.front(),
+              t.empty() ? 0.0 : t.back());
+  std::printf("  frames           %zu\n", frames);
+  if (!t.empty()) {
+    for (const char* e : {"kinetic", "strain", "dissipated_damping", "external_work", "balance_error"}) {
+      const auto v = f.read_doubles(std::string("/series/energy/") + e);
+      std::printf("  energy/%-18s %.6g J/m (last sample)\n", e, v.back());
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string command_line;
+  for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
+
+  CLI::App app{"shatter: FEM/DEM simulation of laminated glass under impact"};
+  app.require_subcommand(1);
+  std::string scene, out, resume, info_file;
+  std::vector<std::string> sets;
+  int threads = 1;
+  double end_time = -1, checkpoint_every = -1;
+  bool quiet = false;
+
+  auto* run = app.add_subcommand("run", "run a scene and write the HDF5 result (and .xdmf, .log beside it)");
+  run->add_option("scene", scene, "scene file (TOML)")->required();
+  run->add_option("-o,--output", out, "result file (overrides output.file)");
+  run->add_option("--threads", threads, "worker threads")->check(CLI::Range(1, 1024));
+  run->add_option("--end-time", end_time, "end time, s (overrides time.end)");
+  run->add_option("--set", sets, "override a scene value by its dotted key: KEY=VALUE");
+  run->add_option("--checkpoint-every", checkpoint_every, "checkpoint interval, s (not built yet)");
+  run->add_option("--resume", resume, "resume from a checkpoint (not built yet)");
+  run->add_flag("--quiet", quiet, "no progress on stderr");
+
+  auto* check = app.add_subcommand("check", "validate and mesh a scene; print counts, dt, memory and the systems");
+  check->add_option("scene", scene, "scene file (TOML)")->required();
+  check->add_option("--set", sets, "override a scene value by its dotted key: KEY=VALUE");
+
+  auto* info = app.add_subcommand("info", "summary of a result file");
+  info->add_option("file", info_file, "result file (HDF5)")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+
+  try {
+    if (*run) {
+      if (checkpoint_every > 0 || !resume.empty()) {
+        std::fprintf(stderr, "shatter: --checkpoint-every and --resume are part of the interface but not built yet\n");
+        return 2;
+      }
+      return cmd_run(scene, sets, out, threads, end_time, quiet, command_line);
+    }
+    if (*check) return cmd_check(scene, sets);
+    if (*info) return cmd_info(info_file);
+  } catch (const SceneError& e) {
+    std::fprintf(stderr, "\nshatter: error: %s\n", e.what());
+    return 2;
+  } catch (const RuntimeFailure& e) {
+    std::fprintf(stderr, "\nshatter: runtime failure: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "\nshatter: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

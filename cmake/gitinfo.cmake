@@ -1,0 +1,22 @@
+# Writes OUT (gitinfo.h) with the revision and dirty flag of SRC, only if they changed.
+execute_process(COMMAND git -C ${SRC} rev-parse HEAD OUTPUT_VARIABLE rev
+                OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0 OR rev STREQUAL "")
+  set(rev "unknown")
+endif()
+execute_process(COMMAND git -C ${SRC} status --porcelain --untracked-files=no
+                OUTPUT_VARIABLE dirty OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(dirty STREQUAL "")
+  set(flag "false")
+else()
+  set(flag "true")
+endif()
+set(text "#pragma once\n#define SHATTER_GIT_REVISION \"${rev}\"\n#define SHATTER_GIT_DIRTY ${flag}\n")
+if(EXISTS ${OUT})
+  file(READ ${OUT} old)
+else()
+  set(old "")
+endif()
+if(NOT old STREQUAL text)
+  file(WRITE ${OUT} "${text}")
+endif()

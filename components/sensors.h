@@ -1,0 +1,23 @@
+#pragma once
+// Sensors: a point, resolved at build time to the element that contains it and the
+// nearest node of that element.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace shatter {
+
+enum SensorQuantity : uint8_t {
+  kStress = 1, kMaxPrincipalStress = 2, kVelocity = 4, kAcceleration = 8,
+};
+
+struct Sensors {
+  std::vector<std::string> name;             // scene name (n_sensor)
+  std::vector<double> px, py;                // requested point, m (n_sensor)
+  std::vector<uint32_t> triangle;            // containing triangle (n_sensor)
+  std::vector<uint32_t> node;                // nearest node (n_sensor)
+  std::vector<uint8_t> quantities;           // bit set of SensorQuantity (n_sensor)
+  std::size_t size() const { return name.size(); }
+};
+
+}  // namespace shatter

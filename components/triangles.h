@@ -1,0 +1,25 @@
+#pragma once
+// Triangles (constant-strain, three nodes each). Sorted by material model and then by
+// material, so each internal-force system loops over one contiguous range.
+#include <cstdint>
+#include <vector>
+
+namespace shatter {
+
+struct TriangleModel {
+  std::vector<uint32_t> n0, n1, n2;        // node ids, counter-clockwise (n_tri)
+  std::vector<uint32_t> material;          // material id (n_tri)
+  std::vector<uint32_t> body;              // body id (n_tri)
+  std::vector<double> dm00, dm01, dm10, dm11;  // inverse of [X1-X0, X2-X0], 1/m (n_tri)
+  std::vector<double> area0;               // reference area, m^2 (n_tri)
+  std::vector<double> h;                   // characteristic size sqrt(2 A0), m (n_tri)
+  std::size_t size() const { return n0.size(); }
+};
+
+struct TriangleState {
+  std::vector<double> sxx, syy, sxy;       // last Cauchy stress (elastic + viscous), Pa (n_tri)
+  std::vector<double> strain_energy;       // stored energy at x^n (sample steps), J/m (n_tri)
+  std::vector<double> damping_dissipated;  // work done by viscous stress so far, J/m (n_tri)
+};
+
+}  // namespace shatter

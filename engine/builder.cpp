@@ -1,0 +1,393 @@
+#include "engine/builder.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include <spdlog/fmt/fmt.h>
+
+#include "engine/mesher.h"
+#include "engine/reorder.h"
+#include "engine/timestep.h"
+
+namespace shatter {
+
+namespace {
+
+template <class T>
+std::size_t bytes(const std::vector<T>& v) { return v.size() * sizeof(T); }
+
+struct Box {
+  double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
+  void add(double x, double y) {
+    x0 = std::min(x0, x); y0 = std::min(y0, y); x1 = std::max(x1, x); y1 = std::max(y1, y);
+  }
+  bool overlaps(const Box& o) const { return x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1; }
+};
+
+// Barycentric inside test with a relative tolerance: `strict` excludes the boundary band.
+bool inside_triangle(double px, double py, const double X[3], const double Y[3], double tol) {
+  const double a2 = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
+  const double l0 = ((X[1] - px) * (Y[2] - py) - (X[2] - px) * (Y[1] - py)) / a2;
+  const double l1 = ((X[2] - px) * (Y[0] - py) - (X[0] - px) * (Y[2] - py)) / a2;
+  const double l2 = 1.0 - l0 - l1;
+  return l0 > tol && l1 > tol && l2 > tol;
+}
+
+// Uniform grid over the triangles of one body, for point location at build time.
+struct TriangleGrid {
+  double x0 = 0, y0 = 0, cell = 1;
+  int nx = 1, ny = 1;
+  std::vector<std::vector<uint32_t>> cells;
+
+  TriangleGrid(const RawMesh& m, const Box& box) {
+    const std::size_t nt = m.triangles();
+    const double w = box.x1 - box.x0, h = box.y1 - box.y0;
+    cell = std::max(std::sqrt(w * h / std::max<std::size_t>(nt, 1)) * 2.0, 1e-12);
+    nx = std::max(1, static_cast<int>(std::ceil(w / cell)));
+    ny = std::max(1, static_cast<int>(std::ceil(h / cell)));
+    x0 = box.x0;
+    y0 = box.y0;
+    cells.resize(static_cast<std::size_t>(nx) * ny);
+    for (uint32_t t = 0; t < nt; ++t) {
+      Box b;
+      for (int i = 0; i < 3; ++i) b.add(m.x[m.tri[3 * t + i]], m.y[m.tri[3 * t + i]]);
+      for (int j = clampy(b.y0); j <= clampy(b.y1); ++j)
+        for (int i = clampx(b.x0); i <= clampx(b.x1); ++i) cells[j * nx + i].push_back(t);
+    }
+  }
+  int clampx(double x) const { return std::clamp(static_cast<int>((x - x0) / cell), 0, nx - 1); }
+  int clampy(double y) const { return std::clamp(static_cast<int>((y - y0) / cell), 0, ny - 1); }
+
+  // The first triangle (lowest id) containing the point, or -1.
+  long locate(const RawMesh& m, double px, double py, double tol) const {
+    const auto& c = cells[clampy(py) * nx + clampx(px)];
+    long found = -1;
+    for (uint32_t t : c) {
+      double X[3], Y[3];
+      for (int i = 0; i < 3; ++i) {
+        X[i] = m.x[m.tri[3 * t + i]];
+        Y[i] = m.y[m.tri[3 * t + i]];
+      }
+      if (inside_triangle(px, py, X, Y, tol) && (found < 0 || t < found)) found = t;
+    }
+    return found;
+  }
+};
+
+void orient_counter_clockwise(RawMesh& m) {
+  for (std::size_t t = 0; t < m.triangles(); ++t) {
+    uint32_t* n = &m.tri[3 * t];
+    const double a2 = (m.x[n[1]] - m.x[n[0]]) * (m.y[n[2]] - m.y[n[0]]) -
+                      (m.x[n[2]] - m.x[n[0]]) * (m.y[n[1]] - m.y[n[0]]);
+    if (a2 < 0) std::swap(n[1], n[2]);
+  }
+}
+
+void fill_materials(const SceneSpec& spec, Materials& M) {
+  for (const auto& ms : spec.materials) {
+    M.name.push_back(ms.name);
+    M.model.push_back(MaterialModel::elastic);
+    const bool strain = ms.idealisation == "plane_strain";
+    M.idealisation.push_back(strain ? Idealisation::plane_strain : Idealisation::plane_stress);
+    M.density.push_back(ms.density);
+    M.young.push_back(ms.young);
+    M.poisson.push_back(ms.poisson);
+    const double mu = ms.young / (2 * (1 + ms.poisson));
+    const double lam = ms.young * ms.poisson / ((1 + ms.poisson) * (1 - 2 * ms.poisson));
+    // Plane stress: eliminate the thickness strain, lambda* = 2 lambda mu / (lambda + 2 mu).
+    M.lambda.push_back(strain ? lam : 2 * lam * mu / (lam + 2 * mu));
+    M.mu.push_back(mu);
+    M.damping.push_back(ms.damping);
+    M.viscous_per_h.push_back(2.0 * ms.damping * std::sqrt(ms.young * ms.density));
+    M.failure_stress.push_back(ms.failure_stress);
+    M.tri_begin.push_back(0);
+    M.tri_end.push_back(0);
+  }
+}
+
+// Bodies that overlap without an interface are refused: a node or a triangle centroid of
+// one body strictly inside a triangle of another (the boundary band of relative width
+// 1e-9 is excluded, so bodies that merely touch pass).
+void check_overlaps(const SceneSpec& spec, const std::vector<RawMesh>& meshes, const std::vector<Box>& boxes) {
+  for (std::size_t b = 0; b < meshes.size(); ++b) {
+    for (std::size_t a = 0; a < meshes.size(); ++a) {
+      if (a == b || !boxes[a].overlaps(boxes[b])) continue;
+      const TriangleGrid grid(meshes[b], boxes[b]);
+      const RawMesh& ma = meshes[a];
+      auto hit = [&](double px, double py) {
+        if (grid.locate(meshes[b], px, py, 1e-9) >= 0)
+          throw SceneError(spec.bodies[a].pos, "bodies[" + std::to_string(a) + "]",
+                           "body \"" + spec.bodies[a].name + "\" overlaps body \"" + spec.bodies[b].name +
+                               "\" near " + fmt::format("({:.6g}, {:.6g})", px, py) +
+                               " and no interface joins them");
+      };
+      for (std::size_t i = 0; i < ma.x.size(); ++i) hit(ma.x[i], ma.y[i]);
+      for (std::size_t t = 0; t < ma.triangles(); ++t) {
+        const uint32_t* n = &ma.tri[3 * t];
+        hit((ma.x[n[0]] + ma.x[n[1]] + ma.x[n[2]]) / 3, (ma.y[n[0]] + ma.y[n[1]] + ma.y[n[2]]) / 3);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+std::size_t memory_bytes(const Model& m, const State& s) {
+  const auto& N = m.nodes;
+  const auto& T = m.triangles;
+  std::size_t b = bytes(N.x0) + bytes(N.y0) + bytes(N.mass) + bytes(N.inv_mass) + bytes(N.body);
+  b += bytes(T.n0) + bytes(T.n1) + bytes(T.n2) + bytes(T.material) + bytes(T.body) + bytes(T.dm00) +
+       bytes(T.dm01) + bytes(T.dm10) + bytes(T.dm11) + bytes(T.area0) + bytes(T.h);
+  b += bytes(m.incidence.offsets) + bytes(m.incidence.slots);
+  b += bytes(s.nodes.x) + bytes(s.nodes.y) + bytes(s.nodes.vx) + bytes(s.nodes.vy) + bytes(s.nodes.fx) +
+       bytes(s.nodes.fy);
+  b += bytes(s.sample.x) + bytes(s.sample.y) + bytes(s.sample.vx) + bytes(s.sample.vy) + bytes(s.sample.ax) +
+       bytes(s.sample.ay) + bytes(s.sample.kinetic);
+  b += bytes(s.triangles.sxx) + bytes(s.triangles.syy) + bytes(s.triangles.sxy) +
+       bytes(s.triangles.strain_energy) + bytes(s.triangles.damping_dissipated);
+  b += bytes(s.slots.fx) + bytes(s.slots.fy);
+  return b;
+}
+
+World build_world(const SceneSpec& spec) {
+  World w;
+  Model& M = w.model;
+  State& S = w.state;
+  M.scene_file = spec.file;
+  M.scene_text = spec.text;
+  M.end_time = spec.end_time;
+  M.safety = spec.safety;
+  M.output.file = spec.output_file;
+  M.output.series_every = spec.series_every;
+  M.output.frames_every = spec.frames_every;
+  M.output.fields = spec.fields;
+  fill_materials(spec, M.materials);
+
+  // Mesh every body (serially: Gmsh is not thread-safe).
+  std::vector<RawMesh> meshes;
+  std::vector<Box> boxes;
+  {
+    GmshSession gmsh;
+    for (const auto& b : spec.bodies) {
+      meshes.push_back(mesh_body(gmsh, b));
+      orient_counter_clockwise(meshes.back());
+      Box box;
+      for (std::size_t i = 0; i < meshes.back().x.size(); ++i) box.add(meshes.back().x[i], meshes.back().y[i]);
+      boxes.push_back(box);
+    }
+  }
+  check_overlaps(spec, meshes, boxes);
+
+  // Concatenate bodies.
+  std::vector<double> gx, gy;
+  std::vector<uint32_t> gbody, gtri, tbody;
+  for (uint32_t b = 0; b < meshes.size(); ++b) {
+    M.bodies.name.push_back(spec.bodies[b].name);
+    M.bodies.material.push_back(spec.bodies[b].material);
+    const uint32_t base = static_cast<uint32_t>(gx.size());
+    gx.insert(gx.end(), meshes[b].x.begin(), meshes[b].x.end());
+    gy.insert(gy.end(), meshes[b].y.begin(), meshes[b].y.end());
+    gbody.insert(gbody.end(), meshes[b].x.size(), b);
+    for (uint32_t n : meshes[b].tri) gtri.push_back(base + n);
+    tbody.insert(tbody.end(), meshes[b].triangles(), b);
+  }
+
+  // Nodes in Morton order.
+  const std::vector<uint32_t> norder = morton_order(gx, gy);
+  std::vector<uint32_t> new_id(norder.size());
+  for (uint32_t k = 0; k < norder.size(); ++k) new_id[norder[k]] = k;
+  const std::size_t nn = norder.size();
+  auto& N = M.nodes;
+  N.x0.resize(nn); N.y0.resize(nn); N.body.resize(nn); N.mass.assign(nn, 0.0); N.inv_mass.resize(nn);
+  for (uint32_t k = 0; k < nn; ++k) {
+    N.x0[k] = gx[norder[k]];
+    N.y0[k] = gy[norder[k]];
+    N.body[k] = gbody[norder[k]];
+  }
+
+  // Triangles sorted by material (one contiguous range per material, all elastic here),
+  // then by the Morton key of their centroid.
+  const std::size_t nt = tbody.size();
+  std::vector<double> cx(nt), cy(nt);
+  for (std::size_t t = 0; t < nt; ++t) {
+    cx[t] = (gx[gtri[3 * t]] + gx[gtri[3 * t + 1]] + gx[gtri[3 * t + 2]]) / 3;
+    cy[t] = (gy[gtri[3 * t]] + gy[gtri[3 * t + 1]] + gy[gtri[3 * t + 2]]) / 3;
+  }
+  std::vector<uint32_t> torder = morton_order(cx, cy);
+  std::stable_sort(torder.begin(), torder.end(), [&](uint32_t a, uint32_t b) {
+    return spec.bodies[tbody[a]].material < spec.bodies[tbody[b]].material;
+  });
+  auto& T = M.triangles;
+  for (auto* v : {&T.n0, &T.n1, &T.n2, &T.material, &T.body}) v->resize(nt);
+  for (auto* v : {&T.dm00, &T.dm01, &T.dm10, &T.dm11, &T.area0, &T.h}) v->resize(nt);
+  for (uint32_t k = 0; k < nt; ++k) {
+    const uint32_t t = torder[k];
+    const uint32_t a = new_id[gtri[3 * t]], b = new_id[gtri[3 * t + 1]], c = new_id[gtri[3 * t + 2]];
+    T.n0[k] = a; T.n1[k] = b; T.n2[k] = c;
+    T.body[k] = tbody[t];
+    T.material[k] = spec.bodies[tbody[t]].material;
+    const double d00 = N.x0[b] - N.x0[a], d01 = N.x0[c] - N.x0[a];
+    const double d10 = N.y0[b] - N.y0[a], d11 = N.y0[c] - N.y0[a];
+    const double det = d00 * d11 - d01 * d10;
+    if (!(det > 0))
+      throw SceneError(spec.bodies[T.body[k]].pos, "bodies[" + std::to_string(T.body[k]) + "]",
+                       "the mesh has a degenerate triangle");
+    T.dm00[k] = d11 / det; T.dm01[k] = -d01 / det;
+    T.dm10[k] = -d10 / det; T.dm11[k] = d00 / det;
+    T.area0[k] = 0.5 * det;
+    T.h[k] = std::sqrt(det);  // sqrt(2 A0): the leg of a right isosceles triangle of that area
+    const double share = M.materials.density[T.material[k]] * T.area0[k] / 3.0;
+    N.mass[a] += share; N.mass[b] += share; N.mass[c] += share;
+  }
+  for (uint32_t m = 0; m < M.materials.size(); ++m) {
+    auto lo = std::lower_bound(T.material.begin(), T.material.end(), m);
+    auto hi = std::upper_bound(T.material.begin(), T.material.end(), m);
+    M.materials.tri_begin[m] = static_cast<uint32_t>(lo - T.material.begin());
+    M.materials.tri_end[m] = static_cast<uint32_t>(hi - T.material.begin());
+    if (M.materials.damping[m] > 0 && hi > lo) M.any_damping = true;
+  }
+  M.elastic_begin = 0;
+  M.elastic_end = static_cast<uint32_t>(nt);
+  for (uint32_t k = 0; k < nn; ++k) {
+    if (!(N.mass[k] > 0)) throw SceneError(spec.bodies[N.body[k]].pos, "bodies", "a mesh node belongs to no triangle");
+    N.inv_mass[k] = 1.0 / N.mass[k];
+  }
+
+  // Supports: the nodes of the body inside the box (closed, with a tolerance of 1e-9 of
+  // the body's size so that nodes on a box edge drawn on the geometry are included).
+  {
+    std::vector<std::vector<uint32_t>> rows_of(nn);  // scene support rows per node, in scene order
+    for (uint32_t r = 0; r < spec.supports.size(); ++r) {
+      const auto& sp = spec.supports[r];
+      const Box& bb = boxes[sp.body];
+      const double tol = 1e-9 * std::max(bb.x1 - bb.x0, bb.y1 - bb.y0);
+      std::size_t count = 0;
+      for (uint32_t k = 0; k < nn; ++k) {
+        if (N.body[k] != sp.body) continue;
+        if (N.x0[k] < sp.min[0] - tol || N.x0[k] > sp.max[0] + tol || N.y0[k] < sp.min[1] - tol ||
+            N.y0[k] > sp.max[1] + tol)
+          continue;
+        rows_of[k].push_back(r);
+        ++count;
+      }
+      if (count == 0)
+        throw SceneError(sp.pos, "supports[" + std::to_string(r) + "]", "the box selects no node of the body");
+    }
+    auto& R = M.supports;
+    N.constrained.assign(nn, 0);
+    R.row_begin.push_back(0);
+    for (uint32_t k = 0; k < nn; ++k) {
+      if (rows_of[k].empty()) continue;
+      N.constrained[k] = 1;
+      R.node.push_back(k);
+      for (uint32_t r : rows_of[k]) {
+        const auto& sp = spec.supports[r];
+        R.fix_x.push_back(sp.fix_x);
+        R.fix_y.push_back(sp.fix_y);
+        R.drive.push_back(sp.driven);
+        R.vx.push_back(sp.velocity[0]);
+        R.vy.push_back(sp.velocity[1]);
+        R.until.push_back(sp.until);
+      }
+      R.row_begin.push_back(static_cast<uint32_t>(R.fix_x.size()));
+    }
+  }
+
+  // Sensors: the triangle containing the point (any body), and its nearest node.
+  {
+    std::vector<TriangleGrid> grids;
+    for (std::size_t b = 0; b < meshes.size(); ++b) grids.emplace_back(meshes[b], boxes[b]);
+    std::vector<uint32_t> tri_new(nt);
+    for (uint32_t k = 0; k < nt; ++k) tri_new[torder[k]] = k;
+    std::vector<uint32_t> body_tri_base(meshes.size(), 0);
+    for (std::size_t b = 1; b < meshes.size(); ++b) body_tri_base[b] = body_tri_base[b - 1] + meshes[b - 1].triangles();
+    for (std::size_t i = 0; i < spec.sensors.size(); ++i) {
+      const auto& ss = spec.sensors[i];
+      long found = -1;
+      std::size_t body = 0;
+      for (std::size_t b = 0; b < meshes.size() && found < 0; ++b) {
+        const double tol = 1e-12;
+        if (ss.point[0] < boxes[b].x0 - tol || ss.point[0] > boxes[b].x1 + tol) continue;
+        if (ss.point[1] < boxes[b].y0 - tol || ss.point[1] > boxes[b].y1 + tol) continue;
+        found = grids[b].locate(meshes[b], ss.point[0], ss.point[1], -1e-9);
+        body = b;
+      }
+      if (found < 0)
+        throw SceneError(ss.pos, "sensors[" + std::to_string(i) + "].point",
+                         fmt::format("the point ({:.6g}, {:.6g}) lies outside every body", ss.point[0],
+                                     ss.point[1]));
+      const uint32_t t = tri_new[body_tri_base[body] + static_cast<uint32_t>(found)];
+      uint32_t best = T.n0[t];
+      double bd = std::numeric_limits<double>::infinity();
+      for (uint32_t n : {T.n0[t], T.n1[t], T.n2[t]}) {
+        const double d = std::hypot(N.x0[n] - ss.point[0], N.y0[n] - ss.point[1]);
+        if (d < bd) { bd = d; best = n; }
+      }
+      M.sensors.name.push_back(ss.name);
+      M.sensors.px.push_back(ss.point[0]);
+      M.sensors.py.push_back(ss.point[1]);
+      M.sensors.triangle.push_back(t);
+      M.sensors.node.push_back(best);
+      M.sensors.quantities.push_back(ss.quantities);
+    }
+  }
+
+  // Incidence: node -> its triangle slots, ascending (count, prefix sum, fill).
+  auto& I = M.incidence;
+  I.offsets.assign(nn + 1, 0);
+  for (uint32_t k = 0; k < nt; ++k)
+    for (uint32_t n : {T.n0[k], T.n1[k], T.n2[k]}) ++I.offsets[n + 1];
+  for (std::size_t k = 0; k < nn; ++k) I.offsets[k + 1] += I.offsets[k];
+  I.slots.resize(3 * nt);
+  {
+    std::vector<uint32_t> fill(I.offsets.begin(), I.offsets.end() - 1);
+    for (uint32_t k = 0; k < nt; ++k) {
+      I.slots[fill[T.n0[k]]++] = 3 * k;
+      I.slots[fill[T.n1[k]]++] = 3 * k + 1;
+      I.slots[fill[T.n2[k]]++] = 3 * k + 2;
+    }
+  }
+
+  // Initial state.
+  S.nodes.x = N.x0;
+  S.nodes.y = N.y0;
+  S.nodes.vx.resize(nn);
+  S.nodes.vy.resize(nn);
+  for (uint32_t k = 0; k < nn; ++k) {
+    S.nodes.vx[k] = spec.bodies[N.body[k]].velocity[0];
+    S.nodes.vy[k] = spec.bodies[N.body[k]].velocity[1];
+  }
+  S.nodes.fx.assign(nn, 0.0);
+  S.nodes.fy.assign(nn, 0.0);
+  for (auto* v : {&S.sample.x, &S.sample.y, &S.sample.vx, &S.sample.vy, &S.sample.ax, &S.sample.ay,
+                  &S.sample.kinetic})
+    v->assign(nn, 0.0);
+  for (auto* v : {&S.triangles.sxx, &S.triangles.syy, &S.triangles.sxy, &S.triangles.strain_energy,
+                  &S.triangles.damping_dissipated})
+    v->assign(nt, 0.0);
+  S.supports.external_work.assign(M.supports.size(), 0.0);
+  S.slots.fx.assign(3 * nt, 0.0);
+  S.slots.fy.assign(3 * nt, 0.0);
+  double ke = 0;
+  for (uint32_t k = 0; k < nn; ++k) ke += 0.5 * N.mass[k] * (S.nodes.vx[k] * S.nodes.vx[k] + S.nodes.vy[k] * S.nodes.vy[k]);
+  S.kinetic0 = ke;
+
+  // Time step.
+  const DtEstimate est = estimate_stable_dt(M);
+  M.dt_stable = est.dt;
+  M.dt_limiter = "triangle " + std::to_string(est.triangle) + " of body \"" + M.bodies.name[T.body[est.triangle]] + "\"";
+  if (spec.dt_auto) {
+    M.dt = spec.safety * est.dt;
+  } else {
+    if (spec.dt > est.dt)
+      throw SceneError(spec.dt_pos, "time.dt",
+                       fmt::format("dt = {:.6g} s exceeds the estimated stable step {:.6g} s (limited by {})",
+                                       spec.dt, est.dt, M.dt_limiter));
+    M.dt = spec.dt;
+  }
+  return w;
+}
+
+}  // namespace shatter

@@ -1,0 +1,44 @@
+#pragma once
+// Result output: the HDF5 layout of design.md section 6 and an XDMF file beside it that
+// ParaView opens as a temporal collection. Called from the main thread only; the series
+// rows are buffered and appended at each flush, so a crash loses at most one flush
+// interval, and the file on disk is readable up to its last flush.
+#include <string>
+#include <vector>
+
+#include "engine/hdf5_file.h"
+#include "engine/step.h"
+#include "engine/world.h"
+#include "systems/sensors/sensors.h"
+
+namespace shatter {
+
+struct RunMeta {
+  std::string command_line;
+  int threads = 1;
+  std::string start_time;     // ISO 8601, UTC
+};
+
+class ResultWriter {
+ public:
+  ResultWriter(const Model& model, const State& state, const std::string& path, const RunMeta& meta);
+  void sample(const Model& model, const State& state, const StepInfo& step);
+  void frame(const Model& model, const State& state, double t);
+  void flush();
+  void close(uint64_t steps, double wall_seconds);
+  std::size_t frames() const { return frame_times_.size(); }
+  static std::string xdmf_path(const std::string& h5_path);
+
+ private:
+  void write_xdmf() const;
+
+  std::string path_;
+  H5File file_;
+  std::vector<SeriesColumn> columns_;
+  std::vector<std::vector<double>> pending_;   // one buffer per column
+  std::vector<double> frame_times_;
+  std::vector<std::string> fields_;
+  std::size_t n_nodes_ = 0, n_tri_ = 0;
+};
+
+}  // namespace shatter

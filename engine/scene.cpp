@@ -1,0 +1,465 @@
+#include "engine/scene.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <set>
+#include <sstream>
+
+#include "components/sensors.h"
+#include "engine/scene_detail.h"
+
+namespace shatter {
+
+namespace {
+std::string format_error(const SourcePos& pos, const std::string& key, const std::string& msg) {
+  std::ostringstream os;
+  os << pos.file;
+  if (pos.line > 0) os << ':' << pos.line << ':' << pos.column;
+  os << ": " << (key.empty() ? std::string("(scene)") : key) << ": " << msg;
+  return os.str();
+}
+}  // namespace
+
+SceneError::SceneError(const SourcePos& p, const std::string& k, const std::string& message)
+    : std::runtime_error(format_error(p, k, message)), pos(p), key(k) {}
+
+const std::vector<std::string>& known_frame_fields() {
+  static const std::vector<std::string> fields{"nodes/position", "nodes/velocity",
+                                               "triangles/stress",
+                                               "triangles/max_principal_stress"};
+  return fields;
+}
+
+namespace {
+
+using detail::pos_of;
+
+// Reads one TOML table: every key must be listed as allowed, values are checked for type
+// and range, and every error names the dotted path of the key.
+class Reader {
+ public:
+  Reader(const toml::table& t, std::string path, const std::string& file, SourcePos fallback)
+      : t_(t), path_(std::move(path)), file_(file), fallback_(std::move(fallback)) {}
+
+  void allow(std::initializer_list<const char*> keys) {
+    std::set<std::string> ok(keys.begin(), keys.end());
+    for (auto&& [k, v] : t_) {
+      if (!ok.count(std::string(k.str()))) {
+        std::string list;
+        for (const auto& a : ok) list += (list.empty() ? "" : ", ") + a;
+        throw SceneError(where(v), join(std::string(k.str())),
+                         "unknown key (allowed here: " + list + ")");
+      }
+    }
+  }
+
+  std::string join(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  SourcePos where(const toml::node& n) const {
+    SourcePos p = pos_of(n, file_);
+    return p.line > 0 ? p : fallback_;
+  }
+  SourcePos here() const {
+    SourcePos p = pos_of(t_, file_);
+    return p.line > 0 ? p : fallback_;
+  }
+  [[noreturn]] void fail(const std::string& key, const std::string& msg) const {
+    const toml::node* n = t_.get(key);
+    throw SceneError(n ? where(*n) : here(), join(key), msg);
+  }
+
+  bool has(const char* key) const { return t_.get(key) != nullptr; }
+  const toml::node* get(const char* key) const { return t_.get(key); }
+
+  double number(const char* key) const {
+    const toml::node* n = t_.get(key);
+    if (!n) fail(key, "missing required key (a number)");
+    return as_number(*n, key);
+  }
+  double number(const char* key, double fallback) const {
+    const toml::node* n = t_.get(key);
+    return n ? as_number(*n, key) : fallback;
+  }
+  double positive(const char* key) const {
+    double v = number(key);
+    if (!(v > 0)) fail(key, "must be positive, got " + num(v));
+    return v;
+  }
+  std::string string(const char* key) const {
+    const toml::node* n = t_.get(key);
+    if (!n) fail(key, "missing required key (a string)");
+    return as_string(*n, key);
+  }
+  std::string string(const char* key, const std::string& fallback) const {
+    const toml::node* n = t_.get(key);
+    return n ? as_string(*n, key) : fallback;
+  }
+  std::string choice(const char* key, std::initializer_list<const char*> options,
+                     const std::string& fallback) const {
+    std::string v = string(key, fallback);
+    std::string list;
+    for (const char* o : options) {
+      if (v == o) return v;
+      list += (list.empty() ? "" : ", ") + std::string("\"") + o + "\"";
+    }
+    fail(key, "\"" + v + "\" is not one of " + list);
+  }
+  Vec2 vec2(const char* key) const {
+    const toml::node* n = t_.get(key);
+    if (!n) fail(key, "missing required key (an array [x, y])");
+    return as_vec2(*n, join(key));
+  }
+  Vec2 as_vec2(const toml::node& n, const std::string& dotted) const {
+    const toml::array* a = n.as_array();
+    if (!a || a->size() != 2 || !(*a)[0].is_number() || !(*a)[1].is_number())
+      throw SceneError(where(n), dotted, "expected an array of two numbers [x, y]");
+    Vec2 v{(*a)[0].value<double>().value(), (*a)[1].value<double>().value()};
+    if (!std::isfinite(v[0]) || !std::isfinite(v[1]))
+      throw SceneError(where(n), dotted, "values must be finite");
+    return v;
+  }
+  const toml::table& subtable(const char* key) const {
+    const toml::node* n = t_.get(key);
+    if (!n) fail(key, "missing required table");
+    if (!n->is_table()) fail(key, "expected a table, got " + type_name(*n));
+    return *n->as_table();
+  }
+
+  static std::string num(double v) {
+    std::ostringstream os;
+    os << v;
+    return os.str();
+  }
+  static std::string type_name(const toml::node& n) {
+    switch (n.type()) {
+      case toml::node_type::table: return "a table";
+      case toml::node_type::array: return "an array";
+      case toml::node_type::string: return "a string";
+      case toml::node_type::integer: return "an integer";
+      case toml::node_type::floating_point: return "a number";
+      case toml::node_type::boolean: return "a boolean";
+      default: return "a date or time";
+    }
+  }
+
+ private:
+  double as_number(const toml::node& n, const char* key) const {
+    if (!n.is_number()) fail(key, "expected a number, got " + type_name(n));
+    double v = n.value<double>().value();
+    if (!std::isfinite(v)) fail(key, "must be finite");
+    return v;
+  }
+  std::string as_string(const toml::node& n, const char* key) const {
+    if (!n.is_string()) fail(key, "expected a string, got " + type_name(n));
+    return n.value<std::string>().value();
+  }
+
+  const toml::table& t_;
+  std::string path_;
+  const std::string& file_;
+  SourcePos fallback_;
+};
+
+// Items of an array of tables, each checked to be a table.
+std::vector<const toml::table*> tables_of(const Reader& parent, const char* key) {
+  std::vector<const toml::table*> out;
+  const toml::node* n = parent.get(key);
+  if (!n) return out;
+  const toml::array* a = n->as_array();
+  if (!a) parent.fail(key, "expected an array of tables ([[" + std::string(key) + "]])");
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    const toml::node& el = (*a)[i];
+    if (!el.is_table())
+      throw SceneError(parent.where(el), parent.join(key) + "[" + std::to_string(i) + "]",
+                       "expected a table");
+    out.push_back(el.as_table());
+  }
+  return out;
+}
+
+std::string indexed(const char* key, std::size_t i) { return std::string(key) + "[" + std::to_string(i) + "]"; }
+
+void read_time(const Reader& root, SceneSpec& s) {
+  Reader t(root.subtable("time"), "time", s.file, root.here());
+  t.allow({"end", "dt", "safety"});
+  s.end_time = t.positive("end");
+  s.safety = t.number("safety", 0.5);
+  if (!(s.safety > 0 && s.safety <= 1)) t.fail("safety", "must lie in (0, 1], got " + Reader::num(s.safety));
+  if (const toml::node* n = t.get("dt")) {
+    s.dt_pos = t.where(*n);
+    if (n->is_string()) {
+      if (n->value<std::string>().value() != "auto") t.fail("dt", "expected \"auto\" or a time step in seconds");
+    } else if (n->is_number()) {
+      s.dt_auto = false;
+      s.dt = t.positive("dt");
+    } else {
+      t.fail("dt", "expected \"auto\" or a number, got " + Reader::type_name(*n));
+    }
+  }
+}
+
+void read_output(const Reader& root, SceneSpec& s) {
+  s.output_file = "result.h5";
+  s.fields = known_frame_fields();
+  if (!root.has("output")) return;
+  Reader o(root.subtable("output"), "output", s.file, root.here());
+  o.allow({"file", "series_every", "frames_every", "fields"});
+  s.output_file = o.string("file", s.output_file);
+  s.series_every = o.number("series_every", 0.0);
+  s.frames_every = o.number("frames_every", 0.0);
+  if (s.series_every < 0) o.fail("series_every", "must not be negative");
+  if (s.frames_every < 0) o.fail("frames_every", "must not be negative");
+  if (const toml::node* n = o.get("fields")) {
+    const toml::array* a = n->as_array();
+    if (!a) o.fail("fields", "expected an array of strings");
+    s.fields.clear();
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      auto v = (*a)[i].value<std::string>();
+      bool known = false;
+      for (const auto& f : known_frame_fields()) known = known || (v && *v == f);
+      if (!known) {
+        std::string list;
+        for (const auto& f : known_frame_fields()) list += (list.empty() ? "" : ", ") + f;
+        throw SceneError(o.where((*a)[i]), "output.fields[" + std::to_string(i) + "]",
+                         "unknown field (known: " + list + ")");
+      }
+      s.fields.push_back(*v);
+    }
+  }
+}
+
+void read_materials(const Reader& root, SceneSpec& s) {
+  const toml::table& mats = root.subtable("materials");
+  if (mats.empty()) root.fail("materials", "at least one material is needed");
+  for (auto&& [k, v] : mats) {
+    const std::string name(k.str());
+    const std::string path = "materials." + name;
+    if (!v.is_table()) throw SceneError(root.where(v), path, "expected a table");
+    Reader m(*v.as_table(), path, s.file, root.where(v));
+    MaterialSpec ms;
+    ms.name = name;
+    ms.pos = m.here();
+    ms.model = m.choice("model", {"elastic", "mooney_rivlin", "rigid"}, "elastic");
+    if (ms.model != "elastic")
+      m.fail("model", "model \"" + ms.model + "\" is part of the scene format but is not built yet in this version");
+    m.allow({"model", "density", "young", "poisson", "idealisation", "damping", "failure_stress", "fracture"});
+    if (m.has("fracture"))
+      m.fail("fracture", "glass fracture is part of the scene format but is not built yet in this version");
+    ms.density = m.positive("density");
+    ms.young = m.positive("young");
+    ms.poisson = m.number("poisson");
+    if (!(ms.poisson > -1.0 && ms.poisson < 0.5))
+      m.fail("poisson", "Poisson ratio must lie in (-1, 0.5), got " + Reader::num(ms.poisson));
+    ms.idealisation = m.choice("idealisation", {"plane_stress", "plane_strain"}, "plane_stress");
+    ms.damping = m.number("damping", 0.0);
+    if (ms.damping < 0) m.fail("damping", "must not be negative");
+    if (m.has("failure_stress"))
+      m.fail("failure_stress", "tearing is part of the scene format but is not built yet in this version");
+    s.materials.push_back(ms);
+  }
+}
+
+void read_bodies(const Reader& root, SceneSpec& s, const std::string& scene_dir) {
+  auto items = tables_of(root, "bodies");
+  if (items.empty()) root.fail("bodies", "at least one [[bodies]] table is needed");
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    Reader b(*items[i], indexed("bodies", i), s.file, root.here());
+    b.allow({"name", "material", "mesh_size", "velocity", "shape", "refine"});
+    BodySpec bs;
+    bs.pos = b.here();
+    bs.name = b.string("name");
+    if (!names.insert(bs.name).second) b.fail("name", "duplicate body name \"" + bs.name + "\"");
+    const std::string mat = b.string("material");
+    bool found = false;
+    for (std::size_t m = 0; m < s.materials.size(); ++m)
+      if (s.materials[m].name == mat) {
+        bs.material = static_cast<uint32_t>(m);
+        found = true;
+      }
+    if (!found) b.fail("material", "no material named \"" + mat + "\" in [materials]");
+    bs.mesh_size = b.positive("mesh_size");
+    if (b.has("velocity")) bs.velocity = b.vec2("velocity");
+
+    Reader sh(b.subtable("shape"), b.join("shape"), s.file, b.here());
+    ShapeSpec& shape = bs.shape;
+    const std::string type = sh.choice("type", {"rectangle", "impactor", "polygon", "gmsh"}, "");
+    if (type == "rectangle") {
+      sh.allow({"type", "min", "max"});
+      shape.type = ShapeSpec::Type::rectangle;
+      shape.min = sh.vec2("min");
+      shape.max = sh.vec2("max");
+      if (!(shape.max[0] > shape.min[0] && shape.max[1] > shape.min[1]))
+        sh.fail("max", "max must exceed min in both x and y");
+    } else if (type == "impactor") {
+      sh.allow({"type", "tip", "width", "height", "radius"});
+      shape.type = ShapeSpec::Type::impactor;
+      shape.tip = sh.vec2("tip");
+      shape.width = sh.positive("width");
+      shape.height = sh.positive("height");
+      shape.radius = sh.positive("radius");
+      if (shape.width < 2 * shape.radius)
+        sh.fail("width", "the width must be at least twice the head radius");
+      if (shape.height <= shape.radius)
+        sh.fail("height", "the total height must exceed the head radius");
+    } else if (type == "polygon") {
+      sh.allow({"type", "points"});
+      shape.type = ShapeSpec::Type::polygon;
+      const toml::node* n = sh.get("points");
+      if (!n) sh.fail("points", "missing required key (an array of [x, y])");
+      const toml::array* a = n->as_array();
+      if (!a || a->size() < 3) sh.fail("points", "expected at least three points [[x, y], ...]");
+      for (std::size_t p = 0; p < a->size(); ++p)
+        shape.points.push_back(sh.as_vec2((*a)[p], sh.join("points") + "[" + std::to_string(p) + "]"));
+      double area2 = 0;
+      for (std::size_t p = 0; p < shape.points.size(); ++p) {
+        const Vec2& u = shape.points[p];
+        const Vec2& w = shape.points[(p + 1) % shape.points.size()];
+        area2 += u[0] * w[1] - w[0] * u[1];
+      }
+      if (std::abs(area2) <= 0) sh.fail("points", "the polygon has zero area");
+    } else {
+      sh.allow({"type", "file", "group"});
+      shape.type = ShapeSpec::Type::gmsh;
+      std::filesystem::path f = sh.string("file");
+      if (f.is_relative()) f = std::filesystem::path(scene_dir) / f;
+      if (!std::filesystem::exists(f)) sh.fail("file", "mesh file not found: " + f.string());
+      shape.file = f.string();
+      shape.group = sh.string("group");
+    }
+
+    for (const toml::table* rt : tables_of(b, "refine")) {
+      Reader r(*rt, b.join("refine"), s.file, b.here());
+      r.allow({"min", "max", "size"});
+      RefineSpec rs;
+      rs.min = r.vec2("min");
+      rs.max = r.vec2("max");
+      rs.size = r.positive("size");
+      if (!(rs.max[0] > rs.min[0] && rs.max[1] > rs.min[1])) r.fail("max", "max must exceed min in both x and y");
+      bs.refine.push_back(rs);
+    }
+    s.bodies.push_back(std::move(bs));
+  }
+}
+
+uint32_t body_by_name(const Reader& r, const char* key, const SceneSpec& s) {
+  const std::string name = r.string(key);
+  for (std::size_t b = 0; b < s.bodies.size(); ++b)
+    if (s.bodies[b].name == name) return static_cast<uint32_t>(b);
+  r.fail(key, "no body named \"" + name + "\"");
+}
+
+void read_supports(const Reader& root, SceneSpec& s) {
+  auto items = tables_of(root, "supports");
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    Reader r(*items[i], indexed("supports", i), s.file, root.here());
+    r.allow({"body", "min", "max", "fix", "velocity", "until"});
+    SupportSpec sp;
+    sp.pos = r.here();
+    sp.body = body_by_name(r, "body", s);
+    sp.min = r.vec2("min");
+    sp.max = r.vec2("max");
+    if (!(sp.max[0] >= sp.min[0] && sp.max[1] >= sp.min[1])) r.fail("max", "max must not be below min");
+    if (const toml::node* n = r.get("fix")) {
+      const toml::array* a = n->as_array();
+      if (!a || a->empty()) r.fail("fix", "expected a non-empty array of \"x\" and \"y\"");
+      for (std::size_t c = 0; c < a->size(); ++c) {
+        auto v = (*a)[c].value<std::string>();
+        if (v && *v == "x") sp.fix_x = true;
+        else if (v && *v == "y") sp.fix_y = true;
+        else throw SceneError(r.where((*a)[c]), r.join("fix") + "[" + std::to_string(c) + "]", "expected \"x\" or \"y\"");
+      }
+    }
+    if (r.has("velocity")) {
+      sp.driven = true;
+      sp.velocity = r.vec2("velocity");
+    }
+    if (sp.driven == (sp.fix_x || sp.fix_y))
+      r.fail(sp.driven ? "velocity" : "fix", "a support needs exactly one of fix or velocity");
+    if (r.has("until")) {
+      if (!sp.driven) r.fail("until", "until applies to a prescribed velocity only");
+      sp.until = r.positive("until");
+    }
+    s.supports.push_back(sp);
+  }
+}
+
+void read_sensors(const Reader& root, SceneSpec& s) {
+  auto items = tables_of(root, "sensors");
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    Reader r(*items[i], indexed("sensors", i), s.file, root.here());
+    r.allow({"name", "point", "quantities"});
+    SensorSpec ss;
+    ss.pos = r.here();
+    ss.name = r.string("name");
+    if (!names.insert(ss.name).second) r.fail("name", "duplicate sensor name \"" + ss.name + "\"");
+    if (ss.name.find('/') != std::string::npos) r.fail("name", "a sensor name may not contain '/'");
+    ss.point = r.vec2("point");
+    const toml::node* n = r.get("quantities");
+    if (!n) r.fail("quantities", "missing required key (an array of quantity names)");
+    const toml::array* a = n->as_array();
+    if (!a || a->empty()) r.fail("quantities", "expected a non-empty array of strings");
+    for (std::size_t q = 0; q < a->size(); ++q) {
+      auto v = (*a)[q].value<std::string>();
+      const std::string w = v.value_or("");
+      if (w == "stress") ss.quantities |= kStress;
+      else if (w == "max_principal_stress") ss.quantities |= kMaxPrincipalStress;
+      else if (w == "velocity") ss.quantities |= kVelocity;
+      else if (w == "acceleration") ss.quantities |= kAcceleration;
+      else
+        throw SceneError(r.where((*a)[q]), r.join("quantities") + "[" + std::to_string(q) + "]",
+                         "unknown quantity (known: stress, max_principal_stress, velocity, acceleration)");
+    }
+    s.sensors.push_back(ss);
+  }
+}
+
+}  // namespace
+
+SceneSpec load_scene_text(const std::string& text, const std::string& file,
+                          const std::vector<std::string>& overrides) {
+  SceneSpec s;
+  s.file = file;
+  toml::table root;
+  try {
+    root = toml::parse(text, file);
+  } catch (const toml::parse_error& e) {
+    const auto& src = e.source();
+    throw SceneError(SourcePos{file, static_cast<int>(src.begin.line), static_cast<int>(src.begin.column)},
+                     "", std::string("TOML syntax: ") + std::string(e.description()));
+  }
+  for (const auto& o : overrides) detail::apply_override(root, o, file);
+  if (overrides.empty()) {
+    s.text = text;
+  } else {
+    std::ostringstream os;
+    os << root << '\n';
+    s.text = os.str();
+  }
+
+  Reader r(root, "", file, SourcePos{file, 1, 1});
+  r.allow({"time", "output", "materials", "bodies", "interfaces", "contact", "supports", "sensors", "probes"});
+  for (const char* later : {"interfaces", "contact", "probes"})
+    if (r.has(later))
+      r.fail(later, "this table is part of the scene format but is not built yet in this version");
+  const std::string scene_dir = std::filesystem::path(file).parent_path().string();
+  read_time(r, s);
+  read_output(r, s);
+  read_materials(r, s);
+  read_bodies(r, s, scene_dir.empty() ? "." : scene_dir);
+  read_supports(r, s);
+  read_sensors(r, s);
+  return s;
+}
+
+SceneSpec load_scene_file(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SceneError(SourcePos{path, 0, 0}, "", "cannot open the scene file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return load_scene_text(ss.str(), path, overrides);
+}
+
+}  // namespace shatter

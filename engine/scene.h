@@ -1,0 +1,106 @@
+#pragma once
+// Scene loading and validation. A scene is a TOML file in SI units (design.md section 6).
+// Every error names file, line, column and the dotted key, and is raised as SceneError;
+// the CLI turns it into exit status 2. Geometric checks that need the mesh (overlaps,
+// sensors outside every body) are made by the builder with the same error type.
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace shatter {
+
+struct SourcePos {
+  std::string file;
+  int line = 0, column = 0;          // 0 = not from the file (a --set override)
+};
+
+class SceneError : public std::runtime_error {
+ public:
+  SceneError(const SourcePos& pos, const std::string& key, const std::string& message);
+  const SourcePos pos;
+  const std::string key;
+};
+
+using Vec2 = std::array<double, 2>;
+
+struct ShapeSpec {
+  enum class Type { rectangle, impactor, polygon, gmsh } type = Type::rectangle;
+  Vec2 min{}, max{};                 // rectangle
+  Vec2 tip{};                        // impactor: lowest point of the semicircular head
+  double width = 0, height = 0, radius = 0;  // impactor: total width and height, head radius
+  std::vector<Vec2> points;          // polygon, counter-clockwise or clockwise
+  std::string file, group;           // gmsh import: .msh path (resolved) and physical group
+};
+
+struct RefineSpec {
+  Vec2 min{}, max{};
+  double size = 0;
+};
+
+struct MaterialSpec {
+  std::string name;
+  std::string model;                 // "elastic" (built); "mooney_rivlin", "rigid" (later issues)
+  double density = 0, young = 0, poisson = 0;
+  std::string idealisation = "plane_stress";
+  double damping = 0;                // beta
+  double failure_stress = 0;         // 0 = none
+  SourcePos pos;
+};
+
+struct BodySpec {
+  std::string name;
+  uint32_t material = 0;             // resolved material id
+  double mesh_size = 0;
+  Vec2 velocity{0.0, 0.0};
+  ShapeSpec shape;
+  std::vector<RefineSpec> refine;
+  SourcePos pos;
+};
+
+struct SupportSpec {
+  uint32_t body = 0;
+  Vec2 min{}, max{};
+  bool fix_x = false, fix_y = false;
+  bool driven = false;
+  Vec2 velocity{0.0, 0.0};
+  double until = std::numeric_limits<double>::infinity();
+  SourcePos pos;
+};
+
+struct SensorSpec {
+  std::string name;
+  Vec2 point{};
+  uint8_t quantities = 0;            // SensorQuantity bits
+  SourcePos pos;
+};
+
+struct SceneSpec {
+  std::string file;                  // path as given
+  std::string text;                  // scene text after overrides
+  double end_time = 0;
+  bool dt_auto = true;
+  double dt = 0;
+  double safety = 0.5;
+  SourcePos dt_pos;
+  std::string output_file;
+  double series_every = 0, frames_every = 0;
+  std::vector<std::string> fields;
+  std::vector<MaterialSpec> materials;
+  std::vector<BodySpec> bodies;
+  std::vector<SupportSpec> supports;
+  std::vector<SensorSpec> sensors;
+};
+
+// Frame fields this build can write (the `output.fields` vocabulary).
+const std::vector<std::string>& known_frame_fields();
+
+// Parse and validate. `overrides` are "dotted.key=VALUE" strings (--set), applied before
+// validation; VALUE is read as TOML, or as a string when it is not valid TOML.
+SceneSpec load_scene_text(const std::string& text, const std::string& file,
+                          const std::vector<std::string>& overrides = {});
+SceneSpec load_scene_file(const std::string& path, const std::vector<std::string>& overrides = {});
+
+}  // namespace shatter

@@ -1,0 +1,90 @@
+#include "engine/schedule.h"
+
+#include <tbb/task_group.h>
+
+#include <sstream>
+
+#include "systems/energy/energy.h"
+#include "systems/gather/gather.h"
+#include "systems/integrator/central_difference.h"
+#include "systems/internal_force/elastic.h"
+#include "systems/sensors/sensors.h"
+#include "systems/supports/supports.h"
+
+namespace shatter {
+
+namespace {
+const char* phase_name(Phase p) {
+  switch (p) {
+    case Phase::force: return "force";
+    case Phase::gather: return "gather";
+    case Phase::integrate: return "integrate";
+    case Phase::constrain: return "constrain";
+    case Phase::sample: return "sample";
+  }
+  return "?";
+}
+}  // namespace
+
+const std::vector<System>& system_catalogue() {
+  static const std::vector<System> catalogue{
+      {"elastic", Phase::force, {"nodes.x", "nodes.v", "triangles", "materials"},
+       {"slots.triangles", "triangles.stress", "triangles.energy"},
+       [](const Model& m) { return m.elastic_end > m.elastic_begin; },
+       [](const Model& m, State& s, const StepInfo& i) { elastic_force(m, s, i, m.elastic_begin, m.elastic_end); }},
+      {"gather", Phase::gather, {"slots", "incidence"}, {"nodes.f"},
+       [](const Model& m) { return m.nodes.size() > 0; },
+       [](const Model& m, State& s, const StepInfo&) { gather_forces(m, s); }},
+      {"central_difference", Phase::integrate, {"nodes.f", "nodes.mass"}, {"nodes.x", "nodes.v", "sample"},
+       [](const Model& m) { return m.nodes.size() > 0; },
+       [](const Model& m, State& s, const StepInfo& i) { central_difference(m, s, i); }},
+      {"supports", Phase::constrain, {"nodes.f", "supports"}, {"nodes.x (constrained)", "nodes.v (constrained)", "supports.work"},
+       [](const Model& m) { return m.supports.size() > 0; },
+       [](const Model& m, State& s, const StepInfo& i) { apply_supports(m, s, i); }},
+      {"energy", Phase::sample, {"sample.kinetic", "triangles.energy", "supports.work"}, {"energy"},
+       [](const Model& m) { return m.nodes.size() > 0; },
+       [](const Model& m, State& s, const StepInfo&) { sum_energy(m, s); }},
+      {"sensors", Phase::sample, {"triangles.stress", "sample"}, {"sensor_values"},
+       [](const Model& m) { return m.sensors.size() > 0; },
+       [](const Model& m, State& s, const StepInfo&) { sample_sensors(m, s); }},
+  };
+  return catalogue;
+}
+
+Schedule::Schedule(const Model& model) {
+  for (const System& s : system_catalogue()) {
+    if (!s.needed(model)) continue;
+    active_.push_back(&s);
+    if (s.phase == Phase::force) force_.push_back(&s);
+  }
+}
+
+void Schedule::step(const Model& model, State& state, const StepInfo& info) const {
+  // Force phase: concurrent, each system writes only its own slots.
+  if (force_.size() == 1) {
+    force_[0]->run(model, state, info);
+  } else if (!force_.empty()) {
+    tbb::task_group g;
+    for (const System* s : force_) g.run([&, s] { s->run(model, state, info); });
+    g.wait();
+  }
+  for (const System* s : active_) {
+    if (s->phase == Phase::force) continue;
+    if (s->phase == Phase::sample && !info.sample) continue;
+    s->run(model, state, info);
+  }
+}
+
+std::string Schedule::describe() const {
+  std::ostringstream os;
+  for (const System* s : active_) {
+    os << "  " << phase_name(s->phase) << "  " << s->name << "  reads [";
+    for (std::size_t i = 0; i < s->reads.size(); ++i) os << (i ? ", " : "") << s->reads[i];
+    os << "] writes [";
+    for (std::size_t i = 0; i < s->writes.size(); ++i) os << (i ? ", " : "") << s->writes[i];
+    os << "]\n";
+  }
+  return os.str();
+}
+
+}  // namespace shatter

@@ -1,0 +1,47 @@
+#pragma once
+// The step as a declared list of systems. Each system states what it reads and writes,
+// when it is needed for a scene, and in which phase it runs. The schedule keeps only the
+// needed systems; the force phase runs its systems concurrently (they write disjoint
+// slots), the other phases run in order. `shatter check` prints the schedule.
+//
+// Phases of one step (what each waits for):
+//   force      internal forces, joint laws, contact: read x^n, v^{n-1/2}; write own slots
+//   gather     waits for every force system; sums slots into nodes
+//   integrate  waits for the gather; free nodes to v^{n+1/2}, x^{n+1}
+//   constrain  after integrate (disjoint nodes); constrained nodes
+//   sample     sample steps only, after the state is complete: energy totals, sensors
+#include <string>
+#include <vector>
+
+#include "engine/step.h"
+#include "engine/world.h"
+
+namespace shatter {
+
+enum class Phase { force, gather, integrate, constrain, sample };
+
+struct System {
+  const char* name;
+  Phase phase;
+  std::vector<const char*> reads;
+  std::vector<const char*> writes;
+  bool (*needed)(const Model&);
+  void (*run)(const Model&, State&, const StepInfo&);
+};
+
+// Every system this build has, in phase order (constant data).
+const std::vector<System>& system_catalogue();
+
+class Schedule {
+ public:
+  explicit Schedule(const Model& model);
+  void step(const Model& model, State& state, const StepInfo& info) const;
+  const std::vector<const System*>& systems() const { return active_; }
+  std::string describe() const;
+
+ private:
+  std::vector<const System*> active_;
+  std::vector<const System*> force_;
+};
+
+}  // namespace shatter

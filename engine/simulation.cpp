@@ -1,0 +1,97 @@
+#include "engine/simulation.h"
+
+#include <spdlog/spdlog.h>
+#include <tbb/task_arena.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "engine/progress.h"
+#include "engine/schedule.h"
+
+namespace shatter {
+
+SampleClock::SampleClock(const Model& m) {
+  last_step = static_cast<uint64_t>(std::ceil(m.end_time / m.dt - 1e-9));
+  if (m.output.series_every > 0)
+    series_stride = std::max<uint64_t>(1, static_cast<uint64_t>(std::llround(m.output.series_every / m.dt)));
+  if (m.output.frames_every > 0)
+    frame_stride = std::max<uint64_t>(1, static_cast<uint64_t>(std::llround(m.output.frames_every / m.dt)));
+}
+
+namespace {
+void check_finite(const Model& m, const State& s) {
+  const EnergyTotals& e = s.energy;
+  if (std::isfinite(e.kinetic) && std::isfinite(e.strain) && std::isfinite(e.dissipated_damping)) return;
+  for (std::size_t k = 0; k < m.nodes.size(); ++k) {
+    if (!std::isfinite(s.nodes.x[k]) || !std::isfinite(s.nodes.y[k]) || !std::isfinite(s.nodes.vx[k]) ||
+        !std::isfinite(s.nodes.vy[k]))
+      throw RuntimeFailure("non-finite state at t = " + std::to_string(s.time) + " s: node " + std::to_string(k) +
+                           " of body \"" + m.bodies.name[m.nodes.body[k]] + "\" (reference position " +
+                           std::to_string(m.nodes.x0[k]) + ", " + std::to_string(m.nodes.y0[k]) +
+                           ") after system central_difference");
+  }
+  for (std::size_t t = 0; t < m.triangles.size(); ++t)
+    if (!std::isfinite(s.triangles.strain_energy[t]))
+      throw RuntimeFailure("non-finite strain energy at t = " + std::to_string(s.time) + " s in triangle " +
+                           std::to_string(t) + " (system elastic)");
+  throw RuntimeFailure("non-finite energy total at t = " + std::to_string(s.time) + " s");
+}
+}  // namespace
+
+RunResult run_simulation(World& world, const RunOptions& options, spdlog::logger* log) {
+  const Model& model = world.model;
+  State& state = world.state;
+  const Schedule schedule(model);
+  const SampleClock clock(model);
+  std::unique_ptr<ResultWriter> writer;
+  if (!options.output.empty()) writer = std::make_unique<ResultWriter>(model, state, options.output, options.meta);
+  if (log) {
+    log->info("{} nodes, {} triangles, dt = {:.6g} s (stable estimate {:.6g} s, limited by {}), {} steps, {} threads",
+              model.nodes.size(), model.triangles.size(), model.dt, model.dt_stable, model.dt_limiter,
+              clock.last_step + 1, options.threads);
+    log->info("schedule:\n{}", schedule.describe());
+  }
+
+  Progress progress(model.end_time, options.quiet);
+  auto last_flush = std::chrono::steady_clock::now();
+  tbb::task_arena arena(options.threads);
+  uint64_t n = state.step;
+  arena.execute([&] {
+    for (; n <= clock.last_step; ++n) {
+      StepInfo info;
+      info.n = n;
+      info.dt = model.dt;
+      info.t = static_cast<double>(n) * model.dt;
+      info.sample = clock.sample(n);
+      state.time = info.t;
+      schedule.step(model, state, info);
+      state.step = n + 1;
+      if (info.sample) {
+        check_finite(model, state);
+        if (writer) {
+          writer->sample(model, state, info);
+          if (clock.frame(n)) writer->frame(model, state, info.t);
+          const auto now = std::chrono::steady_clock::now();
+          if (clock.frame(n) || std::chrono::duration<double>(now - last_flush).count() > 2.0) {
+            writer->flush();
+            last_flush = now;
+          }
+        }
+        progress.update(info.t, n);
+      }
+    }
+  });
+  state.time = static_cast<double>(state.step) * model.dt;
+  RunResult result;
+  result.steps = state.step;
+  result.wall_seconds = progress.elapsed();
+  if (writer) writer->close(result.steps, result.wall_seconds);
+  progress.finish(static_cast<double>(clock.last_step) * model.dt, result.steps);
+  if (log)
+    log->info("done: {} steps in {:.3f} s ({:.3g} triangle-steps/s)", result.steps, result.wall_seconds,
+              static_cast<double>(result.steps) * model.triangles.size() / std::max(result.wall_seconds, 1e-9));
+  return result;
+}
+
+}  // namespace shatter

@@ -1,0 +1,22 @@
+#pragma once
+#include <cstddef>
+#include <cstdint>
+
+namespace shatter {
+
+// What one step is: time t^n, the step size, the step number, and whether the sample
+// systems run (series, sensors, frames) at this step.
+struct StepInfo {
+  double t = 0;
+  double dt = 0;
+  uint64_t n = 0;
+  bool sample = false;
+};
+
+// Grain sizes of the parallel loops, fixed so that partitioning, and with it every
+// deterministic reduction, is the same for any thread count.
+inline constexpr std::size_t kTriangleGrain = 1024;
+inline constexpr std::size_t kNodeGrain = 2048;
+inline constexpr std::size_t kReduceGrain = 4096;
+
+}  // namespace shatter

@@ -1,0 +1,32 @@
+#pragma once
+// Stable time step of the explicit central-difference scheme.
+//
+// For each triangle, the largest eigenvalue of M_e^-1 K_e (lumped element mass, small-strain
+// stiffness) bounds the highest frequency of the assembled mesh from above (the assembled
+// nodal masses are at least the element shares), so dt = 2/omega_max is a safe limit. With
+// viscous damping sigma_v = k_s D the damping ratio of that mode is xi = c_max/(2 omega_max)
+// (c_max the largest eigenvalue of M_e^-1 C_e) and the limit becomes
+// dt = 2/omega (sqrt(1 + xi^2) - xi). Later systems (joints, contact) add their own limits.
+#include <cstdint>
+#include <string>
+
+#include "engine/world.h"
+
+namespace shatter {
+
+struct DtEstimate {
+  double dt = 0;                  // stable step, s
+  uint32_t triangle = 0;          // the limiting triangle
+  double omega = 0, xi = 0;       // its highest frequency (rad/s) and damping ratio
+};
+
+// Limit of one triangle with the given material parameters (reference geometry X, Y).
+DtEstimate triangle_dt(const double X[3], const double Y[3], double density, double lambda,
+                       double mu, double k_s);
+
+DtEstimate estimate_stable_dt(const Model& model);
+
+// Viscous coefficient k_s = 2 h beta sqrt(E rho) of a triangle, Pa s.
+double viscous_coefficient(double h, double beta, double young, double density);
+
+}  // namespace shatter

@@ -1,0 +1,29 @@
+#include "systems/energy/energy.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+
+#include <functional>
+
+#include "engine/step.h"
+
+namespace shatter {
+
+double deterministic_sum(const std::vector<double>& v) {
+  return tbb::parallel_deterministic_reduce(
+      tbb::blocked_range<std::size_t>(0, v.size(), kReduceGrain), 0.0,
+      [&](const tbb::blocked_range<std::size_t>& r, double acc) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) acc += v[i];
+        return acc;
+      },
+      std::plus<double>());
+}
+
+void sum_energy(const Model&, State& state) {
+  state.energy.kinetic = deterministic_sum(state.sample.kinetic);
+  state.energy.strain = deterministic_sum(state.triangles.strain_energy);
+  state.energy.dissipated_damping = deterministic_sum(state.triangles.damping_dissipated);
+  state.energy.external_work = deterministic_sum(state.supports.external_work);
+}
+
+}  // namespace shatter

@@ -1,0 +1,19 @@
+#pragma once
+// System `central_difference`: explicit central-difference update of the free nodes,
+// velocity then position as in Munjiza's codes:
+//   v^{n+1/2} = v^{n-1/2} + dt f^n / m,   x^{n+1} = x^n + dt v^{n+1/2}.
+//
+// Reads:  nodes.fx/fy, nodes.inv_mass, nodes.constrained. Writes: nodes.x/y/vx/vy of the
+//         unconstrained nodes; on sample steps the NodeSample columns (x^n, mean velocity,
+//         acceleration, kinetic energy m v^{n-1/2}.v^{n+1/2}/2, which is the energy the
+//         scheme conserves for linear undamped motion).
+// Parallel shape: parallel_for over nodes, each node independent. Constrained nodes are
+// left to the supports system.
+#include "engine/step.h"
+#include "engine/world.h"
+
+namespace shatter {
+
+void central_difference(const Model& model, State& state, const StepInfo& step);
+
+}  // namespace shatter

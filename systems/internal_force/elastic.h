@@ -1,0 +1,27 @@
+#pragma once
+// System `elastic`: internal force of constant-strain triangles with finite rotation.
+//
+// Reads:  nodes.x, nodes.y, nodes.vx, nodes.vy (State); triangles, materials (Model).
+// Writes: slots.fx/fy of its triangles (3 per triangle), triangles.sxx/syy/sxy,
+//         triangles.damping_dissipated, triangles.strain_energy (sample steps).
+// Parallel shape: parallel_for over the triangle range, each triangle writes only its own
+// slots and columns, so the result does not depend on the thread count.
+//
+// Law: St Venant-Kirchhoff, S = lambda tr(E) I + 2 mu E with the Green-Lagrange strain
+// E = (F^T F - I)/2 and Cauchy stress sigma = F S F^T / J. It is objective (a rigid
+// rotation gives E = 0), linearises to Hooke's law, and is hyperelastic with
+// W = A0 (lambda/2 tr(E)^2 + mu E:E), so the energy balance of undamped motion is exact
+// up to the integrator's error. (The physics spec's Hooke-on-(B-I)/2 form linearises to
+// the same; it was rejected because it has no stored-energy function.) Plane stress uses
+// the reduced lambda* = 2 lambda mu/(lambda + 2 mu) of the material table.
+// Viscous damping: sigma_v = k_s D, D = sym(L), k_s = 2 h beta sqrt(E rho).
+#include <cstdint>
+
+#include "engine/step.h"
+#include "engine/world.h"
+
+namespace shatter {
+
+void elastic_force(const Model& model, State& state, const StepInfo& step, uint32_t begin, uint32_t end);
+
+}  // namespace shatter
