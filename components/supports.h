@@ -18,8 +18,13 @@ struct Supports {
   std::size_t size() const { return node.size(); }
 };
 
+// The constraint's impulse J_n at step n does the work J_n.(v^{n-1/2} + v^{n+1/2})/2; of it,
+// the half J_n.v^{n-1/2}/2 belongs before t^n and the rest after, which is the split for
+// which E_kin + E_strain - W is exactly conserved by the central-difference scheme (with
+// E_kin = m v^{n-1/2}.v^{n+1/2}/2). `work_at_sample` is the work up to t^n on that split.
 struct SupportState {
-  std::vector<double> external_work;         // work done by the constraint on the node so far, J/m (n_constrained)
+  std::vector<double> external_work;         // work of all impulses so far, J/m (n_constrained)
+  std::vector<double> work_at_sample;        // work up to t^n, sample steps, J/m (n_constrained)
 };
 
 }  // namespace shatter

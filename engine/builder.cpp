@@ -368,6 +368,7 @@ World build_world(const SceneSpec& spec) {
                   &S.triangles.damping_dissipated})
     v->assign(nt, 0.0);
   S.supports.external_work.assign(M.supports.size(), 0.0);
+  S.supports.work_at_sample.assign(M.supports.size(), 0.0);
   S.slots.fx.assign(3 * nt, 0.0);
   S.slots.fy.assign(3 * nt, 0.0);
   double ke = 0;

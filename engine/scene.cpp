@@ -56,9 +56,10 @@ class Reader {
   }
 
   std::string join(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  // Nodes without a source position were inserted by a --set override.
   SourcePos where(const toml::node& n) const {
     SourcePos p = pos_of(n, file_);
-    return p.line > 0 ? p : fallback_;
+    return p.line > 0 ? p : SourcePos{file_ + " (--set)", 0, 0};
   }
   SourcePos here() const {
     SourcePos p = pos_of(t_, file_);
@@ -397,6 +398,7 @@ void read_sensors(const Reader& root, SceneSpec& s) {
     if (!names.insert(ss.name).second) r.fail("name", "duplicate sensor name \"" + ss.name + "\"");
     if (ss.name.find('/') != std::string::npos) r.fail("name", "a sensor name may not contain '/'");
     ss.point = r.vec2("point");
+    ss.pos = r.where(*r.get("point"));
     const toml::node* n = r.get("quantities");
     if (!n) r.fail("quantities", "missing required key (an array of quantity names)");
     const toml::array* a = n->as_array();

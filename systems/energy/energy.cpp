@@ -23,7 +23,7 @@ void sum_energy(const Model&, State& state) {
   state.energy.kinetic = deterministic_sum(state.sample.kinetic);
   state.energy.strain = deterministic_sum(state.triangles.strain_energy);
   state.energy.dissipated_damping = deterministic_sum(state.triangles.damping_dissipated);
-  state.energy.external_work = deterministic_sum(state.supports.external_work);
+  state.energy.external_work = deterministic_sum(state.supports.work_at_sample);
 }
 
 }  // namespace shatter

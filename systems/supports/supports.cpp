@@ -22,7 +22,10 @@ void apply_supports(const Model& model, State& state, const StepInfo& step) {
       }
     }
     const double m = N.mass[k];
-    state.supports.external_work[i] += m * ((wx - fx) * 0.5 * (ux + wx) + (wy - fy) * 0.5 * (uy + wy));
+    const double jx = m * (wx - fx), jy = m * (wy - fy);  // constraint impulse
+    double& work = state.supports.external_work[i];
+    if (step.sample) state.supports.work_at_sample[i] = work + 0.5 * (jx * ux + jy * uy);
+    work += 0.5 * (jx * (ux + wx) + jy * (uy + wy));
     if (step.sample) {
       P.x[k] = S.x[k];
       P.y[k] = S.y[k];

@@ -1,0 +1,49 @@
+#include "tests/builders.h"
+
+#include <tbb/task_arena.h>
+
+#include <spdlog/fmt/fmt.h>
+
+#include "engine/schedule.h"
+#include "engine/scene.h"
+
+namespace shatter::testing {
+
+std::string glass_material(const std::string& name, double damping, const std::string& idealisation) {
+  return fmt::format(
+      "[materials.{}]\nmodel = \"elastic\"\ndensity = 2500.0\nyoung = 70.0e9\npoisson = 0.2\n"
+      "idealisation = \"{}\"\ndamping = {:.17g}\n",
+      name, idealisation, damping);
+}
+
+std::string plate_scene(double width, double height, double mesh_size, double end_time, const std::string& extra,
+                        double damping, const std::string& idealisation) {
+  return fmt::format("[time]\nend = {:.17g}\n\n", end_time) + glass_material("glass", damping, idealisation) +
+         fmt::format(
+             "\n[[bodies]]\nname = \"plate\"\nmaterial = \"glass\"\nmesh_size = {:.17g}\n"
+             "shape = {{ type = \"rectangle\", min = [0.0, 0.0], max = [{:.17g}, {:.17g}] }}\n",
+             mesh_size, width, height) +
+         extra;
+}
+
+World world_from(const std::string& scene_text) { return build_world(load_scene_text(scene_text, "test.toml")); }
+
+void advance(World& world, uint64_t steps, int threads, uint64_t sample_every,
+             const std::function<void(const World&, double t)>& on_sample) {
+  const Schedule schedule(world.model);
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    for (uint64_t i = 0; i < steps; ++i) {
+      StepInfo info;
+      info.n = world.state.step;
+      info.dt = world.model.dt;
+      info.t = static_cast<double>(info.n) * info.dt;
+      info.sample = sample_every > 0 && info.n % sample_every == 0;
+      schedule.step(world.model, world.state, info);
+      world.state.step = info.n + 1;
+      if (info.sample && on_sample) on_sample(world, info.t);
+    }
+  });
+}
+
+}  // namespace shatter::testing

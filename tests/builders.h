@@ -1,0 +1,26 @@
+#pragma once
+// Programmatic scene builders shared by tests and benchmarks.
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "engine/builder.h"
+
+namespace shatter::testing {
+
+// Glass of seed Table 1 (E 70 GPa, nu 0.2, rho 2500) as a [materials.NAME] table.
+std::string glass_material(const std::string& name = "glass", double damping = 0.0,
+                           const std::string& idealisation = "plane_stress");
+
+// A scene with one rectangular glass body "plate" and the given extra TOML appended.
+std::string plate_scene(double width, double height, double mesh_size, double end_time, const std::string& extra = "",
+                        double damping = 0.0, const std::string& idealisation = "plane_stress");
+
+World world_from(const std::string& scene_text);
+
+// Step the world's schedule `steps` times on `threads` threads; every `sample_every`
+// steps the sample systems run and `on_sample` is called after the step.
+void advance(World& world, uint64_t steps, int threads, uint64_t sample_every,
+             const std::function<void(const World&, double t)>& on_sample = {});
+
+}  // namespace shatter::testing

@@ -1,0 +1,103 @@
+// Time step: the estimate against a closed form, stability at the estimate for 1e5 steps,
+// and refusal of a hand-set step above it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <spdlog/fmt/fmt.h>
+
+#include "engine/scene.h"
+#include "engine/timestep.h"
+#include "tests/builders.h"
+
+using namespace shatter;
+using namespace shatter::testing;
+
+namespace {
+const std::string kClampAndKick =
+    "[[supports]]\nbody = \"plate\"\nmin = [0.0, 0.0]\nmax = [0.0, 0.02]\nfix = [\"x\", \"y\"]\n";
+
+std::string kicked_plate(double safety, double damping) {
+  std::string s = plate_scene(0.04, 0.02, 0.004, 1.0, kClampAndKick, damping);
+  s.replace(s.find("mesh_size"), 0, "velocity = [0.3, -0.7]\n");
+  s.replace(s.find("end = 1"), 0, fmt::format("safety = {:.17g}\n", safety));
+  return s;
+}
+
+// Largest energy E_kin + E_strain over a run of `steps`, relative to the energy after step 1.
+double energy_growth(World& w, uint64_t steps) {
+  double e1 = -1, worst = 0;
+  advance(w, steps, 1, 100, [&](const World& wd, double) {
+    const double e = wd.state.energy.kinetic + wd.state.energy.strain;
+    if (!std::isfinite(e)) {
+      worst = INFINITY;
+      return;
+    }
+    if (e1 < 0 && wd.state.step > 1) e1 = e;
+    if (e1 > 0) worst = std::max(worst, e / e1);
+  });
+  return worst;
+}
+}  // namespace
+
+// One undamped element: omega_max^2 is the largest eigenvalue of M^-1 K. For a right
+// isosceles triangle of legs a under plane strain with nu = 0 (lambda = 0, mu = E/2) the
+// stiffness eigenvalues are known in closed form; here we check the scaling law instead,
+// which holds for any shape: dt = C a sqrt(rho/E) with C independent of a, and
+// dt ~ 1/sqrt(E), dt ~ sqrt(rho). And with damping xi the step shrinks by sqrt(1+xi^2)-xi.
+TEST(TimeStep, ElementEstimateScalesAsTheory) {
+  const double X[3] = {0, 1e-3, 0}, Y[3] = {0, 0, 1e-3};
+  const double X2[3] = {0, 2e-3, 0}, Y2[3] = {0, 0, 2e-3};
+  const double lam = 20e9, mu = 30e9;
+  const DtEstimate a = triangle_dt(X, Y, 2500, lam, mu, 0);
+  const DtEstimate b = triangle_dt(X2, Y2, 2500, lam, mu, 0);
+  const DtEstimate c = triangle_dt(X, Y, 4 * 2500, lam, mu, 0);
+  const DtEstimate d = triangle_dt(X, Y, 2500, 4 * lam, 4 * mu, 0);
+  EXPECT_NEAR(b.dt / a.dt, 2.0, 1e-12);
+  EXPECT_NEAR(c.dt / a.dt, 2.0, 1e-12);
+  EXPECT_NEAR(d.dt / a.dt, 0.5, 1e-12);
+  const DtEstimate e = triangle_dt(X, Y, 2500, lam, mu, 5e3);
+  EXPECT_GT(e.xi, 0);
+  EXPECT_NEAR(e.dt, a.dt * (std::sqrt(1 + e.xi * e.xi) - e.xi), 1e-12 * a.dt);
+  // Bound against the 1D rod: the element limit is below a / c_P (a triangle is stiffer
+  // than a rod of its leg, the mass is lumped), here C = dt c_P / a must lie in (0.2, 1).
+  const double cp = std::sqrt((lam + 2 * mu) / 2500);
+  EXPECT_GT(a.dt * cp / 1e-3, 0.2);
+  EXPECT_LT(a.dt * cp / 1e-3, 1.0);
+}
+
+// At the estimate itself (safety 1), 1e5 steps stay bounded: energy never exceeds its
+// value after the first step by more than 1 % (undamped), or grows at all (damped beta 1).
+TEST(TimeStep, StableAtTheEstimateFor1e5Steps) {
+  World w = world_from(kicked_plate(1.0, 0.0));
+  EXPECT_DOUBLE_EQ(w.model.dt, w.model.dt_stable);
+  EXPECT_LT(energy_growth(w, 100000), 1.01);
+  World d = world_from(kicked_plate(1.0, 1.0));
+  EXPECT_LT(energy_growth(d, 100000), 1.0 + 1e-9);
+}
+
+// The estimate is not wildly conservative: well above it the scheme blows up. (The
+// element bound is above the mesh's true limit; at 2.5 x the estimate the run diverges.)
+TEST(TimeStep, AboveTheEstimateDiverges) {
+  World w = world_from(kicked_plate(1.0, 0.0));
+  w.model.dt = 2.5 * w.model.dt_stable;  // bypasses the scene check on purpose
+  EXPECT_GT(energy_growth(w, 20000), 1e3);
+}
+
+// A hand-set dt above the estimate is refused, naming time.dt and the estimate.
+TEST(TimeStep, HandSetStepAboveEstimateIsRefused) {
+  World ok = world_from(kicked_plate(1.0, 0.0));
+  const double est = ok.model.dt_stable;
+  std::string s = kicked_plate(1.0, 0.0);
+  s.replace(s.find("safety"), 0, fmt::format("dt = {:.17g}\n", 1.5 * est));
+  try {
+    world_from(s);
+    FAIL() << "a step above the estimate was accepted";
+  } catch (const SceneError& e) {
+    EXPECT_EQ(e.key, "time.dt");
+    EXPECT_GT(e.pos.line, 0);
+    EXPECT_NE(std::string(e.what()).find("exceeds the estimated stable step"), std::string::npos) << e.what();
+  }
+  std::string s2 = kicked_plate(1.0, 0.0);
+  s2.replace(s2.find("safety"), 0, fmt::format("dt = {:.17g}\n", 0.5 * est));
+  EXPECT_NO_THROW(world_from(s2));
+}
