@@ -1,0 +1,33 @@
+#pragma once
+// Worlds shared by the benchmarks (built once per process, from the tests' scene builders).
+#include <tbb/task_arena.h>
+
+#include "engine/schedule.h"
+#include "tests/builders.h"
+
+namespace shatter::bench {
+
+// A 0.3 m x 0.1 m glass plate with damping, clamped on the left and driven on the right:
+// about 2 x (0.3 * 0.1) / (mesh^2) triangles (mesh 1 mm: about 70k).
+inline World& plate_world(double mesh) {
+  static World small = testing::world_from(testing::plate_scene(
+      0.3, 0.1, 0.002, 1.0,
+      "[[supports]]\nbody = \"plate\"\nmin = [0.0, 0.0]\nmax = [0.0, 0.1]\nfix = [\"x\", \"y\"]\n"
+      "[[supports]]\nbody = \"plate\"\nmin = [0.3, 0.0]\nmax = [0.3, 0.1]\nvelocity = [1.0, 0.0]\n",
+      1.0));
+  static World large = testing::world_from(testing::plate_scene(
+      0.3, 0.1, 0.001, 1.0,
+      "[[supports]]\nbody = \"plate\"\nmin = [0.0, 0.0]\nmax = [0.0, 0.1]\nfix = [\"x\", \"y\"]\n"
+      "[[supports]]\nbody = \"plate\"\nmin = [0.3, 0.0]\nmax = [0.3, 0.1]\nvelocity = [1.0, 0.0]\n",
+      1.0));
+  return mesh >= 0.002 ? small : large;
+}
+
+inline StepInfo step_info(const World& w, bool sample) {
+  StepInfo s;
+  s.dt = w.model.dt;
+  s.sample = sample;
+  return s;
+}
+
+}  // namespace shatter::bench
