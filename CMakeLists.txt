@@ -52,6 +52,8 @@ add_library(shatter_core STATIC
   engine/output.cpp
   engine/hdf5_file.cpp
   engine/progress.cpp
+  systems/joint_law/discrete_crack.cpp
+  systems/fracture_update/fracture_update.cpp
   systems/internal_force/elastic.cpp
   systems/gather/gather.cpp
   systems/integrator/central_difference.cpp

@@ -4,12 +4,14 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <unordered_map>
 
 #include <spdlog/fmt/fmt.h>
 
 #include "engine/mesher.h"
 #include "engine/reorder.h"
 #include "engine/timestep.h"
+#include "systems/joint_law/discrete_crack.h"
 
 namespace shatter {
 
@@ -82,6 +84,62 @@ void orient_counter_clockwise(RawMesh& m) {
     const double a2 = (m.x[n[1]] - m.x[n[0]]) * (m.y[n[2]] - m.y[n[0]]) -
                       (m.x[n[2]] - m.x[n[0]]) * (m.y[n[1]] - m.y[n[0]]);
     if (a2 < 0) std::swap(n[1], n[2]);
+  }
+}
+
+struct RawJoint {
+  uint32_t i0, i1, j0, j1, ta, tb;
+};
+
+// Node splitting for a cracking body: each triangle gets its own three nodes (ids 3t + c)
+// and every interior edge becomes a joint between the two triangles that share it. Side
+// A is the triangle met first (lower id), with its edge in counter-clockwise order; on
+// side B the same edge runs the other way, so j0 = B's end of the edge at i0.
+std::vector<RawJoint> split_for_cracking(RawMesh& m) {
+  const std::size_t nt = m.triangles();
+  std::unordered_map<uint64_t, std::pair<uint32_t, int>> first;
+  first.reserve(3 * nt);
+  std::vector<RawJoint> joints;
+  for (uint32_t t = 0; t < nt; ++t) {
+    for (int e = 0; e < 3; ++e) {
+      const uint64_t a = m.tri[3 * t + e], b = m.tri[3 * t + (e + 1) % 3];
+      const uint64_t key = std::min(a, b) << 32 | std::max(a, b);
+      auto [it, inserted] = first.emplace(key, std::make_pair(t, e));
+      if (inserted) continue;
+      const uint32_t ta = it->second.first;
+      const int ea = it->second.second;
+      joints.push_back({3 * ta + ea, 3 * ta + (ea + 1) % 3, 3 * t + (e + 1) % 3, 3 * t + e, ta, t});
+    }
+  }
+  RawMesh split;
+  split.x.resize(3 * nt);
+  split.y.resize(3 * nt);
+  split.tri.resize(3 * nt);
+  for (uint32_t k = 0; k < 3 * nt; ++k) {
+    split.x[k] = m.x[m.tri[k]];
+    split.y[k] = m.y[m.tri[k]];
+    split.tri[k] = k;
+  }
+  m = std::move(split);
+  return joints;
+}
+
+void fill_crack_laws(const SceneSpec& spec, CrackLaws& C) {
+  for (const auto& ms : spec.materials) {
+    const FractureSpec& f = ms.fracture;
+    C.has_fracture.push_back(f.present);
+    C.f_t.push_back(f.tensile_strength);
+    C.f_s.push_back(f.shear_strength);
+    C.g1.push_back(f.fracture_energy);
+    C.g2.push_back(f.fracture_energy_shear);
+    C.penalty.push_back(f.penalty);
+    C.a.push_back(f.a);
+    C.b.push_back(f.b);
+    C.c.push_back(f.c);
+    const SofteningForm form = f.softening_form == "as_printed" ? SofteningForm::as_printed : SofteningForm::munjiza;
+    C.form.push_back(form);
+    C.energy_exact.push_back(f.energy == "exact");
+    C.iz.push_back(f.present ? crack::softening_integral(f.a, f.b, f.c, form) : 0.0);
   }
 }
 
@@ -164,6 +222,7 @@ World build_world(const SceneSpec& spec) {
   M.output.frames_every = spec.frames_every;
   M.output.fields = spec.fields;
   fill_materials(spec, M.materials);
+  fill_crack_laws(spec, M.crack);
 
   // Mesh every body (serially: Gmsh is not thread-safe).
   std::vector<RawMesh> meshes;
@@ -180,13 +239,23 @@ World build_world(const SceneSpec& spec) {
   }
   check_overlaps(spec, meshes, boxes);
 
-  // Concatenate bodies.
+  // Concatenate bodies; cracking bodies get their nodes split and joints inserted.
   std::vector<double> gx, gy;
   std::vector<uint32_t> gbody, gtri, tbody;
+  std::vector<RawJoint> gjoint;
+  std::vector<uint32_t> jmat;
+  uint32_t tri_base = 0;
   for (uint32_t b = 0; b < meshes.size(); ++b) {
     M.bodies.name.push_back(spec.bodies[b].name);
     M.bodies.material.push_back(spec.bodies[b].material);
     const uint32_t base = static_cast<uint32_t>(gx.size());
+    if (M.crack.has_fracture[spec.bodies[b].material]) {
+      for (RawJoint j : split_for_cracking(meshes[b])) {
+        gjoint.push_back({base + j.i0, base + j.i1, base + j.j0, base + j.j1, tri_base + j.ta, tri_base + j.tb});
+        jmat.push_back(spec.bodies[b].material);
+      }
+    }
+    tri_base += static_cast<uint32_t>(meshes[b].triangles());
     gx.insert(gx.end(), meshes[b].x.begin(), meshes[b].x.end());
     gy.insert(gy.end(), meshes[b].y.begin(), meshes[b].y.end());
     gbody.insert(gbody.end(), meshes[b].x.size(), b);
@@ -241,6 +310,8 @@ World build_world(const SceneSpec& spec) {
     const double share = M.materials.density[T.material[k]] * T.area0[k] / 3.0;
     N.mass[a] += share; N.mass[b] += share; N.mass[c] += share;
   }
+  std::vector<uint32_t> tri_new(nt);
+  for (uint32_t k = 0; k < nt; ++k) tri_new[torder[k]] = k;
   for (uint32_t m = 0; m < M.materials.size(); ++m) {
     auto lo = std::lower_bound(T.material.begin(), T.material.end(), m);
     auto hi = std::upper_bound(T.material.begin(), T.material.end(), m);
@@ -299,8 +370,6 @@ World build_world(const SceneSpec& spec) {
   {
     std::vector<TriangleGrid> grids;
     for (std::size_t b = 0; b < meshes.size(); ++b) grids.emplace_back(meshes[b], boxes[b]);
-    std::vector<uint32_t> tri_new(nt);
-    for (uint32_t k = 0; k < nt; ++k) tri_new[torder[k]] = k;
     std::vector<uint32_t> body_tri_base(meshes.size(), 0);
     for (std::size_t b = 1; b < meshes.size(); ++b) body_tri_base[b] = body_tri_base[b - 1] + meshes[b - 1].triangles();
     for (std::size_t i = 0; i < spec.sensors.size(); ++i) {
@@ -334,19 +403,85 @@ World build_world(const SceneSpec& spec) {
     }
   }
 
-  // Incidence: node -> its triangle slots, ascending (count, prefix sum, fill).
+  // Joints: ids mapped to the new node and triangle numbering, sorted by the Morton key of
+  // their midpoint (one law here: discrete_crack), reference data per joint.
+  {
+    const std::size_t nj = gjoint.size();
+    std::vector<double> mx(nj), my(nj);
+    for (std::size_t j = 0; j < nj; ++j) {
+      mx[j] = 0.5 * (gx[gjoint[j].i0] + gx[gjoint[j].i1]);
+      my[j] = 0.5 * (gy[gjoint[j].i0] + gy[gjoint[j].i1]);
+    }
+    const std::vector<uint32_t> jorder = morton_order(mx, my);
+    auto& J = M.joints;
+    std::vector<std::size_t> too_soft(M.materials.size(), 0);
+    std::vector<double> needed(M.materials.size(), 0.0);
+    for (uint32_t k = 0; k < nj; ++k) {
+      const RawJoint& r = gjoint[jorder[k]];
+      J.i0.push_back(new_id[r.i0]);
+      J.i1.push_back(new_id[r.i1]);
+      J.j0.push_back(new_id[r.j0]);
+      J.j1.push_back(new_id[r.j1]);
+      J.tri_a.push_back(tri_new[r.ta]);
+      J.tri_b.push_back(tri_new[r.tb]);
+      const uint32_t m = jmat[jorder[k]];
+      J.material.push_back(m);
+      const double h0 = std::hypot(gx[r.i1] - gx[r.i0], gy[r.i1] - gy[r.i0]);
+      J.h0.push_back(h0);
+      const crack::Extents e = crack::extents(M.crack, m, h0);
+      J.o_p.push_back(e.o_p);
+      J.s_p.push_back(e.s_p);
+      J.o_t.push_back(e.o_t);
+      J.s_t.push_back(e.s_t);
+      if (!e.exact_ok) {
+        ++too_soft[m];
+        const auto& C = M.crack;
+        needed[m] = std::max({needed[m], 4.0 / 3.0 * h0 * C.f_t[m] * C.f_t[m] / C.g1[m],
+                              4.0 / 3.0 * h0 * C.f_s[m] * C.f_s[m] / C.g2[m]});
+      }
+    }
+    M.crack_begin = 0;
+    M.crack_end = static_cast<uint32_t>(nj);
+    for (uint32_t m = 0; m < M.materials.size(); ++m) {
+      if (!too_soft[m]) continue;
+      const auto& C = M.crack;
+      const double hmax = needed[m] * 3.0 / 4.0 * C.g1[m] / (C.f_t[m] * C.f_t[m]);
+      M.warnings.push_back(fmt::format(
+          "material \"{}\": the fracture penalty {:.4g} Pa is too low for the exact fracture energy in {} joints "
+          "(it needs p > 4/3 h f_t^2 / G, up to {:.4g} Pa for their largest edge h = {:.4g} m); those joints keep "
+          "softening that dissipates G after the peak, so they dissipate up to 2/3 f_t o_p = {:.4g} J/m^2 more "
+          "than G = {:.4g} J/m^2. Raise materials.{}.fracture.penalty or refine the mesh to remove the excess.",
+          M.materials.name[m], C.penalty[m], too_soft[m], needed[m], hmax,
+          2.0 / 3.0 * C.f_t[m] * 2.0 * hmax * C.f_t[m] / C.penalty[m], C.g1[m], M.materials.name[m]));
+    }
+  }
+  const std::size_t nj = M.joints.size();
+  M.joint_slot_base = static_cast<uint32_t>(3 * nt);
+
+  // Incidence: node -> its slots, ascending (count, prefix sum, fill). Triangle t owns
+  // slots 3t..3t+2; joint j owns joint_slot_base + 4j + (i0, i1, j0, j1).
   auto& I = M.incidence;
+  const auto& J = M.joints;
   I.offsets.assign(nn + 1, 0);
   for (uint32_t k = 0; k < nt; ++k)
     for (uint32_t n : {T.n0[k], T.n1[k], T.n2[k]}) ++I.offsets[n + 1];
+  for (uint32_t j = 0; j < nj; ++j)
+    for (uint32_t n : {J.i0[j], J.i1[j], J.j0[j], J.j1[j]}) ++I.offsets[n + 1];
   for (std::size_t k = 0; k < nn; ++k) I.offsets[k + 1] += I.offsets[k];
-  I.slots.resize(3 * nt);
+  I.slots.resize(3 * nt + 4 * nj);
   {
     std::vector<uint32_t> fill(I.offsets.begin(), I.offsets.end() - 1);
     for (uint32_t k = 0; k < nt; ++k) {
       I.slots[fill[T.n0[k]]++] = 3 * k;
       I.slots[fill[T.n1[k]]++] = 3 * k + 1;
       I.slots[fill[T.n2[k]]++] = 3 * k + 2;
+    }
+    for (uint32_t j = 0; j < nj; ++j) {
+      const uint32_t b = M.joint_slot_base + 4 * j;
+      I.slots[fill[J.i0[j]]++] = b;
+      I.slots[fill[J.i1[j]]++] = b + 1;
+      I.slots[fill[J.j0[j]]++] = b + 2;
+      I.slots[fill[J.j1[j]]++] = b + 3;
     }
   }
 
@@ -369,8 +504,13 @@ World build_world(const SceneSpec& spec) {
     v->assign(nt, 0.0);
   S.supports.external_work.assign(M.supports.size(), 0.0);
   S.supports.work_at_sample.assign(M.supports.size(), 0.0);
-  S.slots.fx.assign(3 * nt, 0.0);
-  S.slots.fy.assign(3 * nt, 0.0);
+  S.slots.fx.assign(3 * nt + 4 * nj, 0.0);
+  S.slots.fy.assign(3 * nt + 4 * nj, 0.0);
+  for (auto* v : {&S.joints.dmax0, &S.joints.dmax1, &S.joints.dmax2, &S.joints.work, &S.joints.stored})
+    v->assign(nj, 0.0);
+  S.joints.broken.assign(nj, 0);
+  S.joints.failing.assign(nj, 0);
+  S.events.first_break.assign(M.bodies.size(), std::numeric_limits<double>::quiet_NaN());
   double ke = 0;
   for (uint32_t k = 0; k < nn; ++k) ke += 0.5 * N.mass[k] * (S.nodes.vx[k] * S.nodes.vx[k] + S.nodes.vy[k] * S.nodes.vy[k]);
   S.kinetic0 = ke;

@@ -124,21 +124,23 @@ void H5File::attr(const std::string& object, const std::string& name, int64_t va
   check(H5Awrite(a.get(), H5T_NATIVE_INT64, &value), "attribute " + name);
 }
 
-void H5File::create_series(const std::string& path, const std::string& units, hsize_t chunk) const {
+void H5File::create_series(const std::string& path, const std::string& units, hsize_t chunk, bool integer) const {
   hsize_t dims = 0, maxdims = H5S_UNLIMITED;
   H5Handle space(H5Screate_simple(1, &dims, &maxdims), H5Sclose);
   H5Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
   H5Pset_chunk(dcpl.get(), 1, &chunk);
   H5Handle p = lcpl();
-  H5Handle ds(checked(H5Dcreate2(id(), path.c_str(), H5T_IEEE_F64LE, space.get(), p.get(), dcpl.get(), H5P_DEFAULT),
+  H5Handle ds(checked(H5Dcreate2(id(), path.c_str(), integer ? H5T_STD_U32LE : H5T_IEEE_F64LE, space.get(), p.get(),
+                                 dcpl.get(), H5P_DEFAULT),
                       "create " + path),
               H5Dclose);
   attr(path, "units", units);
 }
 
-void H5File::append(const std::string& path, const double* data, hsize_t count) const {
+namespace {
+void append_typed(hid_t file, const std::string& path, hid_t mem_type, const void* data, hsize_t count) {
   if (count == 0) return;
-  H5Handle ds(checked(H5Dopen2(id(), path.c_str(), H5P_DEFAULT), "open " + path), H5Dclose);
+  H5Handle ds(checked(H5Dopen2(file, path.c_str(), H5P_DEFAULT), "open " + path), H5Dclose);
   H5Handle old(H5Dget_space(ds.get()), H5Sclose);
   hsize_t n = 0;
   H5Sget_simple_extent_dims(old.get(), &n, nullptr);
@@ -147,7 +149,16 @@ void H5File::append(const std::string& path, const double* data, hsize_t count) 
   H5Handle fs(H5Dget_space(ds.get()), H5Sclose);
   H5Sselect_hyperslab(fs.get(), H5S_SELECT_SET, &n, nullptr, &count, nullptr);
   H5Handle ms(H5Screate_simple(1, &count, nullptr), H5Sclose);
-  check(H5Dwrite(ds.get(), H5T_NATIVE_DOUBLE, ms.get(), fs.get(), H5P_DEFAULT, data), "append " + path);
+  check(H5Dwrite(ds.get(), mem_type, ms.get(), fs.get(), H5P_DEFAULT, data), "append " + path);
+}
+}  // namespace
+
+void H5File::append(const std::string& path, const double* data, hsize_t count) const {
+  append_typed(id(), path, H5T_NATIVE_DOUBLE, data, count);
+}
+
+void H5File::append(const std::string& path, const uint32_t* data, hsize_t count) const {
+  append_typed(id(), path, H5T_NATIVE_UINT32, data, count);
 }
 
 bool H5File::exists(const std::string& path) const {

@@ -47,8 +47,9 @@ class H5File {
   void attr(const std::string& object, const std::string& name, int64_t value) const;
 
   // An extendable 1D double dataset (chunked), then appends to it.
-  void create_series(const std::string& path, const std::string& units, hsize_t chunk) const;
+  void create_series(const std::string& path, const std::string& units, hsize_t chunk, bool integer = false) const;
   void append(const std::string& path, const double* data, hsize_t count) const;
+  void append(const std::string& path, const uint32_t* data, hsize_t count) const;
 
   // Readers (tests, `shatter info`).
   bool exists(const std::string& path) const;

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "gitinfo.h"
+#include "systems/fracture_update/fracture_update.h"
 
 namespace shatter {
 
@@ -64,8 +65,27 @@ ResultWriter::ResultWriter(const Model& model, const State&, const std::string& 
   for (const auto& m : model.materials.name) materials += (materials.empty() ? "" : ",") + m;
   file_.attr("/mesh", "body_names", bodies);
   file_.attr("/mesh", "material_names", materials);
+  n_joints_ = model.joints.size();
+  if (n_joints_) {
+    std::vector<uint32_t> jn(4 * n_joints_);
+    for (std::size_t j = 0; j < n_joints_; ++j) {
+      jn[4 * j] = model.joints.i0[j];
+      jn[4 * j + 1] = model.joints.i1[j];
+      jn[4 * j + 2] = model.joints.j0[j];
+      jn[4 * j + 3] = model.joints.j1[j];
+    }
+    file_.write("/mesh/joints", jn, {n_joints_, 4}, "1");
+    file_.write("/mesh/joint_material", model.joints.material, {n_joints_}, "1");
+    std::vector<uint32_t> law(n_joints_, 0);  // 0 = discrete_crack
+    file_.write("/mesh/joint_law", law, {n_joints_}, "1");
+    file_.attr("/mesh/joint_law", "names", std::string("0=discrete_crack"));
+  }
   file_.group("/events");
   file_.group("/frames");
+  if (n_joints_) {
+    for (const char* c : {"time", "x", "y"}) file_.create_series(std::string("/events/joint_breaks/") + c, *c == 't' ? "s" : "m", 256);
+    for (const char* c : {"joint", "body"}) file_.create_series(std::string("/events/joint_breaks/") + c, "1", 256, true);
+  }
 
   columns_ = {{"time", "s"},
               {"energy/kinetic", "J/m"},
@@ -73,6 +93,11 @@ ResultWriter::ResultWriter(const Model& model, const State&, const std::string& 
               {"energy/dissipated_damping", "J/m"},
               {"energy/external_work", "J/m"},
               {"energy/balance_error", "J/m"}};
+  if (n_joints_) {
+    columns_.push_back({"energy/joint_stored", "J/m"});
+    columns_.push_back({"energy/dissipated_fracture", "J/m"});
+    columns_.push_back({"counts/broken_joints", "1"});
+  }
   for (const auto& c : sensor_columns(model.sensors)) columns_.push_back(c);
   for (const auto& c : columns_) file_.create_series("/series/" + c.path, c.units, 256);
   pending_.resize(columns_.size());
@@ -81,13 +106,17 @@ ResultWriter::ResultWriter(const Model& model, const State&, const std::string& 
 
 void ResultWriter::sample(const Model&, const State& state, const StepInfo& step) {
   const EnergyTotals& e = state.energy;
-  const double balance = (state.kinetic0 + e.external_work) - (e.kinetic + e.strain + e.dissipated_damping);
+  const double balance = (state.kinetic0 + e.external_work) -
+                         (e.kinetic + e.strain + e.dissipated_damping + e.joint_stored + e.dissipated_fracture);
   std::size_t c = 0;
   for (double v : {step.t, e.kinetic, e.strain, e.dissipated_damping, e.external_work, balance}) pending_[c++].push_back(v);
+  if (n_joints_)
+    for (double v : {e.joint_stored, e.dissipated_fracture, static_cast<double>(state.events.broken)})
+      pending_[c++].push_back(v);
   for (double v : state.sensor_values) pending_[c++].push_back(v);
 }
 
-void ResultWriter::frame(const Model&, const State& state, double t) {
+void ResultWriter::frame(const Model& model, const State& state, double t) {
   const std::string g = frame_group(frame_times_.size());
   file_.group(g);
   file_.attr(g, "time", t);
@@ -123,20 +152,42 @@ void ResultWriter::frame(const Model&, const State& state, double t) {
     for (std::size_t t2 = 0; t2 < n_tri_; ++t2) s[t2] = max_principal(T.sxx[t2], T.syy[t2], T.sxy[t2]);
     file_.write(g + "/triangles/max_principal_stress", s, {n_tri_}, "Pa");
   }
+  if (has_field(fields_, "triangles/fragment")) file_.write(g + "/triangles/fragment", fragments(model, state), {n_tri_}, "1");
+  if (n_joints_ && has_field(fields_, "joints/damage")) {
+    std::vector<double> d(n_joints_);
+    const auto& J = state.joints;
+    for (std::size_t j = 0; j < n_joints_; ++j) d[j] = std::max({J.dmax0[j], J.dmax1[j], J.dmax2[j]});
+    file_.write(g + "/joints/damage", d, {n_joints_}, "1");
+  }
+  if (n_joints_ && has_field(fields_, "joints/broken")) {
+    std::vector<double> b(state.joints.broken.begin(), state.joints.broken.end());
+    file_.write(g + "/joints/broken", b, {n_joints_}, "1");
+  }
   frame_times_.push_back(t);
 }
 
-void ResultWriter::flush() {
+void ResultWriter::flush(const State& state) {
   for (std::size_t c = 0; c < columns_.size(); ++c) {
     file_.append("/series/" + columns_[c].path, pending_[c].data(), pending_[c].size());
     pending_[c].clear();
+  }
+  const FractureEvents& E = state.events;
+  if (n_joints_ && E.time.size() > events_written_) {
+    const std::size_t k = events_written_, n = E.time.size() - k;
+    file_.append("/events/joint_breaks/time", E.time.data() + k, n);
+    file_.append("/events/joint_breaks/x", E.x.data() + k, n);
+    file_.append("/events/joint_breaks/y", E.y.data() + k, n);
+    file_.append("/events/joint_breaks/joint", E.joint.data() + k, n);
+    file_.append("/events/joint_breaks/body", E.body.data() + k, n);
+    events_written_ = E.time.size();
   }
   file_.flush();
   write_xdmf();
 }
 
-void ResultWriter::close(uint64_t steps, double wall_seconds) {
-  flush();
+void ResultWriter::close(const State& state, uint64_t steps, double wall_seconds) {
+  flush(state);
+  if (n_joints_) file_.write("/events/first_break_time", state.events.first_break, {state.events.first_break.size()}, "s");
   file_.attr("/meta", "steps", static_cast<int64_t>(steps));
   file_.attr("/meta", "wall_seconds", wall_seconds);
   file_.flush();
@@ -145,36 +196,61 @@ void ResultWriter::close(uint64_t steps, double wall_seconds) {
 void ResultWriter::write_xdmf() const {
   const std::string h5 = std::filesystem::path(path_).filename().string();
   const std::string tmp = xdmf_path(path_) + ".tmp";
-  {
-    std::ofstream x(tmp);
-    x << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"2.0\">\n <Domain>\n"
-      << "  <Grid Name=\"frames\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  std::ofstream x(tmp);
+  auto item = [&](std::size_t rows, int cols, const char* type, int precision, const std::string& ds) {
+    return fmt::format("<DataItem Dimensions=\"{}{}\" NumberType=\"{}\" Precision=\"{}\" Format=\"HDF\">{}:{}</DataItem>",
+                       rows, cols > 1 ? " " + std::to_string(cols) : "", type, precision, h5, ds);
+  };
+  auto attribute = [&](const char* name, const char* type, const char* centre, std::size_t rows, int cols,
+                       const std::string& ds) {
+    x << fmt::format("    <Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"{}\">\n     ", name, type, centre)
+      << item(rows, cols, "Float", 8, ds) << "\n    </Attribute>\n";
+  };
+  auto geometry = [&](const std::string& g) {
+    x << "    <Geometry GeometryType=\"XY\">\n     "
+      << item(n_nodes_, 2, "Float", 8, has_field(fields_, "nodes/position") ? g + "/nodes/position" : "/mesh/nodes")
+      << "\n    </Geometry>\n";
+  };
+  x << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"2.0\">\n <Domain>\n";
+  // Triangles: one temporal collection.
+  x << "  <Grid Name=\"triangles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  for (std::size_t i = 0; i < frame_times_.size(); ++i) {
+    const std::string g = frame_group(i);
+    x << fmt::format("   <Grid Name=\"frame_{:06d}\" GridType=\"Uniform\">\n    <Time Value=\"{:.17g}\"/>\n", i, frame_times_[i])
+      << fmt::format("    <Topology TopologyType=\"Triangle\" NumberOfElements=\"{}\">\n     ", n_tri_)
+      << item(n_tri_, 3, "UInt", 4, "/mesh/triangles") << "\n    </Topology>\n";
+    geometry(g);
+    if (has_field(fields_, "nodes/velocity")) attribute("velocity", "Vector", "Node", n_nodes_, 2, g + "/nodes/velocity");
+    if (has_field(fields_, "triangles/stress")) attribute("stress", "Vector", "Cell", n_tri_, 3, g + "/triangles/stress");
+    if (has_field(fields_, "triangles/max_principal_stress"))
+      attribute("max_principal_stress", "Scalar", "Cell", n_tri_, 1, g + "/triangles/max_principal_stress");
+    if (has_field(fields_, "triangles/fragment")) {
+      x << "    <Attribute Name=\"fragment\" AttributeType=\"Scalar\" Center=\"Cell\">\n     "
+        << item(n_tri_, 1, "UInt", 4, g + "/triangles/fragment") << "\n    </Attribute>\n";
+    }
+    x << "   </Grid>\n";
+  }
+  x << "  </Grid>\n";
+  // Joints: a second temporal collection of line segments on side A (i0, i1), coloured by
+  // damage and broken flag.
+  if (n_joints_ && has_field(fields_, "joints/damage")) {
+    x << "  <Grid Name=\"joints\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
     for (std::size_t i = 0; i < frame_times_.size(); ++i) {
       const std::string g = frame_group(i);
-      x << fmt::format("   <Grid Name=\"frame_{:06d}\" GridType=\"Uniform\">\n", i)
-        << fmt::format("    <Time Value=\"{:.17g}\"/>\n", frame_times_[i])
-        << fmt::format("    <Topology TopologyType=\"Triangle\" NumberOfElements=\"{}\">\n", n_tri_)
-        << fmt::format("     <DataItem Dimensions=\"{} 3\" NumberType=\"UInt\" Precision=\"4\" Format=\"HDF\">{}:/mesh/triangles</DataItem>\n",
-                       n_tri_, h5)
-        << "    </Topology>\n    <Geometry GeometryType=\"XY\">\n"
-        << fmt::format("     <DataItem Dimensions=\"{} 2\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">{}:{}</DataItem>\n",
-                       n_nodes_, h5, has_field(fields_, "nodes/position") ? g + "/nodes/position" : "/mesh/nodes")
-        << "    </Geometry>\n";
-      auto attribute = [&](const char* name, const char* type, const char* centre, std::size_t rows, int comps,
-                           const std::string& ds) {
-        x << fmt::format("    <Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"{}\">\n", name, type, centre)
-          << fmt::format("     <DataItem Dimensions=\"{}{}\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">{}:{}</DataItem>\n",
-                         rows, comps > 1 ? " " + std::to_string(comps) : "", h5, ds)
-          << "    </Attribute>\n";
-      };
-      if (has_field(fields_, "nodes/velocity")) attribute("velocity", "Vector", "Node", n_nodes_, 2, g + "/nodes/velocity");
-      if (has_field(fields_, "triangles/stress")) attribute("stress", "Vector", "Cell", n_tri_, 3, g + "/triangles/stress");
-      if (has_field(fields_, "triangles/max_principal_stress"))
-        attribute("max_principal_stress", "Scalar", "Cell", n_tri_, 1, g + "/triangles/max_principal_stress");
+      x << fmt::format("   <Grid Name=\"joints_{:06d}\" GridType=\"Uniform\">\n    <Time Value=\"{:.17g}\"/>\n", i, frame_times_[i])
+        << fmt::format("    <Topology TopologyType=\"Polyline\" NodesPerElement=\"2\" NumberOfElements=\"{}\">\n", n_joints_)
+        << fmt::format("     <DataItem ItemType=\"HyperSlab\" Dimensions=\"{} 2\" Type=\"HyperSlab\">\n", n_joints_)
+        << fmt::format("      <DataItem Dimensions=\"3 2\" Format=\"XML\">0 0 1 1 {} 2</DataItem>\n      ", n_joints_)
+        << item(n_joints_, 4, "UInt", 4, "/mesh/joints") << "\n     </DataItem>\n    </Topology>\n";
+      geometry(g);
+      attribute("damage", "Scalar", "Cell", n_joints_, 1, g + "/joints/damage");
+      if (has_field(fields_, "joints/broken")) attribute("broken", "Scalar", "Cell", n_joints_, 1, g + "/joints/broken");
       x << "   </Grid>\n";
     }
-    x << "  </Grid>\n </Domain>\n</Xdmf>\n";
+    x << "  </Grid>\n";
   }
+  x << " </Domain>\n</Xdmf>\n";
+  x.close();
   std::filesystem::rename(tmp, xdmf_path(path_));
 }
 

@@ -24,8 +24,8 @@ class ResultWriter {
   ResultWriter(const Model& model, const State& state, const std::string& path, const RunMeta& meta);
   void sample(const Model& model, const State& state, const StepInfo& step);
   void frame(const Model& model, const State& state, double t);
-  void flush();
-  void close(uint64_t steps, double wall_seconds);
+  void flush(const State& state);
+  void close(const State& state, uint64_t steps, double wall_seconds);
   std::size_t frames() const { return frame_times_.size(); }
   static std::string xdmf_path(const std::string& h5_path);
 
@@ -38,7 +38,8 @@ class ResultWriter {
   std::vector<std::vector<double>> pending_;   // one buffer per column
   std::vector<double> frame_times_;
   std::vector<std::string> fields_;
-  std::size_t n_nodes_ = 0, n_tri_ = 0;
+  std::size_t n_nodes_ = 0, n_tri_ = 0, n_joints_ = 0;
+  std::size_t events_written_ = 0;
 };
 
 }  // namespace shatter

@@ -26,9 +26,10 @@ SceneError::SceneError(const SourcePos& p, const std::string& k, const std::stri
     : std::runtime_error(format_error(p, k, message)), pos(p), key(k) {}
 
 const std::vector<std::string>& known_frame_fields() {
-  static const std::vector<std::string> fields{"nodes/position", "nodes/velocity",
-                                               "triangles/stress",
-                                               "triangles/max_principal_stress"};
+  static const std::vector<std::string> fields{"nodes/position",     "nodes/velocity",
+                                               "triangles/stress",   "triangles/max_principal_stress",
+                                               "triangles/fragment", "joints/damage",
+                                               "joints/broken"};
   return fields;
 }
 
@@ -245,8 +246,6 @@ void read_materials(const Reader& root, SceneSpec& s) {
     if (ms.model != "elastic")
       m.fail("model", "model \"" + ms.model + "\" is part of the scene format but is not built yet in this version");
     m.allow({"model", "density", "young", "poisson", "idealisation", "damping", "failure_stress", "fracture"});
-    if (m.has("fracture"))
-      m.fail("fracture", "glass fracture is part of the scene format but is not built yet in this version");
     ms.density = m.positive("density");
     ms.young = m.positive("young");
     ms.poisson = m.number("poisson");
@@ -255,6 +254,31 @@ void read_materials(const Reader& root, SceneSpec& s) {
     ms.idealisation = m.choice("idealisation", {"plane_stress", "plane_strain"}, "plane_stress");
     ms.damping = m.number("damping", 0.0);
     if (ms.damping < 0) m.fail("damping", "must not be negative");
+    if (m.has("fracture")) {
+      Reader f(m.subtable("fracture"), m.join("fracture"), s.file, m.here());
+      f.allow({"model", "tensile_strength", "shear_strength", "fracture_energy", "fracture_energy_shear", "penalty",
+               "softening", "softening_form", "energy"});
+      FractureSpec& fs = ms.fracture;
+      fs.present = true;
+      fs.pos = f.here();
+      f.choice("model", {"discrete_crack"}, "discrete_crack");
+      fs.tensile_strength = f.positive("tensile_strength");
+      fs.shear_strength = f.has("shear_strength") ? f.positive("shear_strength") : fs.tensile_strength;
+      fs.fracture_energy = f.positive("fracture_energy");
+      fs.fracture_energy_shear = f.has("fracture_energy_shear") ? f.positive("fracture_energy_shear") : fs.fracture_energy;
+      fs.penalty = f.has("penalty") ? f.positive("penalty") : 10.0 * ms.young;
+      if (f.has("softening")) {
+        Reader z(f.subtable("softening"), f.join("softening"), s.file, f.here());
+        z.allow({"a", "b", "c"});
+        fs.a = z.number("a", fs.a);
+        fs.b = z.number("b", fs.b);
+        fs.c = z.number("c", fs.c);
+        if (std::abs(fs.a + fs.b) < 1e-12 || std::abs(1 - fs.a - fs.b) < 1e-12)
+          z.fail("a", "a + b must differ from 0 and from 1 (the softening function divides by both)");
+      }
+      fs.softening_form = f.choice("softening_form", {"munjiza", "as_printed"}, "munjiza");
+      fs.energy = f.choice("energy", {"exact", "y_geo"}, "exact");
+    }
     if (m.has("failure_stress"))
       m.fail("failure_stress", "tearing is part of the scene format but is not built yet in this version");
     s.materials.push_back(ms);

@@ -40,6 +40,17 @@ struct RefineSpec {
   double size = 0;
 };
 
+struct FractureSpec {
+  bool present = false;
+  double tensile_strength = 0, shear_strength = 0;      // Pa (shear defaults to tensile)
+  double fracture_energy = 0, fracture_energy_shear = 0;  // J/m^2 (shear defaults to mode I)
+  double penalty = 0;                                   // Pa (default 10 E)
+  double a = 1.2, b = -1.0, c = 1.0;                    // softening constants (the seed's)
+  std::string softening_form = "munjiza";               // "munjiza" | "as_printed"
+  std::string energy = "exact";                         // "exact" | "y_geo"
+  SourcePos pos;
+};
+
 struct MaterialSpec {
   std::string name;
   std::string model;                 // "elastic" (built); "mooney_rivlin", "rigid" (later issues)
@@ -47,6 +58,7 @@ struct MaterialSpec {
   std::string idealisation = "plane_stress";
   double damping = 0;                // beta
   double failure_stress = 0;         // 0 = none
+  FractureSpec fracture;
   SourcePos pos;
 };
 

@@ -5,6 +5,8 @@
 #include <sstream>
 
 #include "systems/energy/energy.h"
+#include "systems/fracture_update/fracture_update.h"
+#include "systems/joint_law/discrete_crack.h"
 #include "systems/gather/gather.h"
 #include "systems/integrator/central_difference.h"
 #include "systems/internal_force/elastic.h"
@@ -20,6 +22,7 @@ const char* phase_name(Phase p) {
     case Phase::gather: return "gather";
     case Phase::integrate: return "integrate";
     case Phase::constrain: return "constrain";
+    case Phase::update: return "update";
     case Phase::sample: return "sample";
   }
   return "?";
@@ -32,6 +35,10 @@ const std::vector<System>& system_catalogue() {
        {"slots.triangles", "triangles.stress", "triangles.energy"},
        [](const Model& m) { return m.elastic_end > m.elastic_begin; },
        [](const Model& m, State& s, const StepInfo& i) { elastic_force(m, s, i, m.elastic_begin, m.elastic_end); }},
+      {"discrete_crack", Phase::force, {"nodes.x", "nodes.v", "joints", "crack_laws"},
+       {"slots.joints", "joints.damage", "joints.failing", "joints.work", "joints.stored"},
+       [](const Model& m) { return m.crack_end > m.crack_begin; },
+       [](const Model& m, State& s, const StepInfo& i) { discrete_crack(m, s, i); }},
       {"gather", Phase::gather, {"slots", "incidence"}, {"nodes.f"},
        [](const Model& m) { return m.nodes.size() > 0; },
        [](const Model& m, State& s, const StepInfo&) { gather_forces(m, s); }},
@@ -41,7 +48,11 @@ const std::vector<System>& system_catalogue() {
       {"supports", Phase::constrain, {"nodes.f", "supports"}, {"nodes.x (constrained)", "nodes.v (constrained)", "supports.work"},
        [](const Model& m) { return m.supports.size() > 0; },
        [](const Model& m, State& s, const StepInfo& i) { apply_supports(m, s, i); }},
-      {"energy", Phase::sample, {"sample.kinetic", "triangles.energy", "supports.work"}, {"energy"},
+      {"fracture_update", Phase::update, {"joints.failing", "nodes.x"}, {"joints.broken", "events"},
+       [](const Model& m) { return m.crack_end > m.crack_begin; },
+       [](const Model& m, State& s, const StepInfo& i) { fracture_update(m, s, i); }},
+      {"energy", Phase::sample, {"sample.kinetic", "triangles.energy", "joints.work", "joints.stored", "supports.work"},
+       {"energy"},
        [](const Model& m) { return m.nodes.size() > 0; },
        [](const Model& m, State& s, const StepInfo&) { sum_energy(m, s); }},
       {"sensors", Phase::sample, {"triangles.stress", "sample"}, {"sensor_values"},

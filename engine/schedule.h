@@ -9,6 +9,7 @@
 //   gather     waits for every force system; sums slots into nodes
 //   integrate  waits for the gather; free nodes to v^{n+1/2}, x^{n+1}
 //   constrain  after integrate (disjoint nodes); constrained nodes
+//   update     after the state is advanced: topology changes (joints retired), serial
 //   sample     sample steps only, after the state is complete: energy totals, sensors
 #include <string>
 #include <vector>
@@ -18,7 +19,7 @@
 
 namespace shatter {
 
-enum class Phase { force, gather, integrate, constrain, sample };
+enum class Phase { force, gather, integrate, constrain, update, sample };
 
 struct System {
   const char* name;

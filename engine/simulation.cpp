@@ -74,7 +74,7 @@ RunResult run_simulation(World& world, const RunOptions& options, spdlog::logger
           if (clock.frame(n)) writer->frame(model, state, info.t);
           const auto now = std::chrono::steady_clock::now();
           if (clock.frame(n) || std::chrono::duration<double>(now - last_flush).count() > 2.0) {
-            writer->flush();
+            writer->flush(state);
             last_flush = now;
           }
         }
@@ -86,7 +86,7 @@ RunResult run_simulation(World& world, const RunOptions& options, spdlog::logger
   RunResult result;
   result.steps = state.step;
   result.wall_seconds = progress.elapsed();
-  if (writer) writer->close(result.steps, result.wall_seconds);
+  if (writer) writer->close(state, result.steps, result.wall_seconds);
   progress.finish(static_cast<double>(clock.last_step) * model.dt, result.steps);
   if (log)
     log->info("done: {} steps in {:.3f} s ({:.3g} triangle-steps/s)", result.steps, result.wall_seconds,

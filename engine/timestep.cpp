@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace shatter {
 
@@ -11,7 +12,7 @@ double viscous_coefficient(double h, double beta, double young, double density) 
 }
 
 DtEstimate triangle_dt(const double X[3], const double Y[3], double density, double lambda,
-                       double mu, double k_s) {
+                       double mu, double k_s, double extra_omega2) {
   // Shape function gradients of the linear triangle.
   const double a2 = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
   const double area = 0.5 * a2;
@@ -34,7 +35,7 @@ DtEstimate triangle_dt(const double X[3], const double Y[3], double density, dou
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> ek(K, Eigen::EigenvaluesOnly);
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> ed(D, Eigen::EigenvaluesOnly);
   DtEstimate e;
-  e.omega = std::sqrt(ek.eigenvalues().maxCoeff());
+  e.omega = std::sqrt(ek.eigenvalues().maxCoeff() + extra_omega2);
   const double c = ed.eigenvalues().maxCoeff();
   e.xi = c / (2.0 * e.omega);
   e.dt = 2.0 / e.omega * (std::sqrt(1.0 + e.xi * e.xi) - e.xi);
@@ -44,6 +45,11 @@ DtEstimate triangle_dt(const double X[3], const double Y[3], double density, dou
 DtEstimate estimate_stable_dt(const Model& model) {
   const auto& T = model.triangles;
   const auto& M = model.materials;
+  std::vector<double> joint_rows(model.nodes.size(), 0.0);
+  for (std::size_t j = 0; j < model.joints.size(); ++j) {
+    const double p = model.crack.penalty[model.joints.material[j]];
+    for (uint32_t n : {model.joints.i0[j], model.joints.i1[j], model.joints.j0[j], model.joints.j1[j]}) joint_rows[n] += p;
+  }
   DtEstimate best;
   best.dt = std::numeric_limits<double>::infinity();
   for (uint32_t t = 0; t < T.size(); ++t) {
@@ -55,7 +61,9 @@ DtEstimate estimate_stable_dt(const Model& model) {
     }
     const uint32_t m = T.material[t];
     const double ks = viscous_coefficient(T.h[t], M.damping[m], M.young[m], M.density[m]);
-    DtEstimate e = triangle_dt(X, Y, M.density[m], M.lambda[m], M.mu[m], ks);
+    double extra = 0;
+    for (int i = 0; i < 3; ++i) extra = std::max(extra, joint_rows[n[i]] * model.nodes.inv_mass[n[i]]);
+    DtEstimate e = triangle_dt(X, Y, M.density[m], M.lambda[m], M.mu[m], ks, extra);
     if (e.dt < best.dt) {
       best = e;
       best.triangle = t;

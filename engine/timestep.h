@@ -6,7 +6,14 @@
 // nodal masses are at least the element shares), so dt = 2/omega_max is a safe limit. With
 // viscous damping sigma_v = k_s D the damping ratio of that mode is xi = c_max/(2 omega_max)
 // (c_max the largest eigenvalue of M_e^-1 C_e) and the limit becomes
-// dt = 2/omega (sqrt(1 + xi^2) - xi). Later systems (joints, contact) add their own limits.
+// dt = 2/omega (sqrt(1 + xi^2) - xi).
+//
+// Joints add stiffness: a joint's stiffness matrix in either direction has the row sum p
+// (the fracture penalty; rows p/3, p/6, -p/3, -p/6 from the Simpson rule). Since the
+// stiffness matrices add, lambda_max(M^-1 (K_e + K_j)) <= lambda_max(M^-1 K_e) +
+// lambda_max(M^-1 K_j) (Weyl), and the joint part is bounded by Gershgorin's row sums
+// (the sum of p over a node's joints, over its mass). Per triangle, omega^2 is its element
+// bound plus the largest joint bound among its nodes.
 #include <cstdint>
 #include <string>
 
@@ -22,7 +29,7 @@ struct DtEstimate {
 
 // Limit of one triangle with the given material parameters (reference geometry X, Y).
 DtEstimate triangle_dt(const double X[3], const double Y[3], double density, double lambda,
-                       double mu, double k_s);
+                       double mu, double k_s, double extra_omega2 = 0.0);
 
 DtEstimate estimate_stable_dt(const Model& model);
 

@@ -7,6 +7,7 @@
 
 #include "components/bodies.h"
 #include "components/force_slots.h"
+#include "components/joints.h"
 #include "components/materials.h"
 #include "components/nodes.h"
 #include "components/sensors.h"
@@ -29,13 +30,18 @@ struct Model {
   Bodies bodies;
   Supports supports;
   Sensors sensors;
+  CrackLaws crack;
+  JointModel joints;
   Incidence incidence;
+  uint32_t joint_slot_base = 0;    // slot of joint j's node k is joint_slot_base + 4 j + k (i0, i1, j0, j1)
+  uint32_t crack_begin = 0, crack_end = 0;  // joint range of the discrete crack law
 
   double end_time = 0.0;           // s
   double dt = 0.0;                 // time step in use, s
   double dt_stable = 0.0;          // estimated stable step (no safety factor), s
   double safety = 0.5;             // fraction of dt_stable used when dt = "auto"
   std::string dt_limiter;          // which entity set the estimate, for the log
+  std::vector<std::string> warnings;  // found at build time; printed by check and logged by run
   OutputSettings output;
 
   std::string scene_file;          // path as given
@@ -47,12 +53,23 @@ struct Model {
 // Totals of the energy terms at the last sample, J/m (validation.md section 5).
 struct EnergyTotals {
   double kinetic = 0, strain = 0, dissipated_damping = 0, external_work = 0;
+  double joint_stored = 0, dissipated_fracture = 0;
+};
+
+// Fracture events, appended serially in joint id order by the fracture update.
+struct FractureEvents {
+  std::vector<double> time, x, y;       // break time (s) and joint midpoint (m)
+  std::vector<uint32_t> joint, body;    // which joint, of which body
+  std::vector<double> first_break;      // per body: first break time, s (NaN = none yet)
+  uint64_t broken = 0;                  // joints broken so far
 };
 
 struct State {
   NodeState nodes;
   NodeSample sample;
   TriangleState triangles;
+  JointState joints;
+  FractureEvents events;
   SupportState supports;
   ForceSlots slots;
   double time = 0.0;               // t^n, s

@@ -56,8 +56,9 @@ int cmd_check(const std::string& scene, const std::vector<std::string>& sets) {
     std::printf("  %-16s material %-12s %8zu nodes %8zu triangles\n", m.bodies.name[b].c_str(),
                 m.materials.name[m.bodies.material[b]].c_str(), nn, nt);
   }
-  std::printf("entities: %zu nodes, %zu triangles, %zu constrained nodes, %zu sensors\n", m.nodes.size(),
-              m.triangles.size(), m.supports.size(), m.sensors.size());
+  std::printf("entities: %zu nodes, %zu triangles, %zu joints, %zu constrained nodes, %zu sensors\n", m.nodes.size(),
+              m.triangles.size(), m.joints.size(), m.supports.size(), m.sensors.size());
+  for (const auto& warning : m.warnings) std::printf("warning: %s\n", warning.c_str());
   std::printf("time step: estimate %.6g s (limited by %s), used %.6g s (safety %.3g), %llu steps to %.6g s\n",
               m.dt_stable, m.dt_limiter.c_str(), m.dt, m.dt / m.dt_stable,
               static_cast<unsigned long long>(clock.last_step + 1), m.end_time);
@@ -87,6 +88,7 @@ int cmd_run(const std::string& scene, std::vector<std::string> sets, const std::
   log.info("shatter {} ({}{}, {}), scene {}", SHATTER_VERSION, SHATTER_GIT_REVISION, SHATTER_GIT_DIRTY ? "-dirty" : "",
            SHATTER_BUILD_TYPE, scene);
   log.info("command: {}", command_line);
+  for (const auto& warning : w.model.warnings) log.warn("{}", warning);
 
   RunOptions opt;
   opt.threads = threads;

@@ -24,6 +24,8 @@ void sum_energy(const Model&, State& state) {
   state.energy.strain = deterministic_sum(state.triangles.strain_energy);
   state.energy.dissipated_damping = deterministic_sum(state.triangles.damping_dissipated);
   state.energy.external_work = deterministic_sum(state.supports.work_at_sample);
+  state.energy.joint_stored = deterministic_sum(state.joints.stored);
+  state.energy.dissipated_fracture = deterministic_sum(state.joints.work) - state.energy.joint_stored;
 }
 
 }  // namespace shatter

@@ -3,7 +3,7 @@
 // dissipation and external work, from the per-entity columns the other systems keep.
 //
 // Reads:  sample.kinetic, triangles.strain_energy, triangles.damping_dissipated,
-//         supports.work_at_sample. Writes: state.energy.
+//         joints.work, joints.stored, supports.work_at_sample. Writes: state.energy.
 // Parallel shape: parallel_deterministic_reduce with a fixed grain, so the sums are
 // bitwise the same for any thread count and on a rerun.
 #include <vector>

@@ -1,0 +1,43 @@
+#pragma once
+// Joints: 4-node cohesive elements between two triangles facing each other across an
+// edge. Side A is (i0, i1) in the counter-clockwise order of triangle A; side B is
+// (j0, j1) with j0 initially at i0 and j1 at i1. The normal points from A into B.
+// Sorted by law (one contiguous range per law), then by the Morton key of their midpoint.
+#include <cstdint>
+#include <vector>
+
+namespace shatter {
+
+enum class SofteningForm : uint8_t { munjiza = 0, as_printed = 1 };
+
+// Discrete crack law parameters per material (meaningful where has_fracture).
+struct CrackLaws {
+  std::vector<uint8_t> has_fracture;     // material cracks (n_mat)
+  std::vector<double> f_t, f_s;          // tensile and shear strength, Pa (n_mat)
+  std::vector<double> g1, g2;            // fracture energies G_I, G_II, J/m^2 (n_mat)
+  std::vector<double> penalty;           // fracture penalty p, Pa (n_mat)
+  std::vector<double> a, b, c;           // softening constants (n_mat)
+  std::vector<SofteningForm> form;       // softening function form (n_mat)
+  std::vector<uint8_t> energy_exact;     // 1: o_t from G exactly; 0: Y-Geo's o_t = 3 G / f_t (n_mat)
+  std::vector<double> iz;                // integral of z over D in [0, 1] (n_mat)
+};
+
+struct JointModel {
+  std::vector<uint32_t> i0, i1, j0, j1;  // node ids: side A, side B (n_joint)
+  std::vector<uint32_t> tri_a, tri_b;    // the two triangles (n_joint)
+  std::vector<uint32_t> material;        // crack-law material id (n_joint)
+  std::vector<double> h0;                // reference edge length, m (n_joint)
+  std::vector<double> o_p, s_p;          // peak opening and slip 2 h0 f / p, m (n_joint)
+  std::vector<double> o_t, s_t;          // softening extents, m (n_joint)
+  std::size_t size() const { return i0.size(); }
+};
+
+struct JointState {
+  std::vector<double> dmax0, dmax1, dmax2;  // largest damage reached at end 0, end 1, midpoint (n_joint)
+  std::vector<uint8_t> broken;              // 1 = retired by the fracture update (n_joint)
+  std::vector<uint8_t> failing;             // 1 = the law reports failure this step (n_joint)
+  std::vector<double> work;                 // work done on the joint so far, J/m (n_joint)
+  std::vector<double> stored;               // recoverable energy at x^n (sample steps), J/m (n_joint)
+};
+
+}  // namespace shatter

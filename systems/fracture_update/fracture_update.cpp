@@ -1,0 +1,63 @@
+#include "systems/fracture_update/fracture_update.h"
+
+#include <numeric>
+
+namespace shatter {
+
+void fracture_update(const Model& model, State& state, const StepInfo& step) {
+  const auto& J = model.joints;
+  auto& JS = state.joints;
+  auto& E = state.events;
+  const auto& x = state.nodes.x;
+  const auto& y = state.nodes.y;
+  for (uint32_t j = model.crack_begin; j < model.crack_end; ++j) {
+    if (!JS.failing[j] || JS.broken[j]) continue;
+    JS.broken[j] = 1;
+    const uint32_t body = model.triangles.body[J.tri_a[j]];
+    E.time.push_back(step.t);
+    E.x.push_back(0.25 * (x[J.i0[j]] + x[J.i1[j]] + x[J.j0[j]] + x[J.j1[j]]));
+    E.y.push_back(0.25 * (y[J.i0[j]] + y[J.i1[j]] + y[J.j0[j]] + y[J.j1[j]]));
+    E.joint.push_back(j);
+    E.body.push_back(body);
+    if (!(E.first_break[body] <= step.t)) E.first_break[body] = step.t;  // NaN compares false
+    ++E.broken;
+  }
+}
+
+namespace {
+uint32_t find(std::vector<uint32_t>& p, uint32_t a) {
+  while (p[a] != a) {
+    p[a] = p[p[a]];
+    a = p[a];
+  }
+  return a;
+}
+void unite(std::vector<uint32_t>& p, uint32_t a, uint32_t b) {
+  a = find(p, a);
+  b = find(p, b);
+  if (a == b) return;
+  if (a < b) p[b] = a;
+  else p[a] = b;
+}
+}  // namespace
+
+std::vector<uint32_t> fragments(const Model& model, const State& state) {
+  const auto& T = model.triangles;
+  const std::size_t nt = T.size();
+  std::vector<uint32_t> parent(nt);
+  std::iota(parent.begin(), parent.end(), 0u);
+  // Triangles that share a node belong together (uncracked bodies share nodes).
+  std::vector<uint32_t> first(model.nodes.size(), UINT32_MAX);
+  for (uint32_t t = 0; t < nt; ++t)
+    for (uint32_t n : {T.n0[t], T.n1[t], T.n2[t]}) {
+      if (first[n] == UINT32_MAX) first[n] = t;
+      else unite(parent, first[n], t);
+    }
+  for (std::size_t j = 0; j < model.joints.size(); ++j)
+    if (!state.joints.broken[j]) unite(parent, model.joints.tri_a[j], model.joints.tri_b[j]);
+  std::vector<uint32_t> out(nt);
+  for (uint32_t t = 0; t < nt; ++t) out[t] = find(parent, t);
+  return out;
+}
+
+}  // namespace shatter

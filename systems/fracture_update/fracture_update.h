@@ -1,0 +1,23 @@
+#pragma once
+// System `fracture_update`: retires the joints whose law reported failure this step.
+//
+// Reads:  joints.failing, joints (Model), nodes.x/y. Writes: joints.broken, events.
+// Serial, in ascending joint id, after the integrator: the joint laws only set candidate
+// bits in parallel, so topology changes here happen in one fixed order (bitwise the same
+// for any thread count), and never while a kernel iterates.
+#include <cstdint>
+#include <vector>
+
+#include "engine/step.h"
+#include "engine/world.h"
+
+namespace shatter {
+
+void fracture_update(const Model& model, State& state, const StepInfo& step);
+
+// Fragment id per triangle: union-find over the intact joints (and over shared nodes of
+// bodies that do not crack, which stay in one piece); ids are the smallest triangle id of
+// each fragment, so they are deterministic.
+std::vector<uint32_t> fragments(const Model& model, const State& state);
+
+}  // namespace shatter

@@ -1,0 +1,170 @@
+#include "systems/joint_law/discrete_crack.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace shatter {
+
+namespace crack {
+
+double softening(double D, double a, double b, double c, SofteningForm form) {
+  const double ab = a + b;
+  const double k = form == SofteningForm::munjiza ? (a + c * b) / (ab * (1 - ab)) : a + c * b / (ab * (1 - ab));
+  const double u = 1.0 - D;
+  return (1.0 - (ab - 1.0) / ab * std::exp(D * k)) * (a * u + b * std::pow(u, c));
+}
+
+double softening_integral(double a, double b, double c, SofteningForm form) {
+  const int n = 4000;
+  double sum = softening(0, a, b, c, form) + softening(1, a, b, c, form);
+  for (int i = 1; i < n; ++i) sum += (i % 2 ? 4.0 : 2.0) * softening(static_cast<double>(i) / n, a, b, c, form);
+  return sum / (3.0 * n);
+}
+
+Extents extents(const CrackLaws& L, uint32_t m, double h0) {
+  Extents e;
+  e.o_p = 2.0 * h0 * L.f_t[m] / L.penalty[m];
+  e.s_p = 2.0 * h0 * L.f_s[m] / L.penalty[m];
+  e.exact_ok = true;
+  if (L.energy_exact[m]) {
+    // Mode I work to failure: f_t (2/3 o_p + o_t I_z) = G_I (physics.md section 3).
+    const double rn = L.g1[m] - 2.0 / 3.0 * L.f_t[m] * e.o_p;
+    const double rs = L.g2[m] - 2.0 / 3.0 * L.f_s[m] * e.s_p;
+    e.exact_ok = rn > 0 && rs > 0;
+    // Too low a penalty: keep the softening that dissipates G after the peak, so the excess
+    // over G is the pre-peak work 2/3 f o_p; the builder reports it.
+    e.o_t = (rn > 0 ? rn : L.g1[m]) / (L.f_t[m] * L.iz[m]);
+    e.s_t = (rs > 0 ? rs : L.g2[m]) / (L.f_s[m] * L.iz[m]);
+  } else {
+    e.o_t = 3.0 * L.g1[m] / L.f_t[m];
+    e.s_t = 3.0 * L.g2[m] / L.f_s[m];
+  }
+  return e;
+}
+
+}  // namespace crack
+
+namespace {
+
+struct Law {
+  double f_t, f_s, o_p, s_p, o_t, s_t, a, b, c;
+  SofteningForm form;
+};
+
+// Damage of one point from its opening and sliding.
+inline double damage(const Law& L, double o, double s) {
+  const double as = std::abs(s);
+  const bool po = o > L.o_p, ps = as > L.s_p;
+  double D = 0;
+  if (po && ps) {
+    const double u = (o - L.o_p) / L.o_t, v = (as - L.s_p) / L.s_t;
+    D = std::sqrt(u * u + v * v);
+  } else if (po) {
+    D = (o - L.o_p) / L.o_t;
+  } else if (ps) {
+    D = (as - L.s_p) / L.s_t;
+  }
+  return std::min(D, 1.0);
+}
+
+// Tractions (normal sigma, shear tau) at one point with damage factor z, and its
+// recoverable energy density psi (J/m^2) at that damage.
+inline void traction(const Law& L, double o, double s, double z, double& sigma, double& tau, double& psi) {
+  if (o < 0) {
+    sigma = 2.0 * o * L.f_t / L.o_p;
+    psi = L.f_t * o * o / L.o_p;
+  } else if (o <= L.o_p) {
+    const double r = o / L.o_p;
+    sigma = (2.0 * r - r * r) * z * L.f_t;
+    psi = z * L.f_t * L.o_p * (r * r - r * r * r / 3.0);
+  } else {
+    sigma = z * L.f_t;
+    psi = z * L.f_t * (2.0 / 3.0 * L.o_p + (o - L.o_p));
+  }
+  const double as = std::abs(s), sg = s < 0 ? -1.0 : 1.0;
+  if (as <= L.s_p) {
+    const double r = as / L.s_p;
+    tau = sg * (2.0 * r - r * r) * z * L.f_s;
+    psi += z * L.f_s * L.s_p * (r * r - r * r * r / 3.0);
+  } else {
+    tau = sg * z * L.f_s;
+    psi += z * L.f_s * (2.0 / 3.0 * L.s_p + (as - L.s_p));
+  }
+}
+
+}  // namespace
+
+void discrete_crack(const Model& model, State& state, const StepInfo& step) {
+  const auto& J = model.joints;
+  const auto& C = model.crack;
+  auto& JS = state.joints;
+  const double* x = state.nodes.x.data();
+  const double* y = state.nodes.y.data();
+  const double* vx = state.nodes.vx.data();
+  const double* vy = state.nodes.vy.data();
+  double* sfx = state.slots.fx.data();
+  double* sfy = state.slots.fy.data();
+  const uint32_t base = model.joint_slot_base;
+  const double dt = step.dt;
+  const bool sample = step.sample;
+
+  tbb::parallel_for(tbb::blocked_range<uint32_t>(model.crack_begin, model.crack_end, kTriangleGrain),
+                    [&](const tbb::blocked_range<uint32_t>& r) {
+    for (uint32_t j = r.begin(); j != r.end(); ++j) {
+      const uint32_t s0 = base + 4 * j;
+      const uint32_t nd[4] = {J.i0[j], J.i1[j], J.j0[j], J.j1[j]};
+      double fx[4] = {0, 0, 0, 0}, fy[4] = {0, 0, 0, 0};
+      double psi_total = 0;
+      if (!JS.broken[j]) {
+        const uint32_t m = J.material[j];
+        const Law L{C.f_t[m], C.f_s[m], J.o_p[j], J.s_p[j], J.o_t[j], J.s_t[j], C.a[m], C.b[m], C.c[m], C.form[m]};
+        // Current frame: mean direction of the two faces.
+        const double tx = (x[nd[1]] - x[nd[0]]) + (x[nd[3]] - x[nd[2]]);
+        const double ty = (y[nd[1]] - y[nd[0]]) + (y[nd[3]] - y[nd[2]]);
+        const double len = std::sqrt(tx * tx + ty * ty);
+        const double h = 0.5 * len, ux = tx / len, uy = ty / len;
+        const double nx = uy, ny = -ux;  // outward normal of side A (counter-clockwise)
+        const double dx0 = x[nd[2]] - x[nd[0]], dy0 = y[nd[2]] - y[nd[0]];
+        const double dx1 = x[nd[3]] - x[nd[1]], dy1 = y[nd[3]] - y[nd[1]];
+        const double px[3] = {dx0, dx1, 0.5 * (dx0 + dx1)}, py[3] = {dy0, dy1, 0.5 * (dy0 + dy1)};
+        double* dmax[3] = {&JS.dmax0[j], &JS.dmax1[j], &JS.dmax2[j]};
+        double tnx[3], tny[3];
+        int failed = 0;
+        for (int q = 0; q < 3; ++q) {
+          const double o = px[q] * nx + py[q] * ny, s = px[q] * ux + py[q] * uy;
+          const double D = std::max(*dmax[q], damage(L, o, s));
+          *dmax[q] = D;
+          failed += D >= 1.0;
+          const double z = D > 0 ? crack::softening(D, L.a, L.b, L.c, L.form) : 1.0;
+          double sig, tau, psi;
+          traction(L, o, s, z, sig, tau, psi);
+          tnx[q] = sig * nx + tau * ux;
+          tny[q] = sig * ny + tau * uy;
+          psi_total += (q == 2 ? 2.0 * h / 3.0 : h / 6.0) * psi;
+        }
+        JS.failing[j] = failed >= 2;
+        // Forces on side A pull it towards B (cohesion); side B takes the reaction.
+        const double f0x = h / 6 * tnx[0] + h / 3 * tnx[2], f0y = h / 6 * tny[0] + h / 3 * tny[2];
+        const double f1x = h / 6 * tnx[1] + h / 3 * tnx[2], f1y = h / 6 * tny[1] + h / 3 * tny[2];
+        fx[0] = f0x; fy[0] = f0y;
+        fx[1] = f1x; fy[1] = f1y;
+        fx[2] = -f0x; fy[2] = -f0y;
+        fx[3] = -f1x; fy[3] = -f1y;
+      }
+      // Work on the joint: -(force on nodes) . displacement, trapezoidal in time.
+      double w = 0;
+      for (int k = 0; k < 4; ++k) {
+        w -= 0.5 * dt * ((sfx[s0 + k] + fx[k]) * vx[nd[k]] + (sfy[s0 + k] + fy[k]) * vy[nd[k]]);
+        sfx[s0 + k] = fx[k];
+        sfy[s0 + k] = fy[k];
+      }
+      JS.work[j] += w;
+      if (sample) JS.stored[j] = psi_total;
+    }
+  });
+}
+
+}  // namespace shatter

@@ -1,0 +1,51 @@
+#pragma once
+// System `discrete_crack`: Munjiza's discrete crack model on the glass joints
+// (physics.md section 3, seed Eqs 21-24 with the softening function's parenthesis fixed).
+//
+// Reads:  nodes.x/y/vx/vy, joints (Model), crack laws. Writes: slots of its joints (4 per
+//         joint), joints.dmax*, joints.failing, joints.work, joints.stored (sample steps).
+// Parallel shape: parallel_for over its joint range; a joint writes only its own slots and
+// columns. Topology is not changed here: `failing` is a candidate bit that the fracture
+// update applies serially in id order.
+//
+// Per joint, opening o and sliding s are taken in the joint's current frame (mean
+// direction of its two faces, length h) at the two ends and the midpoint, with Simpson
+// weights h/6, 2h/3, h/6 (the midpoint share split equally between the node pairs).
+// Damage at a point: both past peak D = sqrt(((o-o_p)/o_t)^2 + ((|s|-s_p)/s_t)^2); only
+// opening (o-o_p)/o_t; only sliding (|s|-s_p)/s_t; else 0; capped at 1. The largest damage
+// reached is kept per point, so damage never heals: unloading and reloading follow the
+// curve scaled by z(D_max), never the undamaged one. The joint fails when two of its three
+// points reach D = 1 (Munjiza).
+//
+// The work done on each joint is accumulated with the trapezoidal rule in the nodes'
+// displacements, W += dt/2 (f^n + f^{n+1}) . v^{n+1/2}, which is the term the central
+// difference energy identity needs; `stored` is the energy the joint would give back on
+// unloading at its present damage, and dissipated fracture energy is work - stored.
+#include <cstdint>
+
+#include "engine/step.h"
+#include "engine/world.h"
+
+namespace shatter {
+
+namespace crack {
+
+// Munjiza's softening function z(D) (z(0) = 1, z'(0) = 0, z(1) = 0), or the seed's
+// printed form.
+double softening(double D, double a, double b, double c, SofteningForm form);
+
+// Integral of z over [0, 1] (composite Simpson, 4000 intervals: error far below 1e-10).
+double softening_integral(double a, double b, double c, SofteningForm form);
+
+// Peak and softening extents of one joint of reference length h0.
+struct Extents {
+  double o_p, s_p, o_t, s_t;
+  bool exact_ok;   // false: the penalty is too low for the exact energy in this joint
+};
+Extents extents(const CrackLaws& laws, uint32_t material, double h0);
+
+}  // namespace crack
+
+void discrete_crack(const Model& model, State& state, const StepInfo& step);
+
+}  // namespace shatter
