@@ -85,6 +85,8 @@ if(SHATTER_BUILD_TESTS)
     tests/scene_test.cpp
     tests/mesher_test.cpp
     tests/output_test.cpp
+    tests/discrete_crack_test.cpp
+    tests/fracture_test.cpp
   )
   target_link_libraries(shatter_tests PRIVATE shatter_core GTest::gtest_main)
   target_compile_definitions(shatter_tests PRIVATE SHATTER_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

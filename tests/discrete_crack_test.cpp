@@ -1,0 +1,260 @@
+// Discrete crack law: tractions, dissipated energy and no healing, against a closed form
+// written here from physics.md section 3 (independently of the system's code).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+#include <spdlog/fmt/fmt.h>
+
+#include "engine/step.h"
+#include "systems/joint_law/discrete_crack.h"
+#include "tests/builders.h"
+
+using namespace shatter;
+using namespace shatter::testing;
+
+namespace {
+
+constexpr double kE = 70e9, kFt = 45e6, kFs = 30e6, kG1 = 10.0, kG2 = 14.0, kP = 10 * kE;
+
+// The law as the physics spec writes it.
+struct Closed {
+  double a = 1.2, b = -1.0, c = 1.0;
+  bool munjiza = true, exact = true;
+  double h0 = 0, op = 0, sp = 0, ot = 0, st = 0;
+
+  double z(double D) const {
+    const double ab = a + b;
+    const double k = munjiza ? (a + c * b) / (ab * (1 - ab)) : a + c * b / (ab * (1 - ab));
+    return (1 - (ab - 1) / ab * std::exp(D * k)) * (a * (1 - D) + b * std::pow(1 - D, c));
+  }
+  double iz() const {  // trapezoid with 1e5 intervals
+    const int n = 100000;
+    double s = 0.5 * (z(0) + z(1));
+    for (int i = 1; i < n; ++i) s += z(static_cast<double>(i) / n);
+    return s / n;
+  }
+  void setup(double h) {
+    h0 = h;
+    op = 2 * h * kFt / kP;
+    sp = 2 * h * kFs / kP;
+    const double I = iz();
+    ot = exact ? (kG1 - 2.0 / 3.0 * kFt * op) / (kFt * I) : 3 * kG1 / kFt;
+    st = exact ? (kG2 - 2.0 / 3.0 * kFs * sp) / (kFs * I) : 3 * kG2 / kFs;
+  }
+  double damage(double o, double s) const {
+    const double as = std::abs(s);
+    double D = 0;
+    if (o > op && as > sp) D = std::hypot((o - op) / ot, (as - sp) / st);
+    else if (o > op) D = (o - op) / ot;
+    else if (as > sp) D = (as - sp) / st;
+    return std::min(D, 1.0);
+  }
+  void traction(double o, double s, double D, double& sig, double& tau) const {
+    const double zz = z(D);
+    if (o < 0) sig = 2 * o * kFt / op;
+    else if (o <= op) sig = (2 * o / op - (o / op) * (o / op)) * zz * kFt;
+    else sig = zz * kFt;
+    const double as = std::abs(s);
+    const double t = as <= sp ? (2 * as / sp - (as / sp) * (as / sp)) * zz * kFs : zz * kFs;
+    tau = s < 0 ? -t : t;
+  }
+};
+
+std::string material(const Closed& c) {
+  return fmt::format(
+      "[materials.glass.fracture]\ntensile_strength = {}\nshear_strength = {}\nfracture_energy = {}\n"
+      "fracture_energy_shear = {}\npenalty = {}\nsoftening = {{ a = {}, b = {}, c = {} }}\n"
+      "softening_form = \"{}\"\nenergy = \"{}\"\n",
+      kFt, kFs, kG1, kG2, kP, c.a, c.b, c.c, c.munjiza ? "munjiza" : "as_printed", c.exact ? "exact" : "y_geo");
+}
+
+// A 1 mm square (Gmsh gives four triangles around a centre node); joint 0 is studied.
+// Moving its triangle B rigidly gives a uniform jump along joint 0, with the frame of its
+// side A unchanged (the other joints of B move too, but only joint 0 is read).
+struct OneJoint {
+  World w;
+  uint32_t j = 0;
+  double nx = 0, ny = 0, tx = 0, ty = 0, h0 = 0;
+  std::vector<uint32_t> b_nodes;
+
+  explicit OneJoint(const Closed& c) {
+    std::string s = plate_scene(1e-3, 1e-3, 5e-3, 1e-6) + material(c);
+    w = world_from(s);
+    if (w.model.joints.size() == 0) throw std::runtime_error("expected joints");
+    const auto& J = w.model.joints;
+    const auto& N = w.model.nodes;
+    tx = N.x0[J.i1[0]] - N.x0[J.i0[0]];
+    ty = N.y0[J.i1[0]] - N.y0[J.i0[0]];
+    h0 = std::hypot(tx, ty);
+    tx /= h0;
+    ty /= h0;
+    nx = ty;
+    ny = -tx;
+    const auto& T = w.model.triangles;
+    const uint32_t tb = J.tri_b[0];
+    b_nodes = {T.n0[tb], T.n1[tb], T.n2[tb]};
+  }
+  // Place B at jump (o, s) from A, with the velocity that took it there in time dt.
+  void set_jump(double o, double s, double dt) {
+    const auto& N = w.model.nodes;
+    for (uint32_t n : b_nodes) {
+      const double x = N.x0[n] + o * nx + s * tx, y = N.y0[n] + o * ny + s * ty;
+      w.state.nodes.vx[n] = dt > 0 ? (x - w.state.nodes.x[n]) / dt : 0.0;
+      w.state.nodes.vy[n] = dt > 0 ? (y - w.state.nodes.y[n]) / dt : 0.0;
+      w.state.nodes.x[n] = x;
+      w.state.nodes.y[n] = y;
+    }
+  }
+  void evaluate(double dt) {
+    StepInfo info;
+    info.dt = dt;
+    info.sample = true;
+    discrete_crack(w.model, w.state, info);
+  }
+  // Traction on side A recovered from the slot force of node i0: F = h/2 T.
+  void traction(double& sig, double& tau) const {
+    const uint32_t s0 = w.model.joint_slot_base;
+    const double fx = w.state.slots.fx[s0], fy = w.state.slots.fy[s0];
+    sig = 2 * (fx * nx + fy * ny) / h0;
+    tau = 2 * (fx * tx + fy * ty) / h0;
+  }
+};
+
+// Drive the joint along a path (o(l), s(l)), l in [0, 1], in n steps; returns the work per
+// unit length the system accumulated.
+double drive(OneJoint& J, const std::function<void(double, double&, double&)>& path, int n) {
+  const double dt = 1e-9;
+  for (int i = 1; i <= n; ++i) {
+    double o, s;
+    path(static_cast<double>(i) / n, o, s);
+    J.set_jump(o, s, dt);
+    J.evaluate(dt);
+  }
+  return J.w.state.joints.work[0] / J.h0;
+}
+
+}  // namespace
+
+// Tractions at 20 points of an opening path (from compression through the peak into the
+// softening branch), a sliding path (both signs) and a mixed path: relative 1e-10 of the
+// strength (the closed form and the kernel differ only by round-off).
+TEST(DiscreteCrack, TractionsEqualClosedForm) {
+  Closed c;
+  OneJoint J(c);
+  c.setup(J.h0);
+  struct Path {
+    const char* name;
+    std::function<void(int, double&, double&)> at;
+  };
+  const std::vector<Path> paths{
+      {"opening", [&](int i, double& o, double& s) { o = (-0.3 + 1.25 * i / 19.0) * (c.op + c.ot); s = 0; }},
+      {"sliding", [&](int i, double& o, double& s) { o = 0; s = (i < 5 ? -0.2 * i / 4.0 : 1.1 * (i - 5) / 14.0) * (c.sp + c.st); }},
+      {"mixed", [&](int i, double& o, double& s) { o = 0.6 * i / 19.0 * (c.op + c.ot); s = -0.7 * i / 19.0 * (c.sp + c.st); }},
+  };
+  for (const auto& p : paths) {
+    OneJoint K(c);
+    double dmax = 0;
+    for (int i = 0; i < 20; ++i) {
+      double o, s;
+      p.at(i, o, s);
+      K.set_jump(o, s, 0);
+      K.evaluate(1e-9);
+      dmax = std::max(dmax, c.damage(o, s));
+      double sig_c, tau_c, sig, tau;
+      c.traction(o, s, dmax, sig_c, tau_c);
+      K.traction(sig, tau);
+      EXPECT_NEAR(sig, sig_c, 1e-10 * kFt) << p.name << " point " << i << " o=" << o << " s=" << s;
+      EXPECT_NEAR(tau, tau_c, 1e-10 * kFt) << p.name << " point " << i << " o=" << o << " s=" << s;
+    }
+    EXPECT_GT(dmax, 0.3) << p.name << ": the path must reach the softening branch";
+  }
+}
+
+// Work to failure per unit length: Mode I f_t (2/3 o_p + o_t I_z), Mode II the same with
+// f_s, s_p, s_t; a 45 degree path against a fine quadrature of the closed form along the
+// same path. Within 1 % for every option; with energy = "exact", G itself within 1 %.
+TEST(DiscreteCrack, DissipatedEnergyPerUnitLength) {
+  for (bool munjiza : {true, false}) {
+    for (bool exact : {true, false}) {
+      Closed c;
+      c.munjiza = munjiza;
+      c.exact = exact;
+      OneJoint probe(c);
+      c.setup(probe.h0);
+      const double I = c.iz();
+      const std::string tag = std::string(munjiza ? "munjiza" : "as_printed") + (exact ? "/exact" : "/y_geo");
+      {
+        OneJoint J(c);
+        const double w = drive(J, [&](double l, double& o, double& s) { o = 1.05 * l * (c.op + c.ot); s = 0; }, 20000);
+        const double expected = kFt * (2.0 / 3.0 * c.op + c.ot * I);
+        EXPECT_NEAR(w / expected, 1.0, 0.01) << tag << " mode I";
+        if (exact) {
+          EXPECT_NEAR(w / kG1, 1.0, 0.01) << tag << " mode I = G_I";
+        }
+        EXPECT_TRUE(J.w.state.joints.failing[0]) << tag;
+      }
+      {
+        OneJoint J(c);
+        const double w = drive(J, [&](double l, double& o, double& s) { o = 0; s = 1.05 * l * (c.sp + c.st); }, 20000);
+        const double expected = kFs * (2.0 / 3.0 * c.sp + c.st * I);
+        EXPECT_NEAR(w / expected, 1.0, 0.01) << tag << " mode II";
+        if (exact) {
+          EXPECT_NEAR(w / kG2, 1.0, 0.01) << tag << " mode II = G_II";
+        }
+      }
+      {
+        // 45 degrees: o = s = l L, L large enough to fail.
+        const double L = 1.05 * std::max(c.op + c.ot, c.sp + c.st);
+        OneJoint J(c);
+        const double w = drive(J, [&](double l, double& o, double& s) { o = s = l * L; }, 20000);
+        double ref = 0, dmax = 0, sp = 0, tp = 0;
+        const int n = 200000;
+        for (int i = 1; i <= n; ++i) {
+          const double o = L * i / n;
+          dmax = std::max(dmax, c.damage(o, o));
+          double sg, ta;
+          c.traction(o, o, dmax, sg, ta);
+          ref += 0.5 * ((sg + sp) + (ta + tp)) * L / n;
+          sp = sg;
+          tp = ta;
+        }
+        EXPECT_NEAR(w / ref, 1.0, 0.01) << tag << " 45 degrees";
+      }
+    }
+  }
+}
+
+// A joint loaded past its peak to D = 0.5, unloaded to zero and reloaded does not regain
+// strength: the reload never exceeds z(0.5) f_t and meets the envelope where it left it.
+TEST(DiscreteCrack, DamagedJointDoesNotHeal) {
+  Closed c;
+  OneJoint J(c);
+  c.setup(J.h0);
+  const double o_half = c.op + 0.5 * c.ot;
+  double sig, tau;
+  for (int i = 1; i <= 100; ++i) {
+    J.set_jump(o_half * i / 100, 0, 0);
+    J.evaluate(1e-9);
+  }
+  J.traction(sig, tau);
+  const double at_half = sig;
+  EXPECT_NEAR(at_half, c.z(0.5) * kFt, 1e-10 * kFt);
+  for (int i = 99; i >= 0; --i) {
+    J.set_jump(o_half * i / 100, 0, 0);
+    J.evaluate(1e-9);
+  }
+  double peak = 0;
+  for (int i = 1; i <= 100; ++i) {
+    J.set_jump(o_half * i / 100, 0, 0);
+    J.evaluate(1e-9);
+    J.traction(sig, tau);
+    peak = std::max(peak, sig);
+  }
+  EXPECT_LE(peak, c.z(0.5) * kFt * (1 + 1e-12));
+  EXPECT_LT(peak, 0.9 * kFt);
+  EXPECT_NEAR(sig, at_half, 1e-10 * kFt);
+  // Round-off of the positions (1e-19 m) over o_t (3e-7 m) and the frame: 1e-9 is ample.
+  EXPECT_NEAR(J.w.state.joints.dmax2[0], 0.5, 1e-9);
+}
