@@ -1,0 +1,42 @@
+// Discrete crack joints per second at 1 and 2 threads, and the whole step on a jointed
+// glass plate of about 20k triangles (intact joints, as before the first crack).
+#include <benchmark/benchmark.h>
+
+#include "bench/bench_world.h"
+#include "systems/joint_law/discrete_crack.h"
+
+using namespace shatter;
+
+namespace {
+World& jointed_world() {
+  static World w = testing::world_from(testing::plate_scene(
+      0.2, 0.05, 0.001, 1.0,
+      "[[supports]]\nbody = \"plate\"\nmin = [0.0, 0.0]\nmax = [0.0, 0.05]\nfix = [\"x\", \"y\"]\n"
+      "[[supports]]\nbody = \"plate\"\nmin = [0.2, 0.0]\nmax = [0.2, 0.05]\nvelocity = [1.0, 0.0]\n"
+      "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n",
+      1.0));
+  return w;
+}
+}  // namespace
+
+static void BM_DiscreteCrack(benchmark::State& st) {
+  World& w = jointed_world();
+  tbb::task_arena arena(static_cast<int>(st.range(0)));
+  const StepInfo info = bench::step_info(w, false);
+  for (auto _ : st) arena.execute([&] { discrete_crack(w.model, w.state, info); });
+  st.SetItemsProcessed(st.iterations() * w.model.joints.size());
+  st.counters["joints"] = static_cast<double>(w.model.joints.size());
+}
+BENCHMARK(BM_DiscreteCrack)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime();
+
+static void BM_JointedWholeStep(benchmark::State& st) {
+  World& w = jointed_world();
+  const Schedule schedule(w.model);
+  tbb::task_arena arena(static_cast<int>(st.range(0)));
+  const StepInfo info = bench::step_info(w, false);
+  for (auto _ : st) arena.execute([&] { schedule.step(w.model, w.state, info); });
+  st.SetItemsProcessed(st.iterations() * w.model.triangles.size());
+  st.counters["triangles"] = static_cast<double>(w.model.triangles.size());
+  st.counters["joints"] = static_cast<double>(w.model.joints.size());
+}
+BENCHMARK(BM_JointedWholeStep)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime();
