@@ -55,6 +55,7 @@ add_library(shatter_core STATIC
   systems/joint_law/discrete_crack.cpp
   systems/fracture_update/fracture_update.cpp
   systems/internal_force/elastic.cpp
+  systems/internal_force/mooney_rivlin.cpp
   systems/gather/gather.cpp
   systems/integrator/central_difference.cpp
   systems/supports/supports.cpp

@@ -21,7 +21,8 @@ struct Materials {
   std::vector<double> mu;                  // shear modulus, Pa (n_mat)
   std::vector<double> damping;             // beta of k_s = 2 h beta sqrt(E rho), - (n_mat)
   std::vector<double> viscous_per_h;       // 2 beta sqrt(E rho): k_s = h * this, Pa s/m (n_mat)
-  std::vector<double> failure_stress;      // tearing stress, Pa, 0 = none (n_mat)
+  std::vector<double> failure_stress;      // tearing stress (max principal Cauchy), Pa, 0 = none (n_mat)
+  std::vector<double> mu1, mu2, k1;        // Mooney-Rivlin constants, Pa (n_mat; 0 for elastic)
   std::vector<uint32_t> tri_begin, tri_end;  // triangle range of this material (n_mat)
   std::size_t size() const { return name.size(); }
 };

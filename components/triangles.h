@@ -20,6 +20,10 @@ struct TriangleState {
   std::vector<double> sxx, syy, sxy;       // last Cauchy stress (elastic + viscous), Pa (n_tri)
   std::vector<double> strain_energy;       // stored energy at x^n (sample steps), J/m (n_tri)
   std::vector<double> damping_dissipated;  // work done by viscous stress so far, J/m (n_tri)
+  std::vector<uint8_t> alive;              // 0 = torn: carries no stress, keeps its mass (n_tri)
+  std::vector<uint8_t> tearing;            // 1 = the law reports the tearing criterion this step (n_tri)
+  std::vector<double> stretch3;            // thickness stretch (plane-stress Mooney-Rivlin), - (n_tri)
+  std::vector<uint8_t> unstable;           // 1 = strong ellipticity lost at the last sample (n_tri)
 };
 
 }  // namespace shatter

@@ -146,7 +146,10 @@ void fill_crack_laws(const SceneSpec& spec, CrackLaws& C) {
 void fill_materials(const SceneSpec& spec, Materials& M) {
   for (const auto& ms : spec.materials) {
     M.name.push_back(ms.name);
-    M.model.push_back(MaterialModel::elastic);
+    M.model.push_back(ms.model == "mooney_rivlin" ? MaterialModel::mooney_rivlin : MaterialModel::elastic);
+    M.mu1.push_back(ms.mu1);
+    M.mu2.push_back(ms.mu2);
+    M.k1.push_back(ms.k1);
     const bool strain = ms.idealisation == "plane_strain";
     M.idealisation.push_back(strain ? Idealisation::plane_strain : Idealisation::plane_stress);
     M.density.push_back(ms.density);
@@ -276,8 +279,9 @@ World build_world(const SceneSpec& spec) {
     N.body[k] = gbody[norder[k]];
   }
 
-  // Triangles sorted by material (one contiguous range per material, all elastic here),
-  // then by the Morton key of their centroid.
+  // Triangles sorted by material model, then material (one contiguous range per model and
+  // per material: an archetype per internal-force system), then by the Morton key of their
+  // centroid.
   const std::size_t nt = tbody.size();
   std::vector<double> cx(nt), cy(nt);
   for (std::size_t t = 0; t < nt; ++t) {
@@ -285,9 +289,11 @@ World build_world(const SceneSpec& spec) {
     cy[t] = (gy[gtri[3 * t]] + gy[gtri[3 * t + 1]] + gy[gtri[3 * t + 2]]) / 3;
   }
   std::vector<uint32_t> torder = morton_order(cx, cy);
-  std::stable_sort(torder.begin(), torder.end(), [&](uint32_t a, uint32_t b) {
-    return spec.bodies[tbody[a]].material < spec.bodies[tbody[b]].material;
-  });
+  auto archetype = [&](uint32_t t) {
+    const uint32_t m = spec.bodies[tbody[t]].material;
+    return std::make_pair(static_cast<int>(M.materials.model[m]), m);
+  };
+  std::stable_sort(torder.begin(), torder.end(), [&](uint32_t a, uint32_t b) { return archetype(a) < archetype(b); });
   auto& T = M.triangles;
   for (auto* v : {&T.n0, &T.n1, &T.n2, &T.material, &T.body}) v->resize(nt);
   for (auto* v : {&T.dm00, &T.dm01, &T.dm10, &T.dm11, &T.area0, &T.h}) v->resize(nt);
@@ -313,14 +319,24 @@ World build_world(const SceneSpec& spec) {
   std::vector<uint32_t> tri_new(nt);
   for (uint32_t k = 0; k < nt; ++k) tri_new[torder[k]] = k;
   for (uint32_t m = 0; m < M.materials.size(); ++m) {
-    auto lo = std::lower_bound(T.material.begin(), T.material.end(), m);
-    auto hi = std::upper_bound(T.material.begin(), T.material.end(), m);
+    auto lo = std::find(T.material.begin(), T.material.end(), m);
+    auto hi = std::find_if(lo, T.material.end(), [m](uint32_t v) { return v != m; });
     M.materials.tri_begin[m] = static_cast<uint32_t>(lo - T.material.begin());
     M.materials.tri_end[m] = static_cast<uint32_t>(hi - T.material.begin());
     if (M.materials.damping[m] > 0 && hi > lo) M.any_damping = true;
   }
-  M.elastic_begin = 0;
-  M.elastic_end = static_cast<uint32_t>(nt);
+  {
+    const auto first_of = [&](MaterialModel mm) {
+      uint32_t k = 0;
+      while (k < nt && static_cast<int>(M.materials.model[T.material[k]]) < static_cast<int>(mm)) ++k;
+      return k;
+    };
+    M.elastic_begin = first_of(MaterialModel::elastic);
+    M.elastic_end = M.mr_begin = first_of(MaterialModel::mooney_rivlin);
+    M.mr_end = first_of(MaterialModel::rigid);
+    for (uint32_t m = 0; m < M.materials.size(); ++m)
+      if (M.materials.failure_stress[m] > 0) M.any_tearing = true;
+  }
   for (uint32_t k = 0; k < nn; ++k) {
     if (!(N.mass[k] > 0)) throw SceneError(spec.bodies[N.body[k]].pos, "bodies", "a mesh node belongs to no triangle");
     N.inv_mass[k] = 1.0 / N.mass[k];
@@ -502,6 +518,10 @@ World build_world(const SceneSpec& spec) {
   for (auto* v : {&S.triangles.sxx, &S.triangles.syy, &S.triangles.sxy, &S.triangles.strain_energy,
                   &S.triangles.damping_dissipated})
     v->assign(nt, 0.0);
+  S.triangles.alive.assign(nt, 1);
+  S.triangles.tearing.assign(nt, 0);
+  S.triangles.unstable.assign(nt, 0);
+  S.triangles.stretch3.assign(nt, 1.0);
   S.supports.external_work.assign(M.supports.size(), 0.0);
   S.supports.work_at_sample.assign(M.supports.size(), 0.0);
   S.slots.fx.assign(3 * nt + 4 * nj, 0.0);

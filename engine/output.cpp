@@ -98,6 +98,14 @@ ResultWriter::ResultWriter(const Model& model, const State&, const std::string& 
     columns_.push_back({"energy/dissipated_fracture", "J/m"});
     columns_.push_back({"counts/broken_joints", "1"});
   }
+  has_tearing_ = model.any_tearing;
+  has_mr_ = model.mr_end > model.mr_begin;
+  if (has_tearing_) {
+    columns_.push_back({"counts/dead_elements", "1"});
+    for (const char* c : {"time", "x", "y"}) file_.create_series(std::string("/events/tears/") + c, *c == 't' ? "s" : "m", 256);
+    for (const char* c : {"triangle", "body"}) file_.create_series(std::string("/events/tears/") + c, "1", 256, true);
+  }
+  if (has_mr_) columns_.push_back({"counts/unstable_elements", "1"});
   for (const auto& c : sensor_columns(model.sensors)) columns_.push_back(c);
   for (const auto& c : columns_) file_.create_series("/series/" + c.path, c.units, 256);
   pending_.resize(columns_.size());
@@ -113,6 +121,8 @@ void ResultWriter::sample(const Model&, const State& state, const StepInfo& step
   if (n_joints_)
     for (double v : {e.joint_stored, e.dissipated_fracture, static_cast<double>(state.events.broken)})
       pending_[c++].push_back(v);
+  if (has_tearing_) pending_[c++].push_back(static_cast<double>(state.events.dead));
+  if (has_mr_) pending_[c++].push_back(static_cast<double>(e.unstable_elements));
   for (double v : state.sensor_values) pending_[c++].push_back(v);
 }
 
@@ -180,6 +190,15 @@ void ResultWriter::flush(const State& state) {
     file_.append("/events/joint_breaks/joint", E.joint.data() + k, n);
     file_.append("/events/joint_breaks/body", E.body.data() + k, n);
     events_written_ = E.time.size();
+  }
+  if (has_tearing_ && E.tear_time.size() > tears_written_) {
+    const std::size_t k = tears_written_, n = E.tear_time.size() - k;
+    file_.append("/events/tears/time", E.tear_time.data() + k, n);
+    file_.append("/events/tears/x", E.tear_x.data() + k, n);
+    file_.append("/events/tears/y", E.tear_y.data() + k, n);
+    file_.append("/events/tears/triangle", E.tear_triangle.data() + k, n);
+    file_.append("/events/tears/body", E.tear_body.data() + k, n);
+    tears_written_ = E.tear_time.size();
   }
   file_.flush();
   write_xdmf();

@@ -243,17 +243,32 @@ void read_materials(const Reader& root, SceneSpec& s) {
     ms.name = name;
     ms.pos = m.here();
     ms.model = m.choice("model", {"elastic", "mooney_rivlin", "rigid"}, "elastic");
-    if (ms.model != "elastic")
-      m.fail("model", "model \"" + ms.model + "\" is part of the scene format but is not built yet in this version");
-    m.allow({"model", "density", "young", "poisson", "idealisation", "damping", "failure_stress", "fracture"});
+    if (ms.model == "rigid")
+      m.fail("model", "model \"rigid\" is part of the scene format but is not built yet in this version");
     ms.density = m.positive("density");
-    ms.young = m.positive("young");
-    ms.poisson = m.number("poisson");
-    if (!(ms.poisson > -1.0 && ms.poisson < 0.5))
-      m.fail("poisson", "Poisson ratio must lie in (-1, 0.5), got " + Reader::num(ms.poisson));
-    ms.idealisation = m.choice("idealisation", {"plane_stress", "plane_strain"}, "plane_stress");
+    if (ms.model == "elastic") {
+      m.allow({"model", "density", "young", "poisson", "idealisation", "damping", "failure_stress", "fracture"});
+      ms.young = m.positive("young");
+      ms.poisson = m.number("poisson");
+      if (!(ms.poisson > -1.0 && ms.poisson < 0.5))
+        m.fail("poisson", "Poisson ratio must lie in (-1, 0.5), got " + Reader::num(ms.poisson));
+      ms.idealisation = m.choice("idealisation", {"plane_stress", "plane_strain"}, "plane_stress");
+    } else {
+      // Decoupled Mooney-Rivlin (physics.md section 5); seed constants by default.
+      m.allow({"model", "density", "mu1", "mu2", "k1", "idealisation", "damping", "failure_stress"});
+      ms.mu1 = m.number("mu1", 5.212e6);
+      ms.mu2 = m.number("mu2", -3.264e6);
+      ms.k1 = m.has("k1") ? m.positive("k1") : 20e6;
+      const double mu = ms.mu1 + ms.mu2;
+      if (!(mu > 0)) m.fail(m.has("mu2") ? "mu2" : "mu1", "the small-strain shear modulus mu1 + mu2 must be positive, got " + Reader::num(mu));
+      // Small-strain equivalents, used for damping and the time-step estimate.
+      ms.young = 9 * ms.k1 * mu / (3 * ms.k1 + mu);
+      ms.poisson = (3 * ms.k1 - 2 * mu) / (2 * (3 * ms.k1 + mu));
+      ms.idealisation = m.choice("idealisation", {"plane_stress", "plane_strain"}, "plane_strain");
+    }
     ms.damping = m.number("damping", 0.0);
     if (ms.damping < 0) m.fail("damping", "must not be negative");
+    ms.failure_stress = m.has("failure_stress") ? m.positive("failure_stress") : 0.0;
     if (m.has("fracture")) {
       Reader f(m.subtable("fracture"), m.join("fracture"), s.file, m.here());
       f.allow({"model", "tensile_strength", "shear_strength", "fracture_energy", "fracture_energy_shear", "penalty",
@@ -279,8 +294,6 @@ void read_materials(const Reader& root, SceneSpec& s) {
       fs.softening_form = f.choice("softening_form", {"munjiza", "as_printed"}, "munjiza");
       fs.energy = f.choice("energy", {"exact", "y_geo"}, "exact");
     }
-    if (m.has("failure_stress"))
-      m.fail("failure_stress", "tearing is part of the scene format but is not built yet in this version");
     s.materials.push_back(ms);
   }
 }

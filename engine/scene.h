@@ -53,8 +53,9 @@ struct FractureSpec {
 
 struct MaterialSpec {
   std::string name;
-  std::string model;                 // "elastic" (built); "mooney_rivlin", "rigid" (later issues)
-  double density = 0, young = 0, poisson = 0;
+  std::string model;                 // "elastic", "mooney_rivlin" (built); "rigid" (later)
+  double density = 0, young = 0, poisson = 0;  // for mooney_rivlin: small-strain equivalents
+  double mu1 = 0, mu2 = 0, k1 = 0;               // mooney_rivlin constants, Pa
   std::string idealisation = "plane_stress";
   double damping = 0;                // beta
   double failure_stress = 0;         // 0 = none

@@ -10,6 +10,7 @@
 #include "systems/gather/gather.h"
 #include "systems/integrator/central_difference.h"
 #include "systems/internal_force/elastic.h"
+#include "systems/internal_force/mooney_rivlin.h"
 #include "systems/sensors/sensors.h"
 #include "systems/supports/supports.h"
 
@@ -35,6 +36,10 @@ const std::vector<System>& system_catalogue() {
        {"slots.triangles", "triangles.stress", "triangles.energy"},
        [](const Model& m) { return m.elastic_end > m.elastic_begin; },
        [](const Model& m, State& s, const StepInfo& i) { elastic_force(m, s, i, m.elastic_begin, m.elastic_end); }},
+      {"mooney_rivlin", Phase::force, {"nodes.x", "nodes.v", "triangles", "materials"},
+       {"slots.triangles", "triangles.stress", "triangles.energy", "triangles.stretch3", "triangles.tearing"},
+       [](const Model& m) { return m.mr_end > m.mr_begin; },
+       [](const Model& m, State& s, const StepInfo& i) { mooney_rivlin(m, s, i); }},
       {"discrete_crack", Phase::force, {"nodes.x", "nodes.v", "joints", "crack_laws"},
        {"slots.joints", "joints.damage", "joints.failing", "joints.work", "joints.stored"},
        [](const Model& m) { return m.crack_end > m.crack_begin; },
@@ -48,8 +53,9 @@ const std::vector<System>& system_catalogue() {
       {"supports", Phase::constrain, {"nodes.f", "supports"}, {"nodes.x (constrained)", "nodes.v (constrained)", "supports.work"},
        [](const Model& m) { return m.supports.size() > 0; },
        [](const Model& m, State& s, const StepInfo& i) { apply_supports(m, s, i); }},
-      {"fracture_update", Phase::update, {"joints.failing", "nodes.x"}, {"joints.broken", "events"},
-       [](const Model& m) { return m.crack_end > m.crack_begin; },
+      {"fracture_update", Phase::update, {"joints.failing", "triangles.tearing", "nodes.x"},
+       {"joints.broken", "triangles.alive", "events"},
+       [](const Model& m) { return m.crack_end > m.crack_begin || m.any_tearing; },
        [](const Model& m, State& s, const StepInfo& i) { fracture_update(m, s, i); }},
       {"energy", Phase::sample, {"sample.kinetic", "triangles.energy", "joints.work", "joints.stored", "supports.work"},
        {"energy"},

@@ -46,6 +46,7 @@ RunResult run_simulation(World& world, const RunOptions& options, spdlog::logger
   const SampleClock clock(model);
   std::unique_ptr<ResultWriter> writer;
   if (!options.output.empty()) writer = std::make_unique<ResultWriter>(model, state, options.output, options.meta);
+  if (log && model.mr_end > model.mr_begin) log->info("Mooney-Rivlin triangles: {}", model.mr_end - model.mr_begin);
   if (log) {
     log->info("{} nodes, {} triangles, dt = {:.6g} s (stable estimate {:.6g} s, limited by {}), {} steps, {} threads",
               model.nodes.size(), model.triangles.size(), model.dt, model.dt_stable, model.dt_limiter,
@@ -57,6 +58,7 @@ RunResult run_simulation(World& world, const RunOptions& options, spdlog::logger
   auto last_flush = std::chrono::steady_clock::now();
   tbb::task_arena arena(options.threads);
   uint64_t n = state.step;
+  bool reported_unstable = false;
   arena.execute([&] {
     for (; n <= clock.last_step; ++n) {
       StepInfo info;
@@ -77,6 +79,11 @@ RunResult run_simulation(World& world, const RunOptions& options, spdlog::logger
             writer->flush(state);
             last_flush = now;
           }
+        }
+        if (log && state.energy.unstable_elements > 0 && !reported_unstable) {
+          log->warn("t = {:.6g} s: {} Mooney-Rivlin elements have lost strong ellipticity (outside the stable range of "
+                    "the fit); counted in /series/counts/unstable_elements", info.t, state.energy.unstable_elements);
+          reported_unstable = true;
         }
         progress.update(info.t, n);
       }

@@ -47,6 +47,8 @@ struct Model {
   std::string scene_file;          // path as given
   std::string scene_text;          // scene text after overrides (stored in /meta)
   uint32_t elastic_begin = 0, elastic_end = 0;  // triangle range of the elastic model
+  uint32_t mr_begin = 0, mr_end = 0;            // triangle range of the Mooney-Rivlin model
+  bool any_tearing = false;                     // some material has a failure stress
   bool any_damping = false;
 };
 
@@ -54,6 +56,7 @@ struct Model {
 struct EnergyTotals {
   double kinetic = 0, strain = 0, dissipated_damping = 0, external_work = 0;
   double joint_stored = 0, dissipated_fracture = 0;
+  uint64_t unstable_elements = 0;
 };
 
 // Fracture events, appended serially in joint id order by the fracture update.
@@ -62,6 +65,9 @@ struct FractureEvents {
   std::vector<uint32_t> joint, body;    // which joint, of which body
   std::vector<double> first_break;      // per body: first break time, s (NaN = none yet)
   uint64_t broken = 0;                  // joints broken so far
+  std::vector<double> tear_time, tear_x, tear_y;  // tearing events: time (s), centroid (m)
+  std::vector<uint32_t> tear_triangle, tear_body;
+  uint64_t dead = 0;                    // torn elements so far
 };
 
 struct State {

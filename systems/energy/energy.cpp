@@ -19,13 +19,16 @@ double deterministic_sum(const std::vector<double>& v) {
       std::plus<double>());
 }
 
-void sum_energy(const Model&, State& state) {
+void sum_energy(const Model& model, State& state) {
   state.energy.kinetic = deterministic_sum(state.sample.kinetic);
   state.energy.strain = deterministic_sum(state.triangles.strain_energy);
   state.energy.dissipated_damping = deterministic_sum(state.triangles.damping_dissipated);
   state.energy.external_work = deterministic_sum(state.supports.work_at_sample);
   state.energy.joint_stored = deterministic_sum(state.joints.stored);
   state.energy.dissipated_fracture = deterministic_sum(state.joints.work) - state.energy.joint_stored;
+  uint64_t unstable = 0;
+  for (uint32_t t = model.mr_begin; t < model.mr_end; ++t) unstable += state.triangles.unstable[t];
+  state.energy.unstable_elements = unstable;
 }
 
 }  // namespace shatter

@@ -5,6 +5,21 @@
 namespace shatter {
 
 void fracture_update(const Model& model, State& state, const StepInfo& step) {
+  if (model.any_tearing) {
+    const auto& T = model.triangles;
+    auto& TS = state.triangles;
+    auto& E = state.events;
+    for (uint32_t t = 0; t < T.size(); ++t) {
+      if (!TS.tearing[t] || !TS.alive[t]) continue;
+      TS.alive[t] = 0;
+      E.tear_time.push_back(step.t);
+      E.tear_x.push_back((state.nodes.x[T.n0[t]] + state.nodes.x[T.n1[t]] + state.nodes.x[T.n2[t]]) / 3.0);
+      E.tear_y.push_back((state.nodes.y[T.n0[t]] + state.nodes.y[T.n1[t]] + state.nodes.y[T.n2[t]]) / 3.0);
+      E.tear_triangle.push_back(t);
+      E.tear_body.push_back(T.body[t]);
+      ++E.dead;
+    }
+  }
   const auto& J = model.joints;
   auto& JS = state.joints;
   auto& E = state.events;

@@ -1,8 +1,11 @@
 #pragma once
-// System `fracture_update`: retires the joints whose law reported failure this step.
+// System `fracture_update`: retires the joints whose law reported failure this step, and
+// the triangles whose tearing criterion was met (they carry no stress from the next step;
+// their mass stays on their nodes).
 //
-// Reads:  joints.failing, joints (Model), nodes.x/y. Writes: joints.broken, events.
-// Serial, in ascending joint id, after the integrator: the joint laws only set candidate
+// Reads:  joints.failing, triangles.tearing, nodes.x/y. Writes: joints.broken,
+//         triangles.alive, events.
+// Serial, in ascending id (triangles, then joints), after the integrator: the joint laws only set candidate
 // bits in parallel, so topology changes here happen in one fixed order (bitwise the same
 // for any thread count), and never while a kernel iterates.
 #include <cstdint>

@@ -3,6 +3,8 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <cmath>
+
 namespace shatter {
 
 void elastic_force(const Model& model, State& state, const StepInfo& step, uint32_t begin, uint32_t end) {
@@ -20,6 +22,12 @@ void elastic_force(const Model& model, State& state, const StepInfo& step, uint3
 
   tbb::parallel_for(tbb::blocked_range<uint32_t>(begin, end, kTriangleGrain), [&](const tbb::blocked_range<uint32_t>& r) {
     for (uint32_t t = r.begin(); t != r.end(); ++t) {
+      if (!TS.alive[t]) {  // torn: no stress, no force
+        for (int k = 0; k < 3; ++k) sfx[3 * t + k] = sfy[3 * t + k] = 0.0;
+        TS.sxx[t] = TS.syy[t] = TS.sxy[t] = 0.0;
+        if (sample) TS.strain_energy[t] = 0.0;
+        continue;
+      }
       const uint32_t a = T.n0[t], b = T.n1[t], c = T.n2[t];
       const uint32_t m = T.material[t];
       const double lambda = M.lambda[m], mu = M.mu[m];
@@ -76,6 +84,10 @@ void elastic_force(const Model& model, State& state, const StepInfo& step, uint3
       TS.sxx[t] = sxx;
       TS.syy[t] = syy;
       TS.sxy[t] = sxy;
+      if (M.failure_stress[m] > 0) {
+        const double c0 = 0.5 * (sxx + syy), r0 = 0.5 * (sxx - syy);
+        TS.tearing[t] = c0 + std::sqrt(r0 * r0 + sxy * sxy) >= M.failure_stress[m];
+      }
       if (sample) TS.strain_energy[t] = A0 * (0.5 * lambda * tr * tr + mu * (e00 * e00 + e11 * e11 + 2 * e01 * e01));
     }
   });

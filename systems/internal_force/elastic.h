@@ -3,7 +3,9 @@
 //
 // Reads:  nodes.x, nodes.y, nodes.vx, nodes.vy (State); triangles, materials (Model).
 // Writes: slots.fx/fy of its triangles (3 per triangle), triangles.sxx/syy/sxy,
-//         triangles.damping_dissipated, triangles.strain_energy (sample steps).
+//         triangles.damping_dissipated, triangles.strain_energy (sample steps),
+//         triangles.tearing (where the material has a failure stress). Torn triangles
+//         (alive = 0) carry nothing.
 // Parallel shape: parallel_for over the triangle range, each triangle writes only its own
 // slots and columns, so the result does not depend on the thread count.
 //

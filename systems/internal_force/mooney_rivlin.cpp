@@ -1,0 +1,181 @@
+#include "systems/internal_force/mooney_rivlin.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+
+#include "systems/sensors/sensors.h"
+
+namespace shatter {
+
+namespace mr {
+
+namespace {
+// Stress for a given thickness stretch l3.
+void stress_at(const Params& p, const double f[4], double l3, double s[3], double& s33, double& energy) {
+  const double J2 = f[0] * f[3] - f[1] * f[2];
+  const double J = J2 * l3;
+  const double a = std::pow(J, -2.0 / 3.0);
+  const double b00 = f[0] * f[0] + f[1] * f[1], b11 = f[2] * f[2] + f[3] * f[3], b01 = f[0] * f[2] + f[1] * f[3];
+  const double b33 = l3 * l3;
+  const double i1 = a * (b00 + b11 + b33);
+  const double trb2 = a * a * (b00 * b00 + b11 * b11 + 2 * b01 * b01 + b33 * b33);
+  const double c = p.mu1 + p.mu2 * i1;
+  // T = c Bb - mu2 Bb^2 (components 00, 11, 01, 33), then its deviator.
+  const double t00 = c * a * b00 - p.mu2 * a * a * (b00 * b00 + b01 * b01);
+  const double t11 = c * a * b11 - p.mu2 * a * a * (b11 * b11 + b01 * b01);
+  const double t01 = c * a * b01 - p.mu2 * a * a * b01 * (b00 + b11);
+  const double t33 = c * a * b33 - p.mu2 * a * a * b33 * b33;
+  const double tr3 = (t00 + t11 + t33) / 3.0;
+  const double pv = p.k1 * (J - 1.0);
+  s[0] = (t00 - tr3) / J + pv;
+  s[1] = (t11 - tr3) / J + pv;
+  s[2] = t01 / J;
+  s33 = (t33 - tr3) / J + pv;
+  const double i2 = 0.5 * (i1 * i1 - trb2);
+  energy = 0.5 * p.mu1 * (i1 - 3.0) + 0.5 * p.mu2 * (i2 - 3.0) + 0.5 * p.k1 * (J - 1.0) * (J - 1.0);
+}
+}  // namespace
+
+void stress(const Params& p, const double f[4], double& stretch3, double s[3], double& s33, double& energy) {
+  if (!p.plane_stress) {
+    stretch3 = 1.0;
+    stress_at(p, f, 1.0, s, s33, energy);
+    return;
+  }
+  // Newton on sigma33(l3) = 0 with a central-difference slope; converges in a few
+  // iterations from the last step's value. Tolerance 1e-12 of the moduli.
+  double l3 = stretch3 > 0 ? stretch3 : 1.0;
+  const double tol = 1e-12 * (std::abs(p.mu1) + std::abs(p.mu2) + p.k1);
+  for (int it = 0; it < 30; ++it) {
+    stress_at(p, f, l3, s, s33, energy);
+    if (std::abs(s33) < tol) break;
+    const double h = 1e-7 * l3;
+    double sp[3], sm[3], s33p, s33m, ep, em;
+    stress_at(p, f, l3 + h, sp, s33p, ep);
+    stress_at(p, f, l3 - h, sm, s33m, em);
+    const double slope = (s33p - s33m) / (2 * h);
+    double next = l3 - s33 / slope;
+    if (!(next > 0.05 * l3)) next = 0.5 * l3;  // keep the thickness positive
+    if (!(next < 20 * l3)) next = 2 * l3;
+    l3 = next;
+  }
+  stretch3 = l3;
+  stress_at(p, f, l3, s, s33, energy);
+}
+
+bool strongly_elliptic(const Params& p, const double f[4], double stretch3) {
+  // First Piola-Kirchhoff in-plane P = l3 J2 sigma F^-T (per reference area and thickness).
+  auto piola = [&](const double g[4], double P[4]) {
+    double l3 = stretch3, s[3], s33, e;
+    stress(p, g, l3, s, s33, e);
+    const double J2 = g[0] * g[3] - g[1] * g[2];
+    const double i00 = g[3] / J2, i01 = -g[1] / J2, i10 = -g[2] / J2, i11 = g[0] / J2;  // F^-1
+    const double k = l3 * J2;
+    // P = k sigma F^-T: P_ij = k sigma_ik (F^-1)_jk
+    P[0] = k * (s[0] * i00 + s[2] * i01);
+    P[1] = k * (s[0] * i10 + s[2] * i11);
+    P[2] = k * (s[2] * i00 + s[1] * i01);
+    P[3] = k * (s[2] * i10 + s[1] * i11);
+  };
+  double A[4][4];  // A[ij][kl] = dP_ij / dF_kl, index ij = 2 i + j
+  const double h = 1e-6;
+  for (int kl = 0; kl < 4; ++kl) {
+    double gp[4] = {f[0], f[1], f[2], f[3]}, gm[4] = {f[0], f[1], f[2], f[3]};
+    gp[kl] += h;
+    gm[kl] -= h;
+    double Pp[4], Pm[4];
+    piola(gp, Pp);
+    piola(gm, Pm);
+    for (int ij = 0; ij < 4; ++ij) A[ij][kl] = (Pp[ij] - Pm[ij]) / (2 * h);
+  }
+  for (int a = 0; a < 36; ++a) {
+    const double th = M_PI * a / 36.0, n[2] = {std::cos(th), std::sin(th)};
+    double Q[2][2];
+    for (int i = 0; i < 2; ++i)
+      for (int k = 0; k < 2; ++k) {
+        double q = 0;
+        for (int j = 0; j < 2; ++j)
+          for (int l = 0; l < 2; ++l) q += A[2 * i + j][2 * k + l] * n[j] * n[l];
+        Q[i][k] = q;
+      }
+    const double sym = 0.5 * (Q[0][1] + Q[1][0]);
+    if (!(Q[0][0] > 0 && Q[0][0] * Q[1][1] - sym * sym > 0)) return false;
+  }
+  return true;
+}
+
+}  // namespace mr
+
+void mooney_rivlin(const Model& model, State& state, const StepInfo& step) {
+  const auto& T = model.triangles;
+  const auto& M = model.materials;
+  const double* x = state.nodes.x.data();
+  const double* y = state.nodes.y.data();
+  const double* vx = state.nodes.vx.data();
+  const double* vy = state.nodes.vy.data();
+  double* sfx = state.slots.fx.data();
+  double* sfy = state.slots.fy.data();
+  auto& TS = state.triangles;
+  const double dt = step.dt;
+  const bool sample = step.sample;
+
+  tbb::parallel_for(tbb::blocked_range<uint32_t>(model.mr_begin, model.mr_end, kTriangleGrain / 4),
+                    [&](const tbb::blocked_range<uint32_t>& r) {
+    for (uint32_t t = r.begin(); t != r.end(); ++t) {
+      if (!TS.alive[t]) {
+        for (int k = 0; k < 3; ++k) sfx[3 * t + k] = sfy[3 * t + k] = 0.0;
+        TS.sxx[t] = TS.syy[t] = TS.sxy[t] = 0.0;
+        if (sample) TS.strain_energy[t] = 0.0;
+        continue;
+      }
+      const uint32_t a = T.n0[t], b = T.n1[t], c = T.n2[t];
+      const uint32_t m = T.material[t];
+      const mr::Params p{M.mu1[m], M.mu2[m], M.k1[m], M.idealisation[m] == Idealisation::plane_stress};
+      const double d00 = x[b] - x[a], d01 = x[c] - x[a];
+      const double d10 = y[b] - y[a], d11 = y[c] - y[a];
+      const double i00 = T.dm00[t], i01 = T.dm01[t], i10 = T.dm10[t], i11 = T.dm11[t];
+      const double f[4] = {d00 * i00 + d01 * i10, d00 * i01 + d01 * i11, d10 * i00 + d11 * i10, d10 * i01 + d11 * i11};
+      double s[3], s33, w;
+      double l3 = TS.stretch3[t];
+      mr::stress(p, f, l3, s, s33, w);
+      TS.stretch3[t] = l3;
+      const double detd = d00 * d11 - d01 * d10;
+      const double j00 = d11 / detd, j01 = -d01 / detd, j10 = -d10 / detd, j11 = d00 / detd;  // Ds^-1
+      const double A = 0.5 * detd * l3;  // current area times thickness stretch
+      double sxx = s[0], syy = s[1], sxy = s[2];
+      const double ks = T.h[t] * M.viscous_per_h[m];
+      if (ks > 0) {
+        const double w00 = vx[b] - vx[a], w01 = vx[c] - vx[a];
+        const double w10 = vy[b] - vy[a], w11 = vy[c] - vy[a];
+        const double D00 = w00 * j00 + w01 * j10, D11 = w10 * j01 + w11 * j11;
+        const double D01 = 0.5 * ((w00 * j01 + w01 * j11) + (w10 * j00 + w11 * j10));
+        sxx += ks * D00;
+        syy += ks * D11;
+        sxy += ks * D01;
+        TS.damping_dissipated[t] += dt * A * ks * (D00 * D00 + D11 * D11 + 2 * D01 * D01);
+      }
+      // Forces -A sigma Ds^-T on nodes b, c; node a takes the balance.
+      const double h00 = -A * (sxx * j00 + sxy * j01), h01 = -A * (sxx * j10 + sxy * j11);
+      const double h10 = -A * (sxy * j00 + syy * j01), h11 = -A * (sxy * j10 + syy * j11);
+      sfx[3 * t + 1] = h00;
+      sfy[3 * t + 1] = h10;
+      sfx[3 * t + 2] = h01;
+      sfy[3 * t + 2] = h11;
+      sfx[3 * t] = -(h00 + h01);
+      sfy[3 * t] = -(h10 + h11);
+      TS.sxx[t] = sxx;
+      TS.syy[t] = syy;
+      TS.sxy[t] = sxy;
+      const double fs = M.failure_stress[m];
+      if (fs > 0) TS.tearing[t] = std::max(max_principal(s[0], s[1], s[2]), s33) >= fs;
+      if (sample) {
+        TS.strain_energy[t] = T.area0[t] * w;
+        TS.unstable[t] = !mr::strongly_elliptic(p, f, l3);
+      }
+    }
+  });
+}
+
+}  // namespace shatter

@@ -1,0 +1,47 @@
+#pragma once
+// System `mooney_rivlin`: internal force of the PVB interlayer's triangles.
+//
+// Reads:  nodes.x/y/vx/vy, triangles, materials (mu1, mu2, k1, damping, failure stress).
+// Writes: slots of its triangles, triangles.sxx/syy/sxy, stretch3, tearing, unstable
+//         (sample steps), strain_energy (sample steps), damping_dissipated.
+// Parallel shape: parallel_for over the Mooney-Rivlin range; each triangle writes only its
+// own slots and columns.
+//
+// Law (physics.md section 5, the standard decoupled form, not the seed's mixed Eq 7):
+//   W = mu1/2 (I1b - 3) + mu2/2 (I2b - 3) + K1/2 (J - 1)^2,  Bb = J^{-2/3} B,
+//   sigma = dev[(mu1 + mu2 I1b) Bb - mu2 Bb^2] / J + K1 (J - 1) I   (3 x 3).
+// Plane strain: F33 = 1. Plane stress: F33 solves sigma33 = 0 by Newton per element, warm
+// started from the last step, and the in-plane forces scale with it (current thickness).
+// Tearing: when the largest principal Cauchy stress (in-plane or sigma33) reaches the
+// failure stress the triangle is flagged; the fracture update retires it (it then carries
+// no stress; its mass stays on its nodes).
+// Stability: on sample steps each triangle checks strong ellipticity of the in-plane
+// acoustic tensor Q_ik(n) = A_ijkl n_j n_l (A = dP/dF by central differences) over 36
+// directions; with mu2 < 0 the seed's fit loses it beyond moderate stretch.
+#include <cstdint>
+
+#include "engine/step.h"
+#include "engine/world.h"
+
+namespace shatter {
+
+void mooney_rivlin(const Model& model, State& state, const StepInfo& step);
+
+namespace mr {
+
+struct Params {
+  double mu1, mu2, k1;
+  bool plane_stress;
+};
+
+// In-plane Cauchy stress (s[0] = xx, s[1] = yy, s[2] = xy), sigma33 and the energy per
+// reference volume of the in-plane deformation gradient f = (f00, f01, f10, f11).
+// For plane stress, `stretch3` is the warm start in and the solved thickness stretch out.
+void stress(const Params& p, const double f[4], double& stretch3, double s[3], double& s33, double& energy);
+
+// True where the tangent stiffness keeps strong ellipticity at f (stretch3 as for stress()).
+bool strongly_elliptic(const Params& p, const double f[4], double stretch3);
+
+}  // namespace mr
+
+}  // namespace shatter
