@@ -88,6 +88,7 @@ if(SHATTER_BUILD_TESTS)
     tests/output_test.cpp
     tests/discrete_crack_test.cpp
     tests/fracture_test.cpp
+    tests/mooney_rivlin_test.cpp
   )
   target_link_libraries(shatter_tests PRIVATE shatter_core GTest::gtest_main)
   target_compile_definitions(shatter_tests PRIVATE SHATTER_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

@@ -12,7 +12,7 @@ struct Supports {
   std::vector<uint32_t> node;                // constrained node, ascending (n_constrained)
   std::vector<uint32_t> row_begin;           // rows of node i: [row_begin[i], row_begin[i+1]) (n_constrained + 1)
   std::vector<uint8_t> fix_x, fix_y;         // 1 = component held at zero velocity (n_rows)
-  std::vector<uint8_t> drive;                // 1 = both components driven at vx, vy (n_rows)
+  std::vector<uint8_t> drive_x, drive_y;     // 1 = component driven at vx / vy (n_rows)
   std::vector<double> vx, vy;                // prescribed velocity, m/s (n_rows)
   std::vector<double> until;                 // end of the prescription, s (n_rows)
   std::size_t size() const { return node.size(); }

@@ -373,7 +373,8 @@ World build_world(const SceneSpec& spec) {
         const auto& sp = spec.supports[r];
         R.fix_x.push_back(sp.fix_x);
         R.fix_y.push_back(sp.fix_y);
-        R.drive.push_back(sp.driven);
+        R.drive_x.push_back(sp.driven && sp.drive_x);
+        R.drive_y.push_back(sp.driven && sp.drive_y);
         R.vx.push_back(sp.velocity[0]);
         R.vy.push_back(sp.velocity[1]);
         R.until.push_back(sp.until);

@@ -392,7 +392,7 @@ void read_supports(const Reader& root, SceneSpec& s) {
   auto items = tables_of(root, "supports");
   for (std::size_t i = 0; i < items.size(); ++i) {
     Reader r(*items[i], indexed("supports", i), s.file, root.here());
-    r.allow({"body", "min", "max", "fix", "velocity", "until"});
+    r.allow({"body", "min", "max", "fix", "velocity", "directions", "until"});
     SupportSpec sp;
     sp.pos = r.here();
     sp.body = body_by_name(r, "body", s);
@@ -412,6 +412,19 @@ void read_supports(const Reader& root, SceneSpec& s) {
     if (r.has("velocity")) {
       sp.driven = true;
       sp.velocity = r.vec2("velocity");
+      if (const toml::node* n = r.get("directions")) {
+        const toml::array* a = n->as_array();
+        if (!a || a->empty()) r.fail("directions", "expected a non-empty array of \"x\" and \"y\"");
+        sp.drive_x = sp.drive_y = false;
+        for (std::size_t c = 0; c < a->size(); ++c) {
+          auto v = (*a)[c].value<std::string>();
+          if (v && *v == "x") sp.drive_x = true;
+          else if (v && *v == "y") sp.drive_y = true;
+          else throw SceneError(r.where((*a)[c]), r.join("directions") + "[" + std::to_string(c) + "]", "expected \"x\" or \"y\"");
+        }
+      }
+    } else if (r.has("directions")) {
+      r.fail("directions", "directions applies to a prescribed velocity only");
     }
     if (sp.driven == (sp.fix_x || sp.fix_y))
       r.fail(sp.driven ? "velocity" : "fix", "a support needs exactly one of fix or velocity");

@@ -78,6 +78,7 @@ struct SupportSpec {
   Vec2 min{}, max{};
   bool fix_x = false, fix_y = false;
   bool driven = false;
+  bool drive_x = true, drive_y = true;   // the components the velocity prescribes (`directions`)
   Vec2 velocity{0.0, 0.0};
   double until = std::numeric_limits<double>::infinity();
   SourcePos pos;

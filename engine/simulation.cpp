@@ -8,6 +8,7 @@
 
 #include "engine/progress.h"
 #include "engine/schedule.h"
+#include "engine/timestep.h"
 
 namespace shatter {
 
@@ -59,7 +60,13 @@ RunResult run_simulation(World& world, const RunOptions& options, spdlog::logger
   tbb::task_arena arena(options.threads);
   uint64_t n = state.step;
   bool reported_unstable = false;
+  // On a runtime failure the result is closed first, so that every sample up to the failure
+  // is on disk for the diagnosis.
+  auto close_on_failure = [&] {
+    if (writer) writer->close(state, state.step, progress.elapsed());
+  };
   arena.execute([&] {
+   try {
     for (; n <= clock.last_step; ++n) {
       StepInfo info;
       info.n = n;
@@ -70,7 +77,6 @@ RunResult run_simulation(World& world, const RunOptions& options, spdlog::logger
       schedule.step(model, state, info);
       state.step = n + 1;
       if (info.sample) {
-        check_finite(model, state);
         if (writer) {
           writer->sample(model, state, info);
           if (clock.frame(n)) writer->frame(model, state, info.t);
@@ -80,6 +86,10 @@ RunResult run_simulation(World& world, const RunOptions& options, spdlog::logger
             last_flush = now;
           }
         }
+        // Checked after the sample is recorded, so that the failing state is in the result.
+        check_finite(model, state);
+        if (const std::string why = check_current_step(model, state); !why.empty())
+          throw RuntimeFailure("t = " + std::to_string(info.t) + " s: " + why + " (system check_current_step)");
         if (log && state.energy.unstable_elements > 0 && !reported_unstable) {
           log->warn("t = {:.6g} s: {} Mooney-Rivlin elements have lost strong ellipticity (outside the stable range of "
                     "the fit); counted in /series/counts/unstable_elements", info.t, state.energy.unstable_elements);
@@ -88,6 +98,10 @@ RunResult run_simulation(World& world, const RunOptions& options, spdlog::logger
         progress.update(info.t, n);
       }
     }
+   } catch (const RuntimeFailure&) {
+    close_on_failure();
+    throw;
+   }
   });
   state.time = static_cast<double>(state.step) * model.dt;
   RunResult result;

@@ -1,6 +1,7 @@
 #include "engine/timestep.h"
 
 #include <Eigen/Dense>
+#include <spdlog/fmt/fmt.h>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -42,14 +43,67 @@ DtEstimate triangle_dt(const double X[3], const double Y[3], double density, dou
   return e;
 }
 
+namespace {
+std::vector<double> joint_row_sums(const Model& model) {
+  std::vector<double> rows(model.nodes.size(), 0.0);
+  for (std::size_t j = 0; j < model.joints.size(); ++j) {
+    const double p = model.crack.penalty[model.joints.material[j]];
+    for (uint32_t n : {model.joints.i0[j], model.joints.i1[j], model.joints.j0[j], model.joints.j1[j]}) rows[n] += p;
+  }
+  return rows;
+}
+}  // namespace
+
+std::string check_current_step(const Model& model, const State& state) {
+  const auto& T = model.triangles;
+  const auto& M = model.materials;
+  const double dt = model.dt;
+  std::vector<double> rows;
+  for (uint32_t t = 0; t < T.size(); ++t) {
+    if (!state.triangles.alive[t]) continue;
+    const uint32_t n[3] = {T.n0[t], T.n1[t], T.n2[t]};
+    double X[3], Y[3];
+    for (int i = 0; i < 3; ++i) {
+      X[i] = state.nodes.x[n[i]];
+      Y[i] = state.nodes.y[n[i]];
+    }
+    const double a2 = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
+    if (!(a2 > 0)) return "triangle " + std::to_string(t) + " of body \"" + model.bodies.name[T.body[t]] + "\" is inverted";
+    // Trace bound: tr(M^-1 K) = 3 A (lambda + 3 mu) sum |grad N|^2 / (rho A0), same for C.
+    double g2 = 0;
+    for (int i = 0; i < 3; ++i) {
+      const double ex = X[(i + 2) % 3] - X[(i + 1) % 3], ey = Y[(i + 2) % 3] - Y[(i + 1) % 3];
+      g2 += (ex * ex + ey * ey) / (a2 * a2);
+    }
+    const uint32_t m = T.material[t];
+    const double rhoA0 = M.density[m] * T.area0[t];
+    const double ks = viscous_coefficient(T.h[t], M.damping[m], M.young[m], M.density[m]);
+    double extra = 0;
+    if (model.joints.size()) {
+      if (rows.empty()) rows = joint_row_sums(model);
+      for (int i = 0; i < 3; ++i) extra = std::max(extra, rows[n[i]] * model.nodes.inv_mass[n[i]]);
+    }
+    const double w2 = 1.5 * a2 * (M.lambda[m] + 3 * M.mu[m]) * g2 / rhoA0 + extra;
+    const double c = 1.5 * a2 * 1.5 * ks * g2 / rhoA0;
+    const double w = std::sqrt(w2), xi = c / (2 * w);
+    if (2.0 / w * (std::sqrt(1 + xi * xi) - xi) >= dt) continue;
+    // Not cleared by the bound: the element eigenvalue bound of the current shape, with the
+    // element's mass (rho A0 / 3 per node, i.e. density rho A0 / A at the current area).
+    const DtEstimate e = triangle_dt(X, Y, rhoA0 / (0.5 * a2), M.lambda[m], M.mu[m], ks, extra);
+    if (e.dt < dt)
+      return fmt::format(
+          "the time step {:.6g} s exceeds the stable step {:.6g} s of triangle {} of body \"{}\" in its current "
+          "shape (area ratio {:.3g}); large deformation shortened its stable step. Rerun with a smaller time.safety "
+          "(for instance --set time.safety={:.3g})",
+          dt, e.dt, t, model.bodies.name[T.body[t]], 0.5 * a2 / T.area0[t], 0.5 * model.safety * e.dt / dt);
+  }
+  return {};
+}
+
 DtEstimate estimate_stable_dt(const Model& model) {
   const auto& T = model.triangles;
   const auto& M = model.materials;
-  std::vector<double> joint_rows(model.nodes.size(), 0.0);
-  for (std::size_t j = 0; j < model.joints.size(); ++j) {
-    const double p = model.crack.penalty[model.joints.material[j]];
-    for (uint32_t n : {model.joints.i0[j], model.joints.i1[j], model.joints.j0[j], model.joints.j1[j]}) joint_rows[n] += p;
-  }
+  const std::vector<double> joint_rows = joint_row_sums(model);
   DtEstimate best;
   best.dt = std::numeric_limits<double>::infinity();
   for (uint32_t t = 0; t < T.size(); ++t) {

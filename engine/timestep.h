@@ -33,6 +33,14 @@ DtEstimate triangle_dt(const double X[3], const double Y[3], double density, dou
 
 DtEstimate estimate_stable_dt(const Model& model);
 
+// During the run the elements deform, and a stretched, thinned element has a shorter
+// stable step than at the start (its smallest height shrinks). On sample steps the engine
+// checks every alive triangle in its current shape: a cheap upper bound on omega^2 (the
+// trace of M^-1 K, at least the largest eigenvalue) clears most of them; those it does not
+// clear get the element eigenvalue bound of the current shape. Returns an empty string when
+// dt is still stable, else a diagnosis naming the triangle.
+std::string check_current_step(const Model& model, const State& state);
+
 // Viscous coefficient k_s = 2 h beta sqrt(E rho) of a triangle, Pa s.
 double viscous_coefficient(double h, double beta, double young, double density);
 

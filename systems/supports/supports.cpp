@@ -16,9 +16,9 @@ void apply_supports(const Model& model, State& state, const StepInfo& step) {
     for (uint32_t r = R.row_begin[i]; r < R.row_begin[i + 1]; ++r) {
       if (R.fix_x[r]) wx = 0;
       if (R.fix_y[r]) wy = 0;
-      if (R.drive[r] && step.t < R.until[r]) {
-        wx = R.vx[r];
-        wy = R.vy[r];
+      if (step.t < R.until[r]) {
+        if (R.drive_x[r]) wx = R.vx[r];
+        if (R.drive_y[r]) wy = R.vy[r];
       }
     }
     const double m = N.mass[k];

@@ -1,0 +1,341 @@
+// Mooney-Rivlin PVB: uniaxial tension against a closed form, small-strain moduli,
+// objectivity, stability range, a dynamic stretch to 4, and tearing.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include <spdlog/fmt/fmt.h>
+
+#include "engine/hdf5_file.h"
+#include "engine/schedule.h"
+#include "engine/simulation.h"
+#include "engine/timestep.h"
+#include "engine/step.h"
+#include "systems/fracture_update/fracture_update.h"
+#include "systems/gather/gather.h"
+#include "systems/internal_force/mooney_rivlin.h"
+#include "tests/builders.h"
+
+using namespace shatter;
+using namespace shatter::testing;
+
+namespace {
+
+constexpr double kMu1 = 5.212e6, kMu2 = -3.264e6, kK = 20e6;
+
+// The decoupled law written with Eigen 3 x 3 tensors (physics.md section 5).
+Eigen::Matrix3d cauchy(const Eigen::Matrix3d& F) {
+  const double J = F.determinant();
+  const Eigen::Matrix3d Bb = std::pow(J, -2.0 / 3.0) * F * F.transpose();
+  const double I1 = Bb.trace();
+  const Eigen::Matrix3d T = (kMu1 + kMu2 * I1) * Bb - kMu2 * Bb * Bb;
+  const Eigen::Matrix3d dev = T - T.trace() / 3.0 * Eigen::Matrix3d::Identity();
+  return dev / J + kK * (J - 1.0) * Eigen::Matrix3d::Identity();
+}
+
+// Uniaxial tension along x at stretch l: the lateral stretch q solves sigma_yy = 0 (plane
+// strain: F = diag(l, q, 1); plane stress: diag(l, q, q), sigma_zz = sigma_yy = 0 by
+// symmetry), by bisection on [0.9, 1.6] times the incompressible value (1/l or 1/sqrt(l)).
+// With mu2 < 0, sigma_yy(q) also has a spurious root at strong lateral compression
+// (q ~ 0.3): the bracket excludes it. Returns false when the bracket holds no root.
+bool lateral_root(double l, bool plane_stress, double& q) {
+  auto syy = [&](double qq) {
+    Eigen::Matrix3d f = Eigen::Matrix3d::Zero();
+    f(0, 0) = l;
+    f(1, 1) = qq;
+    f(2, 2) = plane_stress ? qq : 1.0;
+    return cauchy(f)(1, 1);
+  };
+  const double q0 = plane_stress ? 1.0 / std::sqrt(l) : 1.0 / l;
+  double lo = 0.9 * q0, hi = 1.6 * q0;
+  if (!(syy(lo) < 0 && syy(hi) > 0)) return false;
+  for (int it = 0; it < 200; ++it) {
+    q = 0.5 * (lo + hi);
+    (syy(q) > 0 ? hi : lo) = q;
+  }
+  return true;
+}
+
+// The nominal stress P = J sigma_xx / l of that state.
+double uniaxial(double l, bool plane_stress, double& q) {
+  if (!lateral_root(l, plane_stress, q)) return NAN;
+  Eigen::Matrix3d f = Eigen::Matrix3d::Zero();
+  f(0, 0) = l;
+  f(1, 1) = q;
+  f(2, 2) = plane_stress ? q : 1.0;
+  return f.determinant() * cauchy(f)(0, 0) / l;
+}
+
+std::string pvb(const char* idealisation, double damping = 0.0, double failure = 0.0, double mu1 = kMu1,
+                double mu2 = kMu2) {
+  std::string s = fmt::format(
+      "[materials.pvb]\nmodel = \"mooney_rivlin\"\ndensity = 1100.0\nmu1 = {}\nmu2 = {}\nk1 = {}\n"
+      "idealisation = \"{}\"\ndamping = {}\n",
+      mu1, mu2, kK, idealisation, damping);
+  if (failure > 0) s += fmt::format("failure_stress = {}\n", failure);
+  return s;
+}
+
+std::string strip(const char* idealisation, double L, double H, double mesh, double end, const std::string& extra = "",
+                  double damping = 0.0, double failure = 0.0, double mu1 = kMu1, double mu2 = kMu2) {
+  return fmt::format("[time]\nend = {}\n", end) + pvb(idealisation, damping, failure, mu1, mu2) +
+         fmt::format(
+             "[[bodies]]\nname = \"strip\"\nmaterial = \"pvb\"\nmesh_size = {}\n"
+             "shape = {{ type = \"rectangle\", min = [0.0, 0.0], max = [{}, {}] }}\n",
+             mesh, L, H) +
+         extra;
+}
+
+void deform(World& w, const Eigen::Matrix2d& F) {
+  for (std::size_t k = 0; k < w.model.nodes.size(); ++k) {
+    const Eigen::Vector2d x = F * Eigen::Vector2d(w.model.nodes.x0[k], w.model.nodes.y0[k]);
+    w.state.nodes.x[k] = x(0);
+    w.state.nodes.y[k] = x(1);
+  }
+}
+
+void forces(World& w) {
+  StepInfo info;
+  info.dt = w.model.dt;
+  info.sample = true;
+  mooney_rivlin(w.model, w.state, info);
+  gather_forces(w.model, w.state);
+}
+
+class Uniaxial : public ::testing::TestWithParam<const char*> {};
+
+}  // namespace
+
+// Homogeneous uniaxial tension at stretch 1.1, 1.5, 2 and 3 (plane stress) or 2.5 (plane
+// strain, see below): per element, and as the reaction on the right edge of a meshed strip
+// over its reference height, the nominal stress equals the closed form within 0.5 %.
+TEST_P(Uniaxial, NominalStressEqualsClosedForm) {
+  const bool ps = std::string(GetParam()) == "plane_stress";
+  World w = world_from(strip(GetParam(), 0.02, 0.005, 0.001, 1e-6));
+  for (double l : {1.1, 1.5, 2.0, ps ? 3.0 : 2.5}) {
+    double q;
+    const double P = uniaxial(l, ps, q);
+    Eigen::Matrix2d F;
+    F << l, 0, 0, q;
+    deform(w, F);
+    std::fill(w.state.triangles.stretch3.begin(), w.state.triangles.stretch3.end(), 1.0);
+    forces(w);
+    for (std::size_t t = 0; t < w.model.triangles.size(); ++t) {
+      const double J = l * q * w.state.triangles.stretch3[t];
+      EXPECT_NEAR(J * w.state.triangles.sxx[t] / l / P, 1.0, 5e-3) << GetParam() << " stretch " << l;
+      EXPECT_LT(std::abs(w.state.triangles.syy[t]), 1e-6 * std::abs(P)) << "lateral stress must vanish";
+    }
+    double reaction = 0;
+    for (std::size_t k = 0; k < w.model.nodes.size(); ++k)
+      if (w.model.nodes.x0[k] > 0.02 - 1e-9) reaction -= w.state.nodes.fx[k];
+    EXPECT_NEAR(reaction / 0.005 / P, 1.0, 5e-3) << GetParam() << " strip at stretch " << l;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Idealisations, Uniaxial, ::testing::Values("plane_strain", "plane_stress"));
+
+// With the seed's constants a homogeneous uniaxial plane-strain state exists only up to a
+// stretch of about 2.62: there the physical lateral root of sigma_yy = 0 merges with the
+// spurious one and both vanish. (This is the "about 2.65" of physics.md section 5; it is the
+// existence limit of the uniaxial state, not where strong ellipticity is lost, see below.)
+// Plane stress has its root at every stretch up to 4.
+TEST(MooneyRivlin, UniaxialPlaneStrainStateEndsNear2p6) {
+  double q;
+  EXPECT_TRUE(lateral_root(2.55, false, q));
+  EXPECT_FALSE(lateral_root(2.7, false, q));
+  EXPECT_FALSE(lateral_root(3.0, false, q));
+  for (double l : {2.0, 3.0, 4.0}) EXPECT_TRUE(lateral_root(l, true, q)) << l;
+}
+
+// Small strain: simple shear gives mu1 + mu2, plane-strain equibiaxial strain gives
+// sigma = (2 K + 2 mu / 3) eps, so K is recovered; both within 0.5 %.
+TEST(MooneyRivlin, SmallStrainModuli) {
+  World w = world_from(strip("plane_strain", 0.01, 0.01, 0.005, 1e-6));
+  const double g = 1e-6;
+  Eigen::Matrix2d F;
+  F << 1, g, 0, 1;
+  deform(w, F);
+  forces(w);
+  EXPECT_NEAR(w.state.triangles.sxy[0] / g / (kMu1 + kMu2), 1.0, 5e-3);
+  const double e = 1e-6;
+  F << 1 + e, 0, 0, 1 + e;
+  deform(w, F);
+  forces(w);
+  const double K = w.state.triangles.sxx[0] / (2 * e) - (kMu1 + kMu2) / 3.0;
+  EXPECT_NEAR(K / kK, 1.0, 5e-3);
+}
+
+// Objectivity: a rigid rotation gives no stress, and a rotated deformation gives the
+// rotated stress (relative 1e-9).
+TEST(MooneyRivlin, Objectivity) {
+  for (const char* id : {"plane_strain", "plane_stress"}) {
+    World w = world_from(strip(id, 0.01, 0.01, 0.005, 1e-6));
+    Eigen::Matrix2d U;
+    U << 1.6, 0.3, 0.3, 0.8;
+    deform(w, U);
+    forces(w);
+    Eigen::Matrix2d s;
+    s << w.state.triangles.sxx[0], w.state.triangles.sxy[0], w.state.triangles.sxy[0], w.state.triangles.syy[0];
+    const double th = 1.1;
+    Eigen::Matrix2d R;
+    R << std::cos(th), -std::sin(th), std::sin(th), std::cos(th);
+    deform(w, R * U);
+    forces(w);
+    Eigen::Matrix2d s2;
+    s2 << w.state.triangles.sxx[0], w.state.triangles.sxy[0], w.state.triangles.sxy[0], w.state.triangles.syy[0];
+    EXPECT_LT((s2 - R * s * R.transpose()).norm() / s.norm(), 1e-9) << id;
+    deform(w, R);
+    forces(w);
+    EXPECT_LT(std::abs(w.state.triangles.sxx[0]) + std::abs(w.state.triangles.sxy[0]), 1e-9 * (kMu1 + kMu2)) << id;
+  }
+}
+
+// Stability range (physics.md section 5): with mu2 < 0 the fit loses strong ellipticity in
+// plane stress at about 28 % uniaxial stretch; in plane strain it holds along the uniaxial
+// states for as long as they exist (to about 2.6, tested above).
+TEST(MooneyRivlin, StrongEllipticityRange) {
+  auto elliptic = [](bool ps, double l) {
+    double q;
+    uniaxial(l, ps, q);
+    const double f[4] = {l, 0, 0, q};
+    return mr::strongly_elliptic({kMu1, kMu2, kK, ps}, f, ps ? q : 1.0);
+  };
+  EXPECT_TRUE(elliptic(true, 1.15));
+  EXPECT_FALSE(elliptic(true, 1.41));
+  for (double l : {1.5, 2.0, 2.4, 2.55}) EXPECT_TRUE(elliptic(false, l)) << l;
+  // Locate the plane-stress limit by bisection: within 0.03 of a stretch of 1.28.
+  double lo = 1.0, hi = 2.0;
+  for (int i = 0; i < 40; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (elliptic(true, mid) ? lo : hi) = mid;
+  }
+  EXPECT_NEAR(lo, 1.28, 0.03);
+
+}
+
+namespace {
+// A damped plane-strain strip (20 mm x 4 mm), clamped on the left and pulled on the right at
+// 4 m/s until its length is four times the original. safety 0.1: the strip's elements thin
+// to about a quarter of their height, and their stable step with them.
+std::string stretch_to_four(double mu1, double mu2, double mesh = 0.001) {
+  const double L = 0.02, v = 4.0, end = 3 * L / v;
+  std::string s = strip("plane_strain", L, 0.004, mesh, end,
+                        fmt::format("[[supports]]\nbody = \"strip\"\nmin = [0.0, 0.0]\nmax = [0.0, 0.004]\nfix = [\"x\", \"y\"]\n"
+                                    "[[supports]]\nbody = \"strip\"\nmin = [{0}, 0.0]\nmax = [{0}, 0.004]\nvelocity = [{1}, 0.0]\n",
+                                    L, v),
+                        0.2, 0.0, mu1, mu2);
+  s.replace(s.find("end = "), 0, "safety = 0.1\n");
+  return s;
+}
+}  // namespace
+
+// A PVB strip stretched dynamically to 4 in plane strain, with a Mooney-Rivlin fit that is
+// stable there (mu2 = 0, the seed's small-strain shear modulus 1.948 MPa): every value stays
+// finite, no element inverts, and the energy balance closes within 2 % of the external work.
+TEST(MooneyRivlin, DynamicStretchToFourStaysFinite) {
+  World w = world_from(stretch_to_four(1.948e6, 0.0));
+  const double end = w.model.end_time;
+  const uint64_t steps = static_cast<uint64_t>(end / w.model.dt) + 1;
+  double worst_err = 0, min_j = 1e9, work = 0;
+  bool finite = true;
+  uint64_t unstable = 0;
+  advance(w, steps, 2, 50, [&](const World& wd, double) {
+    const auto& e = wd.state.energy;
+    finite = finite && std::isfinite(e.kinetic) && std::isfinite(e.strain) && std::isfinite(e.dissipated_damping);
+    const double err = wd.state.kinetic0 + e.external_work - (e.kinetic + e.strain + e.dissipated_damping);
+    worst_err = std::max(worst_err, std::abs(err));
+    work = e.external_work;
+    unstable = std::max(unstable, e.unstable_elements);
+    const auto& T = wd.model.triangles;
+    const auto& X = wd.state.sample;
+    for (std::size_t t = 0; t < T.size(); ++t) {
+      const double a2 = (X.x[T.n1[t]] - X.x[T.n0[t]]) * (X.y[T.n2[t]] - X.y[T.n0[t]]) -
+                        (X.x[T.n2[t]] - X.x[T.n0[t]]) * (X.y[T.n1[t]] - X.y[T.n0[t]]);
+      min_j = std::min(min_j, a2 / (2 * T.area0[t]));
+    }
+  });
+  double xmax = 0;
+  for (double x : w.state.nodes.x) xmax = std::max(xmax, x);
+  EXPECT_TRUE(finite);
+  EXPECT_NEAR(xmax / 0.02, 4.0, 0.05);
+  EXPECT_GT(min_j, 0.0) << "an element inverted";
+  EXPECT_GT(work, 0);
+  EXPECT_LT(worst_err / work, 0.02);
+  EXPECT_EQ(unstable, 0u);
+  EXPECT_TRUE(check_current_step(w.model, w.state).empty());
+  std::printf("stretch 4 (mu2 = 0): balance error %.3g of W, smallest J %.3g\n", worst_err / work, min_j);
+}
+
+// The seed's fit (mu2 < 0) cannot be stretched to 4 in plane strain: its uniaxial state ends
+// near 2.6. The engine must not give a silent wrong
+// result: it counts the unstable elements and stops with a diagnosis naming the entity.
+TEST(MooneyRivlin, SeedFitBeyondItsRangeIsDiagnosed) {
+  World w = world_from(stretch_to_four(kMu1, kMu2, 0.002));
+  RunOptions o;
+  o.threads = 2;
+  o.output = (std::filesystem::temp_directory_path() / "shatter_mr_seed.h5").string();
+  try {
+    run_simulation(w, o, nullptr);
+    // If it did finish, the instability must be on record.
+    H5File f = H5File::open_read(o.output);
+    const auto u = f.read_doubles("/series/counts/unstable_elements");
+    EXPECT_GT(*std::max_element(u.begin(), u.end()), 0.0);
+  } catch (const RuntimeFailure& e) {
+    const std::string what = e.what();
+    EXPECT_TRUE(what.find("node") != std::string::npos || what.find("triangle") != std::string::npos) << what;
+    H5File f = H5File::open_read(o.output);
+    const auto u = f.read_doubles("/series/counts/unstable_elements");
+    ASSERT_FALSE(u.empty());
+    EXPECT_GT(*std::max_element(u.begin(), u.end()), 0.0) << "the loss of stability was not counted before the stop";
+    std::printf("seed fit stopped with: %s\n", what.c_str());
+  }
+}
+
+// Tearing: the first step whose stress reaches the failure stress flags the element, the
+// fracture update retires it in that same step, and it carries no stress afterwards.
+TEST(MooneyRivlin, TearingWithinOneStepAndNoStressAfter) {
+  const double fs = 4e6;
+  const std::string extra =
+      "[[supports]]\nbody = \"strip\"\nmin = [0.0, 0.0]\nmax = [0.0, 0.004]\nfix = [\"x\", \"y\"]\n"
+      "[[supports]]\nbody = \"strip\"\nmin = [0.02, 0.0]\nmax = [0.02, 0.004]\nvelocity = [4.0, 0.0]\n";
+  World w = world_from(strip("plane_strain", 0.02, 0.004, 0.001, 1.0, extra, 0.0, fs));
+  const Schedule schedule(w.model);
+  int torn_step = -1;
+  uint32_t torn = 0;
+  for (int n = 0; n < 200000 && torn_step < 0; ++n) {
+    StepInfo info;
+    info.n = n;
+    info.dt = w.model.dt;
+    info.t = n * info.dt;
+    schedule.step(w.model, w.state, info);
+    w.state.step = n + 1;
+    for (uint32_t t = 0; t < w.model.triangles.size(); ++t) {
+      const auto& S = w.state.triangles;
+      const double c = 0.5 * (S.sxx[t] + S.syy[t]), r = 0.5 * (S.sxx[t] - S.syy[t]);
+      const bool over = c + std::sqrt(r * r + S.sxy[t] * S.sxy[t]) >= fs;  // in-plane check
+      if (S.alive[t] == 0) {
+        torn_step = n;
+        torn = t;
+        break;
+      }
+      // No element may exceed the in-plane threshold by more than one step's growth and survive.
+      if (over) {
+        EXPECT_TRUE(S.tearing[t]) << "element " << t << " over the threshold without being flagged";
+      }
+    }
+  }
+  ASSERT_GE(torn_step, 0) << "nothing tore";
+  EXPECT_EQ(w.state.events.dead, w.state.events.tear_time.size());
+  for (int k = 0; k < 20; ++k) {
+    StepInfo info;
+    info.n = torn_step + 1 + k;
+    info.dt = w.model.dt;
+    info.t = info.n * info.dt;
+    schedule.step(w.model, w.state, info);
+    EXPECT_EQ(w.state.triangles.sxx[torn], 0.0);
+    for (int s = 0; s < 3; ++s) EXPECT_EQ(w.state.slots.fx[3 * torn + s], 0.0);
+  }
+}
