@@ -100,7 +100,10 @@ endif()
 if(SHATTER_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_executable(shatter_bench bench/elastic_bench.cpp bench/systems_bench.cpp bench/step_bench.cpp
-                 bench/discrete_crack_bench.cpp
+                 bench/discrete_crack_bench.cpp bench/mooney_rivlin_bench.cpp
                  tests/builders.cpp)
   target_link_libraries(shatter_bench PRIVATE shatter_core benchmark::benchmark_main)
 endif()
+
+add_executable(pvb-uniaxial apps/pvb-uniaxial/main.cpp)
+target_link_libraries(pvb-uniaxial PRIVATE shatter_core CLI11::CLI11)

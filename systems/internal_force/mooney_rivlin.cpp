@@ -11,7 +11,6 @@ namespace shatter {
 
 namespace mr {
 
-namespace {
 // Stress for a given thickness stretch l3.
 void stress_at(const Params& p, const double f[4], double l3, double s[3], double& s33, double& energy) {
   const double J2 = f[0] * f[3] - f[1] * f[2];
@@ -36,7 +35,6 @@ void stress_at(const Params& p, const double f[4], double l3, double s[3], doubl
   const double i2 = 0.5 * (i1 * i1 - trb2);
   energy = 0.5 * p.mu1 * (i1 - 3.0) + 0.5 * p.mu2 * (i2 - 3.0) + 0.5 * p.k1 * (J - 1.0) * (J - 1.0);
 }
-}  // namespace
 
 void stress(const Params& p, const double f[4], double& stretch3, double s[3], double& s33, double& energy) {
   if (!p.plane_stress) {
@@ -60,6 +58,33 @@ void stress(const Params& p, const double f[4], double& stretch3, double s[3], d
     if (!(next > 0.05 * l3)) next = 0.5 * l3;  // keep the thickness positive
     if (!(next < 20 * l3)) next = 2 * l3;
     l3 = next;
+  }
+  // Accept only the physical root: sigma33 rising through zero. With mu2 < 0 there is a
+  // second root at a strongly compressed thickness; if Newton did not converge or landed
+  // there, bisect on a bracket around the incompressible thickness 1/sqrt(J2).
+  const double h = 1e-7 * l3;
+  double sp[3], sm[3], s33p, s33m, ep, em;
+  stress_at(p, f, l3 + h, sp, s33p, ep);
+  stress_at(p, f, l3 - h, sm, s33m, em);
+  if (!(std::abs(s33) < tol && s33p > s33m)) {
+    const double J2 = f[0] * f[3] - f[1] * f[2];
+    const double q0 = 1.0 / std::sqrt(std::max(J2, 1e-12));
+    double lo = 0.9 * q0, hi = 1.6 * q0, t[3], t33, e;
+    for (int k = 0; k < 20; ++k) {
+      stress_at(p, f, hi, t, t33, e);
+      if (t33 > 0) break;
+      hi *= 1.5;
+    }
+    for (int k = 0; k < 20; ++k) {
+      stress_at(p, f, lo, t, t33, e);
+      if (t33 < 0) break;
+      lo *= 0.97;
+    }
+    for (int k = 0; k < 100; ++k) {
+      l3 = 0.5 * (lo + hi);
+      stress_at(p, f, l3, t, t33, e);
+      (t33 > 0 ? hi : lo) = l3;
+    }
   }
   stretch3 = l3;
   stress_at(p, f, l3, s, s33, energy);

@@ -39,6 +39,9 @@ struct Params {
 // For plane stress, `stretch3` is the warm start in and the solved thickness stretch out.
 void stress(const Params& p, const double f[4], double& stretch3, double s[3], double& s33, double& energy);
 
+// The same at a given thickness stretch l3 (no solve): sigma33 need not vanish.
+void stress_at(const Params& p, const double f[4], double l3, double s[3], double& s33, double& energy);
+
 // True where the tangent stiffness keeps strong ellipticity at f (stretch3 as for stress()).
 bool strongly_elliptic(const Params& p, const double f[4], double stretch3);
 
