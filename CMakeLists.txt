@@ -54,6 +54,8 @@ add_library(shatter_core STATIC
   engine/progress.cpp
   systems/joint_law/discrete_crack.cpp
   systems/fracture_update/fracture_update.cpp
+  systems/contact_broadphase/nbs.cpp
+  systems/contact_force/potential.cpp
   systems/internal_force/elastic.cpp
   systems/internal_force/mooney_rivlin.cpp
   systems/gather/gather.cpp

@@ -502,6 +502,89 @@ World build_world(const SceneSpec& spec) {
     }
   }
 
+  // Contact laws per body pair; the triangles that take part; each triangle's joints.
+  {
+    auto& C = M.contact;
+    const ContactSpec& cs = spec.contact;
+    const std::size_t nb = M.bodies.size();
+    C.law_of.assign(nb * nb, -1);
+    auto add = [&](uint32_t a, uint32_t b, const ContactPairSpec* ps) {
+      if (C.law_of[a * nb + b] >= 0) return;
+      const double Ea = M.materials.young[M.bodies.material[a]], Eb = M.materials.young[M.bodies.material[b]];
+      double pn = ps && ps->normal_penalty > 0 ? ps->normal_penalty : cs.normal_penalty > 0 ? cs.normal_penalty : std::max(Ea, Eb);
+      double kt = ps && ps->tangential_penalty > 0 ? ps->tangential_penalty : cs.tangential_penalty > 0 ? cs.tangential_penalty : 10 * pn;
+      double mu = ps && ps->friction >= 0 ? ps->friction : cs.friction;
+      C.law_of[a * nb + b] = C.law_of[b * nb + a] = static_cast<int32_t>(C.body_a.size());
+      C.body_a.push_back(a);
+      C.body_b.push_back(b);
+      C.normal_penalty.push_back(pn);
+      C.tangential_penalty.push_back(kt);
+      C.friction.push_back(mu);
+    };
+    if (cs.present) {
+      if (cs.all) {
+        for (uint32_t a = 0; a < nb; ++a)
+          for (uint32_t b = a; b < nb; ++b)
+            if (a != b || M.crack.has_fracture[M.bodies.material[a]]) add(a, b, nullptr);
+      } else {
+        for (const auto& ps : cs.pairs) add(ps.a, ps.b, &ps);
+      }
+    }
+    C.any = !C.body_a.empty();
+    std::vector<uint8_t> body_in(nb, 0);
+    for (std::size_t k = 0; k < C.body_a.size(); ++k) body_in[C.body_a[k]] = body_in[C.body_b[k]] = 1;
+    C.capable.assign(nt, 0);
+    double hmin = std::numeric_limits<double>::infinity();
+    for (uint32_t t = 0; t < nt; ++t) {
+      if (!body_in[T.body[t]]) continue;
+      C.capable[t] = 1;
+      hmin = std::min(hmin, T.h[t]);
+    }
+    C.buffer = cs.buffer > 0 ? cs.buffer : (std::isfinite(hmin) ? 0.5 * hmin : 0.0);
+    C.tri_joints.assign(3 * nt, UINT32_MAX);
+    for (uint32_t j = 0; j < nj; ++j)
+      for (uint32_t t : {J.tri_a[j], J.tri_b[j]})
+        for (int k = 0; k < 3; ++k)
+          if (C.tri_joints[3 * t + k] == UINT32_MAX) {
+            C.tri_joints[3 * t + k] = j;
+            break;
+          }
+    for (const auto& pr : spec.probes) {
+      C.probe_name.push_back(pr.name);
+      C.probe_a.push_back(pr.a);
+      C.probe_b.push_back(pr.b);
+    }
+    // A body set moving towards another with no contact between them would pass through it.
+    for (uint32_t a = 0; a < nb; ++a) {
+      const Vec2 v = spec.bodies[a].velocity;
+      if (v[0] == 0 && v[1] == 0) continue;
+      for (uint32_t b = 0; b < nb; ++b) {
+        if (b == a || C.law_of[a * nb + b] >= 0) continue;
+        // Swept boxes: the interval of t >= 0 in which box a + v t overlaps box b.
+        double t0 = 0, t1 = std::numeric_limits<double>::infinity();
+        const double lo_a[2] = {boxes[a].x0, boxes[a].y0}, hi_a[2] = {boxes[a].x1, boxes[a].y1};
+        const double lo_b[2] = {boxes[b].x0, boxes[b].y0}, hi_b[2] = {boxes[b].x1, boxes[b].y1};
+        for (int d = 0; d < 2 && t0 <= t1; ++d) {
+          if (v[d] == 0) {
+            if (hi_a[d] <= lo_b[d] || hi_b[d] <= lo_a[d]) t1 = -1;
+            continue;
+          }
+          double e0 = (lo_b[d] - hi_a[d]) / v[d], e1 = (hi_b[d] - lo_a[d]) / v[d];
+          if (e0 > e1) std::swap(e0, e1);
+          t0 = std::max(t0, e0);
+          t1 = std::min(t1, e1);
+        }
+        if (t0 < t1)
+          throw SceneError(spec.velocity_pos[a], "bodies[" + std::to_string(a) + "].velocity",
+                           "body \"" + spec.bodies[a].name + "\" moves towards body \"" + spec.bodies[b].name +
+                               "\" but no contact pair joins them, so it would pass through; add [contact] with "
+                               "pairs = \"all\" or a pair [\"" + spec.bodies[a].name + "\", \"" + spec.bodies[b].name + "\"]");
+      }
+    }
+  }
+  M.gravity_x = spec.gravity[0];
+  M.gravity_y = spec.gravity[1];
+
   // Initial state.
   S.nodes.x = N.x0;
   S.nodes.y = N.y0;
@@ -532,6 +615,12 @@ World build_world(const SceneSpec& spec) {
   S.joints.broken.assign(nj, 0);
   S.joints.failing.assign(nj, 0);
   S.events.first_break.assign(M.bodies.size(), std::numeric_limits<double>::quiet_NaN());
+  S.events.tri_broken.assign(nt, 0);
+  S.contact.offsets.assign(nn + 1, 0);
+  S.contact.ref_x = N.x0;
+  S.contact.ref_y = N.y0;
+  S.contact.probe_fx.assign(M.contact.probe_name.size(), 0.0);
+  S.contact.probe_fy.assign(M.contact.probe_name.size(), 0.0);
   double ke = 0;
   for (uint32_t k = 0; k < nn; ++k) ke += 0.5 * N.mass[k] * (S.nodes.vx[k] * S.nodes.vx[k] + S.nodes.vy[k] * S.nodes.vy[k]);
   S.kinetic0 = ke;

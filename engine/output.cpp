@@ -106,6 +106,19 @@ ResultWriter::ResultWriter(const Model& model, const State&, const std::string& 
     for (const char* c : {"triangle", "body"}) file_.create_series(std::string("/events/tears/") + c, "1", 256, true);
   }
   if (has_mr_) columns_.push_back({"counts/unstable_elements", "1"});
+  has_contact_ = model.contact.any;
+  has_gravity_ = model.gravity_x != 0 || model.gravity_y != 0;
+  if (has_contact_) {
+    columns_.push_back({"energy/contact", "J/m"});
+    columns_.push_back({"energy/dissipated_friction", "J/m"});
+    columns_.push_back({"counts/contact_pairs", "1"});
+    columns_.push_back({"counts/touching_pairs", "1"});
+    for (const auto& p : model.contact.probe_name) {
+      columns_.push_back({"probes/" + p + "/force_x", "N/m"});
+      columns_.push_back({"probes/" + p + "/force_y", "N/m"});
+    }
+  }
+  if (has_gravity_) columns_.push_back({"energy/gravity_work", "J/m"});
   for (const auto& c : sensor_columns(model.sensors)) columns_.push_back(c);
   for (const auto& c : columns_) file_.create_series("/series/" + c.path, c.units, 256);
   pending_.resize(columns_.size());
@@ -114,8 +127,9 @@ ResultWriter::ResultWriter(const Model& model, const State&, const std::string& 
 
 void ResultWriter::sample(const Model&, const State& state, const StepInfo& step) {
   const EnergyTotals& e = state.energy;
-  const double balance = (state.kinetic0 + e.external_work) -
-                         (e.kinetic + e.strain + e.dissipated_damping + e.joint_stored + e.dissipated_fracture);
+  const double balance = (state.kinetic0 + e.external_work + e.gravity_work) -
+                         (e.kinetic + e.strain + e.dissipated_damping + e.joint_stored + e.dissipated_fracture +
+                          e.contact + e.dissipated_friction);
   std::size_t c = 0;
   for (double v : {step.t, e.kinetic, e.strain, e.dissipated_damping, e.external_work, balance}) pending_[c++].push_back(v);
   if (n_joints_)
@@ -123,6 +137,18 @@ void ResultWriter::sample(const Model&, const State& state, const StepInfo& step
       pending_[c++].push_back(v);
   if (has_tearing_) pending_[c++].push_back(static_cast<double>(state.events.dead));
   if (has_mr_) pending_[c++].push_back(static_cast<double>(e.unstable_elements));
+  if (has_contact_) {
+    std::size_t touching = 0;
+    for (uint8_t t : state.contact.touching) touching += t;
+    for (double v : {e.contact, e.dissipated_friction, static_cast<double>(state.contact.a.size()),
+                     static_cast<double>(touching)})
+      pending_[c++].push_back(v);
+    for (std::size_t p = 0; p < state.contact.probe_fx.size(); ++p) {
+      pending_[c++].push_back(state.contact.probe_fx[p]);
+      pending_[c++].push_back(state.contact.probe_fy[p]);
+    }
+  }
+  if (has_gravity_) pending_[c++].push_back(e.gravity_work);
   for (double v : state.sensor_values) pending_[c++].push_back(v);
 }
 

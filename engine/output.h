@@ -40,7 +40,7 @@ class ResultWriter {
   std::vector<std::string> fields_;
   std::size_t n_nodes_ = 0, n_tri_ = 0, n_joints_ = 0;
   std::size_t events_written_ = 0, tears_written_ = 0;
-  bool has_tearing_ = false, has_mr_ = false;
+  bool has_tearing_ = false, has_mr_ = false, has_contact_ = false, has_gravity_ = false;
 };
 
 }  // namespace shatter

@@ -319,6 +319,7 @@ void read_bodies(const Reader& root, SceneSpec& s, const std::string& scene_dir)
     if (!found) b.fail("material", "no material named \"" + mat + "\" in [materials]");
     bs.mesh_size = b.positive("mesh_size");
     if (b.has("velocity")) bs.velocity = b.vec2("velocity");
+    s.velocity_pos.push_back(b.has("velocity") ? b.where(*b.get("velocity")) : b.here());
 
     Reader sh(b.subtable("shape"), b.join("shape"), s.file, b.here());
     ShapeSpec& shape = bs.shape;
@@ -468,6 +469,54 @@ void read_sensors(const Reader& root, SceneSpec& s) {
   }
 }
 
+void read_contact(const Reader& root, SceneSpec& s) {
+  if (!root.has("contact")) return;
+  Reader c(root.subtable("contact"), "contact", s.file, root.here());
+  c.allow({"normal_penalty", "tangential_penalty", "friction", "buffer", "pairs"});
+  ContactSpec& cs = s.contact;
+  cs.present = true;
+  cs.pos = c.here();
+  if (c.has("normal_penalty")) cs.normal_penalty = c.positive("normal_penalty");
+  if (c.has("tangential_penalty")) cs.tangential_penalty = c.positive("tangential_penalty");
+  cs.friction = c.number("friction", 0.0);
+  if (cs.friction < 0) c.fail("friction", "must not be negative");
+  if (c.has("buffer")) cs.buffer = c.positive("buffer");
+  const toml::node* p = c.get("pairs");
+  if (!p || (p->is_string() && p->value<std::string>().value() == "all")) return;
+  const toml::array* a = p->as_array();
+  if (!a) c.fail("pairs", "expected \"all\" or an array of body pairs [[\"A\", \"B\"], ...]");
+  cs.all = false;
+  auto body = [&](const toml::node& n, const std::string& key) -> uint32_t {
+    const auto name = n.value<std::string>();
+    for (std::size_t b = 0; b < s.bodies.size(); ++b)
+      if (name && s.bodies[b].name == *name) return static_cast<uint32_t>(b);
+    throw SceneError(c.where(n), key, "no body named \"" + name.value_or("?") + "\"");
+  };
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    const std::string key = "contact.pairs[" + std::to_string(i) + "]";
+    const toml::node& el = (*a)[i];
+    ContactPairSpec ps;
+    const toml::array* names = el.as_array();
+    if (const toml::table* t = el.as_table()) {
+      Reader e(*t, key, s.file, c.where(el));
+      e.allow({"between", "normal_penalty", "tangential_penalty", "friction"});
+      if (!e.has("between")) e.fail("between", "missing required key (two body names)");
+      names = e.get("between")->as_array();
+      if (e.has("normal_penalty")) ps.normal_penalty = e.positive("normal_penalty");
+      if (e.has("tangential_penalty")) ps.tangential_penalty = e.positive("tangential_penalty");
+      if (e.has("friction")) {
+        ps.friction = e.number("friction");
+        if (ps.friction < 0) e.fail("friction", "must not be negative");
+      }
+    }
+    if (!names || names->size() != 2) throw SceneError(c.where(el), key, "expected two body names [\"A\", \"B\"]");
+    ps.a = body((*names)[0], key);
+    ps.b = body((*names)[1], key);
+    if (ps.a > ps.b) std::swap(ps.a, ps.b);
+    cs.pairs.push_back(ps);
+  }
+}
+
 }  // namespace
 
 SceneSpec load_scene_text(const std::string& text, const std::string& file,
@@ -492,8 +541,8 @@ SceneSpec load_scene_text(const std::string& text, const std::string& file,
   }
 
   Reader r(root, "", file, SourcePos{file, 1, 1});
-  r.allow({"time", "output", "materials", "bodies", "interfaces", "contact", "supports", "sensors", "probes"});
-  for (const char* later : {"interfaces", "contact", "probes"})
+  r.allow({"time", "output", "materials", "bodies", "interfaces", "contact", "supports", "sensors", "probes", "gravity"});
+  for (const char* later : {"interfaces"})
     if (r.has(later))
       r.fail(later, "this table is part of the scene format but is not built yet in this version");
   const std::string scene_dir = std::filesystem::path(file).parent_path().string();
@@ -503,6 +552,41 @@ SceneSpec load_scene_text(const std::string& text, const std::string& file,
   read_bodies(r, s, scene_dir.empty() ? "." : scene_dir);
   read_supports(r, s);
   read_sensors(r, s);
+  read_contact(r, s);
+  {
+    auto items = tables_of(r, "probes");
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      Reader q(*items[i], indexed("probes", i), s.file, r.here());
+      q.allow({"name", "kind", "between"});
+      ProbeSpec ps;
+      ps.pos = q.here();
+      ps.name = q.string("name");
+      if (!names.insert(ps.name).second) q.fail("name", "duplicate probe name \"" + ps.name + "\"");
+      q.choice("kind", {"contact_force"}, "contact_force");
+      const toml::node* n = q.get("between");
+      const toml::array* a = n ? n->as_array() : nullptr;
+      if (!a || a->size() != 2) q.fail("between", "expected two body names [\"A\", \"B\"]");
+      for (int k = 0; k < 2; ++k) {
+        const auto name = (*a)[k].value<std::string>();
+        bool found = false;
+        for (std::size_t b = 0; b < s.bodies.size(); ++b)
+          if (name && s.bodies[b].name == *name) {
+            (k == 0 ? ps.a : ps.b) = static_cast<uint32_t>(b);
+            found = true;
+          }
+        if (!found) throw SceneError(q.where((*a)[k]), q.join("between") + "[" + std::to_string(k) + "]",
+                                     "no body named \"" + name.value_or("?") + "\"");
+      }
+      if (!s.contact.present) q.fail("between", "a contact_force probe needs a [contact] table");
+      s.probes.push_back(ps);
+    }
+  }
+  if (r.has("gravity")) {
+    Reader g(r.subtable("gravity"), "gravity", s.file, r.here());
+    g.allow({"acceleration"});
+    s.gravity = g.vec2("acceleration");
+  }
   return s;
 }
 

@@ -91,6 +91,27 @@ struct SensorSpec {
   SourcePos pos;
 };
 
+struct ProbeSpec {
+  std::string name;
+  uint32_t a = 0, b = 0;            // force on body a from body b
+  SourcePos pos;
+};
+
+struct ContactPairSpec {
+  uint32_t a = 0, b = 0;            // body ids, a <= b
+  double normal_penalty = 0;        // Pa, 0 = default (the larger Young's modulus of the two)
+  double tangential_penalty = 0;    // Pa (k_t = this / h), 0 = default (10 x normal penalty)
+  double friction = -1;             // -1 = default
+};
+
+struct ContactSpec {
+  bool present = false;
+  double normal_penalty = 0, tangential_penalty = 0, friction = 0, buffer = 0;  // defaults (0 = derived)
+  bool all = true;
+  std::vector<ContactPairSpec> pairs;
+  SourcePos pos;
+};
+
 struct SceneSpec {
   std::string file;                  // path as given
   std::string text;                  // scene text after overrides
@@ -106,6 +127,10 @@ struct SceneSpec {
   std::vector<BodySpec> bodies;
   std::vector<SupportSpec> supports;
   std::vector<SensorSpec> sensors;
+  ContactSpec contact;
+  std::vector<ProbeSpec> probes;
+  Vec2 gravity{0.0, 0.0};
+  std::vector<SourcePos> velocity_pos;  // per body: where its velocity was given
 };
 
 // Frame fields this build can write (the `output.fields` vocabulary).

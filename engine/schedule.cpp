@@ -4,6 +4,8 @@
 
 #include <sstream>
 
+#include "systems/contact_broadphase/nbs.h"
+#include "systems/contact_force/potential.h"
 #include "systems/energy/energy.h"
 #include "systems/fracture_update/fracture_update.h"
 #include "systems/joint_law/discrete_crack.h"
@@ -19,6 +21,7 @@ namespace shatter {
 namespace {
 const char* phase_name(Phase p) {
   switch (p) {
+    case Phase::broadphase: return "broadphase";
     case Phase::force: return "force";
     case Phase::gather: return "gather";
     case Phase::integrate: return "integrate";
@@ -32,6 +35,10 @@ const char* phase_name(Phase p) {
 
 const std::vector<System>& system_catalogue() {
   static const std::vector<System> catalogue{
+      {"nbs", Phase::broadphase, {"nodes.x", "triangles", "contact_laws", "joints.broken"},
+       {"contact.pairs", "contact.incidence"},
+       [](const Model& m) { return m.contact.any; },
+       [](const Model& m, State& s, const StepInfo& i) { nbs_broadphase(m, s, i); }},
       {"elastic", Phase::force, {"nodes.x", "nodes.v", "triangles", "materials"},
        {"slots.triangles", "triangles.stress", "triangles.energy"},
        [](const Model& m) { return m.elastic_end > m.elastic_begin; },
@@ -44,6 +51,10 @@ const std::vector<System>& system_catalogue() {
        {"slots.joints", "joints.damage", "joints.failing", "joints.work", "joints.stored"},
        [](const Model& m) { return m.crack_end > m.crack_begin; },
        [](const Model& m, State& s, const StepInfo& i) { discrete_crack(m, s, i); }},
+      {"potential_contact", Phase::force, {"nodes.x", "nodes.v", "contact.pairs", "contact_laws"},
+       {"contact.slots", "contact.slip", "contact.work"},
+       [](const Model& m) { return m.contact.any; },
+       [](const Model& m, State& s, const StepInfo& i) { potential_contact(m, s, i); }},
       {"gather", Phase::gather, {"slots", "incidence"}, {"nodes.f"},
        [](const Model& m) { return m.nodes.size() > 0; },
        [](const Model& m, State& s, const StepInfo&) { gather_forces(m, s); }},
@@ -58,7 +69,7 @@ const std::vector<System>& system_catalogue() {
        [](const Model& m) { return m.crack_end > m.crack_begin || m.any_tearing; },
        [](const Model& m, State& s, const StepInfo& i) { fracture_update(m, s, i); }},
       {"energy", Phase::sample, {"sample.kinetic", "triangles.energy", "joints.work", "joints.stored", "supports.work"},
-       {"energy"},
+       {"energy", "probes"},
        [](const Model& m) { return m.nodes.size() > 0; },
        [](const Model& m, State& s, const StepInfo&) { sum_energy(m, s); }},
       {"sensors", Phase::sample, {"triangles.stress", "sample"}, {"sensor_values"},
@@ -77,6 +88,8 @@ Schedule::Schedule(const Model& model) {
 }
 
 void Schedule::step(const Model& model, State& state, const StepInfo& info) const {
+  for (const System* s : active_)
+    if (s->phase == Phase::broadphase) s->run(model, state, info);
   // Force phase: concurrent, each system writes only its own slots.
   if (force_.size() == 1) {
     force_[0]->run(model, state, info);
@@ -86,7 +99,7 @@ void Schedule::step(const Model& model, State& state, const StepInfo& info) cons
     g.wait();
   }
   for (const System* s : active_) {
-    if (s->phase == Phase::force) continue;
+    if (s->phase == Phase::force || s->phase == Phase::broadphase) continue;
     if (s->phase == Phase::sample && !info.sample) continue;
     s->run(model, state, info);
   }

@@ -5,6 +5,7 @@
 // slots), the other phases run in order. `shatter check` prints the schedule.
 //
 // Phases of one step (what each waits for):
+//   broadphase refreshes the contact pairs when travel requires it (reads x^n)
 //   force      internal forces, joint laws, contact: read x^n, v^{n-1/2}; write own slots
 //   gather     waits for every force system; sums slots into nodes
 //   integrate  waits for the gather; free nodes to v^{n+1/2}, x^{n+1}
@@ -19,7 +20,7 @@
 
 namespace shatter {
 
-enum class Phase { force, gather, integrate, constrain, update, sample };
+enum class Phase { broadphase, force, gather, integrate, constrain, update, sample };
 
 struct System {
   const char* name;

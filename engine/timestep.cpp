@@ -44,8 +44,28 @@ DtEstimate triangle_dt(const double X[3], const double Y[3], double density, dou
 }
 
 namespace {
+// Row sums of the stiffness that joints and contact add per node. A contact penalty p_n
+// acting on a node that penetrates a target edge by d gives about 3 p_n d (the potential's
+// slope 3/h over an edge of length h), twice for the two roles: 6 p_n per contact-capable
+// node, with the largest penalty of the node's body.
 std::vector<double> joint_row_sums(const Model& model) {
   std::vector<double> rows(model.nodes.size(), 0.0);
+  const auto& C = model.contact;
+  if (C.any) {
+    std::vector<double> body_pn(model.bodies.size(), 0.0);
+    for (std::size_t k = 0; k < C.body_a.size(); ++k)
+      for (uint32_t b : {C.body_a[k], C.body_b[k]}) body_pn[b] = std::max(body_pn[b], C.normal_penalty[k]);
+    const auto& T = model.triangles;
+    std::vector<uint8_t> done(model.nodes.size(), 0);
+    for (uint32_t t = 0; t < T.size(); ++t) {
+      if (!C.capable[t]) continue;
+      for (uint32_t n : {T.n0[t], T.n1[t], T.n2[t]})
+        if (!done[n]) {
+          rows[n] += 6.0 * body_pn[T.body[t]];
+          done[n] = 1;
+        }
+    }
+  }
   for (std::size_t j = 0; j < model.joints.size(); ++j) {
     const double p = model.crack.penalty[model.joints.material[j]];
     for (uint32_t n : {model.joints.i0[j], model.joints.i1[j], model.joints.j0[j], model.joints.j1[j]}) rows[n] += p;
@@ -79,7 +99,7 @@ std::string check_current_step(const Model& model, const State& state) {
     const double rhoA0 = M.density[m] * T.area0[t];
     const double ks = viscous_coefficient(T.h[t], M.damping[m], M.young[m], M.density[m]);
     double extra = 0;
-    if (model.joints.size()) {
+    if (model.joints.size() || model.contact.any) {
       if (rows.empty()) rows = joint_row_sums(model);
       for (int i = 0; i < 3; ++i) extra = std::max(extra, rows[n[i]] * model.nodes.inv_mass[n[i]]);
     }

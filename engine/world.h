@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "components/bodies.h"
+#include "components/contact.h"
 #include "components/force_slots.h"
 #include "components/joints.h"
 #include "components/materials.h"
@@ -31,6 +32,8 @@ struct Model {
   Supports supports;
   Sensors sensors;
   CrackLaws crack;
+  ContactLaws contact;
+  double gravity_x = 0, gravity_y = 0;  // body force per unit mass, m/s^2
   JointModel joints;
   Incidence incidence;
   uint32_t joint_slot_base = 0;    // slot of joint j's node k is joint_slot_base + 4 j + k (i0, i1, j0, j1)
@@ -56,6 +59,7 @@ struct Model {
 struct EnergyTotals {
   double kinetic = 0, strain = 0, dissipated_damping = 0, external_work = 0;
   double joint_stored = 0, dissipated_fracture = 0;
+  double contact = 0, dissipated_friction = 0, gravity_work = 0;
   uint64_t unstable_elements = 0;
 };
 
@@ -68,6 +72,7 @@ struct FractureEvents {
   std::vector<double> tear_time, tear_x, tear_y;  // tearing events: time (s), centroid (m)
   std::vector<uint32_t> tear_triangle, tear_body;
   uint64_t dead = 0;                    // torn elements so far
+  std::vector<uint32_t> tri_broken;     // per triangle: broken joints around it (n_tri)
 };
 
 struct State {
@@ -75,6 +80,7 @@ struct State {
   NodeSample sample;
   TriangleState triangles;
   JointState joints;
+  ContactState contact;
   FractureEvents events;
   SupportState supports;
   ForceSlots slots;

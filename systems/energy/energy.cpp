@@ -26,6 +26,43 @@ void sum_energy(const Model& model, State& state) {
   state.energy.external_work = deterministic_sum(state.supports.work_at_sample);
   state.energy.joint_stored = deterministic_sum(state.joints.stored);
   state.energy.dissipated_fracture = deterministic_sum(state.joints.work) - state.energy.joint_stored;
+  // Contact: normal work is stored while the bodies overlap (the potential force returns it
+  // on separation); friction work less the springs' energy is dissipated.
+  const auto& C = state.contact;
+  const double springs = deterministic_sum(C.spring_energy);
+  state.energy.contact = deterministic_sum(C.normal_work) + C.retired_normal_work + springs;
+  state.energy.dissipated_friction = deterministic_sum(C.friction_work) + C.retired_friction_work - springs;
+  // Gravity (constant): its work is m g . (x - X), exact for the scheme.
+  if (model.gravity_x != 0 || model.gravity_y != 0) {
+    const auto& N = model.nodes;
+    const auto& P = state.sample;
+    state.energy.gravity_work = tbb::parallel_deterministic_reduce(
+        tbb::blocked_range<std::size_t>(0, N.size(), kReduceGrain), 0.0,
+        [&](const tbb::blocked_range<std::size_t>& r, double acc) {
+          for (std::size_t i = r.begin(); i != r.end(); ++i)
+            acc += N.mass[i] * (model.gravity_x * (P.x[i] - N.x0[i]) + model.gravity_y * (P.y[i] - N.y0[i]));
+          return acc;
+        },
+        std::plus<double>());
+  }
+  // Probes: the force on body a from body b over their pairs (contactor side 0..2, target 3..5).
+  const auto& L = model.contact;
+  for (std::size_t p = 0; p < L.probe_name.size(); ++p) {
+    double fx = 0, fy = 0;
+    for (std::size_t k = 0; k < C.a.size(); ++k) {
+      const uint32_t ba = model.triangles.body[C.a[k]], bb = model.triangles.body[C.b[k]];
+      int side = -1;
+      if (ba == L.probe_a[p] && bb == L.probe_b[p]) side = 0;
+      else if (bb == L.probe_a[p] && ba == L.probe_b[p]) side = 3;
+      if (side < 0) continue;
+      for (int i = 0; i < 3; ++i) {
+        fx += C.fx[6 * k + side + i];
+        fy += C.fy[6 * k + side + i];
+      }
+    }
+    state.contact.probe_fx[p] = fx;
+    state.contact.probe_fy[p] = fy;
+  }
   uint64_t unstable = 0;
   for (uint32_t t = model.mr_begin; t < model.mr_end; ++t) unstable += state.triangles.unstable[t];
   state.energy.unstable_elements = unstable;

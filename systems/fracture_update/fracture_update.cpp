@@ -18,6 +18,7 @@ void fracture_update(const Model& model, State& state, const StepInfo& step) {
       E.tear_triangle.push_back(t);
       E.tear_body.push_back(T.body[t]);
       ++E.dead;
+      state.contact.refresh = true;
     }
   }
   const auto& J = model.joints;
@@ -35,6 +36,9 @@ void fracture_update(const Model& model, State& state, const StepInfo& step) {
     E.joint.push_back(j);
     E.body.push_back(body);
     if (!(E.first_break[body] <= step.t)) E.first_break[body] = step.t;  // NaN compares false
+    ++E.tri_broken[J.tri_a[j]];
+    ++E.tri_broken[J.tri_b[j]];
+    state.contact.refresh = true;  // the pairs next to it become active
     ++E.broken;
   }
 }

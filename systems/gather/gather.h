@@ -1,7 +1,8 @@
 #pragma once
 // System `gather`: sums every force slot into its node.
 //
-// Reads:  slots.fx/fy (State), incidence (Model). Writes: nodes.fx/fy.
+// Reads:  slots.fx/fy (State), incidence (Model), contact slots and their incidence
+//         (State: they change with the pair list). Writes: nodes.fx/fy.
 // Parallel shape: parallel_for over nodes; each node adds its own slots in the ascending
 // order of the incidence list, so the sum is the same for any thread count (no atomics).
 #include "engine/world.h"

@@ -12,10 +12,11 @@ void central_difference(const Model& model, State& state, const StepInfo& step) 
   const double dt = step.dt;
   const bool sample = step.sample;
   const std::size_t n = N.size();
+  const double gx = model.gravity_x, gy = model.gravity_y;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kNodeGrain), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t k = r.begin(); k != r.end(); ++k) {
       if (N.constrained[k]) continue;
-      const double ax = S.fx[k] * N.inv_mass[k], ay = S.fy[k] * N.inv_mass[k];
+      const double ax = S.fx[k] * N.inv_mass[k] + gx, ay = S.fy[k] * N.inv_mass[k] + gy;
       const double ux = S.vx[k], uy = S.vy[k];
       const double wx = ux + dt * ax, wy = uy + dt * ay;
       if (sample) {

@@ -11,7 +11,8 @@ void apply_supports(const Model& model, State& state, const StepInfo& step) {
   for (std::size_t i = 0; i < R.size(); ++i) {
     const uint32_t k = R.node[i];
     const double ux = S.vx[k], uy = S.vy[k];
-    const double fx = ux + dt * S.fx[k] * N.inv_mass[k], fy = uy + dt * S.fy[k] * N.inv_mass[k];
+    const double fx = ux + dt * (S.fx[k] * N.inv_mass[k] + model.gravity_x);
+    const double fy = uy + dt * (S.fy[k] * N.inv_mass[k] + model.gravity_y);
     double wx = fx, wy = fy;
     for (uint32_t r = R.row_begin[i]; r < R.row_begin[i + 1]; ++r) {
       if (R.fix_x[r]) wx = 0;

@@ -1,0 +1,49 @@
+#pragma once
+// Contact: the body pairs that interact, their parameters, and the triangle pairs the
+// broadphase found. Pair forces live in per-pair slots (6 nodes: the contactor's three,
+// then the target's three), gathered into nodes through a CSR incidence list that is
+// rebuilt whenever the pair list changes.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace shatter {
+
+// Constant: which bodies touch which, with what law (Model).
+struct ContactLaws {
+  std::vector<uint32_t> body_a, body_b;       // body pairs, body_a <= body_b (n_body_pairs)
+  std::vector<double> normal_penalty;         // p_n, Pa (n_body_pairs)
+  std::vector<double> tangential_penalty;     // k_t h, Pa: k_t = this / h of the pair (n_body_pairs)
+  std::vector<double> friction;               // Coulomb coefficient mu (n_body_pairs)
+  std::vector<int32_t> law_of;                // body pair index of bodies (i, j): law_of[i n_body + j], -1 none
+  std::vector<uint8_t> capable;               // per triangle: 1 = takes part in contact (n_tri)
+  std::vector<uint32_t> tri_joints;           // per triangle its joints, UINT32_MAX none (3 n_tri)
+  double buffer = 0;                          // NBS search buffer, m
+  double max_diameter = 0;                    // largest bounding-box extent of a capable triangle, m
+  bool any = false;
+  // Probes: the contact force on body_a from body_b, summed over their pairs.
+  std::vector<std::string> probe_name;        // (n_probes)
+  std::vector<uint32_t> probe_a, probe_b;     // (n_probes)
+};
+
+// Changing: the current pair list and everything keyed to it (State).
+struct ContactState {
+  std::vector<uint32_t> a, b;                 // contactor and target triangle, a < b, sorted (n_pairs)
+  std::vector<uint32_t> law;                  // body pair index (n_pairs)
+  std::vector<double> fx, fy;                 // slot forces (normal + friction), 6 per pair, N/m (6 n_pairs)
+  std::vector<double> ffx, ffy;               // the friction part of them, N/m (6 n_pairs)
+  std::vector<double> slip;                   // friction spring extension along the pair tangent, m (n_pairs)
+  std::vector<double> normal_work;            // work of the normal forces on this pair so far, J/m (n_pairs)
+  std::vector<double> friction_work;          // work of the friction forces so far, J/m (n_pairs)
+  std::vector<double> spring_energy;          // friction spring energy now, J/m (n_pairs)
+  std::vector<uint8_t> touching;              // 1 = overlapping at the last evaluation (n_pairs)
+  std::vector<uint32_t> offsets, slots;       // node -> contact slots CSR (n_nodes + 1, 6 n_pairs)
+  std::vector<double> ref_x, ref_y;           // node positions at the last search, m (n_nodes)
+  double retired_normal_work = 0;             // work of pairs that left the list, J/m
+  double retired_friction_work = 0;
+  uint64_t searches = 0;                      // broadphase runs so far
+  bool refresh = true;                        // search at the next step (start, or a joint broke)
+  std::vector<double> probe_fx, probe_fy;     // probe forces at the last sample, N/m (n_probes)
+};
+
+}  // namespace shatter

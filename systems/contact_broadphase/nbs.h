@@ -1,0 +1,41 @@
+#pragma once
+// System `nbs`: contact broadphase by Munjiza and Andrews' No Binary Search (1998).
+//
+// Reads:  nodes.x/y, triangles, contact laws, joints.broken, events.tri_broken.
+// Writes: the contact pair list and everything keyed to it (slots, friction slip, work),
+//         the contact incidence list, the reference positions of the last search.
+// Runs at the start of a step, and searches only when the largest travel of a node since
+// the last search exceeds half the buffer (or a joint broke, or at the start), so most
+// steps pay one max-reduction over the nodes. The search itself is serial and O(N):
+//   - square cells of the largest triangle extent plus the buffer;
+//   - triangles in singly linked lists by row, then by cell within the row being processed;
+//   - each cell tested against itself and four neighbours (left, lower-left, below,
+//     lower-right), so every neighbouring pair is met once;
+//   - column heads reset by walking the row's triangles again, never by looping over cells;
+//   memory 2 N + 2 n_x + n_y integers, independent of the number of cells.
+// Candidates are pairs whose bounding boxes, grown by the buffer, overlap; they are kept when
+// a contact law joins their bodies and they are not excluded (sharing a node; joined by an
+// intact joint; in one cracking body with no broken joint around either triangle). The list
+// is sorted by (a, b), so it is the same for any thread count; pairs that persist keep their
+// friction slip and work.
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "engine/step.h"
+#include "engine/world.h"
+
+namespace shatter {
+
+void nbs_broadphase(const Model& model, State& state, const StepInfo& step);
+
+// The search alone: candidate pairs (a < b, sorted) among the given triangles, for tests.
+std::vector<std::pair<uint32_t, uint32_t>> nbs_candidates(const std::vector<double>& xmin,
+                                                          const std::vector<double>& xmax,
+                                                          const std::vector<double>& ymin,
+                                                          const std::vector<double>& ymax, double buffer);
+
+// Whether contact between triangles a and b is processed now (the exclusion rule above).
+bool contact_active(const Model& model, const State& state, uint32_t a, uint32_t b);
+
+}  // namespace shatter
