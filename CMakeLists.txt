@@ -91,6 +91,7 @@ if(SHATTER_BUILD_TESTS)
     tests/discrete_crack_test.cpp
     tests/fracture_test.cpp
     tests/mooney_rivlin_test.cpp
+    tests/contact_test.cpp
   )
   target_link_libraries(shatter_tests PRIVATE shatter_core GTest::gtest_main)
   target_compile_definitions(shatter_tests PRIVATE SHATTER_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
@@ -102,7 +103,7 @@ endif()
 if(SHATTER_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_executable(shatter_bench bench/elastic_bench.cpp bench/systems_bench.cpp bench/step_bench.cpp
-                 bench/discrete_crack_bench.cpp bench/mooney_rivlin_bench.cpp
+                 bench/discrete_crack_bench.cpp bench/mooney_rivlin_bench.cpp bench/contact_bench.cpp
                  tests/builders.cpp)
   target_link_libraries(shatter_bench PRIVATE shatter_core benchmark::benchmark_main)
 endif()

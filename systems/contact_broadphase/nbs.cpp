@@ -50,13 +50,13 @@ std::vector<std::pair<uint32_t, uint32_t>> nbs_candidates(const std::vector<doub
     for (uint32_t b = head; b != kNone; b = next_col[b])
       if (close(a, b)) out.emplace_back(std::min(a, b), std::max(a, b));
   };
+  // Same cell: every pair once (each triangle against those after it in the cell's list).
   auto fill_columns = [&](uint32_t head, std::vector<uint32_t>& cols) {
-    // Build per-cell lists of one row (reverse order keeps them ascending).
-    std::vector<uint32_t> tmp;
-    for (uint32_t i = head; i != kNone; i = next_row[i]) tmp.push_back(i);
-    for (auto it = tmp.rbegin(); it != tmp.rend(); ++it) {
-      next_col[*it] = cols[ix[*it]];
-      cols[ix[*it]] = *it;
+    // Build the per-cell lists of one row (push front: each cell's list runs in descending
+    // id; the order inside a cell does not matter, the pair list is ordered at the end).
+    for (uint32_t i = head; i != kNone; i = next_row[i]) {
+      next_col[i] = cols[ix[i]];
+      cols[ix[i]] = i;
     }
   };
   auto reset_columns = [&](uint32_t head, std::vector<uint32_t>& cols) {
@@ -81,7 +81,16 @@ std::vector<std::pair<uint32_t, uint32_t>> nbs_candidates(const std::vector<doub
     if (r > 0) reset_columns(row_head[r - 1], col_below);
     std::swap(col_cur, col_below);  // this row becomes the row below the next one
   }
-  std::sort(out.begin(), out.end());
+  // Order the pairs by (a, b) in linear time: bucket by a (count, prefix sum, fill), then
+  // sort each bucket's few b (a triangle has a bounded number of neighbours).
+  std::vector<uint32_t> start(n + 1, 0);
+  for (const auto& pr : out) ++start[pr.first + 1];
+  for (uint32_t i = 0; i < n; ++i) start[i + 1] += start[i];
+  std::vector<uint32_t> second(out.size()), fill(start.begin(), start.end() - 1);
+  for (const auto& pr : out) second[fill[pr.first]++] = pr.second;
+  for (uint32_t i = 0; i < n; ++i) std::sort(second.begin() + start[i], second.begin() + start[i + 1]);
+  for (uint32_t i = 0, k = 0; i < n; ++i)
+    for (uint32_t j = start[i]; j < start[i + 1]; ++j) out[k++] = {i, second[j]};
   return out;
 }
 

@@ -1,0 +1,77 @@
+// Contact: NBS time per element for N = 1e3 .. 1e6 boxes (linear cost), contact pairs per
+// second, and the whole step on a fragmented mesh (every joint broken, all pairs active).
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+#include "bench/bench_world.h"
+#include "systems/contact_broadphase/nbs.h"
+#include "systems/contact_force/potential.h"
+
+using namespace shatter;
+
+static void BM_NbsSearch(benchmark::State& st) {
+  const std::size_t n = static_cast<std::size_t>(st.range(0));
+  std::mt19937_64 rng(7);
+  // Boxes of 1 to 2 units on a grid of pitch 2: a mesh-like density at any N.
+  const std::size_t side = static_cast<std::size_t>(std::sqrt(static_cast<double>(n))) + 1;
+  std::uniform_real_distribution<double> jitter(0.0, 0.5), size(1.0, 2.0);
+  std::vector<double> x0(n), x1(n), y0(n), y1(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    x0[i] = 2.0 * (i % side) + jitter(rng);
+    y0[i] = 2.0 * (i / side) + jitter(rng);
+    x1[i] = x0[i] + size(rng);
+    y1[i] = y0[i] + size(rng);
+  }
+  std::size_t pairs = 0;
+  for (auto _ : st) pairs = nbs_candidates(x0, x1, y0, y1, 0.25).size();
+  st.SetItemsProcessed(st.iterations() * n);
+  st.counters["ns_per_element"] =
+      benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  st.counters["pairs"] = static_cast<double>(pairs);
+}
+BENCHMARK(BM_NbsSearch)->Arg(1000)->Arg(3000)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
+
+namespace {
+// A glass plate whose every joint is broken: a fragmented mesh with self-contact everywhere.
+World& fragmented_world() {
+  static World w = [] {
+    World v = testing::world_from(testing::plate_scene(
+        0.1, 0.05, 0.001, 1.0,
+        "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n"
+        "[contact]\npairs = \"all\"\nfriction = 0.2\n"));
+    std::fill(v.state.joints.broken.begin(), v.state.joints.broken.end(), 1);
+    std::fill(v.state.events.tri_broken.begin(), v.state.events.tri_broken.end(), 3);
+    // Squeeze it slightly so that neighbouring fragments overlap.
+    for (std::size_t k = 0; k < v.model.nodes.size(); ++k) v.state.nodes.x[k] *= 0.9999;
+    v.state.contact.refresh = true;
+    StepInfo info;
+    info.dt = v.model.dt;
+    nbs_broadphase(v.model, v.state, info);
+    return v;
+  }();
+  return w;
+}
+}  // namespace
+
+static void BM_PotentialContact(benchmark::State& st) {
+  World& w = fragmented_world();
+  tbb::task_arena arena(static_cast<int>(st.range(0)));
+  const StepInfo info = bench::step_info(w, false);
+  for (auto _ : st) arena.execute([&] { potential_contact(w.model, w.state, info); });
+  st.SetItemsProcessed(st.iterations() * w.state.contact.a.size());
+  st.counters["pairs"] = static_cast<double>(w.state.contact.a.size());
+}
+BENCHMARK(BM_PotentialContact)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime();
+
+static void BM_FragmentedWholeStep(benchmark::State& st) {
+  World& w = fragmented_world();
+  const Schedule schedule(w.model);
+  tbb::task_arena arena(static_cast<int>(st.range(0)));
+  const StepInfo info = bench::step_info(w, false);
+  for (auto _ : st) arena.execute([&] { schedule.step(w.model, w.state, info); });
+  st.SetItemsProcessed(st.iterations() * w.model.triangles.size());
+  st.counters["triangles"] = static_cast<double>(w.model.triangles.size());
+  st.counters["pairs"] = static_cast<double>(w.state.contact.a.size());
+}
+BENCHMARK(BM_FragmentedWholeStep)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime();

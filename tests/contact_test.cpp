@@ -1,0 +1,217 @@
+// Contact: NBS against brute force, a head-on collision of discs, friction on an incline,
+// no pass-through at 50 m/s, determinism with many contacts, and the moving-body check.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <random>
+#include <set>
+
+#include <spdlog/fmt/fmt.h>
+
+#include "engine/hdf5_file.h"
+#include "engine/simulation.h"
+#include "systems/contact_broadphase/nbs.h"
+#include "tests/builders.h"
+
+using namespace shatter;
+using namespace shatter::testing;
+
+namespace {
+
+std::string disc(const std::string& name, double cx, double cy, double r, double vx, double vy, double mesh) {
+  std::string pts;
+  for (int i = 0; i < 48; ++i)
+    pts += fmt::format("{}[{:.12g}, {:.12g}]", i ? ", " : "", cx + r * std::cos(2 * M_PI * i / 48), cy + r * std::sin(2 * M_PI * i / 48));
+  return fmt::format(
+      "[[bodies]]\nname = \"{}\"\nmaterial = \"glass\"\nmesh_size = {}\nvelocity = [{}, {}]\n"
+      "shape = {{ type = \"polygon\", points = [{}] }}\n",
+      name, mesh, vx, vy, pts);
+}
+
+std::string header(double end, const std::string& extra_material = "") {
+  return fmt::format("[time]\nend = {}\n[output]\nseries_every = 1e-7\n", end) + glass_material() + extra_material;
+}
+
+struct Momentum {
+  double px = 0, py = 0, ke = 0;
+};
+Momentum momentum(const World& w) {
+  Momentum m;
+  for (std::size_t k = 0; k < w.model.nodes.size(); ++k) {
+    const double ms = w.model.nodes.mass[k];
+    m.px += ms * w.state.nodes.vx[k];
+    m.py += ms * w.state.nodes.vy[k];
+    m.ke += 0.5 * ms * (w.state.nodes.vx[k] * w.state.nodes.vx[k] + w.state.nodes.vy[k] * w.state.nodes.vy[k]);
+  }
+  return m;
+}
+
+}  // namespace
+
+// NBS returns exactly the pairs of a brute-force search (boxes closer than the buffer) on
+// 10 random sets of 1k to 10k boxes of mixed sizes (1 to 10 length units).
+TEST(Contact, NbsEqualsBruteForce) {
+  std::mt19937_64 rng(12345);
+  for (int set = 0; set < 10; ++set) {
+    const std::size_t n = 1000 + set * 1000;
+    std::uniform_real_distribution<double> pos(0.0, std::sqrt(static_cast<double>(n)) * 6.0), size(1.0, 10.0);
+    std::vector<double> x0(n), x1(n), y0(n), y1(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      x0[i] = pos(rng);
+      y0[i] = pos(rng) * 0.5;
+      x1[i] = x0[i] + size(rng);
+      y1[i] = y0[i] + size(rng);
+    }
+    const double buffer = 0.5 + 0.2 * set;
+    const auto nbs = nbs_candidates(x0, x1, y0, y1, buffer);
+    std::vector<std::pair<uint32_t, uint32_t>> brute;
+    for (uint32_t a = 0; a < n; ++a)
+      for (uint32_t b = a + 1; b < n; ++b)
+        if (x0[a] - buffer < x1[b] && x0[b] - buffer < x1[a] && y0[a] - buffer < y1[b] && y0[b] - buffer < y1[a])
+          brute.emplace_back(a, b);
+    EXPECT_EQ(nbs, brute) << "set " << set << ": " << nbs.size() << " vs " << brute.size() << " pairs";
+    EXPECT_GT(brute.size(), n / 2) << "the sets must be dense enough to test anything";
+  }
+}
+
+// Two undamped glass discs collide head on (5 and -3 m/s): momentum is conserved to 1e-12
+// of |m v|, and after separation the kinetic energy is at least 99 % of the initial one
+// (the rest rings on as elastic vibration, which E_kin + E_strain accounts for).
+TEST(Contact, DiscCollisionConservesMomentumAndEnergy) {
+  const std::string s = header(6e-5) + disc("left", -0.0101, 0.0, 0.01, 5.0, 0.0, 0.001) +
+                        disc("right", 0.0101, 0.0, 0.01, -3.0, 0.0, 0.001) + "[contact]\npairs = \"all\"\n";
+  World w = world_from(s);
+  const Momentum m0 = momentum(w);
+  double touch_after = -1;
+  const uint64_t steps = static_cast<uint64_t>(6e-5 / w.model.dt);
+  advance(w, steps, 2, 10, [&](const World& wd, double t) {
+    for (uint8_t v : wd.state.contact.touching)
+      if (v) touch_after = t;
+  });
+  const Momentum m1 = momentum(w);
+  const double scale = w.model.nodes.mass[0] * w.model.nodes.size() * 5.0;
+  EXPECT_LT(std::abs(m1.px - m0.px) / scale, 1e-12);
+  EXPECT_LT(std::abs(m1.py - m0.py) / scale, 1e-12);
+  ASSERT_GT(touch_after, 0) << "the discs never touched";
+  bool separated = true;
+  for (uint8_t v : w.state.contact.touching) separated = separated && !v;
+  EXPECT_TRUE(separated);
+  EXPECT_GT(m1.ke / m0.ke, 0.99);
+  std::printf("discs: momentum change %.3g (relative), kinetic energy after %.4f of before\n",
+              std::abs(m1.px - m0.px) / scale, m1.ke / m0.ke);
+}
+
+// A glass block (10 x 5 mm) on a fixed glass plate under gravity tilted by theta (the same as
+// an incline): with tan theta > mu it slides at g (sin theta - mu cos theta), within 2 %;
+// with tan theta < mu it sticks: it creeps less than 1e-7 m in 2 ms (the friction spring's
+// elastic give, m g sin theta / (k_t L), is ~1e-13 m; the bound allows for contact ringing).
+TEST(Contact, BlockOnInclineWithFriction) {
+  const double g = 9.81, mu = 0.3;
+  for (double theta_deg : {30.0, 10.0}) {
+    const double th = theta_deg * M_PI / 180;
+    const std::string s =
+        header(2e-3) + fmt::format("[gravity]\nacceleration = [{}, {}]\n", g * std::sin(th), -g * std::cos(th)) +
+        "[[bodies]]\nname = \"plate\"\nmaterial = \"glass\"\nmesh_size = 0.002\n"
+        "shape = { type = \"rectangle\", min = [-0.02, -0.004], max = [0.04, 0.0] }\n"
+        "[[bodies]]\nname = \"block\"\nmaterial = \"glass\"\nmesh_size = 0.0025\n"
+        "shape = { type = \"rectangle\", min = [0.0, 0.0], max = [0.01, 0.005] }\n"
+        "[[supports]]\nbody = \"plate\"\nmin = [-0.02, -0.004]\nmax = [0.04, 0.0]\nfix = [\"x\", \"y\"]\n" +
+        fmt::format("[contact]\nfriction = {}\npairs = [[\"plate\", \"block\"]]\n", mu);
+    World w = world_from(s);
+    std::vector<uint32_t> block;
+    for (uint32_t k = 0; k < w.model.nodes.size(); ++k)
+      if (w.model.bodies.name[w.model.nodes.body[k]] == "block") block.push_back(k);
+    auto mean = [&](const std::vector<double>& v) {
+      double a = 0, m = 0;
+      for (uint32_t k : block) a += w.model.nodes.mass[k] * v[k], m += w.model.nodes.mass[k];
+      return a / m;
+    };
+    const uint64_t steps = static_cast<uint64_t>(2e-3 / w.model.dt);
+    advance(w, steps, 2, 0);
+    const double x_end = mean(w.state.nodes.x), v_end = mean(w.state.nodes.vx);
+    const double T = steps * w.model.dt;
+    if (std::tan(th) > mu) {
+      const double expected = g * (std::sin(th) - mu * std::cos(th));
+      // v = a t from rest: the mean acceleration over the run.
+      EXPECT_NEAR(v_end / T / expected, 1.0, 0.02) << theta_deg << " degrees";
+      std::printf("incline %.0f deg: acceleration %.4f m/s^2, expected %.4f\n", theta_deg, v_end / T, expected);
+    } else {
+      const double x0 = 0.005;  // block centroid x at rest
+      EXPECT_LT(std::abs(x_end - x0), 1e-7) << theta_deg << " degrees";
+      std::printf("incline %.0f deg: creep %.3g m in %.3g s\n", theta_deg, x_end - x0, T);
+    }
+  }
+}
+
+// A 5 mm glass block at 50 m/s hits a fixed glass plate (element size 1 mm): it never
+// passes through; the deepest node of the block stays above the plate's face by more than
+// -0.5 element sizes (a penetration of half an element at the most), and it rebounds.
+TEST(Contact, NoPassThroughAt50MetresPerSecond) {
+  const std::string s =
+      header(4e-5) +
+      "[[bodies]]\nname = \"plate\"\nmaterial = \"glass\"\nmesh_size = 0.001\n"
+      "shape = { type = \"rectangle\", min = [-0.02, -0.005], max = [0.02, 0.0] }\n"
+      "[[bodies]]\nname = \"block\"\nmaterial = \"glass\"\nmesh_size = 0.001\nvelocity = [0.0, -50.0]\n"
+      "shape = { type = \"rectangle\", min = [-0.0025, 0.0002], max = [0.0025, 0.0052] }\n"
+      "[[supports]]\nbody = \"plate\"\nmin = [-0.02, -0.005]\nmax = [0.02, -0.005]\nfix = [\"x\", \"y\"]\n"
+      "[contact]\npairs = \"all\"\n";
+  World w = world_from(s);
+  double deepest = 1;
+  const uint64_t steps = static_cast<uint64_t>(4e-5 / w.model.dt);
+  advance(w, steps, 2, 1, [&](const World& wd, double) {
+    for (uint32_t k = 0; k < wd.model.nodes.size(); ++k)
+      if (wd.model.nodes.body[k] == 1) deepest = std::min(deepest, wd.state.sample.y[k]);
+  });
+  double vy = 0, m = 0;
+  for (uint32_t k = 0; k < w.model.nodes.size(); ++k)
+    if (w.model.nodes.body[k] == 1) vy += w.model.nodes.mass[k] * w.state.nodes.vy[k], m += w.model.nodes.mass[k];
+  EXPECT_GT(deepest, -0.5e-3) << "penetration " << -deepest << " m";
+  EXPECT_GT(vy / m, 0.0) << "the block did not rebound";
+  std::printf("50 m/s: deepest penetration %.3g m (%.2f element sizes), rebound %.2f m/s\n", -deepest, -deepest / 1e-3, vy / m);
+}
+
+// Many contacts (six discs in a ring, all converging): 1 and 2 threads bitwise identical.
+TEST(Contact, DeterministicWithManyContacts) {
+  std::string s = header(4e-5);
+  s.replace(s.find("[output]\n"), 9, "[output]\nframes_every = 1e-5\n");
+  for (int i = 0; i < 6; ++i) {
+    const double a = 2 * M_PI * i / 6;
+    s += disc("d" + std::to_string(i), 0.0125 * std::cos(a), 0.0125 * std::sin(a), 0.006, -20 * std::cos(a), -20 * std::sin(a), 0.0012);
+  }
+  s += "[contact]\npairs = \"all\"\nfriction = 0.2\n";
+  auto run = [&](int threads, const char* name) {
+    World w = world_from(s);
+    RunOptions o;
+    o.threads = threads;
+    o.output = (std::filesystem::temp_directory_path() / name).string();
+    run_simulation(w, o, nullptr);
+    return std::make_pair(o.output, w.state.contact.searches);
+  };
+  const auto [p1, n1] = run(1, "shatter_contact_1.h5");
+  const auto [p2, n2] = run(2, "shatter_contact_2.h5");
+  EXPECT_EQ(n1, n2);
+  H5File a = H5File::open_read(p1), b = H5File::open_read(p2);
+  const auto names = list_datasets(a);
+  ASSERT_EQ(names, list_datasets(b));
+  for (const auto& d : names) EXPECT_TRUE(read_raw(a, d) == read_raw(b, d)) << "dataset " << d << " differs";
+  const auto pairs = a.read_doubles("/series/counts/touching_pairs");
+  EXPECT_GT(*std::max_element(pairs.begin(), pairs.end()), 10.0) << "not many contacts";
+}
+
+// A body moving towards another with no contact pair is refused, naming both.
+TEST(Contact, MovingBodyWithoutContactIsRefused) {
+  const std::string s = header(1e-5) + disc("left", -0.0101, 0.0, 0.01, 5.0, 0.0, 0.002) +
+                        disc("right", 0.0101, 0.0, 0.01, 0.0, 0.0, 0.002);
+  try {
+    world_from(s);
+    FAIL() << "accepted";
+  } catch (const SceneError& e) {
+    const std::string w = e.what();
+    EXPECT_NE(w.find("\"left\" moves towards body \"right\""), std::string::npos) << w;
+    EXPECT_EQ(e.key, "bodies[0].velocity");
+  }
+  // Moving away is fine.
+  EXPECT_NO_THROW(world_from(header(1e-5) + disc("left", -0.0101, 0.0, 0.01, -5.0, 0.0, 0.002) +
+                             disc("right", 0.0101, 0.0, 0.01, 0.0, 0.0, 0.002)));
+}
