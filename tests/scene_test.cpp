@@ -64,7 +64,7 @@ struct Bad {
 std::vector<Bad> bad_scenes() {
   const std::string v = kValid;
   return {
-      {"unknown top-level key", v + "[gravity]\ng = 9.81\n", "gravity", 31},
+      {"unknown top-level key", v + "[loads]\nq = 9.81\n", "loads", 31},
       {"misspelt key", replace(v, "mesh_size = 0.01", "mesh_sise = 0.01"), "bodies[0].mesh_sise", 18},
       {"wrong type", replace(v, "density = 2500.0", "density = \"heavy\""), "materials.glass.density", 11},
       {"missing reference", replace(v, "material = \"glass\"", "material = \"glas\""), "bodies[0].material", 17},
