@@ -215,3 +215,83 @@ TEST(Contact, MovingBodyWithoutContactIsRefused) {
   EXPECT_NO_THROW(world_from(header(1e-5) + disc("left", -0.0101, 0.0, 0.01, -5.0, 0.0, 0.002) +
                              disc("right", 0.0101, 0.0, 0.01, 0.0, 0.0, 0.002)));
 }
+
+// 2D Hertz: a steel cylinder (R = 40 mm, the impactor's head) pressed slowly onto a glass
+// block in plane strain. At two loads the contact half-width from the second moment of the
+// block's contact forces, a = 2 sqrt(sum f x^2 / sum f) (for p = p0 sqrt(1 - x^2/a^2) the
+// second moment is a^2/4), is within 5 % of a = sqrt(4 P R / (pi E*)), 1/E* = sum (1-nu^2)/E
+// (validation.md section 3); and the profile matches p0 sqrt(1 - x^2/a^2) with an RMS error
+// below 15 % of p0 (the nodal forces are lumped over 0.1 mm of a 1 mm half-width).
+TEST(Contact, HertzLineContact) {
+  const double R = 0.04, v = 0.4;
+  const std::string s =
+      std::string("[time]\nend = 1.1e-4\n") +
+      "[materials.glass]\ndensity = 2500.0\nyoung = 70.0e9\npoisson = 0.2\nidealisation = \"plane_strain\"\ndamping = 0.5\n"
+      "[materials.steel]\ndensity = 7850.0\nyoung = 200.0e9\npoisson = 0.3\nidealisation = \"plane_strain\"\ndamping = 0.5\n"
+      "[[bodies]]\nname = \"block\"\nmaterial = \"glass\"\nmesh_size = 0.002\n"
+      "shape = { type = \"rectangle\", min = [-0.01, -0.01], max = [0.01, 0.0] }\n"
+      "[[bodies.refine]]\nmin = [-0.0025, -0.0008]\nmax = [0.0025, 0.0]\nsize = 0.0001\n"
+      "[[bodies]]\nname = \"cylinder\"\nmaterial = \"steel\"\nmesh_size = 0.004\n"
+      "shape = { type = \"impactor\", tip = [0.0, 0.0], width = 0.08, height = 0.045, radius = 0.04 }\n"
+      "[[bodies.refine]]\nmin = [-0.0025, 0.0]\nmax = [0.0025, 0.0008]\nsize = 0.0001\n"
+      "[[supports]]\nbody = \"block\"\nmin = [-0.01, -0.01]\nmax = [0.01, -0.01]\nfix = [\"x\", \"y\"]\n"
+      "[[supports]]\nbody = \"cylinder\"\nmin = [-0.04, 0.045]\nmax = [0.04, 0.045]\n" +
+      fmt::format("velocity = [0.0, {}]\n", -v) +
+      "[contact]\npairs = [[\"block\", \"cylinder\"]]\n"
+      "[[probes]]\nname = \"load\"\nkind = \"contact_force\"\nbetween = [\"block\", \"cylinder\"]\n";
+  World w = world_from(s);
+  const double Es = 1.0 / ((1 - 0.04) / 70e9 + (1 - 0.09) / 200e9);
+  // Per block node: the contact force it receives (from the pair slots, through the incidence).
+  auto block_forces = [&](const World& wd, std::vector<double>& fy) {
+    fy.assign(wd.model.nodes.size(), 0.0);
+    const auto& C = wd.state.contact;
+    for (std::size_t k = 0; k < wd.model.nodes.size(); ++k)
+      for (uint32_t i = C.offsets[k]; i < C.offsets[k + 1]; ++i) fy[k] += C.fy[C.slots[i]];
+  };
+  std::vector<std::pair<double, double>> checks;  // (P, a measured)
+  const double targets[2] = {0.6e6, 1.0e6};      // N/m: half-widths of about 0.75 and 0.97 mm
+  int next = 0;
+  double rms_at_second = -1;
+  const uint64_t steps = static_cast<uint64_t>(1.1e-4 / w.model.dt);  // the second load comes at about 1.0e-4 s
+  double reached = 0;
+  advance(w, steps, 2, 20, [&](const World& wd, double t) {
+    if (next >= 2) return;
+    reached = t;
+    const double P = wd.state.contact.probe_fy[0];  // on the block from the cylinder: downwards
+    if (-P < targets[next]) return;
+    std::vector<double> fy;
+    block_forces(wd, fy);
+    double s0 = 0, s2 = 0;
+    for (std::size_t k = 0; k < fy.size(); ++k) {
+      if (wd.model.nodes.body[k] != 0 || fy[k] >= 0) continue;
+      s0 += -fy[k];
+      s2 += -fy[k] * wd.state.nodes.x[k] * wd.state.nodes.x[k];
+    }
+    const double a = 2 * std::sqrt(s2 / s0);
+    checks.push_back({s0, a});
+    if (next == 1) {
+      // Profile: nodal force over its tributary length (0.1 mm) against the Hertz pressure.
+      const double p0 = 2 * s0 / (M_PI * a);
+      double err2 = 0;
+      int cnt = 0;
+      for (std::size_t k = 0; k < fy.size(); ++k) {
+        if (wd.model.nodes.body[k] != 0 || std::abs(wd.model.nodes.y0[k]) > 1e-12) continue;
+        const double x = wd.state.nodes.x[k];
+        if (std::abs(x) > 0.8 * a) continue;  // the edges of the zone are where lumping errs most
+        const double p = -fy[k] / 1e-4, ph = p0 * std::sqrt(1 - x * x / (a * a));
+        err2 += (p - ph) * (p - ph);
+        ++cnt;
+      }
+      rms_at_second = cnt ? std::sqrt(err2 / cnt) / p0 : 1.0;
+    }
+    ++next;
+  });
+  ASSERT_EQ(checks.size(), 2u) << "the loads were not reached";
+  for (const auto& [P, a] : checks) {
+    const double hertz = std::sqrt(4 * P * R / (M_PI * Es));
+    std::printf("Hertz: P = %.4g N/m, a = %.4g mm, Hertz %.4g mm (ratio %.4f)\n", P, a * 1e3, hertz * 1e3, a / hertz);
+    EXPECT_NEAR(a / hertz, 1.0, 0.05);
+  }
+  std::printf("Hertz profile RMS error %.3f of p0 (second load reached at %.3g s)\n", rms_at_second, reached);
+  EXPECT_LT(rms_at_second, 0.15);
+}
