@@ -53,6 +53,7 @@ add_library(shatter_core STATIC
   engine/hdf5_file.cpp
   engine/progress.cpp
   systems/joint_law/discrete_crack.cpp
+  systems/joint_law/xu_needleman.cpp
   systems/fracture_update/fracture_update.cpp
   systems/contact_broadphase/nbs.cpp
   systems/contact_force/potential.cpp

@@ -22,6 +22,28 @@ struct CrackLaws {
   std::vector<double> iz;                // integral of z over D in [0, 1] (n_mat)
 };
 
+// Improved Xu-Needleman interface laws, one row per [[interfaces]] (physics.md section 4).
+struct InterfaceLaws {
+  std::vector<uint32_t> body_a, body_b;   // the two bodies (n_iface)
+  std::vector<double> f_t, f_s;           // strengths, Pa
+  std::vector<double> g1, g2;             // fracture energies, J/m^2
+  std::vector<double> delta_n, delta_s;   // characteristic lengths G_I/(e f_t), G_II/(sqrt(e) f_s), m
+  std::vector<double> k_n, k_t;           // initial stiffness G/delta^2, Pa/m
+  std::vector<double> k_c;                // compression penalty, Pa/m
+  std::vector<double> o_t, s_t;           // ultimate separations 3 G / f, m
+  std::vector<double> o_pl, s_pl;         // plastic limits, m
+  std::size_t size() const { return f_t.size(); }
+};
+
+// Per interface joint (index j - xn_begin), per integration point q (end 0, end 1, midpoint).
+struct InterfaceState {
+  std::vector<double> kn[3], kt[3];       // history maxima of opening and slip, m
+  std::vector<double> pn[3], pt[3];       // plastic offsets (pt signed), m
+  std::vector<double> o_prev[3], s_prev[3];  // opening and slip at the last step, m
+  std::vector<double> work_normal, work_shear;  // work of separation and of sliding, J/m
+  std::vector<double> mode_ratio;         // W_I / W_II at break (NaN before), -
+};
+
 struct JointModel {
   std::vector<uint32_t> i0, i1, j0, j1;  // node ids: side A, side B (n_joint)
   std::vector<uint32_t> tri_a, tri_b;    // the two triangles (n_joint)

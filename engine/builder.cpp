@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numeric>
+#include <tuple>
 #include <unordered_map>
 
 #include <spdlog/fmt/fmt.h>
@@ -143,6 +145,68 @@ void fill_crack_laws(const SceneSpec& spec, CrackLaws& C) {
   }
 }
 
+// Interface laws with the consistent characteristic lengths of physics.md section 4.
+void fill_interface_laws(const SceneSpec& spec, InterfaceLaws& L) {
+  const double e = std::exp(1.0);
+  for (const auto& is : spec.interfaces) {
+    L.body_a.push_back(is.a);
+    L.body_b.push_back(is.b);
+    L.f_t.push_back(is.normal_strength);
+    L.f_s.push_back(is.shear_strength);
+    L.g1.push_back(is.g1c);
+    L.g2.push_back(is.g2c);
+    const double dn = is.g1c / (e * is.normal_strength), ds = is.g2c / (std::sqrt(e) * is.shear_strength);
+    L.delta_n.push_back(dn);
+    L.delta_s.push_back(ds);
+    L.k_n.push_back(is.g1c / (dn * dn));
+    L.k_t.push_back(is.g2c / (ds * ds));
+    L.k_c.push_back(is.compression_penalty > 0 ? is.compression_penalty : is.g1c / (dn * dn));
+    const double ot = 3 * is.g1c / is.normal_strength, st = 3 * is.g2c / is.shear_strength;
+    L.o_t.push_back(ot);
+    L.s_t.push_back(st);
+    // Eqs 27-28 with the consistent lengths: (peak length + ultimate separation) / 2.
+    L.o_pl.push_back(is.plastic_limit_normal > 0 ? is.plastic_limit_normal : 0.5 * (dn + ot));
+    L.s_pl.push_back(is.plastic_limit_shear > 0 ? is.plastic_limit_shear : 0.5 * (ds + st));
+  }
+}
+
+// Joints along the common boundary of bodies a and b (meshed together, so the boundary
+// nodes coincide exactly): side A is a's boundary edge in its counter-clockwise order,
+// side B is b's edge with the same end points (running the other way).
+std::vector<RawJoint> interface_joints(const RawMesh& a, const RawMesh& b) {
+  using Key = std::tuple<double, double, double, double>;
+  auto boundary = [](const RawMesh& m) {
+    std::map<Key, std::pair<uint32_t, int>> edges;  // directed edge (from, to) -> (triangle, local edge)
+    std::map<Key, int> count;
+    for (uint32_t t = 0; t < m.triangles(); ++t)
+      for (int e = 0; e < 3; ++e) {
+        const uint32_t p = m.tri[3 * t + e], q = m.tri[3 * t + (e + 1) % 3];
+        edges[{m.x[p], m.y[p], m.x[q], m.y[q]}] = {t, e};
+        const bool lo = std::make_pair(m.x[p], m.y[p]) < std::make_pair(m.x[q], m.y[q]);
+        ++count[lo ? Key{m.x[p], m.y[p], m.x[q], m.y[q]} : Key{m.x[q], m.y[q], m.x[p], m.y[p]}];
+      }
+    std::map<Key, std::pair<uint32_t, int>> out;
+    for (const auto& [k, te] : edges) {
+      const auto& [x0, y0, x1, y1] = k;
+      const bool lo = std::make_pair(x0, y0) < std::make_pair(x1, y1);
+      if (count[lo ? k : Key{x1, y1, x0, y0}] == 1) out[k] = te;
+    }
+    return out;
+  };
+  const auto ea = boundary(a), eb = boundary(b);
+  std::vector<RawJoint> joints;
+  for (const auto& [k, te] : ea) {
+    const auto& [x0, y0, x1, y1] = k;
+    auto it = eb.find(Key{x1, y1, x0, y0});
+    if (it == eb.end()) continue;
+    const auto [ta, e] = te;
+    const auto [tb, f] = it->second;
+    // b's edge runs from (x1, y1) to (x0, y0): its end node is at i0, its start node at i1.
+    joints.push_back({a.tri[3 * ta + e], a.tri[3 * ta + (e + 1) % 3], b.tri[3 * tb + (f + 1) % 3], b.tri[3 * tb + f], ta, tb});
+  }
+  return joints;
+}
+
 void fill_materials(const SceneSpec& spec, Materials& M) {
   for (const auto& ms : spec.materials) {
     M.name.push_back(ms.name);
@@ -231,12 +295,38 @@ World build_world(const SceneSpec& spec) {
   std::vector<RawMesh> meshes;
   std::vector<Box> boxes;
   {
+    // Bodies joined by interfaces are meshed together, so their common boundaries conform.
+    const std::size_t nb = spec.bodies.size();
+    std::vector<uint32_t> group(nb);
+    for (uint32_t b = 0; b < nb; ++b) group[b] = b;
+    auto root = [&](uint32_t b) {
+      while (group[b] != b) b = group[b];
+      return b;
+    };
+    for (const auto& is : spec.interfaces) {
+      const uint32_t ra = root(is.a), rb = root(is.b);
+      group[std::max(ra, rb)] = std::min(ra, rb);
+    }
+    meshes.resize(nb);
     GmshSession gmsh;
-    for (const auto& b : spec.bodies) {
-      meshes.push_back(mesh_body(gmsh, b));
-      orient_counter_clockwise(meshes.back());
+    for (uint32_t b = 0; b < nb; ++b) {
+      if (root(b) != b) continue;
+      std::vector<uint32_t> members;
+      for (uint32_t c = 0; c < nb; ++c)
+        if (root(c) == b) members.push_back(c);
+      if (members.size() == 1) {
+        meshes[b] = mesh_body(gmsh, spec.bodies[b]);
+      } else {
+        std::vector<const BodySpec*> specs;
+        for (uint32_t c : members) specs.push_back(&spec.bodies[c]);
+        std::vector<RawMesh> ms = mesh_group(gmsh, specs);
+        for (std::size_t i = 0; i < members.size(); ++i) meshes[members[i]] = std::move(ms[i]);
+      }
+    }
+    for (auto& m : meshes) {
+      orient_counter_clockwise(m);
       Box box;
-      for (std::size_t i = 0; i < meshes.back().x.size(); ++i) box.add(meshes.back().x[i], meshes.back().y[i]);
+      for (std::size_t i = 0; i < m.x.size(); ++i) box.add(m.x[i], m.y[i]);
       boxes.push_back(box);
     }
   }
@@ -248,7 +338,10 @@ World build_world(const SceneSpec& spec) {
   std::vector<RawJoint> gjoint;
   std::vector<uint32_t> jmat;
   uint32_t tri_base = 0;
+  std::vector<uint32_t> node_base(meshes.size()), tri_base_of(meshes.size());
   for (uint32_t b = 0; b < meshes.size(); ++b) {
+    node_base[b] = static_cast<uint32_t>(gx.size());
+    tri_base_of[b] = tri_base;
     M.bodies.name.push_back(spec.bodies[b].name);
     M.bodies.material.push_back(spec.bodies[b].material);
     const uint32_t base = static_cast<uint32_t>(gx.size());
@@ -264,6 +357,22 @@ World build_world(const SceneSpec& spec) {
     gbody.insert(gbody.end(), meshes[b].x.size(), b);
     for (uint32_t n : meshes[b].tri) gtri.push_back(base + n);
     tbody.insert(tbody.end(), meshes[b].triangles(), b);
+  }
+  const std::size_t n_crack_joints = gjoint.size();
+  fill_interface_laws(spec, M.interfaces);
+  for (uint32_t i = 0; i < spec.interfaces.size(); ++i) {
+    const InterfaceSpec& is = spec.interfaces[i];
+    std::size_t made = 0;
+    for (RawJoint j : interface_joints(meshes[is.a], meshes[is.b])) {
+      gjoint.push_back({node_base[is.a] + j.i0, node_base[is.a] + j.i1, node_base[is.b] + j.j0, node_base[is.b] + j.j1,
+                        tri_base_of[is.a] + j.ta, tri_base_of[is.b] + j.tb});
+      jmat.push_back(i);
+      ++made;
+    }
+    if (made == 0)
+      throw SceneError(is.pos, "interfaces[" + std::to_string(i) + "].between",
+                       "bodies \"" + spec.bodies[is.a].name + "\" and \"" + spec.bodies[is.b].name +
+                           "\" share no boundary, so the interface has no joints");
   }
 
   // Nodes in Morton order.
@@ -429,7 +538,10 @@ World build_world(const SceneSpec& spec) {
       mx[j] = 0.5 * (gx[gjoint[j].i0] + gx[gjoint[j].i1]);
       my[j] = 0.5 * (gy[gjoint[j].i0] + gy[gjoint[j].i1]);
     }
-    const std::vector<uint32_t> jorder = morton_order(mx, my);
+    // Archetypes: the discrete crack joints first, then the interface joints.
+    std::vector<uint32_t> jorder = morton_order(mx, my);
+    std::stable_sort(jorder.begin(), jorder.end(),
+                     [&](uint32_t a, uint32_t b) { return (a >= n_crack_joints) < (b >= n_crack_joints); });
     auto& J = M.joints;
     std::vector<std::size_t> too_soft(M.materials.size(), 0);
     std::vector<double> needed(M.materials.size(), 0.0);
@@ -445,6 +557,10 @@ World build_world(const SceneSpec& spec) {
       J.material.push_back(m);
       const double h0 = std::hypot(gx[r.i1] - gx[r.i0], gy[r.i1] - gy[r.i0]);
       J.h0.push_back(h0);
+      if (jorder[k] >= n_crack_joints) {  // interface joint: its law has no per-joint extents
+        for (auto* v : {&J.o_p, &J.s_p, &J.o_t, &J.s_t}) v->push_back(0.0);
+        continue;
+      }
       const crack::Extents e = crack::extents(M.crack, m, h0);
       J.o_p.push_back(e.o_p);
       J.s_p.push_back(e.s_p);
@@ -458,7 +574,9 @@ World build_world(const SceneSpec& spec) {
       }
     }
     M.crack_begin = 0;
-    M.crack_end = static_cast<uint32_t>(nj);
+    M.crack_end = static_cast<uint32_t>(n_crack_joints);
+    M.xn_begin = M.crack_end;
+    M.xn_end = static_cast<uint32_t>(nj);
     for (uint32_t m = 0; m < M.materials.size(); ++m) {
       if (!too_soft[m]) continue;
       const auto& C = M.crack;
@@ -613,6 +731,15 @@ World build_world(const SceneSpec& spec) {
   for (auto* v : {&S.joints.dmax0, &S.joints.dmax1, &S.joints.dmax2, &S.joints.work, &S.joints.stored})
     v->assign(nj, 0.0);
   S.joints.broken.assign(nj, 0);
+  {
+    const std::size_t nx = M.xn_end - M.xn_begin;
+    auto& I = S.iface;
+    for (int q = 0; q < 3; ++q)
+      for (auto* v : {&I.kn[q], &I.kt[q], &I.pn[q], &I.pt[q], &I.o_prev[q], &I.s_prev[q]}) v->assign(nx, 0.0);
+    I.work_normal.assign(nx, 0.0);
+    I.work_shear.assign(nx, 0.0);
+    I.mode_ratio.assign(nx, std::numeric_limits<double>::quiet_NaN());
+  }
   S.joints.failing.assign(nj, 0);
   S.events.first_break.assign(M.bodies.size(), std::numeric_limits<double>::quiet_NaN());
   S.events.tri_broken.assign(nt, 0);

@@ -177,7 +177,99 @@ RawMesh mesh_file_group(const BodySpec& b) {
                        " (groups there: " + (names.empty() ? std::string("none") : names) + ")");
 }
 
+// The shape as an OpenCASCADE surface.
+int occ_surface(const ShapeSpec& shape) {
+  const Outline o = outline_of(shape);
+  std::vector<int> pts, ctr, curves;
+  for (const auto& p : o.points) pts.push_back(gmsh::model::occ::addPoint(p[0], p[1], 0.0));
+  for (const auto& c : o.centres) ctr.push_back(gmsh::model::occ::addPoint(c[0], c[1], 0.0));
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const int a = pts[i], e = pts[(i + 1) % pts.size()];
+    curves.push_back(o.arc_centre[i] < 0 ? gmsh::model::occ::addLine(a, e)
+                                         : gmsh::model::occ::addCircleArc(a, ctr[o.arc_centre[i]], e));
+  }
+  return gmsh::model::occ::addPlaneSurface({gmsh::model::occ::addCurveLoop(curves)});
+}
+
 }  // namespace
+
+std::vector<RawMesh> mesh_group(const GmshSession&, const std::vector<const BodySpec*>& bodies) {
+  std::vector<RawMesh> out;
+  const BodySpec& first = *bodies.front();
+  try {
+    gmsh::model::add("shatter_group_" + first.name);
+    gmsh::vectorpair objects;
+    double max_size = 0, min_size = 1e300;
+    for (const BodySpec* b : bodies) {
+      objects.push_back({2, occ_surface(b->shape)});
+      max_size = std::max(max_size, b->mesh_size);
+      min_size = std::min(min_size, b->mesh_size);
+      for (const auto& r : b->refine) min_size = std::min(min_size, r.size);
+    }
+    gmsh::vectorpair fragments;
+    std::vector<gmsh::vectorpair> map;
+    gmsh::model::occ::fragment(objects, {}, fragments, map);
+    gmsh::model::occ::synchronize();
+    set_mesh_options(max_size, min_size);
+    // Size field: per body its size (and refinement boxes) on its surfaces and their
+    // boundary curves; the minimum over all, so shared curves take the finer side.
+    std::vector<double> fields;
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      std::vector<double> faces, edges;
+      for (const auto& [dim, tag] : map[i]) {
+        faces.push_back(tag);
+        gmsh::vectorpair bnd;
+        gmsh::model::getBoundary({{dim, tag}}, bnd, false, false, false);
+        for (const auto& [cd, ct] : bnd) edges.push_back(std::abs(ct));
+      }
+      auto restrict_to_body = [&](int inner) {
+        const int f = gmsh::model::mesh::field::add("Restrict");
+        gmsh::model::mesh::field::setNumber(f, "InField", inner);
+        gmsh::model::mesh::field::setNumbers(f, "FacesList", faces);
+        gmsh::model::mesh::field::setNumbers(f, "EdgesList", edges);
+        fields.push_back(f);
+      };
+      const int c = gmsh::model::mesh::field::add("MathEval");
+      gmsh::model::mesh::field::setString(c, "F", std::to_string(bodies[i]->mesh_size));
+      restrict_to_body(c);
+      for (const auto& r : bodies[i]->refine) {
+        const int f = gmsh::model::mesh::field::add("Box");
+        gmsh::model::mesh::field::setNumber(f, "VIn", r.size);
+        gmsh::model::mesh::field::setNumber(f, "VOut", bodies[i]->mesh_size);
+        gmsh::model::mesh::field::setNumber(f, "XMin", r.min[0]);
+        gmsh::model::mesh::field::setNumber(f, "XMax", r.max[0]);
+        gmsh::model::mesh::field::setNumber(f, "YMin", r.min[1]);
+        gmsh::model::mesh::field::setNumber(f, "YMax", r.max[1]);
+        gmsh::model::mesh::field::setNumber(f, "Thickness", 3.0 * bodies[i]->mesh_size);
+        restrict_to_body(f);
+      }
+    }
+    const int mn = gmsh::model::mesh::field::add("Min");
+    gmsh::model::mesh::field::setNumbers(mn, "FieldsList", fields);
+    gmsh::model::mesh::field::setAsBackgroundMesh(mn);
+    gmsh::model::mesh::generate(2);
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      std::vector<int> tags;
+      for (const auto& [dim, tag] : map[i]) tags.push_back(tag);
+      out.push_back(collect_triangles(tags));
+      if (out.back().triangles() == 0)
+        throw SceneError(bodies[i]->pos, "bodies." + bodies[i]->name + ".shape", "meshing produced no triangles");
+    }
+    gmsh::model::remove();
+    gmsh::clear();
+  } catch (const SceneError&) {
+    gmsh::clear();
+    throw;
+  } catch (const std::string& e) {
+    gmsh::clear();
+    throw SceneError(first.pos, "bodies." + first.name + ".shape", "Gmsh failed on an interface group: " + e);
+  } catch (const std::exception& e) {
+    gmsh::clear();
+    throw SceneError(first.pos, "bodies." + first.name + ".shape",
+                     std::string("Gmsh failed on an interface group: ") + e.what());
+  }
+  return out;
+}
 
 RawMesh mesh_body(const GmshSession&, const BodySpec& b) {
   RawMesh m;

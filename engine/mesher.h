@@ -29,4 +29,9 @@ class GmshSession {
 // a physical group of a .msh file. Errors come back as SceneError at the body's position.
 RawMesh mesh_body(const GmshSession& session, const BodySpec& body);
 
+// Mesh bodies that share interfaces together (OpenCASCADE kernel, surfaces fragmented so
+// that common boundaries are conforming: the nodes on them coincide exactly). Each body
+// keeps its own mesh size and refinement boxes. One RawMesh per body, in the given order.
+std::vector<RawMesh> mesh_group(const GmshSession& session, const std::vector<const BodySpec*>& bodies);
+
 }  // namespace shatter

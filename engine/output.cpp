@@ -76,9 +76,10 @@ ResultWriter::ResultWriter(const Model& model, const State&, const std::string& 
     }
     file_.write("/mesh/joints", jn, {n_joints_, 4}, "1");
     file_.write("/mesh/joint_material", model.joints.material, {n_joints_}, "1");
-    std::vector<uint32_t> law(n_joints_, 0);  // 0 = discrete_crack
+    std::vector<uint32_t> law(n_joints_, 0);  // 0 = discrete_crack, 1 = xu_needleman
+    for (uint32_t j = model.xn_begin; j < model.xn_end; ++j) law[j] = 1;
     file_.write("/mesh/joint_law", law, {n_joints_}, "1");
-    file_.attr("/mesh/joint_law", "names", std::string("0=discrete_crack"));
+    file_.attr("/mesh/joint_law", "names", std::string("0=discrete_crack,1=xu_needleman"));
   }
   file_.group("/events");
   file_.group("/frames");
@@ -119,13 +120,19 @@ ResultWriter::ResultWriter(const Model& model, const State&, const std::string& 
     }
   }
   if (has_gravity_) columns_.push_back({"energy/gravity_work", "J/m"});
+  for (std::size_t i = 0; i < model.interfaces.size(); ++i) {
+    const std::string base = "interfaces/" + model.bodies.name[model.interfaces.body_a[i]] + "-" +
+                             model.bodies.name[model.interfaces.body_b[i]] + "/";
+    for (const char* c : {"damaged_length", "broken_length", "broken_mode_I_length", "broken_mode_II_length"})
+      columns_.push_back({base + c, "m"});
+  }
   for (const auto& c : sensor_columns(model.sensors)) columns_.push_back(c);
   for (const auto& c : columns_) file_.create_series("/series/" + c.path, c.units, 256);
   pending_.resize(columns_.size());
   file_.flush();
 }
 
-void ResultWriter::sample(const Model&, const State& state, const StepInfo& step) {
+void ResultWriter::sample(const Model& model, const State& state, const StepInfo& step) {
   const EnergyTotals& e = state.energy;
   const double balance = (state.kinetic0 + e.external_work + e.gravity_work) -
                          (e.kinetic + e.strain + e.dissipated_damping + e.joint_stored + e.dissipated_fracture +
@@ -149,6 +156,23 @@ void ResultWriter::sample(const Model&, const State& state, const StepInfo& step
     }
   }
   if (has_gravity_) pending_[c++].push_back(e.gravity_work);
+  if (model.interfaces.size()) {
+    // Per interface: damaged, broken, and broken Mode I / Mode II dominant length (seed Eq 31).
+    std::vector<double> len(4 * model.interfaces.size(), 0.0);
+    const auto& J = model.joints;
+    for (uint32_t j = model.xn_begin; j < model.xn_end; ++j) {
+      const uint32_t k = j - model.xn_begin, i = J.material[j];
+      double* l = &len[4 * i];
+      if (state.joints.broken[j]) {
+        l[1] += J.h0[j];
+        (state.iface.mode_ratio[k] > 1 ? l[2] : l[3]) += J.h0[j];
+      } else if (state.iface.kn[2][k] > 0 || state.iface.kt[2][k] > 0 || state.iface.kn[0][k] > 0 ||
+                 state.iface.kt[0][k] > 0 || state.iface.kn[1][k] > 0 || state.iface.kt[1][k] > 0) {
+        l[0] += J.h0[j];
+      }
+    }
+    for (double v : len) pending_[c++].push_back(v);
+  }
   for (double v : state.sensor_values) pending_[c++].push_back(v);
 }
 
@@ -193,7 +217,28 @@ void ResultWriter::frame(const Model& model, const State& state, double t) {
     std::vector<double> d(n_joints_);
     const auto& J = state.joints;
     for (std::size_t j = 0; j < n_joints_; ++j) d[j] = std::max({J.dmax0[j], J.dmax1[j], J.dmax2[j]});
+    // Interface joints: the failure measure sqrt((k_n/o_t)^2 + (k_t/s_t)^2), largest point.
+    const auto& I = state.iface;
+    const auto& L = model.interfaces;
+    for (uint32_t j = model.xn_begin; j < model.xn_end; ++j) {
+      const uint32_t k = j - model.xn_begin, i = model.joints.material[j];
+      double m = 0;
+      for (int q = 0; q < 3; ++q) m = std::max(m, std::hypot(I.kn[q][k] / L.o_t[i], I.kt[q][k] / L.s_t[i]));
+      d[j] = std::min(m, 1.0);
+    }
     file_.write(g + "/joints/damage", d, {n_joints_}, "1");
+    if (model.xn_end > model.xn_begin) {
+      std::vector<double> pn(n_joints_, 0.0), pt(n_joints_, 0.0), mr(n_joints_, std::nan(""));
+      for (uint32_t j = model.xn_begin; j < model.xn_end; ++j) {
+        const uint32_t k = j - model.xn_begin;
+        pn[j] = (I.pn[0][k] + I.pn[1][k] + 4 * I.pn[2][k]) / 6;
+        pt[j] = (I.pt[0][k] + I.pt[1][k] + 4 * I.pt[2][k]) / 6;
+        mr[j] = I.mode_ratio[k];
+      }
+      file_.write(g + "/joints/plastic_normal", pn, {n_joints_}, "m");
+      file_.write(g + "/joints/plastic_shear", pt, {n_joints_}, "m");
+      file_.write(g + "/joints/mode_ratio", mr, {n_joints_}, "1");
+    }
   }
   if (n_joints_ && has_field(fields_, "joints/broken")) {
     std::vector<double> b(state.joints.broken.begin(), state.joints.broken.end());

@@ -542,9 +542,6 @@ SceneSpec load_scene_text(const std::string& text, const std::string& file,
 
   Reader r(root, "", file, SourcePos{file, 1, 1});
   r.allow({"time", "output", "materials", "bodies", "interfaces", "contact", "supports", "sensors", "probes", "gravity"});
-  for (const char* later : {"interfaces"})
-    if (r.has(later))
-      r.fail(later, "this table is part of the scene format but is not built yet in this version");
   const std::string scene_dir = std::filesystem::path(file).parent_path().string();
   read_time(r, s);
   read_output(r, s);
@@ -553,6 +550,48 @@ SceneSpec load_scene_text(const std::string& text, const std::string& file,
   read_supports(r, s);
   read_sensors(r, s);
   read_contact(r, s);
+  {
+    auto items = tables_of(r, "interfaces");
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      Reader q(*items[i], indexed("interfaces", i), s.file, r.here());
+      q.allow({"between", "model", "normal_strength", "shear_strength", "g1c", "g2c", "plastic_limit_normal",
+               "plastic_limit_shear", "compression_penalty"});
+      InterfaceSpec is;
+      is.pos = q.here();
+      q.choice("model", {"xu_needleman"}, "xu_needleman");
+      const toml::node* n = q.get("between");
+      const toml::array* a = n ? n->as_array() : nullptr;
+      if (!a || a->size() != 2) q.fail("between", "expected two body names [\"A\", \"B\"]");
+      for (int k = 0; k < 2; ++k) {
+        const auto name = (*a)[k].value<std::string>();
+        bool found = false;
+        for (std::size_t b = 0; b < s.bodies.size(); ++b)
+          if (name && s.bodies[b].name == *name) {
+            (k == 0 ? is.a : is.b) = static_cast<uint32_t>(b);
+            found = true;
+          }
+        if (!found) throw SceneError(q.where((*a)[k]), q.join("between") + "[" + std::to_string(k) + "]",
+                                     "no body named \"" + name.value_or("?") + "\"");
+      }
+      if (is.a == is.b) q.fail("between", "an interface joins two different bodies");
+      for (int k = 0; k < 2; ++k)
+        if (s.bodies[k == 0 ? is.a : is.b].shape.type == ShapeSpec::Type::gmsh)
+          q.fail("between", "interfaces with Gmsh-imported bodies are not supported (mesh them from shapes)");
+      is.normal_strength = q.positive("normal_strength");
+      is.shear_strength = q.positive("shear_strength");
+      is.g1c = q.positive("g1c");
+      is.g2c = q.positive("g2c");
+      for (const char* key : {"plastic_limit_normal", "plastic_limit_shear"}) {
+        const toml::node* v = q.get(key);
+        double& out = std::string(key) == "plastic_limit_normal" ? is.plastic_limit_normal : is.plastic_limit_shear;
+        if (!v || (v->is_string() && v->value<std::string>().value() == "auto")) continue;
+        if (!v->is_number()) q.fail(key, "expected \"auto\" or a length in metres");
+        out = q.positive(key);
+      }
+      if (q.has("compression_penalty")) is.compression_penalty = q.positive("compression_penalty");
+      s.interfaces.push_back(is);
+    }
+  }
   {
     auto items = tables_of(r, "probes");
     std::set<std::string> names;

@@ -91,6 +91,17 @@ struct SensorSpec {
   SourcePos pos;
 };
 
+// A glass/PVB interface: the two bodies' meshes conform along their common boundary and
+// joints with the improved Xu-Needleman law are placed there (physics.md section 4).
+struct InterfaceSpec {
+  uint32_t a = 0, b = 0;            // body ids (as given)
+  double normal_strength = 0, shear_strength = 0;  // f_t, f_s, Pa
+  double g1c = 0, g2c = 0;          // J/m^2
+  double plastic_limit_normal = -1, plastic_limit_shear = -1;  // m, -1 = "auto" (Eqs 27-28)
+  double compression_penalty = 0;   // Pa/m, 0 = K_n
+  SourcePos pos;
+};
+
 struct ProbeSpec {
   std::string name;
   uint32_t a = 0, b = 0;            // force on body a from body b
@@ -129,6 +140,7 @@ struct SceneSpec {
   std::vector<SensorSpec> sensors;
   ContactSpec contact;
   std::vector<ProbeSpec> probes;
+  std::vector<InterfaceSpec> interfaces;
   Vec2 gravity{0.0, 0.0};
   std::vector<SourcePos> velocity_pos;  // per body: where its velocity was given
 };

@@ -9,6 +9,7 @@
 #include "systems/energy/energy.h"
 #include "systems/fracture_update/fracture_update.h"
 #include "systems/joint_law/discrete_crack.h"
+#include "systems/joint_law/xu_needleman.h"
 #include "systems/gather/gather.h"
 #include "systems/integrator/central_difference.h"
 #include "systems/internal_force/elastic.h"
@@ -55,6 +56,10 @@ const std::vector<System>& system_catalogue() {
        {"contact.slots", "contact.slip", "contact.work"},
        [](const Model& m) { return m.contact.any; },
        [](const Model& m, State& s, const StepInfo& i) { potential_contact(m, s, i); }},
+      {"xu_needleman", Phase::force, {"nodes.x", "nodes.v", "joints", "interface_laws"},
+       {"slots.joints", "interface.state", "joints.failing", "joints.work", "joints.stored"},
+       [](const Model& m) { return m.xn_end > m.xn_begin; },
+       [](const Model& m, State& s, const StepInfo& i) { xu_needleman(m, s, i); }},
       {"gather", Phase::gather, {"slots", "incidence"}, {"nodes.f"},
        [](const Model& m) { return m.nodes.size() > 0; },
        [](const Model& m, State& s, const StepInfo&) { gather_forces(m, s); }},
@@ -66,7 +71,7 @@ const std::vector<System>& system_catalogue() {
        [](const Model& m, State& s, const StepInfo& i) { apply_supports(m, s, i); }},
       {"fracture_update", Phase::update, {"joints.failing", "triangles.tearing", "nodes.x"},
        {"joints.broken", "triangles.alive", "events"},
-       [](const Model& m) { return m.crack_end > m.crack_begin || m.any_tearing; },
+       [](const Model& m) { return m.joints.size() > 0 || m.any_tearing; },
        [](const Model& m, State& s, const StepInfo& i) { fracture_update(m, s, i); }},
       {"energy", Phase::sample, {"sample.kinetic", "triangles.energy", "joints.work", "joints.stored", "supports.work"},
        {"energy", "probes"},

@@ -38,6 +38,8 @@ struct Model {
   Incidence incidence;
   uint32_t joint_slot_base = 0;    // slot of joint j's node k is joint_slot_base + 4 j + k (i0, i1, j0, j1)
   uint32_t crack_begin = 0, crack_end = 0;  // joint range of the discrete crack law
+  uint32_t xn_begin = 0, xn_end = 0;        // joint range of the Xu-Needleman law (material = interface id)
+  InterfaceLaws interfaces;
 
   double end_time = 0.0;           // s
   double dt = 0.0;                 // time step in use, s
@@ -80,6 +82,7 @@ struct State {
   NodeSample sample;
   TriangleState triangles;
   JointState joints;
+  InterfaceState iface;
   ContactState contact;
   FractureEvents events;
   SupportState supports;

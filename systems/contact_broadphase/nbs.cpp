@@ -100,15 +100,14 @@ bool contact_active(const Model& model, const State& state, uint32_t a, uint32_t
   for (uint32_t u : na)
     for (uint32_t v : nb)
       if (u == v) return false;
-  if (T.body[a] != T.body[b]) return true;
-  if (!state.events.tri_broken[a] && !state.events.tri_broken[b]) return false;
-  for (int k = 0; k < 3; ++k) {
+  for (int k = 0; k < 3; ++k) {  // joined by an intact joint (glass or interface)
     const uint32_t j = model.contact.tri_joints[3 * a + k];
     if (j == UINT32_MAX) continue;
     const auto& J = model.joints;
     if ((J.tri_a[j] == b || J.tri_b[j] == b) && !state.joints.broken[j]) return false;
   }
-  return true;
+  if (T.body[a] != T.body[b]) return true;
+  return state.events.tri_broken[a] || state.events.tri_broken[b];
 }
 
 namespace {

@@ -26,16 +26,21 @@ void fracture_update(const Model& model, State& state, const StepInfo& step) {
   auto& E = state.events;
   const auto& x = state.nodes.x;
   const auto& y = state.nodes.y;
-  for (uint32_t j = model.crack_begin; j < model.crack_end; ++j) {
+  for (uint32_t j = 0; j < J.size(); ++j) {
     if (!JS.failing[j] || JS.broken[j]) continue;
     JS.broken[j] = 1;
+    const bool interface = j >= model.xn_begin && j < model.xn_end;
+    if (interface) {  // mode ratio at break (seed Eq 31): W_I / W_II, > 1 is Mode I dominant
+      const uint32_t k = j - model.xn_begin;
+      state.iface.mode_ratio[k] = state.iface.work_normal[k] / state.iface.work_shear[k];
+    }
     const uint32_t body = model.triangles.body[J.tri_a[j]];
     E.time.push_back(step.t);
     E.x.push_back(0.25 * (x[J.i0[j]] + x[J.i1[j]] + x[J.j0[j]] + x[J.j1[j]]));
     E.y.push_back(0.25 * (y[J.i0[j]] + y[J.i1[j]] + y[J.j0[j]] + y[J.j1[j]]));
     E.joint.push_back(j);
     E.body.push_back(body);
-    if (!(E.first_break[body] <= step.t)) E.first_break[body] = step.t;  // NaN compares false
+    if (!interface && !(E.first_break[body] <= step.t)) E.first_break[body] = step.t;  // NaN compares false
     ++E.tri_broken[J.tri_a[j]];
     ++E.tri_broken[J.tri_b[j]];
     state.contact.refresh = true;  // the pairs next to it become active

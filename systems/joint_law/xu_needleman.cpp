@@ -1,0 +1,127 @@
+#include "systems/joint_law/xu_needleman.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+
+namespace shatter {
+
+namespace xn {
+
+bool update(const InterfaceLaws& L, uint32_t i, double o, double s, Point& p, double& tn, double& tt) {
+  const double dn = L.delta_n[i], ds = L.delta_s[i], Kn = L.k_n[i], Kt = L.k_t[i];
+  auto Fn = [&](double k) { return Kn * k * std::exp(-k / dn); };
+  auto Ft = [&](double k) { return Kt * k * std::exp(-k * k / (2 * ds * ds)); };
+  auto pbar_n = [&](double k) { return std::min(k * (1 - std::exp(-k / dn)), L.o_pl[i]); };
+  auto pbar_t = [&](double k) { return std::min(k * (1 - std::exp(-k * k / (2 * ds * ds))), L.s_pl[i]); };
+  // Shear first (its coupling factor on the normal traction uses the updated history), with
+  // the normal history of the last step for g_n.
+  const double gn = (1 + p.kn / dn) * std::exp(-p.kn / dn);
+  const double se = s - p.pt;
+  const double kut = p.kt > 0 ? Ft(p.kt) / (p.kt - pbar_t(p.kt)) : Kt;
+  const double trial = kut * se;
+  if (std::abs(trial) <= Ft(p.kt)) {
+    tt = gn * trial;
+  } else {
+    const double k2 = std::abs(se) + pbar_t(p.kt);
+    const double sg = se < 0 ? -1.0 : 1.0;
+    p.pt += sg * (pbar_t(k2) - pbar_t(p.kt));
+    p.kt = k2;
+    tt = sg * gn * Ft(k2);
+  }
+  // Normal.
+  const double gt = std::exp(-p.kt * p.kt / (2 * ds * ds));
+  if (o - p.pn <= 0) {
+    tn = L.k_c[i] * (o - p.pn);
+  } else if (o > p.kn) {
+    p.kn = o;
+    p.pn = pbar_n(p.kn);
+    tn = gt * Fn(p.kn);
+  } else {
+    const double kun = Fn(p.kn) / (p.kn - p.pn);
+    tn = gt * kun * (o - p.pn);
+  }
+  const double a = p.kn / L.o_t[i], b = p.kt / L.s_t[i];
+  return a * a + b * b >= 1.0;
+}
+
+}  // namespace xn
+
+void xu_needleman(const Model& model, State& state, const StepInfo& step) {
+  const auto& J = model.joints;
+  const auto& L = model.interfaces;
+  auto& JS = state.joints;
+  auto& IS = state.iface;
+  const double* x = state.nodes.x.data();
+  const double* y = state.nodes.y.data();
+  const double* vx = state.nodes.vx.data();
+  const double* vy = state.nodes.vy.data();
+  double* sfx = state.slots.fx.data();
+  double* sfy = state.slots.fy.data();
+  const uint32_t base = model.joint_slot_base, first = model.xn_begin;
+  const double dt = step.dt;
+  const bool sample = step.sample;
+
+  tbb::parallel_for(tbb::blocked_range<uint32_t>(model.xn_begin, model.xn_end, kTriangleGrain),
+                    [&](const tbb::blocked_range<uint32_t>& r) {
+    for (uint32_t j = r.begin(); j != r.end(); ++j) {
+      const uint32_t s0 = base + 4 * j, k = j - first;
+      const uint32_t nd[4] = {J.i0[j], J.i1[j], J.j0[j], J.j1[j]};
+      double fx[4] = {0, 0, 0, 0}, fy[4] = {0, 0, 0, 0};
+      double stored = 0;
+      if (!JS.broken[j]) {
+        const uint32_t i = J.material[j];
+        const double tx = (x[nd[1]] - x[nd[0]]) + (x[nd[3]] - x[nd[2]]);
+        const double ty = (y[nd[1]] - y[nd[0]]) + (y[nd[3]] - y[nd[2]]);
+        const double len = std::sqrt(tx * tx + ty * ty);
+        const double h = 0.5 * len, ux = tx / len, uy = ty / len, nx = uy, ny = -ux;
+        const double dx0 = x[nd[2]] - x[nd[0]], dy0 = y[nd[2]] - y[nd[0]];
+        const double dx1 = x[nd[3]] - x[nd[1]], dy1 = y[nd[3]] - y[nd[1]];
+        const double px[3] = {dx0, dx1, 0.5 * (dx0 + dx1)}, py[3] = {dy0, dy1, 0.5 * (dy0 + dy1)};
+        double tnx[3], tny[3];
+        int failed = 0;
+        double wn = 0, ws = 0;
+        for (int q = 0; q < 3; ++q) {
+          const double o = px[q] * nx + py[q] * ny, s = px[q] * ux + py[q] * uy;
+          xn::Point p{IS.kn[q][k], IS.kt[q][k], IS.pn[q][k], IS.pt[q][k]};
+          double tn, tt;
+          failed += xn::update(L, i, o, s, p, tn, tt);
+          IS.kn[q][k] = p.kn;
+          IS.kt[q][k] = p.kt;
+          IS.pn[q][k] = p.pn;
+          IS.pt[q][k] = p.pt;
+          const double w = q == 2 ? 2.0 * h / 3.0 : h / 6.0;
+          // Work of separation and of sliding (for the mode ratio, seed Eq 31).
+          wn += w * tn * (o - IS.o_prev[q][k]);
+          ws += w * tt * (s - IS.s_prev[q][k]);
+          IS.o_prev[q][k] = o;
+          IS.s_prev[q][k] = s;
+          // Recoverable energy: unloading is linear to the plastic offsets.
+          stored += w * 0.5 * (tn * (o - p.pn) + tt * (s - p.pt));
+          tnx[q] = tn * nx + tt * ux;
+          tny[q] = tn * ny + tt * uy;
+        }
+        IS.work_normal[k] += wn;
+        IS.work_shear[k] += ws;
+        JS.failing[j] = failed >= 2;
+        const double f0x = h / 6 * tnx[0] + h / 3 * tnx[2], f0y = h / 6 * tny[0] + h / 3 * tny[2];
+        const double f1x = h / 6 * tnx[1] + h / 3 * tnx[2], f1y = h / 6 * tny[1] + h / 3 * tny[2];
+        fx[0] = f0x; fy[0] = f0y;
+        fx[1] = f1x; fy[1] = f1y;
+        fx[2] = -f0x; fy[2] = -f0y;
+        fx[3] = -f1x; fy[3] = -f1y;
+      }
+      double w = 0;
+      for (int q = 0; q < 4; ++q) {
+        w -= 0.5 * dt * ((sfx[s0 + q] + fx[q]) * vx[nd[q]] + (sfy[s0 + q] + fy[q]) * vy[nd[q]]);
+        sfx[s0 + q] = fx[q];
+        sfy[s0 + q] = fy[q];
+      }
+      JS.work[j] += w;
+      if (sample) JS.stored[j] = stored;
+    }
+  });
+}
+
+}  // namespace shatter
