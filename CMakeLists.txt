@@ -93,6 +93,7 @@ if(SHATTER_BUILD_TESTS)
     tests/fracture_test.cpp
     tests/mooney_rivlin_test.cpp
     tests/contact_test.cpp
+    tests/xu_needleman_test.cpp
   )
   target_link_libraries(shatter_tests PRIVATE shatter_core GTest::gtest_main)
   target_compile_definitions(shatter_tests PRIVATE SHATTER_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
