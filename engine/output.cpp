@@ -166,9 +166,12 @@ void ResultWriter::sample(const Model& model, const State& state, const StepInfo
       if (state.joints.broken[j]) {
         l[1] += J.h0[j];
         (state.iface.mode_ratio[k] > 1 ? l[2] : l[3]) += J.h0[j];
-      } else if (state.iface.kn[2][k] > 0 || state.iface.kt[2][k] > 0 || state.iface.kn[0][k] > 0 ||
-                 state.iface.kt[0][k] > 0 || state.iface.kn[1][k] > 0 || state.iface.kt[1][k] > 0) {
-        l[0] += J.h0[j];
+      } else {
+        // Damaged: some point past the peak of either envelope (softening has begun).
+        bool past = false;
+        for (int q = 0; q < 3; ++q)
+          past = past || state.iface.kn[q][k] > model.interfaces.delta_n[i] || state.iface.kt[q][k] > model.interfaces.delta_s[i];
+        if (past) l[0] += J.h0[j];
       }
     }
     for (double v : len) pending_[c++].push_back(v);

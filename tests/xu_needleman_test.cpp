@@ -255,3 +255,59 @@ TEST(XuNeedleman, InterfaceJointsThroughTheSystem) {
   EXPECT_TRUE(all_failing);
   EXPECT_NEAR(work / length / mode1, 1.0, 5e-3) << work / length;
 }
+
+// A 90 degree peel: a 1 mm PVB strip bonded to a fixed substrate along 40 mm, its left end
+// pulled at (2, 2) m/s so that the peeled arm stays vertical over the advancing front. In the
+// steady window (after 2 ms), the energy balance per unit of new broken length,
+// (dW_ext - dE_kin - dE_strain - dE_joint) / dl, equals the Mode I work to failure 448.8 J/m^2
+// within 5 % (rates by least squares over the window; the broken length grows in steps of
+// one joint, 0.5 mm). The strip uses a stable Mooney-Rivlin fit (mu2 = 0, the seed's
+// small-strain modulus): the seed's fit loses stability at the pulled corner (see the PVB tests).
+TEST(XuNeedleman, NinetyDegreePeelEnergyBalance) {
+  const std::string s =
+      "[time]\nend = 6e-3\n[output]\nseries_every = 2e-5\n"
+      "[materials.substrate]\ndensity = 2500.0\nyoung = 0.2e9\npoisson = 0.2\n"
+      "[materials.pvb]\nmodel = \"mooney_rivlin\"\nmu1 = 1.948e6\nmu2 = 0.0\ndensity = 1100.0\n"
+      "[[bodies]]\nname = \"substrate\"\nmaterial = \"substrate\"\nmesh_size = 0.002\n"
+      "shape = { type = \"rectangle\", min = [0.0, -0.003], max = [0.04, 0.0] }\n"
+      "[[bodies]]\nname = \"strip\"\nmaterial = \"pvb\"\nmesh_size = 0.0005\n"
+      "shape = { type = \"rectangle\", min = [0.0, 0.0], max = [0.04, 0.001] }\n"
+      "[[interfaces]]\nbetween = [\"substrate\", \"strip\"]\nnormal_strength = 5e6\nshear_strength = 2e6\ng1c = 450.0\ng2c = 450.0\n"
+      "[[supports]]\nbody = \"substrate\"\nmin = [0.0, -0.003]\nmax = [0.04, 0.0]\nfix = [\"x\", \"y\"]\n"
+      "[[supports]]\nbody = \"strip\"\nmin = [0.0, 0.0]\nmax = [0.0, 0.001]\nvelocity = [2.0, 2.0]\n"
+      "[contact]\npairs = [[\"substrate\", \"strip\"]]\n";
+  World w = world_from(s);
+  std::vector<double> t, l, W, K, S, J;
+  const uint64_t steps = static_cast<uint64_t>(6e-3 / w.model.dt);
+  const uint64_t every = static_cast<uint64_t>(2e-5 / w.model.dt);
+  advance(w, steps, 2, every, [&](const World& wd, double time) {
+    if (time < 2e-3) return;
+    double broken = 0;
+    for (uint32_t j = wd.model.xn_begin; j < wd.model.xn_end; ++j)
+      if (wd.state.joints.broken[j]) broken += wd.model.joints.h0[j];
+    const auto& e = wd.state.energy;
+    t.push_back(time);
+    l.push_back(broken);
+    W.push_back(e.external_work);
+    K.push_back(e.kinetic);
+    S.push_back(e.strain);
+    J.push_back(e.joint_stored);
+  });
+  auto slope = [&](const std::vector<double>& y) {
+    double mt = 0, my = 0;
+    for (std::size_t i = 0; i < t.size(); ++i) mt += t[i], my += y[i];
+    mt /= t.size();
+    my /= t.size();
+    double num = 0, den = 0;
+    for (std::size_t i = 0; i < t.size(); ++i) num += (t[i] - mt) * (y[i] - my), den += (t[i] - mt) * (t[i] - mt);
+    return num / den;
+  };
+  ASSERT_GT(t.size(), 50u);
+  const double front = slope(l);
+  EXPECT_GT(front, 1.0) << "the peel front does not advance steadily";
+  const double per_length = (slope(W) - slope(K) - slope(S) - slope(J)) / front;
+  const double x = 3 * kE, mode1 = kG * (1 - (1 + x) * std::exp(-x));
+  std::printf("peel: front speed %.3f m/s, energy per unit broken length %.1f J/m^2 (G_I to failure %.1f)\n", front,
+              per_length, mode1);
+  EXPECT_NEAR(per_length / mode1, 1.0, 0.05);
+}

@@ -42,8 +42,13 @@ bool update(const InterfaceLaws& L, uint32_t i, double o, double s, Point& p, do
     const double kun = Fn(p.kn) / (p.kn - p.pn);
     tn = gt * kun * (o - p.pn);
   }
+  // Failure of the point (persistent: k_n and k_t never decrease): it carries nothing more.
   const double a = p.kn / L.o_t[i], b = p.kt / L.s_t[i];
-  return a * a + b * b >= 1.0;
+  if (a * a + b * b >= 1.0) {
+    tn = tt = 0.0;
+    return true;
+  }
+  return false;
 }
 
 }  // namespace xn
@@ -75,7 +80,10 @@ void xu_needleman(const Model& model, State& state, const StepInfo& step) {
         const double tx = (x[nd[1]] - x[nd[0]]) + (x[nd[3]] - x[nd[2]]);
         const double ty = (y[nd[1]] - y[nd[0]]) + (y[nd[3]] - y[nd[2]]);
         const double len = std::sqrt(tx * tx + ty * ty);
-        const double h = 0.5 * len, ux = tx / len, uy = ty / len, nx = uy, ny = -ux;
+        // Lagrangian weights: tractions per unit reference length of the interface (the glass
+        // face, which hardly strains), so G is per unit bonded area however far the PVB face
+        // stretches. The frame still follows the faces.
+        const double h = J.h0[j], ux = tx / len, uy = ty / len, nx = uy, ny = -ux;
         const double dx0 = x[nd[2]] - x[nd[0]], dy0 = y[nd[2]] - y[nd[0]];
         const double dx1 = x[nd[3]] - x[nd[1]], dy1 = y[nd[3]] - y[nd[1]];
         const double px[3] = {dx0, dx1, 0.5 * (dx0 + dx1)}, py[3] = {dy0, dy1, 0.5 * (dy0 + dy1)};
@@ -104,7 +112,11 @@ void xu_needleman(const Model& model, State& state, const StepInfo& step) {
         }
         IS.work_normal[k] += wn;
         IS.work_shear[k] += ws;
-        JS.failing[j] = failed >= 2;
+        // All three points must have failed, each released at its own failure: every point then
+        // dissipates exactly its share (with two of three, as for the glass joints, the last
+        // point's remaining work is lost: up to a sixth of G in a peel, where the opening varies
+        // along the joint).
+        JS.failing[j] = failed >= 3;
         const double f0x = h / 6 * tnx[0] + h / 3 * tnx[2], f0y = h / 6 * tny[0] + h / 3 * tny[2];
         const double f1x = h / 6 * tnx[1] + h / 3 * tnx[2], f1y = h / 6 * tny[1] + h / 3 * tny[2];
         fx[0] = f0x; fy[0] = f0y;

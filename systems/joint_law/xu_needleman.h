@@ -20,7 +20,8 @@
 //   F_n(k) = K_n k exp(-k/delta_n), F_t(k) = K_t k exp(-k^2/(2 delta_s^2)),
 //   pbar(k) = min(k (1 - F(k)/(K k)), limit), K_un(k) = F(k)/(k - pbar(k)),
 //   g_t = exp(-k_t^2/(2 delta_s^2)) (on T_n when opening), g_n = (1 + k_n/delta_n) exp(-k_n/delta_n);
-//   failure at (k_n/o_t)^2 + (k_t/s_t)^2 >= 1. The joint fails when two points have.
+//   failure at (k_n/o_t)^2 + (k_t/s_t)^2 >= 1: the point carries nothing from then on. The
+//   joint fails (is retired, its faces left to contact) when all three points have.
 #include "engine/step.h"
 #include "engine/world.h"
 
