@@ -50,6 +50,7 @@ add_library(shatter_core STATIC
   engine/schedule.cpp
   engine/simulation.cpp
   engine/output.cpp
+  engine/checkpoint.cpp
   engine/hdf5_file.cpp
   engine/progress.cpp
   systems/joint_law/discrete_crack.cpp
@@ -94,6 +95,7 @@ if(SHATTER_BUILD_TESTS)
     tests/mooney_rivlin_test.cpp
     tests/contact_test.cpp
     tests/xu_needleman_test.cpp
+    tests/checkpoint_test.cpp
   )
   target_link_libraries(shatter_tests PRIVATE shatter_core GTest::gtest_main)
   target_compile_definitions(shatter_tests PRIVATE SHATTER_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

@@ -65,6 +65,19 @@ H5File H5File::open_read(const std::string& path) {
   return f;
 }
 
+H5File H5File::open_rw(const std::string& path) {
+  H5File f;
+  f.file_ = H5Handle(checked(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), "open " + path), H5Fclose);
+  return f;
+}
+
+void H5File::truncate(const std::string& path, hsize_t n) const {
+  H5Handle ds(checked(H5Dopen2(id(), path.c_str(), H5P_DEFAULT), "open " + path), H5Dclose);
+  check(H5Dset_extent(ds.get(), &n), "truncate " + path);
+}
+
+void H5File::remove(const std::string& path) const { check(H5Ldelete(id(), path.c_str(), H5P_DEFAULT), "remove " + path); }
+
 void H5File::flush() const { check(H5Fflush(id(), H5F_SCOPE_GLOBAL), "flush"); }
 
 void H5File::write(const std::string& path, const std::vector<double>& v, const std::vector<hsize_t>& dims,
@@ -95,7 +108,16 @@ void H5File::group(const std::string& path) const {
   H5Handle g(checked(H5Gcreate2(id(), path.c_str(), p.get(), H5P_DEFAULT, H5P_DEFAULT), "group " + path), H5Gclose);
 }
 
+namespace {
+// Attributes are overwritten: a resumed run updates those of the run it continues.
+void drop_attr(hid_t file, const std::string& object, const std::string& name) {
+  if (H5Aexists_by_name(file, object.c_str(), name.c_str(), H5P_DEFAULT) > 0)
+    H5Adelete_by_name(file, object.c_str(), name.c_str(), H5P_DEFAULT);
+}
+}  // namespace
+
 void H5File::attr(const std::string& object, const std::string& name, const std::string& value) const {
+  drop_attr(id(), object, name);
   H5Handle t(H5Tcopy(H5T_C_S1), H5Tclose);
   H5Tset_size(t.get(), value.size() + 1);
   H5Handle s(H5Screate(H5S_SCALAR), H5Sclose);
@@ -107,6 +129,7 @@ void H5File::attr(const std::string& object, const std::string& name, const std:
 }
 
 void H5File::attr(const std::string& object, const std::string& name, double value) const {
+  drop_attr(id(), object, name);
   H5Handle s(H5Screate(H5S_SCALAR), H5Sclose);
   H5Handle a(checked(H5Acreate_by_name(id(), object.c_str(), name.c_str(), H5T_IEEE_F64LE, s.get(), H5P_DEFAULT,
                                        H5P_DEFAULT, H5P_DEFAULT),
@@ -116,6 +139,7 @@ void H5File::attr(const std::string& object, const std::string& name, double val
 }
 
 void H5File::attr(const std::string& object, const std::string& name, int64_t value) const {
+  drop_attr(id(), object, name);
   H5Handle s(H5Screate(H5S_SCALAR), H5Sclose);
   H5Handle a(checked(H5Acreate_by_name(id(), object.c_str(), name.c_str(), H5T_STD_I64LE, s.get(), H5P_DEFAULT,
                                        H5P_DEFAULT, H5P_DEFAULT),

@@ -31,6 +31,10 @@ class H5File {
  public:
   static H5File create(const std::string& path);     // truncates
   static H5File open_read(const std::string& path);
+  static H5File open_rw(const std::string& path);
+  // Shrink an extendable 1D dataset to n entries; remove a link (group or dataset).
+  void truncate(const std::string& path, hsize_t n) const;
+  void remove(const std::string& path) const;
   hid_t id() const { return file_.get(); }
   void flush() const;
 

@@ -88,6 +88,17 @@ ResultWriter::ResultWriter(const Model& model, const State&, const std::string& 
     for (const char* c : {"joint", "body"}) file_.create_series(std::string("/events/joint_breaks/") + c, "1", 256, true);
   }
 
+  set_columns(model);
+  if (has_tearing_) {
+    for (const char* c : {"time", "x", "y"}) file_.create_series(std::string("/events/tears/") + c, *c == 't' ? "s" : "m", 256);
+    for (const char* c : {"triangle", "body"}) file_.create_series(std::string("/events/tears/") + c, "1", 256, true);
+  }
+  for (const auto& c : columns_) file_.create_series("/series/" + c.path, c.units, 256);
+  pending_.resize(columns_.size());
+  file_.flush();
+}
+
+void ResultWriter::set_columns(const Model& model) {
   columns_ = {{"time", "s"},
               {"energy/kinetic", "J/m"},
               {"energy/strain", "J/m"},
@@ -101,11 +112,7 @@ ResultWriter::ResultWriter(const Model& model, const State&, const std::string& 
   }
   has_tearing_ = model.any_tearing;
   has_mr_ = model.mr_end > model.mr_begin;
-  if (has_tearing_) {
-    columns_.push_back({"counts/dead_elements", "1"});
-    for (const char* c : {"time", "x", "y"}) file_.create_series(std::string("/events/tears/") + c, *c == 't' ? "s" : "m", 256);
-    for (const char* c : {"triangle", "body"}) file_.create_series(std::string("/events/tears/") + c, "1", 256, true);
-  }
+  if (has_tearing_) columns_.push_back({"counts/dead_elements", "1"});
   if (has_mr_) columns_.push_back({"counts/unstable_elements", "1"});
   has_contact_ = model.contact.any;
   has_gravity_ = model.gravity_x != 0 || model.gravity_y != 0;
@@ -127,8 +134,38 @@ ResultWriter::ResultWriter(const Model& model, const State&, const std::string& 
       columns_.push_back({base + c, "m"});
   }
   for (const auto& c : sensor_columns(model.sensors)) columns_.push_back(c);
-  for (const auto& c : columns_) file_.create_series("/series/" + c.path, c.units, 256);
+}
+
+ResultWriter::ResultWriter(const Model& model, const State& state, const std::string& path, uint64_t series_samples,
+                           uint64_t frames)
+    : path_(path), file_(H5File::open_rw(path)), fields_(model.output.fields) {
+  n_nodes_ = model.nodes.size();
+  n_tri_ = model.triangles.size();
+  n_joints_ = model.joints.size();
+  set_columns(model);
   pending_.resize(columns_.size());
+  for (const auto& c : columns_) file_.truncate("/series/" + c.path, series_samples);
+  samples_written_ = series_samples;
+  for (std::size_t i = 0;; ++i) {
+    const std::string g = frame_group(i);
+    if (!file_.exists(g)) break;
+    if (i >= frames) {
+      file_.remove(g);
+      continue;
+    }
+    H5Handle a(H5Aopen_by_name(file_.id(), g.c_str(), "time", H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    double t = 0;
+    H5Aread(a.get(), H5T_NATIVE_DOUBLE, &t);
+    frame_times_.push_back(t);
+  }
+  events_written_ = state.events.time.size();
+  tears_written_ = state.events.tear_time.size();
+  if (n_joints_)
+    for (const char* c : {"time", "x", "y", "joint", "body"})
+      file_.truncate(std::string("/events/joint_breaks/") + c, events_written_);
+  if (has_tearing_)
+    for (const char* c : {"time", "x", "y", "triangle", "body"}) file_.truncate(std::string("/events/tears/") + c, tears_written_);
+  if (file_.exists("/events/first_break_time")) file_.remove("/events/first_break_time");
   file_.flush();
 }
 
@@ -251,6 +288,7 @@ void ResultWriter::frame(const Model& model, const State& state, double t) {
 }
 
 void ResultWriter::flush(const State& state) {
+  if (!pending_.empty()) samples_written_ += pending_[0].size();
   for (std::size_t c = 0; c < columns_.size(); ++c) {
     file_.append("/series/" + columns_[c].path, pending_[c].data(), pending_[c].size());
     pending_[c].clear();
@@ -280,7 +318,10 @@ void ResultWriter::flush(const State& state) {
 
 void ResultWriter::close(const State& state, uint64_t steps, double wall_seconds) {
   flush(state);
-  if (n_joints_) file_.write("/events/first_break_time", state.events.first_break, {state.events.first_break.size()}, "s");
+  if (n_joints_) {
+    if (file_.exists("/events/first_break_time")) file_.remove("/events/first_break_time");
+    file_.write("/events/first_break_time", state.events.first_break, {state.events.first_break.size()}, "s");
+  }
   file_.attr("/meta", "steps", static_cast<int64_t>(steps));
   file_.attr("/meta", "wall_seconds", wall_seconds);
   file_.flush();

@@ -22,6 +22,11 @@ struct RunMeta {
 class ResultWriter {
  public:
   ResultWriter(const Model& model, const State& state, const std::string& path, const RunMeta& meta);
+  // Continue a result file from a checkpoint: series and events cut back to their extent
+  // at the checkpoint, later frames removed, then appended to as if never interrupted.
+  ResultWriter(const Model& model, const State& state, const std::string& path, uint64_t series_samples,
+               uint64_t frames);
+  uint64_t samples_written() const { return samples_written_; }
   void sample(const Model& model, const State& state, const StepInfo& step);
   void frame(const Model& model, const State& state, double t);
   void flush(const State& state);
@@ -31,6 +36,7 @@ class ResultWriter {
 
  private:
   void write_xdmf() const;
+  void set_columns(const Model& model);
 
   std::string path_;
   H5File file_;
@@ -40,6 +46,7 @@ class ResultWriter {
   std::vector<std::string> fields_;
   std::size_t n_nodes_ = 0, n_tri_ = 0, n_joints_ = 0;
   std::size_t events_written_ = 0, tears_written_ = 0;
+  uint64_t samples_written_ = 0;
   bool has_tearing_ = false, has_mr_ = false, has_contact_ = false, has_gravity_ = false;
 };
 

@@ -4,6 +4,7 @@
 #include <tbb/task_arena.h>
 
 #include <chrono>
+#include <filesystem>
 #include <cmath>
 
 #include "engine/progress.h"
@@ -40,13 +41,39 @@ void check_finite(const Model& m, const State& s) {
 }
 }  // namespace
 
+std::string default_checkpoint_path(const std::string& result) {
+  std::filesystem::path p(result);
+  p.replace_extension(".checkpoint.h5");
+  return p.string();
+}
+
 RunResult run_simulation(World& world, const RunOptions& options, spdlog::logger* log) {
   const Model& model = world.model;
   State& state = world.state;
   const Schedule schedule(model);
   const SampleClock clock(model);
   std::unique_ptr<ResultWriter> writer;
-  if (!options.output.empty()) writer = std::make_unique<ResultWriter>(model, state, options.output, options.meta);
+  if (!options.output.empty()) {
+    if (options.resume)
+      writer = std::make_unique<ResultWriter>(model, state, options.output, options.resume->series_samples,
+                                              options.resume->frames);
+    else
+      writer = std::make_unique<ResultWriter>(model, state, options.output, options.meta);
+  }
+  RunResult result;
+  const std::string cp_path = options.checkpoint.empty() && !options.output.empty()
+                                  ? default_checkpoint_path(options.output)
+                                  : options.checkpoint;
+  const uint64_t cp_stride = options.checkpoint_every > 0
+                                 ? std::max<uint64_t>(1, static_cast<uint64_t>(std::llround(options.checkpoint_every / model.dt)))
+                                 : 0;
+  auto checkpoint = [&] {
+    if (!writer || cp_path.empty()) return;
+    writer->flush(state);
+    write_checkpoint(cp_path, model, state, {writer->samples_written(), writer->frames(), options.output});
+    result.checkpoint = cp_path;
+    if (log) log->info("checkpoint at step {} (t = {:.6g} s): {}", state.step, state.time, cp_path);
+  };
   if (log && model.mr_end > model.mr_begin) log->info("Mooney-Rivlin triangles: {}", model.mr_end - model.mr_begin);
   if (log) {
     log->info("{} nodes, {} triangles, dt = {:.6g} s (stable estimate {:.6g} s, limited by {}), {} steps, {} threads",
@@ -97,6 +124,12 @@ RunResult run_simulation(World& world, const RunOptions& options, spdlog::logger
         }
         progress.update(info.t, n);
       }
+      const bool stop = (options.stop && options.stop->load()) || n + 1 == options.stop_after_step;
+      if (stop || (cp_stride && (n + 1) % cp_stride == 0 && n < clock.last_step)) checkpoint();
+      if (stop) {
+        result.stopped = true;
+        break;
+      }
     }
    } catch (const RuntimeFailure&) {
     close_on_failure();
@@ -104,7 +137,6 @@ RunResult run_simulation(World& world, const RunOptions& options, spdlog::logger
    }
   });
   state.time = static_cast<double>(state.step) * model.dt;
-  RunResult result;
   result.steps = state.step;
   result.wall_seconds = progress.elapsed();
   if (writer) writer->close(state, result.steps, result.wall_seconds);

@@ -2,12 +2,15 @@
 // The run loop: steps the schedule inside a task_arena of the requested thread count,
 // samples series and frames at their intervals, checks the state for non-finite values
 // at every sample, and writes the result.
+#include <atomic>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
 
 #include "engine/builder.h"
+#include "engine/checkpoint.h"
 #include "engine/output.h"
 
 namespace spdlog { class logger; }
@@ -25,12 +28,21 @@ struct RunOptions {
   bool quiet = true;
   std::string output;          // result path; empty = no file (tests, benchmarks)
   RunMeta meta;
+  double checkpoint_every = 0;  // s; 0 = none
+  std::string checkpoint;      // checkpoint path (default: OUT.checkpoint.h5)
+  const std::atomic<bool>* stop = nullptr;  // set by a signal handler: checkpoint and stop
+  uint64_t stop_after_step = std::numeric_limits<uint64_t>::max();  // tests: stop as if signalled
+  const CheckpointInfo* resume = nullptr;   // continue the result file of this checkpoint
 };
 
 struct RunResult {
   uint64_t steps = 0;
   double wall_seconds = 0;
+  bool stopped = false;        // stopped on request, after writing a checkpoint
+  std::string checkpoint;      // the last checkpoint written
 };
+
+std::string default_checkpoint_path(const std::string& result);
 
 // Step numbers that are series samples and frames for the model's intervals.
 struct SampleClock {

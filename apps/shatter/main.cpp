@@ -8,7 +8,9 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -23,6 +25,11 @@
 using namespace shatter;
 
 namespace {
+
+// The one piece of process-wide state: what the signal handler sets. The engine never sees
+// it except through RunOptions::stop.
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop.store(true); }
 
 std::string utc_now() {
   std::time_t t = std::time(nullptr);
@@ -70,7 +77,8 @@ int cmd_check(const std::string& scene, const std::vector<std::string>& sets) {
 }
 
 int cmd_run(const std::string& scene, std::vector<std::string> sets, const std::string& out, int threads,
-            double end_time, bool quiet, const std::string& command_line) {
+            double end_time, bool quiet, const std::string& command_line, double checkpoint_every,
+            const std::string& resume) {
   if (end_time > 0) sets.push_back(fmt::format("time.end={:.17g}", end_time));
   if (!out.empty()) sets.push_back("output.file=\"" + out + "\"");
   SceneSpec spec = load_scene_file(scene, sets);
@@ -82,7 +90,7 @@ int cmd_run(const std::string& scene, std::vector<std::string> sets, const std::
   logpath.replace_extension(".log");
   auto err_sink = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
   err_sink->set_level(quiet ? spdlog::level::warn : spdlog::level::info);
-  auto file_sink = std::make_shared<spdlog::sinks::basic_file_sink_mt>(logpath.string(), true);
+  auto file_sink = std::make_shared<spdlog::sinks::basic_file_sink_mt>(logpath.string(), resume.empty());
   spdlog::logger log("shatter", {err_sink, file_sink});
   log.set_level(spdlog::level::info);
   log.info("shatter {} ({}{}, {}), scene {}", SHATTER_VERSION, SHATTER_GIT_REVISION, SHATTER_GIT_DIRTY ? "-dirty" : "",
@@ -90,21 +98,37 @@ int cmd_run(const std::string& scene, std::vector<std::string> sets, const std::
   log.info("command: {}", command_line);
   for (const auto& warning : w.model.warnings) log.warn("{}", warning);
 
+  CheckpointInfo cp;
+  if (!resume.empty()) {
+    cp = read_checkpoint(resume, w.model, w.state);
+    log.info("resuming from {} at step {} (t = {:.6g} s)", resume, w.state.step, w.state.time);
+  }
   RunOptions opt;
+  opt.checkpoint_every = checkpoint_every;
+  opt.stop = &g_stop;
+  if (!resume.empty()) opt.resume = &cp;
   opt.threads = threads;
   opt.quiet = quiet;
   opt.output = result;
   opt.meta.command_line = command_line;
   opt.meta.threads = threads;
   opt.meta.start_time = utc_now();
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  RunResult r;
   try {
-    run_simulation(w, opt, &log);
+    r = run_simulation(w, opt, &log);
   } catch (const RuntimeFailure& e) {
     log.error("{}", e.what());
     log.flush();
     throw;
   }
   log.info("result: {} (ParaView: {})", result, ResultWriter::xdmf_path(result));
+  if (r.stopped) {
+    log.warn("stopped by a signal at step {}; resume with: shatter run {} --resume {}", r.steps, scene, r.checkpoint);
+    log.flush();
+    return 130;
+  }
   log.flush();
   return 0;
 }
@@ -154,8 +178,8 @@ int main(int argc, char** argv) {
   run->add_option("--threads", threads, "worker threads")->check(CLI::Range(1, 1024));
   run->add_option("--end-time", end_time, "end time, s (overrides time.end)");
   run->add_option("--set", sets, "override a scene value by its dotted key: KEY=VALUE");
-  run->add_option("--checkpoint-every", checkpoint_every, "checkpoint interval, s (not built yet)");
-  run->add_option("--resume", resume, "resume from a checkpoint (not built yet)");
+  run->add_option("--checkpoint-every", checkpoint_every, "checkpoint interval, s (written to OUT.checkpoint.h5)");
+  run->add_option("--resume", resume, "continue from a checkpoint of the same scene, appending to its result");
   run->add_flag("--quiet", quiet, "no progress on stderr");
 
   auto* check = app.add_subcommand("check", "validate and mesh a scene; print counts, dt, memory and the systems");
@@ -173,11 +197,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*run) {
-      if (checkpoint_every > 0 || !resume.empty()) {
-        std::fprintf(stderr, "shatter: --checkpoint-every and --resume are part of the interface but not built yet\n");
-        return 2;
-      }
-      return cmd_run(scene, sets, out, threads, end_time, quiet, command_line);
+      return cmd_run(scene, sets, out, threads, end_time, quiet, command_line, checkpoint_every, resume);
     }
     if (*check) return cmd_check(scene, sets);
     if (*info) return cmd_info(info_file);

@@ -1,0 +1,24 @@
+#pragma once
+// Checkpoints: the complete State (every column of engine/state_columns.h, bit for bit) with
+// the scene text it belongs to and the result file's extent at that moment, written to a
+// temporary file and renamed, so that a checkpoint on disk is always whole.
+#include <cstdint>
+#include <string>
+
+#include "engine/world.h"
+
+namespace shatter {
+
+struct CheckpointInfo {
+  uint64_t series_samples = 0;   // samples in the result file when it was written
+  uint64_t frames = 0;           // frames in the result file
+  std::string result_file;       // the result file it continues
+};
+
+void write_checkpoint(const std::string& path, const Model& model, const State& state, const CheckpointInfo& info);
+
+// Reads into `state` (built from the same scene); throws SceneError when the checkpoint is of
+// another scene or another mesh, std::runtime_error when it is unreadable.
+CheckpointInfo read_checkpoint(const std::string& path, const Model& model, State& state);
+
+}  // namespace shatter

@@ -1,0 +1,153 @@
+// Checkpoint and restart: 2N steps against N steps, checkpoint, resume, N steps, with
+// fracture, contact and interface state active: every dataset and every state column
+// identical. Signals: SIGTERM leaves a valid checkpoint and exit status 130; after SIGKILL
+// the result file opens and its series are whole up to the last flush.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+
+#include "engine/checkpoint.h"
+#include "engine/hdf5_file.h"
+#include "engine/simulation.h"
+#include "engine/state_columns.h"
+#include "tests/builders.h"
+
+using namespace shatter;
+using namespace shatter::testing;
+
+namespace {
+
+// A notched glass plate pulled apart (fracture), with a PVB layer bonded on top (interface)
+// and contact among all bodies (the glass fragments, and glass/PVB once debonded).
+std::string scene() {
+  return std::string("[time]\nend = 1.6e-5\n[output]\nseries_every = 1.0e-7\nframes_every = 4.0e-6\n") +
+         "[materials.glass]\ndensity = 2500.0\nyoung = 70.0e9\npoisson = 0.2\n"
+         "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n"
+         "[materials.pvb]\nmodel = \"mooney_rivlin\"\ndensity = 1100.0\n"
+         "[[bodies]]\nname = \"plate\"\nmaterial = \"glass\"\nmesh_size = 0.001\n"
+         "shape = { type = \"polygon\", points = [[0.0, 0.0], [0.03, 0.0], [0.03, 0.015], [0.0, 0.015], "
+         "[0.0, 0.0085], [0.008, 0.0075], [0.0, 0.0065]] }\n"
+         "[[bodies]]\nname = \"pvb\"\nmaterial = \"pvb\"\nmesh_size = 0.001\n"
+         "shape = { type = \"rectangle\", min = [0.0, 0.015], max = [0.03, 0.0165] }\n"
+         "[[interfaces]]\nbetween = [\"plate\", \"pvb\"]\nnormal_strength = 5e6\nshear_strength = 2e6\ng1c = 450.0\ng2c = 450.0\n"
+         "[[supports]]\nbody = \"plate\"\nmin = [0.0, 0.0]\nmax = [0.03, 0.0]\nvelocity = [0.0, -1.5]\n"
+         "[[supports]]\nbody = \"pvb\"\nmin = [0.0, 0.0165]\nmax = [0.03, 0.0165]\nvelocity = [0.0, 1.5]\n"
+         "[contact]\npairs = \"all\"\nfriction = 0.2\n";
+}
+
+std::string tmp(const char* name) { return (std::filesystem::temp_directory_path() / name).string(); }
+
+struct Columns {
+  std::vector<std::pair<std::string, std::vector<unsigned char>>> bytes;
+  template <class T>
+  void operator()(const std::string& name, std::vector<T>& v) {
+    std::vector<unsigned char> b(v.size() * sizeof(T));
+    if (!b.empty()) std::memcpy(b.data(), v.data(), b.size());
+    bytes.emplace_back(name, std::move(b));
+  }
+  template <class T>
+  void operator()(const std::string& name, T& x) {
+    std::vector<unsigned char> b(sizeof(T));
+    std::memcpy(b.data(), &x, sizeof(T));
+    bytes.emplace_back(name, std::move(b));
+  }
+};
+
+int run_cli(const std::string& args) {
+  const int status = std::system((std::string(SHATTER_BINARY) + " " + args).c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace
+
+TEST(Checkpoint, ResumeIsBitwiseIdenticalToAnUninterruptedRun) {
+  const std::string a = tmp("shatter_cp_a.h5"), b = tmp("shatter_cp_b.h5"), cp = tmp("shatter_cp_b.checkpoint.h5");
+  World full = world_from(scene());
+  RunOptions oa;
+  oa.threads = 2;
+  oa.output = a;
+  run_simulation(full, oa, nullptr);
+  ASSERT_GT(full.state.events.time.size(), 3u) << "no fracture in the test scene";
+
+  World first = world_from(scene());
+  const uint64_t half = SampleClock(first.model).last_step / 2;
+  RunOptions ob;
+  ob.threads = 1;  // the halves on other thread counts than the full run, on purpose
+  ob.output = b;
+  ob.checkpoint = cp;
+  ob.stop_after_step = half;
+  const RunResult r1 = run_simulation(first, ob, nullptr);
+  ASSERT_TRUE(r1.stopped);
+  ASSERT_EQ(r1.checkpoint, cp);
+
+  World second = world_from(scene());
+  const CheckpointInfo info = read_checkpoint(cp, second.model, second.state);
+  EXPECT_EQ(second.state.step, half);
+  RunOptions oc;
+  oc.threads = 2;
+  oc.output = b;
+  oc.resume = &info;
+  run_simulation(second, oc, nullptr);
+
+  Columns ca, cb;
+  visit_state(full.state, ca);
+  visit_state(second.state, cb);
+  ASSERT_EQ(ca.bytes.size(), cb.bytes.size());
+  for (std::size_t i = 0; i < ca.bytes.size(); ++i)
+    EXPECT_TRUE(ca.bytes[i].second == cb.bytes[i].second) << "state column " << ca.bytes[i].first << " differs";
+
+  H5File fa = H5File::open_read(a), fb = H5File::open_read(b);
+  const auto names = list_datasets(fa);
+  ASSERT_EQ(names, list_datasets(fb));
+  for (const auto& d : names) EXPECT_TRUE(read_raw(fa, d) == read_raw(fb, d)) << "dataset " << d << " differs";
+  EXPECT_GT(full.state.contact.searches, 1u);
+  EXPECT_GT(full.model.xn_end, full.model.xn_begin);
+}
+
+TEST(Checkpoint, ResumeOfAnotherSceneIsRefused) {
+  const std::string b = tmp("shatter_cp_c.h5"), cp = tmp("shatter_cp_c.checkpoint.h5");
+  World w = world_from(scene());
+  RunOptions o;
+  o.output = b;
+  o.checkpoint = cp;
+  o.stop_after_step = 10;
+  run_simulation(w, o, nullptr);
+  std::string other = scene();
+  other.replace(other.find("friction = 0.2"), 14, "friction = 0.3");
+  World x = world_from(other);
+  EXPECT_THROW(read_checkpoint(cp, x.model, x.state), SceneError);
+}
+
+// A child run killed with SIGTERM finishes its step, writes a checkpoint and exits 130;
+// killed with SIGKILL, its result file still opens with whole series.
+TEST(Checkpoint, SignalsLeaveUsableFiles) {
+  const std::string scene_file = std::string(SHATTER_SOURCE_DIR) + "/scenes/examples/default.toml";
+  const std::string out = tmp("shatter_sig.h5"), cp = tmp("shatter_sig.checkpoint.h5");
+  std::filesystem::remove(cp);
+  const int term = run_cli("run " + scene_file + " --quiet --end-time 0.01 -o " + out +
+                           " & pid=$!; sleep 2; kill -TERM $pid; wait $pid; exit $?");
+  EXPECT_EQ(term, 130);
+  ASSERT_TRUE(std::filesystem::exists(cp));
+  {
+    const SceneSpec spec = load_scene_file(scene_file, {"time.end=0.01", "output.file=\"" + out + "\""});
+    World w = build_world(spec);
+    const CheckpointInfo info = read_checkpoint(cp, w.model, w.state);
+    EXPECT_GT(w.state.step, 0u);
+    H5File f = H5File::open_read(out);
+    EXPECT_EQ(f.read_doubles("/series/time").size(), info.series_samples);
+  }
+  for (int delay_ms : {700, 1300, 2100}) {
+    const std::string killed = tmp("shatter_kill.h5");
+    run_cli("run " + scene_file + " --quiet --end-time 0.01 -o " + killed + " & pid=$!; sleep " +
+            std::to_string(delay_ms / 1000.0) + "; kill -KILL $pid; wait $pid; exit 0");
+    H5File f = H5File::open_read(killed);
+    const auto t = f.read_doubles("/series/time");
+    EXPECT_EQ(f.read_doubles("/series/energy/kinetic").size(), t.size()) << delay_ms;
+    EXPECT_EQ(f.read_doubles("/series/sensors/RF1/velocity_y").size(), t.size()) << delay_ms;
+    for (std::size_t i = 1; i < t.size(); ++i) ASSERT_GT(t[i], t[i - 1]) << "sample " << i;
+  }
+}
