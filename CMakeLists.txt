@@ -115,3 +115,28 @@ endif()
 
 add_executable(pvb-uniaxial apps/pvb-uniaxial/main.cpp)
 target_link_libraries(pvb-uniaxial PRIVATE shatter_core CLI11::CLI11)
+
+# Sanitizers for the whole build: -DSHATTER_SANITIZE=address (AddressSanitizer with UBSan)
+# or -DSHATTER_SANITIZE=thread (ThreadSanitizer). The test suite passes under both.
+set(SHATTER_SANITIZE "" CACHE STRING "address | thread | empty")
+if(SHATTER_SANITIZE STREQUAL "address")
+  foreach(t shatter_core shatter pvb-uniaxial)
+    target_compile_options(${t} PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+    target_link_options(${t} PUBLIC -fsanitize=address,undefined)
+  endforeach()
+elseif(SHATTER_SANITIZE STREQUAL "thread")
+  foreach(t shatter_core shatter pvb-uniaxial)
+    target_compile_options(${t} PUBLIC -fsanitize=thread -fno-omit-frame-pointer)
+    target_link_options(${t} PUBLIC -fsanitize=thread)
+  endforeach()
+endif()
+
+# libFuzzer target over the scene parser (clang++ only): -DSHATTER_FUZZ=ON.
+option(SHATTER_FUZZ "Build the libFuzzer target scene_fuzz (needs clang++)" OFF)
+if(SHATTER_FUZZ)
+  add_executable(scene_fuzz tests/fuzz/scene_fuzz.cpp engine/scene.cpp engine/scene_override.cpp)
+  target_include_directories(scene_fuzz PRIVATE ${CMAKE_SOURCE_DIR})
+  target_link_libraries(scene_fuzz PRIVATE tomlplusplus::tomlplusplus)
+  target_compile_options(scene_fuzz PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
+  target_link_options(scene_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+endif()

@@ -288,6 +288,7 @@ World build_world(const SceneSpec& spec) {
   M.output.series_every = spec.series_every;
   M.output.frames_every = spec.frames_every;
   M.output.fields = spec.fields;
+  check_memory(spec);
   fill_materials(spec, M.materials);
   fill_crack_laws(spec, M.crack);
 

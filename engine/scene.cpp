@@ -6,6 +6,7 @@
 #include <initializer_list>
 #include <set>
 #include <sstream>
+#include <unistd.h>
 
 #include "components/sensors.h"
 #include "engine/scene_detail.h"
@@ -627,6 +628,51 @@ SceneSpec load_scene_text(const std::string& text, const std::string& file,
     s.gravity = g.vec2("acceleration");
   }
   return s;
+}
+
+MemoryEstimate estimate_memory(const SceneSpec& spec) {
+  MemoryEstimate e;
+  for (const auto& b : spec.bodies) {
+    const ShapeSpec& sh = b.shape;
+    double area = 0;
+    switch (sh.type) {
+      case ShapeSpec::Type::rectangle: area = (sh.max[0] - sh.min[0]) * (sh.max[1] - sh.min[1]); break;
+      case ShapeSpec::Type::impactor: area = sh.width * (sh.height - sh.radius) + 0.5 * M_PI * sh.radius * sh.radius; break;
+      case ShapeSpec::Type::polygon:
+        for (std::size_t i = 0; i < sh.points.size(); ++i) {
+          const Vec2& u = sh.points[i];
+          const Vec2& w = sh.points[(i + 1) % sh.points.size()];
+          area += 0.5 * (u[0] * w[1] - w[0] * u[1]);
+        }
+        area = std::abs(area);
+        break;
+      case ShapeSpec::Type::gmsh: area = 0; break;  // the file's mesh is what it is
+    }
+    double tri = area / (0.433 * b.mesh_size * b.mesh_size);
+    for (const auto& r : b.refine) {
+      const double box = (r.max[0] - r.min[0]) * (r.max[1] - r.min[1]);
+      tri += std::min(box, area) / (0.433 * r.size * r.size);
+    }
+    const bool cracks = spec.materials[b.material].fracture.present;
+    e.triangles += tri;
+    e.bytes += tri * (cracks ? 900.0 : 300.0);
+  }
+  return e;
+}
+
+void check_memory(const SceneSpec& spec, double limit) {
+  if (limit <= 0) {
+    const double pages = static_cast<double>(sysconf(_SC_PHYS_PAGES)), page = static_cast<double>(sysconf(_SC_PAGE_SIZE));
+    limit = 0.8 * pages * page;
+  }
+  const MemoryEstimate e = estimate_memory(spec);
+  if (e.bytes > limit) {
+    std::ostringstream os;
+    os.precision(3);
+    os << "the scene would need about " << e.bytes / 1073741824.0 << " GiB (" << e.triangles
+       << " triangles), more than the " << limit / 1073741824.0 << " GiB allowed on this machine; coarsen mesh_size or the refinement boxes";
+    throw SceneError(spec.bodies.empty() ? SourcePos{spec.file, 1, 1} : spec.bodies.front().pos, "bodies", os.str());
+  }
 }
 
 SceneSpec load_scene_file(const std::string& path, const std::vector<std::string>& overrides) {

@@ -145,6 +145,19 @@ struct SceneSpec {
   std::vector<SourcePos> velocity_pos;  // per body: where its velocity was given
 };
 
+// Memory the scene would need, estimated before meshing from the areas of its shapes and
+// refinement boxes over their element sizes (an equilateral triangle of side h has area
+// 0.433 h^2; cracking bodies cost more per triangle: split nodes and joints).
+struct MemoryEstimate {
+  double triangles = 0;
+  double bytes = 0;
+};
+MemoryEstimate estimate_memory(const SceneSpec& spec);
+
+// Refuses (SceneError) a scene whose estimate exceeds `limit_bytes` (0: 80 % of this
+// machine's physical memory), with the estimate in the message.
+void check_memory(const SceneSpec& spec, double limit_bytes = 0);
+
 // Frame fields this build can write (the `output.fields` vocabulary).
 const std::vector<std::string>& known_frame_fields();
 

@@ -185,3 +185,22 @@ TEST(Scene, CliExitsWithStatus2OnBadInput) {
     EXPECT_NE(text.find("materials.glass.density"), std::string::npos) << text;
   }
 }
+
+// A scene that would not fit in memory is refused before meshing, with the estimate.
+TEST(Scene, SceneBeyondMemoryIsRefused) {
+  SceneSpec s = load_scene_text(replace(kValid, "mesh_size = 0.01", "mesh_size = 1e-7"), "huge.toml");
+  const MemoryEstimate e = estimate_memory(s);
+  EXPECT_GT(e.triangles, 1e11);
+  try {
+    build_world(s);
+    FAIL() << "accepted";
+  } catch (const SceneError& err) {
+    EXPECT_NE(std::string(err.what()).find("GiB"), std::string::npos) << err.what();
+    EXPECT_EQ(err.key, "bodies");
+  }
+  // The estimate is of the right size: the valid scene's 0.1 x 0.05 plate at 0.01 m has a
+  // few hundred triangles at most, and the estimate is within a factor 2 of the mesh.
+  SceneSpec ok = load_scene_text(replace(kValid, "mesh_size = 0.01", "mesh_size = 0.002"), "ok.toml");
+  const World w = build_world(ok);
+  EXPECT_NEAR(estimate_memory(ok).triangles / w.model.triangles.size(), 1.0, 0.5);
+}
