@@ -33,6 +33,7 @@ TEST(Vibration, UndampedBarConservesEnergyFor50Periods) {
   const double e0 = e[1];
   double worst = 0;
   for (std::size_t i = 1; i < e.size(); ++i) worst = std::max(worst, std::abs(e[i] - e0) / e0);
+  std::printf("free vibration: largest energy deviation %.3g over 50 periods\n", worst);
   EXPECT_LT(worst, 1e-3);
   double first = 0, last = 0;
   std::size_t nf = 0, nl = 0;
@@ -79,5 +80,6 @@ TEST(Vibration, FundamentalPeriodOfClampedBar) {
     if (u[i - 1] < mean && u[i] >= mean) ups.push_back(t[i - 1] + (mean - u[i - 1]) / (u[i] - u[i - 1]) * (t[i] - t[i - 1]));
   ASSERT_GE(ups.size(), 5u);
   const double measured = (ups.back() - ups.front()) / (ups.size() - 1);
+  std::printf("clamped bar: period %.4g s, 4L/c %.4g s\n", measured, period);
   EXPECT_NEAR(measured / period, 1.0, 0.03);
 }

@@ -35,5 +35,6 @@ TEST(Wave, PWaveArrivalAtHalfMetre) {
     prev_v = v;
   });
   ASSERT_GT(arrival, 0) << "the front never reached the sensor";
+  std::printf("P wave: arrival %.5g s at 0.5 m, expected %.5g s (ratio %.4f)\n", arrival, expected, arrival / expected);
   EXPECT_NEAR(arrival / expected, 1.0, 0.02) << "arrival " << arrival << " s, expected " << expected << " s";
 }
