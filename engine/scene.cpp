@@ -6,6 +6,7 @@
 #include <initializer_list>
 #include <set>
 #include <sstream>
+#include <tuple>
 #include <unistd.h>
 
 #include "components/sensors.h"
@@ -470,6 +471,27 @@ void read_sensors(const Reader& root, SceneSpec& s) {
   }
 }
 
+// The two bodies named by a table's `between = ["A", "B"]`.
+std::pair<uint32_t, uint32_t> body_pair(const Reader& q, const SceneSpec& s) {
+  const toml::node* n = q.get("between");
+  const toml::array* a = n ? n->as_array() : nullptr;
+  if (!a || a->size() != 2) q.fail("between", "expected two body names [\"A\", \"B\"]");
+  uint32_t ids[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    const auto name = (*a)[k].value<std::string>();
+    bool found = false;
+    for (std::size_t b = 0; b < s.bodies.size(); ++b)
+      if (name && s.bodies[b].name == *name) {
+        ids[k] = static_cast<uint32_t>(b);
+        found = true;
+      }
+    if (!found)
+      throw SceneError(q.where((*a)[k]), q.join("between") + "[" + std::to_string(k) + "]",
+                       "no body named \"" + name.value_or("?") + "\"");
+  }
+  return {ids[0], ids[1]};
+}
+
 void read_contact(const Reader& root, SceneSpec& s) {
   if (!root.has("contact")) return;
   Reader c(root.subtable("contact"), "contact", s.file, root.here());
@@ -560,20 +582,7 @@ SceneSpec load_scene_text(const std::string& text, const std::string& file,
       InterfaceSpec is;
       is.pos = q.here();
       q.choice("model", {"xu_needleman"}, "xu_needleman");
-      const toml::node* n = q.get("between");
-      const toml::array* a = n ? n->as_array() : nullptr;
-      if (!a || a->size() != 2) q.fail("between", "expected two body names [\"A\", \"B\"]");
-      for (int k = 0; k < 2; ++k) {
-        const auto name = (*a)[k].value<std::string>();
-        bool found = false;
-        for (std::size_t b = 0; b < s.bodies.size(); ++b)
-          if (name && s.bodies[b].name == *name) {
-            (k == 0 ? is.a : is.b) = static_cast<uint32_t>(b);
-            found = true;
-          }
-        if (!found) throw SceneError(q.where((*a)[k]), q.join("between") + "[" + std::to_string(k) + "]",
-                                     "no body named \"" + name.value_or("?") + "\"");
-      }
+      std::tie(is.a, is.b) = body_pair(q, s);
       if (is.a == is.b) q.fail("between", "an interface joins two different bodies");
       for (int k = 0; k < 2; ++k)
         if (s.bodies[k == 0 ? is.a : is.b].shape.type == ShapeSpec::Type::gmsh)
@@ -604,20 +613,7 @@ SceneSpec load_scene_text(const std::string& text, const std::string& file,
       ps.name = q.string("name");
       if (!names.insert(ps.name).second) q.fail("name", "duplicate probe name \"" + ps.name + "\"");
       q.choice("kind", {"contact_force"}, "contact_force");
-      const toml::node* n = q.get("between");
-      const toml::array* a = n ? n->as_array() : nullptr;
-      if (!a || a->size() != 2) q.fail("between", "expected two body names [\"A\", \"B\"]");
-      for (int k = 0; k < 2; ++k) {
-        const auto name = (*a)[k].value<std::string>();
-        bool found = false;
-        for (std::size_t b = 0; b < s.bodies.size(); ++b)
-          if (name && s.bodies[b].name == *name) {
-            (k == 0 ? ps.a : ps.b) = static_cast<uint32_t>(b);
-            found = true;
-          }
-        if (!found) throw SceneError(q.where((*a)[k]), q.join("between") + "[" + std::to_string(k) + "]",
-                                     "no body named \"" + name.value_or("?") + "\"");
-      }
+      std::tie(ps.a, ps.b) = body_pair(q, s);
       if (!s.contact.present) q.fail("between", "a contact_force probe needs a [contact] table");
       s.probes.push_back(ps);
     }

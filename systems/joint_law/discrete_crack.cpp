@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "systems/joint_law/joint_frame.h"
+
 namespace shatter {
 
 namespace crack {
@@ -121,15 +123,11 @@ void discrete_crack(const Model& model, State& state, const StepInfo& step) {
       if (!JS.broken[j]) {
         const uint32_t m = J.material[j];
         const Law L{C.f_t[m], C.f_s[m], J.o_p[j], J.s_p[j], J.o_t[j], J.s_t[j], C.a[m], C.b[m], C.c[m], C.form[m]};
-        // Current frame: mean direction of the two faces.
-        const double tx = (x[nd[1]] - x[nd[0]]) + (x[nd[3]] - x[nd[2]]);
-        const double ty = (y[nd[1]] - y[nd[0]]) + (y[nd[3]] - y[nd[2]]);
-        const double len = std::sqrt(tx * tx + ty * ty);
-        const double h = 0.5 * len, ux = tx / len, uy = ty / len;
-        const double nx = uy, ny = -ux;  // outward normal of side A (counter-clockwise)
-        const double dx0 = x[nd[2]] - x[nd[0]], dy0 = y[nd[2]] - y[nd[0]];
-        const double dx1 = x[nd[3]] - x[nd[1]], dy1 = y[nd[3]] - y[nd[1]];
-        const double px[3] = {dx0, dx1, 0.5 * (dx0 + dx1)}, py[3] = {dy0, dy1, 0.5 * (dy0 + dy1)};
+        // Current frame: mean direction of the two faces, normal outward of side A.
+        const joint::Frame F = joint::frame(x, y, nd);
+        const double h = 0.5 * F.len, ux = F.ux, uy = F.uy, nx = F.nx, ny = F.ny;
+        const double* px = F.px;
+        const double* py = F.py;
         double* dmax[3] = {&JS.dmax0[j], &JS.dmax1[j], &JS.dmax2[j]};
         double tnx[3], tny[3];
         int failed = 0;
@@ -143,25 +141,13 @@ void discrete_crack(const Model& model, State& state, const StepInfo& step) {
           traction(L, o, s, z, sig, tau, psi);
           tnx[q] = sig * nx + tau * ux;
           tny[q] = sig * ny + tau * uy;
-          psi_total += (q == 2 ? 2.0 * h / 3.0 : h / 6.0) * psi;
+          psi_total += joint::weight(q, h) * psi;
         }
         JS.failing[j] = failed >= 2;
         // Forces on side A pull it towards B (cohesion); side B takes the reaction.
-        const double f0x = h / 6 * tnx[0] + h / 3 * tnx[2], f0y = h / 6 * tny[0] + h / 3 * tny[2];
-        const double f1x = h / 6 * tnx[1] + h / 3 * tnx[2], f1y = h / 6 * tny[1] + h / 3 * tny[2];
-        fx[0] = f0x; fy[0] = f0y;
-        fx[1] = f1x; fy[1] = f1y;
-        fx[2] = -f0x; fy[2] = -f0y;
-        fx[3] = -f1x; fy[3] = -f1y;
+        joint::forces(h, tnx, tny, fx, fy);
       }
-      // Work on the joint: -(force on nodes) . displacement, trapezoidal in time.
-      double w = 0;
-      for (int k = 0; k < 4; ++k) {
-        w -= 0.5 * dt * ((sfx[s0 + k] + fx[k]) * vx[nd[k]] + (sfy[s0 + k] + fy[k]) * vy[nd[k]]);
-        sfx[s0 + k] = fx[k];
-        sfy[s0 + k] = fy[k];
-      }
-      JS.work[j] += w;
+      JS.work[j] += joint::commit(sfx, sfy, s0, nd, fx, fy, vx, vy, dt);
       if (sample) JS.stored[j] = psi_total;
     }
   });

@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "systems/joint_law/joint_frame.h"
+
 namespace shatter {
 
 namespace xn {
@@ -77,16 +79,13 @@ void xu_needleman(const Model& model, State& state, const StepInfo& step) {
       double stored = 0;
       if (!JS.broken[j]) {
         const uint32_t i = J.material[j];
-        const double tx = (x[nd[1]] - x[nd[0]]) + (x[nd[3]] - x[nd[2]]);
-        const double ty = (y[nd[1]] - y[nd[0]]) + (y[nd[3]] - y[nd[2]]);
-        const double len = std::sqrt(tx * tx + ty * ty);
         // Lagrangian weights: tractions per unit reference length of the interface (the glass
         // face, which hardly strains), so G is per unit bonded area however far the PVB face
         // stretches. The frame still follows the faces.
-        const double h = J.h0[j], ux = tx / len, uy = ty / len, nx = uy, ny = -ux;
-        const double dx0 = x[nd[2]] - x[nd[0]], dy0 = y[nd[2]] - y[nd[0]];
-        const double dx1 = x[nd[3]] - x[nd[1]], dy1 = y[nd[3]] - y[nd[1]];
-        const double px[3] = {dx0, dx1, 0.5 * (dx0 + dx1)}, py[3] = {dy0, dy1, 0.5 * (dy0 + dy1)};
+        const joint::Frame F = joint::frame(x, y, nd);
+        const double h = J.h0[j], ux = F.ux, uy = F.uy, nx = F.nx, ny = F.ny;
+        const double* px = F.px;
+        const double* py = F.py;
         double tnx[3], tny[3];
         int failed = 0;
         double wn = 0, ws = 0;
@@ -99,7 +98,7 @@ void xu_needleman(const Model& model, State& state, const StepInfo& step) {
           IS.kt[q][k] = p.kt;
           IS.pn[q][k] = p.pn;
           IS.pt[q][k] = p.pt;
-          const double w = q == 2 ? 2.0 * h / 3.0 : h / 6.0;
+          const double w = joint::weight(q, h);
           // Work of separation and of sliding (for the mode ratio, seed Eq 31).
           wn += w * tn * (o - IS.o_prev[q][k]);
           ws += w * tt * (s - IS.s_prev[q][k]);
@@ -117,20 +116,9 @@ void xu_needleman(const Model& model, State& state, const StepInfo& step) {
         // point's remaining work is lost: up to a sixth of G in a peel, where the opening varies
         // along the joint).
         JS.failing[j] = failed >= 3;
-        const double f0x = h / 6 * tnx[0] + h / 3 * tnx[2], f0y = h / 6 * tny[0] + h / 3 * tny[2];
-        const double f1x = h / 6 * tnx[1] + h / 3 * tnx[2], f1y = h / 6 * tny[1] + h / 3 * tny[2];
-        fx[0] = f0x; fy[0] = f0y;
-        fx[1] = f1x; fy[1] = f1y;
-        fx[2] = -f0x; fy[2] = -f0y;
-        fx[3] = -f1x; fy[3] = -f1y;
+        joint::forces(h, tnx, tny, fx, fy);
       }
-      double w = 0;
-      for (int q = 0; q < 4; ++q) {
-        w -= 0.5 * dt * ((sfx[s0 + q] + fx[q]) * vx[nd[q]] + (sfy[s0 + q] + fy[q]) * vy[nd[q]]);
-        sfx[s0 + q] = fx[q];
-        sfy[s0 + q] = fy[q];
-      }
-      JS.work[j] += w;
+      JS.work[j] += joint::commit(sfx, sfy, s0, nd, fx, fy, vx, vy, dt);
       if (sample) JS.stored[j] = stored;
     }
   });
