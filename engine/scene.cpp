@@ -39,6 +39,13 @@ namespace {
 
 using detail::pos_of;
 
+// A TOML number as a double. toml++ declines to convert an integer that a double cannot hold
+// exactly (beyond 2^53), so integers are converted here (found by the fuzzer).
+double to_double(const toml::node& n) {
+  if (const auto* i = n.as_integer()) return static_cast<double>(i->get());
+  return n.value<double>().value_or(std::nan(""));
+}
+
 // Reads one TOML table: every key must be listed as allowed, values are checked for type
 // and range, and every error names the dotted path of the key.
 class Reader {
@@ -118,7 +125,7 @@ class Reader {
     const toml::array* a = n.as_array();
     if (!a || a->size() != 2 || !(*a)[0].is_number() || !(*a)[1].is_number())
       throw SceneError(where(n), dotted, "expected an array of two numbers [x, y]");
-    Vec2 v{(*a)[0].value<double>().value(), (*a)[1].value<double>().value()};
+    Vec2 v{to_double((*a)[0]), to_double((*a)[1])};
     if (!std::isfinite(v[0]) || !std::isfinite(v[1]))
       throw SceneError(where(n), dotted, "values must be finite");
     return v;
@@ -150,7 +157,7 @@ class Reader {
  private:
   double as_number(const toml::node& n, const char* key) const {
     if (!n.is_number()) fail(key, "expected a number, got " + type_name(n));
-    double v = n.value<double>().value();
+    double v = to_double(n);
     if (!std::isfinite(v)) fail(key, "must be finite");
     return v;
   }

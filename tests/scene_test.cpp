@@ -204,3 +204,11 @@ TEST(Scene, SceneBeyondMemoryIsRefused) {
   const World w = build_world(ok);
   EXPECT_NEAR(estimate_memory(ok).triangles / w.model.triangles.size(), 1.0, 0.5);
 }
+
+// Found by the fuzzer: an integer beyond 2^53 where a number is expected must not crash.
+TEST(Scene, HugeIntegerIsANumber) {
+  const std::string big = replace(kValid, "density = 2500.0", "density = 200000000000000002");
+  EXPECT_NO_THROW(load_scene_text(big, "big.toml"));
+  const std::string bad = replace(kValid, "point = [0.05, 0.025]", "point = [9223372036854775807, 0.025]");
+  EXPECT_THROW(build_world(load_scene_text(bad, "bad.toml")), SceneError);
+}
