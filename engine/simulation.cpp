@@ -140,7 +140,7 @@ RunResult run_simulation(World& world, const RunOptions& options, spdlog::logger
   result.steps = state.step;
   result.wall_seconds = progress.elapsed();
   if (writer) writer->close(state, result.steps, result.wall_seconds);
-  progress.finish(static_cast<double>(clock.last_step) * model.dt, result.steps);
+  progress.finish(result.stopped ? state.time : static_cast<double>(clock.last_step) * model.dt, result.steps);
   if (log)
     log->info("done: {} steps in {:.3f} s ({:.3g} triangle-steps/s)", result.steps, result.wall_seconds,
               static_cast<double>(result.steps) * model.triangles.size() / std::max(result.wall_seconds, 1e-9));
