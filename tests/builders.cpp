@@ -1,6 +1,9 @@
 #include "tests/builders.h"
 
 #include <tbb/task_arena.h>
+#include <unistd.h>
+
+#include <filesystem>
 
 #include <spdlog/fmt/fmt.h>
 
@@ -24,6 +27,10 @@ std::string plate_scene(double width, double height, double mesh_size, double en
              "shape = {{ type = \"rectangle\", min = [0.0, 0.0], max = [{:.17g}, {:.17g}] }}\n",
              mesh_size, width, height) +
          extra;
+}
+
+std::string temp_path(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("shatter_" + std::to_string(::getpid()) + "_" + name)).string();
 }
 
 World world_from(const std::string& scene_text) { return build_world(load_scene_text(scene_text, "test.toml")); }

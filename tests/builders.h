@@ -18,6 +18,10 @@ std::string plate_scene(double width, double height, double mesh_size, double en
 
 World world_from(const std::string& scene_text);
 
+// A file in the temporary directory whose name carries this process's id, so that suites
+// running at the same time (or a sanitizer build beside the normal one) never share files.
+std::string temp_path(const std::string& name);
+
 // Step the world's schedule `steps` times on `threads` threads; every `sample_every`
 // steps the sample systems run and `on_sample` is called after the step.
 void advance(World& world, uint64_t steps, int threads, uint64_t sample_every,

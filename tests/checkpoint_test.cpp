@@ -39,7 +39,7 @@ std::string scene() {
          "[contact]\npairs = \"all\"\nfriction = 0.2\n";
 }
 
-std::string tmp(const char* name) { return (std::filesystem::temp_directory_path() / name).string(); }
+std::string tmp(const char* name) { return temp_path(name); }
 
 struct Columns {
   std::vector<std::pair<std::string, std::vector<unsigned char>>> bytes;

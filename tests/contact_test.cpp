@@ -184,7 +184,7 @@ TEST(Contact, DeterministicWithManyContacts) {
     World w = world_from(s);
     RunOptions o;
     o.threads = threads;
-    o.output = (std::filesystem::temp_directory_path() / name).string();
+    o.output = temp_path(name);
     run_simulation(w, o, nullptr);
     return std::make_pair(o.output, w.state.contact.searches);
   };

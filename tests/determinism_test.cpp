@@ -25,7 +25,7 @@ std::string scene() {
 }
 
 std::string run_to(const std::string& name, int threads) {
-  const std::string path = (std::filesystem::temp_directory_path() / name).string();
+  const std::string path = temp_path(name);
   World w = world_from(scene());
   RunOptions o;
   o.threads = threads;

@@ -132,7 +132,7 @@ TEST(Fracture, JointedBarFreeVibrationConservesEnergy) {
 // below the Rayleigh speed. The energy balance holds through the fracture (1e-4 of W).
 TEST(Fracture, NotchedPlateCracksFromNotchBelowRayleighSpeed) {
   World w = world_from(notched_plate(4.0e-5));
-  const std::string path = (std::filesystem::temp_directory_path() / "shatter_notch.h5").string();
+  const std::string path = temp_path("shatter_notch.h5");
   RunOptions o;
   o.threads = 2;
   o.output = path;
@@ -185,7 +185,7 @@ TEST(Fracture, DeterministicWithFracture) {
     World w = world_from(notched_plate(1.2e-5));
     RunOptions o;
     o.threads = threads;
-    o.output = (std::filesystem::temp_directory_path() / name).string();
+    o.output = temp_path(name);
     run_simulation(w, o, nullptr);
     return std::make_pair(w.state.events.time, o.output);
   };

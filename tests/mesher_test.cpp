@@ -98,7 +98,7 @@ TEST(Mesher, EntitiesAreReorderedForLocality) {
 
 // Import of a Gmsh .msh file: each physical group becomes a body of the given area.
 TEST(Mesher, MshPhysicalGroupBecomesBody) {
-  const std::string file = (std::filesystem::temp_directory_path() / "shatter_two_groups.msh").string();
+  const std::string file = temp_path("shatter_two_groups.msh");
   {
     GmshSession session;
     gmsh::model::add("two");

@@ -276,7 +276,7 @@ TEST(MooneyRivlin, SeedFitBeyondItsRangeIsDiagnosed) {
   World w = world_from(stretch_to_four(kMu1, kMu2, 0.002));
   RunOptions o;
   o.threads = 2;
-  o.output = (std::filesystem::temp_directory_path() / "shatter_mr_seed.h5").string();
+  o.output = temp_path("shatter_mr_seed.h5");
   try {
     run_simulation(w, o, nullptr);
     // If it did finish, the instability must be on record.

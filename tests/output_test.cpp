@@ -14,7 +14,7 @@ using namespace shatter::testing;
 
 namespace {
 std::string run_small(const std::string& name) {
-  const std::string path = (std::filesystem::temp_directory_path() / name).string();
+  const std::string path = temp_path(name);
   const std::string extra =
       "[output]\nseries_every = 1.0e-7\nframes_every = 1.0e-6\n"
       "[[supports]]\nbody = \"plate\"\nmin = [0.0, 0.0]\nmax = [0.0, 0.02]\nvelocity = [1.0, 0.0]\n"

@@ -10,6 +10,7 @@
 
 #include "engine/builder.h"
 #include "engine/scene.h"
+#include "tests/builders.h"
 
 using namespace shatter;
 
@@ -166,9 +167,8 @@ TEST(Scene, OverridesAreAppliedValidatedAndStored) {
 
 // Through the CLI: exit status 2 and the message on stderr names file, line and key.
 TEST(Scene, CliExitsWithStatus2OnBadInput) {
-  const auto dir = std::filesystem::temp_directory_path();
-  const std::string scene = (dir / "shatter_bad_scene.toml").string();
-  const std::string err = (dir / "shatter_bad_scene.err").string();
+  const std::string scene = shatter::testing::temp_path("bad_scene.toml");
+  const std::string err = shatter::testing::temp_path("bad_scene.err");
   {
     std::ofstream f(scene);
     f << replace(kValid, "density = 2500.0", "density = -3.0");
