@@ -128,8 +128,15 @@ TEST(Checkpoint, SignalsLeaveUsableFiles) {
   const std::string scene_file = std::string(SHATTER_SOURCE_DIR) + "/scenes/examples/default.toml";
   const std::string out = tmp("shatter_sig.h5"), cp = tmp("shatter_sig.checkpoint.h5");
   std::filesystem::remove(cp);
-  const int term = run_cli("run " + scene_file + " --quiet --end-time 0.01 -o " + out +
-                           " & pid=$!; sleep 2; kill -TERM $pid; wait $pid; exit $?");
+  // Each child is signalled only once its result file exists: by then the handler is
+  // installed and the run is stepping (on a loaded machine meshing can take seconds).
+  auto after_start = [](const std::string& file, double delay) {
+    return " & pid=$!; for i in $(seq 600); do [ -f " + file + " ] && break; sleep 0.05; done; sleep " +
+           std::to_string(delay) + "; ";
+  };
+  std::filesystem::remove(out);
+  const int term = run_cli("run " + scene_file + " --quiet --end-time 0.01 -o " + out + after_start(out, 1.0) +
+                           "kill -TERM $pid; wait $pid; exit $?");
   EXPECT_EQ(term, 130);
   ASSERT_TRUE(std::filesystem::exists(cp));
   {
@@ -140,10 +147,11 @@ TEST(Checkpoint, SignalsLeaveUsableFiles) {
     H5File f = H5File::open_read(out);
     EXPECT_EQ(f.read_doubles("/series/time").size(), info.series_samples);
   }
-  for (int delay_ms : {700, 1300, 2100}) {
-    const std::string killed = tmp("shatter_kill.h5");
-    run_cli("run " + scene_file + " --quiet --end-time 0.01 -o " + killed + " & pid=$!; sleep " +
-            std::to_string(delay_ms / 1000.0) + "; kill -KILL $pid; wait $pid; exit 0");
+  for (int delay_ms : {300, 900, 1700}) {
+    const std::string killed = tmp(("shatter_kill_" + std::to_string(delay_ms) + ".h5").c_str());
+    std::filesystem::remove(killed);
+    run_cli("run " + scene_file + " --quiet --end-time 0.01 -o " + killed + after_start(killed, delay_ms / 1000.0) +
+            "kill -KILL $pid; wait $pid; exit 0");
     H5File f = H5File::open_read(killed);
     const auto t = f.read_doubles("/series/time");
     EXPECT_EQ(f.read_doubles("/series/energy/kinetic").size(), t.size()) << delay_ms;
