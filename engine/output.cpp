@@ -294,24 +294,23 @@ void ResultWriter::flush(const State& state) {
     pending_[c].clear();
   }
   const FractureEvents& E = state.events;
-  if (n_joints_ && E.time.size() > events_written_) {
-    const std::size_t k = events_written_, n = E.time.size() - k;
-    file_.append("/events/joint_breaks/time", E.time.data() + k, n);
-    file_.append("/events/joint_breaks/x", E.x.data() + k, n);
-    file_.append("/events/joint_breaks/y", E.y.data() + k, n);
-    file_.append("/events/joint_breaks/joint", E.joint.data() + k, n);
-    file_.append("/events/joint_breaks/body", E.body.data() + k, n);
-    events_written_ = E.time.size();
-  }
-  if (has_tearing_ && E.tear_time.size() > tears_written_) {
-    const std::size_t k = tears_written_, n = E.tear_time.size() - k;
-    file_.append("/events/tears/time", E.tear_time.data() + k, n);
-    file_.append("/events/tears/x", E.tear_x.data() + k, n);
-    file_.append("/events/tears/y", E.tear_y.data() + k, n);
-    file_.append("/events/tears/triangle", E.tear_triangle.data() + k, n);
-    file_.append("/events/tears/body", E.tear_body.data() + k, n);
-    tears_written_ = E.tear_time.size();
-  }
+  // Events not yet in the file: time, x, y, entity, body, appended from `written` on.
+  auto append_events = [&](const std::string& g, const char* entity, const std::vector<double>& t,
+                           const std::vector<double>& x, const std::vector<double>& y,
+                           const std::vector<uint32_t>& id, const std::vector<uint32_t>& body, std::size_t& written) {
+    if (t.size() <= written) return;
+    const std::size_t k = written, n = t.size() - k;
+    file_.append(g + "time", t.data() + k, n);
+    file_.append(g + "x", x.data() + k, n);
+    file_.append(g + "y", y.data() + k, n);
+    file_.append(g + entity, id.data() + k, n);
+    file_.append(g + "body", body.data() + k, n);
+    written = t.size();
+  };
+  if (n_joints_) append_events("/events/joint_breaks/", "joint", E.time, E.x, E.y, E.joint, E.body, events_written_);
+  if (has_tearing_)
+    append_events("/events/tears/", "triangle", E.tear_time, E.tear_x, E.tear_y, E.tear_triangle, E.tear_body,
+                  tears_written_);
   file_.flush();
   write_xdmf();
 }

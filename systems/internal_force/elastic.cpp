@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "systems/internal_force/torn.h"
+
 namespace shatter {
 
 void elastic_force(const Model& model, State& state, const StepInfo& step, uint32_t begin, uint32_t end) {
@@ -22,12 +24,7 @@ void elastic_force(const Model& model, State& state, const StepInfo& step, uint3
 
   tbb::parallel_for(tbb::blocked_range<uint32_t>(begin, end, kTriangleGrain), [&](const tbb::blocked_range<uint32_t>& r) {
     for (uint32_t t = r.begin(); t != r.end(); ++t) {
-      if (!TS.alive[t]) {  // torn: no stress, no force
-        for (int k = 0; k < 3; ++k) sfx[3 * t + k] = sfy[3 * t + k] = 0.0;
-        TS.sxx[t] = TS.syy[t] = TS.sxy[t] = 0.0;
-        if (sample) TS.strain_energy[t] = 0.0;
-        continue;
-      }
+      if (skip_torn(state, t, sample)) continue;
       const uint32_t a = T.n0[t], b = T.n1[t], c = T.n2[t];
       const uint32_t m = T.material[t];
       const double lambda = M.lambda[m], mu = M.mu[m];

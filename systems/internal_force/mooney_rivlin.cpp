@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "systems/internal_force/torn.h"
 #include "systems/sensors/sensors.h"
 
 namespace shatter {
@@ -149,12 +150,7 @@ void mooney_rivlin(const Model& model, State& state, const StepInfo& step) {
   tbb::parallel_for(tbb::blocked_range<uint32_t>(model.mr_begin, model.mr_end, kTriangleGrain / 4),
                     [&](const tbb::blocked_range<uint32_t>& r) {
     for (uint32_t t = r.begin(); t != r.end(); ++t) {
-      if (!TS.alive[t]) {
-        for (int k = 0; k < 3; ++k) sfx[3 * t + k] = sfy[3 * t + k] = 0.0;
-        TS.sxx[t] = TS.syy[t] = TS.sxy[t] = 0.0;
-        if (sample) TS.strain_energy[t] = 0.0;
-        continue;
-      }
+      if (skip_torn(state, t, sample)) continue;
       const uint32_t a = T.n0[t], b = T.n1[t], c = T.n2[t];
       const uint32_t m = T.material[t];
       const mr::Params p{M.mu1[m], M.mu2[m], M.k1[m], M.idealisation[m] == Idealisation::plane_stress};
