@@ -73,8 +73,15 @@ target_compile_definitions(shatter_core PUBLIC SHATTER_VERSION="${PROJECT_VERSIO
 target_link_libraries(shatter_core PUBLIC Eigen3::Eigen TBB::tbb HDF5::HDF5
                       tomlplusplus::tomlplusplus spdlog::spdlog gmsh::gmsh)
 
+add_library(shatter_app STATIC apps/common/run_scene.cpp apps/lg-impact/analysis.cpp)
+target_link_libraries(shatter_app PUBLIC shatter_core)
+
 add_executable(shatter apps/shatter/main.cpp)
-target_link_libraries(shatter PRIVATE shatter_core CLI11::CLI11)
+target_link_libraries(shatter PRIVATE shatter_app CLI11::CLI11)
+
+add_executable(lg-impact apps/lg-impact/main.cpp)
+target_link_libraries(lg-impact PRIVATE shatter_app CLI11::CLI11)
+target_compile_definitions(lg-impact PRIVATE SHATTER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 if(SHATTER_BUILD_TESTS)
   enable_testing()
@@ -96,11 +103,13 @@ if(SHATTER_BUILD_TESTS)
     tests/contact_test.cpp
     tests/xu_needleman_test.cpp
     tests/checkpoint_test.cpp
+    tests/lg_beam_test.cpp
+    tests/lg_analysis_test.cpp
   )
-  target_link_libraries(shatter_tests PRIVATE shatter_core GTest::gtest_main)
+  target_link_libraries(shatter_tests PRIVATE shatter_app GTest::gtest_main)
   target_compile_definitions(shatter_tests PRIVATE SHATTER_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-                             SHATTER_BINARY="$<TARGET_FILE:shatter>")
-  add_dependencies(shatter_tests shatter)
+                             SHATTER_BINARY="$<TARGET_FILE:shatter>" LG_IMPACT_BINARY="$<TARGET_FILE:lg-impact>")
+  add_dependencies(shatter_tests shatter lg-impact)
   gtest_discover_tests(shatter_tests DISCOVERY_TIMEOUT 60)
 endif()
 
@@ -120,12 +129,12 @@ target_link_libraries(pvb-uniaxial PRIVATE shatter_core CLI11::CLI11)
 # or -DSHATTER_SANITIZE=thread (ThreadSanitizer). The test suite passes under both.
 set(SHATTER_SANITIZE "" CACHE STRING "address | thread | empty")
 if(SHATTER_SANITIZE STREQUAL "address")
-  foreach(t shatter_core shatter pvb-uniaxial)
+  foreach(t shatter_core shatter_app shatter lg-impact pvb-uniaxial)
     target_compile_options(${t} PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
     target_link_options(${t} PUBLIC -fsanitize=address,undefined)
   endforeach()
 elseif(SHATTER_SANITIZE STREQUAL "thread")
-  foreach(t shatter_core shatter pvb-uniaxial)
+  foreach(t shatter_core shatter_app shatter lg-impact pvb-uniaxial)
     target_compile_options(${t} PUBLIC -fsanitize=thread -fno-omit-frame-pointer)
     target_link_options(${t} PUBLIC -fsanitize=thread)
   endforeach()

@@ -4,23 +4,17 @@
 //   shatter info OUT.h5
 // Exit status: 0 success, 2 bad input (file, line and key named), 1 runtime failure.
 #include <CLI/CLI.hpp>
-#include <spdlog/sinks/basic_file_sink.h>
-#include <spdlog/sinks/stdout_color_sinks.h>
-#include <spdlog/spdlog.h>
+#include <fmt/format.h>
 
 #include <atomic>
-#include <chrono>
 #include <csignal>
 #include <cstdio>
-#include <ctime>
-#include <filesystem>
-#include <iostream>
 
+#include "apps/common/run_scene.h"
 #include "engine/builder.h"
 #include "engine/hdf5_file.h"
 #include "engine/schedule.h"
 #include "engine/simulation.h"
-#include "gitinfo.h"
 
 using namespace shatter;
 
@@ -30,13 +24,6 @@ namespace {
 // it except through RunOptions::stop.
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop.store(true); }
-
-std::string utc_now() {
-  std::time_t t = std::time(nullptr);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-  return buf;
-}
 
 std::string human_bytes(double b) {
   const char* unit[] = {"B", "KiB", "MiB", "GiB"};
@@ -76,61 +63,11 @@ int cmd_check(const std::string& scene, const std::vector<std::string>& sets) {
   return 0;
 }
 
-int cmd_run(const std::string& scene, std::vector<std::string> sets, const std::string& out, int threads,
-            double end_time, bool quiet, const std::string& command_line, double checkpoint_every,
-            const std::string& resume) {
-  if (end_time > 0) sets.push_back(fmt::format("time.end={:.17g}", end_time));
-  if (!out.empty()) sets.push_back("output.file=\"" + out + "\"");
-  SceneSpec spec = load_scene_file(scene, sets);
-  World w = build_world(spec);
-  const std::string result = w.model.output.file;
-  if (auto dir = std::filesystem::path(result).parent_path(); !dir.empty()) std::filesystem::create_directories(dir);
-
-  std::filesystem::path logpath(result);
-  logpath.replace_extension(".log");
-  auto err_sink = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
-  err_sink->set_level(quiet ? spdlog::level::warn : spdlog::level::info);
-  auto file_sink = std::make_shared<spdlog::sinks::basic_file_sink_mt>(logpath.string(), resume.empty());
-  spdlog::logger log("shatter", {err_sink, file_sink});
-  log.set_level(spdlog::level::info);
-  log.info("shatter {} ({}{}, {}), scene {}", SHATTER_VERSION, SHATTER_GIT_REVISION, SHATTER_GIT_DIRTY ? "-dirty" : "",
-           SHATTER_BUILD_TYPE, scene);
-  log.info("command: {}", command_line);
-  for (const auto& warning : w.model.warnings) log.warn("{}", warning);
-
-  CheckpointInfo cp;
-  if (!resume.empty()) {
-    cp = read_checkpoint(resume, w.model, w.state);
-    log.info("resuming from {} at step {} (t = {:.6g} s)", resume, w.state.step, w.state.time);
-  }
-  RunOptions opt;
-  opt.checkpoint_every = checkpoint_every;
-  opt.stop = &g_stop;
-  if (!resume.empty()) opt.resume = &cp;
-  opt.threads = threads;
-  opt.quiet = quiet;
-  opt.output = result;
-  opt.meta.command_line = command_line;
-  opt.meta.threads = threads;
-  opt.meta.start_time = utc_now();
+int cmd_run(SceneRun rq) {
+  rq.stop = &g_stop;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  RunResult r;
-  try {
-    r = run_simulation(w, opt, &log);
-  } catch (const RuntimeFailure& e) {
-    log.error("{}", e.what());
-    log.flush();
-    throw;
-  }
-  log.info("result: {} (ParaView: {})", result, ResultWriter::xdmf_path(result));
-  if (r.stopped) {
-    log.warn("stopped by a signal at step {}; resume with: shatter run {} --resume {}", r.steps, scene, r.checkpoint);
-    log.flush();
-    return 130;
-  }
-  log.flush();
-  return 0;
+  return run_scene(rq).status;
 }
 
 int cmd_info(const std::string& path) {
@@ -197,7 +134,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*run) {
-      return cmd_run(scene, sets, out, threads, end_time, quiet, command_line, checkpoint_every, resume);
+      return cmd_run({scene, sets, out, threads, end_time, quiet, command_line, checkpoint_every, resume, nullptr});
     }
     if (*check) return cmd_check(scene, sets);
     if (*info) return cmd_info(info_file);

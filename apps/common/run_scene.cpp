@@ -1,0 +1,78 @@
+#include "apps/common/run_scene.h"
+
+#include <spdlog/sinks/basic_file_sink.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <ctime>
+#include <filesystem>
+
+#include "engine/builder.h"
+#include "gitinfo.h"
+
+namespace shatter {
+
+std::string utc_now() {
+  std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+SceneRunResult run_scene(const SceneRun& rq) {
+  std::vector<std::string> sets = rq.sets;
+  if (rq.end_time > 0) sets.push_back(fmt::format("time.end={:.17g}", rq.end_time));
+  if (!rq.out.empty()) sets.push_back("output.file=\"" + rq.out + "\"");
+  SceneSpec spec = load_scene_file(rq.scene, sets);
+  World w = build_world(spec);
+  SceneRunResult res;
+  res.result = w.model.output.file;
+  res.dt = w.model.dt;
+  res.triangles = w.model.triangles.size();
+  if (auto dir = std::filesystem::path(res.result).parent_path(); !dir.empty()) std::filesystem::create_directories(dir);
+
+  std::filesystem::path logpath(res.result);
+  logpath.replace_extension(".log");
+  auto err_sink = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
+  err_sink->set_level(rq.quiet ? spdlog::level::warn : spdlog::level::info);
+  auto file_sink = std::make_shared<spdlog::sinks::basic_file_sink_mt>(logpath.string(), rq.resume.empty());
+  spdlog::logger log("shatter", {err_sink, file_sink});
+  log.set_level(spdlog::level::info);
+  log.info("shatter {} ({}{}, {}), scene {}", SHATTER_VERSION, SHATTER_GIT_REVISION, SHATTER_GIT_DIRTY ? "-dirty" : "",
+           SHATTER_BUILD_TYPE, rq.scene);
+  log.info("command: {}", rq.command_line);
+  for (const auto& warning : w.model.warnings) log.warn("{}", warning);
+
+  CheckpointInfo cp;
+  if (!rq.resume.empty()) {
+    cp = read_checkpoint(rq.resume, w.model, w.state);
+    log.info("resuming from {} at step {} (t = {:.6g} s)", rq.resume, w.state.step, w.state.time);
+  }
+  RunOptions opt;
+  opt.checkpoint_every = rq.checkpoint_every;
+  opt.stop = rq.stop;
+  if (!rq.resume.empty()) opt.resume = &cp;
+  opt.threads = rq.threads;
+  opt.quiet = rq.quiet;
+  opt.output = res.result;
+  opt.meta.command_line = rq.command_line;
+  opt.meta.threads = rq.threads;
+  opt.meta.start_time = utc_now();
+  try {
+    res.run = run_simulation(w, opt, &log);
+  } catch (const RuntimeFailure& e) {
+    log.error("{}", e.what());
+    log.flush();
+    throw;
+  }
+  log.info("result: {} (ParaView: {})", res.result, ResultWriter::xdmf_path(res.result));
+  if (res.run.stopped) {
+    log.warn("stopped by a signal at step {}; resume with: shatter run {} --resume {}", res.run.steps, rq.scene,
+             res.run.checkpoint);
+    res.status = 130;
+  }
+  log.flush();
+  return res;
+}
+
+}  // namespace shatter

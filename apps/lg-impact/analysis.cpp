@@ -1,0 +1,221 @@
+#include "apps/lg-impact/analysis.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "engine/hdf5_file.h"
+
+namespace shatter::lg {
+
+double first_crossing(const std::vector<double>& t, const std::vector<double>& v, double threshold, double t_from) {
+  if (t.empty() || v.size() != t.size() || !(threshold > 0)) return kNaN;
+  const double v0 = v[0];
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    if (t[i] < t_from) continue;
+    const double d = std::abs(v[i] - v0);
+    if (d < threshold) continue;
+    const double dp = std::abs(v[i - 1] - v0);
+    if (t[i - 1] < t_from || dp >= threshold) return t[i];
+    return t[i - 1] + (t[i] - t[i - 1]) * (threshold - dp) / (d - dp);
+  }
+  return kNaN;
+}
+
+double arrival_time(const std::vector<double>& t, const std::vector<double>& v, double fraction, double t_from,
+                    double t_window) {
+  if (t.empty() || v.size() != t.size()) return kNaN;
+  double peak = 0;
+  for (std::size_t i = 0; i < t.size() && t[i] <= t_window; ++i)
+    if (t[i] >= t_from) peak = std::max(peak, std::abs(v[i] - v[0]));
+  if (!(peak > 0)) return kNaN;
+  return first_crossing(t, v, fraction * peak, t_from);
+}
+
+ContactSummary contact_summary(const std::vector<double>& t, const std::vector<double>& f, double fraction) {
+  ContactSummary c;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (f[i] > c.peak) {
+      c.peak = f[i];
+      c.t_peak = t[i];
+    }
+    if (std::isnan(c.first) && f[i] > 0) c.first = t[i];
+  }
+  if (!(c.peak > 0)) return c;
+  for (std::size_t i = t.size(); i-- > 0;)
+    if (f[i] > fraction * c.peak) {
+      c.last = t[i];
+      c.at_end = (i + 1 == t.size());
+      break;
+    }
+  c.duration = c.last - c.first;
+  return c;
+}
+
+Extreme max_of(const std::vector<double>& t, const std::vector<double>& v) {
+  Extreme e;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (std::isnan(e.value) || v[i] > e.value) e = {v[i], t[i]};
+  return e;
+}
+
+Extreme max_abs_of(const std::vector<double>& t, const std::vector<double>& v) {
+  Extreme e;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (std::isnan(e.value) || std::abs(v[i]) > e.value) e = {std::abs(v[i]), t[i]};
+  return e;
+}
+
+namespace {
+
+std::vector<double> magnitude(const std::vector<double>& x, const std::vector<double>& y) {
+  std::vector<double> m(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) m[i] = std::hypot(x[i], y[i]);
+  return m;
+}
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string item; std::getline(ss, item, sep);) out.push_back(item);
+  return out;
+}
+
+bool all_finite(const std::vector<double>& v) {
+  return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+}
+
+std::string num(double v) { return std::isfinite(v) ? fmt::format("{:.9g}", v) : "null"; }
+
+}  // namespace
+
+BeamReport analyse(const std::string& result, const std::string& makeup, const std::vector<PointSpec>& points,
+                   double accel_fraction, double stress_fraction, double window) {
+  const H5File f = H5File::open_read(result);
+  BeamReport r;
+  r.makeup = makeup;
+  r.result = result;
+  const auto t = f.read_doubles("/series/time");
+  r.samples = t.size();
+  r.end_time = t.empty() ? 0 : t.back();
+  for (const auto& d : list_datasets(f))
+    if (d.rfind("/series/", 0) == 0) r.finite = r.finite && all_finite(f.read_doubles(d));
+
+  if (f.exists("/series/probes/impact/force_x")) {
+    const auto force = magnitude(f.read_doubles("/series/probes/impact/force_x"),
+                                 f.read_doubles("/series/probes/impact/force_y"));
+    r.contact = contact_summary(t, force, 0.01);
+  }
+  // Arrivals are picked from the first contact on (before it, nothing has been excited).
+  const double t0 = std::isnan(r.contact.first) ? 0.0 : r.contact.first;
+  std::vector<std::vector<double>> accel(points.size());
+  double accel_peak = 0;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const auto& p = points[k];
+    ReferencePoint rp;
+    rp.name = p.name;
+    rp.x = p.x;
+    rp.y = p.y;
+    const std::string g = "/series/sensors/" + p.name + "/";
+    if (f.exists(g + "max_principal_stress")) {
+      const auto s = f.read_doubles(g + "max_principal_stress");
+      rp.max_principal_stress = max_of(t, s);
+      rp.arrival_stress = arrival_time(t, s, stress_fraction, t0, window);
+    }
+    if (f.exists(g + "acceleration_x")) {
+      accel[k] = magnitude(f.read_doubles(g + "acceleration_x"), f.read_doubles(g + "acceleration_y"));
+      rp.acceleration = max_of(t, accel[k]);
+      for (std::size_t i = 0; i < t.size() && t[i] <= window; ++i) accel_peak = std::max(accel_peak, accel[k][i]);
+    }
+    r.points.push_back(rp);
+  }
+  for (std::size_t k = 0; k < points.size(); ++k)
+    if (!accel[k].empty()) r.points[k].arrival_acceleration = first_crossing(t, accel[k], accel_fraction * accel_peak, t0);
+  for (std::size_t i = 1; i < r.points.size(); ++i) {
+    const auto& a = r.points[i - 1];
+    const auto& b = r.points[i];
+    const double dx = std::hypot(b.x - a.x, b.y - a.y);
+    r.speed_names.push_back(a.name + "-" + b.name);
+    r.speed_acceleration.push_back(dx / (b.arrival_acceleration - a.arrival_acceleration));
+    r.speed_stress.push_back(dx / (b.arrival_stress - a.arrival_stress));
+  }
+  r.bodies = split(f.read_attr_string("/mesh", "body_names"), ',');
+  if (f.exists("/events/first_break_time")) r.first_break = f.read_doubles("/events/first_break_time");
+  r.first_break.resize(r.bodies.size(), kNaN);
+
+  if (!t.empty()) {
+    const auto kin = f.read_doubles("/series/energy/kinetic");
+    const auto work = f.read_doubles("/series/energy/external_work");
+    const auto err = f.read_doubles("/series/energy/balance_error");
+    double wmax = 0, emax = 0;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      wmax = std::max(wmax, std::abs(work[i]));
+      emax = std::max(emax, std::abs(err[i]));
+    }
+    r.input_energy = kin[0] + wmax;
+    r.balance_error_max = r.input_energy > 0 ? emax / r.input_energy : 0.0;
+    r.broken_joints = static_cast<std::size_t>(f.read_doubles("/series/counts/broken_joints").back());
+    if (f.exists("/series/counts/dead_elements"))
+      r.dead_elements = static_cast<std::size_t>(f.read_doubles("/series/counts/dead_elements").back());
+  }
+  return r;
+}
+
+std::string to_json(const BeamReport& r) {
+  std::string s = "{\n";
+  s += fmt::format("  \"makeup\": \"{}\",\n  \"result\": \"{}\",\n  \"samples\": {},\n  \"end_time\": {},\n", r.makeup,
+                   r.result, r.samples, num(r.end_time));
+  const auto& c = r.contact;
+  s += fmt::format(
+      "  \"contact\": {{\"peak_force\": {}, \"time_of_peak\": {}, \"first\": {}, \"last\": {}, \"duration\": {}, "
+      "\"at_end\": {}}},\n",
+      num(c.peak), num(c.t_peak), num(c.first), num(c.last), num(c.duration), c.at_end ? "true" : "false");
+  s += "  \"points\": [\n";
+  for (std::size_t i = 0; i < r.points.size(); ++i) {
+    const auto& p = r.points[i];
+    s += fmt::format(
+        "    {{\"name\": \"{}\", \"x\": {}, \"y\": {}, \"max_principal_stress\": {}, \"time_of_max_stress\": {}, "
+        "\"max_acceleration\": {}, \"time_of_max_acceleration\": {}, \"arrival_acceleration\": {}, "
+        "\"arrival_stress\": {}}}{}\n",
+        p.name, num(p.x), num(p.y), num(p.max_principal_stress.value), num(p.max_principal_stress.time),
+        num(p.acceleration.value), num(p.acceleration.time), num(p.arrival_acceleration), num(p.arrival_stress),
+        i + 1 < r.points.size() ? "," : "");
+  }
+  s += "  ],\n  \"wave_speeds\": [\n";
+  for (std::size_t i = 0; i < r.speed_names.size(); ++i)
+    s += fmt::format("    {{\"between\": \"{}\", \"from_acceleration\": {}, \"from_stress\": {}}}{}\n", r.speed_names[i],
+                     num(r.speed_acceleration[i]), num(r.speed_stress[i]), i + 1 < r.speed_names.size() ? "," : "");
+  s += "  ],\n  \"first_break\": {";
+  for (std::size_t b = 0; b < r.bodies.size(); ++b)
+    s += fmt::format("{}\"{}\": {}", b ? ", " : "", r.bodies[b], num(r.first_break[b]));
+  s += "},\n";
+  s += fmt::format(
+      "  \"input_energy\": {},\n  \"balance_error_max\": {},\n  \"broken_joints\": {},\n  \"dead_elements\": {},\n"
+      "  \"finite\": {},\n",
+      num(r.input_energy), num(r.balance_error_max), r.broken_joints, r.dead_elements, r.finite ? "true" : "false");
+  s += fmt::format(
+      "  \"run\": {{\"dt\": {}, \"steps\": {}, \"wall_seconds\": {}, \"threads\": {}, \"fine_size\": {}, "
+      "\"triangles\": {}, \"impactor_mass_per_thickness\": {}}}\n}}\n",
+      num(r.dt), r.steps, num(r.wall_seconds), r.threads, num(r.fine_size), r.triangles, num(r.impactor_mass));
+  return s;
+}
+
+void write_force_csv(const std::string& result, const std::string& csv) {
+  const H5File f = H5File::open_read(result);
+  const auto t = f.read_doubles("/series/time");
+  const auto fx = f.read_doubles("/series/probes/impact/force_x");
+  const auto fy = f.read_doubles("/series/probes/impact/force_y");
+  const auto m = magnitude(fx, fy);
+  const double peak = m.empty() ? 0.0 : *std::max_element(m.begin(), m.end());
+  std::ofstream o(csv);
+  if (!o) throw std::runtime_error("cannot write " + csv);
+  o << "time_s,force_N_per_m,force_normalised,force_x_N_per_m,force_y_N_per_m\n";
+  for (std::size_t i = 0; i < t.size(); ++i)
+    o << fmt::format("{:.9g},{:.9g},{:.6g},{:.9g},{:.9g}\n", t[i], m[i], peak > 0 ? m[i] / peak : 0.0, fx[i], fy[i]);
+}
+
+}  // namespace shatter::lg

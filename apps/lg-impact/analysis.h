@@ -1,0 +1,86 @@
+#pragma once
+// The seed's outputs from one beam result (HDF5): impact force history and contact duration,
+// peak stress and acceleration at the reference points, first arrivals and the wave speeds
+// between them, first break time of each ply, energy balance. Pure functions of the series,
+// so each has a unit test with a known answer.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace shatter::lg {
+
+constexpr double kNaN = __builtin_nan("");
+
+// First time t >= t_from at which |v - v[0]| reaches `threshold`, interpolated linearly
+// between samples; NaN when it never does.
+double first_crossing(const std::vector<double>& t, const std::vector<double>& v, double threshold, double t_from = 0);
+
+// Arrival pick: the first crossing of `fraction` of the largest |v - v[0]| over
+// [t_from, t_window]. NaN when the signal is flat there.
+double arrival_time(const std::vector<double>& t, const std::vector<double>& v, double fraction, double t_from,
+                    double t_window);
+
+struct ContactSummary {
+  double peak = 0, t_peak = kNaN;   // largest force magnitude (N/m) and when
+  double first = kNaN;              // first sample with a force
+  double last = kNaN;               // last sample above `fraction` of the peak
+  double duration = kNaN;           // last - first
+  bool at_end = false;              // still above the fraction at the last sample
+};
+ContactSummary contact_summary(const std::vector<double>& t, const std::vector<double>& force, double fraction);
+
+struct Extreme {
+  double value = kNaN, time = kNaN;
+};
+Extreme max_of(const std::vector<double>& t, const std::vector<double>& v);        // largest value
+Extreme max_abs_of(const std::vector<double>& t, const std::vector<double>& v);    // largest |value|
+
+struct ReferencePoint {
+  std::string name;
+  double x = 0, y = 0;
+  Extreme max_principal_stress, acceleration;   // |a| for the acceleration
+  double arrival_acceleration = kNaN, arrival_stress = kNaN;  // s, from t = 0
+};
+
+struct BeamReport {
+  std::string makeup, result;
+  std::size_t samples = 0;
+  double end_time = 0;
+  ContactSummary contact;
+  std::vector<ReferencePoint> points;
+  // Wave speeds between consecutive reference points from the arrival picks (m/s).
+  std::vector<std::string> speed_names;
+  std::vector<double> speed_acceleration, speed_stress;
+  std::vector<std::string> bodies;
+  std::vector<double> first_break;              // per body, s (NaN: never)
+  double balance_error_max = 0;                 // max |balance error| / max(input energy)
+  double input_energy = 0;                      // E_kin(0) + max external work, J/m
+  std::size_t broken_joints = 0, dead_elements = 0;
+  bool finite = true;                           // every series finite
+  // Run facts, filled by the app.
+  double dt = 0, wall_seconds = 0, fine_size = 0, impactor_mass = 0;
+  uint64_t steps = 0;
+  std::size_t triangles = 0;
+  int threads = 1;
+};
+
+struct PointSpec {
+  std::string name;
+  double x = 0, y = 0;
+};
+
+// Arrival picks, both from the first contact on, within the seed's window (0.3 ms):
+// - the first arrival (P front) from |a|: one threshold for every point, `accel_fraction` of
+//   the largest |a| of all points in the window (the front is 4-5 orders of magnitude below
+//   the flexural response that follows, so its pick sits near the floor; 1e-6 of the peak is
+//   still 1e5 times the round-off level before contact);
+// - the initial response as the seed reads it from its stress curves: `stress_fraction` of
+//   each point's own largest max principal stress in the window.
+BeamReport analyse(const std::string& result, const std::string& makeup, const std::vector<PointSpec>& points,
+                   double accel_fraction = 1e-6, double stress_fraction = 0.05, double window = 3.0e-4);
+
+std::string to_json(const BeamReport& r);
+// t, |F|, |F|/peak, F_x, F_y
+void write_force_csv(const std::string& result, const std::string& csv);
+
+}  // namespace shatter::lg

@@ -1,0 +1,163 @@
+// lg-impact: the seed's laminated glass beam for one make-up or all of them.
+//   lg-impact [MAKEUP... | all] [--fine SIZE] [--end-time T] [--threads N] [--out-dir DIR]
+//             [--scenes DIR] [--set KEY=VALUE]... [--pictures T1,T2,...] [--no-pictures] [--quiet]
+// For each make-up it runs scenes/lg-beam/<MAKEUP>.toml with every refinement size set to
+// SIZE (the fine zone), and writes beside the result DIR/<MAKEUP>.h5 a folder DIR/<MAKEUP>/
+// with summary.json (impact force peak and contact duration, peak stress and acceleration
+// and the first arrival at RF1-RF3, the wave speeds between them, first break time of each
+// ply, energy balance), force.csv, and the pictures (tools/lg_pictures.py): force history,
+// reference points, energy balance, crack pattern and delamination at the chosen times.
+// Exit status as shatter: 0, 1 runtime failure, 2 bad input, 130 stopped by a signal.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "apps/common/run_scene.h"
+#include "apps/lg-impact/analysis.h"
+#include "engine/scene.h"
+
+using namespace shatter;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop.store(true); }
+
+const std::vector<std::string> kMakeups = {"ANG-FTG", "FTG-ANG", "HSG-FTG", "FTG-HSG", "HSG-HSG", "FTG-FTG", "ANG-ANG"};
+
+// Mass per unit thickness of the body named "impactor" (kg/m), from its shape.
+double impactor_mass(const SceneSpec& s) {
+  for (const auto& b : s.bodies) {
+    if (b.name != "impactor" || b.shape.type != ShapeSpec::Type::impactor) continue;
+    const auto& sh = b.shape;
+    const double r = sh.radius;
+    const double area = sh.width * (sh.height - r) + 0.5 * M_PI * r * r;
+    return s.materials[b.material].density * area;
+  }
+  return 0;
+}
+
+int run_makeup(const std::string& makeup, const std::string& scenes, const std::string& out_dir, double fine,
+               double end_time, int threads, const std::vector<std::string>& user_sets, bool quiet,
+               const std::string& pictures, const std::string& command_line) {
+  const std::string scene = (fs::path(scenes) / (makeup + ".toml")).string();
+  const SceneSpec spec = load_scene_file(scene, user_sets);
+  std::vector<std::string> sets = user_sets;
+  double fine_used = fine;
+  for (const auto& b : spec.bodies)
+    for (std::size_t i = 0; i < b.refine.size(); ++i) {
+      if (fine > 0) sets.push_back(fmt::format("bodies.{}.refine.{}.size={:.17g}", b.name, i, fine));
+      else fine_used = b.refine[i].size;
+    }
+  const double mass = impactor_mass(spec);
+  std::fprintf(stderr, "lg-impact %s: fine zone %.4g mm, impactor %.2f kg per m of thickness\n", makeup.c_str(),
+               fine_used * 1e3, mass);
+
+  SceneRun rq;
+  rq.scene = scene;
+  rq.sets = sets;
+  rq.out = (fs::path(out_dir) / (makeup + ".h5")).string();
+  rq.threads = threads;
+  rq.end_time = end_time;
+  rq.quiet = quiet;
+  rq.command_line = command_line;
+  rq.stop = &g_stop;
+  const SceneRunResult res = run_scene(rq);
+  if (res.status != 0) return res.status;
+
+  std::vector<lg::PointSpec> points;
+  for (const auto& s : spec.sensors) points.push_back({s.name, s.point[0], s.point[1]});
+  lg::BeamReport rep = lg::analyse(res.result, makeup, points);
+  rep.dt = res.dt;
+  rep.steps = res.run.steps;
+  rep.wall_seconds = res.run.wall_seconds;
+  rep.threads = threads;
+  rep.fine_size = fine_used;
+  rep.triangles = res.triangles;
+  rep.impactor_mass = mass;
+  const fs::path dir = fs::path(out_dir) / makeup;
+  fs::create_directories(dir);
+  {
+    std::ofstream o(dir / "summary.json");
+    o << lg::to_json(rep);
+  }
+  lg::write_force_csv(res.result, (dir / "force.csv").string());
+  std::fprintf(stderr, "lg-impact %s: peak force %.4g kN/m at %.4g ms, contact %.4g ms%s, %llu steps in %.1f s\n",
+               makeup.c_str(), rep.contact.peak * 1e-3, rep.contact.t_peak * 1e3, rep.contact.duration * 1e3,
+               rep.contact.at_end ? " (still in contact at the end)" : "",
+               static_cast<unsigned long long>(rep.steps), rep.wall_seconds);
+  if (!pictures.empty()) {
+    const std::string cmd = fmt::format("/usr/bin/python3 '{}/tools/lg_pictures.py' '{}' '{}' --times '{}'",
+                                        SHATTER_SOURCE_DIR, res.result, dir.string(), pictures);
+    if (std::system(cmd.c_str()) != 0) {
+      std::fprintf(stderr, "lg-impact %s: the pictures failed (%s)\n", makeup.c_str(), cmd.c_str());
+      return 1;
+    }
+  }
+  std::printf("%s: result %s (ParaView %s), summary and pictures in %s/\n", makeup.c_str(), res.result.c_str(),
+              fs::path(res.result).replace_extension(".xdmf").c_str(), dir.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string command_line;
+  for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
+  CLI::App app{"lg-impact: the laminated glass beam impact of the seed, per glass make-up"};
+  std::vector<std::string> makeups{"ANG-FTG"}, sets;
+  double fine = -1, end_time = -1;
+  int threads = 1;
+  std::string out_dir = "results/lg-beam", scenes = std::string(SHATTER_SOURCE_DIR) + "/scenes/lg-beam";
+  std::string pictures = "2.5e-5,2.5e-4,1e-3,2.5e-3,5e-3";
+  bool quiet = false, no_pictures = false;
+  app.add_option("makeup", makeups, "make-ups (ANG-FTG FTG-ANG HSG-FTG FTG-HSG HSG-HSG FTG-FTG ANG-ANG) or all");
+  app.add_option("--fine", fine, "fine-zone mesh size, m (every refinement of the scene; default the scene's)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--end-time", end_time, "end time, s (default the scene's, 5 ms)")->check(CLI::PositiveNumber);
+  app.add_option("--threads", threads, "worker threads")->check(CLI::Range(1, 1024));
+  app.add_option("--out-dir", out_dir, "where results go (default results/lg-beam)");
+  app.add_option("--scenes", scenes, "folder of the <MAKEUP>.toml scenes");
+  app.add_option("--set", sets, "override a scene value by its dotted key: KEY=VALUE");
+  app.add_option("--pictures", pictures, "times of the crack and delamination pictures, s (nearest frames)");
+  app.add_flag("--no-pictures", no_pictures, "no PNG pictures");
+  app.add_flag("--quiet", quiet, "no progress on stderr");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (makeups.size() == 1 && makeups[0] == "all") makeups.assign(kMakeups.begin(), kMakeups.end() - 1);
+  for (const auto& m : makeups)
+    if (std::find(kMakeups.begin(), kMakeups.end(), m) == kMakeups.end()) {
+      std::fprintf(stderr, "lg-impact: error: unknown make-up \"%s\" (known: ANG-FTG FTG-ANG HSG-FTG FTG-HSG HSG-HSG "
+                   "FTG-FTG ANG-ANG, or all for the first six)\n", m.c_str());
+      return 2;
+    }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  try {
+    for (const auto& m : makeups) {
+      const int status = run_makeup(m, scenes, out_dir, fine, end_time, threads, sets, quiet,
+                                    no_pictures ? "" : pictures, command_line);
+      if (status != 0) return status;
+    }
+  } catch (const SceneError& e) {
+    std::fprintf(stderr, "\nlg-impact: error: %s\n", e.what());
+    return 2;
+  } catch (const RuntimeFailure& e) {
+    std::fprintf(stderr, "\nlg-impact: runtime failure: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "\nlg-impact: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

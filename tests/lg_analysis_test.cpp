@@ -1,0 +1,75 @@
+// The beam analysis (apps/lg-impact/analysis) on synthetic signals with known answers.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "apps/lg-impact/analysis.h"
+
+namespace shatter::lg {
+namespace {
+
+std::vector<double> times(double dt, std::size_t n) {
+  std::vector<double> t(n);
+  for (std::size_t i = 0; i < n; ++i) t[i] = dt * static_cast<double>(i);
+  return t;
+}
+
+TEST(LgAnalysis, FirstCrossingInterpolatesLinearly) {
+  const auto t = times(0.1, 11);
+  std::vector<double> v(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) v[i] = 2.0 - 3.0 * t[i];  // |v - v0| = 3 t
+  EXPECT_NEAR(first_crossing(t, v, 1.05), 0.35, 1e-12);               // exact for a linear signal
+  EXPECT_NEAR(first_crossing(t, v, 1.05, 0.5), 0.5, 1e-12);           // already above at t_from
+  EXPECT_TRUE(std::isnan(first_crossing(t, v, 100.0)));
+}
+
+TEST(LgAnalysis, ArrivalOfAFrontAndTheSpeedBetweenTwoPoints) {
+  // Two points 0.2 m apart, a front at c = 5000 m/s: v_k = (t - x_k / c)^2 behind the front.
+  // The pick with one threshold for both points differs by exactly dx / c.
+  const double c = 5000, x1 = 0.05, x2 = 0.25, dt = 1e-7;
+  const auto t = times(dt, 3000);
+  std::vector<double> a(t.size()), b(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double s1 = t[i] - x1 / c, s2 = t[i] - x2 / c;
+    a[i] = s1 > 0 ? s1 * s1 * 1e12 : 0.0;
+    b[i] = s2 > 0 ? s2 * s2 * 1e12 : 0.0;
+  }
+  const double thr = 1.0;  // reached 1 us behind each front
+  const double ta = first_crossing(t, a, thr), tb = first_crossing(t, b, thr);
+  EXPECT_NEAR(ta, x1 / c + 1e-6, dt * 0.05);  // linear interpolation of a parabola: error < dt^2 curvature
+  EXPECT_NEAR((x2 - x1) / (tb - ta), c, c * 1e-3);
+  // The relative pick: a fraction of the peak over the window.
+  const double peak = a[static_cast<std::size_t>(2e-4 / dt)];
+  EXPECT_NEAR(arrival_time(t, a, 1.0 / peak, 0.0, 2e-4), ta, dt * 0.05);
+}
+
+TEST(LgAnalysis, ContactSummaryOfAHalfSinePulse) {
+  // F = sin(pi (t - t0) / T) on [t0, t0 + T]: peak at t0 + T/2, last sample above 1 % of the
+  // peak at t0 + T (1 - asin(0.01) / pi), duration from the first force sample.
+  const double t0 = 1e-5, T = 2e-4, dt = 1e-8;
+  const auto t = times(dt, 30000);
+  std::vector<double> f(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i)
+    f[i] = (t[i] > t0 && t[i] < t0 + T) ? std::sin(M_PI * (t[i] - t0) / T) : 0.0;
+  const ContactSummary c = contact_summary(t, f, 0.01);
+  EXPECT_NEAR(c.peak, 1.0, 1e-8);
+  EXPECT_NEAR(c.t_peak, t0 + T / 2, dt);
+  EXPECT_NEAR(c.first, t0, dt);
+  EXPECT_NEAR(c.last, t0 + T * (1 - std::asin(0.01) / M_PI), dt);
+  EXPECT_NEAR(c.duration, T * (1 - std::asin(0.01) / M_PI), 2 * dt);
+  EXPECT_FALSE(c.at_end);
+  // Cut the series while in contact: flagged.
+  std::vector<double> ts(t.begin(), t.begin() + 10000), fs(f.begin(), f.begin() + 10000);
+  EXPECT_TRUE(contact_summary(ts, fs, 0.01).at_end);
+}
+
+TEST(LgAnalysis, Extremes) {
+  const std::vector<double> t{0, 1, 2, 3}, v{1, -5, 3, 2};
+  EXPECT_EQ(max_of(t, v).value, 3);
+  EXPECT_EQ(max_of(t, v).time, 2);
+  EXPECT_EQ(max_abs_of(t, v).value, 5);
+  EXPECT_EQ(max_abs_of(t, v).time, 1);
+}
+
+}  // namespace
+}  // namespace shatter::lg

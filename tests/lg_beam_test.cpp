@@ -1,0 +1,190 @@
+// The laminated glass beam, reduced to CI size: the ANG-FTG scene of scenes/lg-beam with a
+// coarse mesh (4 mm everywhere) for 0.2 ms, run through the lg-impact app, then checked
+// against the first P arrival, the breakage order, the energy balance, finiteness, the
+// impactor staying out of the glass, and the report script running on the result.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "apps/lg-impact/analysis.h"
+#include "engine/hdf5_file.h"
+#include "tests/builders.h"
+
+namespace shatter {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read_text(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// Distance from p to the nearest edge of triangle (a, b, c) when p is inside it, else -1.
+double depth_inside(const double* p, const double* a, const double* b, const double* c) {
+  auto side = [&](const double* u, const double* v) {
+    const double ex = v[0] - u[0], ey = v[1] - u[1];
+    return (ex * (p[1] - u[1]) - ey * (p[0] - u[0])) / std::hypot(ex, ey);
+  };
+  double d0 = side(a, b), d1 = side(b, c), d2 = side(c, a);
+  if (d0 < 0 && d1 < 0 && d2 < 0) d0 = -d0, d1 = -d1, d2 = -d2;  // clockwise
+  if (d0 <= 0 || d1 <= 0 || d2 <= 0) return -1;
+  return std::min({d0, d1, d2});
+}
+
+// One run serves every check (ctest runs each TEST in its own process).
+struct ReducedBeam {
+  std::string dir_, result_;
+  int status_ = -1;
+  lg::BeamReport report_;
+  ReducedBeam() {
+    dir_ = testing::temp_path("lg-beam");
+    fs::remove_all(dir_);
+    const std::string sets =
+        " --set bodies.top.mesh_size=0.004 --set bodies.bottom.mesh_size=0.004 --set bodies.pvb.mesh_size=0.004"
+        // The P-front oracle is for an elastic medium: the seed's damping (beta = 1) makes the
+        // glass Kelvin-Voigt, whose short waves outrun c_P (the full runs keep it).
+        " --set materials.ang.damping=0 --set materials.ftg.damping=0 --set output.frames_every=2e-5";
+    const std::string cmd = std::string(LG_IMPACT_BINARY) + " ANG-FTG --fine 0.004 --end-time 2e-4 --threads 2" +
+                            " --quiet --pictures 1e-4,2e-4 --out-dir " + dir_ + sets;
+    status_ = std::system(cmd.c_str());
+    result_ = dir_ + "/ANG-FTG.h5";
+    if (status_ == 0)
+      report_ = lg::analyse(result_, "ANG-FTG", {{"RF1", 0.076, 0.0}, {"RF2", 0.25, 0.0}, {"RF3", 0.46, 0.0}});
+  }
+};
+
+void RunsAndWritesTheSummary(const ReducedBeam& b) {
+  const auto& [dir_, result_, status_, report_] = b;
+  ASSERT_EQ(status_, 0);
+  EXPECT_TRUE(fs::exists(dir_ + "/ANG-FTG/summary.json"));
+  EXPECT_TRUE(fs::exists(dir_ + "/ANG-FTG/force.csv"));
+  for (const char* png : {"force.png", "reference.png", "energy.png"}) EXPECT_TRUE(fs::exists(dir_ + "/ANG-FTG/" + png)) << png;
+  EXPECT_NE(read_text(dir_ + "/ANG-FTG/summary.json").find("\"wave_speeds\""), std::string::npos);
+}
+
+void FirstPArrivalAtRf1(const ReducedBeam& b) {
+  const auto& [dir_, result_, status_, report_] = b;
+  ASSERT_EQ(status_, 0);
+  // Jointed-mesh estimate: the derived effective modulus of a 10E-penalty jointed mesh is
+  // 0.84 E (validation.md section 1), so c = c_P(plane stress) sqrt(0.84); the path is the
+  // straight line from the impact point (x = 0, top face) to RF1 (x = 76 mm, bottom face).
+  // At this mesh the 1.52 mm PVB is one element thick, which couples the plies at once (the
+  // continuum's d/c_P(PVB) delay needs several elements through the layer).
+  const double c_p = std::sqrt(70e9 / (2500.0 * (1 - 0.2 * 0.2)));
+  const double c_j = c_p * std::sqrt(0.84);
+  const double path = std::hypot(0.076, 0.01752);
+  const double expected = path / c_j;
+  const double measured = report_.points[0].arrival_acceleration - report_.contact.first;
+  std::printf("RF1 first arrival %.4g us after contact, estimate %.4g us (ratio %.4f)\n", measured * 1e6,
+              expected * 1e6, measured / expected);
+  EXPECT_NEAR(measured / expected, 1.0, 0.15);  // the bound
+}
+
+void TopPlyCracksFirst(const ReducedBeam& b) {
+  const auto& [dir_, result_, status_, report_] = b;
+  ASSERT_EQ(status_, 0);
+  const double top = report_.first_break[0], bottom = report_.first_break[2];
+  ASSERT_EQ(report_.bodies[0], "top");
+  ASSERT_EQ(report_.bodies[2], "bottom");
+  std::printf("first break: top %.4g ms, bottom %.4g ms\n", top * 1e3, bottom * 1e3);
+  ASSERT_TRUE(std::isfinite(top));
+  EXPECT_TRUE(std::isnan(bottom) || top < bottom);
+}
+
+void EnergyBalancesAndEverythingIsFinite(const ReducedBeam& b) {
+  const auto& [dir_, result_, status_, report_] = b;
+  ASSERT_EQ(status_, 0);
+  std::printf("balance error %.3g of the input %.4g J/m\n", report_.balance_error_max, report_.input_energy);
+  EXPECT_LT(report_.balance_error_max, 0.02);  // the bound
+  EXPECT_TRUE(report_.finite);
+  EXPECT_GT(report_.contact.peak, 0);
+}
+
+void ImpactorNeverPassesThroughTheGlass(const ReducedBeam& b) {
+  const auto& [dir_, result_, status_, report_] = b;
+  ASSERT_EQ(status_, 0);
+  const H5File f = H5File::open_read(result_);
+  const auto tri = f.read_doubles("/mesh/triangles");
+  const auto tbody = f.read_doubles("/mesh/triangle_body");
+  const auto nbody = f.read_doubles("/mesh/node_body");
+  // Bodies: 0 top, 2 bottom (glass), 3 impactor.
+  double deepest = 0;
+  std::size_t frames = 0;
+  for (std::size_t k = 0;; ++k) {
+    char g[64];
+    std::snprintf(g, sizeof g, "/frames/%06zu/nodes/position", k);
+    if (!f.exists(g)) break;
+    ++frames;
+    const auto x = f.read_doubles(g);
+    for (std::size_t n = 0; n < nbody.size(); ++n) {
+      if (nbody[n] != 3 || x[2 * n + 1] > 0.0176 + 0.002) continue;
+      for (std::size_t t = 0; t < tbody.size(); ++t) {
+        if (tbody[t] != 0 && tbody[t] != 2) continue;
+        const auto* a = &x[2 * static_cast<std::size_t>(tri[3 * t])];
+        const auto* b = &x[2 * static_cast<std::size_t>(tri[3 * t + 1])];
+        const auto* c = &x[2 * static_cast<std::size_t>(tri[3 * t + 2])];
+        deepest = std::max(deepest, depth_inside(&x[2 * n], a, b, c));
+      }
+    }
+  }
+  std::printf("%zu frames, deepest impactor node inside the glass: %.3g mm\n", frames, deepest * 1e3);
+  EXPECT_GE(frames, 10u);
+  // Penalty contact lets surfaces overlap a little; passing through would put a node deep
+  // inside a glass triangle. Bound: a tenth of the 4 mm element size.
+  EXPECT_LT(deepest, 4e-4);
+}
+
+void ReportScriptRunsOnTheResult(const ReducedBeam& b) {
+  const auto& [dir_, result_, status_, report_] = b;
+  ASSERT_EQ(status_, 0);
+  const std::string out = dir_ + "/docs";
+  const std::string cmd = "/usr/bin/python3 " + std::string(SHATTER_SOURCE_DIR) + "/tools/lg_report.py " + dir_ +
+                          " --out " + out + " > /dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const std::string rep = read_text(out + "/ANG-FTG/report.md");
+  EXPECT_NE(rep.find("| peak impact force (kN/m) |"), std::string::npos);
+  EXPECT_NE(rep.find("## Where we disagree with the seed"), std::string::npos);
+  EXPECT_NE(read_text(out + "/summary.md").find("[ANG-FTG](ANG-FTG/report.md)"), std::string::npos);
+  EXPECT_TRUE(fs::exists(out + "/ANG-FTG/force.png"));
+}
+
+TEST(LgBeam, ReducedBeamAgainstItsOracles) {
+  const ReducedBeam b;
+  ASSERT_EQ(b.status_, 0);
+  {
+    SCOPED_TRACE("RunsAndWritesTheSummary");
+    RunsAndWritesTheSummary(b);
+  }
+  {
+    SCOPED_TRACE("FirstPArrivalAtRf1");
+    FirstPArrivalAtRf1(b);
+  }
+  {
+    SCOPED_TRACE("TopPlyCracksFirst");
+    TopPlyCracksFirst(b);
+  }
+  {
+    SCOPED_TRACE("EnergyBalancesAndEverythingIsFinite");
+    EnergyBalancesAndEverythingIsFinite(b);
+  }
+  {
+    SCOPED_TRACE("ImpactorNeverPassesThroughTheGlass");
+    ImpactorNeverPassesThroughTheGlass(b);
+  }
+  {
+    SCOPED_TRACE("ReportScriptRunsOnTheResult");
+    ReportScriptRunsOnTheResult(b);
+  }
+  if (!::testing::Test::HasFailure()) fs::remove_all(b.dir_);
+}
+
+}  // namespace
+}  // namespace shatter

@@ -1,0 +1,234 @@
+#!/usr/bin/python3
+"""Writes scenes/lg-beam/<MAKEUP>.toml, the seed's laminated glass beam for every make-up.
+
+The seed (section 3.2, Fig. 6, Tables 1-2) fixes the beam (1 m, 2 x 8 mm glass, 1.52 mm
+PVB), the impactor (steel, 40 mm radius head, 5 m/s), the materials and the bond. It gives
+no dimensions for the end clamps and no impactor mass; the choices made here (see the
+header of each scene) are plausible, documented, and scene values a user can change.
+
+Usage: /usr/bin/python3 tools/lg_beam_scenes.py [OUT_DIR]   (default scenes/lg-beam)
+"""
+import os
+import sys
+
+MAKEUPS = ["ANG-FTG", "FTG-ANG", "HSG-FTG", "FTG-HSG", "HSG-HSG", "FTG-FTG", "ANG-ANG"]
+STRENGTH = {"ANG": 45.0e6, "HSG": 70.0e6, "FTG": 150.0e6}  # Table 1, f_t
+
+# Geometry (m). Bottom ply on y in [0, 8 mm], PVB above it, top (impact-side) ply above that.
+L = 1.0
+T_GLASS = 0.008
+T_PVB = 0.00152
+Y_PVB = T_GLASS
+Y_TOP = T_GLASS + T_PVB
+Y_SURF = 2 * T_GLASS + T_PVB            # 17.52 mm, the impacted face
+GRIP = 0.025                            # length of each end held in its channel
+T_RUBBER = 0.003                        # rubber strip thickness, above and below the laminate
+T_FLANGE = 0.005                        # steel channel flange and web thickness
+GAP_END = 0.002                         # gap between the laminate's end and the channel web
+FINE_HALF = 0.025                       # fine zone: |x| < 25 mm, the full depth (D2 ~ 16 mm)
+FINE = 0.0005                           # production fine-zone size (issue: 0.5 mm)
+COARSE_GLASS = 0.003
+COARSE_PVB = 0.0015
+IMPACTOR_W = 0.08
+IMPACTOR_H = 0.10                       # total height from the tip
+IMPACTOR_R = 0.04
+GAP_IMPACT = 5.0e-5                     # initial clearance above the glass (t = 10 us at 5 m/s)
+
+
+def impactor_mass_per_thickness(rho=7850.0):
+    import math
+    shoulder = IMPACTOR_H - IMPACTOR_R
+    return rho * (IMPACTOR_W * shoulder + 0.5 * math.pi * IMPACTOR_R ** 2)
+
+
+def body(name, material, size, shape, refine=None, velocity=None):
+    out = ["[[bodies]]", f'name = "{name}"', f'material = "{material}"', f"mesh_size = {size!r}"]
+    if velocity:
+        out.append(f"velocity = [{velocity[0]!r}, {velocity[1]!r}]")
+    out.append(f"shape = {shape}")
+    for (x0, y0, x1, y1, s) in refine or []:
+        out += ["[[bodies.refine]]", f"min = [{x0!r}, {y0!r}]", f"max = [{x1!r}, {y1!r}]", f"size = {s!r}"]
+    return "\n".join(out) + "\n"
+
+
+def rect(x0, y0, x1, y1):
+    return f'{{ type = "rectangle", min = [{x0!r}, {y0!r}], max = [{x1!r}, {y1!r}] }}'
+
+
+def channel_points(side):
+    """A C-shaped steel channel around one end (side = -1 left, +1 right), opening inwards."""
+    xe = side * L / 2                       # laminate end
+    x_tip = xe - side * GRIP                # flange tips, where the grip ends
+    x_web_in = xe + side * GAP_END
+    x_web_out = x_web_in + side * T_FLANGE
+    y_in0, y_in1 = -T_RUBBER, Y_SURF + T_RUBBER
+    y_out0, y_out1 = y_in0 - T_FLANGE, y_in1 + T_FLANGE
+    pts = [(x_web_out, y_out0), (x_tip, y_out0), (x_tip, y_in0), (x_web_in, y_in0),
+           (x_web_in, y_in1), (x_tip, y_in1), (x_tip, y_out1), (x_web_out, y_out1)]
+    if side > 0:
+        pts.reverse()                       # keep the polygon counter-clockwise
+    return pts
+
+
+def scene(makeup):
+    top, bottom = makeup.split("-")
+    m = impactor_mass_per_thickness()
+    hw = FINE_HALF
+    fine_top = [(-hw, Y_TOP, hw, Y_SURF, FINE)]
+    fine_pvb = [(-hw, Y_PVB, hw, Y_TOP, FINE)]
+    fine_bot = [(-hw, 0.0, hw, T_GLASS, FINE)]
+    tip_y = Y_SURF + GAP_IMPACT
+    s = f"""# The seed's laminated glass beam, make-up {makeup} ({top} on the impact side, {bottom} below).
+# Written by tools/lg_beam_scenes.py; change the generator, not this file.
+#
+# Beam: 1 m long, two 8 mm glass plies, a 1.52 mm PVB interlayer (Mooney-Rivlin, plane
+# strain, tears at 25 MPa), Xu-Needleman interface joints on both PVB faces (Table 2, plastic
+# limits from Eqs 27-28). The seed gives no clamp dimensions; chosen here: each end held over
+# {GRIP * 1e3:g} mm between {T_RUBBER * 1e3:g} mm rubber strips (Table 1 rubber) inside a C-shaped steel channel
+# ({T_FLANGE * 1e3:g} mm flanges and web, {GAP_END * 1e3:g} mm end gap), the channel's outer faces fixed (held by the
+# frame). The rubber is in frictional contact with the glass (mu 0.5) and the channel (0.5).
+# Impactor: steel, {IMPACTOR_W * 1e3:g} mm wide, {IMPACTOR_H * 1e3:g} mm tall, 40 mm radius head, 5 m/s, its tip
+# {GAP_IMPACT * 1e3:g} mm above the glass at t = 0. The seed gives no mass; this one is
+# {m:.1f} kg per metre of thickness (about {m * 0.1:.1f} kg on a 100 mm wide strip), glass-steel friction 0.2.
+# Fine zone: |x| < {FINE_HALF * 1e3:g} mm over the full depth and the impactor's head, {FINE * 1e3:g} mm
+# (lg-impact --fine SIZE changes every refine size at once). Penalties: contact E, tangential
+# 10 E, fracture 10 E; damping k_s = 2 h sqrt(E rho) (beta = 1) in glass, as in the seed.
+# Reference points on the bottom face at 76, 250 and 460 mm from the impact line.
+[time]
+end = 5.0e-3
+dt = "auto"
+safety = 0.5
+
+[output]
+file = "results/lg-beam/{makeup}.h5"
+series_every = 2.5e-7
+frames_every = 2.5e-4
+
+[materials.ang]
+density = 2500.0
+young = 70.0e9
+poisson = 0.2
+idealisation = "plane_stress"
+damping = 1.0
+[materials.ang.fracture]
+tensile_strength = {STRENGTH['ANG']!r}
+fracture_energy = 10.0
+
+[materials.hsg]
+density = 2500.0
+young = 70.0e9
+poisson = 0.2
+idealisation = "plane_stress"
+damping = 1.0
+[materials.hsg.fracture]
+tensile_strength = {STRENGTH['HSG']!r}
+fracture_energy = 10.0
+
+[materials.ftg]
+density = 2500.0
+young = 70.0e9
+poisson = 0.2
+idealisation = "plane_stress"
+damping = 1.0
+[materials.ftg.fracture]
+tensile_strength = {STRENGTH['FTG']!r}
+fracture_energy = 10.0
+
+[materials.pvb]
+model = "mooney_rivlin"
+density = 1100.0
+idealisation = "plane_strain"
+failure_stress = 25.0e6
+
+[materials.steel]
+density = 7850.0
+young = 200.0e9
+poisson = 0.3
+idealisation = "plane_stress"
+
+[materials.rubber]
+density = 1000.0
+young = 2.3e6
+poisson = 0.45
+idealisation = "plane_stress"
+damping = 0.1
+
+"""
+    s += body("top", top.lower(), COARSE_GLASS, rect(-L / 2, Y_TOP, L / 2, Y_SURF), fine_top) + "\n"
+    s += body("pvb", "pvb", COARSE_PVB, rect(-L / 2, Y_PVB, L / 2, Y_TOP), fine_pvb) + "\n"
+    s += body("bottom", bottom.lower(), COARSE_GLASS, rect(-L / 2, 0.0, L / 2, T_GLASS), fine_bot) + "\n"
+    head = [(-0.012, tip_y, 0.012, tip_y + 0.005, FINE)]
+    s += body("impactor", "steel", 0.008,
+              f'{{ type = "impactor", tip = [0.0, {tip_y!r}], width = {IMPACTOR_W!r}, '
+              f'height = {IMPACTOR_H!r}, radius = {IMPACTOR_R!r} }}', head, velocity=(0.0, -5.0)) + "\n"
+    for side, tag in ((-1, "left"), (1, "right")):
+        xe = side * L / 2
+        x0, x1 = sorted((xe, xe - side * GRIP))
+        s += body(f"rubber_{tag}_low", "rubber", 0.0015, rect(x0, -T_RUBBER, x1, 0.0)) + "\n"
+        s += body(f"rubber_{tag}_high", "rubber", 0.0015, rect(x0, Y_SURF, x1, Y_SURF + T_RUBBER)) + "\n"
+        pts = ", ".join(f"[{x!r}, {y!r}]" for x, y in channel_points(side))
+        s += body(f"channel_{tag}", "steel", 0.004, f'{{ type = "polygon", points = [{pts}] }}') + "\n"
+    for a, b in (("top", "pvb"), ("pvb", "bottom")):
+        s += f"""[[interfaces]]
+between = ["{a}", "{b}"]
+model = "xu_needleman"
+normal_strength = 5.0e6
+shear_strength = 2.0e6
+g1c = 450.0
+g2c = 450.0
+plastic_limit_normal = "auto"
+plastic_limit_shear = "auto"
+
+"""
+    pairs = [("impactor", "top", 0.2), ("top", "top", 0.2), ("bottom", "bottom", 0.2),
+             ("top", "pvb", 0.5), ("pvb", "bottom", 0.5), ("impactor", "pvb", 0.5),
+             ("impactor", "bottom", 0.2)]
+    for tag in ("left", "right"):
+        pairs += [(f"rubber_{tag}_low", "bottom", 0.5), (f"rubber_{tag}_high", "top", 0.5),
+                  (f"rubber_{tag}_low", f"channel_{tag}", 0.5), (f"rubber_{tag}_high", f"channel_{tag}", 0.5),
+                  ("top", f"channel_{tag}", 0.2), ("bottom", f"channel_{tag}", 0.2), ("pvb", f"channel_{tag}", 0.5)]
+    s += "[contact]\npairs = [\n"
+    s += ",\n".join(f'  {{ between = ["{a}", "{b}"], friction = {f!r} }}' for a, b, f in pairs)
+    s += "\n]\n\n"
+    for tag, side in (("left", -1), ("right", 1)):
+        pts = channel_points(side)
+        xs = [p[0] for p in pts]
+        ys = [p[1] for p in pts]
+        x_out = xs[0] if side < 0 else max(xs)
+        x_out = min(xs) if side < 0 else max(xs)
+        for (x0, y0, x1, y1) in ((x_out, min(ys), x_out, max(ys)),
+                                 (min(xs), min(ys), max(xs), min(ys)),
+                                 (min(xs), max(ys), max(xs), max(ys))):
+            s += f"""[[supports]]
+body = "channel_{tag}"
+min = [{x0!r}, {y0!r}]
+max = [{x1!r}, {y1!r}]
+fix = ["x", "y"]
+
+"""
+    for name, x in (("RF1", 0.076), ("RF2", 0.25), ("RF3", 0.46)):
+        s += f"""[[sensors]]
+name = "{name}"
+point = [{x!r}, 0.0]
+quantities = ["max_principal_stress", "stress", "acceleration", "velocity"]
+
+"""
+    s += """[[probes]]
+name = "impact"
+kind = "contact_force"
+between = ["impactor", "top"]
+"""
+    return s
+
+
+def main():
+    out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..", "scenes", "lg-beam")
+    os.makedirs(out, exist_ok=True)
+    for mk in MAKEUPS:
+        with open(os.path.join(out, mk + ".toml"), "w") as f:
+            f.write(scene(mk))
+    print(f"wrote {len(MAKEUPS)} scenes to {out}; impactor {impactor_mass_per_thickness():.2f} kg/m")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,238 @@
+#!/usr/bin/python3
+"""Reports of the laminated glass beam runs (lg-impact), beside the seed's figures.
+
+Usage: /usr/bin/python3 tools/lg_report.py [RESULTS_DIR] [--out DOCS_DIR]
+  RESULTS_DIR  lg-impact's --out-dir (default results/lg-beam): <MAKEUP>/summary.json and
+               the pictures of every make-up run
+  DOCS_DIR     where the reports go (default docs/results): <MAKEUP>/report.md with its
+               pictures copied beside it, and summary.md, the table across make-ups
+
+The seed's numbers (validation.md section 6) are in SEED below; every disagreement gets a
+sentence with its likely cause.
+"""
+import argparse
+import glob
+import json
+import math
+import os
+import shutil
+
+SEED = {
+    "speed_sim": {"ANG": (1680, 2100), "HSG": (1680, 2100), "FTG": (1700, 2125)},
+    "speed_exp": {"ANG": (1889, 2333), "HSG": (1889, 2333), "FTG": (2100, 2625)},
+    "top_through_ms": 0.025,          # ANG or HSG hit: the top ply cracks through in under this
+    "ftg_first_peak_ms": 0.25,        # FTG hit: a full first force peak at about this time
+    "ftg_plateau": 0.40,              # ... then a plateau at about 40 % of the peak
+    "ftg_contact_min_ms": 2.69,       # ... and a contact duration above this
+    "contact_exp_ms": {"FTG-ANG": "2.39", "FTG-FTG": "0.83 (bottom ply first) or 2.04"},
+    "rf1_arrival_ms": 0.02,
+    "crack": {"ANG": "cone crack, D1 about 10.5 mm, D2 about 16 mm", "HSG": "half cone",
+              "FTG": "a triangle of two oblique cracks"},
+}
+C_JOINTED = 5400.6 * math.sqrt(0.84)  # plane-stress P speed in the jointed mesh (validation.md 1)
+
+
+def ms(v):
+    return "n/a" if v is None else f"{v * 1e3:.4g}"
+
+
+def fmt(v, scale=1.0, digits=4):
+    return "n/a" if v is None else f"{v * scale:.{digits}g}"
+
+
+def plateau_fraction(force_csv, t_peak, t_end):
+    """Median |F|/F_peak between the first break after the peak and the end of contact."""
+    if not os.path.exists(force_csv) or t_peak is None:
+        return None
+    vals = []
+    with open(force_csv) as f:
+        next(f)
+        for line in f:
+            t, _, fn, _, _ = (float(x) for x in line.split(","))
+            if t_peak + 1e-4 < t < (t_end or t):
+                vals.append(fn)
+    if not vals:
+        return None
+    vals.sort()
+    return vals[len(vals) // 2]
+
+
+def remarks(s, force_csv):
+    mk = s["makeup"]
+    top, bottom = mk.split("-")
+    out = []
+    c = s["contact"]
+    fb = s["first_break"]
+    t_top, t_bot = fb.get("top"), fb.get("bottom")
+    # Wave speeds.
+    lo, hi = SEED["speed_sim"][top]
+    elo, ehi = SEED["speed_exp"][top]
+    for w in s["wave_speeds"]:
+        v = w["from_stress"]
+        if v is None:
+            out.append(f"No initial stress response was picked for {w['between']} (run too short).")
+            continue
+        if not (lo <= v <= hi):
+            side = "above" if v > hi else "below"
+            out.append(
+                f"Initial-response speed {w['between']} {v:.0f} m/s is {side} the seed's simulated {lo}-{hi} m/s "
+                f"(experiment {elo}-{ehi}): both read the lag of the first visible stress response, which is the "
+                f"dispersive flexural wave (its speed depends on the frequency content and so on the pick and the "
+                f"mesh); the seed read its curves by eye, we pick 5 % of each curve's own peak.")
+        vp = w["from_acceleration"]
+        if vp is not None and abs(vp / C_JOINTED - 1) > 0.15:
+            out.append(
+                f"The P-front speed {w['between']} {vp:.0f} m/s differs from the jointed-mesh P speed "
+                f"{C_JOINTED:.0f} m/s by more than 15 %: with the seed's damping (beta = 1) the glass is a Kelvin-Voigt "
+                f"medium whose short waves outrun c_P, so the first-arrival pick catches a damped precursor "
+                f"(undamped runs give the P speed, see tests/lg_beam_test.cpp).")
+    p1 = next((p for p in s["points"] if p["name"] == "RF1"), None)
+    if p1 and p1["arrival_acceleration"] is not None and c["first"] is not None:
+        t1 = p1["arrival_acceleration"] - c["first"]
+        out.append(
+            f"First arrival at RF1 {t1 * 1e3:.4f} ms after first contact, against the seed's 0.02 ms: the seed's Eq 30 "
+            f"estimate (0.021 ms) uses its c_l = 5654 m/s; in plane stress the glass path alone takes 0.0144 ms "
+            f"(0.0157 ms at the jointed speed) and the interlayer adds up to d/c_P(PVB) = 0.0106 ms (plane strain) "
+            f"where the PVB has several elements through its thickness; with one element it couples the plies at once.")
+    # Breakage order and times.
+    if t_top is not None and (t_bot is None or t_top < t_bot):
+        order = "top ply first"
+    elif t_bot is not None:
+        order = "bottom ply first"
+        out.append("The bottom ply broke first, unlike every run of the seed (which always breaks the top ply "
+                   "first) but like some of the experiments.")
+    else:
+        order = "no ply broke"
+    if top in ("ANG", "HSG") and t_top is not None and c["first"] is not None:
+        dt = t_top - c["first"]
+        if dt > SEED["top_through_ms"] * 1e-3:
+            out.append(f"The {top} top ply first broke {dt * 1e3:.4f} ms after contact, later than the seed's "
+                       f"under 0.025 ms for cracking through: check the fine-zone size (first break needs the "
+                       f"contact stress resolved).")
+    if top == "FTG" and c["t_peak"] is not None and c["first"] is not None:
+        tp = c["t_peak"] - c["first"]
+        if abs(tp * 1e3 - SEED["ftg_first_peak_ms"]) > 0.1:
+            out.append(f"The force peaks {tp * 1e3:.3f} ms after contact, against the seed's full first peak at about "
+                       f"0.25 ms: the peak time follows the impactor mass and the clamp stiffness, which the seed "
+                       f"does not give (ours are documented in the scene).")
+        pf = plateau_fraction(force_csv, c["t_peak"], c["last"])
+        if pf is not None and abs(pf - SEED["ftg_plateau"]) > 0.15:
+            out.append(f"The force after the first break sits at a median {pf * 100:.0f} % of its peak, against "
+                       f"the seed's plateau of about 40 %.")
+    if c["duration"] is not None:
+        d = c["duration"] * 1e3
+        if c["at_end"]:
+            out.append(f"Still in contact at the end of the run ({s['end_time'] * 1e3:.3g} ms): the contact "
+                       f"duration is at least {d:.3g} ms.")
+        elif top == "FTG" and d < SEED["ftg_contact_min_ms"]:
+            out.append(f"Contact lasted {d:.3g} ms, shorter than the seed's above 2.69 ms for FTG on the impact side.")
+    if s.get("balance_error_max") is not None and s["balance_error_max"] > 0.02:
+        out.append(f"The energy balance error reached {s['balance_error_max'] * 100:.2g} % of the input energy "
+                   f"(bound 2 %).")
+    return order, out
+
+
+def report(s, src, dst):
+    mk = s["makeup"]
+    top, bottom = mk.split("-")
+    os.makedirs(dst, exist_ok=True)
+    pics = sorted(os.path.basename(p) for p in glob.glob(os.path.join(src, "*.png")))
+    for p in pics:
+        shutil.copy(os.path.join(src, p), os.path.join(dst, p))
+    order, notes = remarks(s, os.path.join(src, "force.csv"))
+    r = s["run"]
+    c = s["contact"]
+    L = [f"# {mk}: laminated glass beam, {top} on the impact side, {bottom} below", ""]
+    L.append(f"Run: fine zone {fmt(r['fine_size'], 1e3)} mm, {r['triangles']} triangles, dt {r['dt']:.4g} s, "
+             f"{r['steps']} steps to {s['end_time'] * 1e3:.4g} ms, wall time {r['wall_seconds']:.0f} s on "
+             f"{r['threads']} thread(s); impactor {r['impactor_mass_per_thickness']:.2f} kg per m of thickness at 5 m/s. "
+             f"Result: `{s['result']}`.")
+    L.append("")
+    L.append("| quantity | shatter | seed (simulation) | seed (experiment) |")
+    L.append("|---|---|---|---|")
+    L.append(f"| peak impact force (kN/m) | {fmt(c['peak_force'], 1e-3)} at {ms(c['time_of_peak'])} ms | | |")
+    cd = ms(c["duration"]) + (" (still in contact)" if c["at_end"] else "")
+    L.append(f"| contact duration (ms) | {cd} | {'> 2.69' if top == 'FTG' else 'overestimated'} | "
+             f"{SEED['contact_exp_ms'].get(mk, '')} |")
+    fb = s["first_break"]
+    L.append(f"| first break, top ply (ms) | {ms(fb.get('top'))} | {'< 0.025 after contact' if top != 'FTG' else 'after the first peak'} | |")
+    L.append(f"| first break, bottom ply (ms) | {ms(fb.get('bottom'))} | after the top ply | sometimes first |")
+    L.append(f"| breakage order | {order} | top ply first | either |")
+    for p in s["points"]:
+        L.append(f"| {p['name']}: max principal stress (MPa) | {fmt(p['max_principal_stress'], 1e-6)} at "
+                 f"{ms(p['time_of_max_stress'])} ms | | |")
+        L.append(f"| {p['name']}: max acceleration (km/s^2) | {fmt(p['max_acceleration'], 1e-3)} at "
+                 f"{ms(p['time_of_max_acceleration'])} ms | | |")
+        L.append(f"| {p['name']}: first arrival / initial response (ms) | {ms(p['arrival_acceleration'])} / "
+                 f"{ms(p['arrival_stress'])} | {'0.02' if p['name'] == 'RF1' else ('0.14-0.165' if p['name'] == 'RF3' else '')} | |")
+    lo, hi = SEED["speed_sim"][top]
+    elo, ehi = SEED["speed_exp"][top]
+    for w in s["wave_speeds"]:
+        L.append(f"| wave speed {w['between']} (m/s): P front / initial response | {fmt(w['from_acceleration'], 1, 5)} / "
+                 f"{fmt(w['from_stress'], 1, 5)} | {lo}-{hi} | {elo}-{ehi} |")
+    L.append(f"| broken glass joints, torn PVB elements | {s['broken_joints']}, {s['dead_elements']} | | |")
+    L.append(f"| energy balance error (max, of input {s['input_energy']:.4g} J/m) | "
+             f"{s['balance_error_max'] * 100:.3g} % | | |")
+    L.append(f"| crack pattern, top ply | see the pictures | {SEED['crack'][top]} | |")
+    L.append("")
+    L.append("## Where we disagree with the seed, and why")
+    L.append("")
+    L += [f"- {n}" for n in notes] or ["- No disagreement beyond the bounds checked."]
+    L.append("")
+    L.append("## Pictures")
+    L.append("")
+    for p in pics:
+        L.append(f"![{p}]({p})")
+        L.append("")
+    with open(os.path.join(dst, "report.md"), "w") as f:
+        f.write("\n".join(L))
+    return order, notes
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("results", nargs="?", default="results/lg-beam")
+    ap.add_argument("--out", default="docs/results")
+    a = ap.parse_args()
+    rows = []
+    for js in sorted(glob.glob(os.path.join(a.results, "*", "summary.json"))):
+        with open(js) as f:
+            s = json.load(f)
+        src = os.path.dirname(js)
+        order, notes = report(s, src, os.path.join(a.out, s["makeup"]))
+        rows.append((s, order, notes))
+    if not rows:
+        raise SystemExit(f"lg_report: no <MAKEUP>/summary.json under {a.results}")
+    L = ["# Laminated glass beam: all make-ups beside the seed", "",
+         "Generated by `tools/lg_report.py` from the lg-impact results; each make-up has its report "
+         "(`<MAKEUP>/report.md`). Seed figures from validation.md section 6. Speeds: P front (first arrival of "
+         "|a|) and initial response (5 % of each stress curve's peak), RF1-RF2 and RF2-RF3.", "",
+         "| make-up | fine (mm) | end (ms) | peak force (kN/m) | t peak (ms) | top / bottom first break (ms) | order "
+         "| contact (ms) | P front speeds (m/s) | initial-response speeds (m/s) | seed sim speeds | seed exp speeds "
+         "| wall (s) |",
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for s, order, notes in rows:
+        top = s["makeup"].split("-")[0]
+        c = s["contact"]
+        sp = " / ".join(fmt(w["from_acceleration"], 1, 4) for w in s["wave_speeds"])
+        si = " / ".join(fmt(w["from_stress"], 1, 4) for w in s["wave_speeds"])
+        lo, hi = SEED["speed_sim"][top]
+        elo, ehi = SEED["speed_exp"][top]
+        cd = ms(c["duration"]) + ("+" if c["at_end"] else "")
+        L.append(f"| [{s['makeup']}]({s['makeup']}/report.md) | {fmt(s['run']['fine_size'], 1e3)} | "
+                 f"{s['end_time'] * 1e3:.3g} | {fmt(c['peak_force'], 1e-3)} | {ms(c['time_of_peak'])} | "
+                 f"{ms(s['first_break'].get('top'))} / {ms(s['first_break'].get('bottom'))} | {order} | {cd} | {sp} | {si} "
+                 f"| {lo}-{hi} | {elo}-{ehi} | {s['run']['wall_seconds']:.0f} |")
+    L.append("")
+    L.append("A contact duration with + was still running at the end. Disagreements, per make-up:")
+    L.append("")
+    for s, order, notes in rows:
+        L.append(f"- **{s['makeup']}**: " + (" ".join(notes) if notes else "none beyond the bounds checked."))
+    os.makedirs(a.out, exist_ok=True)
+    with open(os.path.join(a.out, "summary.md"), "w") as f:
+        f.write("\n".join(L) + "\n")
+    print(f"reports in {a.out}/<MAKEUP>/report.md, table in {a.out}/summary.md")
+
+
+if __name__ == "__main__":
+    main()
