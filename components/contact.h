@@ -16,6 +16,7 @@ struct ContactLaws {
   std::vector<double> tangential_penalty;     // k_t h, Pa: k_t = this / h of the pair (n_body_pairs)
   std::vector<double> friction;               // Coulomb coefficient mu (n_body_pairs)
   std::vector<int32_t> law_of;                // body pair index of bodies (i, j): law_of[i n_body + j], -1 none
+  std::vector<uint8_t> bonded;                // body pair (i n_body + j): 1 = joined by an interface (n_body^2)
   std::vector<uint8_t> capable;               // per triangle: 1 = takes part in contact (n_tri)
   std::vector<uint32_t> tri_joints;           // per triangle its joints, UINT32_MAX none (3 n_tri)
   double buffer = 0;                          // NBS search buffer, m

@@ -650,6 +650,8 @@ World build_world(const SceneSpec& spec) {
       }
     }
     C.any = !C.body_a.empty();
+    C.bonded.assign(nb * nb, 0);
+    for (const auto& is : spec.interfaces) C.bonded[is.a * nb + is.b] = C.bonded[is.b * nb + is.a] = 1;
     std::vector<uint8_t> body_in(nb, 0);
     for (std::size_t k = 0; k < C.body_a.size(); ++k) body_in[C.body_a[k]] = body_in[C.body_b[k]] = 1;
     C.capable.assign(nt, 0);

@@ -1,5 +1,6 @@
 #include "engine/hdf5_file.h"
 
+#include <filesystem>
 #include <stdexcept>
 
 namespace shatter {
@@ -60,12 +61,16 @@ H5File H5File::create(const std::string& path) {
 }
 
 H5File H5File::open_read(const std::string& path) {
+  // A missing file is an ordinary user error: say so without HDF5's error stack.
+  if (!std::filesystem::exists(path)) throw std::runtime_error("no such file: " + path);
   H5File f;
   f.file_ = H5Handle(checked(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "open " + path), H5Fclose);
   return f;
 }
 
 H5File H5File::open_rw(const std::string& path) {
+  // A missing file is an ordinary user error: say so without HDF5's error stack.
+  if (!std::filesystem::exists(path)) throw std::runtime_error("no such file: " + path);
   H5File f;
   f.file_ = H5Handle(checked(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), "open " + path), H5Fclose);
   return f;
@@ -225,6 +230,15 @@ std::string H5File::read_attr_string(const std::string& object, const std::strin
   std::string s(H5Tget_size(t.get()), '\0');
   check(H5Aread(a.get(), t.get(), s.data()), "read attribute " + name);
   return std::string(s.c_str());
+}
+
+double H5File::read_attr_double(const std::string& object, const std::string& name) const {
+  H5Handle a(checked(H5Aopen_by_name(id(), object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
+                     "attribute " + object + "@" + name),
+             H5Aclose);
+  double v = 0;
+  check(H5Aread(a.get(), H5T_NATIVE_DOUBLE, &v), "read attribute " + name);
+  return v;
 }
 
 std::string H5File::read_string(const std::string& path) const {

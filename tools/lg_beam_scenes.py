@@ -94,10 +94,12 @@ def scene(makeup):
 # (lg-impact --fine SIZE changes every refine size at once). Penalties: contact E, tangential
 # 10 E, fracture 10 E; damping k_s = 2 h sqrt(E rho) (beta = 1) in glass, as in the seed.
 # Reference points on the bottom face at 76, 250 and 460 mm from the impact line.
+# Time step: 0.8 of the estimate (a rigorous bound: element eigenvalues plus joint and contact
+# row sums; every sample step re-checks it against the deformed shapes).
 [time]
 end = 5.0e-3
 dt = "auto"
-safety = 0.5
+safety = 0.8
 
 [output]
 file = "results/lg-beam/{makeup}.h5"

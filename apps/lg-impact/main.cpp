@@ -1,6 +1,7 @@
 // lg-impact: the seed's laminated glass beam for one make-up or all of them.
 //   lg-impact [MAKEUP... | all] [--fine SIZE] [--end-time T] [--threads N] [--out-dir DIR]
 //             [--scenes DIR] [--set KEY=VALUE]... [--pictures T1,T2,...] [--no-pictures] [--quiet]
+//             [--checkpoint-every T] [--analyse-only]
 // For each make-up it runs scenes/lg-beam/<MAKEUP>.toml with every refinement size set to
 // SIZE (the fine zone), and writes beside the result DIR/<MAKEUP>.h5 a folder DIR/<MAKEUP>/
 // with summary.json (impact force peak and contact duration, peak stress and acceleration
@@ -20,6 +21,7 @@
 
 #include "apps/common/run_scene.h"
 #include "apps/lg-impact/analysis.h"
+#include "engine/hdf5_file.h"
 #include "engine/scene.h"
 
 using namespace shatter;
@@ -44,9 +46,23 @@ double impactor_mass(const SceneSpec& s) {
   return 0;
 }
 
+// The wall time of the last finished run, from its log ("done: N steps in S s"); 0 if none.
+double wall_seconds_from_log(const std::string& log) {
+  std::ifstream in(log);
+  double wall = 0;
+  for (std::string line; std::getline(in, line);) {
+    const auto p = line.find("] done: ");
+    if (p == std::string::npos) continue;
+    const auto q = line.find(" steps in ", p);
+    if (q != std::string::npos) wall = std::atof(line.c_str() + q + 10);
+  }
+  return wall;
+}
+
 int run_makeup(const std::string& makeup, const std::string& scenes, const std::string& out_dir, double fine,
                double end_time, int threads, const std::vector<std::string>& user_sets, bool quiet,
-               const std::string& pictures, const std::string& command_line) {
+               const std::string& pictures, const std::string& command_line, double checkpoint_every,
+               bool analyse_only) {
   const std::string scene = (fs::path(scenes) / (makeup + ".toml")).string();
   const SceneSpec spec = load_scene_file(scene, user_sets);
   std::vector<std::string> sets = user_sets;
@@ -69,8 +85,25 @@ int run_makeup(const std::string& makeup, const std::string& scenes, const std::
   rq.quiet = quiet;
   rq.command_line = command_line;
   rq.stop = &g_stop;
-  const SceneRunResult res = run_scene(rq);
-  if (res.status != 0) return res.status;
+  rq.checkpoint_every = checkpoint_every;
+  SceneRunResult res;
+  if (analyse_only) {
+    res.result = rq.out;
+    const H5File f = H5File::open_read(res.result);
+    res.dt = f.read_attr_double("/meta", "dt");
+    res.triangles = static_cast<std::size_t>(f.shape("/mesh/triangles")[0]);
+    const auto t = f.read_doubles("/series/time");
+    res.run.steps = res.dt > 0 && !t.empty() ? static_cast<uint64_t>(std::llround(t.back() / res.dt)) : 0;
+    res.run.wall_seconds = wall_seconds_from_log(fs::path(res.result).replace_extension(".log").string());
+    // The run's own scene (after its overrides) says which fine size and threads it used.
+    const SceneSpec ran = load_scene_text(f.read_string("/meta/scene"), res.result);
+    for (const auto& b : ran.bodies)
+      if (!b.refine.empty()) fine_used = b.refine[0].size;
+    threads = static_cast<int>(f.read_attr_double("/meta", "threads"));
+  } else {
+    res = run_scene(rq);
+    if (res.status != 0) return res.status;
+  }
 
   std::vector<lg::PointSpec> points;
   for (const auto& s : spec.sensors) points.push_back({s.name, s.point[0], s.point[1]});
@@ -117,7 +150,8 @@ int main(int argc, char** argv) {
   int threads = 1;
   std::string out_dir = "results/lg-beam", scenes = std::string(SHATTER_SOURCE_DIR) + "/scenes/lg-beam";
   std::string pictures = "2.5e-5,2.5e-4,1e-3,2.5e-3,5e-3";
-  bool quiet = false, no_pictures = false;
+  bool quiet = false, no_pictures = false, analyse_only = false;
+  double checkpoint_every = -1;
   app.add_option("makeup", makeups, "make-ups (ANG-FTG FTG-ANG HSG-FTG FTG-HSG HSG-HSG FTG-FTG ANG-ANG) or all");
   app.add_option("--fine", fine, "fine-zone mesh size, m (every refinement of the scene; default the scene's)")
       ->check(CLI::PositiveNumber);
@@ -129,6 +163,8 @@ int main(int argc, char** argv) {
   app.add_option("--pictures", pictures, "times of the crack and delamination pictures, s (nearest frames)");
   app.add_flag("--no-pictures", no_pictures, "no PNG pictures");
   app.add_flag("--quiet", quiet, "no progress on stderr");
+  app.add_option("--checkpoint-every", checkpoint_every, "checkpoint interval, s (DIR/<MAKEUP>.checkpoint.h5)");
+  app.add_flag("--analyse-only", analyse_only, "do not run: analyse and draw the existing DIR/<MAKEUP>.h5");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -146,7 +182,8 @@ int main(int argc, char** argv) {
   try {
     for (const auto& m : makeups) {
       const int status = run_makeup(m, scenes, out_dir, fine, end_time, threads, sets, quiet,
-                                    no_pictures ? "" : pictures, command_line);
+                                    no_pictures ? "" : pictures, command_line, checkpoint_every,
+                                    analyse_only);
       if (status != 0) return status;
     }
   } catch (const SceneError& e) {

@@ -106,7 +106,11 @@ bool contact_active(const Model& model, const State& state, uint32_t a, uint32_t
     const auto& J = model.joints;
     if ((J.tri_a[j] == b || J.tri_b[j] == b) && !state.joints.broken[j]) return false;
   }
-  if (T.body[a] != T.body[b]) return true;
+  // Bodies that only touch interact from the start. Within a cracking body, and across an
+  // interface, the triangles are held in place by intact joints: a pair is processed once a
+  // joint next to one of them has broken (before that they cannot overlap).
+  const std::size_t nbody = model.bodies.size();
+  if (T.body[a] != T.body[b] && !model.contact.bonded[T.body[a] * nbody + T.body[b]]) return true;
   return state.events.tri_broken[a] || state.events.tri_broken[b];
 }
 
