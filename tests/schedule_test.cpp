@@ -1,0 +1,83 @@
+// Only the effects a scene calls for: the schedule of five scenes holds exactly the systems
+// their content needs (the oracle is the list written here from each scene's content, not
+// derived from the engine's own predicates).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <set>
+#include <string>
+
+#include "engine/builder.h"
+#include "engine/schedule.h"
+#include "tests/builders.h"
+
+namespace shatter {
+namespace {
+
+using testing::plate_scene;
+using testing::world_from;
+
+std::set<std::string> scheduled(const World& w) {
+  std::set<std::string> names;
+  const Schedule schedule(w.model);
+  for (const System* s : schedule.systems()) names.insert(s->name);
+  return names;
+}
+
+// Every scene integrates, gathers and accounts energy.
+const std::set<std::string> kAlways = {"gather", "central_difference", "energy"};
+
+std::set<std::string> with(std::set<std::string> extra) {
+  extra.insert(kAlways.begin(), kAlways.end());
+  return extra;
+}
+
+TEST(Schedule, ElasticOnly) {
+  const World w = world_from(plate_scene(0.1, 0.01, 0.005, 1e-5));
+  EXPECT_EQ(scheduled(w), with({"elastic"}));
+}
+
+TEST(Schedule, WithFracture) {
+  const World w = world_from(plate_scene(0.1, 0.01, 0.005, 1e-5,
+                                         "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n"
+                                         "[[supports]]\nbody = \"plate\"\nmin = [0.0, 0.0]\nmax = [0.0, 0.01]\n"
+                                         "fix = [\"x\", \"y\"]\n"));
+  EXPECT_EQ(scheduled(w), with({"elastic", "discrete_crack", "fracture_update", "supports"}));
+}
+
+TEST(Schedule, WithContact) {
+  const std::string text = plate_scene(0.1, 0.01, 0.005, 1e-5,
+                                       "[[bodies]]\nname = \"block\"\nmaterial = \"glass\"\nmesh_size = 0.005\n"
+                                       "velocity = [0.0, -1.0]\n"
+                                       "shape = { type = \"rectangle\", min = [0.0, 0.011], max = [0.02, 0.02] }\n"
+                                       "[contact]\npairs = [[\"plate\", \"block\"]]\n"
+                                       "[[sensors]]\nname = \"s\"\npoint = [0.05, 0.0]\nquantities = [\"velocity\"]\n");
+  EXPECT_EQ(scheduled(world_from(text)), with({"elastic", "nbs", "potential_contact", "sensors"}));
+}
+
+TEST(Schedule, WithPvb) {
+  const std::string text =
+      "[time]\nend = 1e-5\n[materials.pvb]\nmodel = \"mooney_rivlin\"\ndensity = 1100.0\n"
+      "[[bodies]]\nname = \"strip\"\nmaterial = \"pvb\"\nmesh_size = 0.002\n"
+      "shape = { type = \"rectangle\", min = [0.0, 0.0], max = [0.02, 0.002] }\n";
+  EXPECT_EQ(scheduled(world_from(text)), with({"mooney_rivlin"}));
+  // Tearing (failure_stress) adds the fracture update, which retires torn elements.
+  std::string t2 = text;
+  t2.replace(t2.find("density = 1100.0\n"), 17, "density = 1100.0\nfailure_stress = 25e6\n");
+  EXPECT_EQ(scheduled(world_from(t2)), with({"mooney_rivlin", "fracture_update"}));
+}
+
+TEST(Schedule, FullBeamRunsEverySystem) {
+  const SceneSpec spec =
+      load_scene_file(std::string(SHATTER_SOURCE_DIR) + "/scenes/lg-beam/ANG-FTG.toml",
+                      {"bodies.top.refine.0.size=0.004", "bodies.pvb.refine.0.size=0.004",
+                       "bodies.bottom.refine.0.size=0.004", "bodies.impactor.refine.0.size=0.004"});
+  const World w = build_world(spec);
+  std::set<std::string> all;
+  for (const System& s : system_catalogue()) all.insert(s.name);
+  EXPECT_EQ(scheduled(w), all);
+  EXPECT_EQ(all.size(), 12u);
+}
+
+}  // namespace
+}  // namespace shatter
