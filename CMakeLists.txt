@@ -51,6 +51,7 @@ add_library(shatter_core STATIC
   engine/simulation.cpp
   engine/output.cpp
   engine/checkpoint.cpp
+  engine/prestress.cpp
   engine/hdf5_file.cpp
   engine/progress.cpp
   systems/joint_law/discrete_crack.cpp

@@ -51,6 +51,7 @@ struct JointModel {
   std::vector<double> h0;                // reference edge length, m (n_joint)
   std::vector<double> o_p, s_p;          // peak opening and slip 2 h0 f / p, m (n_joint)
   std::vector<double> o_t, s_t;          // softening extents, m (n_joint)
+  std::vector<double> o0, s0;            // initial opening and slip holding a residual stress, m (empty = none)
   std::size_t size() const { return i0.size(); }
 };
 

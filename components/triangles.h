@@ -13,6 +13,7 @@ struct TriangleModel {
   std::vector<double> dm00, dm01, dm10, dm11;  // inverse of [X1-X0, X2-X0], 1/m (n_tri)
   std::vector<double> area0;               // reference area, m^2 (n_tri)
   std::vector<double> h;                   // characteristic size sqrt(2 A0), m (n_tri)
+  std::vector<double> s0xx;                // initial (residual) stress S0_xx, Pa (n_tri; empty = none)
   std::size_t size() const { return n0.size(); }
 };
 

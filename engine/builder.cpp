@@ -11,6 +11,7 @@
 #include <spdlog/fmt/fmt.h>
 
 #include "engine/mesher.h"
+#include "engine/prestress.h"
 #include "engine/reorder.h"
 #include "engine/timestep.h"
 #include "systems/joint_law/discrete_crack.h"
@@ -593,6 +594,7 @@ World build_world(const SceneSpec& spec) {
   }
   const std::size_t nj = M.joints.size();
   M.joint_slot_base = static_cast<uint32_t>(3 * nt);
+  assign_prestress(spec, M);  // residual stress of tempered plies (none: nothing assigned)
 
   // Incidence: node -> its slots, ascending (count, prefix sum, fill). Triangle t owns
   // slots 3t..3t+2; joint j owns joint_slot_base + 4j + (i0, i1, j0, j1).
@@ -767,6 +769,14 @@ World build_world(const SceneSpec& spec) {
                        fmt::format("dt = {:.6g} s exceeds the estimated stable step {:.6g} s (limited by {})",
                                        spec.dt, est.dt, M.dt_limiter));
     M.dt = spec.dt;
+  }
+  // A residual stress field: relax to static equilibrium before t = 0 (engine/prestress.h).
+  if (!M.triangles.s0xx.empty()) {
+    const RelaxReport r = relax_prestress(w, spec);
+    if (!r.converged)
+      M.warnings.push_back(fmt::format("residual stress: relaxation to equilibrium did not converge in {} steps "
+                                       "(last kinetic energy peak {:.3g} J/m, field energy {:.3g} J/m)",
+                                       r.steps, r.kinetic_peak, r.prestress_energy));
   }
   return w;
 }

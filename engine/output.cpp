@@ -171,7 +171,7 @@ ResultWriter::ResultWriter(const Model& model, const State& state, const std::st
 
 void ResultWriter::sample(const Model& model, const State& state, const StepInfo& step) {
   const EnergyTotals& e = state.energy;
-  const double balance = (state.kinetic0 + e.external_work + e.gravity_work) -
+  const double balance = (state.kinetic0 + state.energy0 + e.external_work + e.gravity_work) -
                          (e.kinetic + e.strain + e.dissipated_damping + e.joint_stored + e.dissipated_fracture +
                           e.contact + e.dissipated_friction);
   std::size_t c = 0;

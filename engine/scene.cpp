@@ -313,7 +313,7 @@ void read_bodies(const Reader& root, SceneSpec& s, const std::string& scene_dir)
   std::set<std::string> names;
   for (std::size_t i = 0; i < items.size(); ++i) {
     Reader b(*items[i], indexed("bodies", i), s.file, root.here());
-    b.allow({"name", "material", "mesh_size", "velocity", "shape", "refine"});
+    b.allow({"name", "material", "mesh_size", "velocity", "shape", "refine", "residual_stress"});
     BodySpec bs;
     bs.pos = b.here();
     bs.name = b.string("name");
@@ -386,6 +386,26 @@ void read_bodies(const Reader& root, SceneSpec& s, const std::string& scene_dir)
       rs.size = r.positive("size");
       if (!(rs.max[0] > rs.min[0] && rs.max[1] > rs.min[1])) r.fail("max", "max must exceed min in both x and y");
       bs.refine.push_back(rs);
+    }
+    if (b.has("residual_stress")) {
+      Reader r(b.subtable("residual_stress"), b.join("residual_stress"), s.file, b.here());
+      r.allow({"mid_plane_tension", "surface_compression"});
+      bs.residual_pos = r.here();
+      const bool mid = r.has("mid_plane_tension"), surf = r.has("surface_compression");
+      if (mid == surf)
+        r.fail(mid ? "surface_compression" : "mid_plane_tension",
+               "give exactly one of mid_plane_tension or surface_compression (the surface compression is twice "
+               "the mid-plane tension)");
+      bs.residual_mid_tension = mid ? r.positive("mid_plane_tension") : 0.5 * r.positive("surface_compression");
+      if (shape.type != ShapeSpec::Type::rectangle)
+        b.fail("residual_stress", "a residual stress field needs a rectangle body (a ply along x)");
+      if (!s.materials[bs.material].fracture.present)
+        b.fail("residual_stress", "a residual stress field needs a cracking material ([materials." +
+                                      s.materials[bs.material].name + ".fracture])");
+      if (bs.residual_mid_tension >= s.materials[bs.material].fracture.tensile_strength)
+        r.fail(mid ? "mid_plane_tension" : "surface_compression",
+               "the mid-plane tension must stay below the glass strength (" +
+                   std::to_string(s.materials[bs.material].fracture.tensile_strength) + " Pa), or the ply breaks at rest");
     }
     s.bodies.push_back(std::move(bs));
   }

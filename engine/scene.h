@@ -70,7 +70,10 @@ struct BodySpec {
   Vec2 velocity{0.0, 0.0};
   ShapeSpec shape;
   std::vector<RefineSpec> refine;
-  SourcePos pos;
+  // Residual (tempering) stress of a ply, physics: sigma_xx(zeta) = sigma_m (1 - 3 zeta^2),
+  // zeta = 2 (y - y_mid) / t across a rectangle body; 0 = none. Pa, tension at mid-plane.
+  double residual_mid_tension = 0;
+  SourcePos pos, residual_pos;
 };
 
 struct SupportSpec {

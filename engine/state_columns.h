@@ -14,6 +14,7 @@ void visit_state(State& s, V&& v) {
   v("step", s.step);
   v("time", s.time);
   v("kinetic0", s.kinetic0);
+  v("energy0", s.energy0);
   v("nodes/x", s.nodes.x);
   v("nodes/y", s.nodes.y);
   v("nodes/vx", s.nodes.vx);

@@ -90,6 +90,7 @@ struct State {
   double time = 0.0;               // t^n, s
   uint64_t step = 0;               // n
   double kinetic0 = 0.0;           // kinetic energy at t = 0, J/m
+  double energy0 = 0.0;            // stored energy at t = 0 (a residual stress field), J/m
   EnergyTotals energy;             // filled by the energy system on sample steps
   std::vector<double> sensor_values;  // filled by the sensors system on sample steps
 };

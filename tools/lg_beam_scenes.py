@@ -149,9 +149,15 @@ poisson = 0.3
 idealisation = "plane_stress"
 
 [materials.rubber]
+# Table 1 rubber (E 2.3 MPa, nu 0.45) as a neo-Hookean solid (Mooney-Rivlin with mu2 = 0):
+# mu1 = E / (2 (1 + nu)), k1 = E / (3 (1 - 2 nu)). A linear (St Venant-Kirchhoff) rubber
+# collapses under the clamp's compression (its nominal stress falls to zero as the stretch
+# goes to zero); the neo-Hookean one stiffens.
+model = "mooney_rivlin"
 density = 1000.0
-young = 2.3e6
-poisson = 0.45
+mu1 = 7.9310345e5
+mu2 = 0.0
+k1 = 7.6666667e6
 idealisation = "plane_stress"
 damping = 0.1
 

@@ -21,6 +21,7 @@ void elastic_force(const Model& model, State& state, const StepInfo& step, uint3
   auto& TS = state.triangles;
   const double dt = step.dt;
   const bool sample = step.sample;
+  const double* s0 = T.s0xx.empty() ? nullptr : T.s0xx.data();  // residual stress (prestress.h)
 
   tbb::parallel_for(tbb::blocked_range<uint32_t>(begin, end, kTriangleGrain), [&](const tbb::blocked_range<uint32_t>& r) {
     for (uint32_t t = r.begin(); t != r.end(); ++t) {
@@ -39,7 +40,8 @@ void elastic_force(const Model& model, State& state, const StepInfo& step, uint3
       const double e11 = 0.5 * (f01 * f01 + f11 * f11 - 1.0);
       const double e01 = 0.5 * (f00 * f01 + f10 * f11);
       const double tr = e00 + e11;
-      const double s00 = lambda * tr + 2 * mu * e00, s11 = lambda * tr + 2 * mu * e11, s01 = 2 * mu * e01;
+      const double s0xx = s0 ? s0[t] : 0.0;
+      const double s00 = lambda * tr + 2 * mu * e00 + s0xx, s11 = lambda * tr + 2 * mu * e11, s01 = 2 * mu * e01;
       // First Piola-Kirchhoff P = F S; nodal forces H = -A0 P Dm^-T (columns: nodes b, c).
       const double p00 = f00 * s00 + f01 * s01, p01 = f00 * s01 + f01 * s11;
       const double p10 = f10 * s00 + f11 * s01, p11 = f10 * s01 + f11 * s11;
@@ -85,7 +87,9 @@ void elastic_force(const Model& model, State& state, const StepInfo& step, uint3
         const double c0 = 0.5 * (sxx + syy), r0 = 0.5 * (sxx - syy);
         TS.tearing[t] = c0 + std::sqrt(r0 * r0 + sxy * sxy) >= M.failure_stress[m];
       }
-      if (sample) TS.strain_energy[t] = A0 * (0.5 * lambda * tr * tr + mu * (e00 * e00 + e11 * e11 + 2 * e01 * e01));
+      // Stored energy; an initial stress adds S0 : E (its work from the reference state).
+      if (sample)
+        TS.strain_energy[t] = A0 * (0.5 * lambda * tr * tr + mu * (e00 * e00 + e11 * e11 + 2 * e01 * e01) + s0xx * e00);
     }
   });
 }

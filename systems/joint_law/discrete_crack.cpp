@@ -112,6 +112,9 @@ void discrete_crack(const Model& model, State& state, const StepInfo& step) {
   const uint32_t base = model.joint_slot_base;
   const double dt = step.dt;
   const bool sample = step.sample;
+  // Initial opening and slip of joints holding a residual stress (engine/prestress.h).
+  const double* o0 = J.o0.empty() ? nullptr : J.o0.data();
+  const double* si0 = J.s0.empty() ? nullptr : J.s0.data();
 
   tbb::parallel_for(tbb::blocked_range<uint32_t>(model.crack_begin, model.crack_end, kTriangleGrain),
                     [&](const tbb::blocked_range<uint32_t>& r) {
@@ -131,8 +134,9 @@ void discrete_crack(const Model& model, State& state, const StepInfo& step) {
         double* dmax[3] = {&JS.dmax0[j], &JS.dmax1[j], &JS.dmax2[j]};
         double tnx[3], tny[3];
         int failed = 0;
+        const double oi = o0 ? o0[j] : 0.0, si = si0 ? si0[j] : 0.0;
         for (int q = 0; q < 3; ++q) {
-          const double o = px[q] * nx + py[q] * ny, s = px[q] * ux + py[q] * uy;
+          const double o = px[q] * nx + py[q] * ny + oi, s = px[q] * ux + py[q] * uy + si;
           const double D = std::max(*dmax[q], damage(L, o, s));
           *dmax[q] = D;
           failed += D >= 1.0;

@@ -1,0 +1,145 @@
+#include "engine/prestress.h"
+
+#include <spdlog/fmt/fmt.h>
+
+#include <cmath>
+#include <limits>
+
+#include "engine/schedule.h"
+#include "systems/energy/energy.h"
+#include "systems/joint_law/joint_frame.h"
+
+namespace shatter {
+
+double parabola_mean(double z0, double z1, double z2) {
+  // The mean of z^2 over a triangle where z is linear: (sum z_i^2 + sum_{i<j} z_i z_j) / 6.
+  const double m2 = (z0 * z0 + z1 * z1 + z2 * z2 + z0 * z1 + z1 * z2 + z0 * z2) / 6.0;
+  return 1.0 - 3.0 * m2;
+}
+
+void assign_prestress(const SceneSpec& spec, Model& M) {
+  bool any = false;
+  for (const auto& b : spec.bodies) any = any || b.residual_mid_tension > 0;
+  if (!any) return;
+  const auto& T = M.triangles;
+  const auto& N = M.nodes;
+  auto& J = M.joints;
+  const std::size_t nt = T.size();
+  M.triangles.s0xx.assign(nt, 0.0);
+  for (std::size_t t = 0; t < nt; ++t) {
+    const BodySpec& b = spec.bodies[T.body[t]];
+    if (!(b.residual_mid_tension > 0)) continue;
+    const double ym = 0.5 * (b.shape.min[1] + b.shape.max[1]), th = b.shape.max[1] - b.shape.min[1];
+    auto zeta = [&](uint32_t n) { return 2.0 * (N.y0[n] - ym) / th; };
+    M.triangles.s0xx[t] = b.residual_mid_tension * parabola_mean(zeta(T.n0[t]), zeta(T.n1[t]), zeta(T.n2[t]));
+  }
+  J.o0.assign(J.size(), 0.0);
+  J.s0.assign(J.size(), 0.0);
+  const auto& C = M.crack;
+  for (uint32_t j = M.crack_begin; j < M.crack_end; ++j) {
+    const double sxx = 0.5 * (T.s0xx[J.tri_a[j]] + T.s0xx[J.tri_b[j]]);
+    if (sxx == 0) continue;
+    const uint32_t nd[4] = {J.i0[j], J.i1[j], J.j0[j], J.j1[j]};
+    const joint::Frame F = joint::frame(N.x0.data(), N.y0.data(), nd);
+    // Traction on side A (outward normal n): sigma0 . n = sxx nx e_x; normal and shear parts.
+    const double sig = sxx * F.nx * F.nx, tau = sxx * F.nx * F.ux;
+    const uint32_t m = J.material[j];
+    const uint32_t body = T.body[J.tri_a[j]];
+    if (sig >= C.f_t[m] || std::abs(tau) >= C.f_s[m])
+      throw SceneError(spec.bodies[body].residual_pos, "bodies[" + std::to_string(body) + "].residual_stress",
+                       fmt::format("the residual stress ({:.4g} Pa along the ply) exceeds the strength of joint {} "
+                                   "(f_t {:.4g} Pa, f_s {:.4g} Pa) at rest",
+                                   sxx, j, C.f_t[m], C.f_s[m]));
+    // Invert the pre-peak branch: sigma = (2 r - r^2) f_t for r = o / o_p in [0, 1], and the
+    // compression penalty sigma = 2 o f_t / o_p; the same for the slip.
+    J.o0[j] = sig >= 0 ? (1.0 - std::sqrt(1.0 - sig / C.f_t[m])) * J.o_p[j] : sig * J.o_p[j] / (2.0 * C.f_t[m]);
+    const double r = 1.0 - std::sqrt(1.0 - std::abs(tau) / C.f_s[m]);
+    J.s0[j] = (tau < 0 ? -r : r) * J.s_p[j];
+  }
+}
+
+RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps, double tolerance) {
+  RelaxReport rep;
+  Model& M = w.model;
+  State& S = w.state;
+  if (M.triangles.s0xx.empty()) return rep;
+  const std::size_t nn = M.nodes.size();
+  const std::vector<double> vx0 = S.nodes.vx, vy0 = S.nodes.vy;
+  std::fill(S.nodes.vx.begin(), S.nodes.vx.end(), 0.0);
+  std::fill(S.nodes.vy.begin(), S.nodes.vy.end(), 0.0);
+
+  // The field's own elastic energy, sum A0 s0^2 / (2 E): the scale of the tolerance.
+  for (std::size_t t = 0; t < M.triangles.size(); ++t) {
+    const double E = M.materials.young[M.triangles.material[t]];
+    if (E > 0) rep.prestress_energy += 0.5 * M.triangles.area0[t] * M.triangles.s0xx[t] * M.triangles.s0xx[t] / E;
+  }
+  const Schedule schedule(M);
+  std::vector<const System*> run;
+  for (const System* s : schedule.systems())
+    if (s->phase == Phase::broadphase || s->phase == Phase::force || s->phase == Phase::gather ||
+        s->phase == Phase::integrate)
+      run.push_back(s);
+  StepInfo info;
+  info.dt = M.dt;
+  auto kinetic = [&] {
+    double ke = 0;
+    for (std::size_t k = 0; k < nn; ++k)
+      ke += 0.5 * M.nodes.mass[k] * (S.nodes.vx[k] * S.nodes.vx[k] + S.nodes.vy[k] * S.nodes.vy[k]);
+    return ke;
+  };
+  double prev = 0, peak = 0, last_peak = std::numeric_limits<double>::infinity();
+  for (; rep.steps < max_steps; ++rep.steps) {
+    for (const System* s : run) s->run(M, S, info);
+    const double ke = kinetic();
+    if (ke < prev) {
+      // Past a kinetic energy peak: restart from rest (kinetic damping).
+      last_peak = peak;
+      std::fill(S.nodes.vx.begin(), S.nodes.vx.end(), 0.0);
+      std::fill(S.nodes.vy.begin(), S.nodes.vy.end(), 0.0);
+      prev = peak = 0;
+      if (last_peak < tolerance * rep.prestress_energy) {
+        rep.converged = true;
+        break;
+      }
+      continue;
+    }
+    prev = ke;
+    peak = std::max(peak, ke);
+  }
+  rep.kinetic_peak = last_peak;
+
+  // Nothing may have been damaged by the field alone.
+  for (uint32_t j = M.crack_begin; j < M.crack_end; ++j)
+    if (S.joints.dmax0[j] > 0 || S.joints.dmax1[j] > 0 || S.joints.dmax2[j] > 0) {
+      const uint32_t body = M.triangles.body[M.joints.tri_a[j]];
+      throw SceneError(spec.bodies[body].residual_pos, "bodies[" + std::to_string(body) + "].residual_stress",
+                       "the residual stress alone damages joint " + std::to_string(j) + " of body \"" +
+                           M.bodies.name[body] + "\" during its relaxation to equilibrium (lower the field)");
+    }
+
+  // The relaxed state is the state at t = 0: at rest, nothing accumulated, the stored energy
+  // of the field in state.energy0.
+  std::fill(S.nodes.vx.begin(), S.nodes.vx.end(), 0.0);
+  std::fill(S.nodes.vy.begin(), S.nodes.vy.end(), 0.0);
+  std::fill(S.triangles.damping_dissipated.begin(), S.triangles.damping_dissipated.end(), 0.0);
+  info.sample = true;
+  for (const System* s : schedule.systems())
+    if (s->phase == Phase::force) s->run(M, S, info);
+  S.joints.work = S.joints.stored;
+  auto& C = S.contact;
+  for (auto* v : {&C.slip, &C.normal_work, &C.friction_work, &C.spring_energy, &C.ffx, &C.ffy})
+    std::fill(v->begin(), v->end(), 0.0);
+  C.retired_normal_work = C.retired_friction_work = 0;
+  std::fill(S.slots.fx.begin(), S.slots.fx.end(), 0.0);
+  std::fill(S.slots.fy.begin(), S.slots.fy.end(), 0.0);
+  std::fill(S.supports.external_work.begin(), S.supports.external_work.end(), 0.0);
+  std::fill(S.supports.work_at_sample.begin(), S.supports.work_at_sample.end(), 0.0);
+  S.energy0 = deterministic_sum(S.triangles.strain_energy) + deterministic_sum(S.joints.stored);
+  S.nodes.vx = vx0;
+  S.nodes.vy = vy0;
+  S.step = 0;
+  S.time = 0;
+  return rep;
+}
+
+}  // namespace shatter

@@ -1,0 +1,37 @@
+#pragma once
+// Residual (tempering) stress of heat-strengthened and fully tempered plies.
+//
+// The field of a ply of thickness t with mid-plane y_m, acting along the ply (x):
+//   sigma_xx(zeta) = sigma_m (1 - 3 zeta^2),  zeta = 2 (y - y_m) / t in [-1, 1],
+// tension sigma_m at the mid-plane, compression 2 sigma_m at both surfaces; its resultant
+// force and moment over the section vanish. Elements carry the exact mean of the field over
+// each triangle as an initial second Piola-Kirchhoff stress S0; each glass joint carries the
+// mean of its two triangles' S0 as an initial traction, held by an initial opening and slip
+// on the pre-peak branch of its law (so a prestressed joint has less tensile capacity left in
+// the tension core and more under the compressed surfaces). A free ply end cannot carry
+// sigma_xx, and a piecewise-constant field is not in discrete balance across slanted edges:
+// the builder therefore relaxes the prestressed structure to static equilibrium (dynamic
+// relaxation with kinetic damping, fracture off) before t = 0, so nothing moves at the start.
+#include "engine/builder.h"
+
+namespace shatter {
+
+// Mean of 1 - 3 zeta^2 over a triangle whose vertices have (linear) zeta values z0, z1, z2.
+double parabola_mean(double z0, double z1, double z2);
+
+// Fills model.triangles.s0xx and model.joints.o0 / s0 for the bodies with a residual stress
+// (leaves them empty when there is none). Throws SceneError when a joint would start failed.
+void assign_prestress(const SceneSpec& spec, Model& model);
+
+struct RelaxReport {
+  uint64_t steps = 0;
+  double kinetic_peak = 0;     // largest kinetic energy peak in the last relaxation cycle, J/m
+  double prestress_energy = 0; // stored energy of the relaxed field, J/m
+  bool converged = false;
+};
+
+// Static equilibrium of the prestressed world (positions only; velocities, counters and
+// accumulated works are reset afterwards, and state.energy0 holds the stored energy at t = 0).
+RelaxReport relax_prestress(World& world, const SceneSpec& spec, uint64_t max_steps = 200000, double tolerance = 1e-9);
+
+}  // namespace shatter
