@@ -773,6 +773,9 @@ World build_world(const SceneSpec& spec) {
   // A residual stress field: relax to static equilibrium before t = 0 (engine/prestress.h).
   if (!M.triangles.s0xx.empty()) {
     const RelaxReport r = relax_prestress(w, spec);
+    M.relax.steps = r.steps;
+    M.relax.first_peak = r.first_peak;
+    M.relax.last_peak = r.kinetic_peak;
     if (!r.converged)
       M.warnings.push_back(fmt::format("residual stress: relaxation to equilibrium did not converge in {} steps "
                                        "(last kinetic energy peak {:.3g} J/m, field energy {:.3g} J/m)",

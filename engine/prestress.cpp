@@ -29,7 +29,17 @@ void assign_prestress(const SceneSpec& spec, Model& M) {
   for (std::size_t t = 0; t < nt; ++t) {
     const BodySpec& b = spec.bodies[T.body[t]];
     if (!(b.residual_mid_tension > 0)) continue;
-    const double ym = 0.5 * (b.shape.min[1] + b.shape.max[1]), th = b.shape.max[1] - b.shape.min[1];
+    // The ply: the body's extent in y (a polygon may carry notches within it).
+    double y0 = b.shape.min[1], y1 = b.shape.max[1];
+    if (b.shape.type == ShapeSpec::Type::polygon) {
+      y0 = std::numeric_limits<double>::infinity();
+      y1 = -y0;
+      for (const Vec2& p : b.shape.points) {
+        y0 = std::min(y0, p[1]);
+        y1 = std::max(y1, p[1]);
+      }
+    }
+    const double ym = 0.5 * (y0 + y1), th = y1 - y0;
     auto zeta = [&](uint32_t n) { return 2.0 * (N.y0[n] - ym) / th; };
     M.triangles.s0xx[t] = b.residual_mid_tension * parabola_mean(zeta(T.n0[t]), zeta(T.n1[t]), zeta(T.n2[t]));
   }
@@ -87,9 +97,26 @@ RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps,
       ke += 0.5 * M.nodes.mass[k] * (S.nodes.vx[k] * S.nodes.vx[k] + S.nodes.vy[k] * S.nodes.vy[k]);
     return ke;
   };
-  double prev = 0, peak = 0, last_peak = std::numeric_limits<double>::infinity();
+  // Out-of-balance force: the largest nodal force on a free node (N/m).
+  auto imbalance = [&] {
+    double f = 0;
+    for (std::size_t k = 0; k < nn; ++k)
+      if (!M.nodes.constrained[k]) f = std::max(f, std::hypot(S.nodes.fx[k], S.nodes.fy[k]));
+    return f;
+  };
+  double prev = 0, peak = 0, last_peak = std::numeric_limits<double>::infinity(), f_first = -1;
+  // The relaxation's dynamic overshoot is not physical: damage stays reversible while it runs
+  // (reset every step), and only the relaxed, static state is checked against the strength.
+  auto reset_damage = [&] {
+    for (auto* v : {&S.joints.dmax0, &S.joints.dmax1, &S.joints.dmax2})
+      std::fill(v->begin() + M.crack_begin, v->begin() + M.crack_end, 0.0);
+  };
   for (; rep.steps < max_steps; ++rep.steps) {
     for (const System* s : run) s->run(M, S, info);
+    reset_damage();
+    const double f_now = imbalance();
+    if (f_first < 0) f_first = f_now;
+    rep.imbalance = f_first > 0 ? f_now / f_first : 0.0;
     const double ke = kinetic();
     if (ke < prev) {
       // Past a kinetic energy peak: restart from rest (kinetic damping).
@@ -97,6 +124,7 @@ RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps,
       std::fill(S.nodes.vx.begin(), S.nodes.vx.end(), 0.0);
       std::fill(S.nodes.vy.begin(), S.nodes.vy.end(), 0.0);
       prev = peak = 0;
+      if (rep.first_peak == 0) rep.first_peak = last_peak;
       if (last_peak < tolerance * rep.prestress_energy) {
         rep.converged = true;
         break;
@@ -108,13 +136,21 @@ RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps,
   }
   rep.kinetic_peak = last_peak;
 
-  // Nothing may have been damaged by the field alone.
+  // Nothing may be damaged by the field alone at rest: one evaluation at the relaxed state.
+  std::fill(S.nodes.vx.begin(), S.nodes.vx.end(), 0.0);
+  std::fill(S.nodes.vy.begin(), S.nodes.vy.end(), 0.0);
+  for (const System* s : schedule.systems())
+    if (s->phase == Phase::force) s->run(M, S, info);
   for (uint32_t j = M.crack_begin; j < M.crack_end; ++j)
     if (S.joints.dmax0[j] > 0 || S.joints.dmax1[j] > 0 || S.joints.dmax2[j] > 0) {
       const uint32_t body = M.triangles.body[M.joints.tri_a[j]];
+      const auto& N = M.nodes;
+      const auto& J = M.joints;
       throw SceneError(spec.bodies[body].residual_pos, "bodies[" + std::to_string(body) + "].residual_stress",
-                       "the residual stress alone damages joint " + std::to_string(j) + " of body \"" +
-                           M.bodies.name[body] + "\" during its relaxation to equilibrium (lower the field)");
+                       fmt::format("the residual stress alone damages joint {} of body \"{}\" (at x = {:.5g}, y = {:.5g} m) "
+                                   "in its equilibrium at rest (lower the field)",
+                                   j, M.bodies.name[body], 0.5 * (N.x0[J.i0[j]] + N.x0[J.i1[j]]),
+                                   0.5 * (N.y0[J.i0[j]] + N.y0[J.i1[j]])));
     }
 
   // The relaxed state is the state at t = 0: at rest, nothing accumulated, the stored energy

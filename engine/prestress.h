@@ -1,7 +1,7 @@
 #pragma once
 // Residual (tempering) stress of heat-strengthened and fully tempered plies.
 //
-// The field of a ply of thickness t with mid-plane y_m, acting along the ply (x):
+// The field of a ply of thickness t with mid-plane y_m (the body's extent in y), along x:
 //   sigma_xx(zeta) = sigma_m (1 - 3 zeta^2),  zeta = 2 (y - y_m) / t in [-1, 1],
 // tension sigma_m at the mid-plane, compression 2 sigma_m at both surfaces; its resultant
 // force and moment over the section vanish. Elements carry the exact mean of the field over
@@ -25,13 +25,17 @@ void assign_prestress(const SceneSpec& spec, Model& model);
 
 struct RelaxReport {
   uint64_t steps = 0;
-  double kinetic_peak = 0;     // largest kinetic energy peak in the last relaxation cycle, J/m
+  double kinetic_peak = 0;     // kinetic energy peak of the last relaxation cycle, J/m
+  double first_peak = 0;       // kinetic energy peak of the first cycle (the unrelaxed start), J/m
+  double imbalance = 0;        // largest free-node force at the end / at the start
   double prestress_energy = 0; // stored energy of the relaxed field, J/m
   bool converged = false;
 };
 
 // Static equilibrium of the prestressed world (positions only; velocities, counters and
 // accumulated works are reset afterwards, and state.energy0 holds the stored energy at t = 0).
+// Kinetic damping (velocities zeroed at every kinetic energy peak); converged when a cycle's
+// peak falls below `tolerance` of the field's own energy sum A0 S0^2 / (2 E).
 RelaxReport relax_prestress(World& world, const SceneSpec& spec, uint64_t max_steps = 200000, double tolerance = 1e-9);
 
 }  // namespace shatter

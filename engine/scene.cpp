@@ -397,8 +397,9 @@ void read_bodies(const Reader& root, SceneSpec& s, const std::string& scene_dir)
                "give exactly one of mid_plane_tension or surface_compression (the surface compression is twice "
                "the mid-plane tension)");
       bs.residual_mid_tension = mid ? r.positive("mid_plane_tension") : 0.5 * r.positive("surface_compression");
-      if (shape.type != ShapeSpec::Type::rectangle)
-        b.fail("residual_stress", "a residual stress field needs a rectangle body (a ply along x)");
+      if (shape.type != ShapeSpec::Type::rectangle && shape.type != ShapeSpec::Type::polygon)
+        b.fail("residual_stress", "a residual stress field needs a rectangle or polygon body (a ply along x, "
+                                  "its thickness the body's extent in y)");
       if (!s.materials[bs.material].fracture.present)
         b.fail("residual_stress", "a residual stress field needs a cracking material ([materials." +
                                       s.materials[bs.material].name + ".fracture])");

@@ -46,6 +46,10 @@ struct Model {
   double dt_stable = 0.0;          // estimated stable step (no safety factor), s
   double safety = 0.5;             // fraction of dt_stable used when dt = "auto"
   std::string dt_limiter;          // which entity set the estimate, for the log
+  struct {
+    uint64_t steps = 0;            // relaxation of a residual stress field before t = 0 (prestress.h)
+    double first_peak = 0, last_peak = 0;  // kinetic energy peaks of its first and last cycle, J/m
+  } relax;
   std::vector<std::string> warnings;  // found at build time; printed by check and logged by run
   OutputSettings output;
 

@@ -87,9 +87,11 @@ void elastic_force(const Model& model, State& state, const StepInfo& step, uint3
         const double c0 = 0.5 * (sxx + syy), r0 = 0.5 * (sxx - syy);
         TS.tearing[t] = c0 + std::sqrt(r0 * r0 + sxy * sxy) >= M.failure_stress[m];
       }
-      // Stored energy; an initial stress adds S0 : E (its work from the reference state).
+      // Stored energy 1/2 (S0 + C E) : C^-1 : (S0 + C E): an initial stress adds S0 : E and
+      // its own energy 1/2 S0 : C^-1 : S0 = S0_xx^2 (lambda + 2 mu) / (8 mu (lambda + mu)).
       if (sample)
-        TS.strain_energy[t] = A0 * (0.5 * lambda * tr * tr + mu * (e00 * e00 + e11 * e11 + 2 * e01 * e01) + s0xx * e00);
+        TS.strain_energy[t] = A0 * (0.5 * lambda * tr * tr + mu * (e00 * e00 + e11 * e11 + 2 * e01 * e01) +
+                                    s0xx * e00 + s0xx * s0xx * (lambda + 2 * mu) / (8 * mu * (lambda + mu)));
     }
   });
 }

@@ -1,0 +1,131 @@
+// Residual stress of tempered glass (engine/prestress.h): the field, equilibrium at rest,
+// and the fragmentation its stored energy drives.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "engine/prestress.h"
+#include "systems/fracture_update/fracture_update.h"
+#include "tests/builders.h"
+
+namespace shatter {
+namespace {
+
+using testing::advance;
+using testing::world_from;
+
+// An 8 mm ply of glass whose own strength is 45 MPa, with a residual stress field.
+std::string ply_scene(double mid_tension, const std::string& shape, double mesh, const std::string& extra = "") {
+  std::string s = "[time]\nend = 1e-4\n" + testing::glass_material("glass", 0.1) +
+                  "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n" +
+                  fmt::format("[[bodies]]\nname = \"ply\"\nmaterial = \"glass\"\nmesh_size = {}\nshape = {}\n", mesh, shape);
+  if (mid_tension > 0) s += fmt::format("residual_stress = {{ mid_plane_tension = {} }}\n", mid_tension);
+  return s + extra;
+}
+
+const char* kStrip = "{ type = \"rectangle\", min = [0.0, 0.0], max = [0.06, 0.008] }";
+
+TEST(Prestress, ParabolaMeanIsTheExactMeanOverATriangle) {
+  // Against a 7-point rule (exact for quadratics) on a skew triangle.
+  const double z[3] = {-0.9, 0.35, 0.7};
+  // Barycentric points: centroid, edge midpoints, vertices (Simpson-like rule, exact to degree 2).
+  double sum = 0;
+  const double lv[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  const double lm[3][3] = {{0.5, 0.5, 0}, {0, 0.5, 0.5}, {0.5, 0, 0.5}};
+  auto f = [&](const double* l) {
+    const double zz = l[0] * z[0] + l[1] * z[1] + l[2] * z[2];
+    return 1 - 3 * zz * zz;
+  };
+  const double lc[3] = {1.0 / 3, 1.0 / 3, 1.0 / 3};
+  sum += 27.0 / 60 * f(lc);
+  for (auto& l : lv) sum += 3.0 / 60 * f(l);
+  for (auto& l : lm) sum += 8.0 / 60 * f(l);
+  EXPECT_NEAR(parabola_mean(z[0], z[1], z[2]), sum, 1e-14);
+}
+
+TEST(Prestress, FieldIsSelfEquilibrated) {
+  // The continuous field over the section (Gauss-Legendre, exact for the quadratic and the
+  // cubic moment integrand): net force and moment vanish.
+  const double sm = 40e6, t = 0.008;
+  const double g[3] = {-std::sqrt(0.6), 0.0, std::sqrt(0.6)}, wg[3] = {5.0 / 9, 8.0 / 9, 5.0 / 9};
+  double force = 0, moment = 0;
+  for (int i = 0; i < 3; ++i) {
+    const double s = sm * (1 - 3 * g[i] * g[i]), z = g[i] * t / 2;
+    force += wg[i] * s * t / 2;
+    moment += wg[i] * s * z * t / 2;
+  }
+  EXPECT_LT(std::abs(force), 1e-6 * sm * t);
+  EXPECT_LT(std::abs(moment), 1e-6 * sm * t * t);
+  // The discrete field the elements carry: the exact means, so the net force over the ply
+  // (sum of S0 A over the strip / its length) vanishes to round-off.
+  World w = world_from(ply_scene(sm, kStrip, 0.001));
+  double f = 0, m = 0;
+  const auto& T = w.model.triangles;
+  for (std::size_t k = 0; k < T.size(); ++k) {
+    const double yc = (w.model.nodes.y0[T.n0[k]] + w.model.nodes.y0[T.n1[k]] + w.model.nodes.y0[T.n2[k]]) / 3;
+    f += T.s0xx[k] * T.area0[k] / 0.06;
+    m += T.s0xx[k] * T.area0[k] * (yc - t / 2) / 0.06;
+  }
+  std::printf("discrete net force %.3g N/m, moment %.3g N (bound 1e-6 sigma_m t = %.3g)\n", f, m, 1e-6 * sm * t);
+  EXPECT_LT(std::abs(f), 1e-6 * sm * t);
+  // The centroid-weighted moment is a quadrature of the exact one, its error O(h^2) of the
+  // field's moment scale sigma_m t^2 / 10 (here h / t = 1/8): a percent bound.
+  EXPECT_LT(std::abs(m), 1e-2 * sm * t * t);
+}
+
+TEST(Prestress, PlateAtRestStaysAtRest) {
+  const SceneSpec spec = load_scene_text(ply_scene(40e6, kStrip, 0.001), "test.toml");
+  World w = build_world(spec);
+  ASSERT_FALSE(w.model.triangles.s0xx.empty());
+  // Field energy scale: sum A S0^2 / (2 E).
+  double field = 0;
+  for (std::size_t k = 0; k < w.model.triangles.size(); ++k)
+    field += 0.5 * w.model.triangles.area0[k] * w.model.triangles.s0xx[k] * w.model.triangles.s0xx[k] / 70e9;
+  EXPECT_GT(w.state.energy0, 0.1 * field);  // the relaxed field keeps its stored energy
+  double ke_max = 0;
+  advance(w, 10000, 2, 100, [&](const World& ww, double) { ke_max = std::max(ke_max, ww.state.energy.kinetic); });
+  std::printf("field energy %.4g J/m, stored at t = 0 %.4g J/m, largest kinetic energy over 1e4 steps %.3g J/m "
+              "(relaxation: %llu steps, first kinetic energy peak %.3g J/m)\n",
+              field, w.state.energy0, ke_max, static_cast<unsigned long long>(w.model.relax.steps), w.model.relax.first_peak);
+  // Bound: 1e-5 of the field's energy. The relaxation stops at a kinetic energy peak of 1e-9
+  // of it; what remains is the residual imbalance of its last cycle (measured about 1e-6).
+  // Without the relaxation the start releases far more (the first cycle's peak, printed).
+  EXPECT_LT(ke_max, 1e-5 * field);
+  EXPECT_EQ(w.state.events.broken, 0u);
+}
+
+// A notched strip pulled apart: the left end held in x, the right end drawn at 0.3 m/s (slowly: the stress rises by E v / c = 4 MPa per wave transit, so the load is nearly uniform along the strip), a notch
+// 0.4 mm deep in the bottom face at mid-length (into the compressed surface layer only:
+// deeper, its tip would carry the core's tension concentrated and break at rest). Held ends
+// carry the field's sigma_xx, so only the notch needs relaxing.
+std::size_t fragments_after_pulling(double mid_tension) {
+  const std::string notched =
+      "{ type = \"polygon\", points = [[0.0, 0.0], [0.0297, 0.0], [0.03, 0.0004], [0.0303, 0.0], [0.06, 0.0], "
+      "[0.06, 0.008], [0.0, 0.008]] }";
+  const std::string supports =
+      "[[supports]]\nbody = \"ply\"\nmin = [0.0, 0.0]\nmax = [0.0, 0.008]\nfix = [\"x\"]\n"
+      "[[supports]]\nbody = \"ply\"\nmin = [0.06, 0.0]\nmax = [0.06, 0.008]\nvelocity = [0.3, 0.0]\n"
+      "directions = [\"x\"]\n";
+  World w = world_from(ply_scene(mid_tension, notched, 0.0008, supports));
+  advance(w, static_cast<uint64_t>(3e-4 / w.model.dt), 2, 1000);
+  const auto frag = fragments(w.model, w.state);
+  std::set<uint32_t> ids(frag.begin(), frag.end());
+  std::printf("mid-plane tension %.0f MPa: %zu broken joints, %zu fragments (%zu triangles, %llu steps)\n",
+              mid_tension * 1e-6, static_cast<std::size_t>(w.state.events.broken), ids.size(), frag.size(),
+              static_cast<unsigned long long>(w.state.step));
+  return ids.size();
+}
+
+TEST(Prestress, ResidualStressDrivesFragmentation) {
+  const std::size_t none = fragments_after_pulling(0), low = fragments_after_pulling(10e6),
+                    high = fragments_after_pulling(20e6);
+  EXPECT_GE(none, 2u);  // the strip breaks at the notch
+  EXPECT_GT(low, none);
+  EXPECT_GT(high, low);
+}
+
+}  // namespace
+}  // namespace shatter
