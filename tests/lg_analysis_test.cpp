@@ -73,3 +73,20 @@ TEST(LgAnalysis, Extremes) {
 
 }  // namespace
 }  // namespace shatter::lg
+
+namespace shatter::lg {
+namespace {
+
+TEST(LgAnalysis, FragmentsOfAPly) {
+  // Ply 0 holds triangles of fragments 7 (areas 1 + 3 = 4 mm^2: size 2 mm) and 9 (0.16:
+  // 0.4 mm); the triangle of ply 1 is not counted.
+  const std::vector<double> area{1.0, 3.0, 0.16, 50.0}, frag{7, 7, 9, 7}, body{0, 0, 0, 1};
+  const PlyFragments p = ply_fragments(area, frag, body, 0, "top");
+  EXPECT_EQ(p.count, 2u);
+  EXPECT_DOUBLE_EQ(p.largest, 2.0);
+  EXPECT_EQ(p.histogram[0], 1u);  // 0.4 mm < 0.5 mm
+  EXPECT_EQ(p.histogram[3], 1u);  // 2 mm in [2, 4)
+}
+
+}  // namespace
+}  // namespace shatter::lg

@@ -13,6 +13,15 @@ import sys
 
 MAKEUPS = ["ANG-FTG", "FTG-ANG", "HSG-FTG", "FTG-HSG", "HSG-HSG", "FTG-FTG", "ANG-ANG"]
 STRENGTH = {"ANG": 45.0e6, "HSG": 70.0e6, "FTG": 150.0e6}  # Table 1, f_t
+# With residual stress (<MAKEUP>-rs.toml): every ply has the glass's own strength (ANG's
+# 45 MPa) and HSG/FTG get the tempering field sigma(zeta) = sigma_m (1 - 3 zeta^2), surface
+# compression 2 sigma_m. HSG: surface compression 25 MPa (sigma_m 12.5 MPa) makes the
+# surface strength 45 + 25 = 70 MPa, Table 1's value, inside the usual HSG range of 24-52 MPa
+# (EN 1863). FTG: Table 1's 150 MPa would need 105 MPa at the surface and a core tension of
+# 52.5 MPa, above the 45 MPa the uniform-strength joints hold at rest; we use sigma_m = 40 MPa
+# (surface compression 80 MPa, surface strength 125 MPa), inside the usual FTG range of at
+# least 69 MPa (ASTM C1048; EN 12150 plates typically 80-150 MPa).
+RS_MID_TENSION = {"ANG": 0.0, "HSG": 12.5e6, "FTG": 40.0e6}
 
 # Geometry (m). Bottom ply on y in [0, 8 mm], PVB above it, top (impact-side) ply above that.
 L = 1.0
@@ -41,11 +50,13 @@ def impactor_mass_per_thickness(rho=7850.0):
     return rho * (IMPACTOR_W * shoulder + 0.5 * math.pi * IMPACTOR_R ** 2)
 
 
-def body(name, material, size, shape, refine=None, velocity=None):
+def body(name, material, size, shape, refine=None, velocity=None, extra=""):
     out = ["[[bodies]]", f'name = "{name}"', f'material = "{material}"', f"mesh_size = {size!r}"]
     if velocity:
         out.append(f"velocity = [{velocity[0]!r}, {velocity[1]!r}]")
     out.append(f"shape = {shape}")
+    if extra:
+        out.append(extra.rstrip("\n"))
     for (x0, y0, x1, y1, s) in refine or []:
         out += ["[[bodies.refine]]", f"min = [{x0!r}, {y0!r}]", f"max = [{x1!r}, {y1!r}]", f"size = {s!r}"]
     return "\n".join(out) + "\n"
@@ -70,16 +81,21 @@ def channel_points(side):
     return pts
 
 
-def scene(makeup):
+def scene(makeup, residual=False):
     top, bottom = makeup.split("-")
+    strength = {k: (STRENGTH["ANG"] if residual else v) for k, v in STRENGTH.items()}
+    name = makeup + ("-rs" if residual else "")
     m = impactor_mass_per_thickness()
     hw = FINE_HALF
     fine_top = [(-hw, Y_TOP, hw, Y_SURF, FINE)]
     fine_pvb = [(-hw, Y_PVB, hw, Y_TOP, FINE)]
     fine_bot = [(-hw, 0.0, hw, T_GLASS, FINE)]
     tip_y = Y_SURF + GAP_IMPACT
+    rs_note = ("# With residual (tempering) stress: every ply has the glass's own strength, 45 MPa, and HSG\n"
+               "# and FTG plies carry the field sigma_m (1 - 3 zeta^2) (HSG sigma_m 12.5 MPa, FTG 40 MPa; see\n"
+               "# tools/lg_beam_scenes.py), relaxed to equilibrium before t = 0.\n" if residual else "")
     s = f"""# The seed's laminated glass beam, make-up {makeup} ({top} on the impact side, {bottom} below).
-# Written by tools/lg_beam_scenes.py; change the generator, not this file.
+{rs_note}# Written by tools/lg_beam_scenes.py; change the generator, not this file.
 #
 # Beam: 1 m long, two 8 mm glass plies, a 1.52 mm PVB interlayer (Mooney-Rivlin, plane
 # strain, tears at 25 MPa), Xu-Needleman interface joints on both PVB faces (Table 2, plastic
@@ -102,7 +118,7 @@ dt = "auto"
 safety = 0.8
 
 [output]
-file = "results/lg-beam/{makeup}.h5"
+file = "results/lg-beam/{name}.h5"
 series_every = 2.5e-7
 frames_every = 2.5e-4
 
@@ -113,7 +129,7 @@ poisson = 0.2
 idealisation = "plane_stress"
 damping = 1.0
 [materials.ang.fracture]
-tensile_strength = {STRENGTH['ANG']!r}
+tensile_strength = {strength['ANG']!r}
 fracture_energy = 10.0
 
 [materials.hsg]
@@ -123,7 +139,7 @@ poisson = 0.2
 idealisation = "plane_stress"
 damping = 1.0
 [materials.hsg.fracture]
-tensile_strength = {STRENGTH['HSG']!r}
+tensile_strength = {strength['HSG']!r}
 fracture_energy = 10.0
 
 [materials.ftg]
@@ -133,7 +149,7 @@ poisson = 0.2
 idealisation = "plane_stress"
 damping = 1.0
 [materials.ftg.fracture]
-tensile_strength = {STRENGTH['FTG']!r}
+tensile_strength = {strength['FTG']!r}
 fracture_energy = 10.0
 
 [materials.pvb]
@@ -162,9 +178,12 @@ idealisation = "plane_stress"
 damping = 0.1
 
 """
-    s += body("top", top.lower(), COARSE_GLASS, rect(-L / 2, Y_TOP, L / 2, Y_SURF), fine_top) + "\n"
+    def rs(ply):
+        m = RS_MID_TENSION[ply] if residual else 0.0
+        return f"residual_stress = {{ mid_plane_tension = {m!r} }}\n" if m > 0 else ""
+    s += body("top", top.lower(), COARSE_GLASS, rect(-L / 2, Y_TOP, L / 2, Y_SURF), fine_top, extra=rs(top)) + "\n"
     s += body("pvb", "pvb", COARSE_PVB, rect(-L / 2, Y_PVB, L / 2, Y_TOP), fine_pvb) + "\n"
-    s += body("bottom", bottom.lower(), COARSE_GLASS, rect(-L / 2, 0.0, L / 2, T_GLASS), fine_bot) + "\n"
+    s += body("bottom", bottom.lower(), COARSE_GLASS, rect(-L / 2, 0.0, L / 2, T_GLASS), fine_bot, extra=rs(bottom)) + "\n"
     head = [(-0.012, tip_y, 0.012, tip_y + 0.005, FINE)]
     s += body("impactor", "steel", 0.008,
               f'{{ type = "impactor", tip = [0.0, {tip_y!r}], width = {IMPACTOR_W!r}, '
@@ -232,10 +251,16 @@ between = ["impactor", "top"]
 def main():
     out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..", "scenes", "lg-beam")
     os.makedirs(out, exist_ok=True)
+    n = 0
     for mk in MAKEUPS:
         with open(os.path.join(out, mk + ".toml"), "w") as f:
             f.write(scene(mk))
-    print(f"wrote {len(MAKEUPS)} scenes to {out}; impactor {impactor_mass_per_thickness():.2f} kg/m")
+        n += 1
+        if mk != "ANG-ANG":
+            with open(os.path.join(out, mk + "-rs.toml"), "w") as f:
+                f.write(scene(mk, residual=True))
+            n += 1
+    print(f"wrote {n} scenes to {out}; impactor {impactor_mass_per_thickness():.2f} kg/m")
 
 
 if __name__ == "__main__":

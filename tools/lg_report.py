@@ -59,7 +59,7 @@ def plateau_fraction(force_csv, t_peak, t_end):
 
 def remarks(s, force_csv):
     mk = s["makeup"]
-    top, bottom = mk.split("-")
+    top, bottom = mk.split("-")[:2]
     out = []
     c = s["contact"]
     fb = s["first_break"]
@@ -132,9 +132,17 @@ def remarks(s, force_csv):
     return order, out
 
 
+def fragments_text(s, body):
+    for p in s.get("fragments", []):
+        if p["body"] == body:
+            return f"{p['count']} (median {p['median_mm']:.3g} mm, largest {p['largest_mm']:.3g} mm; per size bin " \
+                   f"<0.5/0.5/1/2/4/8/16/>=32 mm: {'/'.join(str(v) for v in p['histogram'])})"
+    return "n/a"
+
+
 def report(s, src, dst):
     mk = s["makeup"]
-    top, bottom = mk.split("-")
+    top, bottom = mk.split("-")[:2]
     os.makedirs(dst, exist_ok=True)
     pics = sorted(os.path.basename(p) for p in glob.glob(os.path.join(src, "*.png")))
     for p in pics:
@@ -173,6 +181,8 @@ def report(s, src, dst):
     L.append(f"| broken glass joints, torn PVB elements | {s['broken_joints']}, {s['dead_elements']} | | |")
     L.append(f"| energy balance error (max, of input {s['input_energy']:.4g} J/m) | "
              f"{s['balance_error_max'] * 100:.3g} % | | |")
+    L.append(f"| fragments, top ply (size = sqrt(area)) | {fragments_text(s, 'top')} | | |")
+    L.append(f"| fragments, bottom ply | {fragments_text(s, 'bottom')} | | |")
     L.append(f"| crack pattern, top ply | see the pictures | {SEED['crack'][top]} | |")
     L.append("")
     L.append("## Where we disagree with the seed, and why")
@@ -209,10 +219,11 @@ def main():
          "|a|) and initial response (5 % of each stress curve's peak), RF1-RF2 and RF2-RF3.", "",
          "| make-up | fine (mm) | end (ms) | peak force (kN/m) | t peak (ms) | top / bottom first break (ms) | order "
          "| contact (ms) | P front speeds (m/s) | initial-response speeds (m/s) | seed sim speeds | seed exp speeds "
-         "| wall (s) |",
-         "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+         "| fragments top / bottom | wall (s) |",
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for s, order, notes in rows:
         top = s["makeup"].split("-")[0]
+        nfrag = {p["body"]: p["count"] for p in s.get("fragments", [])}
         c = s["contact"]
         sp = " / ".join(fmt(w["from_acceleration"], 1, 4) for w in s["wave_speeds"])
         si = " / ".join(fmt(w["from_stress"], 1, 4) for w in s["wave_speeds"])
@@ -222,7 +233,8 @@ def main():
         L.append(f"| [{s['makeup']}]({s['makeup']}/report.md) | {fmt(s['run']['fine_size'], 1e3)} | "
                  f"{s['end_time'] * 1e3:.3g} | {fmt(c['peak_force'], 1e-3)} | {ms(c['time_of_peak'])} | "
                  f"{ms(s['first_break'].get('top'))} / {ms(s['first_break'].get('bottom'))} | {order} | {cd} | {sp} | {si} "
-                 f"| {lo}-{hi} | {elo}-{ehi} | {s['run']['wall_seconds']:.0f} |")
+                 f"| {lo}-{hi} | {elo}-{ehi} | {nfrag.get('top', 'n/a')} / {nfrag.get('bottom', 'n/a')} "
+                 f"| {s['run']['wall_seconds']:.0f} |")
     L.append("")
     L.append("A contact duration with + was still running at the end. Disagreements, per make-up:")
     L.append("")

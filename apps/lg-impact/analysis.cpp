@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -68,6 +69,34 @@ Extreme max_abs_of(const std::vector<double>& t, const std::vector<double>& v) {
   for (std::size_t i = 0; i < t.size(); ++i)
     if (std::isnan(e.value) || std::abs(v[i]) > e.value) e = {std::abs(v[i]), t[i]};
   return e;
+}
+
+PlyFragments ply_fragments(const std::vector<double>& area_mm2, const std::vector<double>& fragment,
+                           const std::vector<double>& body, uint32_t which, const std::string& name) {
+  PlyFragments p;
+  p.body = name;
+  std::vector<std::pair<double, double>> acc;  // (fragment id, area), then summed per id
+  for (std::size_t t = 0; t < body.size(); ++t)
+    if (body[t] == which) acc.push_back({fragment[t], area_mm2[t]});
+  std::sort(acc.begin(), acc.end());
+  std::vector<double> sizes;
+  for (std::size_t i = 0; i < acc.size();) {
+    double a = 0;
+    std::size_t k = i;
+    for (; k < acc.size() && acc[k].first == acc[i].first; ++k) a += acc[k].second;
+    sizes.push_back(std::sqrt(a));
+    i = k;
+  }
+  std::sort(sizes.begin(), sizes.end());
+  p.count = sizes.size();
+  if (sizes.empty()) return p;
+  p.largest = sizes.back();
+  p.median = sizes[sizes.size() / 2];
+  for (double s : sizes) {
+    int b = s < 0.5 ? 0 : std::min(PlyFragments::kBins - 1, 1 + static_cast<int>(std::floor(std::log2(s / 0.5))));
+    ++p.histogram[b];
+  }
+  return p;
 }
 
 namespace {
@@ -147,6 +176,36 @@ BeamReport analyse(const std::string& result, const std::string& makeup, const s
   if (f.exists("/events/first_break_time")) r.first_break = f.read_doubles("/events/first_break_time");
   r.first_break.resize(r.bodies.size(), kNaN);
 
+  // Fragments at the last frame, per glass ply.
+  {
+    std::size_t last = 0;
+    bool any = false;
+    for (std::size_t k = 0;; ++k) {
+      char g[64];
+      std::snprintf(g, sizeof g, "/frames/%06zu/triangles/fragment", k);
+      if (!f.exists(g)) break;
+      last = k;
+      any = true;
+    }
+    if (any) {
+      char g[64];
+      std::snprintf(g, sizeof g, "/frames/%06zu/triangles/fragment", last);
+      const auto frag = f.read_doubles(g);
+      const auto tri = f.read_doubles("/mesh/triangles");
+      const auto xy = f.read_doubles("/mesh/nodes");
+      const auto tb = f.read_doubles("/mesh/triangle_body");
+      std::vector<double> area(tb.size());
+      for (std::size_t k = 0; k < tb.size(); ++k) {
+        const auto a = static_cast<std::size_t>(tri[3 * k]), b = static_cast<std::size_t>(tri[3 * k + 1]),
+                   c = static_cast<std::size_t>(tri[3 * k + 2]);
+        area[k] = 0.5e6 * std::abs((xy[2 * b] - xy[2 * a]) * (xy[2 * c + 1] - xy[2 * a + 1]) -
+                                   (xy[2 * c] - xy[2 * a]) * (xy[2 * b + 1] - xy[2 * a + 1]));
+      }
+      for (std::size_t b = 0; b < r.bodies.size(); ++b)
+        if (r.bodies[b] == "top" || r.bodies[b] == "bottom")
+          r.fragments.push_back(ply_fragments(area, frag, tb, static_cast<uint32_t>(b), r.bodies[b]));
+    }
+  }
   if (!t.empty()) {
     const auto kin = f.read_doubles("/series/energy/kinetic");
     const auto work = f.read_doubles("/series/energy/external_work");
@@ -192,7 +251,16 @@ std::string to_json(const BeamReport& r) {
   s += "  ],\n  \"first_break\": {";
   for (std::size_t b = 0; b < r.bodies.size(); ++b)
     s += fmt::format("{}\"{}\": {}", b ? ", " : "", r.bodies[b], num(r.first_break[b]));
-  s += "},\n";
+  s += "},\n  \"fragments\": [";
+  for (std::size_t k = 0; k < r.fragments.size(); ++k) {
+    const auto& p = r.fragments[k];
+    std::string h;
+    for (int b = 0; b < PlyFragments::kBins; ++b) h += fmt::format("{}{}", b ? ", " : "", p.histogram[b]);
+    s += fmt::format("{}\n    {{\"body\": \"{}\", \"count\": {}, \"largest_mm\": {}, \"median_mm\": {}, "
+                     "\"size_bins_mm\": [0, 0.5, 1, 2, 4, 8, 16, 32], \"histogram\": [{}]}}",
+                     k ? "," : "", p.body, p.count, num(p.largest), num(p.median), h);
+  }
+  s += "\n  ],\n";
   s += fmt::format(
       "  \"input_energy\": {},\n  \"balance_error_max\": {},\n  \"broken_joints\": {},\n  \"dead_elements\": {},\n"
       "  \"finite\": {},\n",

@@ -42,6 +42,18 @@ struct ReferencePoint {
   double arrival_acceleration = kNaN, arrival_stress = kNaN;  // s, from t = 0
 };
 
+// Fragments of one glass ply at the last frame: their count and the distribution of their
+// sizes, the square root of the fragment's area (mm), in octave bins.
+struct PlyFragments {
+  std::string body;
+  std::size_t count = 0;
+  double largest = 0, median = 0;               // sizes, mm
+  static constexpr int kBins = 8;               // < 0.5, 0.5-1, 1-2, 2-4, 4-8, 8-16, 16-32, >= 32 mm
+  std::size_t histogram[kBins] = {};
+};
+PlyFragments ply_fragments(const std::vector<double>& area_mm2, const std::vector<double>& fragment,
+                           const std::vector<double>& body, uint32_t which, const std::string& name);
+
 struct BeamReport {
   std::string makeup, result;
   std::size_t samples = 0;
@@ -57,6 +69,7 @@ struct BeamReport {
   double input_energy = 0;                      // E_kin(0) + max external work, J/m
   std::size_t broken_joints = 0, dead_elements = 0;
   bool finite = true;                           // every series finite
+  std::vector<PlyFragments> fragments;          // the glass plies ("top", "bottom")
   // Run facts, filled by the app.
   double dt = 0, wall_seconds = 0, fine_size = 0, impactor_mass = 0;
   uint64_t steps = 0;

@@ -152,7 +152,9 @@ int main(int argc, char** argv) {
   std::string pictures = "2.5e-5,2.5e-4,1e-3,2.5e-3,5e-3";
   bool quiet = false, no_pictures = false, analyse_only = false;
   double checkpoint_every = -1;
-  app.add_option("makeup", makeups, "make-ups (ANG-FTG FTG-ANG HSG-FTG FTG-HSG HSG-HSG FTG-FTG ANG-ANG) or all");
+  app.add_option("makeup", makeups,
+                 "make-ups (ANG-FTG FTG-ANG HSG-FTG FTG-HSG HSG-HSG FTG-FTG ANG-ANG) or all; NAME-rs or all-rs: with "
+                 "residual stress");
   app.add_option("--fine", fine, "fine-zone mesh size, m (every refinement of the scene; default the scene's)")
       ->check(CLI::PositiveNumber);
   app.add_option("--end-time", end_time, "end time, s (default the scene's, 5 ms)")->check(CLI::PositiveNumber);
@@ -171,10 +173,16 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   if (makeups.size() == 1 && makeups[0] == "all") makeups.assign(kMakeups.begin(), kMakeups.end() - 1);
+  if (makeups.size() == 1 && makeups[0] == "all-rs") {
+    makeups.clear();
+    for (std::size_t i = 0; i + 1 < kMakeups.size(); ++i) makeups.push_back(kMakeups[i] + "-rs");
+  }
   for (const auto& m : makeups)
-    if (std::find(kMakeups.begin(), kMakeups.end(), m) == kMakeups.end()) {
+    if (std::find(kMakeups.begin(), kMakeups.end(), m.size() > 3 && m.compare(m.size() - 3, 3, "-rs") == 0
+                                                        ? m.substr(0, m.size() - 3)
+                                                        : m) == kMakeups.end()) {
       std::fprintf(stderr, "lg-impact: error: unknown make-up \"%s\" (known: ANG-FTG FTG-ANG HSG-FTG FTG-HSG HSG-HSG "
-                   "FTG-FTG ANG-ANG, or all for the first six)\n", m.c_str());
+                   "FTG-FTG ANG-ANG, or all for the first six; with -rs: the residual stress scenes, all-rs)\n", m.c_str());
       return 2;
     }
   std::signal(SIGINT, on_signal);
