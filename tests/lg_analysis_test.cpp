@@ -58,6 +58,16 @@ TEST(LgAnalysis, ContactSummaryOfAHalfSinePulse) {
   EXPECT_NEAR(c.last, t0 + T * (1 - std::asin(0.01) / M_PI), dt);
   EXPECT_NEAR(c.duration, T * (1 - std::asin(0.01) / M_PI), 2 * dt);
   EXPECT_FALSE(c.at_end);
+  EXPECT_EQ(c.episodes, 1);
+  EXPECT_NEAR(c.first_episode, c.duration, 1e-15);
+  // A second pulse 5e-5 s after the first, longer than the 2e-5 s gap: two episodes, the first
+  // ending where the first pulse did.
+  std::vector<double> f2 = f;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (t[i] > t0 + T + 5e-5 && t[i] < t0 + 2 * T + 5e-5) f2[i] = 0.5 * std::sin(M_PI * (t[i] - t0 - T - 5e-5) / T);
+  const ContactSummary c2 = contact_summary(t, f2, 0.01, 2e-5);
+  EXPECT_EQ(c2.episodes, 2);
+  EXPECT_NEAR(c2.first_episode_end, c.last, dt);
   // Cut the series while in contact: flagged.
   std::vector<double> ts(t.begin(), t.begin() + 10000), fs(f.begin(), f.begin() + 10000);
   EXPECT_TRUE(contact_summary(ts, fs, 0.01).at_end);

@@ -122,6 +122,14 @@ def plot_frame(f, key, time, out, window):
     alive = np.ones(len(tri), dtype=bool)
     alive[dead_triangles(f, time)] = False
     x0, x1, y0, y1 = window
+    # Follow the beam's deflection: the window's bottom 3 mm below the lowest laminate point
+    # inside it (its height kept).
+    lam = np.array([n in ("top", "pvb", "bottom") for n in names])
+    ln = np.unique(tri[lam[tbody]].ravel())
+    ln = ln[(x[ln, 0] > x0) & (x[ln, 0] < x1)]
+    if ln.size:
+        shift = min(0.0, x[ln, 1].min() - 0.003 - y0)
+        y0, y1 = y0 + shift, y1 + shift
     cen = x[tri].mean(axis=1)
     inside = (cen[:, 0] > x0) & (cen[:, 0] < x1) & (cen[:, 1] > y0) & (cen[:, 1] < y1) & alive
     pvb = np.array([n == "pvb" for n in names])[tbody]

@@ -119,13 +119,23 @@ def remarks(s, force_csv):
         if pf is not None and abs(pf - SEED["ftg_plateau"]) > 0.15:
             out.append(f"The force after the first break sits at a median {pf * 100:.0f} % of its peak, against "
                        f"the seed's plateau of about 40 %.")
-    if c["duration"] is not None:
-        d = c["duration"] * 1e3
-        if c["at_end"]:
+    d1 = c.get("first_episode")
+    if d1 is not None:
+        d1 *= 1e3
+        if c.get("episodes", 1) > 1:
+            out.append(f"The force first drops to zero (for more than 0.2 ms) {d1:.3g} ms after first contact; the "
+                       f"impactor touches the broken beam again later ({c['episodes']} contact episodes), which the "
+                       f"seed's contact duration (until the force drops to zero) does not count.")
+        elif c["at_end"]:
             out.append(f"Still in contact at the end of the run ({s['end_time'] * 1e3:.3g} ms): the contact "
-                       f"duration is at least {d:.3g} ms.")
-        elif top == "FTG" and d < SEED["ftg_contact_min_ms"]:
-            out.append(f"Contact lasted {d:.3g} ms, shorter than the seed's above 2.69 ms for FTG on the impact side.")
+                       f"duration is at least {d1:.3g} ms.")
+        if top == "FTG" and d1 < SEED["ftg_contact_min_ms"]:
+            out.append(f"The first contact episode lasted {d1:.3g} ms, shorter than the seed's above 2.69 ms for FTG "
+                       f"on the impact side (the seed's plateau holds the impactor longer; our impactor mass and clamp "
+                       f"are our own choices).")
+        elif top != "FTG" and not c["at_end"]:
+            out.append(f"Contact ({d1:.3g} ms) against the seed: its simulations overestimate the experiments' "
+                       f"durations; only FTG-HSG matched them.")
     if s.get("balance_error_max") is not None and s["balance_error_max"] > 0.02:
         out.append(f"The energy balance error reached {s['balance_error_max'] * 100:.2g} % of the input energy "
                    f"(bound 2 %).")
@@ -159,9 +169,11 @@ def report(s, src, dst):
     L.append("| quantity | shatter | seed (simulation) | seed (experiment) |")
     L.append("|---|---|---|---|")
     L.append(f"| peak impact force (kN/m) | {fmt(c['peak_force'], 1e-3)} at {ms(c['time_of_peak'])} ms | | |")
-    cd = ms(c["duration"]) + (" (still in contact)" if c["at_end"] else "")
-    L.append(f"| contact duration (ms) | {cd} | {'> 2.69' if top == 'FTG' else 'overestimated'} | "
-             f"{SEED['contact_exp_ms'].get(mk, '')} |")
+    cd = ms(c.get("first_episode", c["duration"])) + (" (still in contact)" if c["at_end"] and c.get("episodes", 1) == 1 else "")
+    if c.get("episodes", 1) > 1:
+        cd += f" (then {c['episodes'] - 1} more contact episode(s), last force at {ms(c['last'])} ms)"
+    L.append(f"| contact duration, first contact until the force drops to zero (ms) | {cd} | "
+             f"{'> 2.69' if top == 'FTG' else 'overestimated'} | {SEED['contact_exp_ms'].get(mk.replace('-rs', ''), '')} |")
     fb = s["first_break"]
     L.append(f"| first break, top ply (ms) | {ms(fb.get('top'))} | {'< 0.025 after contact' if top != 'FTG' else 'after the first peak'} | |")
     L.append(f"| first break, bottom ply (ms) | {ms(fb.get('bottom'))} | after the top ply | sometimes first |")
@@ -229,14 +241,15 @@ def main():
         si = " / ".join(fmt(w["from_stress"], 1, 4) for w in s["wave_speeds"])
         lo, hi = SEED["speed_sim"][top]
         elo, ehi = SEED["speed_exp"][top]
-        cd = ms(c["duration"]) + ("+" if c["at_end"] else "")
+        cd = ms(c.get("first_episode", c["duration"])) + ("+" if c["at_end"] and c.get("episodes", 1) == 1 else "")
         L.append(f"| [{s['makeup']}]({s['makeup']}/report.md) | {fmt(s['run']['fine_size'], 1e3)} | "
                  f"{s['end_time'] * 1e3:.3g} | {fmt(c['peak_force'], 1e-3)} | {ms(c['time_of_peak'])} | "
                  f"{ms(s['first_break'].get('top'))} / {ms(s['first_break'].get('bottom'))} | {order} | {cd} | {sp} | {si} "
                  f"| {lo}-{hi} | {elo}-{ehi} | {nfrag.get('top', 'n/a')} / {nfrag.get('bottom', 'n/a')} "
                  f"| {s['run']['wall_seconds']:.0f} |")
     L.append("")
-    L.append("A contact duration with + was still running at the end. Disagreements, per make-up:")
+    L.append("Contact: first contact until the force drops to zero for more than 0.2 ms; + still in contact at "
+             "the end. Disagreements, per make-up:")
     L.append("")
     for s, order, notes in rows:
         L.append(f"- **{s['makeup']}**: " + (" ".join(notes) if notes else "none beyond the bounds checked."))

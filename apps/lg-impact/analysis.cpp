@@ -37,7 +37,8 @@ double arrival_time(const std::vector<double>& t, const std::vector<double>& v, 
   return first_crossing(t, v, fraction * peak, t_from);
 }
 
-ContactSummary contact_summary(const std::vector<double>& t, const std::vector<double>& f, double fraction) {
+ContactSummary contact_summary(const std::vector<double>& t, const std::vector<double>& f, double fraction,
+                               double gap) {
   ContactSummary c;
   for (std::size_t i = 0; i < t.size(); ++i) {
     if (f[i] > c.peak) {
@@ -54,6 +55,18 @@ ContactSummary contact_summary(const std::vector<double>& t, const std::vector<d
       break;
     }
   c.duration = c.last - c.first;
+  // Episodes: runs above the fraction separated by at least `gap` below it.
+  double last_above = kNaN;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (!(f[i] > fraction * c.peak)) continue;
+    if (std::isnan(last_above) || t[i] - last_above >= gap) {
+      if (c.episodes == 1) c.first_episode_end = last_above;
+      ++c.episodes;
+    }
+    last_above = t[i];
+  }
+  if (c.episodes == 1) c.first_episode_end = last_above;
+  c.first_episode = c.first_episode_end - c.first;
   return c;
 }
 
@@ -231,8 +244,9 @@ std::string to_json(const BeamReport& r) {
   const auto& c = r.contact;
   s += fmt::format(
       "  \"contact\": {{\"peak_force\": {}, \"time_of_peak\": {}, \"first\": {}, \"last\": {}, \"duration\": {}, "
-      "\"at_end\": {}}},\n",
-      num(c.peak), num(c.t_peak), num(c.first), num(c.last), num(c.duration), c.at_end ? "true" : "false");
+      "\"at_end\": {}, \"episodes\": {}, \"first_episode_end\": {}, \"first_episode\": {}}},\n",
+      num(c.peak), num(c.t_peak), num(c.first), num(c.last), num(c.duration), c.at_end ? "true" : "false", c.episodes,
+      num(c.first_episode_end), num(c.first_episode));
   s += "  \"points\": [\n";
   for (std::size_t i = 0; i < r.points.size(); ++i) {
     const auto& p = r.points[i];

@@ -26,8 +26,13 @@ struct ContactSummary {
   double last = kNaN;               // last sample above `fraction` of the peak
   double duration = kNaN;           // last - first
   bool at_end = false;              // still above the fraction at the last sample
+  // The first contact episode: it ends where the force stays below the fraction for at least
+  // `gap` (the seed's "drops to zero"); a later re-contact (rebound) is a new episode.
+  double first_episode_end = kNaN, first_episode = kNaN;
+  int episodes = 0;
 };
-ContactSummary contact_summary(const std::vector<double>& t, const std::vector<double>& force, double fraction);
+ContactSummary contact_summary(const std::vector<double>& t, const std::vector<double>& force, double fraction,
+                               double gap = 2e-4);
 
 struct Extreme {
   double value = kNaN, time = kNaN;
