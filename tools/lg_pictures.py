@@ -26,7 +26,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 from matplotlib.collections import LineCollection, PolyCollection
 
-DPI = 90
+DPI = 72
 
 
 def frame_index(f):
@@ -211,7 +211,7 @@ def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("result")
     p.add_argument("out")
-    p.add_argument("--times", default="2.5e-5,2.5e-4,1e-3,2.5e-3,5e-3")
+    p.add_argument("--times", default="2.5e-4,1e-3,2.5e-3,5e-3")
     p.add_argument("--window", default="-0.06,0.06,-0.004,0.024", help="x0,x1,y0,y1 of the crack pictures, m")
     a = p.parse_args()
     os.makedirs(a.out, exist_ok=True)

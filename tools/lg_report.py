@@ -37,7 +37,7 @@ def ms(v):
 
 
 def fmt(v, scale=1.0, digits=4):
-    return "n/a" if v is None else f"{v * scale:.{digits}g}"
+    return "n/a" if v is None or isinstance(v, str) else f"{v * scale:.{digits}g}"
 
 
 def plateau_fraction(force_csv, t_peak, t_end):
@@ -253,6 +253,30 @@ def main():
     L.append("")
     for s, order, notes in rows:
         L.append(f"- **{s['makeup']}**: " + (" ".join(notes) if notes else "none beyond the bounds checked."))
+    by = {s["makeup"]: (s, order) for s, order, _ in rows}
+    pairs = [(mk, mk + "-rs") for mk in by if not mk.endswith("-rs") and mk + "-rs" in by]
+    if pairs:
+        L += ["", "## Residual stress against none (the seed's stated shortcoming)", "",
+              "With residual stress every ply has the glass's own strength (45 MPa) and HSG/FTG plies carry the "
+              "tempering field; without it, Table 1's strengths. The seed always breaks the top ply first; the "
+              "experiments sometimes break the bottom ply first, which shortens the contact; FTG dices.", "",
+              "| make-up | order (none / rs) | top first break (ms) | bottom first break (ms) | contact (ms) "
+              "| fragments top (none / rs) | fragments bottom (none / rs) | median fragment size top (mm) |",
+              "|---|---|---|---|---|---|---|---|"]
+        for mk, rk in pairs:
+            s0, o0 = by[mk]
+            s1, o1 = by[rk]
+            f0 = {p["body"]: p for p in s0.get("fragments", [])}
+            f1 = {p["body"]: p for p in s1.get("fragments", [])}
+            def g(f, b, k):
+                return f[b][k] if b in f else "n/a"
+            def c(s):
+                return ms(s["contact"].get("first_episode", s["contact"]["duration"]))
+            L.append(f"| {mk} | {o0} / {o1} | {ms(s0['first_break'].get('top'))} / {ms(s1['first_break'].get('top'))} "
+                     f"| {ms(s0['first_break'].get('bottom'))} / {ms(s1['first_break'].get('bottom'))} "
+                     f"| {c(s0)} / {c(s1)} | {g(f0, 'top', 'count')} / {g(f1, 'top', 'count')} "
+                     f"| {g(f0, 'bottom', 'count')} / {g(f1, 'bottom', 'count')} "
+                     f"| {fmt(g(f0, 'top', 'median_mm'))} / {fmt(g(f1, 'top', 'median_mm'))} |")
     os.makedirs(a.out, exist_ok=True)
     with open(os.path.join(a.out, "summary.md"), "w") as f:
         f.write("\n".join(L) + "\n")

@@ -149,7 +149,7 @@ int main(int argc, char** argv) {
   double fine = -1, end_time = -1;
   int threads = 1;
   std::string out_dir = "results/lg-beam", scenes = std::string(SHATTER_SOURCE_DIR) + "/scenes/lg-beam";
-  std::string pictures = "2.5e-5,2.5e-4,1e-3,2.5e-3,5e-3";
+  std::string pictures = "2.5e-4,1e-3,2.5e-3,5e-3";
   bool quiet = false, no_pictures = false, analyse_only = false;
   double checkpoint_every = -1;
   app.add_option("makeup", makeups,
