@@ -215,6 +215,9 @@ def main():
     p.add_argument("--window", default="-0.06,0.06,-0.004,0.024", help="x0,x1,y0,y1 of the crack pictures, m")
     a = p.parse_args()
     os.makedirs(a.out, exist_ok=True)
+    import glob
+    for old in glob.glob(os.path.join(a.out, "cracks_*ms.png")) + glob.glob(os.path.join(a.out, "delamination_*ms.png")):
+        os.remove(old)  # pictures of an earlier call at other times
     window = [float(v) for v in a.window.split(",")]
     with h5py.File(a.result, "r") as f:
         plot_force(f, a.out)

@@ -109,16 +109,16 @@ def remarks(s, force_csv):
             out.append(f"The {top} top ply first broke {dt * 1e3:.4f} ms after contact, later than the seed's "
                        f"under 0.025 ms for cracking through: check the fine-zone size (first break needs the "
                        f"contact stress resolved).")
-    if top == "FTG" and c["t_peak"] is not None and c["first"] is not None:
-        tp = c["t_peak"] - c["first"]
+    if top == "FTG" and c["time_of_peak"] is not None and c["first"] is not None:
+        tp = c["time_of_peak"] - c["first"]
         if abs(tp * 1e3 - SEED["ftg_first_peak_ms"]) > 0.1:
             out.append(f"The force peaks {tp * 1e3:.3f} ms after contact, against the seed's full first peak at about "
                        f"0.25 ms: the peak time follows the impactor mass and the clamp stiffness, which the seed "
                        f"does not give (ours are documented in the scene).")
-        pf = plateau_fraction(force_csv, c["t_peak"], c["last"])
+        pf = plateau_fraction(force_csv, c["time_of_peak"], c.get("first_episode_end") or c["last"])
         if pf is not None and abs(pf - SEED["ftg_plateau"]) > 0.15:
-            out.append(f"The force after the first break sits at a median {pf * 100:.0f} % of its peak, against "
-                       f"the seed's plateau of about 40 %.")
+            out.append(f"From 0.1 ms after the peak to the end of the first contact the force sits at a median "
+                       f"{pf * 100:.0f} % of its peak, against the seed's plateau of about 40 %.")
     d1 = c.get("first_episode")
     if d1 is not None:
         d1 *= 1e3
@@ -154,7 +154,9 @@ def report(s, src, dst):
     mk = s["makeup"]
     top, bottom = mk.split("-")[:2]
     os.makedirs(dst, exist_ok=True)
-    pics = sorted(os.path.basename(p) for p in glob.glob(os.path.join(src, "*.png")))
+    order_of = {"force.png": 0, "reference.png": 1, "energy.png": 2}
+    pics = sorted((os.path.basename(p) for p in glob.glob(os.path.join(src, "*.png"))),
+                  key=lambda n: (order_of.get(n, 3), n))
     for p in pics:
         shutil.copy(os.path.join(src, p), os.path.join(dst, p))
     order, notes = remarks(s, os.path.join(src, "force.csv"))
