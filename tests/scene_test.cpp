@@ -76,6 +76,25 @@ std::vector<Bad> bad_scenes() {
       {"TOML syntax", replace(v, "end = 1.0e-5", "end = = 1"), "", 2},
       {"duplicate key", replace(v, "end = 1.0e-5", "end = 1.0e-5\nend = 2.0e-5"), "", 3},
       {"unknown shape type", replace(v, "type = \"rectangle\"", "type = \"circle\""), "bodies[0].shape.type", 19},
+      {"residual stress without fracture",
+       replace(v, "shape = { type = \"rectangle\", min = [0.0, 0.0], max = [0.1, 0.05] }",
+               "shape = { type = \"rectangle\", min = [0.0, 0.0], max = [0.1, 0.05] }\n"
+               "residual_stress = { mid_plane_tension = 1e6 }"),
+       "bodies[0].residual_stress", 0},
+      {"residual stress, both keys",
+       replace(replace(v, "poisson = 0.2", "poisson = 0.2\n[materials.glass.fracture]\ntensile_strength = 45e6\n"
+                                          "fracture_energy = 10.0"),
+               "shape = { type = \"rectangle\", min = [0.0, 0.0], max = [0.1, 0.05] }",
+               "shape = { type = \"rectangle\", min = [0.0, 0.0], max = [0.1, 0.05] }\n"
+               "residual_stress = { mid_plane_tension = 1e6, surface_compression = 2e6 }"),
+       "bodies[0].residual_stress.", 0},
+      {"residual stress above the strength",
+       replace(replace(v, "poisson = 0.2", "poisson = 0.2\n[materials.glass.fracture]\ntensile_strength = 45e6\n"
+                                          "fracture_energy = 10.0"),
+               "shape = { type = \"rectangle\", min = [0.0, 0.0], max = [0.1, 0.05] }",
+               "shape = { type = \"rectangle\", min = [0.0, 0.0], max = [0.1, 0.05] }\n"
+               "residual_stress = { surface_compression = 100e6 }"),
+       "bodies[0].residual_stress.surface_compression", 0},
       {"inverted rectangle", replace(v, "max = [0.1, 0.05] }", "max = [-0.1, 0.05] }"), "bodies[0].shape.max", 19},
       {"support on a missing body", replace(v, "body = \"plate\"", "body = \"slab\""), "supports[0].body", 22},
       {"support with fix and velocity", replace(v, "fix = [\"x\", \"y\"]", "fix = [\"x\"]\nvelocity = [1.0, 0.0]"),
