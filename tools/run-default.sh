@@ -11,7 +11,7 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j2
 out=results/default
 ./build/lg-impact ANG-FTG --fine 0.004 --end-time 1e-3 --threads "$(nproc)" --out-dir "$out" \
-  --pictures 2.5e-5,2.5e-4,5e-4,1e-3
+  --set output.frames_every=5e-5 --pictures 1e-4,2.5e-4,5e-4,1e-3
 /usr/bin/python3 tools/lg_report.py "$out" --out "$out/report"
 echo
 echo "result:   $out/ANG-FTG.h5 (ParaView: $out/ANG-FTG.xdmf)"
