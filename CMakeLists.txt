@@ -108,6 +108,7 @@ if(SHATTER_BUILD_TESTS)
     tests/lg_analysis_test.cpp
     tests/schedule_test.cpp
     tests/prestress_test.cpp
+    tests/hard_cases_test.cpp
   )
   target_link_libraries(shatter_tests PRIVATE shatter_app GTest::gtest_main)
   target_compile_definitions(shatter_tests PRIVATE SHATTER_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
