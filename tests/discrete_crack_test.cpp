@@ -79,8 +79,9 @@ struct OneJoint {
   double nx = 0, ny = 0, tx = 0, ty = 0, h0 = 0;
   std::vector<uint32_t> b_nodes;
 
-  explicit OneJoint(const Closed& c) {
-    std::string s = plate_scene(1e-3, 1e-3, 5e-3, 1e-6) + material(c);
+  explicit OneJoint(const Closed& c) : OneJoint(material(c)) {}
+  explicit OneJoint(const std::string& fracture_table) {
+    std::string s = plate_scene(1e-3, 1e-3, 5e-3, 1e-6) + fracture_table;
     w = world_from(s);
     if (w.model.joints.size() == 0) throw std::runtime_error("expected joints");
     const auto& J = w.model.joints;
@@ -257,4 +258,26 @@ TEST(DiscreteCrack, DamagedJointDoesNotHeal) {
   EXPECT_NEAR(sig, at_half, 1e-10 * kFt);
   // Round-off of the positions (1e-19 m) over o_t (3e-7 m) and the frame: 1e-9 is ample.
   EXPECT_NEAR(J.w.state.joints.dmax2[0], 0.5, 1e-9);
+}
+
+// FTG strength with the penalty too low for the exact energy (a hard case): f_t = 150 MPa,
+// p = 10 E and a 0.7 mm edge need p > 4/3 h f_t^2 / G = 2.1e12 Pa. The builder warns, and
+// the joint keeps the softening that dissipates G after the peak, so its work to failure is
+// the stated G + 2/3 f_t o_p (not G), o_p = 2 h f_t / p.
+TEST(DiscreteCrack, FtgStrengthWithTooLowAPenalty) {
+  const double ft = 150e6;
+  OneJoint J(fmt::format("[materials.glass.fracture]\ntensile_strength = {}\nfracture_energy = {}\n", ft, kG1));
+  bool warned = false;
+  for (const auto& m : J.w.model.warnings) warned = warned || m.find("too low for the exact fracture energy") != std::string::npos;
+  EXPECT_TRUE(warned);
+  const double op = 2 * J.h0 * ft / kP;
+  ASSERT_GT(4.0 / 3.0 * J.h0 * ft * ft / kG1, kP);  // the case is the one named
+  const double ot = J.w.model.joints.o_t[0];
+  const double w = drive(J, [&](double l, double& o, double& s) { o = 1.05 * l * (op + ot); s = 0; }, 20000);
+  const double expected = kG1 + 2.0 / 3.0 * ft * op;
+  std::printf("h0 %.4g mm: work to failure %.4g J/m^2, G + 2/3 f_t o_p = %.4g J/m^2 (G = %.4g)\n", J.h0 * 1e3, w,
+              expected, kG1);
+  EXPECT_NEAR(w / expected, 1.0, 0.01);  // the tolerance of the exact-energy test above
+  EXPECT_TRUE(J.w.state.joints.failing[0]);
+  EXPECT_TRUE(std::isfinite(w));
 }
