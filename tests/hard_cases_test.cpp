@@ -7,7 +7,10 @@
 
 #include <fmt/format.h>
 
+#include <set>
+
 #include "engine/simulation.h"
+#include "systems/fracture_update/fracture_update.h"
 #include "tests/builders.h"
 
 namespace shatter {
@@ -103,6 +106,36 @@ TEST(HardCases, ImpactAt50MetresPerSecond) {
   EXPECT_GT(w.state.events.broken, 0u);
   EXPECT_EQ(inverted(w), 0u);
   EXPECT_LT(worst, 0.02 * input);  // the beam's bound (issue: laminated glass beam)
+}
+
+TEST(HardCases, MassiveFragmentation) {
+  // A 40 mm x 10 mm glass plate (0.4 mm mesh, 6,196 triangles) thrown at 30 m/s onto a held
+  // steel block: the impact stress rho c v = 405 MPa is nine times the strength. 30 us.
+  const std::string text =
+      "[time]\nend = 3e-5\n" + testing::glass_material("glass", 0.1) +
+      "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n"
+      "[materials.steel]\ndensity = 7850.0\nyoung = 200e9\npoisson = 0.3\n"
+      "[[bodies]]\nname = \"plate\"\nmaterial = \"glass\"\nmesh_size = 0.0004\nvelocity = [0.0, -30.0]\n"
+      "shape = { type = \"rectangle\", min = [-0.02, 0.00005], max = [0.02, 0.01005] }\n"
+      "[[bodies]]\nname = \"wall\"\nmaterial = \"steel\"\nmesh_size = 0.002\n"
+      "shape = { type = \"rectangle\", min = [-0.03, -0.01], max = [0.03, 0.0] }\n"
+      "[contact]\nfriction = 0.2\n"
+      "[[supports]]\nbody = \"wall\"\nmin = [-0.03, -0.01]\nmax = [0.03, -0.01]\nfix = [\"x\", \"y\"]\n";
+  World w = world_from(text);
+  double worst = 0;
+  advance(w, static_cast<uint64_t>(3e-5 / w.model.dt), 2, 100,
+          [&](const World& ww, double) { worst = std::max(worst, std::abs(balance(ww.state))); });
+  const auto frag = fragments(w.model, w.state);
+  std::set<uint32_t> ids;
+  for (std::size_t t = 0; t < frag.size(); ++t)
+    if (w.model.triangles.body[t] == 0) ids.insert(frag[t]);
+  const double input = w.state.kinetic0;
+  std::printf("%zu fragments, %llu joints broken, balance error %.3g of the impact energy %.4g J/m, %zu inverted\n",
+              ids.size(), static_cast<unsigned long long>(w.state.events.broken), worst / input, input, inverted(w));
+  EXPECT_GE(ids.size(), 1000u);
+  EXPECT_TRUE(all_finite(w.state));
+  EXPECT_EQ(inverted(w), 0u);
+  EXPECT_LT(worst, 0.02 * input);  // the beam's bound
 }
 
 TEST(HardCases, PvbStretchedToFour) {
