@@ -84,6 +84,10 @@ add_executable(lg-impact apps/lg-impact/main.cpp)
 target_link_libraries(lg-impact PRIVATE shatter_app CLI11::CLI11)
 target_compile_definitions(lg-impact PRIVATE SHATTER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
+add_executable(accuracy-cost apps/accuracy-cost/main.cpp)
+target_link_libraries(accuracy-cost PRIVATE shatter_app CLI11::CLI11)
+target_compile_definitions(accuracy-cost PRIVATE SHATTER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
 if(SHATTER_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
