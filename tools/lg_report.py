@@ -134,8 +134,8 @@ def remarks(s, force_csv):
                        f"on the impact side (the seed's plateau holds the impactor longer; our impactor mass and clamp "
                        f"are our own choices).")
         elif top != "FTG" and not c["at_end"]:
-            out.append(f"Contact ({d1:.3g} ms) against the seed: its simulations overestimate the experiments' "
-                       f"durations; only FTG-HSG matched them.")
+            out.append(f"Contact lasted {d1:.3g} ms; the seed gives no number for {mk.replace('-rs', '')} (only that its "
+                       f"simulations overestimate the experiments' durations), so there is none to compare.")
     if s.get("balance_error_max") is not None and s["balance_error_max"] > 0.02:
         out.append(f"The energy balance error reached {s['balance_error_max'] * 100:.2g} % of the input energy "
                    f"(bound 2 %).")
@@ -251,10 +251,24 @@ def main():
                  f"| {s['run']['wall_seconds']:.0f} |")
     L.append("")
     L.append("Contact: first contact until the force drops to zero for more than 0.2 ms; + still in contact at "
-             "the end. Disagreements, per make-up:")
+             "the end.")
     L.append("")
+    L.append("Disagreements common to every make-up (each report gives its own figures): the P-front speeds "
+             "(5,800-6,800 m/s) exceed the jointed-mesh P speed (about 4,950 m/s) because the seed's damping "
+             "(beta = 1) makes the glass a Kelvin-Voigt medium whose short waves outrun c_P (undamped, the reduced "
+             "beam test gives the P speed); the initial-response speeds read the dispersive flexural wave, near the "
+             "seed's range RF1-RF2 and above it RF2-RF3 where the response is small and the 5 % pick early; the "
+             "first arrival at RF1 comes 0.012-0.015 ms after contact against the seed's 0.02 ms (the glass path "
+             "alone takes 0.0144 ms in plane stress, and one element through the PVB couples the plies at once); "
+             "the force drops to zero well before 5 ms and the impactor later touches the broken beam again "
+             "(counted as further contact episodes, not as contact duration).")
+    L.append("")
+    L.append("Disagreements particular to each make-up:")
+    L.append("")
+    common = ("Initial-response speed", "The P-front speed", "First arrival at RF1", "The force first drops to zero")
     for s, order, notes in rows:
-        L.append(f"- **{s['makeup']}**: " + (" ".join(notes) if notes else "none beyond the bounds checked."))
+        own = [n for n in notes if not n.startswith(common)]
+        L.append(f"- **{s['makeup']}**: " + (" ".join(own) if own else "none beyond the common ones."))
     by = {s["makeup"]: (s, order) for s, order, _ in rows}
     pairs = [(mk, mk + "-rs") for mk in by if not mk.endswith("-rs") and mk + "-rs" in by]
     if pairs:
