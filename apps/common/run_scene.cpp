@@ -38,6 +38,7 @@ SceneRunResult run_scene(const SceneRun& rq) {
   auto file_sink = std::make_shared<spdlog::sinks::basic_file_sink_mt>(logpath.string(), rq.resume.empty());
   spdlog::logger log("shatter", {err_sink, file_sink});
   log.set_level(spdlog::level::info);
+  log.flush_on(spdlog::level::info);  // the log file is complete up to a crash (messages are few)
   log.info("shatter {} ({}{}, {}), scene {}", SHATTER_VERSION, SHATTER_GIT_REVISION, SHATTER_GIT_DIRTY ? "-dirty" : "",
            SHATTER_BUILD_TYPE, rq.scene);
   log.info("command: {}", rq.command_line);
