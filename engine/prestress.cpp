@@ -114,9 +114,7 @@ RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps,
   for (; rep.steps < max_steps; ++rep.steps) {
     for (const System* s : run) s->run(M, S, info);
     reset_damage();
-    const double f_now = imbalance();
-    if (f_first < 0) f_first = f_now;
-    rep.imbalance = f_first > 0 ? f_now / f_first : 0.0;
+    if (f_first < 0) f_first = imbalance();  // the scale of the report's ratio (first step only)
     const double ke = kinetic();
     if (ke < prev) {
       // Past a kinetic energy peak: restart from rest (kinetic damping).
@@ -135,6 +133,7 @@ RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps,
     peak = std::max(peak, ke);
   }
   rep.kinetic_peak = last_peak;
+  rep.imbalance = f_first > 0 ? imbalance() / f_first : 0.0;  // forces of the last relaxation step
 
   // Nothing may be damaged by the field alone at rest: one evaluation at the relaxed state.
   std::fill(S.nodes.vx.begin(), S.nodes.vx.end(), 0.0);

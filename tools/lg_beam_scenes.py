@@ -94,6 +94,17 @@ def scene(makeup, residual=False):
     rs_note = ("# With residual (tempering) stress: every ply has the glass's own strength, 45 MPa, and HSG\n"
                "# and FTG plies carry the field sigma_m (1 - 3 zeta^2) (HSG sigma_m 12.5 MPa, FTG 40 MPa; see\n"
                "# tools/lg_beam_scenes.py), relaxed to equilibrium before t = 0.\n" if residual else "")
+    glass = "".join(f"""[materials.{g.lower()}]
+density = 2500.0
+young = 70.0e9
+poisson = 0.2
+idealisation = "plane_stress"
+damping = 1.0
+[materials.{g.lower()}.fracture]
+tensile_strength = {strength[g]!r}
+fracture_energy = 10.0
+
+""" for g in ("ANG", "HSG", "FTG"))
     s = f"""# The seed's laminated glass beam, make-up {makeup} ({top} on the impact side, {bottom} below).
 {rs_note}# Written by tools/lg_beam_scenes.py; change the generator, not this file.
 #
@@ -122,37 +133,7 @@ file = "results/lg-beam/{name}.h5"
 series_every = 2.5e-7
 frames_every = 2.5e-4
 
-[materials.ang]
-density = 2500.0
-young = 70.0e9
-poisson = 0.2
-idealisation = "plane_stress"
-damping = 1.0
-[materials.ang.fracture]
-tensile_strength = {strength['ANG']!r}
-fracture_energy = 10.0
-
-[materials.hsg]
-density = 2500.0
-young = 70.0e9
-poisson = 0.2
-idealisation = "plane_stress"
-damping = 1.0
-[materials.hsg.fracture]
-tensile_strength = {strength['HSG']!r}
-fracture_energy = 10.0
-
-[materials.ftg]
-density = 2500.0
-young = 70.0e9
-poisson = 0.2
-idealisation = "plane_stress"
-damping = 1.0
-[materials.ftg.fracture]
-tensile_strength = {strength['FTG']!r}
-fracture_energy = 10.0
-
-[materials.pvb]
+{glass}[materials.pvb]
 model = "mooney_rivlin"
 density = 1100.0
 idealisation = "plane_strain"
