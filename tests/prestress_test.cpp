@@ -90,10 +90,10 @@ TEST(Prestress, PlateAtRestStaysAtRest) {
   std::printf("field energy %.4g J/m, stored at t = 0 %.4g J/m, largest kinetic energy over 1e4 steps %.3g J/m "
               "(relaxation: %llu steps, first kinetic energy peak %.3g J/m)\n",
               field, w.state.energy0, ke_max, static_cast<unsigned long long>(w.model.relax.steps), w.model.relax.first_peak);
-  // Bound: 1e-5 of the field's energy. The relaxation stops at a kinetic energy peak of 1e-9
-  // of it; what remains is the residual imbalance of its last cycle (measured about 1e-6).
+  // Bound: 1e-6 of the field's energy. The relaxation stops at a kinetic energy peak of 1e-9
+  // of it; what remains is the residual imbalance of its last cycle (measured 5e-8 of it).
   // Without the relaxation the start releases far more (the first cycle's peak, printed).
-  EXPECT_LT(ke_max, 1e-5 * field);
+  EXPECT_LT(ke_max, 1e-6 * field);
   EXPECT_EQ(w.state.events.broken, 0u);
 }
 
