@@ -776,10 +776,14 @@ World build_world(const SceneSpec& spec) {
     M.relax.steps = r.steps;
     M.relax.first_peak = r.first_peak;
     M.relax.last_peak = r.kinetic_peak;
-    if (!r.converged)
+    M.relax.residual_stress = r.residual_stress;
+    M.relax.field_stress = r.field_stress;
+    M.relax.converged = r.converged;
+    if (!r.accepted)
       M.warnings.push_back(fmt::format("residual stress: relaxation to equilibrium did not converge in {} steps "
-                                       "(last kinetic energy peak {:.3g} J/m, field energy {:.3g} J/m)",
-                                       r.steps, r.kinetic_peak, r.prestress_energy));
+                                       "(last kinetic energy peak {:.3g} J/m, field energy {:.3g} J/m: a remaining "
+                                       "motion of stress amplitude {:.3g} Pa against the field's rms {:.3g} Pa)",
+                                       r.steps, r.kinetic_peak, r.prestress_energy, r.residual_stress, r.field_stress));
   }
   return w;
 }

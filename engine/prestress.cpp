@@ -68,7 +68,7 @@ void assign_prestress(const SceneSpec& spec, Model& M) {
   }
 }
 
-RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps, double tolerance) {
+RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps, double tolerance, double accept) {
   RelaxReport rep;
   Model& M = w.model;
   State& S = w.state;
@@ -78,11 +78,17 @@ RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps,
   std::fill(S.nodes.vx.begin(), S.nodes.vx.end(), 0.0);
   std::fill(S.nodes.vy.begin(), S.nodes.vy.end(), 0.0);
 
-  // The field's own elastic energy, sum A0 s0^2 / (2 E): the scale of the tolerance.
+  // The field's own elastic energy, sum A0 s0^2 / (2 E): the scale of the tolerance; the area
+  // and area-weighted modulus of the prestressed triangles for the stress amplitudes.
+  double area = 0, ea = 0;
   for (std::size_t t = 0; t < M.triangles.size(); ++t) {
     const double E = M.materials.young[M.triangles.material[t]];
-    if (E > 0) rep.prestress_energy += 0.5 * M.triangles.area0[t] * M.triangles.s0xx[t] * M.triangles.s0xx[t] / E;
+    if (E <= 0 || M.triangles.s0xx[t] == 0) continue;
+    rep.prestress_energy += 0.5 * M.triangles.area0[t] * M.triangles.s0xx[t] * M.triangles.s0xx[t] / E;
+    area += M.triangles.area0[t];
+    ea += E * M.triangles.area0[t];
   }
+  auto amplitude = [&](double energy) { return area > 0 ? std::sqrt(2.0 * (ea / area) * energy / area) : 0.0; };
   const Schedule schedule(M);
   std::vector<const System*> run;
   for (const System* s : schedule.systems())
@@ -133,6 +139,9 @@ RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps,
     peak = std::max(peak, ke);
   }
   rep.kinetic_peak = last_peak;
+  rep.accepted = rep.converged || last_peak <= accept * rep.prestress_energy;
+  rep.residual_stress = amplitude(last_peak);
+  rep.field_stress = amplitude(rep.prestress_energy);
   rep.imbalance = f_first > 0 ? imbalance() / f_first : 0.0;  // forces of the last relaxation step
 
   // Nothing may be damaged by the field alone at rest: one evaluation at the relaxed state.
@@ -175,6 +184,14 @@ RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps,
   S.step = 0;
   S.time = 0;
   return rep;
+}
+
+std::string relax_summary(const Model& m) {
+  return fmt::format("residual stress: relaxed to equilibrium in {} steps (kinetic energy peak {:.3g} J/m in the first "
+                     "cycle, {:.3g} J/m in the last: {}, the remaining motion's stress amplitude {:.3g} Pa against the "
+                     "field's rms {:.3g} Pa)",
+                     m.relax.steps, m.relax.first_peak, m.relax.last_peak, m.relax.converged ? "converged" : "step cap",
+                     m.relax.residual_stress, m.relax.field_stress);
 }
 
 }  // namespace shatter

@@ -12,6 +12,8 @@
 // sigma_xx, and a piecewise-constant field is not in discrete balance across slanted edges:
 // the builder therefore relaxes the prestressed structure to static equilibrium (dynamic
 // relaxation with kinetic damping, fracture off) before t = 0, so nothing moves at the start.
+#include <string>
+
 #include "engine/builder.h"
 
 namespace shatter {
@@ -29,13 +31,27 @@ struct RelaxReport {
   double first_peak = 0;       // kinetic energy peak of the first cycle (the unrelaxed start), J/m
   double imbalance = 0;        // largest free-node force at the end / at the start
   double prestress_energy = 0; // stored energy of the relaxed field, J/m
-  bool converged = false;
+  // The last peak as a stress amplitude: sqrt(2 E K / A) over the prestressed triangles (the
+  // stress of a uniform strain holding the kinetic energy K), and the field's own rms stress
+  // sqrt(2 E U / A) for its energy U. K / U = (residual_stress / field_stress)^2.
+  double residual_stress = 0;  // Pa
+  double field_stress = 0;     // Pa
+  bool converged = false;      // the last peak below `tolerance` of the field energy
+  bool accepted = false;       // converged, or below `accept` of it when the step cap is reached
 };
 
 // Static equilibrium of the prestressed world (positions only; velocities, counters and
 // accumulated works are reset afterwards, and state.energy0 holds the stored energy at t = 0).
 // Kinetic damping (velocities zeroed at every kinetic energy peak); converged when a cycle's
-// peak falls below `tolerance` of the field's own energy sum A0 S0^2 / (2 E).
-RelaxReport relax_prestress(World& world, const SceneSpec& spec, uint64_t max_steps = 200000, double tolerance = 1e-9);
+// peak falls below `tolerance` of the field's own energy sum A0 S0^2 / (2 E). A structure
+// whose slowest modes are excited (a laminate prestressed on one side bends: a 1 m beam's first
+// bending period is about 10 ms, 10^6 steps) cannot settle them by explicit relaxation within
+// the cap; its remainder is accepted when below `accept` of the field energy, a residual
+// motion whose stress amplitude is below sqrt(accept) = 1e-3 of the field's rms stress.
+RelaxReport relax_prestress(World& world, const SceneSpec& spec, uint64_t max_steps = 200000, double tolerance = 1e-9,
+                            double accept = 1e-6);
+
+// One line on the relaxation for the log and `shatter check`.
+std::string relax_summary(const Model& model);
 
 }  // namespace shatter

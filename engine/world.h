@@ -49,6 +49,8 @@ struct Model {
   struct {
     uint64_t steps = 0;            // relaxation of a residual stress field before t = 0 (prestress.h)
     double first_peak = 0, last_peak = 0;  // kinetic energy peaks of its first and last cycle, J/m
+    double residual_stress = 0, field_stress = 0;  // the last peak and the field as stress amplitudes, Pa
+    bool converged = false;
   } relax;
   std::vector<std::string> warnings;  // found at build time; printed by check and logged by run
   OutputSettings output;

@@ -95,6 +95,12 @@ TEST(Prestress, PlateAtRestStaysAtRest) {
   // Without the relaxation the start releases far more (the first cycle's peak, printed).
   EXPECT_LT(ke_max, 1e-6 * field);
   EXPECT_EQ(w.state.events.broken, 0u);
+  // The plate converges (no slow mode is excited), and the report's stress amplitudes obey
+  // K / U = (residual / field)^2 with the same modulus and area (round-off bound).
+  EXPECT_TRUE(w.model.relax.converged);
+  const double ratio = w.model.relax.residual_stress / w.model.relax.field_stress;
+  EXPECT_NEAR(ratio * ratio, w.model.relax.last_peak / field, 1e-9 * w.model.relax.last_peak / field);
+  EXPECT_LT(ratio, std::sqrt(1e-9) * (1 + 1e-12));
 }
 
 // A notched strip pulled apart: the left end held in x, the right end drawn at 0.3 m/s (slowly: the stress rises by E v / c = 4 MPa per wave transit, so the load is nearly uniform along the strip), a notch

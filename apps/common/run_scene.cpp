@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "engine/builder.h"
+#include "engine/prestress.h"
 #include "gitinfo.h"
 
 namespace shatter {
@@ -43,9 +44,7 @@ SceneRunResult run_scene(const SceneRun& rq) {
            SHATTER_BUILD_TYPE, rq.scene);
   log.info("command: {}", rq.command_line);
   for (const auto& warning : w.model.warnings) log.warn("{}", warning);
-  if (w.model.relax.steps)
-    log.info("residual stress: relaxed to equilibrium in {} steps (kinetic energy peak {:.3g} J/m in the first "
-             "cycle, {:.3g} J/m in the last)", w.model.relax.steps, w.model.relax.first_peak, w.model.relax.last_peak);
+  if (w.model.relax.steps) log.info("{}", relax_summary(w.model));
 
   CheckpointInfo cp;
   if (!rq.resume.empty()) {

@@ -11,6 +11,7 @@
 #include <cstdio>
 
 #include "apps/common/run_scene.h"
+#include "engine/prestress.h"
 #include "engine/builder.h"
 #include "engine/hdf5_file.h"
 #include "engine/schedule.h"
@@ -53,10 +54,7 @@ int cmd_check(const std::string& scene, const std::vector<std::string>& sets) {
   std::printf("entities: %zu nodes, %zu triangles, %zu joints, %zu constrained nodes, %zu sensors\n", m.nodes.size(),
               m.triangles.size(), m.joints.size(), m.supports.size(), m.sensors.size());
   for (const auto& warning : m.warnings) std::printf("warning: %s\n", warning.c_str());
-  if (m.relax.steps)
-    std::printf("residual stress: relaxed to equilibrium in %llu steps (kinetic energy peak %.3g J/m in the first "
-                "cycle, %.3g J/m in the last)\n",
-                static_cast<unsigned long long>(m.relax.steps), m.relax.first_peak, m.relax.last_peak);
+  if (m.relax.steps) std::printf("%s\n", relax_summary(m).c_str());
   std::printf("time step: estimate %.6g s (limited by %s), used %.6g s (safety %.3g), %llu steps to %.6g s\n",
               m.dt_stable, m.dt_limiter.c_str(), m.dt, m.dt / m.dt_stable,
               static_cast<unsigned long long>(clock.last_step + 1), m.end_time);
