@@ -52,6 +52,7 @@ add_library(shatter_core STATIC
   engine/output.cpp
   engine/checkpoint.cpp
   engine/prestress.cpp
+  engine/memory_use.cpp
   engine/hdf5_file.cpp
   engine/progress.cpp
   systems/joint_law/discrete_crack.cpp
@@ -113,6 +114,7 @@ if(SHATTER_BUILD_TESTS)
     tests/schedule_test.cpp
     tests/prestress_test.cpp
     tests/hard_cases_test.cpp
+    tests/memory_use_test.cpp
   )
   target_link_libraries(shatter_tests PRIVATE shatter_app GTest::gtest_main)
   target_compile_definitions(shatter_tests PRIVATE SHATTER_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

@@ -20,9 +20,6 @@ namespace shatter {
 
 namespace {
 
-template <class T>
-std::size_t bytes(const std::vector<T>& v) { return v.size() * sizeof(T); }
-
 struct Box {
   double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
   void add(double x, double y) {
@@ -259,23 +256,6 @@ void check_overlaps(const SceneSpec& spec, const std::vector<RawMesh>& meshes, c
 }
 
 }  // namespace
-
-std::size_t memory_bytes(const Model& m, const State& s) {
-  const auto& N = m.nodes;
-  const auto& T = m.triangles;
-  std::size_t b = bytes(N.x0) + bytes(N.y0) + bytes(N.mass) + bytes(N.inv_mass) + bytes(N.body);
-  b += bytes(T.n0) + bytes(T.n1) + bytes(T.n2) + bytes(T.material) + bytes(T.body) + bytes(T.dm00) +
-       bytes(T.dm01) + bytes(T.dm10) + bytes(T.dm11) + bytes(T.area0) + bytes(T.h);
-  b += bytes(m.incidence.offsets) + bytes(m.incidence.slots);
-  b += bytes(s.nodes.x) + bytes(s.nodes.y) + bytes(s.nodes.vx) + bytes(s.nodes.vy) + bytes(s.nodes.fx) +
-       bytes(s.nodes.fy);
-  b += bytes(s.sample.x) + bytes(s.sample.y) + bytes(s.sample.vx) + bytes(s.sample.vy) + bytes(s.sample.ax) +
-       bytes(s.sample.ay) + bytes(s.sample.kinetic);
-  b += bytes(s.triangles.sxx) + bytes(s.triangles.syy) + bytes(s.triangles.sxy) +
-       bytes(s.triangles.strain_energy) + bytes(s.triangles.damping_dissipated);
-  b += bytes(s.slots.fx) + bytes(s.slots.fy);
-  return b;
-}
 
 World build_world(const SceneSpec& spec) {
   World w;

@@ -101,7 +101,4 @@ struct State {
   std::vector<double> sensor_values;  // filled by the sensors system on sample steps
 };
 
-// Memory of all component tables, bytes (for `shatter check` and the log).
-std::size_t memory_bytes(const Model& model, const State& state);
-
 }  // namespace shatter

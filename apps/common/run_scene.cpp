@@ -4,10 +4,12 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <ctime>
 #include <filesystem>
 
 #include "engine/builder.h"
+#include "engine/memory_use.h"
 #include "engine/prestress.h"
 #include "gitinfo.h"
 
@@ -69,6 +71,11 @@ SceneRunResult run_scene(const SceneRun& rq) {
     throw;
   }
   log.info("result: {} (ParaView: {})", res.result, ResultWriter::xdmf_path(res.result));
+  const MemoryUse mem = component_memory(w.model, w.state);
+  const double ntri = static_cast<double>(std::max<std::size_t>(w.model.triangles.size(), 1));
+  log.info("memory: components {} ({:.0f} bytes per triangle), peak resident {} ({:.0f} bytes per triangle)",
+           human_bytes(static_cast<double>(mem.total)), static_cast<double>(mem.total) / ntri,
+           human_bytes(static_cast<double>(peak_resident())), static_cast<double>(peak_resident()) / ntri);
   if (res.run.stopped) {
     log.warn("stopped by a signal at step {}; resume with: shatter run {} --resume {}", res.run.steps, rq.scene,
              res.run.checkpoint);

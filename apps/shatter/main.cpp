@@ -11,6 +11,7 @@
 #include <cstdio>
 
 #include "apps/common/run_scene.h"
+#include "engine/memory_use.h"
 #include "engine/prestress.h"
 #include "engine/builder.h"
 #include "engine/hdf5_file.h"
@@ -25,16 +26,6 @@ namespace {
 // it except through RunOptions::stop.
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop.store(true); }
-
-std::string human_bytes(double b) {
-  const char* unit[] = {"B", "KiB", "MiB", "GiB"};
-  int u = 0;
-  while (b >= 1024 && u < 3) {
-    b /= 1024;
-    ++u;
-  }
-  return fmt::format("{:.1f} {}", b, unit[u]);
-}
 
 int cmd_check(const std::string& scene, const std::vector<std::string>& sets) {
   SceneSpec spec = load_scene_file(scene, sets);
@@ -58,9 +49,18 @@ int cmd_check(const std::string& scene, const std::vector<std::string>& sets) {
   std::printf("time step: estimate %.6g s (limited by %s), used %.6g s (safety %.3g), %llu steps to %.6g s\n",
               m.dt_stable, m.dt_limiter.c_str(), m.dt, m.dt / m.dt_stable,
               static_cast<unsigned long long>(clock.last_step + 1), m.end_time);
-  const std::size_t bytes = memory_bytes(m, w.state);
-  std::printf("memory estimate: %s (%.0f bytes per triangle)\n", human_bytes(static_cast<double>(bytes)).c_str(),
-              m.triangles.size() ? static_cast<double>(bytes) / m.triangles.size() : 0.0);
+  // Memory: every component column, and the heap the process holds once the world is built
+  // (Gmsh finalised), which includes everything outside the components.
+  const MemoryUse mem = component_memory(m, w.state);
+  const double per_tri = m.triangles.size() ? 1.0 / static_cast<double>(m.triangles.size()) : 0.0;
+  std::printf("memory: components %s (%.0f bytes per triangle), heap in use %s (%.0f bytes per triangle), "
+              "peak resident %s\n",
+              human_bytes(static_cast<double>(mem.total)).c_str(), static_cast<double>(mem.total) * per_tri,
+              human_bytes(static_cast<double>(heap_in_use())).c_str(), static_cast<double>(heap_in_use()) * per_tri,
+              human_bytes(static_cast<double>(peak_resident())).c_str());
+  for (const auto& [name, b] : mem.parts)
+    if (b) std::printf("  %-32s %10s %8.1f bytes per triangle\n", name.c_str(), human_bytes(static_cast<double>(b)).c_str(),
+                       static_cast<double>(b) * per_tri);
   std::printf("systems:\n%s", sched.describe().c_str());
   return 0;
 }
