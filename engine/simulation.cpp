@@ -52,6 +52,7 @@ RunResult run_simulation(World& world, const RunOptions& options, spdlog::logger
   State& state = world.state;
   const Schedule schedule(model);
   const SampleClock clock(model);
+  const StepCheck step_check(model);
   std::unique_ptr<ResultWriter> writer;
   if (!options.output.empty()) {
     if (options.resume)
@@ -115,7 +116,7 @@ RunResult run_simulation(World& world, const RunOptions& options, spdlog::logger
         }
         // Checked after the sample is recorded, so that the failing state is in the result.
         check_finite(model, state);
-        if (const std::string why = check_current_step(model, state); !why.empty())
+        if (const std::string why = step_check(model, state); !why.empty())
           throw RuntimeFailure("t = " + std::to_string(info.t) + " s: " + why + " (system check_current_step)");
         if (log && state.energy.unstable_elements > 0 && !reported_unstable) {
           log->warn("t = {:.6g} s: {} Mooney-Rivlin elements have lost strong ellipticity (outside the stable range of "

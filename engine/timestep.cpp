@@ -1,6 +1,8 @@
 #include "engine/timestep.h"
 
 #include <Eigen/Dense>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
 #include <spdlog/fmt/fmt.h>
 #include <cmath>
 #include <limits>
@@ -78,51 +80,80 @@ std::vector<double> joint_row_sums(const Model& model) {
 }
 }  // namespace
 
-std::string check_current_step(const Model& model, const State& state) {
+StepCheck::StepCheck(const Model& model) {
+  if (model.joints.size() || model.contact.any) rows_ = joint_row_sums(model);
+}
+
+namespace {
+// 0: stable in its current shape; 1: inverted; 2: its current stable step is below dt (the
+// element eigenvalue bound in `e`).
+int check_triangle(const Model& model, const State& state, const std::vector<double>& rows, uint32_t t,
+                   DtEstimate& e) {
   const auto& T = model.triangles;
   const auto& M = model.materials;
   const double dt = model.dt;
-  std::vector<double> rows;
-  for (uint32_t t = 0; t < T.size(); ++t) {
-    if (!state.triangles.alive[t]) continue;
-    const uint32_t n[3] = {T.n0[t], T.n1[t], T.n2[t]};
-    double X[3], Y[3];
-    for (int i = 0; i < 3; ++i) {
-      X[i] = state.nodes.x[n[i]];
-      Y[i] = state.nodes.y[n[i]];
-    }
-    const double a2 = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
-    if (!(a2 > 0)) return "triangle " + std::to_string(t) + " of body \"" + model.bodies.name[T.body[t]] + "\" is inverted";
-    // Trace bound: tr(M^-1 K) = 3 A (lambda + 3 mu) sum |grad N|^2 / (rho A0), same for C.
-    double g2 = 0;
-    for (int i = 0; i < 3; ++i) {
-      const double ex = X[(i + 2) % 3] - X[(i + 1) % 3], ey = Y[(i + 2) % 3] - Y[(i + 1) % 3];
-      g2 += (ex * ex + ey * ey) / (a2 * a2);
-    }
-    const uint32_t m = T.material[t];
-    const double rhoA0 = M.density[m] * T.area0[t];
-    const double ks = viscous_coefficient(T.h[t], M.damping[m], M.young[m], M.density[m]);
-    double extra = 0;
-    if (model.joints.size() || model.contact.any) {
-      if (rows.empty()) rows = joint_row_sums(model);
-      for (int i = 0; i < 3; ++i) extra = std::max(extra, rows[n[i]] * model.nodes.inv_mass[n[i]]);
-    }
-    const double w2 = 1.5 * a2 * (M.lambda[m] + 3 * M.mu[m]) * g2 / rhoA0 + extra;
-    const double c = 1.5 * a2 * 1.5 * ks * g2 / rhoA0;
-    const double w = std::sqrt(w2), xi = c / (2 * w);
-    if (2.0 / w * (std::sqrt(1 + xi * xi) - xi) >= dt) continue;
-    // Not cleared by the bound: the element eigenvalue bound of the current shape, with the
-    // element's mass (rho A0 / 3 per node, i.e. density rho A0 / A at the current area).
-    const DtEstimate e = triangle_dt(X, Y, rhoA0 / (0.5 * a2), M.lambda[m], M.mu[m], ks, extra);
-    if (e.dt < dt)
-      return fmt::format(
-          "the time step {:.6g} s exceeds the stable step {:.6g} s of triangle {} of body \"{}\" in its current "
-          "shape (area ratio {:.3g}); large deformation shortened its stable step. Rerun with a smaller time.safety "
-          "(for instance --set time.safety={:.3g})",
-          dt, e.dt, t, model.bodies.name[T.body[t]], 0.5 * a2 / T.area0[t], 0.5 * model.safety * e.dt / dt);
+  const uint32_t n[3] = {T.n0[t], T.n1[t], T.n2[t]};
+  double X[3], Y[3];
+  for (int i = 0; i < 3; ++i) {
+    X[i] = state.nodes.x[n[i]];
+    Y[i] = state.nodes.y[n[i]];
   }
-  return {};
+  const double a2 = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
+  if (!(a2 > 0)) return 1;
+  // Trace bound: tr(M^-1 K) = 3 A (lambda + 3 mu) sum |grad N|^2 / (rho A0), same for C.
+  double g2 = 0;
+  for (int i = 0; i < 3; ++i) {
+    const double ex = X[(i + 2) % 3] - X[(i + 1) % 3], ey = Y[(i + 2) % 3] - Y[(i + 1) % 3];
+    g2 += (ex * ex + ey * ey) / (a2 * a2);
+  }
+  const uint32_t m = T.material[t];
+  const double rhoA0 = M.density[m] * T.area0[t];
+  const double ks = viscous_coefficient(T.h[t], M.damping[m], M.young[m], M.density[m]);
+  double extra = 0;
+  if (!rows.empty())
+    for (int i = 0; i < 3; ++i) extra = std::max(extra, rows[n[i]] * model.nodes.inv_mass[n[i]]);
+  const double w2 = 1.5 * a2 * (M.lambda[m] + 3 * M.mu[m]) * g2 / rhoA0 + extra;
+  const double c = 1.5 * a2 * 1.5 * ks * g2 / rhoA0;
+  const double w = std::sqrt(w2), xi = c / (2 * w);
+  if (2.0 / w * (std::sqrt(1 + xi * xi) - xi) >= dt) return 0;
+  // Not cleared by the bound: the element eigenvalue bound of the current shape, with the
+  // element's mass (rho A0 / 3 per node, i.e. density rho A0 / A at the current area).
+  e = triangle_dt(X, Y, rhoA0 / (0.5 * a2), M.lambda[m], M.mu[m], ks, extra);
+  return e.dt < dt ? 2 : 0;
 }
+}  // namespace
+
+std::string StepCheck::operator()(const Model& model, const State& state) const {
+  const auto& T = model.triangles;
+  // The first failing triangle in id order, whatever the partition (a minimum).
+  const uint32_t none = std::numeric_limits<uint32_t>::max();
+  const uint32_t first = tbb::parallel_reduce(
+      tbb::blocked_range<uint32_t>(0, static_cast<uint32_t>(T.size()), 1024), none,
+      [&](const tbb::blocked_range<uint32_t>& r, uint32_t found) {
+        DtEstimate e;
+        for (uint32_t t = r.begin(); t < r.end() && t < found; ++t)
+          if (state.triangles.alive[t] && check_triangle(model, state, rows_, t, e) != 0) return t;
+        return found;
+      },
+      [](uint32_t a, uint32_t b) { return std::min(a, b); });
+  if (first == none) return {};
+  DtEstimate e;
+  const uint32_t t = first;
+  if (check_triangle(model, state, rows_, t, e) == 1)
+    return "triangle " + std::to_string(t) + " of body \"" + model.bodies.name[T.body[t]] + "\" is inverted";
+  const auto& x = state.nodes.x;
+  const auto& y = state.nodes.y;
+  const double area = 0.5 * ((x[T.n1[t]] - x[T.n0[t]]) * (y[T.n2[t]] - y[T.n0[t]]) -
+                             (x[T.n2[t]] - x[T.n0[t]]) * (y[T.n1[t]] - y[T.n0[t]]));
+  const double dt = model.dt;
+  return fmt::format(
+      "the time step {:.6g} s exceeds the stable step {:.6g} s of triangle {} of body \"{}\" in its current "
+      "shape (area ratio {:.3g}); large deformation shortened its stable step. Rerun with a smaller time.safety "
+      "(for instance --set time.safety={:.3g})",
+      dt, e.dt, t, model.bodies.name[T.body[t]], area / T.area0[t], 0.5 * model.safety * e.dt / dt);
+}
+
+std::string check_current_step(const Model& model, const State& state) { return StepCheck(model)(model, state); }
 
 DtEstimate estimate_stable_dt(const Model& model) {
   const auto& T = model.triangles;

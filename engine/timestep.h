@@ -16,6 +16,7 @@
 // bound plus the largest joint bound among its nodes.
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "engine/world.h"
 
@@ -39,7 +40,17 @@ DtEstimate estimate_stable_dt(const Model& model);
 // trace of M^-1 K, at least the largest eigenvalue) clears most of them; those it does not
 // clear get the element eigenvalue bound of the current shape. Returns an empty string when
 // dt is still stable, else a diagnosis naming the triangle.
-std::string check_current_step(const Model& model, const State& state);
+// StepCheck holds the per-node joint and contact row sums (fixed by the model) and checks the
+// triangles in parallel; the diagnosis names the first failing triangle in id order.
+class StepCheck {
+ public:
+  explicit StepCheck(const Model& model);
+  std::string operator()(const Model& model, const State& state) const;
+
+ private:
+  std::vector<double> rows_;  // joint and contact stiffness row sums per node (empty: none)
+};
+std::string check_current_step(const Model& model, const State& state);  // StepCheck(model)(model, state)
 
 // Viscous coefficient k_s = 2 h beta sqrt(E rho) of a triangle, Pa s.
 double viscous_coefficient(double h, double beta, double young, double density);

@@ -3,6 +3,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <array>
 #include <cmath>
 
 #include "systems/internal_force/torn.h"
@@ -116,8 +117,14 @@ bool strongly_elliptic(const Params& p, const double f[4], double stretch3) {
     piola(gm, Pm);
     for (int ij = 0; ij < 4; ++ij) A[ij][kl] = (Pp[ij] - Pm[ij]) / (2 * h);
   }
+  // The 36 directions over a half turn, computed once (the same values as computing them here).
+  static const auto dirs = [] {
+    std::array<std::array<double, 2>, 36> d{};
+    for (int a = 0; a < 36; ++a) d[a] = {std::cos(M_PI * a / 36.0), std::sin(M_PI * a / 36.0)};
+    return d;
+  }();
   for (int a = 0; a < 36; ++a) {
-    const double th = M_PI * a / 36.0, n[2] = {std::cos(th), std::sin(th)};
+    const double* n = dirs[a].data();
     double Q[2][2];
     for (int i = 0; i < 2; ++i)
       for (int k = 0; k < 2; ++k) {
