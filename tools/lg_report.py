@@ -150,6 +150,19 @@ def fragments_text(s, body):
     return "n/a"
 
 
+def relaxation_lines(s):
+    """The run log's lines on the residual stress relaxation (empty without residual stress)."""
+    log = os.path.splitext(s["result"])[0] + ".log"
+    if not os.path.exists(log):
+        return []
+    out = []
+    with open(log) as f:
+        for line in f:
+            if "residual stress:" in line:
+                out.append(line.split("] ", 3)[-1].strip())
+    return out
+
+
 def report(s, src, dst):
     mk = s["makeup"]
     top, bottom = mk.split("-")[:2]
@@ -168,6 +181,12 @@ def report(s, src, dst):
              f"{r['threads']} thread(s); impactor {r['impactor_mass_per_thickness']:.2f} kg per m of thickness at 5 m/s. "
              f"Result: `{s['result']}`.")
     L.append("")
+    relax = relaxation_lines(s)
+    if relax:
+        L.append("Residual stress, relaxed to equilibrium before t = 0 (from the run log):")
+        L.append("")
+        L += [f"> {line}" for line in relax]
+        L.append("")
     L.append("| quantity | shatter | seed (simulation) | seed (experiment) |")
     L.append("|---|---|---|---|")
     L.append(f"| peak impact force (kN/m) | {fmt(c['peak_force'], 1e-3)} at {ms(c['time_of_peak'])} ms | | |")
