@@ -236,6 +236,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("results", nargs="?", default="results/lg-beam")
     ap.add_argument("--out", default="docs/results")
+    ap.add_argument("--also", default=None,
+                    help="results of the same make-ups at another resolution: compared in the summary, no reports")
     a = ap.parse_args()
     rows = []
     for js in sorted(glob.glob(os.path.join(a.results, "*", "summary.json"))):
@@ -288,8 +290,48 @@ def main():
     for s, order, notes in rows:
         own = [n for n in notes if not n.startswith(common)]
         L.append(f"- **{s['makeup']}**: " + (" ".join(own) if own else "none beyond the common ones."))
-    by = {s["makeup"]: (s, order) for s, order, _ in rows}
-    pairs = [(mk, mk + "-rs") for mk in by if not mk.endswith("-rs") and mk + "-rs" in by]
+    # Every run known: (make-up, fine size) -> (summary, order); the reported ones and --also.
+    runs = {(s["makeup"], s["run"]["fine_size"]): (s, order) for s, order, _ in rows}
+    if a.also:
+        for js in sorted(glob.glob(os.path.join(a.also, "*", "summary.json"))):
+            with open(js) as f:
+                s = json.load(f)
+            key = (s["makeup"], s["run"]["fine_size"])
+            if key not in runs:
+                runs[key] = (s, remarks(s, os.path.join(os.path.dirname(js), "force.csv"))[0])
+    resolution = sorted({mk for mk, _ in runs if sum(1 for m, _ in runs if m == mk) > 1})
+    if resolution:
+        L += ["", "## Resolution: the same make-up at two fine-zone sizes", "",
+              "What the mesh changes (the conclusions a make-up supports should not depend on it).", "",
+              "| make-up | fine (mm) | peak force (kN/m) | top / bottom first break (ms) | order | contact (ms) "
+              "| fragments top / bottom | broken joints | balance error | wall (s) |",
+              "|---|---|---|---|---|---|---|---|---|---|"]
+        for mk in resolution:
+            for (m, fine), (s, order) in sorted(runs.items()):
+                if m != mk:
+                    continue
+                nfrag = {p["body"]: p["count"] for p in s.get("fragments", [])}
+                c = s["contact"]
+                L.append(f"| {mk} | {fmt(fine, 1e3)} | {fmt(c['peak_force'], 1e-3)} | "
+                         f"{ms(s['first_break'].get('top'))} / {ms(s['first_break'].get('bottom'))} | {order} | "
+                         f"{ms(c.get('first_episode', c['duration']))} | {nfrag.get('top', 'n/a')} / "
+                         f"{nfrag.get('bottom', 'n/a')} | {s['broken_joints']} | {s['balance_error_max'] * 100:.2g} % | "
+                         f"{s['run']['wall_seconds']:.0f} |")
+    by = {}
+    for (mk, fine), v in runs.items():
+        by[(mk, fine)] = v
+    # Residual stress against none at the same resolution.
+    # (Where the make-up ran without residual stress only at another size, that run, labelled.)
+    pairs = []
+    for mk, fine in runs:
+        if not mk.endswith("-rs"):
+            continue
+        plain = mk.replace("-rs", "")
+        same = (plain, fine) if (plain, fine) in runs else None
+        other = sorted((k for k in runs if k[0] == plain), key=lambda k: abs(k[1] - fine))
+        if same or other:
+            pairs.append((same or other[0], (mk, fine)))
+    pairs.sort()
     if pairs:
         L += ["", "## Residual stress against none (the seed's stated shortcoming)", "",
               "With residual stress every ply has the glass's own strength (45 MPa) and HSG/FTG plies carry the "
@@ -298,9 +340,11 @@ def main():
               "| make-up | order (none / rs) | top first break (ms) | bottom first break (ms) | contact (ms) "
               "| fragments top (none / rs) | fragments bottom (none / rs) | median fragment size top (mm) |",
               "|---|---|---|---|---|---|---|---|"]
-        for mk, rk in pairs:
-            s0, o0 = by[mk]
-            s1, o1 = by[rk]
+        for mk_key, rk_key in pairs:
+            s0, o0 = by[mk_key]
+            s1, o1 = by[rk_key]
+            mk = (f"{mk_key[0]} ({fmt(mk_key[1], 1e3)} mm)" if mk_key[1] == rk_key[1] else
+                  f"{mk_key[0]} ({fmt(mk_key[1], 1e3)} mm; with residual stress {fmt(rk_key[1], 1e3)} mm)")
             f0 = {p["body"]: p for p in s0.get("fragments", [])}
             f1 = {p["body"]: p for p in s1.get("fragments", [])}
             def g(f, b, k):
