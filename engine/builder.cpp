@@ -759,7 +759,7 @@ World build_world(const SceneSpec& spec) {
     M.relax.residual_stress = r.residual_stress;
     M.relax.field_stress = r.field_stress;
     M.relax.converged = r.converged;
-    if (!r.accepted)
+    if (!r.converged)
       M.warnings.push_back(fmt::format("residual stress: relaxation to equilibrium did not converge in {} steps "
                                        "(last kinetic energy peak {:.3g} J/m, field energy {:.3g} J/m: a remaining "
                                        "motion of stress amplitude {:.3g} Pa against the field's rms {:.3g} Pa)",

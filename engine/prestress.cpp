@@ -68,7 +68,7 @@ void assign_prestress(const SceneSpec& spec, Model& M) {
   }
 }
 
-RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps, double tolerance, double accept) {
+RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps, double tolerance) {
   RelaxReport rep;
   Model& M = w.model;
   State& S = w.state;
@@ -111,6 +111,7 @@ RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps,
     return f;
   };
   double prev = 0, peak = 0, last_peak = std::numeric_limits<double>::infinity(), f_first = -1;
+  int quiet_cycles = 0;  // consecutive cycles whose peak is below the tolerance
   // The relaxation's dynamic overshoot is not physical: damage stays reversible while it runs
   // (reset every step), and only the relaxed, static state is checked against the strength.
   auto reset_damage = [&] {
@@ -129,7 +130,11 @@ RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps,
       std::fill(S.nodes.vy.begin(), S.nodes.vy.end(), 0.0);
       prev = peak = 0;
       if (rep.first_peak == 0) rep.first_peak = last_peak;
-      if (last_peak < tolerance * rep.prestress_energy) {
+      // Two quiet cycles in a row: the short cycle after a reset at the peak of a slow mode is
+      // quiet too (the fast modes are gone, the slow one restarts from rest), and only the next
+      // one shows the slow mode again.
+      quiet_cycles = last_peak < tolerance * rep.prestress_energy ? quiet_cycles + 1 : 0;
+      if (quiet_cycles == 2) {
         rep.converged = true;
         break;
       }
@@ -139,7 +144,6 @@ RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps,
     peak = std::max(peak, ke);
   }
   rep.kinetic_peak = last_peak;
-  rep.accepted = rep.converged || last_peak <= accept * rep.prestress_energy;
   rep.residual_stress = amplitude(last_peak);
   rep.field_stress = amplitude(rep.prestress_energy);
   rep.imbalance = f_first > 0 ? imbalance() / f_first : 0.0;  // forces of the last relaxation step

@@ -36,20 +36,20 @@ struct RelaxReport {
   // sqrt(2 E U / A) for its energy U. K / U = (residual_stress / field_stress)^2.
   double residual_stress = 0;  // Pa
   double field_stress = 0;     // Pa
-  bool converged = false;      // the last peak below `tolerance` of the field energy
-  bool accepted = false;       // converged, or below `accept` of it when the step cap is reached
+  bool converged = false;      // two cycles in a row below `tolerance` of the field energy
 };
 
 // Static equilibrium of the prestressed world (positions only; velocities, counters and
 // accumulated works are reset afterwards, and state.energy0 holds the stored energy at t = 0).
-// Kinetic damping (velocities zeroed at every kinetic energy peak); converged when a cycle's
-// peak falls below `tolerance` of the field's own energy sum A0 S0^2 / (2 E). A structure
-// whose slowest modes are excited (a laminate prestressed on one side bends: a 1 m beam's first
-// bending period is about 10 ms, 10^6 steps) cannot settle them by explicit relaxation within
-// the cap; its remainder is accepted when below `accept` of the field energy, a residual
-// motion whose stress amplitude is below sqrt(accept) = 1e-3 of the field's rms stress.
-RelaxReport relax_prestress(World& world, const SceneSpec& spec, uint64_t max_steps = 200000, double tolerance = 1e-9,
-                            double accept = 1e-6);
+// Kinetic damping (velocities zeroed at every kinetic energy peak); converged when two
+// cycles in a row peak below `tolerance` of the field's own energy sum A0 S0^2 / (2 E), a
+// remaining motion whose stress amplitude is sqrt(tolerance) = 3e-5 of the field's rms
+// stress. Two cycles, because the short cycle after a reset at the peak of a slow mode is
+// quiet too (a 60 mm plate stopped by one quiet cycle at 1e-6 moves again to 3e-5 of it).
+// A structure whose slowest modes are excited (a laminate prestressed on one side bends: the
+// 1 m beam's first bending period is about 10 ms, 10^6 steps) settles them slowly; the step
+// cap then ends the relaxation with a warning that gives the remaining amplitude.
+RelaxReport relax_prestress(World& world, const SceneSpec& spec, uint64_t max_steps = 200000, double tolerance = 1e-9);
 
 // One line on the relaxation for the log and `shatter check`.
 std::string relax_summary(const Model& model);

@@ -103,6 +103,44 @@ TEST(Prestress, PlateAtRestStaysAtRest) {
   EXPECT_LT(ratio, std::sqrt(1e-9) * (1 + 1e-12));
 }
 
+// A laminate prestressed on one side (a tempered ply over an annealed one, a PVB interlayer
+// bonded to both by Xu-Needleman joints, free in space): the ply's free-edge zones shear the
+// interlayer and bend the laminate a little; relaxed, nothing moves at t = 0 and no joint is
+// damaged.
+TEST(Prestress, LaminatePrestressedOnOneSideStaysAtRest) {
+  const std::string scene =
+      "[time]\nend = 1e-4\n" + testing::glass_material("glass", 0.1) +
+      "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n"
+      "[materials.pvb]\nmodel = \"mooney_rivlin\"\ndensity = 1100.0\nidealisation = \"plane_strain\"\n"
+      "[[bodies]]\nname = \"bottom\"\nmaterial = \"glass\"\nmesh_size = 0.001\n"
+      "shape = { type = \"rectangle\", min = [0.0, 0.0], max = [0.08, 0.008] }\n"
+      "[[bodies]]\nname = \"pvb\"\nmaterial = \"pvb\"\nmesh_size = 0.001\n"
+      "shape = { type = \"rectangle\", min = [0.0, 0.008], max = [0.08, 0.00952] }\n"
+      "[[bodies]]\nname = \"top\"\nmaterial = \"glass\"\nmesh_size = 0.001\n"
+      "shape = { type = \"rectangle\", min = [0.0, 0.00952], max = [0.08, 0.01752] }\n"
+      "residual_stress = { mid_plane_tension = 40e6 }\n"
+      "[[interfaces]]\nbetween = [\"bottom\", \"pvb\"]\nnormal_strength = 5e6\nshear_strength = 2e6\ng1c = 450.0\ng2c = 450.0\n"
+      "[[interfaces]]\nbetween = [\"pvb\", \"top\"]\nnormal_strength = 5e6\nshear_strength = 2e6\ng1c = 450.0\ng2c = 450.0\n";
+  World w = world_from(scene);
+  const Model& M = w.model;
+  ASSERT_GT(M.xn_end, M.xn_begin);
+  double field = 0;
+  for (std::size_t k = 0; k < M.triangles.size(); ++k)
+    field += 0.5 * M.triangles.area0[k] * M.triangles.s0xx[k] * M.triangles.s0xx[k] / 70e9;
+  // The bonds' stored energy at t = 0 (the sample evaluation at the relaxed state).
+  double bonds = 0;
+  for (uint32_t j = M.xn_begin; j < M.xn_end; ++j) bonds += w.state.joints.stored[j];
+  double ke_max = 0;
+  advance(w, 10000, 2, 100, [&](const World& ww, double) { ke_max = std::max(ke_max, ww.state.energy.kinetic); });
+  std::printf("field energy %.4g J/m; relaxation %llu steps, converged %d; bond energy at t = 0 %.3g J/m; "
+              "largest kinetic energy over 1e4 steps %.3g J/m\n",
+              field, static_cast<unsigned long long>(M.relax.steps), M.relax.converged, bonds, ke_max);
+  EXPECT_TRUE(M.relax.converged);
+  // The same bound as for the plate: 1e-6 of the field's energy.
+  EXPECT_LT(ke_max, 1e-6 * field);
+  EXPECT_EQ(w.state.events.broken, 0u);
+}
+
 // A notched strip pulled apart: the left end held in x, the right end drawn at 0.3 m/s (slowly: the stress rises by E v / c = 4 MPa per wave transit, so the load is nearly uniform along the strip), a notch
 // 0.4 mm deep in the bottom face at mid-length (into the compressed surface layer only:
 // deeper, its tip would carry the core's tension concentrated and break at rest). Held ends
