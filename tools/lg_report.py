@@ -317,6 +317,17 @@ def main():
                          f"{ms(c.get('first_episode', c['duration']))} | {nfrag.get('top', 'n/a')} / "
                          f"{nfrag.get('bottom', 'n/a')} | {s['broken_joints']} | {s['balance_error_max'] * 100:.2g} % | "
                          f"{s['run']['wall_seconds']:.0f} |")
+        changed = []
+        for mk in resolution:
+            sizes = sorted((fine, runs[(m, fine)][1]) for m, fine in runs if m == mk)
+            if len({o for _, o in sizes}) > 1:
+                changed.append(f"{mk} ({', '.join(f'{o} at {fmt(f, 1e3)} mm' for f, o in sizes)})")
+        if changed:
+            L += ["", "The breakage order changes with the mesh for " + "; ".join(changed) + ". The stress under the impactor "
+                  "head decides whether a strong top ply (FTG, 150 MPa) cracks at impact, and the mesh does not "
+                  "resolve that contact: by Hertz, a 40 mm steel cylinder pressed on glass with 350 kN/m has a contact "
+                  "half-width of about 0.6 mm (E* = 55 GPa), below even the 1 mm zone. The finer run is the one to "
+                  "trust, and a conclusion on the order needs the 0.5 mm runs to confirm it."]
     by = {}
     for (mk, fine), v in runs.items():
         by[(mk, fine)] = v
