@@ -86,6 +86,14 @@ def remarks(s, force_csv):
                 f"{C_JOINTED:.0f} m/s by more than 15 %: with the seed's damping (beta = 1) the glass is a Kelvin-Voigt "
                 f"medium whose short waves outrun c_P, so the first-arrival pick catches a damped precursor "
                 f"(undamped runs give the P speed, see tests/lg_beam_test.cpp).")
+    if mk.endswith("-rs") and all(w["from_acceleration"] is None for w in s["wave_speeds"]):
+        out.append(
+            "No P front was picked: the prestressed beam is not fully at rest at t = 0. Its relaxation (the line "
+            "above the table) leaves the slow bending of a laminate whose plies carry different fields, and before "
+            "contact the reference points already accelerate above the pick's threshold (1e-6 of the largest "
+            "acceleration; ANG-FTG-rs at 2 mm: 46 m/s^2 at RF1 in the first 5 us, 1.4e-4 of its peak, against "
+            "3e-6 m/s^2 without residual stress). The stress amplitude of that motion (in the relaxation line) is "
+            "what the field's equilibrium still lacks.")
     p1 = next((p for p in s["points"] if p["name"] == "RF1"), None)
     if p1 and p1["arrival_acceleration"] is not None and c["first"] is not None:
         t1 = p1["arrival_acceleration"] - c["first"]
