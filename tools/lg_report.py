@@ -89,7 +89,8 @@ def remarks(s, force_csv):
     if mk.endswith("-rs") and all(w["from_acceleration"] is None for w in s["wave_speeds"]):
         out.append(
             "No P front was picked: the prestressed beam is not fully at rest at t = 0. Its relaxation (the line "
-            "above the table) leaves the slow bending of a laminate whose plies carry different fields, and before "
+            "above the table) leaves slow motion of the beam (its bending where the plies carry different fields, "
+            "the plies' axial motion in the clamps), and before "
             "contact the reference points already accelerate above the pick's threshold (1e-6 of the largest "
             "acceleration; ANG-FTG-rs at 2 mm: 46 m/s^2 at RF1 in the first 5 us, 1.4e-4 of its peak, against "
             "3e-6 m/s^2 without residual stress). The stress amplitude of that motion (in the relaxation line) is "
