@@ -18,9 +18,14 @@ using testing::advance;
 using testing::world_from;
 
 // An 8 mm ply of glass whose own strength is 45 MPa, with a residual stress field.
+// 0.1 ms of a cracking glass (45 MPa, G = 10 J/m^2, damping 0.1): the head of every scene here.
+std::string cracking_glass() {
+  return "[time]\nend = 1e-4\n" + testing::glass_material("glass", 0.1) +
+         "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n";
+}
+
 std::string ply_scene(double mid_tension, const std::string& shape, double mesh, const std::string& extra = "") {
-  std::string s = "[time]\nend = 1e-4\n" + testing::glass_material("glass", 0.1) +
-                  "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n" +
+  std::string s = cracking_glass() +
                   fmt::format("[[bodies]]\nname = \"ply\"\nmaterial = \"glass\"\nmesh_size = {}\nshape = {}\n", mesh, shape);
   if (mid_tension > 0) s += fmt::format("residual_stress = {{ mid_plane_tension = {} }}\n", mid_tension);
   return s + extra;
@@ -109,8 +114,7 @@ TEST(Prestress, PlateAtRestStaysAtRest) {
 // damaged.
 TEST(Prestress, LaminatePrestressedOnOneSideStaysAtRest) {
   const std::string scene =
-      "[time]\nend = 1e-4\n" + testing::glass_material("glass", 0.1) +
-      "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n"
+      cracking_glass() +
       "[materials.pvb]\nmodel = \"mooney_rivlin\"\ndensity = 1100.0\nidealisation = \"plane_strain\"\n"
       "[[bodies]]\nname = \"bottom\"\nmaterial = \"glass\"\nmesh_size = 0.001\n"
       "shape = { type = \"rectangle\", min = [0.0, 0.0], max = [0.08, 0.008] }\n"

@@ -337,9 +337,6 @@ def main():
                   "resolve that contact: by Hertz, a 40 mm steel cylinder pressed on glass with 350 kN/m has a contact "
                   "half-width of about 0.6 mm (E* = 55 GPa), below even the 1 mm zone. The finer run is the one to "
                   "trust, and a conclusion on the order needs the 0.5 mm runs to confirm it."]
-    by = {}
-    for (mk, fine), v in runs.items():
-        by[(mk, fine)] = v
     # Residual stress against none at the same resolution.
     # (Where the make-up ran without residual stress only at another size, that run, labelled.)
     pairs = []
@@ -361,8 +358,8 @@ def main():
               "| fragments top (none / rs) | fragments bottom (none / rs) | median fragment size top (mm) |",
               "|---|---|---|---|---|---|---|---|"]
         for mk_key, rk_key in pairs:
-            s0, o0 = by[mk_key]
-            s1, o1 = by[rk_key]
+            s0, o0 = runs[mk_key]
+            s1, o1 = runs[rk_key]
             mk = (f"{mk_key[0]} ({fmt(mk_key[1], 1e3)} mm)" if mk_key[1] == rk_key[1] else
                   f"{mk_key[0]} ({fmt(mk_key[1], 1e3)} mm; with residual stress {fmt(rk_key[1], 1e3)} mm)")
             f0 = {p["body"]: p for p in s0.get("fragments", [])}
