@@ -52,6 +52,7 @@ add_library(shatter_core STATIC
   engine/output.cpp
   engine/checkpoint.cpp
   engine/prestress.cpp
+  engine/static_equilibrium.cpp
   engine/memory_use.cpp
   engine/hdf5_file.cpp
   engine/progress.cpp
@@ -113,6 +114,7 @@ if(SHATTER_BUILD_TESTS)
     tests/lg_analysis_test.cpp
     tests/schedule_test.cpp
     tests/prestress_test.cpp
+    tests/static_equilibrium_test.cpp
     tests/hard_cases_test.cpp
     tests/memory_use_test.cpp
   )

@@ -759,6 +759,11 @@ World build_world(const SceneSpec& spec) {
     M.relax.residual_stress = r.residual_stress;
     M.relax.field_stress = r.field_stress;
     M.relax.converged = r.converged;
+    M.relax.newton_iterations = r.newton.iterations;
+    M.relax.newton_evaluations = r.newton.evaluations;
+    M.relax.newton_residual = r.newton.residual0 > 0 ? r.newton.residual / r.newton.residual0 : 0.0;
+    M.relax.newton_seconds = r.newton.seconds;
+    M.relax.newton_converged = r.newton.converged;
     if (!r.converged)
       M.warnings.push_back(fmt::format("residual stress: relaxation to equilibrium did not converge in {} steps "
                                        "(last kinetic energy peak {:.3g} J/m, field energy {:.3g} J/m: a remaining "

@@ -68,6 +68,13 @@ void assign_prestress(const SceneSpec& spec, Model& M) {
   }
 }
 
+namespace {
+// Steps the kinetic energy must stay below the tolerance for the relaxation to end without a
+// peak: 20,000 steps see every mode of a period up to 80,000 steps reach its amplitude
+// (a quarter period), and the static solve has settled the slower ones.
+constexpr uint64_t kQuietWindow = 20000;
+}  // namespace
+
 RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps, double tolerance) {
   RelaxReport rep;
   Model& M = w.model;
@@ -112,17 +119,38 @@ RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps,
   };
   double prev = 0, peak = 0, last_peak = std::numeric_limits<double>::infinity(), f_first = -1;
   int quiet_cycles = 0;  // consecutive cycles whose peak is below the tolerance
+  uint64_t quiet_steps = 0;  // consecutive steps whose kinetic energy is below it
   // The relaxation's dynamic overshoot is not physical: damage stays reversible while it runs
   // (reset every step), and only the relaxed, static state is checked against the strength.
   auto reset_damage = [&] {
     for (auto* v : {&S.joints.dmax0, &S.joints.dmax1, &S.joints.dmax2})
       std::fill(v->begin() + M.crack_begin, v->begin() + M.crack_end, 0.0);
   };
+  // The static solve first: every mode at once, the slowest included; the relaxation then
+  // starts next to the equilibrium.
+  // Where it does not converge (contact that opens or closes on the way: its force has a kink
+  // at zero overlap, which the Jacobian cannot see, as between the beam's plies and the rubber
+  // strips of its clamps, all touching at zero overlap) the state is restored whole and the
+  // relaxation starts from the unrelaxed state.
+  {
+    const State start = S;
+    rep.newton = solve_static_equilibrium(M, S);
+    if (!rep.newton.converged) S = start;
+  }
+  f_first = rep.newton.residual0;  // the scale of the report's ratio: the imbalance at the start
   for (; rep.steps < max_steps; ++rep.steps) {
     for (const System* s : run) s->run(M, S, info);
     reset_damage();
-    if (f_first < 0) f_first = imbalance();  // the scale of the report's ratio (first step only)
     const double ke = kinetic();
+    // Quiet for a window: after the static solve the forces left are round-off, and where they
+    // have a net part on a body free in space its kinetic energy grows as t^2 without a peak.
+    quiet_steps = ke < tolerance * rep.prestress_energy ? quiet_steps + 1 : 0;
+    if (quiet_steps >= kQuietWindow) {
+      ++rep.steps;
+      rep.converged = true;
+      last_peak = std::max(peak, ke);
+      break;
+    }
     if (ke < prev) {
       // Past a kinetic energy peak: restart from rest (kinetic damping).
       last_peak = peak;
@@ -191,11 +219,23 @@ RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps,
 }
 
 std::string relax_summary(const Model& m) {
-  return fmt::format("residual stress: relaxed to equilibrium in {} steps (kinetic energy peak {:.3g} J/m in the first "
-                     "cycle, {:.3g} J/m in the last: {}, the remaining motion's stress amplitude {:.3g} Pa against the "
-                     "field's rms {:.3g} Pa)",
-                     m.relax.steps, m.relax.first_peak, m.relax.last_peak, m.relax.converged ? "converged" : "step cap",
-                     m.relax.residual_stress, m.relax.field_stress);
+  const auto& r = m.relax;
+  const std::string newton =
+      r.newton_converged
+          ? fmt::format("static solve in {} Newton steps ({} force evaluations, {:.3g} s; largest free-node force {:.3g} "
+                        "of its start), then",
+                        r.newton_iterations, r.newton_evaluations, r.newton_seconds, r.newton_residual)
+          : fmt::format("static solve did not converge ({} Newton steps, largest free-node force {:.3g} of its start, "
+                        "{:.3g} s: not used), so",
+                        r.newton_iterations, r.newton_residual, r.newton_seconds);
+  const std::string peaks =
+      r.first_peak > 0 ? fmt::format("kinetic energy peak {:.3g} J/m in the first cycle, {:.3g} J/m in the last: {}",
+                                     r.first_peak, r.last_peak, r.converged ? "converged" : "step cap")
+                       : fmt::format("kinetic energy below the tolerance throughout, at most {:.3g} J/m: converged",
+                                     r.last_peak);
+  return fmt::format("residual stress: {} relaxed to equilibrium in {} steps ({}, the remaining motion's stress "
+                     "amplitude {:.3g} Pa against the field's rms {:.3g} Pa)",
+                     newton, r.steps, peaks, r.residual_stress, r.field_stress);
 }
 
 }  // namespace shatter

@@ -15,6 +15,7 @@
 #include <string>
 
 #include "engine/builder.h"
+#include "engine/static_equilibrium.h"
 
 namespace shatter {
 
@@ -37,18 +38,26 @@ struct RelaxReport {
   double residual_stress = 0;  // Pa
   double field_stress = 0;     // Pa
   bool converged = false;      // two cycles in a row below `tolerance` of the field energy
+  StaticReport newton;         // the static solve before the relaxation
 };
 
 // Static equilibrium of the prestressed world (positions only; velocities, counters and
 // accumulated works are reset afterwards, and state.energy0 holds the stored energy at t = 0).
-// Kinetic damping (velocities zeroed at every kinetic energy peak); converged when two
+// First a static Newton solve (static_equilibrium.h: contact frictionless, as when a tempered
+// ply is set into its supports), which reaches the equilibrium of every mode, the slowest
+// included; then dynamic relaxation from there, which checks it and removes what round-off
+// left: kinetic damping (velocities zeroed at every kinetic energy peak); converged when two
 // cycles in a row peak below `tolerance` of the field's own energy sum A0 S0^2 / (2 E), a
 // remaining motion whose stress amplitude is sqrt(tolerance) = 3e-5 of the field's rms
 // stress. Two cycles, because the short cycle after a reset at the peak of a slow mode is
 // quiet too (a 60 mm plate stopped by one quiet cycle at 1e-6 moves again to 3e-5 of it).
-// A structure whose slowest modes are excited (a laminate prestressed on one side bends: the
-// 1 m beam's first bending period is about 10 ms, 10^6 steps) settles them slowly; the step
-// cap then ends the relaxation with a warning that gives the remaining amplitude.
+// Also converged when the kinetic energy stays below the tolerance for 20,000 steps (after
+// the static solve the round-off's net force on a body free in space accelerates it without a
+// peak). Where the static solve does not converge (contact opening or closing on its way) it is
+// dropped and the relaxation starts unrelaxed; then a structure whose slowest modes are
+// excited (a laminate prestressed on one side bends: the 1 m beam's first bending period is
+// about 10 ms, 10^6 steps) settles them slowly, and the step cap ends the relaxation with a
+// warning that gives the remaining amplitude.
 RelaxReport relax_prestress(World& world, const SceneSpec& spec, uint64_t max_steps = 200000, double tolerance = 1e-9);
 
 // One line on the relaxation for the log and `shatter check`.

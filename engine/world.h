@@ -51,6 +51,11 @@ struct Model {
     double first_peak = 0, last_peak = 0;  // kinetic energy peaks of its first and last cycle, J/m
     double residual_stress = 0, field_stress = 0;  // the last peak and the field as stress amplitudes, Pa
     bool converged = false;
+    int newton_iterations = 0;     // the static solve before it (static_equilibrium.h)
+    uint64_t newton_evaluations = 0;
+    double newton_residual = 0;    // its largest free-node force at the end over the start
+    double newton_seconds = 0;
+    bool newton_converged = false;  // false: its result was not used, the relaxation started unrelaxed
   } relax;
   std::vector<std::string> warnings;  // found at build time; printed by check and logged by run
   OutputSettings output;

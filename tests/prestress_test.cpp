@@ -92,13 +92,12 @@ TEST(Prestress, PlateAtRestStaysAtRest) {
   EXPECT_GT(w.state.energy0, 0.1 * field);  // the relaxed field keeps its stored energy
   double ke_max = 0;
   advance(w, 10000, 2, 100, [&](const World& ww, double) { ke_max = std::max(ke_max, ww.state.energy.kinetic); });
-  std::printf("field energy %.4g J/m, stored at t = 0 %.4g J/m, largest kinetic energy over 1e4 steps %.3g J/m "
-              "(relaxation: %llu steps, first kinetic energy peak %.3g J/m)\n",
-              field, w.state.energy0, ke_max, static_cast<unsigned long long>(w.model.relax.steps), w.model.relax.first_peak);
-  // Bound: 1e-6 of the field's energy. The relaxation stops at a kinetic energy peak of 1e-9
-  // of it; what remains is the residual imbalance of its last cycle (measured 5e-8 of it).
-  // Without the relaxation the start releases far more (the first cycle's peak, printed).
-  EXPECT_LT(ke_max, 1e-6 * field);
+  std::printf("field energy %.4g J/m, stored at t = 0 %.4g J/m, largest kinetic energy over 1e4 steps %.3g J/m (%s)\n",
+              field, w.state.energy0, ke_max, relax_summary(w.model).c_str());
+  // Bound: 1e-9 of the field's energy, the relaxation's own tolerance. The static solve leaves
+  // round-off (measured 5e-12 of it; the dynamic relaxation alone left 5e-8).
+  EXPECT_TRUE(w.model.relax.newton_converged);
+  EXPECT_LT(ke_max, 1e-9 * field);
   EXPECT_EQ(w.state.events.broken, 0u);
   // The plate converges (no slow mode is excited), and the report's stress amplitudes obey
   // K / U = (residual / field)^2 with the same modulus and area (round-off bound).
@@ -136,12 +135,14 @@ TEST(Prestress, LaminatePrestressedOnOneSideStaysAtRest) {
   for (uint32_t j = M.xn_begin; j < M.xn_end; ++j) bonds += w.state.joints.stored[j];
   double ke_max = 0;
   advance(w, 10000, 2, 100, [&](const World& ww, double) { ke_max = std::max(ke_max, ww.state.energy.kinetic); });
-  std::printf("field energy %.4g J/m; relaxation %llu steps, converged %d; bond energy at t = 0 %.3g J/m; "
-              "largest kinetic energy over 1e4 steps %.3g J/m\n",
-              field, static_cast<unsigned long long>(M.relax.steps), M.relax.converged, bonds, ke_max);
+  std::printf("field energy %.4g J/m; %s; bond energy at t = 0 %.3g J/m; largest kinetic energy over 1e4 steps %.3g J/m\n",
+              field, relax_summary(M).c_str(), bonds, ke_max);
   EXPECT_TRUE(M.relax.converged);
-  // The same bound as for the plate: 1e-6 of the field's energy.
-  EXPECT_LT(ke_max, 1e-6 * field);
+  // The same bound as for the plate: 1e-9 of the field's energy (measured 2e-14 of it after
+  // the static solve; the dynamic relaxation alone, which the laminate's slow bending held
+  // back, left 1.4e-10 after 15,766 steps).
+  EXPECT_TRUE(M.relax.newton_converged);
+  EXPECT_LT(ke_max, 1e-9 * field);
   EXPECT_EQ(w.state.events.broken, 0u);
 }
 

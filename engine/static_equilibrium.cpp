@@ -1,0 +1,259 @@
+#include "engine/static_equilibrium.h"
+
+#include <Eigen/SparseCore>
+#include <Eigen/SparseLU>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "engine/schedule.h"
+
+namespace shatter {
+
+namespace {
+
+// Node adjacency: nodes that share a triangle, a joint or a contact pair (each node is its
+// own neighbour), as CSR.
+struct Adjacency {
+  std::vector<uint32_t> offsets, nodes;
+};
+
+Adjacency node_adjacency(const Model& M, const State& S) {
+  std::vector<uint64_t> keys;
+  auto entity = [&](const uint32_t* nd, int n) {
+    for (int a = 0; a < n; ++a)
+      for (int b = 0; b < n; ++b) keys.push_back(uint64_t(nd[a]) << 32 | nd[b]);
+  };
+  const auto& T = M.triangles;
+  keys.reserve(9 * T.size() + 16 * M.joints.size() + 36 * S.contact.a.size());
+  for (std::size_t t = 0; t < T.size(); ++t) {
+    const uint32_t nd[3] = {T.n0[t], T.n1[t], T.n2[t]};
+    entity(nd, 3);
+  }
+  const auto& J = M.joints;
+  for (std::size_t j = 0; j < J.size(); ++j) {
+    if (S.joints.broken[j]) continue;
+    const uint32_t nd[4] = {J.i0[j], J.i1[j], J.j0[j], J.j1[j]};
+    entity(nd, 4);
+  }
+  for (std::size_t p = 0; p < S.contact.a.size(); ++p) {
+    const uint32_t a = S.contact.a[p], b = S.contact.b[p];
+    const uint32_t nd[6] = {T.n0[a], T.n1[a], T.n2[a], T.n0[b], T.n1[b], T.n2[b]};
+    entity(nd, 6);
+  }
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  Adjacency adj;
+  const std::size_t nn = M.nodes.size();
+  adj.offsets.assign(nn + 1, 0);
+  adj.nodes.resize(keys.size());
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    ++adj.offsets[(keys[i] >> 32) + 1];
+    adj.nodes[i] = static_cast<uint32_t>(keys[i] & 0xffffffffu);
+  }
+  for (std::size_t k = 0; k < nn; ++k) adj.offsets[k + 1] += adj.offsets[k];
+  return adj;
+}
+
+// Greedy distance-2 colouring of the free nodes in id order: two nodes of one colour have no
+// common neighbour, so a force change at any node comes from at most one of them.
+std::vector<std::vector<uint32_t>> colour_free_nodes(const Model& M, const Adjacency& adj) {
+  const std::size_t nn = M.nodes.size();
+  std::vector<int32_t> colour(nn, -1);
+  std::vector<std::size_t> stamp;
+  std::vector<std::vector<uint32_t>> groups;
+  for (std::size_t k = 0; k < nn; ++k) {
+    if (M.nodes.constrained[k]) continue;
+    for (uint32_t i = adj.offsets[k]; i < adj.offsets[k + 1]; ++i) {
+      const uint32_t m = adj.nodes[i];
+      for (uint32_t j = adj.offsets[m]; j < adj.offsets[m + 1]; ++j) {
+        const int32_t c = colour[adj.nodes[j]];
+        if (c >= 0) stamp[c] = k + 1;
+      }
+    }
+    std::size_t c = 0;
+    while (c < stamp.size() && stamp[c] == k + 1) ++c;
+    if (c == stamp.size()) {
+      stamp.push_back(0);
+      groups.emplace_back();
+    }
+    colour[k] = static_cast<int32_t>(c);
+    groups[c].push_back(static_cast<uint32_t>(k));
+  }
+  return groups;
+}
+
+}  // namespace
+
+StaticReport solve_static_equilibrium(const Model& M, State& S, int max_iterations, double tolerance) {
+  const auto start = std::chrono::steady_clock::now();
+  StaticReport rep;
+  const std::size_t nn = M.nodes.size();
+  std::vector<int64_t> dof(nn, -1);
+  std::size_t nfree = 0;
+  for (std::size_t k = 0; k < nn; ++k)
+    if (!M.nodes.constrained[k]) dof[k] = static_cast<int64_t>(nfree++);
+  rep.unknowns = 2 * nfree;
+  if (nfree == 0) return rep;
+
+  const Schedule schedule(M);
+  std::vector<const System*> broadphase, force, gather;
+  for (const System* s : schedule.systems()) {
+    if (s->phase == Phase::broadphase) broadphase.push_back(s);
+    if (s->phase == Phase::force) force.push_back(s);
+    if (s->phase == Phase::gather) gather.push_back(s);
+  }
+  StepInfo info;
+  info.dt = M.dt;
+  const InterfaceState iface0 = S.iface;
+  auto evaluate = [&] {
+    S.iface = iface0;
+    for (const System* s : force) s->run(M, S, info);
+    for (const System* s : gather) s->run(M, S, info);
+    for (auto* v : {&S.joints.dmax0, &S.joints.dmax1, &S.joints.dmax2})
+      std::fill(v->begin() + M.crack_begin, v->begin() + M.crack_end, 0.0);
+    ++rep.evaluations;
+  };
+  const double gx = M.gravity_x, gy = M.gravity_y;
+  Eigen::VectorXd r(2 * nfree);
+  auto residual = [&] {  // r from the last evaluation; returns its largest nodal magnitude
+    double worst = 0;
+    for (std::size_t k = 0; k < nn; ++k) {
+      if (dof[k] < 0) continue;
+      const double rx = S.nodes.fx[k] + M.nodes.mass[k] * gx, ry = S.nodes.fy[k] + M.nodes.mass[k] * gy;
+      r[2 * dof[k]] = rx;
+      r[2 * dof[k] + 1] = ry;
+      worst = std::max(worst, std::hypot(rx, ry));
+    }
+    return worst;
+  };
+
+  // The perturbation: 1e-6 of the smallest element's size (round-off of the force differences
+  // is then about 1e-7 of the column, its truncation error below that).
+  double amin = std::numeric_limits<double>::infinity();
+  for (double a : M.triangles.area0) amin = std::min(amin, a);
+  const double h = 1e-6 * std::sqrt(2.0 * amin);
+
+  for (const System* s : broadphase) s->run(M, S, info);
+  evaluate();
+  rep.residual0 = rep.residual = residual();
+  if (rep.residual0 == 0) {
+    rep.converged = true;
+    return rep;
+  }
+
+  std::vector<double> fp_x(nn), fp_y(nn);
+  std::vector<Eigen::Triplet<double>> stiffness;
+  Eigen::SparseMatrix<double> A(2 * nfree, 2 * nfree);
+  Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
+  std::vector<double> x_save, y_save;
+  double c = -1, c_min = 0;
+  int stalls = 0;
+  auto done = [&] { return rep.residual <= std::max(tolerance * rep.residual0, rep.round_off); };
+  while (rep.iterations < max_iterations && !done()) {
+    // The Jacobian at the current positions, by central differences over the colours.
+    const Adjacency adj = node_adjacency(M, S);
+    const auto groups = colour_free_nodes(M, adj);
+    rep.colours = static_cast<int>(groups.size());
+    stiffness.clear();
+    x_save = S.nodes.x;
+    y_save = S.nodes.y;
+    for (const auto& g : groups)
+      for (int d = 0; d < 2; ++d) {
+        std::vector<double>& coord = d == 0 ? S.nodes.x : S.nodes.y;
+        for (uint32_t q : g) coord[q] += h;
+        evaluate();
+        fp_x = S.nodes.fx;
+        fp_y = S.nodes.fy;
+        for (uint32_t q : g) coord[q] = (d == 0 ? x_save : y_save)[q] - h;
+        evaluate();
+        for (uint32_t q : g) coord[q] = (d == 0 ? x_save : y_save)[q];
+        for (uint32_t q : g) {
+          const int64_t col = 2 * dof[q] + d;
+          for (uint32_t i = adj.offsets[q]; i < adj.offsets[q + 1]; ++i) {
+            const uint32_t m = adj.nodes[i];
+            if (dof[m] < 0) continue;
+            // K = -dr/dx.
+            const double kx = -(fp_x[m] - S.nodes.fx[m]) / (2 * h), ky = -(fp_y[m] - S.nodes.fy[m]) / (2 * h);
+            if (kx != 0) stiffness.emplace_back(2 * dof[m], col, kx);
+            if (ky != 0) stiffness.emplace_back(2 * dof[m] + 1, col, ky);
+          }
+        }
+      }
+    if (c < 0) {
+      // omega_c^2 from the stiffest node (its diagonal over its mass): c starts at 1e-10 of it
+      // (a period of 1e5 of the shortest) and never goes below 1e-14 of it (the LU's pivots of
+      // a free rigid motion stay well above the round-off of the stiff terms).
+      std::vector<double> diag(2 * nfree, 0.0);
+      for (const auto& t : stiffness)
+        if (t.row() == t.col()) diag[t.row()] += t.value();
+      double wmax = 0;
+      for (std::size_t k = 0; k < nn; ++k)
+        if (dof[k] >= 0) wmax = std::max(wmax, std::max(diag[2 * dof[k]], diag[2 * dof[k] + 1]) / M.nodes.mass[k]);
+      c = 1e-10 * wmax;
+      c_min = 1e-14 * wmax;
+      // The force a one-ulp change of the largest coordinate makes at the stiffest node, ten
+      // times: below it the residual is round-off and no step can lower it.
+      double kmax = 0, xmax = 0;
+      for (double d : diag) kmax = std::max(kmax, d);
+      for (std::size_t k = 0; k < nn; ++k) xmax = std::max({xmax, std::abs(S.nodes.x[k]), std::abs(S.nodes.y[k])});
+      rep.round_off = 10.0 * kmax * xmax * std::numeric_limits<double>::epsilon();
+      if (done()) break;
+    }
+    // Newton steps with this Jacobian until one lowers the residual (c raised after each
+    // that does not).
+    const double before = rep.residual;
+    bool accepted = false;
+    for (int attempt = 0; attempt < 4 && !accepted; ++attempt) {
+      std::vector<Eigen::Triplet<double>> trip = stiffness;
+      for (std::size_t k = 0; k < nn; ++k)
+        if (dof[k] >= 0) {
+          trip.emplace_back(2 * dof[k], 2 * dof[k], c * M.nodes.mass[k]);
+          trip.emplace_back(2 * dof[k] + 1, 2 * dof[k] + 1, c * M.nodes.mass[k]);
+        }
+      A.setFromTriplets(trip.begin(), trip.end());
+      lu.compute(A);
+      if (lu.info() != Eigen::Success) {
+        c *= 100;
+        ++rep.rejected;
+        continue;
+      }
+      const Eigen::VectorXd du = lu.solve(r);
+      for (std::size_t k = 0; k < nn; ++k)
+        if (dof[k] >= 0) {
+          S.nodes.x[k] = x_save[k] + du[2 * dof[k]];
+          S.nodes.y[k] = y_save[k] + du[2 * dof[k] + 1];
+        }
+      for (const System* s : broadphase) s->run(M, S, info);
+      evaluate();
+      const double after = residual();
+      if (after < before) {
+        accepted = true;
+        rep.residual = after;
+        ++rep.iterations;
+        c = std::max(c_min, 0.1 * c);
+      } else {
+        S.nodes.x = x_save;
+        S.nodes.y = y_save;
+        for (const System* s : broadphase) s->run(M, S, info);
+        evaluate();
+        residual();
+        c *= 100;
+        ++rep.rejected;
+      }
+    }
+    // At round-off the residual no longer falls: stop.
+    if (!accepted || rep.residual > 0.9 * before) ++stalls;
+    else stalls = 0;
+    if (!accepted || stalls >= 2) break;
+  }
+  evaluate();  // the state's forces are those of the final positions
+  rep.converged = done();
+  rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return rep;
+}
+
+}  // namespace shatter
