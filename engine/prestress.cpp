@@ -75,7 +75,7 @@ namespace {
 constexpr uint64_t kQuietWindow = 20000;
 }  // namespace
 
-RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps, double tolerance) {
+RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps, double tolerance, bool static_solve) {
   RelaxReport rep;
   Model& M = w.model;
   State& S = w.state;
@@ -132,15 +132,16 @@ RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps,
   // at zero overlap, which the Jacobian cannot see, as between the beam's plies and the rubber
   // strips of its clamps, all touching at zero overlap) the state is restored whole and the
   // relaxation starts from the unrelaxed state.
-  {
+  if (static_solve) {
     const State start = S;
     rep.newton = solve_static_equilibrium(M, S);
     if (!rep.newton.converged) S = start;
   }
-  f_first = rep.newton.residual0;  // the scale of the report's ratio: the imbalance at the start
+  if (static_solve) f_first = rep.newton.residual0;  // the scale of the report's ratio: the imbalance at the start
   for (; rep.steps < max_steps; ++rep.steps) {
     for (const System* s : run) s->run(M, S, info);
     reset_damage();
+    if (f_first < 0) f_first = imbalance();  // without the static solve: the first step's forces
     const double ke = kinetic();
     // Quiet for a window: after the static solve the forces left are round-off, and where they
     // have a net part on a body free in space its kinetic energy grows as t^2 without a peak.

@@ -58,7 +58,9 @@ struct RelaxReport {
 // excited (a laminate prestressed on one side bends: the 1 m beam's first bending period is
 // about 10 ms, 10^6 steps) settles them slowly, and the step cap ends the relaxation with a
 // warning that gives the remaining amplitude.
-RelaxReport relax_prestress(World& world, const SceneSpec& spec, uint64_t max_steps = 200000, double tolerance = 1e-9);
+// `static_solve` false: the dynamic relaxation alone (the tests compare the two).
+RelaxReport relax_prestress(World& world, const SceneSpec& spec, uint64_t max_steps = 200000, double tolerance = 1e-9,
+                            bool static_solve = true);
 
 // One line on the relaxation for the log and `shatter check`.
 std::string relax_summary(const Model& model);

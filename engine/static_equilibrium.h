@@ -44,8 +44,10 @@ struct StaticReport {
 
 // Solves for the equilibrium in place (state.nodes.x, y); velocities must be zero. Stops
 // when the largest free-node force falls below `tolerance` of its start or to round-off, when
-// a step no longer lowers it, or after `max_iterations` accepted steps.
+// a step no longer lowers it, or after `max_iterations` accepted steps. The default 1e-8: the
+// round-off of the prestressed tests' forces lies at 1e-9 of the start, and what is left is
+// judged by the dynamic relaxation that follows (prestress.h) in terms of motion.
 StaticReport solve_static_equilibrium(const Model& model, State& state, int max_iterations = 25,
-                                      double tolerance = 1e-10);
+                                      double tolerance = 1e-8);
 
 }  // namespace shatter

@@ -146,6 +146,71 @@ TEST(Prestress, LaminatePrestressedOnOneSideStaysAtRest) {
   EXPECT_EQ(w.state.events.broken, 0u);
 }
 
+// The two ways to the equilibrium: a laminate like the one above (40 mm, 2 mm mesh), relaxed
+// again from its unrelaxed shape by the dynamic relaxation alone, closes in on where the
+// static solve put it.
+TEST(Prestress, DynamicRelaxationClosesInOnTheStaticSolve) {
+  const SceneSpec spec = load_scene_text(
+      cracking_glass() +
+          "[materials.pvb]\nmodel = \"mooney_rivlin\"\ndensity = 1100.0\nidealisation = \"plane_strain\"\n"
+          "[[bodies]]\nname = \"bottom\"\nmaterial = \"glass\"\nmesh_size = 0.002\n"
+          "shape = { type = \"rectangle\", min = [0.0, 0.0], max = [0.04, 0.008] }\n"
+          "[[bodies]]\nname = \"pvb\"\nmaterial = \"pvb\"\nmesh_size = 0.002\n"
+          "shape = { type = \"rectangle\", min = [0.0, 0.008], max = [0.04, 0.00952] }\n"
+          "[[bodies]]\nname = \"top\"\nmaterial = \"glass\"\nmesh_size = 0.002\n"
+          "shape = { type = \"rectangle\", min = [0.0, 0.00952], max = [0.04, 0.01752] }\n"
+          "residual_stress = { mid_plane_tension = 40e6 }\n"
+          "[[interfaces]]\nbetween = [\"bottom\", \"pvb\"]\nnormal_strength = 5e6\nshear_strength = 2e6\ng1c = 450.0\ng2c = 450.0\n"
+          "[[interfaces]]\nbetween = [\"pvb\", \"top\"]\nnormal_strength = 5e6\nshear_strength = 2e6\ng1c = 450.0\ng2c = 450.0\n",
+      "test.toml");
+  World w = build_world(spec);
+  std::printf("%s\n", relax_summary(w.model).c_str());
+  ASSERT_TRUE(w.model.relax.newton_converged);  // the static solve is what was used
+  const std::vector<double> xs = w.state.nodes.x, ys = w.state.nodes.y;
+  const std::size_t n = xs.size();
+  double moved = 0;
+  for (std::size_t k = 0; k < n; ++k)
+    moved = std::max(moved, std::hypot(xs[k] - w.model.nodes.x0[k], ys[k] - w.model.nodes.y0[k]));
+  // The dynamic relaxation alone from the unrelaxed shape, stopped by its own test (1e-9) and
+  // then run to 200,000 steps (tolerance 1e-13): its distance to the static result, largest
+  // over the nodes. The laminate is free in space, so the two may differ by a rigid motion
+  // (the relaxation's round-off drift): the dynamic result is first fitted onto the static one
+  // (2D Procrustes: centroids, then the rotation).
+  auto distance_after = [&](double tolerance) {
+    w.state.nodes.x = w.model.nodes.x0;
+    w.state.nodes.y = w.model.nodes.y0;
+    const RelaxReport dyn = relax_prestress(w, spec, 200000, tolerance, false);
+    const auto& xd = w.state.nodes.x;
+    const auto& yd = w.state.nodes.y;
+    double cxs = 0, cys = 0, cxd = 0, cyd = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      cxs += xs[k] / n, cys += ys[k] / n, cxd += xd[k] / n, cyd += yd[k] / n;
+    }
+    double cross = 0, dot = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double ax = xd[k] - cxd, ay = yd[k] - cyd, bx = xs[k] - cxs, by = ys[k] - cys;
+      cross += ax * by - ay * bx;
+      dot += ax * bx + ay * by;
+    }
+    const double th = std::atan2(cross, dot), ct = std::cos(th), st = std::sin(th);
+    double apart = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double ax = xd[k] - cxd, ay = yd[k] - cyd;
+      apart = std::max(apart, std::hypot(xs[k] - (cxs + ct * ax - st * ay), ys[k] - (cys + st * ax + ct * ay)));
+    }
+    std::printf("dynamic relaxation alone, tolerance %.0e: %llu steps (converged %d), %.3g m from the static "
+                "result (%.3g of the largest displacement, %.4g m)\n",
+                tolerance, static_cast<unsigned long long>(dyn.steps), dyn.converged, apart, apart / moved, moved);
+    return apart;
+  };
+  const double stopped = distance_after(1e-9), longer = distance_after(1e-13);
+  // Measured 7.4e-3 and 1.2e-3 of the displacement: the kinetic energy test stops the
+  // relaxation while its slowest mode, restarted from rest, still holds that much (why the
+  // static solve exists); run longer it closes in on the static result.
+  EXPECT_LT(stopped, 1e-2 * moved);
+  EXPECT_LT(longer, 0.25 * stopped);
+}
+
 // A notched strip pulled apart: the left end held in x, the right end drawn at 0.3 m/s (slowly: the stress rises by E v / c = 4 MPa per wave transit, so the load is nearly uniform along the strip), a notch
 // 0.4 mm deep in the bottom face at mid-length (into the compressed surface layer only:
 // deeper, its tip would carry the core's tension concentrated and break at rest). Held ends
