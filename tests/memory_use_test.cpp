@@ -35,7 +35,11 @@ TEST(MemoryUse, ComponentsMatchTheirLayouts) {
   std::size_t sum = 0;
   for (const auto& p : u.parts) sum += p.second;
   EXPECT_EQ(sum, u.total);
+  // A sanitizer's allocator keeps its own books, which glibc's mallinfo2 does not see
+  // (measured 0 under ThreadSanitizer): the heap bound holds for the plain allocator only.
+#if !defined(__SANITIZE_THREAD__) && !defined(__SANITIZE_ADDRESS__)
   EXPECT_GE(heap_in_use(), u.total);
+#endif
   EXPECT_GT(peak_resident(), u.total);
   EXPECT_EQ(human_bytes(1536.0), "1.5 KiB");
 }
