@@ -122,25 +122,20 @@ RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps,
   uint64_t quiet_steps = 0;  // consecutive steps whose kinetic energy is below it
   // The relaxation's dynamic overshoot is not physical: damage stays reversible while it runs
   // (reset every step), and only the relaxed, static state is checked against the strength.
-  auto reset_damage = [&] {
-    for (auto* v : {&S.joints.dmax0, &S.joints.dmax1, &S.joints.dmax2})
-      std::fill(v->begin() + M.crack_begin, v->begin() + M.crack_end, 0.0);
-  };
   // The static solve first: every mode at once, the slowest included; the relaxation then
-  // starts next to the equilibrium.
-  // Where it does not converge (contact that opens or closes on the way: its force has a kink
-  // at zero overlap, which the Jacobian cannot see, as between the beam's plies and the rubber
-  // strips of its clamps, all touching at zero overlap) the state is restored whole and the
-  // relaxation starts from the unrelaxed state.
+  // starts next to the equilibrium. Where it does not converge (contact that opens or closes
+  // on the way: its force has a kink at zero overlap, which the Jacobian cannot see, as
+  // between the beam's plies and the rubber strips of its clamps) the state is restored whole
+  // and the relaxation starts from the unrelaxed state.
   if (static_solve) {
     const State start = S;
     rep.newton = solve_static_equilibrium(M, S);
     if (!rep.newton.converged) S = start;
+    f_first = rep.newton.residual0;  // the scale of the report's ratio: the imbalance at the start
   }
-  if (static_solve) f_first = rep.newton.residual0;  // the scale of the report's ratio: the imbalance at the start
   for (; rep.steps < max_steps; ++rep.steps) {
     for (const System* s : run) s->run(M, S, info);
-    reset_damage();
+    reset_crack_damage(M, S);
     if (f_first < 0) f_first = imbalance();  // without the static solve: the first step's forces
     const double ke = kinetic();
     // Quiet for a window: after the static solve the forces left are round-off, and where they

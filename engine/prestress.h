@@ -43,9 +43,9 @@ struct RelaxReport {
 
 // Static equilibrium of the prestressed world (positions only; velocities, counters and
 // accumulated works are reset afterwards, and state.energy0 holds the stored energy at t = 0).
-// First a static Newton solve (static_equilibrium.h: contact frictionless, as when a tempered
-// ply is set into its supports), which reaches the equilibrium of every mode, the slowest
-// included; then dynamic relaxation from there, which checks it and removes what round-off
+// First a static Newton solve (static_equilibrium.h: contact by its normal force only), which
+// reaches the equilibrium of every mode, the slowest included; then dynamic relaxation from
+// there, which checks it and removes what round-off
 // left: kinetic damping (velocities zeroed at every kinetic energy peak); converged when two
 // cycles in a row peak below `tolerance` of the field's own energy sum A0 S0^2 / (2 E), a
 // remaining motion whose stress amplitude is sqrt(tolerance) = 3e-5 of the field's rms

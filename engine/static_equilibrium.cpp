@@ -88,6 +88,11 @@ std::vector<std::vector<uint32_t>> colour_free_nodes(const Model& M, const Adjac
 
 }  // namespace
 
+void reset_crack_damage(const Model& M, State& S) {
+  for (auto* v : {&S.joints.dmax0, &S.joints.dmax1, &S.joints.dmax2})
+    std::fill(v->begin() + M.crack_begin, v->begin() + M.crack_end, 0.0);
+}
+
 StaticReport solve_static_equilibrium(const Model& M, State& S, int max_iterations, double tolerance) {
   const auto start = std::chrono::steady_clock::now();
   StaticReport rep;
@@ -113,8 +118,7 @@ StaticReport solve_static_equilibrium(const Model& M, State& S, int max_iteratio
     S.iface = iface0;
     for (const System* s : force) s->run(M, S, info);
     for (const System* s : gather) s->run(M, S, info);
-    for (auto* v : {&S.joints.dmax0, &S.joints.dmax1, &S.joints.dmax2})
-      std::fill(v->begin() + M.crack_begin, v->begin() + M.crack_end, 0.0);
+    reset_crack_damage(M, S);
     ++rep.evaluations;
   };
   const double gx = M.gravity_x, gy = M.gravity_y;
@@ -207,14 +211,16 @@ StaticReport solve_static_equilibrium(const Model& M, State& S, int max_iteratio
     // that does not).
     const double before = rep.residual;
     bool accepted = false;
+    const std::size_t n_stiffness = stiffness.size();
     for (int attempt = 0; attempt < 4 && !accepted; ++attempt) {
-      std::vector<Eigen::Triplet<double>> trip = stiffness;
+      // The mass term after the stiffness, taken off again after the factorisation.
       for (std::size_t k = 0; k < nn; ++k)
         if (dof[k] >= 0) {
-          trip.emplace_back(2 * dof[k], 2 * dof[k], c * M.nodes.mass[k]);
-          trip.emplace_back(2 * dof[k] + 1, 2 * dof[k] + 1, c * M.nodes.mass[k]);
+          stiffness.emplace_back(2 * dof[k], 2 * dof[k], c * M.nodes.mass[k]);
+          stiffness.emplace_back(2 * dof[k] + 1, 2 * dof[k] + 1, c * M.nodes.mass[k]);
         }
-      A.setFromTriplets(trip.begin(), trip.end());
+      A.setFromTriplets(stiffness.begin(), stiffness.end());
+      stiffness.resize(n_stiffness);
       lu.compute(A);
       if (lu.info() != Eigen::Success) {
         c *= 100;
@@ -246,9 +252,9 @@ StaticReport solve_static_equilibrium(const Model& M, State& S, int max_iteratio
       }
     }
     // At round-off the residual no longer falls: stop.
-    if (!accepted || rep.residual > 0.9 * before) ++stalls;
-    else stalls = 0;
-    if (!accepted || stalls >= 2) break;
+    if (!accepted) break;
+    stalls = rep.residual > 0.9 * before ? stalls + 1 : 0;
+    if (stalls >= 2) break;
   }
   evaluate();  // the state's forces are those of the final positions
   rep.converged = done();

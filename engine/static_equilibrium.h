@@ -42,6 +42,10 @@ struct StaticReport {
   bool converged = false;      // residual <= max(tolerance * residual0, round_off)
 };
 
+// Clears the discrete crack joints' damage history (dmax at both ends and the midpoint): the
+// static solve and the relaxation keep damage reversible while they search (prestress.h).
+void reset_crack_damage(const Model& model, State& state);
+
 // Solves for the equilibrium in place (state.nodes.x, y); velocities must be zero. Stops
 // when the largest free-node force falls below `tolerance` of its start or to round-off, when
 // a step no longer lowers it, or after `max_iterations` accepted steps. The default 1e-8: the
