@@ -763,7 +763,11 @@ World build_world(const SceneSpec& spec) {
     M.relax.newton_evaluations = r.newton.evaluations;
     M.relax.newton_residual = r.newton.residual0 > 0 ? r.newton.residual / r.newton.residual0 : 0.0;
     M.relax.newton_seconds = r.newton.seconds;
+    M.relax.newton_contact_residual = r.newton.residual0 > 0 ? r.newton.residual_contact / r.newton.residual0 : 0.0;
+    M.relax.newton_ties = r.newton.ties;
+    M.relax.newton_released = r.newton.released;
     M.relax.newton_converged = r.newton.converged;
+    M.relax.newton_used = r.newton_used;
     if (!r.converged)
       M.warnings.push_back(fmt::format("residual stress: relaxation to equilibrium did not converge in {} steps "
                                        "(last kinetic energy peak {:.3g} J/m, field energy {:.3g} J/m: a remaining "

@@ -73,6 +73,12 @@ namespace {
 // peak: 20,000 steps see every mode of a period up to 80,000 steps reach its amplitude
 // (a quarter period), and the static solve has settled the slower ones.
 constexpr uint64_t kQuietWindow = 20000;
+// An unconverged static solve is still the relaxation's start where it lowered the largest
+// free-node force (by the plain contact force) to this fraction of its start: it stalled at
+// the kinks of contact that opened, and what is left there the relaxation removes locally
+// (the mounted beam at 4 mm: 4e-4 of the start; the relaxation's first kinetic energy peak
+// then 2.4e-6 J/m against 0.26 J/m from the unrelaxed state).
+constexpr double kStaticUseRatio = 1e-3;
 }  // namespace
 
 RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps, double tolerance, bool static_solve) {
@@ -129,8 +135,14 @@ RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps,
   // and the relaxation starts from the unrelaxed state.
   if (static_solve) {
     const State start = S;
-    rep.newton = solve_static_equilibrium(M, S);
-    if (!rep.newton.converged) S = start;
+    // Bodies that start moving (an impactor) are no part of the structure's rest: held where
+    // the scene puts them, out of contact, while the structure is solved.
+    std::vector<uint8_t> moving(M.bodies.size(), 0);
+    for (std::size_t k = 0; k < nn; ++k)
+      if (vx0[k] != 0 || vy0[k] != 0) moving[M.nodes.body[k]] = 1;
+    rep.newton = solve_static_equilibrium(M, S, moving);
+    rep.newton_used = rep.newton.converged || rep.newton.residual_contact < kStaticUseRatio * rep.newton.residual0;
+    if (!rep.newton_used) S = start;
     f_first = rep.newton.residual0;  // the scale of the report's ratio: the imbalance at the start
   }
   for (; rep.steps < max_steps; ++rep.steps) {
@@ -216,14 +228,19 @@ RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps,
 
 std::string relax_summary(const Model& m) {
   const auto& r = m.relax;
+  const std::string ties =
+      r.newton_ties > 0 ? fmt::format(", {} contact ties, {} released in tension, {:.3g} by the plain contact force",
+                                      r.newton_ties, r.newton_released, r.newton_contact_residual)
+                        : std::string();
   const std::string newton =
-      r.newton_converged
-          ? fmt::format("static solve in {} Newton steps ({} force evaluations, {:.3g} s; largest free-node force {:.3g} "
-                        "of its start), then",
-                        r.newton_iterations, r.newton_evaluations, r.newton_seconds, r.newton_residual)
-          : fmt::format("static solve did not converge ({} Newton steps, largest free-node force {:.3g} of its start, "
+      r.newton_used
+          ? fmt::format("static solve {} in {} Newton steps ({} force evaluations, {:.3g} s; largest free-node force "
+                        "{:.3g} of its start{}), then",
+                        r.newton_converged ? "converged" : "stalled (used)", r.newton_iterations, r.newton_evaluations,
+                        r.newton_seconds, r.newton_residual, ties)
+          : fmt::format("static solve did not converge ({} Newton steps, largest free-node force {:.3g} of its start{}, "
                         "{:.3g} s: not used), so",
-                        r.newton_iterations, r.newton_residual, r.newton_seconds);
+                        r.newton_iterations, r.newton_residual, ties, r.newton_seconds);
   const std::string peaks =
       r.first_peak > 0 ? fmt::format("kinetic energy peak {:.3g} J/m in the first cycle, {:.3g} J/m in the last: {}",
                                      r.first_peak, r.last_peak, r.converged ? "converged" : "step cap")

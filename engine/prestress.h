@@ -39,6 +39,7 @@ struct RelaxReport {
   double field_stress = 0;     // Pa
   bool converged = false;      // two cycles in a row below `tolerance` of the field energy
   StaticReport newton;         // the static solve before the relaxation
+  bool newton_used = false;    // its state is the relaxation's start
 };
 
 // Static equilibrium of the prestressed world (positions only; velocities, counters and
@@ -53,10 +54,13 @@ struct RelaxReport {
 // quiet too (a 60 mm plate stopped by one quiet cycle at 1e-6 moves again to 3e-5 of it).
 // Also converged when the kinetic energy stays below the tolerance for 20,000 steps (after
 // the static solve the round-off's net force on a body free in space accelerates it without a
-// peak). Where the static solve does not converge (contact opening or closing on its way) it is
-// dropped and the relaxation starts unrelaxed; then a structure whose slowest modes are
-// excited (a laminate prestressed on one side bends: the 1 m beam's first bending period is
-// about 10 ms, 10^6 steps) settles them slowly, and the step cap ends the relaxation with a
+// peak). Bodies that start moving (an impactor) are held in place during the static solve.
+// Where the static solve does not converge it is still used when it lowered the largest
+// free-node force (by the plain contact force) to 1e-3 of its start: it stalled at the kinks
+// of contact pairs that opened (the mounted beam's clamps), and the relaxation removes the
+// rest; otherwise it is dropped and the relaxation starts unrelaxed. What the relaxation
+// cannot settle in `max_steps` (a slow mode excited by what the static solve left: the 1 m
+// beam's first bending period is about 10 ms, 10^6 steps) ends at the step cap with a
 // warning that gives the remaining amplitude.
 // `static_solve` false: the dynamic relaxation alone (the tests compare the two).
 RelaxReport relax_prestress(World& world, const SceneSpec& spec, uint64_t max_steps = 200000, double tolerance = 1e-9,

@@ -12,10 +12,18 @@
 // slower than omega_c, which a smaller c then removes: c drops tenfold after each step that
 // lowers the residual and rises a hundredfold after one that does not (which is then undone).
 // Contact acts through its normal force only (the friction spring extends with velocity,
-// zero at rest). Its force has a kink at zero overlap, which central differences halve: where
-// surfaces touch at zero overlap (the beam's plies on the rubber strips of its clamps) a step
-// that closes them meets a stiffness the Jacobian did not have, the residual rises and the
-// solve stops unconverged; an active-set treatment of contact is what it lacks there.
+// zero at rest). Its force has a kink at zero overlap: where surfaces touch at zero overlap
+// (the beam's plies on the rubber strips of its clamps) a step that opens them leaves the next
+// Jacobian without their stiffness (and a strip resting on a ply without support), and the
+// step after it closes them by far more than the penalty allows. So the pairs that touch at
+// the start are tied: held by a linear spring with the stiffness of their penetration side
+// (f = f0 - K du), which the central differences see whole. After a solve the ties in tension
+// (pulling their triangles together, which contact cannot) are released to the plain contact
+// force and the solve repeats, until no held tie is in tension (a primal active set, at most
+// 8 rounds). A released pair that stays at zero overlap keeps its kink: there the solve can
+// stall above the tolerance (the mounted beam: 2e-4 of the start), which the report says.
+// Bodies in `held_bodies` (an impactor that starts moving at t = 0) are held in place as
+// obstacles: they are no part of the structure at rest.
 //
 // This reaches the equilibrium that dynamic relaxation approaches at the rate of the slowest
 // mode (a 1 m laminate bending at a period of 10 ms, about 10^6 explicit steps) in a few
@@ -24,6 +32,7 @@
 // the start before each one, so the path of the iteration leaves no trace.
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "engine/world.h"
 
@@ -39,19 +48,24 @@ struct StaticReport {
   double residual = 0;         // at the end, N/m
   double round_off = 0;        // the residual's floor: 10 x the stiffest diagonal x one ulp of the largest coordinate, N/m
   double seconds = 0;          // wall time
-  bool converged = false;      // residual <= max(tolerance * residual0, round_off)
+  std::size_t ties = 0;        // contact pairs touching at the start, held by a linear tie
+  std::size_t released = 0;    // ties found in tension and released to the plain contact force
+  int rounds = 0;              // Newton solves (one per release of ties)
+  double residual_contact = 0; // the largest free-node force at the end with the plain contact force, N/m
+  bool converged = false;      // residual <= max(tolerance * residual0, round_off) and no held tie in tension
 };
 
 // Clears the discrete crack joints' damage history (dmax at both ends and the midpoint): the
 // static solve and the relaxation keep damage reversible while they search (prestress.h).
 void reset_crack_damage(const Model& model, State& state);
 
-// Solves for the equilibrium in place (state.nodes.x, y); velocities must be zero. Stops
-// when the largest free-node force falls below `tolerance` of its start or to round-off, when
-// a step no longer lowers it, or after `max_iterations` accepted steps. The default 1e-8: the
+// Solves for the equilibrium in place (state.nodes.x, y); velocities must be zero. Each round
+// stops when the largest free-node force falls below `tolerance` of its start or to
+// round-off, when a step no longer lowers it, or after `max_iterations` accepted steps.
+// `held_bodies` (per body, may be empty): bodies whose nodes stay where they are. The default 1e-8: the
 // round-off of the prestressed tests' forces lies at 1e-9 of the start, and what is left is
 // judged by the dynamic relaxation that follows (prestress.h) in terms of motion.
-StaticReport solve_static_equilibrium(const Model& model, State& state, int max_iterations = 25,
-                                      double tolerance = 1e-8);
+StaticReport solve_static_equilibrium(const Model& model, State& state, const std::vector<uint8_t>& held_bodies = {},
+                                      int max_iterations = 25, double tolerance = 1e-8);
 
 }  // namespace shatter

@@ -55,7 +55,10 @@ struct Model {
     uint64_t newton_evaluations = 0;
     double newton_residual = 0;    // its largest free-node force at the end over the start
     double newton_seconds = 0;
-    bool newton_converged = false;  // false: its result was not used, the relaxation started unrelaxed
+    double newton_contact_residual = 0;  // the same by the plain contact force (the ties let go)
+    std::size_t newton_ties = 0, newton_released = 0;  // contact ties held, released in tension
+    bool newton_converged = false;
+    bool newton_used = false;      // false: the relaxation started unrelaxed
   } relax;
   std::vector<std::string> warnings;  // found at build time; printed by check and logged by run
   OutputSettings output;
