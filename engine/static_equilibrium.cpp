@@ -421,10 +421,18 @@ StaticReport solve_static_equilibrium(const Model& M, State& S, const std::vecto
     evaluate();
     rep.residual = residual();
   }
-  // The state's forces: those of the final positions by the plain contact force.
+  // Last, the plain contact force: where the pairs held have overlapped by more than the
+  // perturbation their force is smooth, and the ties' linearisation at zero overlap (exact
+  // for an edge, not for a corner, whose force grows as the overlap squared) gives way to it.
   tied = false;
   evaluate();
-  rep.residual_contact = residual();
+  rep.residual_contact = rep.residual = residual();
+  if (rep.converged) {
+    newton();
+    rep.residual_contact = rep.residual;
+    rep.converged = done();
+  }
+  evaluate();  // the state's forces are those of the final positions
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return rep;
 }
