@@ -78,7 +78,7 @@ constexpr uint64_t kQuietWindow = 20000;
 // the kinks of contact that opened, and what is left there the relaxation removes locally
 // (the mounted beam at 4 mm: 4e-4 of the start; the relaxation's first kinetic energy peak
 // then 2.4e-6 J/m against 0.26 J/m from the unrelaxed state).
-constexpr double kStaticUseRatio = 1e-3;
+constexpr double kStaticUseRatio = 1e-2;
 }  // namespace
 
 RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps, double tolerance, bool static_solve) {
@@ -170,7 +170,7 @@ RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps,
       // quiet too (the fast modes are gone, the slow one restarts from rest), and only the next
       // one shows the slow mode again.
       quiet_cycles = last_peak < tolerance * rep.prestress_energy ? quiet_cycles + 1 : 0;
-      if (quiet_cycles == 2) {
+      if (quiet_cycles >= 2 && rep.steps >= kQuietWindow) {
         rep.converged = true;
         break;
       }

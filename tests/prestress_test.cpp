@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <set>
+#include <tuple>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -142,6 +144,47 @@ TEST(Prestress, LaminatePrestressedOnOneSideStaysAtRest) {
   // the static solve; the dynamic relaxation alone, which the laminate's slow bending held
   // back, left 1.4e-10 after 15,766 steps).
   EXPECT_TRUE(M.relax.newton_converged);
+  EXPECT_LT(ke_max, 1e-9 * field);
+  EXPECT_EQ(w.state.events.broken, 0u);
+}
+
+// A tempered ply clamped at both ends between rubber strips (their outer faces held) that
+// touch it at zero overlap, as the beam's plies sit in their clamps: the free-edge zones of the
+// field move the ply's faces in the clamps by microns, opening contact here and closing it
+// there. The static solve holds the touching pairs by ties and releases those in tension; it
+// is used, and the relaxation after it converges by its own test. Without the ties it could
+// not be used (a step that opens a pair leaves the next Jacobian without its stiffness).
+TEST(Prestress, PlyClampedBetweenRubberStripsStaysAtRest) {
+  std::string clamps;
+  for (const auto& [x0, x1] : {std::pair{0.0, 0.01}, std::pair{0.05, 0.06}}) {
+    for (const auto& [y0, y1, held] : {std::tuple{-0.003, 0.0, -0.003}, std::tuple{0.008, 0.011, 0.011}}) {
+      const std::string name = fmt::format("rubber_{}_{}", x0 > 0 ? "right" : "left", y0 < 0 ? "low" : "high");
+      clamps += fmt::format("[[bodies]]\nname = \"{0}\"\nmaterial = \"rubber\"\nmesh_size = 0.0015\n"
+                            "shape = {{ type = \"rectangle\", min = [{1}, {2}], max = [{3}, {4}] }}\n"
+                            "[[supports]]\nbody = \"{0}\"\nmin = [{1}, {5}]\nmax = [{3}, {5}]\nfix = [\"x\", \"y\"]\n",
+                            name, x0, y0, x1, y1, held);
+    }
+  }
+  const std::string rubber =
+      "[materials.rubber]\nmodel = \"mooney_rivlin\"\ndensity = 1000.0\nmu1 = 7.9310345e5\nmu2 = 0.0\nk1 = 7.6666667e6\n"
+      "idealisation = \"plane_stress\"\ndamping = 0.1\n";
+  const std::string pairs =
+      "[contact]\npairs = [{ between = [\"ply\", \"rubber_left_low\"], friction = 0.5 }, "
+      "{ between = [\"ply\", \"rubber_left_high\"], friction = 0.5 }, "
+      "{ between = [\"ply\", \"rubber_right_low\"], friction = 0.5 }, "
+      "{ between = [\"ply\", \"rubber_right_high\"], friction = 0.5 }]\n";
+  World w = world_from(ply_scene(40e6, kStrip, 0.002, rubber + clamps + pairs));
+  const Model& M = w.model;
+  double field = 0;
+  for (std::size_t k = 0; k < M.triangles.size(); ++k)
+    field += 0.5 * M.triangles.area0[k] * M.triangles.s0xx[k] * M.triangles.s0xx[k] / 70e9;
+  double ke_max = 0;
+  advance(w, 10000, 2, 100, [&](const World& ww, double) { ke_max = std::max(ke_max, ww.state.energy.kinetic); });
+  std::printf("field energy %.4g J/m; %s; largest kinetic energy over 1e4 steps %.3g J/m\n", field,
+              relax_summary(M).c_str(), ke_max);
+  EXPECT_GT(M.relax.newton_ties, 0u);
+  EXPECT_TRUE(M.relax.newton_used);
+  EXPECT_TRUE(M.relax.converged);
   EXPECT_LT(ke_max, 1e-9 * field);
   EXPECT_EQ(w.state.events.broken, 0u);
 }
