@@ -76,8 +76,9 @@ constexpr uint64_t kQuietWindow = 20000;
 // An unconverged static solve is still the relaxation's start where it lowered the largest
 // free-node force (by the plain contact force) to this fraction of its start: it stalled at
 // the kinks of contact that opened, and what is left there the relaxation removes locally
-// (the mounted beam at 4 mm: 4e-4 of the start; the relaxation's first kinetic energy peak
-// then 2.4e-6 J/m against 0.26 J/m from the unrelaxed state).
+// (the mounted beam at 4 mm: 4e-4 of the start, the relaxation's first kinetic energy peak
+// then 2.4e-6 J/m against 0.26 J/m from the unrelaxed state; a ply clamped between rubber
+// strips, 1.1e-3: 6.6e-9 J/m against 0.093 J/m).
 constexpr double kStaticUseRatio = 1e-2;
 }  // namespace
 

@@ -37,7 +37,7 @@ struct RelaxReport {
   // sqrt(2 E U / A) for its energy U. K / U = (residual_stress / field_stress)^2.
   double residual_stress = 0;  // Pa
   double field_stress = 0;     // Pa
-  bool converged = false;      // two cycles in a row below `tolerance` of the field energy
+  bool converged = false;      // two cycles in a row below `tolerance` of the field energy (after 20,000 steps)
   StaticReport newton;         // the static solve before the relaxation
   bool newton_used = false;    // its state is the relaxation's start
 };
@@ -48,15 +48,16 @@ struct RelaxReport {
 // reaches the equilibrium of every mode, the slowest included; then dynamic relaxation from
 // there, which checks it and removes what round-off
 // left: kinetic damping (velocities zeroed at every kinetic energy peak); converged when two
-// cycles in a row peak below `tolerance` of the field's own energy sum A0 S0^2 / (2 E), a
-// remaining motion whose stress amplitude is sqrt(tolerance) = 3e-5 of the field's rms
+// cycles in a row peak below `tolerance` of the field's own energy sum A0 S0^2 / (2 E) once
+// 20,000 steps have run (the first short cycles after a stalled static solve are quiet while
+// a slower mode builds), a remaining motion whose stress amplitude is sqrt(tolerance) = 3e-5 of the field's rms
 // stress. Two cycles, because the short cycle after a reset at the peak of a slow mode is
 // quiet too (a 60 mm plate stopped by one quiet cycle at 1e-6 moves again to 3e-5 of it).
 // Also converged when the kinetic energy stays below the tolerance for 20,000 steps (after
 // the static solve the round-off's net force on a body free in space accelerates it without a
 // peak). Bodies that start moving (an impactor) are held in place during the static solve.
 // Where the static solve does not converge it is still used when it lowered the largest
-// free-node force (by the plain contact force) to 1e-3 of its start: it stalled at the kinks
+// free-node force (by the plain contact force) to 1e-2 of its start: it stalled at the kinks
 // of contact pairs that opened (the mounted beam's clamps), and the relaxation removes the
 // rest; otherwise it is dropped and the relaxation starts unrelaxed. What the relaxation
 // cannot settle in `max_steps` (a slow mode excited by what the static solve left: the 1 m
