@@ -87,13 +87,15 @@ def remarks(s, force_csv):
                 f"medium whose short waves outrun c_P, so the first-arrival pick catches a damped precursor "
                 f"(undamped runs give the P speed, see tests/lg_beam_test.cpp).")
     if mk.endswith("-rs") and all(w["from_acceleration"] is None for w in s["wave_speeds"]):
+        early = early_acceleration(s["result"], "RF1")
+        measured = (f"{mk}: {early[0]:.3g} m/s^2 at RF1 in the first 5 us, {early[1]:.2g} of its peak, against "
+                    "3e-6 m/s^2 without residual stress" if early else "the result file was not readable here")
         out.append(
             "No P front was picked: the prestressed beam is not fully at rest at t = 0. Its relaxation (the line "
             "above the table) leaves slow motion of the beam (its bending where the plies carry different fields, "
             "the plies' axial motion in the clamps), and before "
             "contact the reference points already accelerate above the pick's threshold (1e-6 of the largest "
-            "acceleration; ANG-FTG-rs at 2 mm: 46 m/s^2 at RF1 in the first 5 us, 1.4e-4 of its peak, against "
-            "3e-6 m/s^2 without residual stress). The stress amplitude of that motion (in the relaxation line) is "
+            f"acceleration; {measured}). The stress amplitude of that motion (in the relaxation line) is "
             "what the field's equilibrium still lacks.")
     p1 = next((p for p in s["points"] if p["name"] == "RF1"), None)
     if p1 and p1["arrival_acceleration"] is not None and c["first"] is not None:
@@ -239,6 +241,23 @@ def report(s, src, dst):
     with open(os.path.join(dst, "report.md"), "w") as f:
         f.write("\n".join(L))
     return order, notes
+
+
+def early_acceleration(result, point, window=5e-6):
+    """The largest |a| at a reference point in the first `window` seconds and its ratio to the
+    point's peak, from the result file (None without h5py or the file)."""
+    try:
+        import h5py
+        with h5py.File(result, "r") as f:
+            t = f["/series/time"][:]
+            ax = f[f"/series/sensors/{point}/acceleration_x"][:]
+            ay = f[f"/series/sensors/{point}/acceleration_y"][:]
+    except (ImportError, OSError, KeyError):
+        return None
+    a = [math.hypot(x, y) for x, y in zip(ax, ay)]
+    first = max((v for v, tt in zip(a, t) if tt < window), default=0.0)
+    peak = max(a, default=0.0)
+    return (first, first / peak) if peak > 0 else None
 
 
 def main():
