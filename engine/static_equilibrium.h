@@ -21,7 +21,7 @@
 // (pulling their triangles together, which contact cannot) are released to the plain contact
 // force and the solve repeats, until no held tie is in tension (a primal active set, at most
 // 8 rounds). A released pair that stays at zero overlap keeps its kink: there the solve can
-// stall above the tolerance (the mounted beam: 2e-4 of the start), which the report says.
+// stall above the tolerance (the mounted beam: 2e-4 to 2e-3 of the start), which the report says.
 // Bodies in `held_bodies` (an impactor that starts moving at t = 0) are held in place as
 // obstacles: they are no part of the structure at rest.
 //
