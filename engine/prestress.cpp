@@ -130,14 +130,14 @@ RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps,
   // The relaxation's dynamic overshoot is not physical: damage stays reversible while it runs
   // (reset every step), and only the relaxed, static state is checked against the strength.
   // The static solve first: every mode at once, the slowest included; the relaxation then
-  // starts next to the equilibrium. Where it does not converge (contact that opens or closes
-  // on the way: its force has a kink at zero overlap, which the Jacobian cannot see, as
-  // between the beam's plies and the rubber strips of its clamps) the state is restored whole
-  // and the relaxation starts from the unrelaxed state.
+  // starts next to the equilibrium. Where it stalls (contact pairs released at zero overlap,
+  // as between the beam's plies and the rubber strips of its clamps, keep the kink of their
+  // force) its state is still used below kStaticUseRatio of the starting imbalance; otherwise
+  // the state is restored whole and the relaxation starts from the unrelaxed state.
   if (static_solve) {
     const State start = S;
     // Bodies that start moving (an impactor) are no part of the structure's rest: held where
-    // the scene puts them, out of contact, while the structure is solved.
+    // the scene puts them (obstacles, their contact kept) while the structure is solved.
     std::vector<uint8_t> moving(M.bodies.size(), 0);
     for (std::size_t k = 0; k < nn; ++k)
       if (vx0[k] != 0 || vy0[k] != 0) moving[M.nodes.body[k]] = 1;

@@ -107,12 +107,12 @@ struct Ties {
   std::vector<int32_t> of_pair;             // the tie of each pair of the current list, -1 none
 };
 
-void pair_coordinates(const Model& M, const State& S, std::size_t k, uint32_t nd[6], double px[6], double py[6]) {
+// The current coordinates of pair k's six nodes (its first triangle's, then its second's).
+void pair_coordinates(const Model& M, const State& S, std::size_t k, double px[6], double py[6]) {
   const auto& T = M.triangles;
   const uint32_t a = S.contact.a[k], b = S.contact.b[k];
   const uint32_t n[6] = {T.n0[a], T.n1[a], T.n2[a], T.n0[b], T.n1[b], T.n2[b]};
   for (int i = 0; i < 6; ++i) {
-    nd[i] = n[i];
     px[i] = S.nodes.x[n[i]];
     py[i] = S.nodes.y[n[i]];
   }
@@ -124,9 +124,8 @@ Ties tie_touching_pairs(const Model& M, const State& S, double h) {
     const uint32_t a = S.contact.a[k], b = S.contact.b[k];
     if (!S.triangles.alive[a] || !S.triangles.alive[b]) continue;
     const double pn = M.contact.normal_penalty[S.contact.law[k]];
-    uint32_t nd[6];
     double px[6], py[6], f0x[6], f0y[6], fpx[6], fpy[6], fmx[6], fmy[6];
-    pair_coordinates(M, S, k, nd, px, py);
+    pair_coordinates(M, S, k, px, py);
     pair_normal_force(px, py, pn, f0x, f0y);
     std::array<double, 144> K{};
     bool touching = false;
@@ -172,7 +171,6 @@ Ties tie_touching_pairs(const Model& M, const State& S, double h) {
 void map_ties(const State& S, Ties& ties) {
   ties.of_pair.assign(S.contact.a.size(), -1);
   for (std::size_t k = 0; k < S.contact.a.size(); ++k) {
-
     const uint64_t key = uint64_t(S.contact.a[k]) << 32 | S.contact.b[k];
     const auto it = std::lower_bound(ties.key.begin(), ties.key.end(), key);
     if (it != ties.key.end() && *it == key) ties.of_pair[k] = static_cast<int32_t>(it - ties.key.begin());
@@ -182,14 +180,13 @@ void map_ties(const State& S, Ties& ties) {
 // The held ties' forces, in place of the contact force of their pairs (before the gather).
 // Returns, with `tense` set, the number of held ties in tension: the force on the first
 // triangle pointing towards the second.
-std::size_t apply_ties(const Model& M, State& S, const Ties& ties, bool held, std::vector<uint8_t>* tense = nullptr) {
+std::size_t apply_ties(const Model& M, State& S, const Ties& ties, std::vector<uint8_t>* tense = nullptr) {
   std::size_t n = 0;
   for (std::size_t k = 0; k < ties.of_pair.size(); ++k) {
     const int32_t t = ties.of_pair[k];
-    if (t < 0 || !held || !ties.held[t]) continue;
-    uint32_t nd[6];
+    if (t < 0 || !ties.held[t]) continue;
     double px[6], py[6], du[12], f[12];
-    pair_coordinates(M, S, k, nd, px, py);
+    pair_coordinates(M, S, k, px, py);
     for (int i = 0; i < 6; ++i) {
       du[2 * i] = px[i] - ties.u0[t][2 * i];
       du[2 * i + 1] = py[i] - ties.u0[t][2 * i + 1];
@@ -250,7 +247,7 @@ StaticReport solve_static_equilibrium(const Model& M, State& S, const std::vecto
   auto evaluate = [&] {
     S.iface = iface0;
     for (const System* s : force) s->run(M, S, info);
-    apply_ties(M, S, ties, tied);
+    if (tied) apply_ties(M, S, ties);
     for (const System* s : gather) s->run(M, S, info);
     reset_crack_damage(M, S);
     ++rep.evaluations;
@@ -279,7 +276,7 @@ StaticReport solve_static_equilibrium(const Model& M, State& S, const std::vecto
   for (double a : M.triangles.area0) amin = std::min(amin, a);
   const double h = 1e-6 * std::sqrt(2.0 * amin);
 
-  find_pairs();
+  for (const System* s : broadphase) s->run(M, S, info);
   ties = tie_touching_pairs(M, S, h);
   map_ties(S, ties);
   rep.ties = ties.key.size();
@@ -410,7 +407,7 @@ StaticReport solve_static_equilibrium(const Model& M, State& S, const std::vecto
     ++rep.rounds;
     std::fill(tense.begin(), tense.end(), 0);
     evaluate();
-    const std::size_t n = apply_ties(M, S, ties, true, &tense);
+    const std::size_t n = apply_ties(M, S, ties, &tense);
     if (n == 0 || rep.rounds == kMaxRounds) {
       rep.converged = reached && n == 0;
       break;
