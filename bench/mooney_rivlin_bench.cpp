@@ -44,3 +44,18 @@ static void BM_ElasticBeside(benchmark::State& st) {
   st.SetItemsProcessed(st.iterations() * n);
 }
 BENCHMARK(BM_ElasticBeside)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime();
+
+// A sample step (energy and the strong-ellipticity count) of the plane-stress strip at a
+// stretch inside the build-time elliptic bounds (1.01: the numerical tangent is skipped) and
+// outside them (1.3: every triangle runs it), against the plain step above.
+static void BM_MooneyRivlinSampled(benchmark::State& st) {
+  World& w = pvb_world(true);
+  const double stretch = 0.01 * static_cast<double>(st.range(0));
+  for (std::size_t k = 0; k < w.model.nodes.size(); ++k) w.state.nodes.x[k] = stretch * w.model.nodes.x0[k];
+  const StepInfo info = bench::step_info(w, true);
+  mooney_rivlin(w.model, w.state, info);  // warm the thickness stretch
+  tbb::task_arena arena(1);
+  for (auto _ : st) arena.execute([&] { mooney_rivlin(w.model, w.state, info); });
+  st.SetItemsProcessed(st.iterations() * w.model.triangles.size());
+}
+BENCHMARK(BM_MooneyRivlinSampled)->ArgName("stretch_percent")->Arg(101)->Arg(130)->UseRealTime();

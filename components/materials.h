@@ -23,6 +23,9 @@ struct Materials {
   std::vector<double> viscous_per_h;       // 2 beta sqrt(E rho): k_s = h * this, Pa s/m (n_mat)
   std::vector<double> failure_stress;      // tearing stress (max principal Cauchy), Pa, 0 = none (n_mat)
   std::vector<double> mu1, mu2, k1;        // Mooney-Rivlin constants, Pa (n_mat; 0 for elastic)
+  // Mooney-Rivlin: squared in-plane principal stretches in [elliptic_cmin, elliptic_cmax]
+  // are known strongly elliptic (mr::elliptic_bounds, a scan at build); 1, 1 for elastic.
+  std::vector<double> elliptic_cmin, elliptic_cmax;  // - (n_mat)
   std::vector<uint32_t> tri_begin, tri_end;  // triangle range of this material (n_mat)
   std::size_t size() const { return name.size(); }
 };

@@ -14,6 +14,7 @@
 #include "engine/prestress.h"
 #include "engine/reorder.h"
 #include "engine/timestep.h"
+#include "systems/internal_force/mooney_rivlin.h"
 #include "systems/joint_law/discrete_crack.h"
 
 namespace shatter {
@@ -213,6 +214,11 @@ void fill_materials(const SceneSpec& spec, Materials& M) {
     M.mu2.push_back(ms.mu2);
     M.k1.push_back(ms.k1);
     const bool strain = ms.idealisation == "plane_strain";
+    const mr::EllipticBounds eb = M.model.back() == MaterialModel::mooney_rivlin
+                                      ? mr::elliptic_bounds({ms.mu1, ms.mu2, ms.k1, !strain})
+                                      : mr::EllipticBounds{1.0, 1.0};
+    M.elliptic_cmin.push_back(eb.cmin);
+    M.elliptic_cmax.push_back(eb.cmax);
     M.idealisation.push_back(strain ? Idealisation::plane_strain : Idealisation::plane_stress);
     M.density.push_back(ms.density);
     M.young.push_back(ms.young);

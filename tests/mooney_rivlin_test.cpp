@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <random>
 
 #include <spdlog/fmt/fmt.h>
 
@@ -214,6 +215,61 @@ TEST(MooneyRivlin, StrongEllipticityRange) {
   }
   EXPECT_NEAR(lo, 1.28, 0.03);
 
+}
+
+// The build-time bounds that spare most triangles the numerical tangent (mr::elliptic_bounds)
+// must agree with the test they stand for. Oracle: strongly_elliptic itself. Inside the
+// bounds, at any rotation on either side, it holds (2,000 random gradients per law: the
+// bounds are only used where this is so); and the bounds are not needlessly small: the
+// square 1/0.9 times larger, just past the margin, holds a point where it fails. Plane stress must also sit inside the uniaxial
+// limit of 1.28 found above. The rubber (neo-Hookean, the beam's) and a law unstable at rest
+// (mu1 + mu2 < 0: bounds {1, 1}, nothing skipped) complete it.
+TEST(MooneyRivlin, EllipticBoundsAgreeWithTheTangentTest) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  auto rot = [](double a, double m[4]) { m[0] = std::cos(a), m[1] = -std::sin(a), m[2] = std::sin(a), m[3] = std::cos(a); };
+  auto gradient = [&](double l1, double l2, double f[4]) {  // R(a) diag(l1, l2) R(b)
+    double ra[4], rb[4];
+    rot(M_PI * unit(rng), ra);
+    rot(M_PI * unit(rng), rb);
+    const double d[4] = {ra[0] * l1, ra[1] * l2, ra[2] * l1, ra[3] * l2};
+    f[0] = d[0] * rb[0] + d[1] * rb[2], f[1] = d[0] * rb[1] + d[1] * rb[3];
+    f[2] = d[2] * rb[0] + d[3] * rb[2], f[3] = d[2] * rb[1] + d[3] * rb[3];
+  };
+  const mr::Params laws[] = {{kMu1, kMu2, kK, true}, {kMu1, kMu2, kK, false}, {7.9310345e5, 0.0, 7.6666667e6, true}};
+  for (int li = 0; li < 3; ++li) {
+    const mr::Params& p = laws[li];
+    const mr::EllipticBounds b = mr::elliptic_bounds(p);
+    const double r = 0.25 * std::log(b.cmax / b.cmin);  // half side of the square in log stretch
+    ASSERT_GT(r, 0.05) << li;
+    std::printf("law %d: elliptic for principal stretches in [%.4f, %.4f]\n", li, std::sqrt(b.cmin), std::sqrt(b.cmax));
+    for (int i = 0; i < 2000; ++i) {
+      double f[4];
+      gradient(std::exp(0.999 * r * unit(rng)), std::exp(0.999 * r * unit(rng)), f);
+      ASSERT_TRUE(mr::within_elliptic_bounds(f, b)) << li << " " << i;
+      ASSERT_TRUE(mr::strongly_elliptic(p, f, p.plane_stress ? 1.0 / std::sqrt(f[0] * f[3] - f[1] * f[2]) : 1.0)) << li << " " << i;
+    }
+    double f[4];
+    gradient(std::exp(1.01 * r), 1.0, f);
+    EXPECT_FALSE(mr::within_elliptic_bounds(f, b)) << li;
+    const double reflected[4] = {1, 0, 0, -1};
+    EXPECT_FALSE(mr::within_elliptic_bounds(reflected, b)) << li;
+    bool fails = false;
+    const double R = 1.001 * r / 0.9;
+    for (int k = 0; k < 400 && !fails; ++k) {  // the square's boundary, counterclockwise
+      const double s = -R + 2 * R * (k % 100) / 100.0;
+      const double u[4] = {s, R, -s, -R}, v[4] = {-R, s, R, -s};
+      const double g[4] = {std::exp(u[k / 100]), 0, 0, std::exp(v[k / 100])};
+      fails = !mr::strongly_elliptic(p, g, p.plane_stress ? std::exp(-0.5 * (u[k / 100] + v[k / 100])) : 1.0);
+    }
+    EXPECT_TRUE(fails) << li;
+    if (li == 0) {
+      EXPECT_LT(std::sqrt(b.cmax), 1.28);  // the PVB in plane stress
+    }
+  }
+  const mr::EllipticBounds none = mr::elliptic_bounds({1e6, -2e6, kK, false});
+  EXPECT_EQ(none.cmin, 1.0);
+  EXPECT_EQ(none.cmax, 1.0);
 }
 
 namespace {

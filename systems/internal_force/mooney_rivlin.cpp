@@ -139,6 +139,50 @@ bool strongly_elliptic(const Params& p, const double f[4], double stretch3) {
   return true;
 }
 
+EllipticBounds elliptic_bounds(const Params& p) {
+  auto elliptic = [&](double u, double v) {
+    const double f[4] = {std::exp(u), 0, 0, std::exp(v)};
+    return strongly_elliptic(p, f, p.plane_stress ? std::exp(-0.5 * (u + v)) : 1.0);
+  };
+  if (!elliptic(0, 0)) return {1.0, 1.0};
+  constexpr int kRays = 72;
+  constexpr double kStep = 0.02, kReach = 1.3862943611198906;  // ln 4
+  double r = kReach;  // the max-norm of the nearest loss found
+  for (int k = 0; k < kRays; ++k) {
+    const double cu = std::cos(2 * M_PI * k / kRays), cv = std::sin(2 * M_PI * k / kRays);
+    const double norm = std::max(std::abs(cu), std::abs(cv));
+    double lo = 0, hi = -1;
+    for (double s = kStep; s <= kReach / norm + 1e-12; s += kStep) {
+      if (!elliptic(s * cu, s * cv)) {
+        hi = s;
+        break;
+      }
+      lo = s;
+    }
+    if (hi < 0) {  // elliptic to the end of the ray
+      r = std::min(r, lo * norm);
+      continue;
+    }
+    for (int i = 0; i < 30; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (elliptic(mid * cu, mid * cv) ? lo : hi) = mid;
+    }
+    r = std::min(r, lo * norm);
+  }
+  const double safe = 0.9 * r;
+  return {std::exp(-2 * safe), std::exp(2 * safe)};
+}
+
+bool within_elliptic_bounds(const double f[4], const EllipticBounds& b) {
+  const double J2 = f[0] * f[3] - f[1] * f[2];
+  if (!(J2 > 0)) return false;
+  const double c00 = f[0] * f[0] + f[2] * f[2], c11 = f[1] * f[1] + f[3] * f[3], c01 = f[0] * f[1] + f[2] * f[3];
+  const double half = 0.5 * (c00 - c11);
+  const double emax = 0.5 * (c00 + c11) + std::sqrt(half * half + c01 * c01);
+  const double emin = J2 * J2 / emax;  // det C / emax, without the cancellation
+  return emax <= b.cmax && emin >= b.cmin;
+}
+
 }  // namespace mr
 
 void mooney_rivlin(const Model& model, State& state, const StepInfo& step) {
@@ -200,7 +244,8 @@ void mooney_rivlin(const Model& model, State& state, const StepInfo& step) {
       if (fs > 0) TS.tearing[t] = std::max(max_principal(s[0], s[1], s[2]), s33) >= fs;
       if (sample) {
         TS.strain_energy[t] = T.area0[t] * w;
-        TS.unstable[t] = !mr::strongly_elliptic(p, f, l3);
+        const mr::EllipticBounds eb{M.elliptic_cmin[m], M.elliptic_cmax[m]};
+        TS.unstable[t] = !mr::within_elliptic_bounds(f, eb) && !mr::strongly_elliptic(p, f, l3);
       }
     }
   });

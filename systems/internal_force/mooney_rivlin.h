@@ -17,7 +17,10 @@
 // no stress; its mass stays on its nodes).
 // Stability: on sample steps each triangle checks strong ellipticity of the in-plane
 // acoustic tensor Q_ik(n) = A_ijkl n_j n_l (A = dP/dF by central differences) over 36
-// directions; with mu2 < 0 the seed's fit loses it beyond moderate stretch.
+// directions; with mu2 < 0 the seed's fit loses it beyond moderate stretch. The test depends
+// only on the principal stretches (isotropy), so a triangle whose squared principal stretches
+// lie inside its material's elliptic_cmin/cmax (a square in log-stretch scanned at build,
+// with a margin) is counted elliptic without it; only the others run the numerical tangent.
 #include <cstdint>
 
 #include "engine/step.h"
@@ -44,6 +47,20 @@ void stress_at(const Params& p, const double f[4], double l3, double s[3], doubl
 
 // True where the tangent stiffness keeps strong ellipticity at f (stretch3 as for stress()).
 bool strongly_elliptic(const Params& p, const double f[4], double stretch3);
+
+// A square in log principal stretch, |ln l1|, |ln l2| <= r, inside which strongly_elliptic
+// holds, as bounds on the squared stretches: {cmin, cmax} = {exp(-2 r), exp(2 r)}. r is 0.9
+// of the largest square found by scanning 72 rays from the undeformed state (steps of 0.02
+// in log stretch to a stretch of 4, the first loss bisected). {1, 1} where the undeformed
+// state itself is not elliptic.
+struct EllipticBounds {
+  double cmin, cmax;
+};
+EllipticBounds elliptic_bounds(const Params& p);
+
+// True where f has positive determinant and both squared principal stretches (eigenvalues
+// of F^T F) inside the bounds.
+bool within_elliptic_bounds(const double f[4], const EllipticBounds& b);
 
 }  // namespace mr
 
