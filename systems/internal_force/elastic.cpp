@@ -48,10 +48,16 @@ void elastic_force(const Model& model, State& state, const StepInfo& step, uint3
       const double A0 = T.area0[t];
       double h00 = -A0 * (p00 * i00 + p01 * i01), h01 = -A0 * (p00 * i10 + p01 * i11);
       double h10 = -A0 * (p10 * i00 + p11 * i01), h11 = -A0 * (p10 * i10 + p11 * i11);
-      const double J = f00 * f11 - f01 * f10;
-      double sxx = (p00 * f00 + p01 * f01) / J;
-      double syy = (p10 * f10 + p11 * f11) / J;
-      double sxy = (p00 * f10 + p01 * f11) / J;
+      // The Cauchy stress is read on sample steps (sensors, frames, the step check) and by
+      // the tearing test; other steps skip it.
+      const bool cauchy = sample || M.failure_stress[m] > 0;
+      double sxx = 0, syy = 0, sxy = 0;
+      if (cauchy) {
+        const double J = f00 * f11 - f01 * f10;
+        sxx = (p00 * f00 + p01 * f01) / J;
+        syy = (p10 * f10 + p11 * f11) / J;
+        sxy = (p00 * f10 + p01 * f11) / J;
+      }
 
       const double ks = T.h[t] * M.viscous_per_h[m];
       if (ks > 0) {
@@ -80,9 +86,11 @@ void elastic_force(const Model& model, State& state, const StepInfo& step, uint3
       sfy[3 * t + 2] = h11;
       sfx[3 * t] = -(h00 + h01);
       sfy[3 * t] = -(h10 + h11);
-      TS.sxx[t] = sxx;
-      TS.syy[t] = syy;
-      TS.sxy[t] = sxy;
+      if (cauchy) {
+        TS.sxx[t] = sxx;
+        TS.syy[t] = syy;
+        TS.sxy[t] = sxy;
+      }
       if (M.failure_stress[m] > 0) {
         const double c0 = 0.5 * (sxx + syy), r0 = 0.5 * (sxx - syy);
         TS.tearing[t] = c0 + std::sqrt(r0 * r0 + sxy * sxy) >= M.failure_stress[m];

@@ -2,8 +2,8 @@
 // System `elastic`: internal force of constant-strain triangles with finite rotation.
 //
 // Reads:  nodes.x, nodes.y, nodes.vx, nodes.vy (State); triangles, materials (Model).
-// Writes: slots.fx/fy of its triangles (3 per triangle), triangles.sxx/syy/sxy,
-//         triangles.damping_dissipated, triangles.strain_energy (sample steps),
+// Writes: slots.fx/fy of its triangles (3 per triangle), triangles.sxx/syy/sxy (sample
+//         steps, and every step where the material tears), triangles.damping_dissipated, triangles.strain_energy (sample steps),
 //         triangles.tearing (where the material has a failure stress). Torn triangles
 //         (alive = 0) carry nothing.
 // Parallel shape: parallel_for over the triangle range, each triangle writes only its own

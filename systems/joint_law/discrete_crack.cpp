@@ -72,34 +72,39 @@ inline double damage(const Law& L, double o, double s) {
   return std::min(D, 1.0);
 }
 
-// Tractions (normal sigma, shear tau) at one point with damage factor z, and its
-// recoverable energy density psi (J/m^2) at that damage.
+// Tractions (normal sigma, shear tau) at one point with damage factor z, and (kEnergy: on
+// sample steps only) its recoverable energy density psi (J/m^2) at that damage.
+template <bool kEnergy>
 inline void traction(const Law& L, double o, double s, double z, double& sigma, double& tau, double& psi) {
   if (o < 0) {
     sigma = 2.0 * o * L.f_t / L.o_p;
-    psi = L.f_t * o * o / L.o_p;
+    if (kEnergy) psi = L.f_t * o * o / L.o_p;
   } else if (o <= L.o_p) {
     const double r = o / L.o_p;
     sigma = (2.0 * r - r * r) * z * L.f_t;
-    psi = z * L.f_t * L.o_p * (r * r - r * r * r / 3.0);
+    if (kEnergy) psi = z * L.f_t * L.o_p * (r * r - r * r * r / 3.0);
   } else {
     sigma = z * L.f_t;
-    psi = z * L.f_t * (2.0 / 3.0 * L.o_p + (o - L.o_p));
+    if (kEnergy) psi = z * L.f_t * (2.0 / 3.0 * L.o_p + (o - L.o_p));
   }
   const double as = std::abs(s), sg = s < 0 ? -1.0 : 1.0;
   if (as <= L.s_p) {
     const double r = as / L.s_p;
     tau = sg * (2.0 * r - r * r) * z * L.f_s;
-    psi += z * L.f_s * L.s_p * (r * r - r * r * r / 3.0);
+    if (kEnergy) psi += z * L.f_s * L.s_p * (r * r - r * r * r / 3.0);
   } else {
     tau = sg * z * L.f_s;
-    psi += z * L.f_s * (2.0 / 3.0 * L.s_p + (as - L.s_p));
+    if (kEnergy) psi += z * L.f_s * (2.0 / 3.0 * L.s_p + (as - L.s_p));
   }
 }
 
 }  // namespace
 
-void discrete_crack(const Model& model, State& state, const StepInfo& step) {
+namespace {
+
+// The joints [begin, end): forces, damage history, work, and (kSample) stored energy.
+template <bool kSample>
+void crack_range(const Model& model, State& state, double dt, uint32_t begin, uint32_t end) {
   const auto& J = model.joints;
   const auto& C = model.crack;
   auto& JS = state.joints;
@@ -110,50 +115,62 @@ void discrete_crack(const Model& model, State& state, const StepInfo& step) {
   double* sfx = state.slots.fx.data();
   double* sfy = state.slots.fy.data();
   const uint32_t base = model.joint_slot_base;
-  const double dt = step.dt;
-  const bool sample = step.sample;
   // Initial opening and slip of joints holding a residual stress (engine/prestress.h).
   const double* o0 = J.o0.empty() ? nullptr : J.o0.data();
   const double* si0 = J.s0.empty() ? nullptr : J.s0.data();
+  for (uint32_t j = begin; j != end; ++j) {
+    const uint32_t s0 = base + 4 * j;
+    const uint32_t nd[4] = {J.i0[j], J.i1[j], J.j0[j], J.j1[j]};
+    double fx[4] = {0, 0, 0, 0}, fy[4] = {0, 0, 0, 0};
+    double psi_total = 0;
+    if (!JS.broken[j]) {
+      const uint32_t m = J.material[j];
+      const Law L{C.f_t[m], C.f_s[m], J.o_p[j], J.s_p[j], J.o_t[j], J.s_t[j], C.a[m], C.b[m], C.c[m], C.form[m]};
+      // Current frame: mean direction of the two faces, normal outward of side A.
+      const joint::Frame F = joint::frame(x, y, nd);
+      const double h = 0.5 * F.len, ux = F.ux, uy = F.uy, nx = F.nx, ny = F.ny;
+      const double* px = F.px;
+      const double* py = F.py;
+      double* dmax[3] = {&JS.dmax0[j], &JS.dmax1[j], &JS.dmax2[j]};
+      double tnx[3], tny[3];
+      int failed = 0;
+      const double oi = o0 ? o0[j] : 0.0, si = si0 ? si0[j] : 0.0;
+      for (int q = 0; q < 3; ++q) {
+        const double o = px[q] * nx + py[q] * ny + oi, s = px[q] * ux + py[q] * uy + si;
+        const double d = damage(L, o, s);
+        double D = *dmax[q];
+        if (d > D) {  // the history grows (written only then)
+          D = d;
+          *dmax[q] = D;
+        }
+        failed += D >= 1.0;
+        const double z = D > 0 ? crack::softening(D, L.a, L.b, L.c, L.form) : 1.0;
+        double sig, tau, psi = 0;
+        traction<kSample>(L, o, s, z, sig, tau, psi);
+        tnx[q] = sig * nx + tau * ux;
+        tny[q] = sig * ny + tau * uy;
+        if (kSample) psi_total += joint::weight(q, h) * psi;
+      }
+      JS.failing[j] = failed >= 2;
+      // Forces on side A pull it towards B (cohesion); side B takes the reaction.
+      joint::forces(h, tnx, tny, fx, fy);
+    }
+    JS.work[j] += joint::commit(sfx, sfy, s0, nd, fx, fy, vx, vy, dt);
+    if (kSample) JS.stored[j] = psi_total;
+  }
+}
 
+}  // namespace
+
+void discrete_crack(const Model& model, State& state, const StepInfo& step) {
+  const double dt = step.dt;
+  const bool sample = step.sample;
   tbb::parallel_for(tbb::blocked_range<uint32_t>(model.crack_begin, model.crack_end, kTriangleGrain),
                     [&](const tbb::blocked_range<uint32_t>& r) {
-    for (uint32_t j = r.begin(); j != r.end(); ++j) {
-      const uint32_t s0 = base + 4 * j;
-      const uint32_t nd[4] = {J.i0[j], J.i1[j], J.j0[j], J.j1[j]};
-      double fx[4] = {0, 0, 0, 0}, fy[4] = {0, 0, 0, 0};
-      double psi_total = 0;
-      if (!JS.broken[j]) {
-        const uint32_t m = J.material[j];
-        const Law L{C.f_t[m], C.f_s[m], J.o_p[j], J.s_p[j], J.o_t[j], J.s_t[j], C.a[m], C.b[m], C.c[m], C.form[m]};
-        // Current frame: mean direction of the two faces, normal outward of side A.
-        const joint::Frame F = joint::frame(x, y, nd);
-        const double h = 0.5 * F.len, ux = F.ux, uy = F.uy, nx = F.nx, ny = F.ny;
-        const double* px = F.px;
-        const double* py = F.py;
-        double* dmax[3] = {&JS.dmax0[j], &JS.dmax1[j], &JS.dmax2[j]};
-        double tnx[3], tny[3];
-        int failed = 0;
-        const double oi = o0 ? o0[j] : 0.0, si = si0 ? si0[j] : 0.0;
-        for (int q = 0; q < 3; ++q) {
-          const double o = px[q] * nx + py[q] * ny + oi, s = px[q] * ux + py[q] * uy + si;
-          const double D = std::max(*dmax[q], damage(L, o, s));
-          *dmax[q] = D;
-          failed += D >= 1.0;
-          const double z = D > 0 ? crack::softening(D, L.a, L.b, L.c, L.form) : 1.0;
-          double sig, tau, psi;
-          traction(L, o, s, z, sig, tau, psi);
-          tnx[q] = sig * nx + tau * ux;
-          tny[q] = sig * ny + tau * uy;
-          psi_total += joint::weight(q, h) * psi;
-        }
-        JS.failing[j] = failed >= 2;
-        // Forces on side A pull it towards B (cohesion); side B takes the reaction.
-        joint::forces(h, tnx, tny, fx, fy);
-      }
-      JS.work[j] += joint::commit(sfx, sfy, s0, nd, fx, fy, vx, vy, dt);
-      if (sample) JS.stored[j] = psi_total;
-    }
+    if (sample)
+      crack_range<true>(model, state, dt, r.begin(), r.end());
+    else
+      crack_range<false>(model, state, dt, r.begin(), r.end());
   });
 }
 
