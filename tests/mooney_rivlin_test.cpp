@@ -272,6 +272,44 @@ TEST(MooneyRivlin, EllipticBoundsAgreeWithTheTangentTest) {
   EXPECT_EQ(none.cmax, 1.0);
 }
 
+// The system's count on a sample step against the numerical test itself, triangle by
+// triangle: a plane-stress strip stretched to 1.12 x 0.95 with every node moved at random by
+// up to 8 % of the mesh size, so that its triangles straddle the bounds (0.879-1.138): those
+// inside skip the tangent, the others run it, and every flag must equal !strongly_elliptic
+// of the triangle's own gradient. Both paths and both outcomes must occur.
+TEST(MooneyRivlin, SampleStepFlagsWhatTheTangentTestFlags) {
+  World w = shatter::testing::world_from(strip("plane_stress", 0.02, 0.01, 0.001, 1e-3));
+  deform(w, (Eigen::Matrix2d() << 1.12, 0.0, 0.0, 0.95).finished());
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> jitter(-8e-5, 8e-5);
+  for (std::size_t k = 0; k < w.model.nodes.size(); ++k) {
+    w.state.nodes.x[k] += jitter(rng);
+    w.state.nodes.y[k] += jitter(rng);
+  }
+  forces(w);
+  const auto& T = w.model.triangles;
+  const auto& M = w.model.materials;
+  const mr::Params p{M.mu1[0], M.mu2[0], M.k1[0], true};
+  const mr::EllipticBounds b{M.elliptic_cmin[0], M.elliptic_cmax[0]};
+  int inside = 0, unstable = 0;
+  for (uint32_t t = 0; t < T.size(); ++t) {
+    const double* x = w.state.nodes.x.data();
+    const double* y = w.state.nodes.y.data();
+    const double d00 = x[T.n1[t]] - x[T.n0[t]], d01 = x[T.n2[t]] - x[T.n0[t]];
+    const double d10 = y[T.n1[t]] - y[T.n0[t]], d11 = y[T.n2[t]] - y[T.n0[t]];
+    const double f[4] = {d00 * T.dm00[t] + d01 * T.dm10[t], d00 * T.dm01[t] + d01 * T.dm11[t],
+                         d10 * T.dm00[t] + d11 * T.dm10[t], d10 * T.dm01[t] + d11 * T.dm11[t]};
+    const bool flagged = !mr::strongly_elliptic(p, f, w.state.triangles.stretch3[t]);
+    ASSERT_EQ(w.state.triangles.unstable[t] != 0, flagged) << t;
+    inside += mr::within_elliptic_bounds(f, b);
+    unstable += flagged;
+  }
+  std::printf("%zu triangles: %d inside the bounds, %d flagged\n", T.size(), inside, unstable);
+  EXPECT_GT(inside, static_cast<int>(T.size()) / 10);
+  EXPECT_LT(inside, static_cast<int>(T.size()) * 9 / 10);
+  EXPECT_GT(unstable, 0);
+}
+
 namespace {
 // A damped plane-strain strip (20 mm x 4 mm), clamped on the left and pulled on the right at
 // 4 m/s until its length is four times the original. safety 0.1: the strip's elements thin
