@@ -32,6 +32,29 @@ static void BM_NbsSearch(benchmark::State& st) {
 }
 BENCHMARK(BM_NbsSearch)->Arg(1000)->Arg(3000)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
 
+// A graded set like the beam's: N boxes of 0.5-1 units in a fine zone, beside N/10 boxes of
+// 10-20 units around it (the coarse parts): the time per box, fine and coarse together.
+static void BM_NbsSearchGraded(benchmark::State& st) {
+  const std::size_t n = static_cast<std::size_t>(st.range(0));
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<double> x0, x1, y0, y1;
+  const double side = std::sqrt(static_cast<double>(n));
+  auto add = [&](double xa, double ya, double s) {
+    x0.push_back(xa);
+    y0.push_back(ya);
+    x1.push_back(xa + s);
+    y1.push_back(ya + s);
+  };
+  for (std::size_t i = 0; i < n; ++i) add(side * u(rng), side * u(rng), 0.5 + 0.5 * u(rng));
+  for (std::size_t i = 0; i < n / 10; ++i) add(side * (1.0 + 9.0 * u(rng)), side * 3.0 * u(rng), 10.0 + 10.0 * u(rng));
+  std::size_t pairs = 0;
+  for (auto _ : st) pairs = nbs_candidates(x0, x1, y0, y1, 0.25).size();
+  st.SetItemsProcessed(st.iterations() * static_cast<int64_t>(x0.size()));
+  st.counters["pairs"] = static_cast<double>(pairs);
+}
+BENCHMARK(BM_NbsSearchGraded)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
+
 namespace {
 // A glass plate whose every joint is broken: a fragmented mesh with self-contact everywhere.
 World& fragmented_world() {

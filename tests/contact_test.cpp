@@ -75,6 +75,39 @@ TEST(Contact, NbsEqualsBruteForce) {
   }
 }
 
+// The same on graded sets, where the search splits the boxes into size classes: a fine zone
+// of boxes 0.05-0.1 in the middle, coarser ones of 0.5-1 and 4-8 around and over it (every
+// class meets the others), a few slivers of zero height and one box spanning the set; the
+// pairs must be exactly the brute-force ones, for buffers of 0 and 0.02.
+TEST(Contact, NbsEqualsBruteForceOnGradedSets) {
+  std::mt19937_64 rng(321);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int set = 0; set < 4; ++set) {
+    std::vector<double> x0, x1, y0, y1;
+    auto add = [&](double xa, double ya, double w, double h) {
+      x0.push_back(xa);
+      y0.push_back(ya);
+      x1.push_back(xa + w);
+      y1.push_back(ya + h);
+    };
+    for (int i = 0; i < 3000; ++i) add(4.0 + 2.0 * u(rng), 4.0 + 2.0 * u(rng), 0.05 + 0.05 * u(rng), 0.05 + 0.05 * u(rng));
+    for (int i = 0; i < 400; ++i) add(10.0 * u(rng), 10.0 * u(rng), 0.5 + 0.5 * u(rng), 0.5 + 0.5 * u(rng));
+    for (int i = 0; i < 20; ++i) add(10.0 * u(rng), 10.0 * u(rng), 4.0 + 4.0 * u(rng), 4.0 + 4.0 * u(rng));
+    for (int i = 0; i < 10; ++i) add(4.0 + 2.0 * u(rng), 4.0 + 2.0 * u(rng), 0.3 * u(rng), 0.0);
+    add(-1.0, 5.0, 12.0, 0.01);
+    const double buffer = set % 2 ? 0.02 : 0.0;
+    const uint32_t n = static_cast<uint32_t>(x0.size());
+    const auto nbs = nbs_candidates(x0, x1, y0, y1, buffer);
+    std::vector<std::pair<uint32_t, uint32_t>> brute;
+    for (uint32_t a = 0; a < n; ++a)
+      for (uint32_t b = a + 1; b < n; ++b)
+        if (x0[a] - buffer < x1[b] && x0[b] - buffer < x1[a] && y0[a] - buffer < y1[b] && y0[b] - buffer < y1[a])
+          brute.emplace_back(a, b);
+    EXPECT_EQ(nbs, brute) << "set " << set << ": " << nbs.size() << " vs " << brute.size() << " pairs";
+    EXPECT_GT(brute.size(), n) << "the sets must be dense enough to test anything";
+  }
+}
+
 // Two undamped glass discs collide head on (5 and -3 m/s): momentum is conserved to 1e-12
 // of |m v|, and after separation the kinetic energy is at least 99 % of the initial one
 // (the rest rings on as elastic vibration, which E_kin + E_strain accounts for).

@@ -8,78 +8,184 @@
 
 namespace shatter {
 
+namespace {
+
+constexpr uint32_t kNone = UINT32_MAX;
+using PairList = std::vector<std::pair<uint32_t, uint32_t>>;
+
+struct Boxes {
+  const std::vector<double>&xmin, &xmax, &ymin, &ymax;
+  std::vector<double> cx, cy;  // centres
+};
+
+// Per-triangle scratch of the search (indexed by triangle; a triangle is in one row and one
+// cell list at a time).
+struct Scratch {
+  std::vector<int64_t> ix, iy;
+  std::vector<uint32_t> next_row, next_col;
+};
+
+// One level: the `primary` triangles (one size class, listed ascending) against each other
+// and against the `secondary` ones (every smaller class, ascending), in square cells of side
+// d. A pair closer than the buffer has centres closer than d in each direction, so in the
+// same or a neighbouring cell. Primaries meet each other once (the same cell after a, and the
+// left, lower-left, lower and lower-right cells); each primary meets the secondaries of all
+// nine cells around it, so every primary-secondary pair is met once too.
+void search_level(const Boxes& B, const std::vector<uint32_t>& primary, const std::vector<uint32_t>& secondary, double d,
+                  double buffer, Scratch& S, PairList& out) {
+  double cx0 = INFINITY, cy0 = INFINITY, cx1 = -INFINITY, cy1 = -INFINITY;
+  for (const auto* list : {&primary, &secondary})
+    for (uint32_t i : *list) {
+      cx0 = std::min(cx0, B.cx[i]);
+      cy0 = std::min(cy0, B.cy[i]);
+      cx1 = std::max(cx1, B.cx[i]);
+      cy1 = std::max(cy1, B.cy[i]);
+    }
+  const int64_t nx = static_cast<int64_t>((cx1 - cx0) / d) + 1, ny = static_cast<int64_t>((cy1 - cy0) / d) + 1;
+  std::vector<uint32_t> prow(static_cast<std::size_t>(ny), kNone), srow(static_cast<std::size_t>(ny), kNone);
+  auto place = [&](const std::vector<uint32_t>& list, std::vector<uint32_t>& row_head) {
+    for (uint32_t i : list) {
+      S.ix[i] = std::min<int64_t>(nx - 1, static_cast<int64_t>((B.cx[i] - cx0) / d));
+      S.iy[i] = std::min<int64_t>(ny - 1, static_cast<int64_t>((B.cy[i] - cy0) / d));
+    }
+    for (std::size_t k = list.size(); k-- > 0;) {  // push front in descending order: rows ascend
+      const uint32_t i = list[k];
+      S.next_row[i] = row_head[S.iy[i]];
+      row_head[S.iy[i]] = i;
+    }
+  };
+  place(primary, prow);
+  place(secondary, srow);
+  auto close = [&](uint32_t a, uint32_t b) {
+    return B.xmin[a] - buffer < B.xmax[b] && B.xmin[b] - buffer < B.xmax[a] && B.ymin[a] - buffer < B.ymax[b] &&
+           B.ymin[b] - buffer < B.ymax[a];
+  };
+  auto test_list = [&](uint32_t a, uint32_t head) {
+    for (uint32_t b = head; b != kNone; b = S.next_col[b])
+      if (close(a, b)) out.emplace_back(std::min(a, b), std::max(a, b));
+  };
+  // The cell lists of one row (push front: each cell's list runs in descending id; the order
+  // inside a cell does not matter, the pair list is ordered at the end), and their reset by
+  // walking the row again, never by looping over cells.
+  auto fill = [&](uint32_t head, std::vector<uint32_t>& cols) {
+    for (uint32_t i = head; i != kNone; i = S.next_row[i]) {
+      S.next_col[i] = cols[S.ix[i]];
+      cols[S.ix[i]] = i;
+    }
+  };
+  auto reset = [&](uint32_t head, std::vector<uint32_t>& cols) {
+    for (uint32_t i = head; i != kNone; i = S.next_row[i]) cols[S.ix[i]] = kNone;
+  };
+  const std::size_t w = static_cast<std::size_t>(nx);
+  std::vector<uint32_t> p_cur(w, kNone), p_below(w, kNone);
+  // Secondaries of the rows below, at and above the current one.
+  std::vector<uint32_t> s_below(w, kNone), s_cur(w, kNone), s_above(w, kNone);
+  const bool any_secondary = !secondary.empty();
+  if (any_secondary) {
+    fill(srow[0], s_cur);
+    if (ny > 1) fill(srow[1], s_above);
+  }
+  for (int64_t r = 0; r < ny; ++r) {
+    if (prow[r] != kNone) {
+      fill(prow[r], p_cur);
+      for (uint32_t a = prow[r]; a != kNone; a = S.next_row[a]) {
+        const int64_t c = S.ix[a];
+        test_list(a, S.next_col[a]);                       // same cell, after a
+        if (c > 0) test_list(a, p_cur[c - 1]);             // left
+        if (r > 0) {
+          if (c > 0) test_list(a, p_below[c - 1]);         // lower left
+          test_list(a, p_below[c]);                        // below
+          if (c + 1 < nx) test_list(a, p_below[c + 1]);    // lower right
+        }
+        if (any_secondary)
+          for (const auto* row : {&s_below, &s_cur, &s_above})
+            for (int64_t k = std::max<int64_t>(0, c - 1); k <= std::min<int64_t>(nx - 1, c + 1); ++k)
+              test_list(a, (*row)[k]);
+      }
+    }
+    if (r > 0) reset(prow[r - 1], p_below);
+    std::swap(p_cur, p_below);  // this row becomes the row below the next one
+    if (any_secondary) {
+      if (r > 0) reset(srow[r - 1], s_below);
+      std::swap(s_below, s_cur);  // the rows move down by one: below <- current <- above
+      std::swap(s_cur, s_above);
+      if (r + 2 < ny) fill(srow[r + 2], s_above);
+    }
+  }
+}
+
+}  // namespace
+
 std::vector<std::pair<uint32_t, uint32_t>> nbs_candidates(const std::vector<double>& xmin,
                                                           const std::vector<double>& xmax,
                                                           const std::vector<double>& ymin,
                                                           const std::vector<double>& ymax, double buffer) {
   const uint32_t n = static_cast<uint32_t>(xmin.size());
-  std::vector<std::pair<uint32_t, uint32_t>> out;
+  PairList out;
   if (n < 2) return out;
-  double ext = 0, cx0 = INFINITY, cy0 = INFINITY, cx1 = -INFINITY, cy1 = -INFINITY;
-  std::vector<double> cx(n), cy(n);
+  Boxes B{xmin, xmax, ymin, ymax, std::vector<double>(n), std::vector<double>(n)};
+  std::vector<double> ext(n);
+  double emin = INFINITY, emax = 0, cx0 = INFINITY, cy0 = INFINITY, cx1 = -INFINITY, cy1 = -INFINITY;
   for (uint32_t i = 0; i < n; ++i) {
-    ext = std::max({ext, xmax[i] - xmin[i], ymax[i] - ymin[i]});
-    cx[i] = 0.5 * (xmin[i] + xmax[i]);
-    cy[i] = 0.5 * (ymin[i] + ymax[i]);
-    cx0 = std::min(cx0, cx[i]);
-    cy0 = std::min(cy0, cy[i]);
-    cx1 = std::max(cx1, cx[i]);
-    cy1 = std::max(cy1, cy[i]);
+    ext[i] = std::max(xmax[i] - xmin[i], ymax[i] - ymin[i]);
+    B.cx[i] = 0.5 * (xmin[i] + xmax[i]);
+    B.cy[i] = 0.5 * (ymin[i] + ymax[i]);
+    emin = std::min(emin, ext[i]);
+    emax = std::max(emax, ext[i]);
+    cx0 = std::min(cx0, B.cx[i]);
+    cy0 = std::min(cy0, B.cy[i]);
+    cx1 = std::max(cx1, B.cx[i]);
+    cy1 = std::max(cy1, B.cy[i]);
   }
-  // Boxes grown by the buffer overlap only if their centres are closer than ext + buffer in
-  // each direction, hence in the same or a neighbouring cell of that size.
-  const double d = ext + buffer;
-  const int64_t nx = static_cast<int64_t>((cx1 - cx0) / d) + 1, ny = static_cast<int64_t>((cy1 - cy0) / d) + 1;
-  std::vector<int64_t> ix(n), iy(n);
+  // Cells never finer than 2^-16 of the extent of the centres (a larger cell only adds
+  // tests), so a level of a few tiny triangles holds at most 65,536 columns and rows.
+  const double coarsest = std::max(cx1 - cx0, cy1 - cy0) * 0x1p-16;
+  // Size classes: class k holds the extents in (base 2^(k-1), base 2^k], base the smallest
+  // extent (at least 2^-30 of the largest), class 0 everything up to base. One class, as on
+  // a uniform mesh, is the plain search in cells of the largest extent plus the buffer;
+  // a graded mesh (a fine zone beside coarse parts) is searched class by class, each in
+  // cells of its own largest extent, so fine triangles never share a coarse cell.
+  const double base = std::max(emin, emax * 0x1p-30);
+  std::vector<int> cls(n, 0);
+  int top = 0;
   for (uint32_t i = 0; i < n; ++i) {
-    ix[i] = std::min<int64_t>(nx - 1, static_cast<int64_t>((cx[i] - cx0) / d));
-    iy[i] = std::min<int64_t>(ny - 1, static_cast<int64_t>((cy[i] - cy0) / d));
+    int k = 0;
+    for (double lim = base; lim < ext[i]; lim *= 2.0) ++k;
+    cls[i] = k;
+    top = std::max(top, k);
   }
-  constexpr uint32_t kNone = UINT32_MAX;
-  std::vector<uint32_t> row_head(static_cast<std::size_t>(ny), kNone), next_row(n, kNone), next_col(n, kNone);
-  std::vector<uint32_t> col_cur(static_cast<std::size_t>(nx), kNone), col_below(static_cast<std::size_t>(nx), kNone);
-  for (uint32_t i = n; i-- > 0;) {  // push front in descending order: lists ascend
-    next_row[i] = row_head[iy[i]];
-    row_head[iy[i]] = i;
+  std::vector<std::vector<uint32_t>> members(static_cast<std::size_t>(top) + 1);
+  std::vector<double> class_ext(static_cast<std::size_t>(top) + 1, 0.0);
+  for (uint32_t i = 0; i < n; ++i) {
+    members[cls[i]].push_back(i);
+    class_ext[cls[i]] = std::max(class_ext[cls[i]], ext[i]);
   }
-  auto close = [&](uint32_t a, uint32_t b) {
-    return xmin[a] - buffer < xmax[b] && xmin[b] - buffer < xmax[a] && ymin[a] - buffer < ymax[b] &&
-           ymin[b] - buffer < ymax[a];
-  };
-  auto test_list = [&](uint32_t a, uint32_t head) {
-    for (uint32_t b = head; b != kNone; b = next_col[b])
-      if (close(a, b)) out.emplace_back(std::min(a, b), std::max(a, b));
-  };
-  // Same cell: every pair once (each triangle against those after it in the cell's list).
-  auto fill_columns = [&](uint32_t head, std::vector<uint32_t>& cols) {
-    // Build the per-cell lists of one row (push front: each cell's list runs in descending
-    // id; the order inside a cell does not matter, the pair list is ordered at the end).
-    for (uint32_t i = head; i != kNone; i = next_row[i]) {
-      next_col[i] = cols[ix[i]];
-      cols[ix[i]] = i;
+  // Levels, ascending: a class is searched with the next larger one (in its cells) when it
+  // holds at most a quarter as many boxes: a few small boxes in larger cells cost little,
+  // and a level of their own would make every box of the next class read nine cell lists.
+  std::vector<std::vector<uint32_t>> levels;
+  std::vector<double> level_ext;
+  for (int k = 0; k <= top; ++k) {
+    if (members[k].empty()) continue;
+    if (!levels.empty() && 4 * levels.back().size() <= members[k].size()) {
+      std::vector<uint32_t> merged(levels.back().size() + members[k].size());
+      std::merge(levels.back().begin(), levels.back().end(), members[k].begin(), members[k].end(), merged.begin());
+      levels.back().swap(merged);
+      level_ext.back() = class_ext[k];
+    } else {
+      levels.push_back(std::move(members[k]));
+      level_ext.push_back(class_ext[k]);
     }
-  };
-  auto reset_columns = [&](uint32_t head, std::vector<uint32_t>& cols) {
-    for (uint32_t i = head; i != kNone; i = next_row[i]) cols[ix[i]] = kNone;
-  };
-  for (int64_t r = 0; r < ny; ++r) {
-    if (row_head[r] == kNone) {
-      if (r > 0) reset_columns(row_head[r - 1], col_below);
-      continue;
-    }
-    fill_columns(row_head[r], col_cur);
-    for (uint32_t a = row_head[r]; a != kNone; a = next_row[a]) {
-      const int64_t c = ix[a];
-      test_list(a, next_col[a]);                          // same cell, after a
-      if (c > 0) test_list(a, col_cur[c - 1]);            // left
-      if (r > 0) {
-        if (c > 0) test_list(a, col_below[c - 1]);        // lower left
-        test_list(a, col_below[c]);                       // below
-        if (c + 1 < nx) test_list(a, col_below[c + 1]);   // lower right
-      }
-    }
-    if (r > 0) reset_columns(row_head[r - 1], col_below);
-    std::swap(col_cur, col_below);  // this row becomes the row below the next one
+  }
+  Scratch S{std::vector<int64_t>(n), std::vector<int64_t>(n), std::vector<uint32_t>(n, kNone),
+            std::vector<uint32_t>(n, kNone)};
+  std::vector<uint32_t> smaller;  // every level below the current one, ascending
+  for (std::size_t k = 0; k < levels.size(); ++k) {
+    search_level(B, levels[k], smaller, std::max(level_ext[k] + buffer, coarsest), buffer, S, out);
+    if (k + 1 == levels.size()) break;
+    std::vector<uint32_t> merged(smaller.size() + levels[k].size());
+    std::merge(smaller.begin(), smaller.end(), levels[k].begin(), levels[k].end(), merged.begin());
+    smaller.swap(merged);
   }
   // Order the pairs by (a, b) in linear time: bucket by a (count, prefix sum, fill), then
   // sort each bucket's few b (a triangle has a bounded number of neighbours).

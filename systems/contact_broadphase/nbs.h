@@ -6,13 +6,19 @@
 //         the contact incidence list, the reference positions of the last search.
 // Runs at the start of a step, and searches only when the largest travel of a node since
 // the last search exceeds half the buffer (or a joint broke, or at the start), so most
-// steps pay one max-reduction over the nodes. The search itself is serial and O(N):
-//   - square cells of the largest triangle extent plus the buffer;
+// steps pay one max-reduction over the nodes. The search itself is serial and O(N) per size
+// class:
+//   - the triangles are split into classes by extent (factors of 2 from the smallest); each
+//     class is searched in square cells of its own largest extent plus the buffer, against
+//     itself and against every smaller class placed in the same cells (a pair of different
+//     classes is met at the larger one's level, in the nine cells around it). On a uniform
+//     mesh this is one class, the plain search; on a graded mesh fine triangles never fill a
+//     cell sized for the coarse ones;
 //   - triangles in singly linked lists by row, then by cell within the row being processed;
 //   - each cell tested against itself and four neighbours (left, lower-left, below,
 //     lower-right), so every neighbouring pair is met once;
 //   - column heads reset by walking the row's triangles again, never by looping over cells;
-//   memory 2 N + 2 n_x + n_y integers, independent of the number of cells.
+//   memory O(N + n_x + n_y) integers per level, independent of the number of cells.
 // Candidates are pairs whose bounding boxes, grown by the buffer, overlap; they are kept when
 // a contact law joins their bodies and they are not excluded (sharing a node; joined by an
 // intact joint; in one cracking body with no broken joint around either triangle). The list
