@@ -1,15 +1,32 @@
 #include "systems/fracture_update/fracture_update.h"
 
+#include <cstdint>
+#include <cstring>
 #include <numeric>
 
 namespace shatter {
+
+namespace {
+// Eight 0/1 flags from i on, as one word: the scans below skip eight entities at a time where
+// a byte-wise combination of two flag columns is zero (most entities, most steps).
+inline uint64_t flags8(const std::vector<uint8_t>& v, uint32_t i) {
+  uint64_t w;
+  std::memcpy(&w, v.data() + i, 8);
+  return w;
+}
+}  // namespace
 
 void fracture_update(const Model& model, State& state, const StepInfo& step) {
   if (model.any_tearing) {
     const auto& T = model.triangles;
     auto& TS = state.triangles;
     auto& E = state.events;
-    for (uint32_t t = 0; t < T.size(); ++t) {
+    const uint32_t nt = static_cast<uint32_t>(T.size());
+    for (uint32_t t = 0; t < nt; ++t) {
+      if ((t & 7) == 0 && t + 8 <= nt && (flags8(TS.tearing, t) & flags8(TS.alive, t)) == 0) {
+        t += 7;  // none of the eight tearing and alive
+        continue;
+      }
       if (!TS.tearing[t] || !TS.alive[t]) continue;
       TS.alive[t] = 0;
       E.tear_time.push_back(step.t);
@@ -26,7 +43,12 @@ void fracture_update(const Model& model, State& state, const StepInfo& step) {
   auto& E = state.events;
   const auto& x = state.nodes.x;
   const auto& y = state.nodes.y;
-  for (uint32_t j = 0; j < J.size(); ++j) {
+  const uint32_t nj = static_cast<uint32_t>(J.size());
+  for (uint32_t j = 0; j < nj; ++j) {
+    if ((j & 7) == 0 && j + 8 <= nj && (flags8(JS.failing, j) & ~flags8(JS.broken, j)) == 0) {
+      j += 7;  // none of the eight failing and unbroken
+      continue;
+    }
     if (!JS.failing[j] || JS.broken[j]) continue;
     JS.broken[j] = 1;
     const bool interface = j >= model.xn_begin && j < model.xn_end;
