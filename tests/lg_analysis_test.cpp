@@ -21,6 +21,9 @@ TEST(LgAnalysis, FirstCrossingInterpolatesLinearly) {
   EXPECT_NEAR(first_crossing(t, v, 1.05), 0.35, 1e-12);               // exact for a linear signal
   EXPECT_NEAR(first_crossing(t, v, 1.05, 0.5), 0.5, 1e-12);           // already above at t_from
   EXPECT_TRUE(std::isnan(first_crossing(t, v, 100.0)));
+  // An arrival needs the signal below the threshold when the window opens.
+  EXPECT_NEAR(arrival_from(t, v, 1.05, 0.2), 0.35, 1e-12);
+  EXPECT_TRUE(std::isnan(arrival_from(t, v, 1.05, 0.5)));  // already above at t_from: no arrival
 }
 
 TEST(LgAnalysis, ArrivalOfAFrontAndTheSpeedBetweenTwoPoints) {

@@ -86,12 +86,15 @@ def remarks(s, force_csv):
                 f"{C_JOINTED:.0f} m/s by more than 15 %: with the seed's damping (beta = 1) the glass is a Kelvin-Voigt "
                 f"medium whose short waves outrun c_P, so the first-arrival pick catches a damped precursor "
                 f"(undamped runs give the P speed, see tests/lg_beam_test.cpp).")
-    if mk.endswith("-rs") and all(w["from_acceleration"] is None for w in s["wave_speeds"]):
-        early = early_acceleration(s["result"], "RF1")
-        measured = (f"{mk}: {early[0]:.3g} m/s^2 at RF1 in the first 5 us, {early[1]:.2g} of its peak, against "
+    unpicked = [p["name"] for p in s["points"] if p.get("arrival_acceleration") is None]
+    if mk.endswith("-rs") and unpicked:
+        where = "" if len(unpicked) == len(s["points"]) else " at " + ", ".join(unpicked)
+        first = unpicked[0]
+        early = early_acceleration(s["result"], first)
+        measured = (f"{mk}: {early[0]:.3g} m/s^2 at {first} in the first 5 us, {early[1]:.2g} of its peak, against "
                     "3e-6 m/s^2 without residual stress" if early else "the result file was not readable here")
         out.append(
-            "No P front was picked: the prestressed beam is not fully at rest at t = 0. Its relaxation (the line "
+            f"No P front was picked{where}: the prestressed beam is not fully at rest at t = 0. Its relaxation (the line "
             "above the table) leaves slow motion of the beam (its bending where the plies carry different fields, "
             "the plies' axial motion in the clamps), and before "
             "contact the reference points already accelerate above the pick's threshold (1e-6 of the largest "

@@ -27,6 +27,14 @@ double first_crossing(const std::vector<double>& t, const std::vector<double>& v
   return kNaN;
 }
 
+double arrival_from(const std::vector<double>& t, const std::vector<double>& v, double threshold, double t_from) {
+  if (t.empty() || v.size() != t.size()) return kNaN;
+  const auto first = std::lower_bound(t.begin(), t.end(), t_from);
+  if (first == t.end()) return kNaN;
+  if (std::abs(v[static_cast<std::size_t>(first - t.begin())] - v[0]) >= threshold) return kNaN;
+  return first_crossing(t, v, threshold, t_from);
+}
+
 double arrival_time(const std::vector<double>& t, const std::vector<double>& v, double fraction, double t_from,
                     double t_window) {
   if (t.empty() || v.size() != t.size()) return kNaN;
@@ -34,7 +42,7 @@ double arrival_time(const std::vector<double>& t, const std::vector<double>& v, 
   for (std::size_t i = 0; i < t.size() && t[i] <= t_window; ++i)
     if (t[i] >= t_from) peak = std::max(peak, std::abs(v[i] - v[0]));
   if (!(peak > 0)) return kNaN;
-  return first_crossing(t, v, fraction * peak, t_from);
+  return arrival_from(t, v, fraction * peak, t_from);
 }
 
 ContactSummary contact_summary(const std::vector<double>& t, const std::vector<double>& f, double fraction,
@@ -176,7 +184,7 @@ BeamReport analyse(const std::string& result, const std::string& makeup, const s
     r.points.push_back(rp);
   }
   for (std::size_t k = 0; k < points.size(); ++k)
-    if (!accel[k].empty()) r.points[k].arrival_acceleration = first_crossing(t, accel[k], accel_fraction * accel_peak, t0);
+    if (!accel[k].empty()) r.points[k].arrival_acceleration = arrival_from(t, accel[k], accel_fraction * accel_peak, t0);
   for (std::size_t i = 1; i < r.points.size(); ++i) {
     const auto& a = r.points[i - 1];
     const auto& b = r.points[i];

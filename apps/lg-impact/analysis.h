@@ -15,7 +15,12 @@ constexpr double kNaN = __builtin_nan("");
 // between samples; NaN when it never does.
 double first_crossing(const std::vector<double>& t, const std::vector<double>& v, double threshold, double t_from = 0);
 
-// Arrival pick: the first crossing of `fraction` of the largest |v - v[0]| over
+// An arrival: first_crossing from t_from on, but NaN where |v - v[0]| is already at or above
+// the threshold at the first sample from t_from on (the point moves before any front can
+// reach it, as where a prestressed beam is not fully at rest: no arrival can be picked).
+double arrival_from(const std::vector<double>& t, const std::vector<double>& v, double threshold, double t_from);
+
+// Arrival pick: arrival_from at `fraction` of the largest |v - v[0]| over
 // [t_from, t_window]. NaN when the signal is flat there.
 double arrival_time(const std::vector<double>& t, const std::vector<double>& v, double fraction, double t_from,
                     double t_window);
