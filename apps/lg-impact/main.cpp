@@ -93,7 +93,13 @@ int run_makeup(const std::string& makeup, const std::string& scenes, const std::
     res.dt = f.read_attr_double("/meta", "dt");
     res.triangles = static_cast<std::size_t>(f.shape("/mesh/triangles")[0]);
     const auto t = f.read_doubles("/series/time");
-    res.run.steps = res.dt > 0 && !t.empty() ? static_cast<uint64_t>(std::llround(t.back() / res.dt)) : 0;
+    // The step count the run wrote when it closed; a result that was not closed (a crash)
+    // lacks it: then the last sample's step index.
+    try {
+      res.run.steps = static_cast<uint64_t>(std::llround(f.read_attr_double("/meta", "steps")));
+    } catch (const std::exception&) {
+      res.run.steps = res.dt > 0 && !t.empty() ? static_cast<uint64_t>(std::llround(t.back() / res.dt)) : 0;
+    }
     res.run.wall_seconds = wall_seconds_from_log(fs::path(res.result).replace_extension(".log").string());
     // The run's own scene (after its overrides) says which fine size and threads it used.
     const SceneSpec ran = load_scene_text(f.read_string("/meta/scene"), res.result);
