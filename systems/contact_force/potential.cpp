@@ -88,6 +88,15 @@ double role(const double* px, const double* py, const int c[3], const int t[3], 
 
 double pair_normal_force(const double px[6], const double py[6], double penalty, double fx[6], double fy[6]) {
   for (int k = 0; k < 6; ++k) fx[k] = fy[k] = 0;
+  // Most candidate pairs are only within the buffer: where the two bounding boxes are apart
+  // by more than 1e-9 of their size no edge point of one lies in the other, and both roles
+  // would integrate nothing, so they are skipped. (Boxes that touch or overlap go through.)
+  const double ax0 = std::min({px[0], px[1], px[2]}), ax1 = std::max({px[0], px[1], px[2]});
+  const double ay0 = std::min({py[0], py[1], py[2]}), ay1 = std::max({py[0], py[1], py[2]});
+  const double bx0 = std::min({px[3], px[4], px[5]}), bx1 = std::max({px[3], px[4], px[5]});
+  const double by0 = std::min({py[3], py[4], py[5]}), by1 = std::max({py[3], py[4], py[5]});
+  const double gap = 1e-9 * std::max({ax1 - ax0, ay1 - ay0, bx1 - bx0, by1 - by0});
+  if (ax1 + gap < bx0 || bx1 + gap < ax0 || ay1 + gap < by0 || by1 + gap < ay0) return 0;
   const int A[3] = {0, 1, 2}, B[3] = {3, 4, 5};
   return role(px, py, A, B, penalty, fx, fy) + role(px, py, B, A, penalty, fx, fy);
 }
