@@ -47,6 +47,19 @@ Momentum momentum(const World& w) {
   return m;
 }
 
+// The oracle of the NBS tests: every pair (a < b) whose boxes, grown by the buffer, overlap.
+std::vector<std::pair<uint32_t, uint32_t>> brute_pairs(const std::vector<double>& x0, const std::vector<double>& x1,
+                                                       const std::vector<double>& y0, const std::vector<double>& y1,
+                                                       double buffer) {
+  std::vector<std::pair<uint32_t, uint32_t>> out;
+  const uint32_t n = static_cast<uint32_t>(x0.size());
+  for (uint32_t a = 0; a < n; ++a)
+    for (uint32_t b = a + 1; b < n; ++b)
+      if (x0[a] - buffer < x1[b] && x0[b] - buffer < x1[a] && y0[a] - buffer < y1[b] && y0[b] - buffer < y1[a])
+        out.emplace_back(a, b);
+  return out;
+}
+
 }  // namespace
 
 // NBS returns exactly the pairs of a brute-force search (boxes closer than the buffer) on
@@ -65,11 +78,7 @@ TEST(Contact, NbsEqualsBruteForce) {
     }
     const double buffer = 0.5 + 0.2 * set;
     const auto nbs = nbs_candidates(x0, x1, y0, y1, buffer);
-    std::vector<std::pair<uint32_t, uint32_t>> brute;
-    for (uint32_t a = 0; a < n; ++a)
-      for (uint32_t b = a + 1; b < n; ++b)
-        if (x0[a] - buffer < x1[b] && x0[b] - buffer < x1[a] && y0[a] - buffer < y1[b] && y0[b] - buffer < y1[a])
-          brute.emplace_back(a, b);
+    const auto brute = brute_pairs(x0, x1, y0, y1, buffer);
     EXPECT_EQ(nbs, brute) << "set " << set << ": " << nbs.size() << " vs " << brute.size() << " pairs";
     EXPECT_GT(brute.size(), n / 2) << "the sets must be dense enough to test anything";
   }
@@ -98,11 +107,7 @@ TEST(Contact, NbsEqualsBruteForceOnGradedSets) {
     const double buffer = set % 2 ? 0.02 : 0.0;
     const uint32_t n = static_cast<uint32_t>(x0.size());
     const auto nbs = nbs_candidates(x0, x1, y0, y1, buffer);
-    std::vector<std::pair<uint32_t, uint32_t>> brute;
-    for (uint32_t a = 0; a < n; ++a)
-      for (uint32_t b = a + 1; b < n; ++b)
-        if (x0[a] - buffer < x1[b] && x0[b] - buffer < x1[a] && y0[a] - buffer < y1[b] && y0[b] - buffer < y1[a])
-          brute.emplace_back(a, b);
+    const auto brute = brute_pairs(x0, x1, y0, y1, buffer);
     EXPECT_EQ(nbs, brute) << "set " << set << ": " << nbs.size() << " vs " << brute.size() << " pairs";
     EXPECT_GT(brute.size(), n) << "the sets must be dense enough to test anything";
   }
