@@ -80,7 +80,13 @@ def remarks(s, force_csv):
                 f"dispersive flexural wave (its speed depends on the frequency content and so on the pick and the "
                 f"mesh); the seed read its curves by eye, we pick 5 % of each curve's own peak.")
         vp = w["from_acceleration"]
-        if vp is not None and abs(vp / C_JOINTED - 1) > 0.15:
+        if vp is not None and vp > 1.5 * C_JOINTED:
+            cause = ("the slow motion the relaxation left (below the pick's threshold when its window opened, above "
+                     "it before the front could arrive)" if mk.endswith("-rs") else "something other than the front")
+            out.append(
+                f"The P-front speed {w['between']} {vp:.0f} m/s, over 1.5 times the jointed-mesh P speed "
+                f"{C_JOINTED:.0f} m/s, is not a wave front: one of the two first-arrival picks caught {cause}.")
+        elif vp is not None and abs(vp / C_JOINTED - 1) > 0.15:
             out.append(
                 f"The P-front speed {w['between']} {vp:.0f} m/s differs from the jointed-mesh P speed "
                 f"{C_JOINTED:.0f} m/s by more than 15 %: with the seed's damping (beta = 1) the glass is a Kelvin-Voigt "

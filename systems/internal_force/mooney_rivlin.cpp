@@ -48,9 +48,13 @@ void stress(const Params& p, const double f[4], double& stretch3, double s[3], d
   // iterations from the last step's value. Tolerance 1e-12 of the moduli.
   double l3 = stretch3 > 0 ? stretch3 : 1.0;
   const double tol = 1e-12 * (std::abs(p.mu1) + std::abs(p.mu2) + p.k1);
+  bool converged = false;  // s, s33 and energy then hold the stress at l3
   for (int it = 0; it < 30; ++it) {
     stress_at(p, f, l3, s, s33, energy);
-    if (std::abs(s33) < tol) break;
+    if (std::abs(s33) < tol) {
+      converged = true;
+      break;
+    }
     const double h = 1e-7 * l3;
     double sp[3], sm[3], s33p, s33m, ep, em;
     stress_at(p, f, l3 + h, sp, s33p, ep);
@@ -68,25 +72,27 @@ void stress(const Params& p, const double f[4], double& stretch3, double s[3], d
   double sp[3], sm[3], s33p, s33m, ep, em;
   stress_at(p, f, l3 + h, sp, s33p, ep);
   stress_at(p, f, l3 - h, sm, s33m, em);
-  if (!(std::abs(s33) < tol && s33p > s33m)) {
-    const double J2 = f[0] * f[3] - f[1] * f[2];
-    const double q0 = 1.0 / std::sqrt(std::max(J2, 1e-12));
-    double lo = 0.9 * q0, hi = 1.6 * q0, t[3], t33, e;
-    for (int k = 0; k < 20; ++k) {
-      stress_at(p, f, hi, t, t33, e);
-      if (t33 > 0) break;
-      hi *= 1.5;
-    }
-    for (int k = 0; k < 20; ++k) {
-      stress_at(p, f, lo, t, t33, e);
-      if (t33 < 0) break;
-      lo *= 0.97;
-    }
-    for (int k = 0; k < 100; ++k) {
-      l3 = 0.5 * (lo + hi);
-      stress_at(p, f, l3, t, t33, e);
-      (t33 > 0 ? hi : lo) = l3;
-    }
+  if (converged && s33p > s33m) {
+    stretch3 = l3;  // the stress of the converged iteration stands
+    return;
+  }
+  const double J2 = f[0] * f[3] - f[1] * f[2];
+  const double q0 = 1.0 / std::sqrt(std::max(J2, 1e-12));
+  double lo = 0.9 * q0, hi = 1.6 * q0, t[3], t33, e;
+  for (int k = 0; k < 20; ++k) {
+    stress_at(p, f, hi, t, t33, e);
+    if (t33 > 0) break;
+    hi *= 1.5;
+  }
+  for (int k = 0; k < 20; ++k) {
+    stress_at(p, f, lo, t, t33, e);
+    if (t33 < 0) break;
+    lo *= 0.97;
+  }
+  for (int k = 0; k < 100; ++k) {
+    l3 = 0.5 * (lo + hi);
+    stress_at(p, f, l3, t, t33, e);
+    (t33 > 0 ? hi : lo) = l3;
   }
   stretch3 = l3;
   stress_at(p, f, l3, s, s33, energy);
