@@ -46,6 +46,46 @@ TEST(LgAnalysis, ArrivalOfAFrontAndTheSpeedBetweenTwoPoints) {
   EXPECT_NEAR(arrival_time(t, a, 1.0 / peak, 0.0, 2e-4), ta, dt * 0.05);
 }
 
+// Three points, a front at c = 5000 m/s (a_k = 1e12 (t - x_k / c)^2 behind it) and a ringing
+// of amplitude B = 1e-6 of the peak on every point from t = 0 (a beam not fully at rest).
+// Without it the pick stays at its lowest level; with it the level rises to the first decade
+// ten times above the ringing (|a - a(0)| up to B before contact: 1e-5), where the picks give
+// c back. The ringing shifts each pick by B / (slope at the pick) = 5e-8 s of the 4e-5 s
+// between points: 0.1 %, so a 0.5 % bound.
+TEST(LgAnalysis, FrontPickRisesAboveMotionBeforeContact) {
+  const double c = 5000, dt = 1e-7, t_from = 5e-6;
+  const double x[3] = {0.05, 0.25, 0.45};
+  const auto t = times(dt, 3000);
+  const double peak = 1e12 * (t.back() - x[0] / c) * (t.back() - x[0] / c);
+  auto signals = [&](double B) {
+    std::vector<std::vector<double>> a(3, std::vector<double>(t.size()));
+    for (int k = 0; k < 3; ++k)
+      for (std::size_t i = 0; i < t.size(); ++i) {
+        const double s = t[i] - x[k] / c;
+        a[k][i] = (s > 0 ? 1e12 * s * s : 0.0) + B * (1 + std::sin(2 * M_PI * t[i] / 2e-6));
+      }
+    return a;
+  };
+  const FrontPick quiet = pick_front(t, signals(0), peak, t_from, 1e-6);
+  EXPECT_EQ(quiet.level, 1e-6);
+  EXPECT_EQ(quiet.before, 0.0);
+  EXPECT_NEAR((x[2] - x[0]) / (quiet.arrival[2] - quiet.arrival[0]), c, 1e-3 * c);
+  const auto ringing = signals(1e-6 * peak);
+  const FrontPick p = pick_front(t, ringing, peak, t_from, 1e-6);
+  EXPECT_NEAR(p.before, 1e-6, 1e-8);
+  EXPECT_NEAR(p.level, 1e-5, 1e-15);
+  EXPECT_NEAR((x[1] - x[0]) / (p.arrival[1] - p.arrival[0]), c, 5e-3 * c);
+  EXPECT_NEAR((x[2] - x[1]) / (p.arrival[2] - p.arrival[1]), c, 5e-3 * c);
+  // Capped below the ringing: no level, no picks.
+  const FrontPick capped = pick_front(t, ringing, peak, t_from, 1e-6, 1e-6);
+  EXPECT_TRUE(std::isnan(capped.level));
+  EXPECT_TRUE(std::isnan(capped.arrival[0]));
+  // A point the front never reaches within the window has no pick at any level.
+  auto silent = signals(0);
+  std::fill(silent[2].begin(), silent[2].end(), 0.0);
+  EXPECT_TRUE(std::isnan(pick_front(t, silent, peak, t_from, 1e-6).level));
+}
+
 TEST(LgAnalysis, ContactSummaryOfAHalfSinePulse) {
   // F = sin(pi (t - t0) / T) on [t0, t0 + T]: peak at t0 + T/2, last sample above 1 % of the
   // peak at t0 + T (1 - asin(0.01) / pi), duration from the first force sample.

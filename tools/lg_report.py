@@ -93,6 +93,18 @@ def remarks(s, force_csv):
                 f"medium whose short waves outrun c_P, so the first-arrival pick catches a damped precursor "
                 f"(undamped runs give the P speed, see tests/lg_beam_test.cpp).")
     unpicked = [p["name"] for p in s["points"] if p.get("arrival_acceleration") is None]
+    fp = s.get("front_pick") or {}
+    base = (fp.get("speeds_by_level") or [{}])[0].get("level")
+    if fp.get("level") is not None and base is not None and fp["level"] > 1.5 * base:
+        ladder = "; ".join(
+            f"{e['level']:.0e}: " + " / ".join("n/a" if v is None else f"{v:.0f}" for v in e["speeds"])
+            for e in fp["speeds_by_level"])
+        out.append(
+            f"The P front is picked at {fp['level']:.0e} of the largest acceleration, not {base:.0e}: before contact "
+            f"the reference points already move at {fp['motion_before_contact']:.2g} of it (the slow motion the "
+            f"relaxation left, see the line above the table), and the pick stands ten times above that. The damped "
+            f"front spreads, so its speed falls with the level (this run, by level: {ladder} m/s); compare it with a "
+            f"run without residual stress at the same level (summary.md).")
     if mk.endswith("-rs") and unpicked:
         where = "" if len(unpicked) == len(s["points"]) else " at " + ", ".join(unpicked)
         first = unpicked[0]

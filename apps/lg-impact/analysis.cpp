@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -43,6 +44,36 @@ double arrival_time(const std::vector<double>& t, const std::vector<double>& v, 
     if (t[i] >= t_from) peak = std::max(peak, std::abs(v[i] - v[0]));
   if (!(peak > 0)) return kNaN;
   return arrival_from(t, v, fraction * peak, t_from);
+}
+
+FrontPick pick_front(const std::vector<double>& t, const std::vector<std::vector<double>>& accel, double peak,
+                     double t_from, double level, double max_level) {
+  FrontPick p;
+  p.arrival.assign(accel.size(), kNaN);
+  if (!(peak > 0)) return p;
+  double before = 0;
+  for (const auto& a : accel)
+    for (std::size_t i = 0; i < a.size() && i < t.size() && t[i] <= t_from; ++i) before = std::max(before, std::abs(a[i] - a[0]));
+  p.before = before / peak;
+  // Decades from `level`; the small slack keeps max_level itself in reach after the products.
+  for (double l = level; l <= max_level * (1 + 1e-9); l *= 10) {
+    if (l < 10 * p.before) continue;
+    std::vector<double> arr(accel.size(), kNaN);
+    bool ok = true;
+    double last = -std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < accel.size(); ++k) {
+      if (accel[k].empty()) continue;
+      arr[k] = arrival_from(t, accel[k], l * peak, t_from);
+      ok = ok && arr[k] > last;  // false for NaN too
+      if (ok) last = arr[k];
+    }
+    if (ok) {
+      p.arrival = arr;
+      p.level = l;
+      break;
+    }
+  }
+  return p;
 }
 
 ContactSummary contact_summary(const std::vector<double>& t, const std::vector<double>& f, double fraction,
@@ -183,15 +214,24 @@ BeamReport analyse(const std::string& result, const std::string& makeup, const s
     }
     r.points.push_back(rp);
   }
-  for (std::size_t k = 0; k < points.size(); ++k)
-    if (!accel[k].empty()) r.points[k].arrival_acceleration = arrival_from(t, accel[k], accel_fraction * accel_peak, t0);
+  const FrontPick front = pick_front(t, accel, accel_peak, t0, accel_fraction);
+  r.front_level = front.level;
+  r.front_before = front.before;
+  for (std::size_t k = 0; k < points.size(); ++k) r.points[k].arrival_acceleration = front.arrival[k];
+  auto distance = [&](std::size_t i) { return std::hypot(points[i].x - points[i - 1].x, points[i].y - points[i - 1].y); };
   for (std::size_t i = 1; i < r.points.size(); ++i) {
     const auto& a = r.points[i - 1];
     const auto& b = r.points[i];
-    const double dx = std::hypot(b.x - a.x, b.y - a.y);
     r.speed_names.push_back(a.name + "-" + b.name);
-    r.speed_acceleration.push_back(dx / (b.arrival_acceleration - a.arrival_acceleration));
-    r.speed_stress.push_back(dx / (b.arrival_stress - a.arrival_stress));
+    r.speed_acceleration.push_back(distance(i) / (b.arrival_acceleration - a.arrival_acceleration));
+    r.speed_stress.push_back(distance(i) / (b.arrival_stress - a.arrival_stress));
+  }
+  for (double l = accel_fraction; l <= 1e-3 * (1 + 1e-9); l *= 10) {
+    const FrontPick at = pick_front(t, accel, accel_peak, t0, l, l);
+    std::vector<double> v;
+    for (std::size_t i = 1; i < points.size(); ++i) v.push_back(distance(i) / (at.arrival[i] - at.arrival[i - 1]));
+    r.level.push_back(l);
+    r.level_speed.push_back(v);
   }
   r.bodies = split(f.read_attr_string("/mesh", "body_names"), ',');
   if (f.exists("/events/first_break_time")) r.first_break = f.read_doubles("/events/first_break_time");
@@ -270,7 +310,15 @@ std::string to_json(const BeamReport& r) {
   for (std::size_t i = 0; i < r.speed_names.size(); ++i)
     s += fmt::format("    {{\"between\": \"{}\", \"from_acceleration\": {}, \"from_stress\": {}}}{}\n", r.speed_names[i],
                      num(r.speed_acceleration[i]), num(r.speed_stress[i]), i + 1 < r.speed_names.size() ? "," : "");
-  s += "  ],\n  \"first_break\": {";
+  s += fmt::format("  ],\n  \"front_pick\": {{\"level\": {}, \"motion_before_contact\": {}, \"speeds_by_level\": [",
+                   num(r.front_level), num(r.front_before));
+  for (std::size_t k = 0; k < r.level.size(); ++k) {
+    std::string v;
+    for (std::size_t i = 0; i < r.level_speed[k].size(); ++i) v += fmt::format("{}{}", i ? ", " : "", num(r.level_speed[k][i]));
+    s += fmt::format("{}{{\"level\": {}, \"speeds\": [{}]}}", k ? ", " : "", num(r.level[k]), v);
+  }
+  s += "]},\n";
+  s += "  \"first_break\": {";
   for (std::size_t b = 0; b < r.bodies.size(); ++b)
     s += fmt::format("{}\"{}\": {}", b ? ", " : "", r.bodies[b], num(r.first_break[b]));
   s += "},\n  \"fragments\": [";

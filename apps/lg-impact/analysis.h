@@ -25,6 +25,20 @@ double arrival_from(const std::vector<double>& t, const std::vector<double>& v, 
 double arrival_time(const std::vector<double>& t, const std::vector<double>& v, double fraction, double t_from,
                     double t_window);
 
+// The first arrivals of one front at points in the order it reaches them, from |a| (one
+// signal per point, empty: none). One threshold for all: `level` times `peak` (the largest
+// |a| of all points in the window), from t_from on. Where the points already move before
+// t_from (a prestressed beam not fully at rest), the lowest level is raised by decades until
+// it stands ten times above the largest |a - a(0)| up to t_from, and further while a point
+// has no pick or the picks are out of the points' order, up to `max_level`.
+struct FrontPick {
+  std::vector<double> arrival;  // per point, s (NaN: none)
+  double level = kNaN;          // the level used, of the peak (NaN: no level up to max_level gave a pick)
+  double before = 0;            // the largest |a - a(0)| up to t_from, of the peak
+};
+FrontPick pick_front(const std::vector<double>& t, const std::vector<std::vector<double>>& accel, double peak,
+                     double t_from, double level, double max_level = 1e-3);
+
 struct ContactSummary {
   double peak = 0, t_peak = kNaN;   // largest force magnitude (N/m) and when
   double first = kNaN;              // first sample with a force
@@ -73,6 +87,12 @@ struct BeamReport {
   // Wave speeds between consecutive reference points from the arrival picks (m/s).
   std::vector<std::string> speed_names;
   std::vector<double> speed_acceleration, speed_stress;
+  double front_level = kNaN, front_before = 0;  // FrontPick's level and motion before contact
+  // The P-front speeds picked at each decade from accel_fraction to 1e-3 alone (NaN where that
+  // level is under the motion before contact or gives no ordered picks): the damped front
+  // spreads, so its speed depends on the level, and runs compare at the same one.
+  std::vector<double> level;
+  std::vector<std::vector<double>> level_speed;
   std::vector<std::string> bodies;
   std::vector<double> first_break;              // per body, s (NaN: never)
   double balance_error_max = 0;                 // max |balance error| / max(input energy)
@@ -96,7 +116,8 @@ struct PointSpec {
 // - the first arrival (P front) from |a|: one threshold for every point, `accel_fraction` of
 //   the largest |a| of all points in the window (the front is 4-5 orders of magnitude below
 //   the flexural response that follows, so its pick sits near the floor; 1e-6 of the peak is
-//   still 1e5 times the round-off level before contact);
+//   still 1e5 times the round-off level before contact), raised by decades above the motion
+//   before contact (pick_front);
 // - the initial response as the seed reads it from its stress curves: `stress_fraction` of
 //   each point's own largest max principal stress in the window.
 BeamReport analyse(const std::string& result, const std::string& makeup, const std::vector<PointSpec>& points,
