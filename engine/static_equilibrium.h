@@ -22,6 +22,18 @@
 // force and the solve repeats, until no held tie is in tension (a primal active set, at most
 // 8 rounds). A released pair that stays at zero overlap keeps its kink: there the solve can
 // stall above the tolerance (the mounted beam: 2e-4 to 2e-3 of the start), which the report says.
+// What stalls it, measured on ANG-FTG-rs at 4 mm: with every tie held the solve stops at 3e-7
+// of its start, the largest forces spread evenly along x over a rubber strip: contact carries
+// its normal force only here, so a strip pressed between its channel and a ply, and the
+// laminate itself, slide freely along x, and the small net x force of slightly inclined
+// normals has no static equilibrium (in the dynamic run friction holds them). A stick spring
+// on each held tie (k_t L on the centroids' relative tangential motion) removes that (the solve
+// then stops at 1.2e-7, on the laminate's bending at mid-span, a mode softer than the central
+// differences resolve, about 1e-7 of a column) but not the stall after the release (8 N/m at
+// the channel flanges, where released pairs sit at zero overlap), so it was not kept; nor was
+// an open set (released pairs carrying no force during a round, re-tied where pressed), under
+// which released pairs sank deep into their neighbours between rounds. The dynamic relaxation
+// that follows takes the largest force to about 0.7 N/m in 30,000 steps (1.4e-5 of the start).
 // Bodies in `held_bodies` (an impactor that starts moving at t = 0) are held in place as
 // obstacles: they are no part of the structure at rest.
 //
