@@ -115,8 +115,8 @@ def remarks(s, force_csv):
             f"No P front was picked{where}: the prestressed beam is not fully at rest at t = 0. Its relaxation (the line "
             "above the table) leaves slow motion of the beam (its bending where the plies carry different fields, "
             "the plies' axial motion in the clamps), and before "
-            "contact the reference points already accelerate above the pick's threshold (1e-6 of the largest "
-            f"acceleration; {measured}). The stress amplitude of that motion (in the relaxation line) is "
+            "contact the reference points already accelerate above every level of the pick (1e-6 to 1e-3 of the "
+            f"largest acceleration, by decades; {measured}). The stress amplitude of that motion (in the relaxation line) is "
             "what the field's equilibrium still lacks.")
     p1 = next((p for p in s["points"] if p["name"] == "RF1"), None)
     if p1 and p1["arrival_acceleration"] is not None and c["first"] is not None:

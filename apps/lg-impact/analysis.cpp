@@ -46,6 +46,18 @@ double arrival_time(const std::vector<double>& t, const std::vector<double>& v, 
   return arrival_from(t, v, fraction * peak, t_from);
 }
 
+namespace {
+
+// from, 10 from, 100 from, ... up to `to` (a small slack keeps `to` itself in reach after
+// the products).
+std::vector<double> decades(double from, double to) {
+  std::vector<double> v;
+  for (double l = from; l <= to * (1 + 1e-9); l *= 10) v.push_back(l);
+  return v;
+}
+
+}  // namespace
+
 FrontPick pick_front(const std::vector<double>& t, const std::vector<std::vector<double>>& accel, double peak,
                      double t_from, double level, double max_level) {
   FrontPick p;
@@ -55,8 +67,7 @@ FrontPick pick_front(const std::vector<double>& t, const std::vector<std::vector
   for (const auto& a : accel)
     for (std::size_t i = 0; i < a.size() && i < t.size() && t[i] <= t_from; ++i) before = std::max(before, std::abs(a[i] - a[0]));
   p.before = before / peak;
-  // Decades from `level`; the small slack keeps max_level itself in reach after the products.
-  for (double l = level; l <= max_level * (1 + 1e-9); l *= 10) {
+  for (const double l : decades(level, max_level)) {
     if (l < 10 * p.before) continue;
     std::vector<double> arr(accel.size(), kNaN);
     bool ok = true;
@@ -226,7 +237,7 @@ BeamReport analyse(const std::string& result, const std::string& makeup, const s
     r.speed_acceleration.push_back(distance(i) / (b.arrival_acceleration - a.arrival_acceleration));
     r.speed_stress.push_back(distance(i) / (b.arrival_stress - a.arrival_stress));
   }
-  for (double l = accel_fraction; l <= 1e-3 * (1 + 1e-9); l *= 10) {
+  for (const double l : decades(accel_fraction, 1e-3)) {
     const FrontPick at = pick_front(t, accel, accel_peak, t0, l, l);
     std::vector<double> v;
     for (std::size_t i = 1; i < points.size(); ++i) v.push_back(distance(i) / (at.arrival[i] - at.arrival[i - 1]));
