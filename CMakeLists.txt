@@ -45,6 +45,7 @@ add_library(shatter_core STATIC
   engine/scene_override.cpp
   engine/mesher.cpp
   engine/builder.cpp
+  engine/mass_scaling.cpp
   engine/reorder.cpp
   engine/timestep.cpp
   engine/schedule.cpp
@@ -115,6 +116,7 @@ if(SHATTER_BUILD_TESTS)
     tests/schedule_test.cpp
     tests/prestress_test.cpp
     tests/static_equilibrium_test.cpp
+    tests/mass_scaling_test.cpp
     tests/hard_cases_test.cpp
     tests/memory_use_test.cpp
   )

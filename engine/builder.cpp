@@ -10,6 +10,7 @@
 
 #include <spdlog/fmt/fmt.h>
 
+#include "engine/mass_scaling.h"
 #include "engine/mesher.h"
 #include "engine/prestress.h"
 #include "engine/reorder.h"
@@ -693,6 +694,23 @@ World build_world(const SceneSpec& spec) {
   }
   M.gravity_x = spec.gravity[0];
   M.gravity_y = spec.gravity[1];
+
+  // Selective mass scaling (engine/mass_scaling.h), before the kinetic energy and the step.
+  if (spec.mass_scaling_step > 0) {
+    try {
+      M.mass_scaling = scale_mass(M, spec.mass_scaling_step, spec.mass_scaling_max);
+    } catch (const std::runtime_error& e) {
+      throw SceneError(spec.mass_scaling_pos, "time.mass_scaling.stable_step", std::string("mass scaling: ") + e.what());
+    }
+    const MassScalingReport& r = M.mass_scaling;
+    if (r.exceeded)
+      throw SceneError(spec.mass_scaling_pos, "time.mass_scaling.max_added_mass",
+                       fmt::format("a stable step of {:.6g} s needs more than max_added_mass = {:.4g} % of the "
+                                   "total mass {:.6g} kg/m (after {} rounds: {} triangles, largest factor {:.4g}); "
+                                   "ask for a shorter step or allow more",
+                                   r.stable_step, 100.0 * spec.mass_scaling_max, r.total_mass, r.rounds, r.triangles,
+                                   r.largest_scale));
+  }
 
   // Initial state.
   S.nodes.x = N.x0;

@@ -39,6 +39,12 @@ ResultWriter::ResultWriter(const Model& model, const State&, const std::string& 
   file_.attr("/meta", "threads", static_cast<int64_t>(meta.threads));
   file_.attr("/meta", "dt", model.dt);
   file_.attr("/meta", "dt_stable", model.dt_stable);
+  if (model.mass_scaling.stable_step > 0) {  // engine/mass_scaling.h
+    file_.attr("/meta", "mass_scaling_stable_step", model.mass_scaling.stable_step);
+    file_.attr("/meta", "mass_scaling_added_mass", model.mass_scaling.added_mass);
+    file_.attr("/meta", "mass_scaling_total_mass", model.mass_scaling.total_mass);
+    file_.attr("/meta", "mass_scaling_triangles", static_cast<int64_t>(model.mass_scaling.triangles));
+  }
   file_.attr("/meta", "start_time", meta.start_time);
   file_.attr("/meta", "command_line", meta.command_line);
   file_.attr("/meta", "scene_file", model.scene_file);
@@ -60,6 +66,7 @@ ResultWriter::ResultWriter(const Model& model, const State&, const std::string& 
   file_.write("/mesh/triangle_material", T.material, {n_tri_}, "1");
   file_.write("/mesh/triangle_body", T.body, {n_tri_}, "1");
   file_.write("/mesh/node_body", N.body, {n_nodes_}, "1");
+  if (!T.mass_scale.empty()) file_.write("/mesh/triangle_mass_scale", T.mass_scale, {n_tri_}, "1");
   std::string bodies, materials;
   for (const auto& b : model.bodies.name) bodies += (bodies.empty() ? "" : ",") + b;
   for (const auto& m : model.materials.name) materials += (materials.empty() ? "" : ",") + m;

@@ -193,7 +193,7 @@ std::string indexed(const char* key, std::size_t i) { return std::string(key) + 
 
 void read_time(const Reader& root, SceneSpec& s) {
   Reader t(root.subtable("time"), "time", s.file, root.here());
-  t.allow({"end", "dt", "safety"});
+  t.allow({"end", "dt", "safety", "mass_scaling"});
   s.end_time = t.positive("end");
   s.safety = t.number("safety", 0.5);
   if (!(s.safety > 0 && s.safety <= 1)) t.fail("safety", "must lie in (0, 1], got " + Reader::num(s.safety));
@@ -207,6 +207,15 @@ void read_time(const Reader& root, SceneSpec& s) {
     } else {
       t.fail("dt", "expected \"auto\" or a number, got " + Reader::type_name(*n));
     }
+  }
+  if (t.has("mass_scaling")) {
+    Reader m(t.subtable("mass_scaling"), t.join("mass_scaling"), s.file, t.here());
+    m.allow({"stable_step", "max_added_mass"});
+    s.mass_scaling_pos = m.here();
+    s.mass_scaling_step = m.positive("stable_step");
+    s.mass_scaling_max = m.number("max_added_mass", 0.01);
+    if (!(s.mass_scaling_max > 0)) m.fail("max_added_mass", "must be positive (a fraction of the total mass), got " +
+                                                               Reader::num(s.mass_scaling_max));
   }
 }
 

@@ -134,6 +134,9 @@ struct SceneSpec {
   double dt = 0;
   double safety = 0.5;
   SourcePos dt_pos;
+  double mass_scaling_step = 0;      // time.mass_scaling.stable_step, s (0: no mass scaling)
+  double mass_scaling_max = 0.01;    // time.mass_scaling.max_added_mass, fraction of the total mass
+  SourcePos mass_scaling_pos;
   std::string output_file;
   double series_every = 0, frames_every = 0;
   std::vector<std::string> fields;

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <cmath>
 
+#include "engine/mass_scaling.h"
 #include "engine/progress.h"
 #include "engine/schedule.h"
 #include "engine/timestep.h"
@@ -80,6 +81,7 @@ RunResult run_simulation(World& world, const RunOptions& options, spdlog::logger
     log->info("{} nodes, {} triangles, dt = {:.6g} s (stable estimate {:.6g} s, limited by {}), {} steps, {} threads",
               model.nodes.size(), model.triangles.size(), model.dt, model.dt_stable, model.dt_limiter,
               clock.last_step + 1, options.threads);
+    if (model.mass_scaling.stable_step > 0) log->info("{}", mass_scaling_summary(model));
     log->info("schedule:\n{}", schedule.describe());
   }
 

@@ -45,12 +45,11 @@ DtEstimate triangle_dt(const double X[3], const double Y[3], double density, dou
   return e;
 }
 
-namespace {
 // Row sums of the stiffness that joints and contact add per node. A contact penalty p_n
 // acting on a node that penetrates a target edge by d gives about 3 p_n d (the potential's
 // slope 3/h over an edge of length h), twice for the two roles: 6 p_n per contact-capable
 // node, with the largest penalty of the node's body.
-std::vector<double> joint_row_sums(const Model& model) {
+std::vector<double> stiffness_row_sums(const Model& model) {
   std::vector<double> rows(model.nodes.size(), 0.0);
   const auto& C = model.contact;
   if (C.any) {
@@ -78,10 +77,9 @@ std::vector<double> joint_row_sums(const Model& model) {
   }
   return rows;
 }
-}  // namespace
 
 StepCheck::StepCheck(const Model& model) {
-  if (model.joints.size() || model.contact.any) rows_ = joint_row_sums(model);
+  if (model.joints.size() || model.contact.any) rows_ = stiffness_row_sums(model);
 }
 
 namespace {
@@ -107,7 +105,7 @@ int check_triangle(const Model& model, const State& state, const std::vector<dou
     g2 += (ex * ex + ey * ey) / (a2 * a2);
   }
   const uint32_t m = T.material[t];
-  const double rhoA0 = M.density[m] * T.area0[t];
+  const double rhoA0 = inertial_density(model, t) * T.area0[t];
   const double ks = viscous_coefficient(T.h[t], M.damping[m], M.young[m], M.density[m]);
   double extra = 0;
   if (!rows.empty())
@@ -155,28 +153,32 @@ std::string StepCheck::operator()(const Model& model, const State& state) const 
 
 std::string check_current_step(const Model& model, const State& state) { return StepCheck(model)(model, state); }
 
-DtEstimate estimate_stable_dt(const Model& model) {
+DtEstimate triangle_limit(const Model& model, const std::vector<double>& rows, uint32_t t) {
   const auto& T = model.triangles;
   const auto& M = model.materials;
-  const std::vector<double> joint_rows = joint_row_sums(model);
+  const uint32_t n[3] = {T.n0[t], T.n1[t], T.n2[t]};
+  double X[3], Y[3];
+  for (int i = 0; i < 3; ++i) {
+    X[i] = model.nodes.x0[n[i]];
+    Y[i] = model.nodes.y0[n[i]];
+  }
+  const uint32_t m = T.material[t];
+  // The damping is the material's (k_s from its own density); a mass scale adds inertia only.
+  const double ks = viscous_coefficient(T.h[t], M.damping[m], M.young[m], M.density[m]);
+  double extra = 0;
+  for (int i = 0; i < 3; ++i) extra = std::max(extra, rows[n[i]] * model.nodes.inv_mass[n[i]]);
+  DtEstimate e = triangle_dt(X, Y, inertial_density(model, t), M.lambda[m], M.mu[m], ks, extra);
+  e.triangle = t;
+  return e;
+}
+
+DtEstimate estimate_stable_dt(const Model& model) {
+  const std::vector<double> rows = stiffness_row_sums(model);
   DtEstimate best;
   best.dt = std::numeric_limits<double>::infinity();
-  for (uint32_t t = 0; t < T.size(); ++t) {
-    const uint32_t n[3] = {T.n0[t], T.n1[t], T.n2[t]};
-    double X[3], Y[3];
-    for (int i = 0; i < 3; ++i) {
-      X[i] = model.nodes.x0[n[i]];
-      Y[i] = model.nodes.y0[n[i]];
-    }
-    const uint32_t m = T.material[t];
-    const double ks = viscous_coefficient(T.h[t], M.damping[m], M.young[m], M.density[m]);
-    double extra = 0;
-    for (int i = 0; i < 3; ++i) extra = std::max(extra, joint_rows[n[i]] * model.nodes.inv_mass[n[i]]);
-    DtEstimate e = triangle_dt(X, Y, M.density[m], M.lambda[m], M.mu[m], ks, extra);
-    if (e.dt < best.dt) {
-      best = e;
-      best.triangle = t;
-    }
+  for (uint32_t t = 0; t < model.triangles.size(); ++t) {
+    const DtEstimate e = triangle_limit(model, rows, t);
+    if (e.dt < best.dt) best = e;
   }
   return best;
 }

@@ -34,6 +34,17 @@ DtEstimate triangle_dt(const double X[3], const double Y[3], double density, dou
 
 DtEstimate estimate_stable_dt(const Model& model);
 
+// The pieces of the estimate, for the mass scaling (engine/mass_scaling.h): the joint and
+// contact stiffness row sums per node, and one triangle's limit with them.
+std::vector<double> stiffness_row_sums(const Model& model);
+DtEstimate triangle_limit(const Model& model, const std::vector<double>& rows, uint32_t t);
+
+// Density of a triangle's inertia: the material's, times its mass scale where it has one.
+inline double inertial_density(const Model& model, uint32_t t) {
+  const double rho = model.materials.density[model.triangles.material[t]];
+  return model.triangles.mass_scale.empty() ? rho : rho * model.triangles.mass_scale[t];
+}
+
 // During the run the elements deform, and a stretched, thinned element has a shorter
 // stable step than at the start (its smallest height shrinks). On sample steps the engine
 // checks every alive triangle in its current shape: a cheap upper bound on omega^2 (the

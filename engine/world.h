@@ -24,6 +24,19 @@ struct OutputSettings {
   std::vector<std::string> fields; // frame fields to write
 };
 
+// What the selective mass scaling added (engine/mass_scaling.h).
+struct MassScalingReport {
+  double stable_step = 0;        // the step asked for, s (0: no scaling)
+  uint32_t triangles = 0;        // triangles given extra inertia
+  double added_mass = 0;         // kg per m of thickness
+  double total_mass = 0;         // before scaling, kg per m of thickness
+  double largest_scale = 1;      // the largest factor on a triangle's density
+  int rounds = 0;                // rounds that added mass (then the node masses are summed again)
+  bool exceeded = false;         // stopped: the added mass passed the scene's max_added_mass
+  std::vector<double> added_by_body;  // kg per m of thickness (n_body)
+  std::vector<double> mass_by_body;   // before scaling, kg per m of thickness (n_body)
+};
+
 struct Model {
   NodeModel nodes;
   TriangleModel triangles;
@@ -60,6 +73,7 @@ struct Model {
     bool newton_converged = false;
     bool newton_used = false;      // false: the relaxation started unrelaxed
   } relax;
+  MassScalingReport mass_scaling;  // time.mass_scaling (stable_step 0: none)
   std::vector<std::string> warnings;  // found at build time; printed by check and logged by run
   OutputSettings output;
 

@@ -11,6 +11,7 @@
 #include <cstdio>
 
 #include "apps/common/run_scene.h"
+#include "engine/mass_scaling.h"
 #include "engine/memory_use.h"
 #include "engine/prestress.h"
 #include "engine/builder.h"
@@ -46,6 +47,7 @@ int cmd_check(const std::string& scene, const std::vector<std::string>& sets) {
               m.triangles.size(), m.joints.size(), m.supports.size(), m.sensors.size());
   for (const auto& warning : m.warnings) std::printf("warning: %s\n", warning.c_str());
   if (m.relax.steps) std::printf("%s\n", relax_summary(m).c_str());
+  if (m.mass_scaling.stable_step > 0) std::printf("%s\n", mass_scaling_summary(m).c_str());
   std::printf("time step: estimate %.6g s (limited by %s), used %.6g s (safety %.3g), %llu steps to %.6g s\n",
               m.dt_stable, m.dt_limiter.c_str(), m.dt, m.dt / m.dt_stable,
               static_cast<unsigned long long>(clock.last_step + 1), m.end_time);
