@@ -4,7 +4,7 @@
 // The explicit step is the smallest of the per-triangle limits (engine/timestep.h), and on a
 // graded unstructured mesh a handful of small or badly shaped triangles sit far below the
 // rest: on the 0.5 mm beam the smallest limit is 0.58 of the median, and 1 % of the glass
-// triangles lie below 0.77 of it. A scene may ask for a stable step (`time.mass_scaling =
+// triangles lie below 0.75 of it. A scene may ask for a stable step (`time.mass_scaling =
 // { stable_step = ..., max_added_mass = ... }`): every triangle whose limit is below it gets
 // the least extra density that lifts its limit to the step, nothing else changes. Stiffness,
 // damping (k_s keeps the material's own density), strength and the joint and contact laws are

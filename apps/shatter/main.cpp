@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -13,6 +14,7 @@
 #include "apps/common/run_scene.h"
 #include "engine/mass_scaling.h"
 #include "engine/memory_use.h"
+#include "engine/timestep.h"
 #include "engine/prestress.h"
 #include "engine/builder.h"
 #include "engine/hdf5_file.h"
@@ -51,6 +53,19 @@ int cmd_check(const std::string& scene, const std::vector<std::string>& sets) {
   std::printf("time step: estimate %.6g s (limited by %s), used %.6g s (safety %.3g), %llu steps to %.6g s\n",
               m.dt_stable, m.dt_limiter.c_str(), m.dt, m.dt / m.dt_stable,
               static_cast<unsigned long long>(clock.last_step + 1), m.end_time);
+  // Where the step comes from: the spread of the per-triangle limits (a few small or badly
+  // shaped triangles far below the median are what time.mass_scaling lifts).
+  {
+    const std::vector<double> rows = stiffness_row_sums(m);
+    std::vector<double> lim(m.triangles.size());
+    for (uint32_t t = 0; t < lim.size(); ++t) lim[t] = triangle_limit(m, rows, t).dt;
+    std::sort(lim.begin(), lim.end());
+    if (!lim.empty()) {
+      auto q = [&](double f) { return lim[static_cast<std::size_t>(f * static_cast<double>(lim.size() - 1))]; };
+      std::printf("triangle limits: smallest %.4g s, 0.1 %% %.4g s, 1 %% %.4g s, 10 %% %.4g s, median %.4g s\n", lim[0],
+                  q(0.001), q(0.01), q(0.1), q(0.5));
+    }
+  }
   // Memory: every component column, and the heap the process holds once the world is built
   // (Gmsh finalised), which includes everything outside the components.
   const MemoryUse mem = component_memory(m, w.state);
