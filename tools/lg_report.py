@@ -212,6 +212,13 @@ def report(s, src, dst):
              f"{r['steps']} steps to {s['end_time'] * 1e3:.4g} ms, wall time {r['wall_seconds']:.0f} s on "
              f"{r['threads']} thread(s); impactor {r['impactor_mass_per_thickness']:.2f} kg per m of thickness at 5 m/s. "
              f"Result: `{s['result']}`.")
+    msc = r.get("mass_scaling")
+    if msc:
+        L.append("")
+        L.append(f"Selective mass scaling (`time.mass_scaling`, engine/mass_scaling.h): stable step "
+                 f"{msc['stable_step']:.4g} s asked, {msc['triangles']} triangles given "
+                 f"{msc['added_mass']:.4g} kg/m ({100 * msc['added_mass'] / msc['total_mass']:.3g} % of the "
+                 f"total mass {msc['total_mass']:.4g} kg/m).")
     L.append("")
     relax = relaxation_lines(s)
     if relax:

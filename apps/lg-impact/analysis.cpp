@@ -196,6 +196,12 @@ BeamReport analyse(const std::string& result, const std::string& makeup, const s
   r.end_time = t.empty() ? 0 : t.back();
   for (const auto& d : list_datasets(f))
     if (d.rfind("/series/", 0) == 0) r.finite = r.finite && all_finite(f.read_doubles(d));
+  if (f.exists("/mesh/triangle_mass_scale")) {
+    r.mass_scaling_step = f.read_attr_double("/meta", "mass_scaling_stable_step");
+    r.mass_scaling_added = f.read_attr_double("/meta", "mass_scaling_added_mass");
+    r.mass_scaling_total = f.read_attr_double("/meta", "mass_scaling_total_mass");
+    r.mass_scaling_triangles = static_cast<std::size_t>(f.read_attr_double("/meta", "mass_scaling_triangles"));
+  }
 
   if (f.exists("/series/probes/impact/force_x")) {
     const auto force = magnitude(f.read_doubles("/series/probes/impact/force_x"),
@@ -348,8 +354,14 @@ std::string to_json(const BeamReport& r) {
       num(r.input_energy), num(r.balance_error_max), r.broken_joints, r.dead_elements, r.finite ? "true" : "false");
   s += fmt::format(
       "  \"run\": {{\"dt\": {}, \"steps\": {}, \"wall_seconds\": {}, \"threads\": {}, \"fine_size\": {}, "
-      "\"triangles\": {}, \"impactor_mass_per_thickness\": {}}}\n}}\n",
-      num(r.dt), r.steps, num(r.wall_seconds), r.threads, num(r.fine_size), r.triangles, num(r.impactor_mass));
+      "\"triangles\": {}, \"impactor_mass_per_thickness\": {}{}}}\n}}\n",
+      num(r.dt), r.steps, num(r.wall_seconds), r.threads, num(r.fine_size), r.triangles, num(r.impactor_mass),
+      r.mass_scaling_step > 0
+          ? fmt::format(", \"mass_scaling\": {{\"stable_step\": {}, \"added_mass\": {}, \"total_mass\": {}, "
+                        "\"triangles\": {}}}",
+                        num(r.mass_scaling_step), num(r.mass_scaling_added), num(r.mass_scaling_total),
+                        r.mass_scaling_triangles)
+          : std::string());
   return s;
 }
 
