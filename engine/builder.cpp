@@ -411,9 +411,8 @@ World build_world(const SceneSpec& spec) {
     T.dm10[k] = -d10 / det; T.dm11[k] = d00 / det;
     T.area0[k] = 0.5 * det;
     T.h[k] = std::sqrt(det);  // sqrt(2 A0): the leg of a right isosceles triangle of that area
-    const double share = M.materials.density[T.material[k]] * T.area0[k] / 3.0;
-    N.mass[a] += share; N.mass[b] += share; N.mass[c] += share;
   }
+  sum_node_masses(M);  // lumped: a third of each triangle's mass to each of its nodes
   std::vector<uint32_t> tri_new(nt);
   for (uint32_t k = 0; k < nt; ++k) tri_new[torder[k]] = k;
   for (uint32_t m = 0; m < M.materials.size(); ++m) {
@@ -437,7 +436,6 @@ World build_world(const SceneSpec& spec) {
   }
   for (uint32_t k = 0; k < nn; ++k) {
     if (!(N.mass[k] > 0)) throw SceneError(spec.bodies[N.body[k]].pos, "bodies", "a mesh node belongs to no triangle");
-    N.inv_mass[k] = 1.0 / N.mass[k];
   }
 
   // Supports: the nodes of the body inside the box (closed, with a tolerance of 1e-9 of

@@ -27,18 +27,8 @@ namespace {
 // The least factor f >= 1 (to a relative 1e-12, rounded up) with which the triangle's own
 // limit, density f rho and joint term extra / f, reaches `step`.
 double factor_for(const Model& model, uint32_t t, double extra, double step) {
-  const auto& T = model.triangles;
-  const auto& M = model.materials;
-  const uint32_t m = T.material[t];
-  const uint32_t n[3] = {T.n0[t], T.n1[t], T.n2[t]};
-  double X[3], Y[3];
-  for (int i = 0; i < 3; ++i) {
-    X[i] = model.nodes.x0[n[i]];
-    Y[i] = model.nodes.y0[n[i]];
-  }
   const double rho = inertial_density(model, t);
-  const double ks = viscous_coefficient(T.h[t], M.damping[m], M.young[m], M.density[m]);
-  auto reaches = [&](double f) { return triangle_dt(X, Y, f * rho, M.lambda[m], M.mu[m], ks, extra / f).dt >= step; };
+  auto reaches = [&](double f) { return triangle_limit_at(model, t, f * rho, extra / f).dt >= step; };
   double lo = 1.0, hi = 2.0;
   while (!reaches(hi)) {
     lo = hi;
@@ -65,18 +55,17 @@ MassScalingReport scale_mass(Model& model, double stable_step, double max_added_
   for (double m : r.mass_by_body) r.total_mass += m;
   T.mass_scale.assign(T.size(), 1.0);
   const std::vector<double> rows = stiffness_row_sums(model);
+  auto added_of = [&](uint32_t t) { return (T.mass_scale[t] - 1.0) * M.density[T.material[t]] * T.area0[t]; };
   auto added_mass = [&] {
     double a = 0;
-    for (uint32_t t = 0; t < T.size(); ++t) a += (T.mass_scale[t] - 1.0) * M.density[T.material[t]] * T.area0[t];
+    for (uint32_t t = 0; t < T.size(); ++t) a += added_of(t);
     return a;
   };
   for (int round = 1;; ++round) {
     bool changed = false;
     for (uint32_t t = 0; t < T.size(); ++t) {
-      const DtEstimate e = triangle_limit(model, rows, t);
-      if (e.dt >= stable_step) continue;
-      double extra = 0;
-      for (uint32_t k : {T.n0[t], T.n1[t], T.n2[t]}) extra = std::max(extra, rows[k] * model.nodes.inv_mass[k]);
+      const double extra = joint_term(model, rows, t);
+      if (triangle_limit_at(model, t, inertial_density(model, t), extra).dt >= stable_step) continue;
       T.mass_scale[t] *= factor_for(model, t, extra, stable_step);
       changed = true;
     }
@@ -92,7 +81,7 @@ MassScalingReport scale_mass(Model& model, double stable_step, double max_added_
   }
   for (uint32_t t = 0; t < T.size(); ++t) {
     if (T.mass_scale[t] == 1.0) continue;
-    const double added = (T.mass_scale[t] - 1.0) * M.density[T.material[t]] * T.area0[t];
+    const double added = added_of(t);
     ++r.triangles;
     r.added_mass += added;
     r.added_by_body[T.body[t]] += added;

@@ -153,7 +153,14 @@ std::string StepCheck::operator()(const Model& model, const State& state) const 
 
 std::string check_current_step(const Model& model, const State& state) { return StepCheck(model)(model, state); }
 
-DtEstimate triangle_limit(const Model& model, const std::vector<double>& rows, uint32_t t) {
+double joint_term(const Model& model, const std::vector<double>& rows, uint32_t t) {
+  const auto& T = model.triangles;
+  double extra = 0;
+  for (uint32_t k : {T.n0[t], T.n1[t], T.n2[t]}) extra = std::max(extra, rows[k] * model.nodes.inv_mass[k]);
+  return extra;
+}
+
+DtEstimate triangle_limit_at(const Model& model, uint32_t t, double density, double extra) {
   const auto& T = model.triangles;
   const auto& M = model.materials;
   const uint32_t n[3] = {T.n0[t], T.n1[t], T.n2[t]};
@@ -165,11 +172,13 @@ DtEstimate triangle_limit(const Model& model, const std::vector<double>& rows, u
   const uint32_t m = T.material[t];
   // The damping is the material's (k_s from its own density); a mass scale adds inertia only.
   const double ks = viscous_coefficient(T.h[t], M.damping[m], M.young[m], M.density[m]);
-  double extra = 0;
-  for (int i = 0; i < 3; ++i) extra = std::max(extra, rows[n[i]] * model.nodes.inv_mass[n[i]]);
-  DtEstimate e = triangle_dt(X, Y, inertial_density(model, t), M.lambda[m], M.mu[m], ks, extra);
+  DtEstimate e = triangle_dt(X, Y, density, M.lambda[m], M.mu[m], ks, extra);
   e.triangle = t;
   return e;
+}
+
+DtEstimate triangle_limit(const Model& model, const std::vector<double>& rows, uint32_t t) {
+  return triangle_limit_at(model, t, inertial_density(model, t), joint_term(model, rows, t));
 }
 
 DtEstimate estimate_stable_dt(const Model& model) {

@@ -38,6 +38,10 @@ DtEstimate estimate_stable_dt(const Model& model);
 // contact stiffness row sums per node, and one triangle's limit with them.
 std::vector<double> stiffness_row_sums(const Model& model);
 DtEstimate triangle_limit(const Model& model, const std::vector<double>& rows, uint32_t t);
+// Its two mass-dependent inputs: the joint and contact term (the largest row sum over node
+// mass among the triangle's nodes, 1/s^2), and the limit for a given density and term.
+double joint_term(const Model& model, const std::vector<double>& rows, uint32_t t);
+DtEstimate triangle_limit_at(const Model& model, uint32_t t, double density, double extra);
 
 // Density of a triangle's inertia: the material's, times its mass scale where it has one.
 inline double inertial_density(const Model& model, uint32_t t) {

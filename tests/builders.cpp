@@ -3,6 +3,8 @@
 #include <tbb/task_arena.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include <spdlog/fmt/fmt.h>
@@ -51,6 +53,21 @@ void advance(World& world, uint64_t steps, int threads, uint64_t sample_every,
       if (info.sample && on_sample) on_sample(world, info.t);
     }
   });
+}
+
+double energy_growth(World& world, uint64_t steps, uint64_t sample_every) {
+  double e1 = -1, worst = 0;
+  advance(world, steps, 1, sample_every, [&](const World& wd, double) {
+    const auto& E = wd.state.energy;
+    const double e = E.kinetic + E.strain + E.joint_stored;
+    if (!std::isfinite(e)) {
+      worst = INFINITY;
+      return;
+    }
+    if (e1 < 0 && wd.state.step > 1) e1 = e;
+    if (e1 > 0) worst = std::max(worst, e / e1);
+  });
+  return worst;
 }
 
 }  // namespace shatter::testing

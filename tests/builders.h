@@ -27,4 +27,9 @@ std::string temp_path(const std::string& name);
 void advance(World& world, uint64_t steps, int threads, uint64_t sample_every,
              const std::function<void(const World&, double t)>& on_sample = {});
 
+// Largest E_kin + E_strain + E_joint over `steps` (sampled every `sample_every`), relative to
+// the energy at the first sample after step 1; infinity once it is not finite. A run past its
+// stable step grows without bound; a stable one without input never exceeds its start.
+double energy_growth(World& world, uint64_t steps, uint64_t sample_every);
+
 }  // namespace shatter::testing

@@ -123,27 +123,8 @@ TEST(MassScaling, StepAlreadyMetLeavesTheModelUnchanged) {
   EXPECT_EQ(w.model.dt_stable, plain.model.dt_stable);
 }
 
-namespace {
-// Kicked, clamped at the left edge: largest E_kin + E_strain + joint energy over the run,
-// relative to the energy after the first sample (a run past its stable step grows without
-// bound; a stable damped one never exceeds its start).
-double energy_growth(World& w, uint64_t steps) {
-  double e1 = -1, worst = 0;
-  advance(w, steps, 1, 50, [&](const World& wd, double) {
-    const auto& E = wd.state.energy;
-    const double e = E.kinetic + E.strain + E.joint_stored;
-    if (!std::isfinite(e)) {
-      worst = INFINITY;
-      return;
-    }
-    if (e1 < 0 && wd.state.step > 1) e1 = e;
-    if (e1 > 0) worst = std::max(worst, e / e1);
-  });
-  return worst;
-}
-}  // namespace
-
-// The point of it: at the scaled step the scaled model runs stably, where the unscaled one,
+// Kicked, clamped at the left edge (energy_growth: tests/builders.h). The point of it: at the
+// scaled step the scaled model runs stably, where the unscaled one,
 // at the same step, does not. The step is twice the unscaled estimate, beyond its real limit
 // (within 1.2-1.3x of the estimate on the beam, docs/performance.md).
 TEST(MassScaling, ScaledModelIsStableAtAStepTheUnscaledOneIsNot) {
@@ -159,8 +140,8 @@ TEST(MassScaling, ScaledModelIsStableAtAStepTheUnscaledOneIsNot) {
   ASSERT_GT(scaled.model.mass_scaling.triangles, 0u);
   scaled.model.dt = 0.95 * step;
   plain.model.dt = 0.95 * step;
-  EXPECT_LE(energy_growth(scaled, 4000), 1.0 + 1e-9);
-  EXPECT_GT(energy_growth(plain, 4000), 10.0);
+  EXPECT_LE(energy_growth(scaled, 4000, 50), 1.0 + 1e-9);
+  EXPECT_GT(energy_growth(plain, 4000, 50), 10.0);
 }
 
 TEST(MassScaling, TooMuchAddedMassNamesTheKey) {

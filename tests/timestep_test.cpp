@@ -23,20 +23,6 @@ std::string kicked_plate(double safety, double damping) {
   return s;
 }
 
-// Largest energy E_kin + E_strain over a run of `steps`, relative to the energy after step 1.
-double energy_growth(World& w, uint64_t steps) {
-  double e1 = -1, worst = 0;
-  advance(w, steps, 1, 100, [&](const World& wd, double) {
-    const double e = wd.state.energy.kinetic + wd.state.energy.strain;
-    if (!std::isfinite(e)) {
-      worst = INFINITY;
-      return;
-    }
-    if (e1 < 0 && wd.state.step > 1) e1 = e;
-    if (e1 > 0) worst = std::max(worst, e / e1);
-  });
-  return worst;
-}
 }  // namespace
 
 // One undamped element: omega_max^2 is the largest eigenvalue of M^-1 K. For a right
@@ -70,9 +56,9 @@ TEST(TimeStep, ElementEstimateScalesAsTheory) {
 TEST(TimeStep, StableAtTheEstimateFor1e5Steps) {
   World w = world_from(kicked_plate(1.0, 0.0));
   EXPECT_DOUBLE_EQ(w.model.dt, w.model.dt_stable);
-  EXPECT_LT(energy_growth(w, 100000), 1.01);
+  EXPECT_LT(energy_growth(w, 100000, 100), 1.01);
   World d = world_from(kicked_plate(1.0, 1.0));
-  EXPECT_LT(energy_growth(d, 100000), 1.0 + 1e-9);
+  EXPECT_LT(energy_growth(d, 100000, 100), 1.0 + 1e-9);
 }
 
 // The estimate is not wildly conservative: well above it the scheme blows up. (The
@@ -80,7 +66,7 @@ TEST(TimeStep, StableAtTheEstimateFor1e5Steps) {
 TEST(TimeStep, AboveTheEstimateDiverges) {
   World w = world_from(kicked_plate(1.0, 0.0));
   w.model.dt = 2.5 * w.model.dt_stable;  // bypasses the scene check on purpose
-  EXPECT_GT(energy_growth(w, 20000), 1e3);
+  EXPECT_GT(energy_growth(w, 20000, 100), 1e3);
 }
 
 // A hand-set dt above the estimate is refused, naming time.dt and the estimate.
