@@ -6,6 +6,10 @@
 #include <algorithm>
 #include <cmath>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "systems/joint_law/joint_frame.h"
 
 namespace shatter {
@@ -102,61 +106,177 @@ inline void traction(const Law& L, double o, double s, double z, double& sigma, 
 
 namespace {
 
-// The joints [begin, end): forces, damage history, work, and (kSample) stored energy.
+// What a range of joints reads and writes.
+struct Columns {
+  const JointModel& J;
+  const CrackLaws& C;
+  JointState& JS;
+  const double *x, *y, *vx, *vy;
+  double *sfx, *sfy;
+  uint32_t base;       // slot of joint 0
+  const double *o0, *si0;  // initial opening and slip of joints holding a residual stress (engine/prestress.h), or null
+  double dt;
+};
+
+// One joint: forces, damage history, work, and (kSample) stored energy.
+template <bool kSample>
+inline void crack_one(const Columns& c, uint32_t j) {
+  const auto& J = c.J;
+  const auto& C = c.C;
+  auto& JS = c.JS;
+  const uint32_t s0 = c.base + 4 * j;
+  const uint32_t nd[4] = {J.i0[j], J.i1[j], J.j0[j], J.j1[j]};
+  double fx[4] = {0, 0, 0, 0}, fy[4] = {0, 0, 0, 0};
+  double psi_total = 0;
+  if (!JS.broken[j]) {
+    const uint32_t m = J.material[j];
+    const Law L{C.f_t[m], C.f_s[m], J.o_p[j], J.s_p[j], J.o_t[j], J.s_t[j], C.a[m], C.b[m], C.c[m], C.form[m]};
+    // Current frame: mean direction of the two faces, normal outward of side A.
+    const joint::Frame F = joint::frame(c.x, c.y, nd);
+    const double h = 0.5 * F.len, ux = F.ux, uy = F.uy, nx = F.nx, ny = F.ny;
+    const double* px = F.px;
+    const double* py = F.py;
+    double* dmax[3] = {&JS.dmax0[j], &JS.dmax1[j], &JS.dmax2[j]};
+    double tnx[3], tny[3];
+    int failed = 0;
+    const double oi = c.o0 ? c.o0[j] : 0.0, si = c.si0 ? c.si0[j] : 0.0;
+    for (int q = 0; q < 3; ++q) {
+      const double o = px[q] * nx + py[q] * ny + oi, s = px[q] * ux + py[q] * uy + si;
+      const double d = damage(L, o, s);
+      double D = *dmax[q];
+      if (d > D) {  // the history grows (written only then)
+        D = d;
+        *dmax[q] = D;
+      }
+      failed += D >= 1.0;
+      const double z = D > 0 ? crack::softening(D, L.a, L.b, L.c, L.form) : 1.0;
+      double sig, tau, psi = 0;
+      traction<kSample>(L, o, s, z, sig, tau, psi);
+      tnx[q] = sig * nx + tau * ux;
+      tny[q] = sig * ny + tau * uy;
+      if (kSample) psi_total += joint::weight(q, h) * psi;
+    }
+    JS.failing[j] = failed >= 2;
+    // Forces on side A pull it towards B (cohesion); side B takes the reaction.
+    joint::forces(h, tnx, tny, fx, fy);
+  }
+  JS.work[j] += joint::commit(c.sfx, c.sfy, s0, nd, fx, fy, c.vx, c.vy, c.dt);
+  if (kSample) JS.stored[j] = psi_total;
+}
+
+#if defined(__SSE2__)
+// Joints j and j + 1 together, two lanes of SSE2, where both are intact and undamaged and
+// stay before both peaks at all three points (most joints, most steps): z = 1, no damage
+// grows and neither fails, so crack_one reduces to the frame, the pre-peak tractions, the
+// forces and the work. Each lane does crack_one's operations in crack_one's order (no
+// contraction: -ffp-contract=off), so the results are bitwise the same; the branches become
+// selects that pick what crack_one's branch would compute. Returns false, having written
+// nothing, where either joint is outside that case; crack_one then takes it.
+inline __m128d lanes(const double* a, uint32_t i, uint32_t k) { return _mm_set_pd(a[k], a[i]); }
+inline __m128d pick(__m128d mask, __m128d yes, __m128d no) {
+  return _mm_or_pd(_mm_and_pd(mask, yes), _mm_andnot_pd(mask, no));
+}
+
+inline bool pre_peak_pair(const Columns& c, uint32_t j) {
+  const auto& J = c.J;
+  const auto& C = c.C;
+  auto& JS = c.JS;
+  const uint32_t k = j + 1;
+  if (JS.broken[j] | JS.broken[k]) return false;
+  if (JS.dmax0[j] != 0 || JS.dmax1[j] != 0 || JS.dmax2[j] != 0 || JS.dmax0[k] != 0 || JS.dmax1[k] != 0 ||
+      JS.dmax2[k] != 0)
+    return false;
+  const uint32_t a[4] = {J.i0[j], J.i1[j], J.j0[j], J.j1[j]};
+  const uint32_t b[4] = {J.i0[k], J.i1[k], J.j0[k], J.j1[k]};
+  __m128d X[4], Y[4];
+  for (int n = 0; n < 4; ++n) {
+    X[n] = lanes(c.x, a[n], b[n]);
+    Y[n] = lanes(c.y, a[n], b[n]);
+  }
+  // joint::frame
+  const __m128d tx = (X[1] - X[0]) + (X[3] - X[2]);
+  const __m128d ty = (Y[1] - Y[0]) + (Y[3] - Y[2]);
+  const __m128d len = _mm_sqrt_pd(tx * tx + ty * ty);
+  const __m128d ux = tx / len, uy = ty / len, nx = uy, ny = -ux;
+  const __m128d half = _mm_set1_pd(0.5);
+  const __m128d dx0 = X[2] - X[0], dy0 = Y[2] - Y[0], dx1 = X[3] - X[1], dy1 = Y[3] - Y[1];
+  const __m128d px[3] = {dx0, dx1, half * (dx0 + dx1)};
+  const __m128d py[3] = {dy0, dy1, half * (dy0 + dy1)};
+  const uint32_t mj = J.material[j], mk = J.material[k];
+  const __m128d op = lanes(J.o_p.data(), j, k), sp = lanes(J.s_p.data(), j, k);
+  const __m128d ft = _mm_set_pd(C.f_t[mk], C.f_t[mj]), fs = _mm_set_pd(C.f_s[mk], C.f_s[mj]);
+  const __m128d zero = _mm_setzero_pd(), two = _mm_set1_pd(2.0), one = _mm_set1_pd(1.0);
+  const __m128d oi = c.o0 ? lanes(c.o0, j, k) : zero, si = c.si0 ? lanes(c.si0, j, k) : zero;
+  const __m128d sign = _mm_set1_pd(-0.0);
+  __m128d ok = _mm_cmpeq_pd(zero, zero);
+  __m128d tnx[3], tny[3];
+  for (int q = 0; q < 3; ++q) {
+    const __m128d o = (px[q] * nx + py[q] * ny) + oi, s = (px[q] * ux + py[q] * uy) + si;
+    const __m128d as = _mm_andnot_pd(sign, s);
+    // damage() is 0 where neither peak is passed (and a NaN falls back too).
+    ok = _mm_and_pd(ok, _mm_and_pd(_mm_cmple_pd(o, op), _mm_cmple_pd(as, sp)));
+    // traction(): compression penalty, or the pre-peak branch with z = 1.
+    const __m128d r = o / op;
+    const __m128d sig = pick(_mm_cmplt_pd(o, zero), two * o * ft / op, (two * r - r * r) * ft);
+    const __m128d rs = as / sp;
+    const __m128d sg = pick(_mm_cmplt_pd(s, zero), -one, one);
+    const __m128d tau = sg * (two * rs - rs * rs) * fs;
+    tnx[q] = sig * nx + tau * ux;
+    tny[q] = sig * ny + tau * uy;
+  }
+  if (_mm_movemask_pd(ok) != 3) return false;
+  // joint::forces
+  const __m128d h = half * len;
+  const __m128d h6 = h / _mm_set1_pd(6.0), h3 = h / _mm_set1_pd(3.0);
+  const __m128d f0x = h6 * tnx[0] + h3 * tnx[2], f0y = h6 * tny[0] + h3 * tny[2];
+  const __m128d f1x = h6 * tnx[1] + h3 * tnx[2], f1y = h6 * tny[1] + h3 * tny[2];
+  const __m128d FX[4] = {f0x, f1x, -f0x, -f1x}, FY[4] = {f0y, f1y, -f0y, -f1y};
+  // joint::commit
+  const uint32_t sj = c.base + 4 * j, sk = sj + 4;
+  const __m128d hdt = _mm_set1_pd(0.5 * c.dt);
+  __m128d w = zero;
+  for (int n = 0; n < 4; ++n) {
+    const __m128d gx = lanes(c.sfx, sj + n, sk + n), gy = lanes(c.sfy, sj + n, sk + n);
+    w = w - hdt * ((gx + FX[n]) * lanes(c.vx, a[n], b[n]) + (gy + FY[n]) * lanes(c.vy, a[n], b[n]));
+    _mm_storel_pd(c.sfx + sj + n, FX[n]);
+    _mm_storeh_pd(c.sfx + sk + n, FX[n]);
+    _mm_storel_pd(c.sfy + sj + n, FY[n]);
+    _mm_storeh_pd(c.sfy + sk + n, FY[n]);
+  }
+  JS.failing[j] = 0;
+  JS.failing[k] = 0;
+  JS.work[j] += _mm_cvtsd_f64(w);
+  JS.work[k] += _mm_cvtsd_f64(_mm_unpackhi_pd(w, w));
+  return true;
+}
+#endif
+
+// The joints [begin, end).
 template <bool kSample>
 void crack_range(const Model& model, State& state, double dt, uint32_t begin, uint32_t end) {
   const auto& J = model.joints;
-  const auto& C = model.crack;
-  auto& JS = state.joints;
-  const double* x = state.nodes.x.data();
-  const double* y = state.nodes.y.data();
-  const double* vx = state.nodes.vx.data();
-  const double* vy = state.nodes.vy.data();
-  double* sfx = state.slots.fx.data();
-  double* sfy = state.slots.fy.data();
-  const uint32_t base = model.joint_slot_base;
-  // Initial opening and slip of joints holding a residual stress (engine/prestress.h).
-  const double* o0 = J.o0.empty() ? nullptr : J.o0.data();
-  const double* si0 = J.s0.empty() ? nullptr : J.s0.data();
-  for (uint32_t j = begin; j != end; ++j) {
-    const uint32_t s0 = base + 4 * j;
-    const uint32_t nd[4] = {J.i0[j], J.i1[j], J.j0[j], J.j1[j]};
-    double fx[4] = {0, 0, 0, 0}, fy[4] = {0, 0, 0, 0};
-    double psi_total = 0;
-    if (!JS.broken[j]) {
-      const uint32_t m = J.material[j];
-      const Law L{C.f_t[m], C.f_s[m], J.o_p[j], J.s_p[j], J.o_t[j], J.s_t[j], C.a[m], C.b[m], C.c[m], C.form[m]};
-      // Current frame: mean direction of the two faces, normal outward of side A.
-      const joint::Frame F = joint::frame(x, y, nd);
-      const double h = 0.5 * F.len, ux = F.ux, uy = F.uy, nx = F.nx, ny = F.ny;
-      const double* px = F.px;
-      const double* py = F.py;
-      double* dmax[3] = {&JS.dmax0[j], &JS.dmax1[j], &JS.dmax2[j]};
-      double tnx[3], tny[3];
-      int failed = 0;
-      const double oi = o0 ? o0[j] : 0.0, si = si0 ? si0[j] : 0.0;
-      for (int q = 0; q < 3; ++q) {
-        const double o = px[q] * nx + py[q] * ny + oi, s = px[q] * ux + py[q] * uy + si;
-        const double d = damage(L, o, s);
-        double D = *dmax[q];
-        if (d > D) {  // the history grows (written only then)
-          D = d;
-          *dmax[q] = D;
-        }
-        failed += D >= 1.0;
-        const double z = D > 0 ? crack::softening(D, L.a, L.b, L.c, L.form) : 1.0;
-        double sig, tau, psi = 0;
-        traction<kSample>(L, o, s, z, sig, tau, psi);
-        tnx[q] = sig * nx + tau * ux;
-        tny[q] = sig * ny + tau * uy;
-        if (kSample) psi_total += joint::weight(q, h) * psi;
-      }
-      JS.failing[j] = failed >= 2;
-      // Forces on side A pull it towards B (cohesion); side B takes the reaction.
-      joint::forces(h, tnx, tny, fx, fy);
+  const Columns c{J,
+                  model.crack,
+                  state.joints,
+                  state.nodes.x.data(),
+                  state.nodes.y.data(),
+                  state.nodes.vx.data(),
+                  state.nodes.vy.data(),
+                  state.slots.fx.data(),
+                  state.slots.fy.data(),
+                  model.joint_slot_base,
+                  J.o0.empty() ? nullptr : J.o0.data(),
+                  J.s0.empty() ? nullptr : J.s0.data(),
+                  dt};
+  for (uint32_t j = begin; j != end;) {
+#if defined(__SSE2__)
+    if (!kSample && j + 1 != end && pre_peak_pair(c, j)) {
+      j += 2;
+      continue;
     }
-    JS.work[j] += joint::commit(sfx, sfy, s0, nd, fx, fy, vx, vy, dt);
-    if (kSample) JS.stored[j] = psi_total;
+#endif
+    crack_one<kSample>(c, j);
+    ++j;
   }
 }
 
