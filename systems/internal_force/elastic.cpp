@@ -5,9 +5,103 @@
 
 #include <cmath>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "systems/internal_force/torn.h"
 
 namespace shatter {
+
+#if defined(__SSE2__)
+namespace {
+
+inline __m128d lanes(const double* a, uint32_t i, uint32_t k) { return _mm_set_pd(a[k], a[i]); }
+
+// Triangles t and t + 1 together, two lanes of SSE2, on a plain step (no sample) where both
+// are alive, damped (k_s > 0) and without a tearing stress, so that no Cauchy stress is
+// needed: the loop body below with its branches taken that way. Each lane does the loop
+// body's operations in its order (no contraction: -ffp-contract=off), so the results are
+// bitwise the same. Returns false, having written nothing, where either triangle is outside
+// that case; the loop body then takes it.
+inline bool damped_pair(const Model& model, State& state, double dt, const double* s0, uint32_t t) {
+  const auto& T = model.triangles;
+  const auto& M = model.materials;
+  auto& TS = state.triangles;
+  const uint32_t u = t + 1;
+  if (!(TS.alive[t] & TS.alive[u])) return false;
+  const uint32_t mt = T.material[t], mu_ = T.material[u];
+  if (M.failure_stress[mt] > 0 || M.failure_stress[mu_] > 0) return false;
+  const double kt = T.h[t] * M.viscous_per_h[mt], ku = T.h[u] * M.viscous_per_h[mu_];
+  if (!(kt > 0) || !(ku > 0)) return false;
+  const double* x = state.nodes.x.data();
+  const double* y = state.nodes.y.data();
+  const double* vx = state.nodes.vx.data();
+  const double* vy = state.nodes.vy.data();
+  const uint32_t a0 = T.n0[t], b0 = T.n1[t], c0 = T.n2[t];
+  const uint32_t a1 = T.n0[u], b1 = T.n1[u], c1 = T.n2[u];
+  const __m128d xa = _mm_set_pd(x[a1], x[a0]), xb = _mm_set_pd(x[b1], x[b0]), xc = _mm_set_pd(x[c1], x[c0]);
+  const __m128d ya = _mm_set_pd(y[a1], y[a0]), yb = _mm_set_pd(y[b1], y[b0]), yc = _mm_set_pd(y[c1], y[c0]);
+  const __m128d lambda = _mm_set_pd(M.lambda[mu_], M.lambda[mt]), mu = _mm_set_pd(M.mu[mu_], M.mu[mt]);
+  const __m128d half = _mm_set1_pd(0.5), one = _mm_set1_pd(1.0), two = _mm_set1_pd(2.0);
+  const __m128d d00 = xb - xa, d01 = xc - xa;
+  const __m128d d10 = yb - ya, d11 = yc - ya;
+  const __m128d i00 = lanes(T.dm00.data(), t, u), i01 = lanes(T.dm01.data(), t, u);
+  const __m128d i10 = lanes(T.dm10.data(), t, u), i11 = lanes(T.dm11.data(), t, u);
+  const __m128d f00 = d00 * i00 + d01 * i10, f01 = d00 * i01 + d01 * i11;
+  const __m128d f10 = d10 * i00 + d11 * i10, f11 = d10 * i01 + d11 * i11;
+  const __m128d e00 = half * (f00 * f00 + f10 * f10 - one);
+  const __m128d e11 = half * (f01 * f01 + f11 * f11 - one);
+  const __m128d e01 = half * (f00 * f01 + f10 * f11);
+  const __m128d tr = e00 + e11;
+  const __m128d s0xx = s0 ? lanes(s0, t, u) : _mm_setzero_pd();
+  const __m128d mu2 = two * mu;
+  const __m128d s00 = lambda * tr + mu2 * e00 + s0xx, s11 = lambda * tr + mu2 * e11, s01 = mu2 * e01;
+  const __m128d p00 = f00 * s00 + f01 * s01, p01 = f00 * s01 + f01 * s11;
+  const __m128d p10 = f10 * s00 + f11 * s01, p11 = f10 * s01 + f11 * s11;
+  const __m128d mA0 = -lanes(T.area0.data(), t, u);
+  __m128d h00 = mA0 * (p00 * i00 + p01 * i01), h01 = mA0 * (p00 * i10 + p01 * i11);
+  __m128d h10 = mA0 * (p10 * i00 + p11 * i01), h11 = mA0 * (p10 * i10 + p11 * i11);
+  // Damping: L = Vd Ds^-1, sigma_v = k_s sym(L), forces -A sigma_v Ds^-T with A = J A0.
+  const __m128d ks = _mm_set_pd(ku, kt);
+  const __m128d detd = d00 * d11 - d01 * d10;
+  const __m128d j00 = d11 / detd, j01 = -d01 / detd, j10 = -d10 / detd, j11 = d00 / detd;
+  const __m128d w00 = _mm_set_pd(vx[b1], vx[b0]) - _mm_set_pd(vx[a1], vx[a0]);
+  const __m128d w01 = _mm_set_pd(vx[c1], vx[c0]) - _mm_set_pd(vx[a1], vx[a0]);
+  const __m128d w10 = _mm_set_pd(vy[b1], vy[b0]) - _mm_set_pd(vy[a1], vy[a0]);
+  const __m128d w11 = _mm_set_pd(vy[c1], vy[c0]) - _mm_set_pd(vy[a1], vy[a0]);
+  const __m128d l00 = w00 * j00 + w01 * j10, l01 = w00 * j01 + w01 * j11;
+  const __m128d l10 = w10 * j00 + w11 * j10, l11 = w10 * j01 + w11 * j11;
+  const __m128d D00 = l00, D11 = l11, D01 = half * (l01 + l10);
+  const __m128d v00 = ks * D00, v11 = ks * D11, v01 = ks * D01;
+  const __m128d A = half * detd;
+  h00 = h00 - A * (v00 * j00 + v01 * j01);
+  h01 = h01 - A * (v00 * j10 + v01 * j11);
+  h10 = h10 - A * (v01 * j00 + v11 * j01);
+  h11 = h11 - A * (v01 * j10 + v11 * j11);
+  const __m128d dis = _mm_set1_pd(dt) * A * ks * (D00 * D00 + D11 * D11 + two * D01 * D01);
+  TS.damping_dissipated[t] += _mm_cvtsd_f64(dis);
+  TS.damping_dissipated[u] += _mm_cvtsd_f64(_mm_unpackhi_pd(dis, dis));
+  const __m128d g0x = -(h00 + h01), g0y = -(h10 + h11);
+  double* sfx = state.slots.fx.data() + 3 * t;
+  double* sfy = state.slots.fy.data() + 3 * t;
+  _mm_storel_pd(sfx + 1, h00);
+  _mm_storel_pd(sfy + 1, h10);
+  _mm_storel_pd(sfx + 2, h01);
+  _mm_storel_pd(sfy + 2, h11);
+  _mm_storel_pd(sfx, g0x);
+  _mm_storel_pd(sfy, g0y);
+  _mm_storeh_pd(sfx + 4, h00);
+  _mm_storeh_pd(sfy + 4, h10);
+  _mm_storeh_pd(sfx + 5, h01);
+  _mm_storeh_pd(sfy + 5, h11);
+  _mm_storeh_pd(sfx + 3, g0x);
+  _mm_storeh_pd(sfy + 3, g0y);
+  return true;
+}
+
+}  // namespace
+#endif
 
 void elastic_force(const Model& model, State& state, const StepInfo& step, uint32_t begin, uint32_t end) {
   const auto& T = model.triangles;
@@ -25,6 +119,12 @@ void elastic_force(const Model& model, State& state, const StepInfo& step, uint3
 
   tbb::parallel_for(tbb::blocked_range<uint32_t>(begin, end, kTriangleGrain), [&](const tbb::blocked_range<uint32_t>& r) {
     for (uint32_t t = r.begin(); t != r.end(); ++t) {
+#if defined(__SSE2__)
+      if (!sample && t + 1 != r.end() && damped_pair(model, state, dt, s0, t)) {
+        ++t;  // t + 1 done too
+        continue;
+      }
+#endif
       if (skip_torn(state, t, sample)) continue;
       const uint32_t a = T.n0[t], b = T.n1[t], c = T.n2[t];
       const uint32_t m = T.material[t];
