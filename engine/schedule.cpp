@@ -1,5 +1,7 @@
 #include "engine/schedule.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <tbb/task_group.h>
 
 #include <sstream>
@@ -62,10 +64,14 @@ const std::vector<System>& system_catalogue() {
        [](const Model& m, State& s, const StepInfo& i) { xu_needleman(m, s, i); }},
       {"gather", Phase::gather, {"slots", "incidence"}, {"nodes.f"},
        [](const Model& m) { return m.nodes.size() > 0; },
-       [](const Model& m, State& s, const StepInfo&) { gather_forces(m, s); }},
+       [](const Model& m, State& s, const StepInfo&) { gather_forces(m, s); },
+       [](const Model& m, State& s, const StepInfo&, std::size_t b, std::size_t e) { gather_nodes(m, s, b, e); }},
       {"central_difference", Phase::integrate, {"nodes.f", "nodes.mass"}, {"nodes.x", "nodes.v", "sample"},
        [](const Model& m) { return m.nodes.size() > 0; },
-       [](const Model& m, State& s, const StepInfo& i) { central_difference(m, s, i); }},
+       [](const Model& m, State& s, const StepInfo& i) { central_difference(m, s, i); },
+       [](const Model& m, State& s, const StepInfo& i, std::size_t b, std::size_t e) {
+         central_difference_nodes(m, s, i, b, e);
+       }},
       {"supports", Phase::constrain, {"nodes.f", "supports"}, {"nodes.x (constrained)", "nodes.v (constrained)", "supports.work"},
        [](const Model& m) { return m.supports.size() > 0; },
        [](const Model& m, State& s, const StepInfo& i) { apply_supports(m, s, i); }},
@@ -90,6 +96,15 @@ Schedule::Schedule(const Model& model) {
     active_.push_back(&s);
     if (s.phase == Phase::force) force_.push_back(&s);
   }
+  for (const System* s : active_) {
+    if (s->phase == Phase::force || s->phase == Phase::broadphase) continue;
+    const bool fuse = s->nodes && !passes_.empty() && passes_.back().back()->nodes &&
+                      (s->phase == Phase::sample) == (passes_.back().back()->phase == Phase::sample);
+    if (fuse)
+      passes_.back().push_back(s);
+    else
+      passes_.push_back({s});
+  }
 }
 
 void Schedule::step(const Model& model, State& state, const StepInfo& info) const {
@@ -103,10 +118,16 @@ void Schedule::step(const Model& model, State& state, const StepInfo& info) cons
     for (const System* s : force_) g.run([&, s] { s->run(model, state, info); });
     g.wait();
   }
-  for (const System* s : active_) {
-    if (s->phase == Phase::force || s->phase == Phase::broadphase) continue;
-    if (s->phase == Phase::sample && !info.sample) continue;
-    s->run(model, state, info);
+  for (const auto& pass : passes_) {
+    if (pass[0]->phase == Phase::sample && !info.sample) continue;
+    if (pass.size() == 1) {
+      pass[0]->run(model, state, info);
+      continue;
+    }
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, model.nodes.size(), kNodeGrain),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+      for (const System* s : pass) s->nodes(model, state, info, r.begin(), r.end());
+    });
   }
 }
 
@@ -118,6 +139,12 @@ std::string Schedule::describe() const {
     os << "] writes [";
     for (std::size_t i = 0; i < s->writes.size(); ++i) os << (i ? ", " : "") << s->writes[i];
     os << "]\n";
+  }
+  for (const auto& pass : passes_) {
+    if (pass.size() < 2) continue;
+    os << "  one pass over node blocks:";
+    for (std::size_t i = 0; i < pass.size(); ++i) os << (i ? ", " : " ") << pass[i]->name;
+    os << "\n";
   }
   return os.str();
 }

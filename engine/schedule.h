@@ -8,10 +8,12 @@
 //   broadphase refreshes the contact pairs when travel requires it (reads x^n)
 //   force      internal forces, joint laws, contact: read x^n, v^{n-1/2}; write own slots
 //   gather     waits for every force system; sums slots into nodes
-//   integrate  waits for the gather; free nodes to v^{n+1/2}, x^{n+1}
+//   integrate  waits for the gather; free nodes to v^{n+1/2}, x^{n+1} (the gather and the
+//              integrator run as one pass over node blocks: node k's force is all it needs)
 //   constrain  after integrate (disjoint nodes); constrained nodes
 //   update     after the state is advanced: topology changes (joints retired), serial
 //   sample     sample steps only, after the state is complete: energy totals, sensors
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -29,6 +31,11 @@ struct System {
   std::vector<const char*> writes;
   bool (*needed)(const Model&);
   void (*run)(const Model&, State&, const StepInfo&);
+  // Node-local systems (what node k gets depends on node k's own columns and on what earlier
+  // phases wrote) also give their work on the nodes [begin, end): the schedule then runs
+  // consecutive ones as one pass over blocks of nodes, each block through all of them, so a
+  // node's columns are still in cache for the next system (the gather then the integrator).
+  void (*nodes)(const Model&, State&, const StepInfo&, std::size_t begin, std::size_t end) = nullptr;
 };
 
 // Every system this build has, in phase order (constant data).
@@ -44,6 +51,9 @@ class Schedule {
  private:
   std::vector<const System*> active_;
   std::vector<const System*> force_;
+  // The phases after the force phase, in order: one system, or consecutive node-local
+  // systems fused into one pass.
+  std::vector<std::vector<const System*>> passes_;
 };
 
 }  // namespace shatter

@@ -7,36 +7,38 @@
 
 namespace shatter {
 
-void gather_forces(const Model& model, State& state) {
+void gather_nodes(const Model& model, State& state, std::size_t begin, std::size_t end) {
   const uint32_t* off = model.incidence.offsets.data();
   const uint32_t* slot = model.incidence.slots.data();
   const double* sfx = state.slots.fx.data();
   const double* sfy = state.slots.fy.data();
   double* fx = state.nodes.fx.data();
   double* fy = state.nodes.fy.data();
-  const std::size_t n = model.nodes.size();
   // Contact pairs have their own slots and incidence list (rebuilt with the pair list).
   const bool has_contact = !state.contact.a.empty();
   const uint32_t* coff = state.contact.offsets.data();
   const uint32_t* cslot = state.contact.slots.data();
   const double* cfx = state.contact.fx.data();
   const double* cfy = state.contact.fy.data();
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kNodeGrain), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t k = r.begin(); k != r.end(); ++k) {
-      double sx = 0, sy = 0;
-      for (uint32_t i = off[k]; i < off[k + 1]; ++i) {
-        sx += sfx[slot[i]];
-        sy += sfy[slot[i]];
-      }
-      if (has_contact)
-        for (uint32_t i = coff[k]; i < coff[k + 1]; ++i) {
-          sx += cfx[cslot[i]];
-          sy += cfy[cslot[i]];
-        }
-      fx[k] = sx;
-      fy[k] = sy;
+  for (std::size_t k = begin; k != end; ++k) {
+    double sx = 0, sy = 0;
+    for (uint32_t i = off[k]; i < off[k + 1]; ++i) {
+      sx += sfx[slot[i]];
+      sy += sfy[slot[i]];
     }
-  });
+    if (has_contact)
+      for (uint32_t i = coff[k]; i < coff[k + 1]; ++i) {
+        sx += cfx[cslot[i]];
+        sy += cfy[cslot[i]];
+      }
+    fx[k] = sx;
+    fy[k] = sy;
+  }
+}
+
+void gather_forces(const Model& model, State& state) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, model.nodes.size(), kNodeGrain),
+                    [&](const tbb::blocked_range<std::size_t>& r) { gather_nodes(model, state, r.begin(), r.end()); });
 }
 
 }  // namespace shatter

@@ -5,10 +5,15 @@
 //         (State: they change with the pair list). Writes: nodes.fx/fy.
 // Parallel shape: parallel_for over nodes; each node adds its own slots in the ascending
 // order of the incidence list, so the sum is the same for any thread count (no atomics).
+#include <cstddef>
+
 #include "engine/world.h"
 
 namespace shatter {
 
 void gather_forces(const Model& model, State& state);
+
+// The nodes [begin, end) only (what the schedule's fused node pass calls per block).
+void gather_nodes(const Model& model, State& state, std::size_t begin, std::size_t end);
 
 }  // namespace shatter

@@ -5,34 +5,39 @@
 
 namespace shatter {
 
-void central_difference(const Model& model, State& state, const StepInfo& step) {
+void central_difference_nodes(const Model& model, State& state, const StepInfo& step, std::size_t begin,
+                              std::size_t end) {
   const auto& N = model.nodes;
   auto& S = state.nodes;
   auto& P = state.sample;
   const double dt = step.dt;
   const bool sample = step.sample;
-  const std::size_t n = N.size();
   const double gx = model.gravity_x, gy = model.gravity_y;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kNodeGrain), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t k = r.begin(); k != r.end(); ++k) {
-      if (N.constrained[k]) continue;
-      const double ax = S.fx[k] * N.inv_mass[k] + gx, ay = S.fy[k] * N.inv_mass[k] + gy;
-      const double ux = S.vx[k], uy = S.vy[k];
-      const double wx = ux + dt * ax, wy = uy + dt * ay;
-      if (sample) {
-        P.x[k] = S.x[k];
-        P.y[k] = S.y[k];
-        P.vx[k] = 0.5 * (ux + wx);
-        P.vy[k] = 0.5 * (uy + wy);
-        P.ax[k] = ax;
-        P.ay[k] = ay;
-        P.kinetic[k] = 0.5 * N.mass[k] * (ux * wx + uy * wy);
-      }
-      S.vx[k] = wx;
-      S.vy[k] = wy;
-      S.x[k] += dt * wx;
-      S.y[k] += dt * wy;
+  for (std::size_t k = begin; k != end; ++k) {
+    if (N.constrained[k]) continue;
+    const double ax = S.fx[k] * N.inv_mass[k] + gx, ay = S.fy[k] * N.inv_mass[k] + gy;
+    const double ux = S.vx[k], uy = S.vy[k];
+    const double wx = ux + dt * ax, wy = uy + dt * ay;
+    if (sample) {
+      P.x[k] = S.x[k];
+      P.y[k] = S.y[k];
+      P.vx[k] = 0.5 * (ux + wx);
+      P.vy[k] = 0.5 * (uy + wy);
+      P.ax[k] = ax;
+      P.ay[k] = ay;
+      P.kinetic[k] = 0.5 * N.mass[k] * (ux * wx + uy * wy);
     }
+    S.vx[k] = wx;
+    S.vy[k] = wy;
+    S.x[k] += dt * wx;
+    S.y[k] += dt * wy;
+  }
+}
+
+void central_difference(const Model& model, State& state, const StepInfo& step) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, model.nodes.size(), kNodeGrain),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+    central_difference_nodes(model, state, step, r.begin(), r.end());
   });
 }
 

@@ -9,11 +9,17 @@
 //         scheme conserves for linear undamped motion).
 // Parallel shape: parallel_for over nodes, each node independent. Constrained nodes are
 // left to the supports system.
+#include <cstddef>
+
 #include "engine/step.h"
 #include "engine/world.h"
 
 namespace shatter {
 
 void central_difference(const Model& model, State& state, const StepInfo& step);
+
+// The nodes [begin, end) only (what the schedule's fused node pass calls per block).
+void central_difference_nodes(const Model& model, State& state, const StepInfo& step, std::size_t begin,
+                              std::size_t end);
 
 }  // namespace shatter
