@@ -13,6 +13,11 @@ struct StepInfo {
   bool sample = false;
 };
 
+// How a loop with a two-lane (SSE2) path takes its entities: two at a time wherever both
+// are in the common case (the default; the results are bitwise the same), or one at a time
+// (the reference that tests compare against, and the benchmarks' baseline).
+enum class Lanes : uint8_t { two, one };
+
 // Grain sizes of the parallel loops, fixed so that partitioning, and with it every
 // deterministic reduction, is the same for any thread count.
 inline constexpr std::size_t kTriangleGrain = 1024;

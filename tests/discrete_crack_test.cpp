@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <functional>
+#include <random>
 
 #include <spdlog/fmt/fmt.h>
 
@@ -280,4 +282,67 @@ TEST(DiscreteCrack, FtgStrengthWithTooLowAPenalty) {
   EXPECT_NEAR(w / expected, 1.0, 0.01);  // the tolerance of the exact-energy test above
   EXPECT_TRUE(J.w.state.joints.failing[0]);
   EXPECT_TRUE(std::isfinite(w));
+}
+
+// The two-lane path against the one-joint path: the same results bit for bit. A jointed
+// plate with random jumps up to twice the peak opening (so that a good share of the joints
+// is past a peak, and pairs of every mix occur), random velocities and previous slot forces,
+// a few damaged and a few broken joints; then again with an initial opening and slip
+// (a residual stress). Exact equality is the oracle: the lanes do the same operations in the
+// same order, so any difference is a defect.
+TEST(DiscreteCrack, TwoLanesGiveTheOneJointResultsBitwise) {
+  World w = world_from(plate_scene(0.03, 0.01, 0.001, 1e-3,
+                                   "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n", 1.0));
+  const auto& J = w.model.joints;
+  const uint32_t nj = static_cast<uint32_t>(J.size());
+  ASSERT_GT(nj, 500u);
+  std::mt19937_64 rng(12345);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double op = J.o_p[0];
+  auto& S = w.state;
+  for (std::size_t k = 0; k < S.nodes.x.size(); ++k) {
+    S.nodes.x[k] += op * u(rng);
+    S.nodes.y[k] += op * u(rng);
+    S.nodes.vx[k] = u(rng);
+    S.nodes.vy[k] = u(rng);
+  }
+  for (auto* f : {&S.slots.fx, &S.slots.fy})
+    for (double& v : *f) v = 1e3 * u(rng);
+  for (uint32_t j = 0; j < nj; j += 37) S.joints.dmax1[j] = 0.25;
+  for (uint32_t j = 5; j < nj; j += 53) S.joints.broken[j] = 1;
+  StepInfo info;
+  info.dt = w.model.dt;
+  for (bool prestress : {false, true}) {
+    if (prestress) {
+      w.model.joints.o0.resize(nj);
+      w.model.joints.s0.resize(nj);
+      for (uint32_t j = 0; j < nj; ++j) {
+        w.model.joints.o0[j] = 0.3 * op * u(rng);
+        w.model.joints.s0[j] = 0.3 * op * u(rng);
+      }
+    }
+    State two = S, one = S;
+    discrete_crack(w.model, two, info, Lanes::two);
+    discrete_crack(w.model, one, info, Lanes::one);
+    auto same = [](const auto& a, const auto& b) {
+      return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0;
+    };
+    EXPECT_TRUE(same(two.slots.fx, one.slots.fx)) << "prestress " << prestress;
+    EXPECT_TRUE(same(two.slots.fy, one.slots.fy)) << "prestress " << prestress;
+    EXPECT_TRUE(same(two.joints.work, one.joints.work)) << "prestress " << prestress;
+    EXPECT_TRUE(same(two.joints.dmax0, one.joints.dmax0) && same(two.joints.dmax1, one.joints.dmax1) &&
+                same(two.joints.dmax2, one.joints.dmax2))
+        << "prestress " << prestress;
+    EXPECT_TRUE(same(two.joints.failing, one.joints.failing)) << "prestress " << prestress;
+    // Both paths were taken: joints still undamaged (pairs of them go through the lanes) and
+    // joints the step damaged (the one-joint path).
+    uint32_t undamaged = 0, damaged = 0;
+    for (uint32_t j = 0; j < nj; ++j) {
+      if (S.joints.broken[j] || S.joints.dmax1[j] > 0) continue;
+      const bool d = one.joints.dmax0[j] > 0 || one.joints.dmax1[j] > 0 || one.joints.dmax2[j] > 0;
+      (d ? damaged : undamaged)++;
+    }
+    EXPECT_GT(undamaged, nj / 4) << "prestress " << prestress << " damaged " << damaged;
+    EXPECT_GT(damaged, nj / 20) << "prestress " << prestress << " undamaged " << undamaged;
+  }
 }

@@ -3,6 +3,8 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstring>
+#include <random>
 
 #include "engine/step.h"
 #include "systems/gather/gather.h"
@@ -163,4 +165,46 @@ TEST(Elastic, NodalForcesAreHalfStressTimesEdgeNormals) {
     }
   }
   EXPECT_LT(worst / scale, 1e-12);
+}
+
+// The two-lane path against the one-triangle path: the same forces and damping work bit for
+// bit, on a damped plate under a random deformation and random velocities, with some
+// triangles torn (the one-triangle path), and again with a residual stress. Exact equality is
+// the oracle: the lanes do the same operations in the same order.
+TEST(Elastic, TwoLanesGiveTheOneTriangleResultsBitwise) {
+  World w = world_from(plate_scene(0.03, 0.01, 0.001, 1e-3, "", 1.0));
+  const uint32_t nt = static_cast<uint32_t>(w.model.triangles.size());
+  ASSERT_GT(nt, 300u);
+  std::mt19937_64 rng(54321);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto& S = w.state;
+  for (std::size_t k = 0; k < S.nodes.x.size(); ++k) {
+    S.nodes.x[k] += 1e-5 * u(rng);
+    S.nodes.y[k] += 1e-5 * u(rng);
+    S.nodes.vx[k] = u(rng);
+    S.nodes.vy[k] = u(rng);
+  }
+  for (uint32_t t = 3; t < nt; t += 29) S.triangles.alive[t] = 0;
+  for (double& d : S.triangles.damping_dissipated) d = 1e-3 * (1 + u(rng));
+  StepInfo info;
+  info.dt = w.model.dt;
+  for (bool prestress : {false, true}) {
+    if (prestress) {
+      w.model.triangles.s0xx.resize(nt);
+      for (double& s : w.model.triangles.s0xx) s = 1e8 * u(rng);
+    }
+    State two = S, one = S;
+    elastic_force(w.model, two, info, 0, nt, Lanes::two);
+    elastic_force(w.model, one, info, 0, nt, Lanes::one);
+    auto same = [](const auto& a, const auto& b) {
+      return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0;
+    };
+    EXPECT_TRUE(same(two.slots.fx, one.slots.fx)) << "prestress " << prestress;
+    EXPECT_TRUE(same(two.slots.fy, one.slots.fy)) << "prestress " << prestress;
+    EXPECT_TRUE(same(two.triangles.damping_dissipated, one.triangles.damping_dissipated)) << "prestress " << prestress;
+    // The forces are those of a deformed, moving plate (not all zero).
+    double largest = 0;
+    for (double f : one.slots.fx) largest = std::max(largest, std::abs(f));
+    EXPECT_GT(largest, 1.0) << "prestress " << prestress;
+  }
 }

@@ -103,7 +103,8 @@ inline bool damped_pair(const Model& model, State& state, double dt, const doubl
 }  // namespace
 #endif
 
-void elastic_force(const Model& model, State& state, const StepInfo& step, uint32_t begin, uint32_t end) {
+void elastic_force(const Model& model, State& state, const StepInfo& step, uint32_t begin, uint32_t end,
+                   Lanes lanes) {
   const auto& T = model.triangles;
   const auto& M = model.materials;
   const double* x = state.nodes.x.data();
@@ -115,12 +116,13 @@ void elastic_force(const Model& model, State& state, const StepInfo& step, uint3
   auto& TS = state.triangles;
   const double dt = step.dt;
   const bool sample = step.sample;
+  const bool pairs = lanes == Lanes::two && !sample;
   const double* s0 = T.s0xx.empty() ? nullptr : T.s0xx.data();  // residual stress (prestress.h)
 
   tbb::parallel_for(tbb::blocked_range<uint32_t>(begin, end, kTriangleGrain), [&](const tbb::blocked_range<uint32_t>& r) {
     for (uint32_t t = r.begin(); t != r.end(); ++t) {
 #if defined(__SSE2__)
-      if (!sample && t + 1 != r.end() && damped_pair(model, state, dt, s0, t)) {
+      if (pairs && t + 1 != r.end() && damped_pair(model, state, dt, s0, t)) {
         ++t;  // t + 1 done too
         continue;
       }

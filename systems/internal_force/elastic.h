@@ -17,6 +17,8 @@
 // the same; it was rejected because it has no stored-energy function.) Plane stress uses
 // the reduced lambda* = 2 lambda mu/(lambda + 2 mu) of the material table.
 // Viscous damping: sigma_v = k_s D, D = sym(L), k_s = 2 h beta sqrt(E rho).
+// On plain steps, two damped triangles without a tearing stress go through SSE2 lanes
+// together (the same operations in the same order, so bitwise the same forces).
 #include <cstdint>
 
 #include "engine/step.h"
@@ -24,6 +26,7 @@
 
 namespace shatter {
 
-void elastic_force(const Model& model, State& state, const StepInfo& step, uint32_t begin, uint32_t end);
+void elastic_force(const Model& model, State& state, const StepInfo& step, uint32_t begin, uint32_t end,
+                   Lanes lanes = Lanes::two);
 
 }  // namespace shatter

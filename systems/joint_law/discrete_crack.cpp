@@ -253,7 +253,7 @@ inline bool pre_peak_pair(const Columns& c, uint32_t j) {
 
 // The joints [begin, end).
 template <bool kSample>
-void crack_range(const Model& model, State& state, double dt, uint32_t begin, uint32_t end) {
+void crack_range(const Model& model, State& state, double dt, uint32_t begin, uint32_t end, bool pairs) {
   const auto& J = model.joints;
   const Columns c{J,
                   model.crack,
@@ -270,7 +270,7 @@ void crack_range(const Model& model, State& state, double dt, uint32_t begin, ui
                   dt};
   for (uint32_t j = begin; j != end;) {
 #if defined(__SSE2__)
-    if (!kSample && j + 1 != end && pre_peak_pair(c, j)) {
+    if (!kSample && pairs && j + 1 != end && pre_peak_pair(c, j)) {
       j += 2;
       continue;
     }
@@ -282,15 +282,15 @@ void crack_range(const Model& model, State& state, double dt, uint32_t begin, ui
 
 }  // namespace
 
-void discrete_crack(const Model& model, State& state, const StepInfo& step) {
+void discrete_crack(const Model& model, State& state, const StepInfo& step, Lanes lanes) {
   const double dt = step.dt;
   const bool sample = step.sample;
   tbb::parallel_for(tbb::blocked_range<uint32_t>(model.crack_begin, model.crack_end, kTriangleGrain),
                     [&](const tbb::blocked_range<uint32_t>& r) {
     if (sample)
-      crack_range<true>(model, state, dt, r.begin(), r.end());
+      crack_range<true>(model, state, dt, r.begin(), r.end(), false);
     else
-      crack_range<false>(model, state, dt, r.begin(), r.end());
+      crack_range<false>(model, state, dt, r.begin(), r.end(), lanes == Lanes::two);
   });
 }
 

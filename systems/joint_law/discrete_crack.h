@@ -21,6 +21,10 @@
 // displacements, W += dt/2 (f^n + f^{n+1}) . v^{n+1/2}, which is the term the central
 // difference energy identity needs; `stored` is the energy the joint would give back on
 // unloading at its present damage, and dissipated fracture energy is work - stored.
+//
+// On plain steps two joints go through SSE2 lanes together where both are intact,
+// undamaged and before both peaks at all three points (the same operations in the same
+// order, so bitwise the same results); any other joint takes the one-joint path.
 #include <cstdint>
 
 #include "engine/step.h"
@@ -46,6 +50,6 @@ Extents extents(const CrackLaws& laws, uint32_t material, double h0);
 
 }  // namespace crack
 
-void discrete_crack(const Model& model, State& state, const StepInfo& step);
+void discrete_crack(const Model& model, State& state, const StepInfo& step, Lanes lanes = Lanes::two);
 
 }  // namespace shatter
