@@ -59,10 +59,11 @@ World& beam_of(double fine) {
   });
 }
 
-void step_throughput(benchmark::State& st, World& w, int threads, bool sample = false) {
+void step_throughput(benchmark::State& st, World& w, int threads, bool sample = false, Lanes lanes = Lanes::two) {
   const Schedule schedule(w.model);
   tbb::task_arena arena(threads);
   StepInfo info = bench::step_info(w, sample);
+  info.lanes = lanes;
   for (auto _ : st) arena.execute([&] { schedule.step(w.model, w.state, info); });
   st.SetItemsProcessed(st.iterations() * static_cast<int64_t>(w.model.triangles.size()));
   st.counters["triangles"] = static_cast<double>(w.model.triangles.size());
@@ -88,4 +89,17 @@ static void BM_BeamStep(benchmark::State& st) {
 BENCHMARK(BM_BeamStep)
     ->ArgNames({"fine_1e-4m", "threads", "sample"})
     ->Args({40, 1, 0})->Args({40, 2, 0})->Args({20, 1, 0})->Args({20, 2, 0})->Args({20, 1, 1})->Args({20, 2, 1})
+    ->UseRealTime()->Unit(benchmark::kMicrosecond);
+
+// The production fine zone (0.5 mm, 20,058 triangles) after 60 us, on 1 and 2 threads, with
+// the two-lane paths (lanes = 2) and without them (lanes = 1, the one-entity reference): the
+// ratios between the four, measured in one run (interleaved), are what the lanes and the
+// second thread gain. Building the world steps 60 us first (about half a minute).
+static void BM_BeamLanes(benchmark::State& st) {
+  step_throughput(st, beam_of(static_cast<double>(st.range(0)) * 1e-4), static_cast<int>(st.range(1)), false,
+                  st.range(2) == 2 ? Lanes::two : Lanes::one);
+}
+BENCHMARK(BM_BeamLanes)
+    ->ArgNames({"fine_1e-4m", "threads", "lanes"})
+    ->Args({5, 1, 1})->Args({5, 1, 2})->Args({5, 2, 1})->Args({5, 2, 2})
     ->UseRealTime()->Unit(benchmark::kMicrosecond);

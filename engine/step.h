@@ -4,6 +4,11 @@
 
 namespace shatter {
 
+// How a loop with a two-lane (SSE2) path takes its entities: two at a time wherever both
+// are in the common case (the default; the results are bitwise the same), or one at a time
+// (the reference that tests compare against, and the benchmarks' baseline).
+enum class Lanes : uint8_t { two, one };
+
 // What one step is: time t^n, the step size, the step number, and whether the sample
 // systems run (series, sensors, frames) at this step.
 struct StepInfo {
@@ -11,12 +16,8 @@ struct StepInfo {
   double dt = 0;
   uint64_t n = 0;
   bool sample = false;
+  Lanes lanes = Lanes::two;  // the two-lane paths (Lanes::one: the reference, for comparisons)
 };
-
-// How a loop with a two-lane (SSE2) path takes its entities: two at a time wherever both
-// are in the common case (the default; the results are bitwise the same), or one at a time
-// (the reference that tests compare against, and the benchmarks' baseline).
-enum class Lanes : uint8_t { two, one };
 
 // Grain sizes of the parallel loops, fixed so that partitioning, and with it every
 // deterministic reduction, is the same for any thread count.
