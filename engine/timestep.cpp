@@ -45,6 +45,41 @@ DtEstimate triangle_dt(const double X[3], const double Y[3], double density, dou
   return e;
 }
 
+DtEstimate triangle_dt_reduced(const double X[3], const double Y[3], double density, double lambda, double mu,
+                               double k_s, double extra_omega2) {
+  const double a2 = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
+  const double area = 0.5 * a2;
+  const double bx[3] = {(Y[1] - Y[2]) / a2, (Y[2] - Y[0]) / a2, (Y[0] - Y[1]) / a2};
+  const double by[3] = {(X[2] - X[1]) / a2, (X[0] - X[2]) / a2, (X[1] - X[0]) / a2};
+  // G = B B^T in strain space (the rows of B: xx, yy, engineering xy).
+  double sxx = 0, syy = 0, sxy = 0;
+  for (int i = 0; i < 3; ++i) {
+    sxx += bx[i] * bx[i];
+    syy += by[i] * by[i];
+    sxy += bx[i] * by[i];
+  }
+  Eigen::Matrix3d G;
+  G << sxx, 0, sxy, 0, syy, sxy, sxy, sxy, sxx + syy;
+  // The nonzero eigenvalues of B^T C B are those of C^(1/2) G C^(1/2): with C = L L^T,
+  // of L^T G L (3 x 3, symmetric positive semi-definite).
+  Eigen::Matrix3d C;
+  C << lambda + 2 * mu, lambda, 0, lambda, lambda + 2 * mu, 0, 0, 0, mu;
+  const Eigen::Matrix3d L = C.llt().matrixL();
+  const double m = density * area / 3.0;
+  const Eigen::Matrix3d K = area / m * (L.transpose() * G * L);
+  const Eigen::Vector3d cv(std::sqrt(k_s), std::sqrt(k_s), std::sqrt(0.5 * k_s));
+  const Eigen::Matrix3d D = area / m * (cv.asDiagonal() * G * cv.asDiagonal());
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> ek, ed;
+  ek.computeDirect(K, Eigen::EigenvaluesOnly);
+  ed.computeDirect(D, Eigen::EigenvaluesOnly);
+  DtEstimate e;
+  e.omega = std::sqrt(ek.eigenvalues().maxCoeff() + extra_omega2);
+  const double c = ed.eigenvalues().maxCoeff();
+  e.xi = c / (2.0 * e.omega);
+  e.dt = 2.0 / e.omega * (std::sqrt(1.0 + e.xi * e.xi) - e.xi);
+  return e;
+}
+
 // Row sums of the stiffness that joints and contact add per node. A contact penalty p_n
 // acting on a node that penetrates a target edge by d gives about 3 p_n d (the potential's
 // slope 3/h over an edge of length h), twice for the two roles: 6 p_n per contact-capable
@@ -116,7 +151,7 @@ int check_triangle(const Model& model, const State& state, const std::vector<dou
   if (2.0 / w * (std::sqrt(1 + xi * xi) - xi) >= dt) return 0;
   // Not cleared by the bound: the element eigenvalue bound of the current shape, with the
   // element's mass (rho A0 / 3 per node, i.e. density rho A0 / A at the current area).
-  e = triangle_dt(X, Y, rhoA0 / (0.5 * a2), M.lambda[m], M.mu[m], ks, extra);
+  e = triangle_dt_reduced(X, Y, rhoA0 / (0.5 * a2), M.lambda[m], M.mu[m], ks, extra);
   return e.dt < dt ? 2 : 0;
 }
 }  // namespace

@@ -32,6 +32,14 @@ struct DtEstimate {
 DtEstimate triangle_dt(const double X[3], const double Y[3], double density, double lambda,
                        double mu, double k_s, double extra_omega2 = 0.0);
 
+// The same limit from the 3 x 3 strain-space form of the element matrices (the nonzero
+// eigenvalues of B^T C B are those of C^1/2 B B^T C^1/2), solved in closed form: equal to
+// triangle_dt to rounding (tests/timestep_test.cpp), and about an order of magnitude cheaper.
+// The run's step check uses it on every sample step; the estimate that sets dt keeps
+// triangle_dt, so dt is what it was.
+DtEstimate triangle_dt_reduced(const double X[3], const double Y[3], double density, double lambda, double mu,
+                               double k_s, double extra_omega2 = 0.0);
+
 DtEstimate estimate_stable_dt(const Model& model);
 
 // The pieces of the estimate, for the mass scaling (engine/mass_scaling.h): the joint and

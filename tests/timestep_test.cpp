@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <spdlog/fmt/fmt.h>
 
 #include "engine/scene.h"
@@ -49,6 +50,30 @@ TEST(TimeStep, ElementEstimateScalesAsTheory) {
   const double cp = std::sqrt((lam + 2 * mu) / 2500);
   EXPECT_GT(a.dt * cp / 1e-3, 0.2);
   EXPECT_LT(a.dt * cp / 1e-3, 1.0);
+}
+
+// The reduced (3 x 3) form against the 6 x 6 element matrices: the same limit to rounding,
+// on random triangles from equilateral to slivers (quality down to about 0.01), with and
+// without damping and a joint term. The tolerance, 1e-9 relative, is what the two
+// eigenvalue solvers leave on these conditionings (the 6 x 6 is iterative, the 3 x 3 closed
+// form); the step check compares against dt with a safety margin of 20 %.
+TEST(TimeStep, ReducedElementLimitEqualsTheFullOne) {
+  std::mt19937_64 rng(777);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double lam = 19.4e9, mu = 29.2e9, rho = 2500;
+  int slivers = 0;
+  for (int i = 0; i < 500; ++i) {
+    const double X[3] = {0, 1e-3, u(rng) * 1e-3};
+    const double Y[3] = {0, 0, (0.01 + u(rng)) * 1e-3};
+    const double ks = i % 3 == 0 ? 0.0 : 2 * 1e-3 * std::sqrt(70e9 * rho) * u(rng);
+    const double extra = i % 2 ? 0.0 : 1e16 * u(rng);
+    const DtEstimate a = triangle_dt(X, Y, rho, lam, mu, ks, extra);
+    const DtEstimate b = triangle_dt_reduced(X, Y, rho, lam, mu, ks, extra);
+    EXPECT_NEAR(b.dt, a.dt, 1e-9 * a.dt) << "triangle " << i;
+    EXPECT_NEAR(b.xi, a.xi, 1e-9 * (1 + a.xi)) << "triangle " << i;
+    slivers += Y[2] < 0.1e-3;
+  }
+  EXPECT_GT(slivers, 20);
 }
 
 // At the estimate itself (safety 1), 1e5 steps stay bounded: energy never exceeds its
