@@ -7,7 +7,9 @@ namespace shatter {
 
 class Progress {
  public:
-  Progress(double end_time, bool quiet);
+  // t0, step0: where the run starts (a resumed run: the checkpoint's), so that the rate and
+  // the ETA count this run's steps only.
+  Progress(double end_time, bool quiet, double t0 = 0.0, uint64_t step0 = 0);
   void update(double t, uint64_t step);
   void finish(double t, uint64_t step);
   double elapsed() const;
@@ -15,6 +17,8 @@ class Progress {
  private:
   double end_;
   bool quiet_;
+  double t0_;
+  uint64_t step0_;
   std::chrono::steady_clock::time_point start_, last_;
   bool printed_ = false;
 };

@@ -85,7 +85,8 @@ RunResult run_simulation(World& world, const RunOptions& options, spdlog::logger
     log->info("schedule:\n{}", schedule.describe());
   }
 
-  Progress progress(model.end_time, options.quiet);
+  Progress progress(model.end_time, options.quiet, state.time, state.step);
+  const uint64_t first_step = state.step;  // 0, or where a resumed run starts
   auto last_flush = std::chrono::steady_clock::now();
   tbb::task_arena arena(options.threads);
   uint64_t n = state.step;
@@ -144,9 +145,12 @@ RunResult run_simulation(World& world, const RunOptions& options, spdlog::logger
   result.wall_seconds = progress.elapsed();
   if (writer) writer->close(state, result.steps, result.wall_seconds);
   progress.finish(result.stopped ? state.time : static_cast<double>(clock.last_step) * model.dt, result.steps);
-  if (log)
-    log->info("done: {} steps in {:.3f} s ({:.3g} triangle-steps/s)", result.steps, result.wall_seconds,
-              static_cast<double>(result.steps) * model.triangles.size() / std::max(result.wall_seconds, 1e-9));
+  if (log) {
+    const uint64_t ran = result.steps - first_step;
+    const std::string resumed = first_step ? fmt::format("; resumed at step {}, {} steps in this run", first_step, ran) : "";
+    log->info("done: {} steps in {:.3f} s ({:.3g} triangle-steps/s{})", result.steps, result.wall_seconds,
+              static_cast<double>(ran) * model.triangles.size() / std::max(result.wall_seconds, 1e-9), resumed);
+  }
   return result;
 }
 

@@ -9,8 +9,10 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <thread>
 
 #include "engine/checkpoint.h"
+#include "engine/progress.h"
 #include "engine/hdf5_file.h"
 #include "engine/simulation.h"
 #include "engine/state_columns.h"
@@ -158,4 +160,25 @@ TEST(Checkpoint, SignalsLeaveUsableFiles) {
     EXPECT_EQ(f.read_doubles("/series/sensors/RF1/velocity_y").size(), t.size()) << delay_ms;
     for (std::size_t i = 1; i < t.size(); ++i) ASSERT_GT(t[i], t[i - 1]) << "sample " << i;
   }
+}
+
+// A resumed run's progress counts its own steps: the rate is the steps since the resume over
+// the wall time since the resume, and the ETA extrapolates this run's share of the remaining
+// time, not the whole run's. Oracle: halfway from the resume point (t0 = 0.5) to the end
+// (1.0), the ETA equals the elapsed time, and 1,000 steps in that time give 1,000 / elapsed
+// steps/s (the printed figures are rounded: 3 significant digits, whole seconds).
+TEST(Checkpoint, ResumedProgressCountsOnlyItsOwnSteps) {
+  Progress p(1.0, false, 0.5, 400000);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1600));
+  ::testing::internal::CaptureStderr();
+  p.update(0.75, 401000);
+  const std::string line = ::testing::internal::GetCapturedStderr();
+  double rate = 0, elapsed = 0, eta = 0;
+  const auto at = line.find("step 401000");
+  ASSERT_NE(at, std::string::npos) << line;
+  ASSERT_EQ(std::sscanf(line.c_str() + at, "step 401000 %lf steps/s elapsed %lf s ETA %lf s", &rate, &elapsed, &eta), 3)
+      << line;
+  EXPECT_NEAR(elapsed, 2.0, 0.6) << line;
+  EXPECT_NEAR(eta, elapsed, 0.6) << line;  // both rounded to whole seconds
+  EXPECT_NEAR(rate, 1000.0 / 1.6, 1000.0 / 1.6 * 0.3) << line;  // sleep jitter of a loaded machine
 }

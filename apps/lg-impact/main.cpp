@@ -62,7 +62,7 @@ double wall_seconds_from_log(const std::string& log) {
 int run_makeup(const std::string& makeup, const std::string& scenes, const std::string& out_dir, double fine,
                double end_time, int threads, const std::vector<std::string>& user_sets, bool quiet,
                const std::string& pictures, const std::string& command_line, double checkpoint_every,
-               bool analyse_only) {
+               bool analyse_only, bool resume) {
   const std::string scene = (fs::path(scenes) / (makeup + ".toml")).string();
   const SceneSpec spec = load_scene_file(scene, user_sets);
   std::vector<std::string> sets = user_sets;
@@ -86,6 +86,11 @@ int run_makeup(const std::string& makeup, const std::string& scenes, const std::
   rq.command_line = command_line;
   rq.stop = &g_stop;
   rq.checkpoint_every = checkpoint_every;
+  if (resume) {
+    rq.resume = (fs::path(out_dir) / (makeup + ".checkpoint.h5")).string();
+    if (!fs::exists(rq.resume))
+      throw std::runtime_error(fmt::format("--resume: no checkpoint {} (write one with --checkpoint-every)", rq.resume));
+  }
   SceneRunResult res;
   if (analyse_only) {
     res.result = rq.out;
@@ -156,7 +161,7 @@ int main(int argc, char** argv) {
   int threads = 1;
   std::string out_dir = "results/lg-beam", scenes = std::string(SHATTER_SOURCE_DIR) + "/scenes/lg-beam";
   std::string pictures = "2.5e-4,1e-3,2.5e-3,5e-3";
-  bool quiet = false, no_pictures = false, analyse_only = false;
+  bool quiet = false, no_pictures = false, analyse_only = false, resume = false;
   double checkpoint_every = -1;
   app.add_option("makeup", makeups,
                  "make-ups (ANG-FTG FTG-ANG HSG-FTG FTG-HSG HSG-HSG FTG-FTG ANG-ANG) or all; NAME-rs or all-rs: with "
@@ -173,6 +178,9 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", quiet, "no progress on stderr");
   app.add_option("--checkpoint-every", checkpoint_every, "checkpoint interval, s (DIR/<MAKEUP>.checkpoint.h5)");
   app.add_flag("--analyse-only", analyse_only, "do not run: analyse and draw the existing DIR/<MAKEUP>.h5");
+  app.add_flag("--resume", resume,
+               "continue each make-up from DIR/<MAKEUP>.checkpoint.h5 (give the first run's --fine, --set and "
+               "--end-time; the thread count may differ: results do not depend on it)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -197,7 +205,7 @@ int main(int argc, char** argv) {
     for (const auto& m : makeups) {
       const int status = run_makeup(m, scenes, out_dir, fine, end_time, threads, sets, quiet,
                                     no_pictures ? "" : pictures, command_line, checkpoint_every,
-                                    analyse_only);
+                                    analyse_only, resume);
       if (status != 0) return status;
     }
   } catch (const SceneError& e) {
