@@ -3,7 +3,11 @@
 // derived from the engine's own predicates).
 #include <gtest/gtest.h>
 
+#include <tbb/task_arena.h>
+
 #include <algorithm>
+#include <cmath>
+#include <cstring>
 #include <set>
 #include <string>
 
@@ -77,6 +81,46 @@ TEST(Schedule, FullBeamRunsEverySystem) {
   for (const System& s : system_catalogue()) all.insert(s.name);
   EXPECT_EQ(scheduled(w), all);
   EXPECT_EQ(all.size(), 12u);
+}
+
+// The gather and the integrator run as one pass over node blocks; the oracle is the step
+// with every scheduled system run on its own, one after another in the catalogue's order
+// (the force systems too): 200 steps of a jointed plate pulled at one end, on 2 threads,
+// give bitwise the same positions and velocities.
+TEST(Schedule, FusedNodePassEqualsTheSystemsOneByOne) {
+  World a = world_from(plate_scene(0.05, 0.01, 0.002, 1e-3,
+                                   "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n"
+                                   "[[supports]]\nbody = \"plate\"\nmin = [0.0, 0.0]\nmax = [0.0, 0.01]\n"
+                                   "fix = [\"x\", \"y\"]\n"
+                                   "[[supports]]\nbody = \"plate\"\nmin = [0.05, 0.0]\nmax = [0.05, 0.01]\n"
+                                   "velocity = [2.0, 0.0]\n",
+                                   1.0));
+  World b = a;
+  const Schedule schedule(a.model);
+  EXPECT_NE(schedule.describe().find("one pass over node blocks: gather, central_difference"), std::string::npos)
+      << schedule.describe();
+  tbb::task_arena arena(2);
+  for (uint64_t n = 0; n < 200; ++n) {
+    StepInfo info;
+    info.dt = a.model.dt;
+    info.n = n;
+    info.t = static_cast<double>(n) * a.model.dt;
+    info.sample = n % 50 == 0;
+    arena.execute([&] {
+      schedule.step(a.model, a.state, info);
+      for (const System* s : schedule.systems())
+        if (s->phase != Phase::sample || info.sample) s->run(b.model, b.state, info);
+    });
+  }
+  const std::vector<double>* fused[] = {&a.state.nodes.x, &a.state.nodes.y, &a.state.nodes.vx, &a.state.nodes.vy};
+  const std::vector<double>* apart[] = {&b.state.nodes.x, &b.state.nodes.y, &b.state.nodes.vx, &b.state.nodes.vy};
+  for (int i = 0; i < 4; ++i) {
+    ASSERT_EQ(fused[i]->size(), apart[i]->size());
+    EXPECT_EQ(std::memcmp(fused[i]->data(), apart[i]->data(), fused[i]->size() * sizeof(double)), 0) << "column " << i;
+  }
+  double moved = 0;
+  for (std::size_t k = 0; k < a.state.nodes.vx.size(); ++k) moved = std::max(moved, std::abs(a.state.nodes.vx[k]));
+  EXPECT_GT(moved, 0.5);  // the pull has reached the plate: the steps did something
 }
 
 }  // namespace
