@@ -30,9 +30,9 @@ inline bool damped_pair(const Model& model, State& state, double dt, const doubl
   auto& TS = state.triangles;
   const uint32_t u = t + 1;
   if (!(TS.alive[t] & TS.alive[u])) return false;
-  const uint32_t mt = T.material[t], mu_ = T.material[u];
-  if (M.failure_stress[mt] > 0 || M.failure_stress[mu_] > 0) return false;
-  const double kt = T.h[t] * M.viscous_per_h[mt], ku = T.h[u] * M.viscous_per_h[mu_];
+  const uint32_t mat_t = T.material[t], mat_u = T.material[u];
+  if (M.failure_stress[mat_t] > 0 || M.failure_stress[mat_u] > 0) return false;
+  const double kt = T.h[t] * M.viscous_per_h[mat_t], ku = T.h[u] * M.viscous_per_h[mat_u];
   if (!(kt > 0) || !(ku > 0)) return false;
   const double* x = state.nodes.x.data();
   const double* y = state.nodes.y.data();
@@ -42,7 +42,7 @@ inline bool damped_pair(const Model& model, State& state, double dt, const doubl
   const uint32_t a1 = T.n0[u], b1 = T.n1[u], c1 = T.n2[u];
   const __m128d xa = _mm_set_pd(x[a1], x[a0]), xb = _mm_set_pd(x[b1], x[b0]), xc = _mm_set_pd(x[c1], x[c0]);
   const __m128d ya = _mm_set_pd(y[a1], y[a0]), yb = _mm_set_pd(y[b1], y[b0]), yc = _mm_set_pd(y[c1], y[c0]);
-  const __m128d lambda = _mm_set_pd(M.lambda[mu_], M.lambda[mt]), mu = _mm_set_pd(M.mu[mu_], M.mu[mt]);
+  const __m128d lambda = _mm_set_pd(M.lambda[mat_u], M.lambda[mat_t]), mu = _mm_set_pd(M.mu[mat_u], M.mu[mat_t]);
   const __m128d half = _mm_set1_pd(0.5), one = _mm_set1_pd(1.0), two = _mm_set1_pd(2.0);
   const __m128d d00 = xb - xa, d01 = xc - xa;
   const __m128d d10 = yb - ya, d11 = yc - ya;
