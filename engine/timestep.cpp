@@ -14,70 +14,81 @@ double viscous_coefficient(double h, double beta, double young, double density) 
   return 2.0 * h * beta * std::sqrt(young * density);
 }
 
-DtEstimate triangle_dt(const double X[3], const double Y[3], double density, double lambda,
-                       double mu, double k_s, double extra_omega2) {
-  // Shape function gradients of the linear triangle.
+namespace {
+
+// Area and shape-function gradients of the linear triangle.
+struct Gradients {
+  double area, bx[3], by[3];
+};
+Gradients gradients(const double X[3], const double Y[3]) {
   const double a2 = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
-  const double area = 0.5 * a2;
-  const double bx[3] = {(Y[1] - Y[2]) / a2, (Y[2] - Y[0]) / a2, (Y[0] - Y[1]) / a2};
-  const double by[3] = {(X[2] - X[1]) / a2, (X[0] - X[2]) / a2, (X[1] - X[0]) / a2};
-  Eigen::Matrix<double, 3, 6> B = Eigen::Matrix<double, 3, 6>::Zero();
-  for (int i = 0; i < 3; ++i) {
-    B(0, 2 * i) = bx[i];
-    B(1, 2 * i + 1) = by[i];
-    B(2, 2 * i) = by[i];
-    B(2, 2 * i + 1) = bx[i];
-  }
+  return {0.5 * a2,
+          {(Y[1] - Y[2]) / a2, (Y[2] - Y[0]) / a2, (Y[0] - Y[1]) / a2},
+          {(X[2] - X[1]) / a2, (X[0] - X[2]) / a2, (X[1] - X[0]) / a2}};
+}
+
+Eigen::Matrix3d elasticity(double lambda, double mu) {
   Eigen::Matrix3d C;
   C << lambda + 2 * mu, lambda, 0, lambda, lambda + 2 * mu, 0, 0, 0, mu;
-  Eigen::Matrix3d Cv;
-  Cv << k_s, 0, 0, 0, k_s, 0, 0, 0, 0.5 * k_s;
-  const double m = density * area / 3.0;
-  const Eigen::Matrix<double, 6, 6> K = area * B.transpose() * C * B / m;
-  const Eigen::Matrix<double, 6, 6> D = area * B.transpose() * Cv * B / m;
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> ek(K, Eigen::EigenvaluesOnly);
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> ed(D, Eigen::EigenvaluesOnly);
+  return C;
+}
+
+// The damped central-difference limit from the largest eigenvalues of M^-1 K (plus the joint
+// and contact term) and of M^-1 C.
+DtEstimate damped_limit(double k_max, double c_max, double extra_omega2) {
   DtEstimate e;
-  e.omega = std::sqrt(ek.eigenvalues().maxCoeff() + extra_omega2);
-  const double c = ed.eigenvalues().maxCoeff();
-  e.xi = c / (2.0 * e.omega);
+  e.omega = std::sqrt(k_max + extra_omega2);
+  e.xi = c_max / (2.0 * e.omega);
   e.dt = 2.0 / e.omega * (std::sqrt(1.0 + e.xi * e.xi) - e.xi);
   return e;
 }
 
+}  // namespace
+
+DtEstimate triangle_dt(const double X[3], const double Y[3], double density, double lambda,
+                       double mu, double k_s, double extra_omega2) {
+  const Gradients g = gradients(X, Y);
+  Eigen::Matrix<double, 3, 6> B = Eigen::Matrix<double, 3, 6>::Zero();
+  for (int i = 0; i < 3; ++i) {
+    B(0, 2 * i) = g.bx[i];
+    B(1, 2 * i + 1) = g.by[i];
+    B(2, 2 * i) = g.by[i];
+    B(2, 2 * i + 1) = g.bx[i];
+  }
+  const Eigen::Matrix3d C = elasticity(lambda, mu);
+  Eigen::Matrix3d Cv;
+  Cv << k_s, 0, 0, 0, k_s, 0, 0, 0, 0.5 * k_s;
+  const double area = g.area, m = density * area / 3.0;
+  const Eigen::Matrix<double, 6, 6> K = area * B.transpose() * C * B / m;
+  const Eigen::Matrix<double, 6, 6> D = area * B.transpose() * Cv * B / m;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> ek(K, Eigen::EigenvaluesOnly);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> ed(D, Eigen::EigenvaluesOnly);
+  return damped_limit(ek.eigenvalues().maxCoeff(), ed.eigenvalues().maxCoeff(), extra_omega2);
+}
+
 DtEstimate triangle_dt_reduced(const double X[3], const double Y[3], double density, double lambda, double mu,
                                double k_s, double extra_omega2) {
-  const double a2 = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
-  const double area = 0.5 * a2;
-  const double bx[3] = {(Y[1] - Y[2]) / a2, (Y[2] - Y[0]) / a2, (Y[0] - Y[1]) / a2};
-  const double by[3] = {(X[2] - X[1]) / a2, (X[0] - X[2]) / a2, (X[1] - X[0]) / a2};
+  const Gradients g = gradients(X, Y);
   // G = B B^T in strain space (the rows of B: xx, yy, engineering xy).
   double sxx = 0, syy = 0, sxy = 0;
   for (int i = 0; i < 3; ++i) {
-    sxx += bx[i] * bx[i];
-    syy += by[i] * by[i];
-    sxy += bx[i] * by[i];
+    sxx += g.bx[i] * g.bx[i];
+    syy += g.by[i] * g.by[i];
+    sxy += g.bx[i] * g.by[i];
   }
   Eigen::Matrix3d G;
   G << sxx, 0, sxy, 0, syy, sxy, sxy, sxy, sxx + syy;
   // The nonzero eigenvalues of B^T C B are those of C^(1/2) G C^(1/2): with C = L L^T,
   // of L^T G L (3 x 3, symmetric positive semi-definite).
-  Eigen::Matrix3d C;
-  C << lambda + 2 * mu, lambda, 0, lambda, lambda + 2 * mu, 0, 0, 0, mu;
-  const Eigen::Matrix3d L = C.llt().matrixL();
-  const double m = density * area / 3.0;
+  const Eigen::Matrix3d L = elasticity(lambda, mu).llt().matrixL();
+  const double area = g.area, m = density * area / 3.0;
   const Eigen::Matrix3d K = area / m * (L.transpose() * G * L);
   const Eigen::Vector3d cv(std::sqrt(k_s), std::sqrt(k_s), std::sqrt(0.5 * k_s));
   const Eigen::Matrix3d D = area / m * (cv.asDiagonal() * G * cv.asDiagonal());
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> ek, ed;
   ek.computeDirect(K, Eigen::EigenvaluesOnly);
   ed.computeDirect(D, Eigen::EigenvaluesOnly);
-  DtEstimate e;
-  e.omega = std::sqrt(ek.eigenvalues().maxCoeff() + extra_omega2);
-  const double c = ed.eigenvalues().maxCoeff();
-  e.xi = c / (2.0 * e.omega);
-  e.dt = 2.0 / e.omega * (std::sqrt(1.0 + e.xi * e.xi) - e.xi);
-  return e;
+  return damped_limit(ek.eigenvalues().maxCoeff(), ed.eigenvalues().maxCoeff(), extra_omega2);
 }
 
 // Row sums of the stiffness that joints and contact add per node. A contact penalty p_n

@@ -5,18 +5,13 @@
 
 #include <cmath>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 #include "systems/internal_force/torn.h"
+#include "systems/two_lanes.h"
 
 namespace shatter {
 
 #if defined(__SSE2__)
 namespace {
-
-inline __m128d lanes(const double* a, uint32_t i, uint32_t k) { return _mm_set_pd(a[k], a[i]); }
 
 // Triangles t and t + 1 together, two lanes of SSE2, on a plain step (no sample) where both
 // are alive, damped (k_s > 0) and without a tearing stress, so that no Cauchy stress is
@@ -25,6 +20,7 @@ inline __m128d lanes(const double* a, uint32_t i, uint32_t k) { return _mm_set_p
 // bitwise the same. Returns false, having written nothing, where either triangle is outside
 // that case; the loop body then takes it.
 inline bool damped_pair(const Model& model, State& state, double dt, const double* s0, uint32_t t) {
+  using two_lanes::load;
   const auto& T = model.triangles;
   const auto& M = model.materials;
   auto& TS = state.triangles;
@@ -40,36 +36,35 @@ inline bool damped_pair(const Model& model, State& state, double dt, const doubl
   const double* vy = state.nodes.vy.data();
   const uint32_t a0 = T.n0[t], b0 = T.n1[t], c0 = T.n2[t];
   const uint32_t a1 = T.n0[u], b1 = T.n1[u], c1 = T.n2[u];
-  const __m128d xa = _mm_set_pd(x[a1], x[a0]), xb = _mm_set_pd(x[b1], x[b0]), xc = _mm_set_pd(x[c1], x[c0]);
-  const __m128d ya = _mm_set_pd(y[a1], y[a0]), yb = _mm_set_pd(y[b1], y[b0]), yc = _mm_set_pd(y[c1], y[c0]);
+  const __m128d xa = load(x, a0, a1), xb = load(x, b0, b1), xc = load(x, c0, c1);
+  const __m128d ya = load(y, a0, a1), yb = load(y, b0, b1), yc = load(y, c0, c1);
   const __m128d lambda = _mm_set_pd(M.lambda[mat_u], M.lambda[mat_t]), mu = _mm_set_pd(M.mu[mat_u], M.mu[mat_t]);
   const __m128d half = _mm_set1_pd(0.5), one = _mm_set1_pd(1.0), two = _mm_set1_pd(2.0);
   const __m128d d00 = xb - xa, d01 = xc - xa;
   const __m128d d10 = yb - ya, d11 = yc - ya;
-  const __m128d i00 = lanes(T.dm00.data(), t, u), i01 = lanes(T.dm01.data(), t, u);
-  const __m128d i10 = lanes(T.dm10.data(), t, u), i11 = lanes(T.dm11.data(), t, u);
+  const __m128d i00 = load(T.dm00.data(), t, u), i01 = load(T.dm01.data(), t, u);
+  const __m128d i10 = load(T.dm10.data(), t, u), i11 = load(T.dm11.data(), t, u);
   const __m128d f00 = d00 * i00 + d01 * i10, f01 = d00 * i01 + d01 * i11;
   const __m128d f10 = d10 * i00 + d11 * i10, f11 = d10 * i01 + d11 * i11;
   const __m128d e00 = half * (f00 * f00 + f10 * f10 - one);
   const __m128d e11 = half * (f01 * f01 + f11 * f11 - one);
   const __m128d e01 = half * (f00 * f01 + f10 * f11);
   const __m128d tr = e00 + e11;
-  const __m128d s0xx = s0 ? lanes(s0, t, u) : _mm_setzero_pd();
+  const __m128d s0xx = s0 ? load(s0, t, u) : _mm_setzero_pd();
   const __m128d mu2 = two * mu;
   const __m128d s00 = lambda * tr + mu2 * e00 + s0xx, s11 = lambda * tr + mu2 * e11, s01 = mu2 * e01;
   const __m128d p00 = f00 * s00 + f01 * s01, p01 = f00 * s01 + f01 * s11;
   const __m128d p10 = f10 * s00 + f11 * s01, p11 = f10 * s01 + f11 * s11;
-  const __m128d mA0 = -lanes(T.area0.data(), t, u);
+  const __m128d mA0 = -load(T.area0.data(), t, u);
   __m128d h00 = mA0 * (p00 * i00 + p01 * i01), h01 = mA0 * (p00 * i10 + p01 * i11);
   __m128d h10 = mA0 * (p10 * i00 + p11 * i01), h11 = mA0 * (p10 * i10 + p11 * i11);
   // Damping: L = Vd Ds^-1, sigma_v = k_s sym(L), forces -A sigma_v Ds^-T with A = J A0.
   const __m128d ks = _mm_set_pd(ku, kt);
   const __m128d detd = d00 * d11 - d01 * d10;
   const __m128d j00 = d11 / detd, j01 = -d01 / detd, j10 = -d10 / detd, j11 = d00 / detd;
-  const __m128d w00 = _mm_set_pd(vx[b1], vx[b0]) - _mm_set_pd(vx[a1], vx[a0]);
-  const __m128d w01 = _mm_set_pd(vx[c1], vx[c0]) - _mm_set_pd(vx[a1], vx[a0]);
-  const __m128d w10 = _mm_set_pd(vy[b1], vy[b0]) - _mm_set_pd(vy[a1], vy[a0]);
-  const __m128d w11 = _mm_set_pd(vy[c1], vy[c0]) - _mm_set_pd(vy[a1], vy[a0]);
+  const __m128d vxa = load(vx, a0, a1), vya = load(vy, a0, a1);
+  const __m128d w00 = load(vx, b0, b1) - vxa, w01 = load(vx, c0, c1) - vxa;
+  const __m128d w10 = load(vy, b0, b1) - vya, w11 = load(vy, c0, c1) - vya;
   const __m128d l00 = w00 * j00 + w01 * j10, l01 = w00 * j01 + w01 * j11;
   const __m128d l10 = w10 * j00 + w11 * j10, l11 = w10 * j01 + w11 * j11;
   const __m128d D00 = l00, D11 = l11, D01 = half * (l01 + l10);

@@ -6,11 +6,8 @@
 #include <algorithm>
 #include <cmath>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 #include "systems/joint_law/joint_frame.h"
+#include "systems/two_lanes.h"
 
 namespace shatter {
 
@@ -172,12 +169,9 @@ inline void crack_one(const Columns& c, uint32_t j) {
 // contraction: -ffp-contract=off), so the results are bitwise the same; the branches become
 // selects that pick what crack_one's branch would compute. Returns false, having written
 // nothing, where either joint is outside that case; crack_one then takes it.
-inline __m128d lanes(const double* a, uint32_t i, uint32_t k) { return _mm_set_pd(a[k], a[i]); }
-inline __m128d pick(__m128d mask, __m128d yes, __m128d no) {
-  return _mm_or_pd(_mm_and_pd(mask, yes), _mm_andnot_pd(mask, no));
-}
-
 inline bool pre_peak_pair(const Columns& c, uint32_t j) {
+  using two_lanes::load;
+  using two_lanes::pick;
   const auto& J = c.J;
   const auto& C = c.C;
   auto& JS = c.JS;
@@ -190,8 +184,8 @@ inline bool pre_peak_pair(const Columns& c, uint32_t j) {
   const uint32_t b[4] = {J.i0[k], J.i1[k], J.j0[k], J.j1[k]};
   __m128d X[4], Y[4];
   for (int n = 0; n < 4; ++n) {
-    X[n] = lanes(c.x, a[n], b[n]);
-    Y[n] = lanes(c.y, a[n], b[n]);
+    X[n] = load(c.x, a[n], b[n]);
+    Y[n] = load(c.y, a[n], b[n]);
   }
   // joint::frame
   const __m128d tx = (X[1] - X[0]) + (X[3] - X[2]);
@@ -203,10 +197,10 @@ inline bool pre_peak_pair(const Columns& c, uint32_t j) {
   const __m128d px[3] = {dx0, dx1, half * (dx0 + dx1)};
   const __m128d py[3] = {dy0, dy1, half * (dy0 + dy1)};
   const uint32_t mj = J.material[j], mk = J.material[k];
-  const __m128d op = lanes(J.o_p.data(), j, k), sp = lanes(J.s_p.data(), j, k);
+  const __m128d op = load(J.o_p.data(), j, k), sp = load(J.s_p.data(), j, k);
   const __m128d ft = _mm_set_pd(C.f_t[mk], C.f_t[mj]), fs = _mm_set_pd(C.f_s[mk], C.f_s[mj]);
   const __m128d zero = _mm_setzero_pd(), two = _mm_set1_pd(2.0), one = _mm_set1_pd(1.0);
-  const __m128d oi = c.o0 ? lanes(c.o0, j, k) : zero, si = c.si0 ? lanes(c.si0, j, k) : zero;
+  const __m128d oi = c.o0 ? load(c.o0, j, k) : zero, si = c.si0 ? load(c.si0, j, k) : zero;
   const __m128d sign = _mm_set1_pd(-0.0);
   __m128d ok = _mm_cmpeq_pd(zero, zero);
   __m128d tnx[3], tny[3];
@@ -236,8 +230,8 @@ inline bool pre_peak_pair(const Columns& c, uint32_t j) {
   const __m128d hdt = _mm_set1_pd(0.5 * c.dt);
   __m128d w = zero;
   for (int n = 0; n < 4; ++n) {
-    const __m128d gx = lanes(c.sfx, sj + n, sk + n), gy = lanes(c.sfy, sj + n, sk + n);
-    w = w - hdt * ((gx + FX[n]) * lanes(c.vx, a[n], b[n]) + (gy + FY[n]) * lanes(c.vy, a[n], b[n]));
+    const __m128d gx = load(c.sfx, sj + n, sk + n), gy = load(c.sfy, sj + n, sk + n);
+    w = w - hdt * ((gx + FX[n]) * load(c.vx, a[n], b[n]) + (gy + FY[n]) * load(c.vy, a[n], b[n]));
     _mm_storel_pd(c.sfx + sj + n, FX[n]);
     _mm_storeh_pd(c.sfx + sk + n, FX[n]);
     _mm_storel_pd(c.sfy + sj + n, FY[n]);
