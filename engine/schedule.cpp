@@ -2,10 +2,14 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-#include <tbb/task_group.h>
+#include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
 
 #include <sstream>
 
+#include "engine/parts.h"
 #include "systems/contact_broadphase/nbs.h"
 #include "systems/contact_force/potential.h"
 #include "systems/energy/energy.h"
@@ -45,23 +49,35 @@ const std::vector<System>& system_catalogue() {
       {"elastic", Phase::force, {"nodes.x", "nodes.v", "triangles", "materials"},
        {"slots.triangles", "triangles.stress", "triangles.energy"},
        [](const Model& m) { return m.elastic_end > m.elastic_begin; },
-       [](const Model& m, State& s, const StepInfo& i) { elastic_force(m, s, i, m.elastic_begin, m.elastic_end, i.lanes); }},
+       [](const Model& m, State& s, const StepInfo& i) { elastic_force(m, s, i, m.elastic_begin, m.elastic_end, i.lanes); },
+       nullptr,
+       [](const Model& m, State& s, const StepInfo& i, Part p) {
+         elastic_force(m, s, i, m.elastic_begin, m.elastic_end, i.lanes, p);
+       }},
       {"mooney_rivlin", Phase::force, {"nodes.x", "nodes.v", "triangles", "materials"},
        {"slots.triangles", "triangles.stress", "triangles.energy", "triangles.stretch3", "triangles.tearing"},
        [](const Model& m) { return m.mr_end > m.mr_begin; },
-       [](const Model& m, State& s, const StepInfo& i) { mooney_rivlin(m, s, i); }},
+       [](const Model& m, State& s, const StepInfo& i) { mooney_rivlin(m, s, i); },
+       nullptr,
+       [](const Model& m, State& s, const StepInfo& i, Part p) { mooney_rivlin(m, s, i, p); }},
       {"discrete_crack", Phase::force, {"nodes.x", "nodes.v", "joints", "crack_laws"},
        {"slots.joints", "joints.damage", "joints.failing", "joints.work", "joints.stored"},
        [](const Model& m) { return m.crack_end > m.crack_begin; },
-       [](const Model& m, State& s, const StepInfo& i) { discrete_crack(m, s, i, i.lanes); }},
+       [](const Model& m, State& s, const StepInfo& i) { discrete_crack(m, s, i, i.lanes); },
+       nullptr,
+       [](const Model& m, State& s, const StepInfo& i, Part p) { discrete_crack(m, s, i, i.lanes, p); }},
       {"potential_contact", Phase::force, {"nodes.x", "nodes.v", "contact.pairs", "contact_laws"},
        {"contact.slots", "contact.slip", "contact.work"},
        [](const Model& m) { return m.contact.any; },
-       [](const Model& m, State& s, const StepInfo& i) { potential_contact(m, s, i); }},
+       [](const Model& m, State& s, const StepInfo& i) { potential_contact(m, s, i); },
+       nullptr,
+       [](const Model& m, State& s, const StepInfo& i, Part p) { potential_contact(m, s, i, p); }},
       {"xu_needleman", Phase::force, {"nodes.x", "nodes.v", "joints", "interface_laws"},
        {"slots.joints", "interface.state", "joints.failing", "joints.work", "joints.stored"},
        [](const Model& m) { return m.xn_end > m.xn_begin; },
-       [](const Model& m, State& s, const StepInfo& i) { xu_needleman(m, s, i); }},
+       [](const Model& m, State& s, const StepInfo& i) { xu_needleman(m, s, i); },
+       nullptr,
+       [](const Model& m, State& s, const StepInfo& i, Part p) { xu_needleman(m, s, i, p); }},
       {"gather", Phase::gather, {"slots", "incidence"}, {"nodes.f"},
        [](const Model& m) { return m.nodes.size() > 0; },
        [](const Model& m, State& s, const StepInfo&) { gather_forces(m, s); },
@@ -110,23 +126,35 @@ Schedule::Schedule(const Model& model) {
 void Schedule::step(const Model& model, State& state, const StepInfo& info) const {
   for (const System* s : active_)
     if (s->phase == Phase::broadphase) s->run(model, state, info);
-  // Force phase: concurrent, each system writes only its own slots.
-  if (force_.size() == 1) {
-    force_[0]->run(model, state, info);
-  } else if (!force_.empty()) {
-    tbb::task_group g;
-    for (const System* s : force_) g.run([&, s] { s->run(model, state, info); });
-    g.wait();
-  }
+  // Thread p of P takes part p (engine/parts.h). The static partitioner splits [0, P) into
+  // P pieces and hands piece p to the arena's slot p: the calling thread keeps part 0.
+  const std::size_t parts = static_cast<std::size_t>(tbb::this_task_arena::max_concurrency());
+  auto each_part = [&](const auto& body) {
+    if (parts == 1) {
+      body(std::size_t{0});
+      return;
+    }
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, parts, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t p = r.begin(); p != r.end(); ++p) body(p);
+    }, tbb::static_partitioner());
+  };
+  // Force phase: one region, each system writes only its own slots.
+  if (!force_.empty())
+    each_part([&](std::size_t p) {
+      for (const System* s : force_) s->part(model, state, info, Part{p, parts});
+    });
   for (const auto& pass : passes_) {
     if (pass[0]->phase == Phase::sample && !info.sample) continue;
     if (pass.size() == 1) {
       pass[0]->run(model, state, info);
       continue;
     }
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, model.nodes.size(), kNodeGrain),
-                      [&](const tbb::blocked_range<std::size_t>& r) {
-      for (const System* s : pass) s->nodes(model, state, info, r.begin(), r.end());
+    // The node pass: each part in blocks, every system of the pass on a block before the next.
+    each_part([&](std::size_t p) {
+      const std::size_t n = model.nodes.size();
+      const std::size_t end = part_bound(std::size_t{0}, n, p + 1, parts);
+      for (std::size_t b = part_bound(std::size_t{0}, n, p, parts); b < end; b += kNodeGrain)
+        for (const System* s : pass) s->nodes(model, state, info, b, std::min(end, b + kNodeGrain));
     });
   }
 }

@@ -7,6 +7,9 @@
 // Phases of one step (what each waits for):
 //   broadphase refreshes the contact pairs when travel requires it (reads x^n)
 //   force      internal forces, joint laws, contact: read x^n, v^{n-1/2}; write own slots
+//              (one parallel region: thread p of P takes part p of every force system, in
+//              order, the same part every step, so its entities and their nodes stay in
+//              its core's caches; the node pass is split the same way)
 //   gather     waits for every force system; sums slots into nodes
 //   integrate  waits for the gather; free nodes to v^{n+1/2}, x^{n+1} (the gather and the
 //              integrator run as one pass over node blocks: node k's force is all it needs)
@@ -36,6 +39,10 @@ struct System {
   // consecutive ones as one pass over blocks of nodes, each block through all of them, so a
   // node's columns are still in cache for the next system (the gather then the integrator).
   void (*nodes)(const Model&, State&, const StepInfo&, std::size_t begin, std::size_t end) = nullptr;
+  // Force systems also give one fixed part of their entities (engine/parts.h): the schedule
+  // runs the force phase as one parallel region in which thread p takes part p of every
+  // force system, the same part every step.
+  void (*part)(const Model&, State&, const StepInfo&, Part part) = nullptr;
 };
 
 // Every system this build has, in phase order (constant data).

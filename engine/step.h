@@ -19,6 +19,14 @@ struct StepInfo {
   Lanes lanes = Lanes::two;  // the two-lane paths (Lanes::one: the reference, for comparisons)
 };
 
+// Which part of its entities a system's call takes (engine/parts.h): count 0, the whole
+// range as a parallel loop of its own (the default); else part `index` of `count` equal
+// contiguous parts, on the calling thread (the schedule's fixed parts).
+struct Part {
+  std::size_t index = 0, count = 0;
+  bool whole() const { return count == 0; }
+};
+
 // Grain sizes of the parallel loops, fixed so that partitioning, and with it every
 // deterministic reduction, is the same for any thread count.
 inline constexpr std::size_t kTriangleGrain = 1024;

@@ -1,7 +1,7 @@
 #include "systems/contact_force/potential.h"
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+#include "engine/parts.h"
 
 #include <algorithm>
 #include <cmath>
@@ -101,7 +101,7 @@ double pair_normal_force(const double px[6], const double py[6], double penalty,
   return role(px, py, A, B, penalty, fx, fy) + role(px, py, B, A, penalty, fx, fy);
 }
 
-void potential_contact(const Model& model, State& state, const StepInfo& step) {
+void potential_contact(const Model& model, State& state, const StepInfo& step, Part part) {
   const auto& T = model.triangles;
   const auto& C = model.contact;
   auto& S = state.contact;
@@ -111,8 +111,8 @@ void potential_contact(const Model& model, State& state, const StepInfo& step) {
   const double* vy = state.nodes.vy.data();
   const double dt = step.dt;
   const std::size_t m = S.a.size();
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m, 256), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t k = r.begin(); k != r.end(); ++k) {
+  for_part(std::size_t{0}, m, 256, part, [&](std::size_t rb, std::size_t re) {
+    for (std::size_t k = rb; k != re; ++k) {
       const uint32_t a = S.a[k], b = S.b[k], l = S.law[k];
       const uint32_t nd[6] = {T.n0[a], T.n1[a], T.n2[a], T.n0[b], T.n1[b], T.n2[b]};
       double px[6], py[6], fx[6], fy[6], gx[6] = {0, 0, 0, 0, 0, 0}, gy[6] = {0, 0, 0, 0, 0, 0};

@@ -21,7 +21,7 @@
 
 namespace shatter {
 
-void potential_contact(const Model& model, State& state, const StepInfo& step);
+void potential_contact(const Model& model, State& state, const StepInfo& step, Part part = {});
 
 // Normal contact forces of one triangle pair (positions of the 3 + 3 nodes, counter-
 // clockwise), both roles; f[0..2] on the first triangle's nodes, f[3..5] on the second's.

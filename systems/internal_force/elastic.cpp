@@ -1,7 +1,7 @@
 #include "systems/internal_force/elastic.h"
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+#include "engine/parts.h"
 
 #include <cmath>
 
@@ -99,7 +99,7 @@ inline bool damped_pair(const Model& model, State& state, double dt, const doubl
 #endif
 
 void elastic_force(const Model& model, State& state, const StepInfo& step, uint32_t begin, uint32_t end,
-                   Lanes lanes) {
+                   Lanes lanes, Part part) {
   const auto& T = model.triangles;
   const auto& M = model.materials;
   const double* x = state.nodes.x.data();
@@ -114,10 +114,10 @@ void elastic_force(const Model& model, State& state, const StepInfo& step, uint3
   const bool pairs = lanes == Lanes::two && !sample;
   const double* s0 = T.s0xx.empty() ? nullptr : T.s0xx.data();  // residual stress (prestress.h)
 
-  tbb::parallel_for(tbb::blocked_range<uint32_t>(begin, end, kTriangleGrain), [&](const tbb::blocked_range<uint32_t>& r) {
-    for (uint32_t t = r.begin(); t != r.end(); ++t) {
+  for_part(begin, end, kTriangleGrain, part, [&](uint32_t rb, uint32_t re) {
+    for (uint32_t t = rb; t != re; ++t) {
 #if defined(__SSE2__)
-      if (pairs && t + 1 != r.end() && damped_pair(model, state, dt, s0, t)) {
+      if (pairs && t + 1 != re && damped_pair(model, state, dt, s0, t)) {
         ++t;  // t + 1 done too
         continue;
       }

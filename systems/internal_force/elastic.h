@@ -27,6 +27,6 @@
 namespace shatter {
 
 void elastic_force(const Model& model, State& state, const StepInfo& step, uint32_t begin, uint32_t end,
-                   Lanes lanes = Lanes::two);
+                   Lanes lanes = Lanes::two, Part part = {});
 
 }  // namespace shatter

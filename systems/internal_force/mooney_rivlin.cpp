@@ -1,7 +1,6 @@
 #include "systems/internal_force/mooney_rivlin.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+#include "engine/parts.h"
 
 #include <array>
 #include <cmath>
@@ -191,7 +190,7 @@ bool within_elliptic_bounds(const double f[4], const EllipticBounds& b) {
 
 }  // namespace mr
 
-void mooney_rivlin(const Model& model, State& state, const StepInfo& step) {
+void mooney_rivlin(const Model& model, State& state, const StepInfo& step, Part part) {
   const auto& T = model.triangles;
   const auto& M = model.materials;
   const double* x = state.nodes.x.data();
@@ -204,9 +203,8 @@ void mooney_rivlin(const Model& model, State& state, const StepInfo& step) {
   const double dt = step.dt;
   const bool sample = step.sample;
 
-  tbb::parallel_for(tbb::blocked_range<uint32_t>(model.mr_begin, model.mr_end, kTriangleGrain / 4),
-                    [&](const tbb::blocked_range<uint32_t>& r) {
-    for (uint32_t t = r.begin(); t != r.end(); ++t) {
+  for_part(model.mr_begin, model.mr_end, kTriangleGrain / 4, part, [&](uint32_t b, uint32_t e) {
+    for (uint32_t t = b; t != e; ++t) {
       if (skip_torn(state, t, sample)) continue;
       const uint32_t a = T.n0[t], b = T.n1[t], c = T.n2[t];
       const uint32_t m = T.material[t];

@@ -28,7 +28,7 @@
 
 namespace shatter {
 
-void mooney_rivlin(const Model& model, State& state, const StepInfo& step);
+void mooney_rivlin(const Model& model, State& state, const StepInfo& step, Part part = {});
 
 namespace mr {
 

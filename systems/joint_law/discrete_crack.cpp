@@ -1,7 +1,7 @@
 #include "systems/joint_law/discrete_crack.h"
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+#include "engine/parts.h"
 
 #include <algorithm>
 #include <cmath>
@@ -276,15 +276,14 @@ void crack_range(const Model& model, State& state, double dt, uint32_t begin, ui
 
 }  // namespace
 
-void discrete_crack(const Model& model, State& state, const StepInfo& step, Lanes lanes) {
+void discrete_crack(const Model& model, State& state, const StepInfo& step, Lanes lanes, Part part) {
   const double dt = step.dt;
   const bool sample = step.sample;
-  tbb::parallel_for(tbb::blocked_range<uint32_t>(model.crack_begin, model.crack_end, kTriangleGrain),
-                    [&](const tbb::blocked_range<uint32_t>& r) {
+  for_part(model.crack_begin, model.crack_end, kTriangleGrain, part, [&](uint32_t b, uint32_t e) {
     if (sample)
-      crack_range<true>(model, state, dt, r.begin(), r.end(), false);
+      crack_range<true>(model, state, dt, b, e, false);
     else
-      crack_range<false>(model, state, dt, r.begin(), r.end(), lanes == Lanes::two);
+      crack_range<false>(model, state, dt, b, e, lanes == Lanes::two);
   });
 }
 

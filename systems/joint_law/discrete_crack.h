@@ -50,6 +50,6 @@ Extents extents(const CrackLaws& laws, uint32_t material, double h0);
 
 }  // namespace crack
 
-void discrete_crack(const Model& model, State& state, const StepInfo& step, Lanes lanes = Lanes::two);
+void discrete_crack(const Model& model, State& state, const StepInfo& step, Lanes lanes = Lanes::two, Part part = {});
 
 }  // namespace shatter

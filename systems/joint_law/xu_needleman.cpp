@@ -1,7 +1,6 @@
 #include "systems/joint_law/xu_needleman.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+#include "engine/parts.h"
 
 #include <cmath>
 
@@ -55,7 +54,7 @@ bool update(const InterfaceLaws& L, uint32_t i, double o, double s, Point& p, do
 
 }  // namespace xn
 
-void xu_needleman(const Model& model, State& state, const StepInfo& step) {
+void xu_needleman(const Model& model, State& state, const StepInfo& step, Part part) {
   const auto& J = model.joints;
   const auto& L = model.interfaces;
   auto& JS = state.joints;
@@ -70,9 +69,8 @@ void xu_needleman(const Model& model, State& state, const StepInfo& step) {
   const double dt = step.dt;
   const bool sample = step.sample;
 
-  tbb::parallel_for(tbb::blocked_range<uint32_t>(model.xn_begin, model.xn_end, kTriangleGrain),
-                    [&](const tbb::blocked_range<uint32_t>& r) {
-    for (uint32_t j = r.begin(); j != r.end(); ++j) {
+  for_part(model.xn_begin, model.xn_end, kTriangleGrain, part, [&](uint32_t b, uint32_t e) {
+    for (uint32_t j = b; j != e; ++j) {
       const uint32_t s0 = base + 4 * j, k = j - first;
       const uint32_t nd[4] = {J.i0[j], J.i1[j], J.j0[j], J.j1[j]};
       double fx[4] = {0, 0, 0, 0}, fy[4] = {0, 0, 0, 0};

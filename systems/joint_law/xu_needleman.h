@@ -27,7 +27,7 @@
 
 namespace shatter {
 
-void xu_needleman(const Model& model, State& state, const StepInfo& step);
+void xu_needleman(const Model& model, State& state, const StepInfo& step, Part part = {});
 
 namespace xn {
 
