@@ -89,7 +89,7 @@ BENCHMARK(BM_PotentialContact)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime(
 
 static void BM_FragmentedWholeStep(benchmark::State& st) {
   World& w = fragmented_world();
-  const Schedule schedule(w.model);
+  const Schedule schedule(w.model, static_cast<std::size_t>(st.range(0)));
   tbb::task_arena arena(static_cast<int>(st.range(0)));
   const StepInfo info = bench::step_info(w, false);
   for (auto _ : st) arena.execute([&] { schedule.step(w.model, w.state, info); });

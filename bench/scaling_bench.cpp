@@ -60,7 +60,7 @@ World& beam_of(double fine) {
 }
 
 void step_throughput(benchmark::State& st, World& w, int threads, bool sample = false, Lanes lanes = Lanes::two) {
-  const Schedule schedule(w.model);
+  const Schedule schedule(w.model, static_cast<std::size_t>(threads));
   tbb::task_arena arena(threads);
   StepInfo info = bench::step_info(w, sample);
   info.lanes = lanes;

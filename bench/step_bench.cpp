@@ -12,7 +12,7 @@ using namespace shatter;
 
 static void BM_WholeStep(benchmark::State& st) {
   World& w = bench::plate_world(st.range(1) / 1e4);
-  const Schedule schedule(w.model);
+  const Schedule schedule(w.model, static_cast<std::size_t>(st.range(0)));
   tbb::task_arena arena(static_cast<int>(st.range(0)));
   const StepInfo info = bench::step_info(w, st.range(2) != 0);
   for (auto _ : st) arena.execute([&] { schedule.step(w.model, w.state, info); });

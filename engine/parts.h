@@ -24,12 +24,16 @@ I part_bound(I begin, I end, std::size_t index, std::size_t count) {
 }
 
 // body(b, e) over [begin, end): over blocks of `grain` in parallel for Part{} (whole), or over
-// the one part on this thread.
+// the part's runs (or its equal contiguous part) on this thread.
 template <class I, class Body>
 void for_part(I begin, I end, std::size_t grain, Part part, const Body& body) {
   if (part.whole()) {
     tbb::parallel_for(tbb::blocked_range<I>(begin, end, grain),
                       [&](const tbb::blocked_range<I>& r) { body(r.begin(), r.end()); });
+    return;
+  }
+  if (part.runs) {
+    for (const Run& r : *part.runs) body(static_cast<I>(r.begin), static_cast<I>(r.end));
     return;
   }
   const I b = part_bound(begin, end, part.index, part.count);

@@ -53,19 +53,25 @@ const std::vector<System>& system_catalogue() {
        nullptr,
        [](const Model& m, State& s, const StepInfo& i, Part p) {
          elastic_force(m, s, i, m.elastic_begin, m.elastic_end, i.lanes, p);
-       }},
+       },
+       [](const Model& m) { return Run{m.elastic_begin, m.elastic_end}; },
+       [](const Model& m, uint32_t t) { return m.triangles.n0[t]; }},
       {"mooney_rivlin", Phase::force, {"nodes.x", "nodes.v", "triangles", "materials"},
        {"slots.triangles", "triangles.stress", "triangles.energy", "triangles.stretch3", "triangles.tearing"},
        [](const Model& m) { return m.mr_end > m.mr_begin; },
        [](const Model& m, State& s, const StepInfo& i) { mooney_rivlin(m, s, i); },
        nullptr,
-       [](const Model& m, State& s, const StepInfo& i, Part p) { mooney_rivlin(m, s, i, p); }},
+       [](const Model& m, State& s, const StepInfo& i, Part p) { mooney_rivlin(m, s, i, p); },
+       [](const Model& m) { return Run{m.mr_begin, m.mr_end}; },
+       [](const Model& m, uint32_t t) { return m.triangles.n0[t]; }},
       {"discrete_crack", Phase::force, {"nodes.x", "nodes.v", "joints", "crack_laws"},
        {"slots.joints", "joints.damage", "joints.failing", "joints.work", "joints.stored"},
        [](const Model& m) { return m.crack_end > m.crack_begin; },
        [](const Model& m, State& s, const StepInfo& i) { discrete_crack(m, s, i, i.lanes); },
        nullptr,
-       [](const Model& m, State& s, const StepInfo& i, Part p) { discrete_crack(m, s, i, i.lanes, p); }},
+       [](const Model& m, State& s, const StepInfo& i, Part p) { discrete_crack(m, s, i, i.lanes, p); },
+       [](const Model& m) { return Run{m.crack_begin, m.crack_end}; },
+       [](const Model& m, uint32_t j) { return m.joints.i0[j]; }},
       {"potential_contact", Phase::force, {"nodes.x", "nodes.v", "contact.pairs", "contact_laws"},
        {"contact.slots", "contact.slip", "contact.work"},
        [](const Model& m) { return m.contact.any; },
@@ -77,7 +83,9 @@ const std::vector<System>& system_catalogue() {
        [](const Model& m) { return m.xn_end > m.xn_begin; },
        [](const Model& m, State& s, const StepInfo& i) { xu_needleman(m, s, i); },
        nullptr,
-       [](const Model& m, State& s, const StepInfo& i, Part p) { xu_needleman(m, s, i, p); }},
+       [](const Model& m, State& s, const StepInfo& i, Part p) { xu_needleman(m, s, i, p); },
+       [](const Model& m) { return Run{m.xn_begin, m.xn_end}; },
+       [](const Model& m, uint32_t j) { return m.joints.i0[j]; }},
       {"gather", Phase::gather, {"slots", "incidence"}, {"nodes.f"},
        [](const Model& m) { return m.nodes.size() > 0; },
        [](const Model& m, State& s, const StepInfo&) { gather_forces(m, s); },
@@ -106,11 +114,31 @@ const std::vector<System>& system_catalogue() {
   return catalogue;
 }
 
-Schedule::Schedule(const Model& model) {
+Schedule::Schedule(const Model& model, std::size_t parts) {
   for (const System& s : system_catalogue()) {
     if (!s.needed(model)) continue;
     active_.push_back(&s);
     if (s.phase == Phase::force) force_.push_back(&s);
+  }
+  // Node part p is [n p / P, n (p + 1) / P); an entity belongs to the part of its first node.
+  parts_ = parts ? parts : static_cast<std::size_t>(tbb::this_task_arena::max_concurrency());
+  const std::size_t n = model.nodes.size();
+  for (const System* s : force_) {
+    std::vector<std::vector<Run>> own(parts_);
+    if (s->entities) {
+      const Run range = s->entities(model);
+      for (uint32_t e = range.begin; e != range.end; ++e) {
+        const std::size_t k = s->first_node(model, e);
+        std::size_t p = 0;
+        while (p + 1 < parts_ && part_bound(std::size_t{0}, n, p + 1, parts_) <= k) ++p;
+        std::vector<Run>& r = own[p];
+        if (!r.empty() && r.back().end == e)
+          ++r.back().end;
+        else
+          r.push_back({e, e + 1});
+      }
+    }
+    runs_.push_back(std::move(own));
   }
   for (const System* s : active_) {
     if (s->phase == Phase::force || s->phase == Phase::broadphase) continue;
@@ -139,9 +167,15 @@ void Schedule::step(const Model& model, State& state, const StepInfo& info) cons
     }, tbb::static_partitioner());
   };
   // Force phase: one region, each system writes only its own slots.
+  const bool owned = parts == parts_;
   if (!force_.empty())
     each_part([&](std::size_t p) {
-      for (const System* s : force_) s->part(model, state, info, Part{p, parts});
+      for (std::size_t i = 0; i < force_.size(); ++i) {
+        const System* s = force_[i];
+        Part part{p, parts};
+        if (owned && s->entities) part.runs = &runs_[i][p];
+        s->part(model, state, info, part);
+      }
     });
   for (const auto& pass : passes_) {
     if (pass[0]->phase == Phase::sample && !info.sample) continue;
@@ -172,6 +206,25 @@ std::string Schedule::describe() const {
     if (pass.size() < 2) continue;
     os << "  one pass over node blocks:";
     for (std::size_t i = 0; i < pass.size(); ++i) os << (i ? ", " : " ") << pass[i]->name;
+    os << "\n";
+  }
+  if (parts_ > 1 && !force_.empty()) {
+    os << "  force phase and node pass in " << parts_ << " fixed parts (entities in runs by their first node's part):";
+    for (std::size_t i = 0; i < force_.size(); ++i) {
+      os << (i ? "; " : " ") << force_[i]->name;
+      if (!force_[i]->entities) {
+        os << " equal parts";
+        continue;
+      }
+      for (std::size_t p = 0; p < parts_; ++p) {
+        uint64_t count = 0;
+        for (const Run& r : runs_[i][p]) count += r.end - r.begin;
+        os << (p ? " / " : " ") << count;
+      }
+      std::size_t runs = 0;
+      for (const auto& r : runs_[i]) runs += r.size();
+      os << " (" << runs << " runs)";
+    }
     os << "\n";
   }
   return os.str();

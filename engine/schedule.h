@@ -43,6 +43,12 @@ struct System {
   // runs the force phase as one parallel region in which thread p takes part p of every
   // force system, the same part every step.
   void (*part)(const Model&, State&, const StepInfo&, Part part) = nullptr;
+  // A force system over entities fixed to nodes also names its entity range and an entity's
+  // first node: thread p then owns the entities whose first node is in its node part (the
+  // nodes are in Morton order, so these are a few hundred runs that touch almost only its
+  // own nodes). Without them (contact pairs) it takes equal contiguous parts.
+  Run (*entities)(const Model&) = nullptr;
+  uint32_t (*first_node)(const Model&, uint32_t entity) = nullptr;
 };
 
 // Every system this build has, in phase order (constant data).
@@ -50,7 +56,9 @@ const std::vector<System>& system_catalogue();
 
 class Schedule {
  public:
-  explicit Schedule(const Model& model);
+  // `parts`: the number of threads the steps will run on (0: the current arena's); steps on
+  // another number of threads take equal contiguous parts, with the same results.
+  explicit Schedule(const Model& model, std::size_t parts = 0);
   void step(const Model& model, State& state, const StepInfo& info) const;
   const std::vector<const System*>& systems() const { return active_; }
   std::string describe() const;
@@ -58,6 +66,8 @@ class Schedule {
  private:
   std::vector<const System*> active_;
   std::vector<const System*> force_;
+  std::size_t parts_ = 1;
+  std::vector<std::vector<std::vector<Run>>> runs_;  // [force system][part]: its owned runs
   // The phases after the force phase, in order: one system, or consecutive node-local
   // systems fused into one pass.
   std::vector<std::vector<const System*>> passes_;

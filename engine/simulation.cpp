@@ -51,7 +51,7 @@ std::string default_checkpoint_path(const std::string& result) {
 RunResult run_simulation(World& world, const RunOptions& options, spdlog::logger* log) {
   const Model& model = world.model;
   State& state = world.state;
-  const Schedule schedule(model);
+  const Schedule schedule(model, static_cast<std::size_t>(options.threads));
   const SampleClock clock(model);
   const StepCheck step_check(model);
   std::unique_ptr<ResultWriter> writer;

@@ -1,6 +1,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 namespace shatter {
 
@@ -19,11 +20,18 @@ struct StepInfo {
   Lanes lanes = Lanes::two;  // the two-lane paths (Lanes::one: the reference, for comparisons)
 };
 
+// A run of consecutive entities [begin, end).
+struct Run {
+  uint32_t begin = 0, end = 0;
+};
+
 // Which part of its entities a system's call takes (engine/parts.h): count 0, the whole
-// range as a parallel loop of its own (the default); else part `index` of `count` equal
-// contiguous parts, on the calling thread (the schedule's fixed parts).
+// range as a parallel loop of its own (the default); else, on the calling thread, the runs
+// given (the entities the schedule's part `index` owns), or without runs part `index` of
+// `count` equal contiguous parts.
 struct Part {
   std::size_t index = 0, count = 0;
+  const std::vector<Run>* runs = nullptr;
   bool whole() const { return count == 0; }
 };
 

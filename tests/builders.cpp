@@ -39,7 +39,7 @@ World world_from(const std::string& scene_text) { return build_world(load_scene_
 
 void advance(World& world, uint64_t steps, int threads, uint64_t sample_every,
              const std::function<void(const World&, double t)>& on_sample) {
-  const Schedule schedule(world.model);
+  const Schedule schedule(world.model, static_cast<std::size_t>(threads));
   tbb::task_arena arena(threads);
   arena.execute([&] {
     for (uint64_t i = 0; i < steps; ++i) {

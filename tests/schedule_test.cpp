@@ -123,5 +123,54 @@ TEST(Schedule, FusedNodePassEqualsTheSystemsOneByOne) {
   EXPECT_GT(moved, 0.5);  // the pull has reached the plate: the steps did something
 }
 
+// Fixed parts: thread p takes the entities whose first node is in node part p. The oracle is
+// the one-thread step (one part, every entity in order): 100 steps of the 4 mm laminated
+// beam, every force system in it, its nodes set moving at random first, give bitwise the same
+// positions and velocities on 3 threads with 3 owned parts, and on 3 threads with a schedule
+// made for 2 (equal contiguous parts instead). A part that missed or repeated an entity would
+// leave a stale or doubled slot.
+TEST(Schedule, FixedPartsGiveTheOneThreadResultsBitwise) {
+  const SceneSpec spec =
+      load_scene_file(std::string(SHATTER_SOURCE_DIR) + "/scenes/lg-beam/ANG-FTG.toml",
+                      {"bodies.top.refine.0.size=0.004", "bodies.pvb.refine.0.size=0.004",
+                       "bodies.bottom.refine.0.size=0.004", "bodies.impactor.refine.0.size=0.004"});
+  World one = build_world(spec);
+  uint64_t h = 12345;
+  for (std::size_t k = 0; k < one.state.nodes.vx.size(); ++k) {
+    if (one.model.nodes.constrained[k]) continue;
+    h = h * 6364136223846793005ull + 1442695040888963407ull;
+    one.state.nodes.vx[k] += 0.2 * (static_cast<double>(h >> 11) / 9007199254740992.0 - 0.5);
+    one.state.nodes.vy[k] += 0.2 * (static_cast<double>((h >> 3) & 0xffff) / 65536.0 - 0.5);
+  }
+  World owned = one, equal = one;
+  const Schedule s1(one.model, 1), s3(owned.model, 3), s2(equal.model, 2);
+  const std::string d = s3.describe();
+  const std::size_t at = d.find("in 3 fixed parts");
+  ASSERT_NE(at, std::string::npos) << d;
+  const std::string line = d.substr(at, d.find('\n', at) - at);
+  for (const char* name : {"elastic", "mooney_rivlin", "discrete_crack", "potential_contact", "xu_needleman"})
+    EXPECT_NE(line.find(name), std::string::npos) << name << " is not in the force phase: " << line;
+  tbb::task_arena a1(1), a3(3);
+  for (uint64_t n = 0; n < 100; ++n) {
+    StepInfo info;
+    info.dt = one.model.dt;
+    info.n = n;
+    info.t = static_cast<double>(n) * one.model.dt;
+    info.sample = n % 25 == 0;
+    a1.execute([&] { s1.step(one.model, one.state, info); });
+    a3.execute([&] {
+      s3.step(owned.model, owned.state, info);
+      s2.step(equal.model, equal.state, info);
+    });
+  }
+  for (const World* w : {&owned, &equal}) {
+    const std::vector<double>* got[] = {&w->state.nodes.x, &w->state.nodes.y, &w->state.nodes.vx, &w->state.nodes.vy};
+    const std::vector<double>* ref[] = {&one.state.nodes.x, &one.state.nodes.y, &one.state.nodes.vx, &one.state.nodes.vy};
+    for (int i = 0; i < 4; ++i)
+      EXPECT_EQ(std::memcmp(got[i]->data(), ref[i]->data(), got[i]->size() * sizeof(double)), 0)
+          << (w == &owned ? "owned parts" : "equal parts") << ", column " << i;
+  }
+}
+
 }  // namespace
 }  // namespace shatter

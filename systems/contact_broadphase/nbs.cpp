@@ -2,6 +2,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
+#include <tbb/partitioner.h>
 
 #include <algorithm>
 #include <cmath>
@@ -335,7 +336,8 @@ void nbs_broadphase(const Model& model, State& state, const StepInfo&) {
           }
           return m;
         },
-        [](double a, double b) { return std::max(a, b); });
+        [](double a, double b) { return std::max(a, b); },
+        tbb::static_partitioner());  // each thread the same half of the nodes every step (engine/parts.h)
     const double half = 0.5 * model.contact.buffer;
     if (travel2 <= half * half) return;
   }
