@@ -9,6 +9,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 
@@ -24,7 +25,8 @@ I part_bound(I begin, I end, std::size_t index, std::size_t count) {
 }
 
 // body(b, e) over [begin, end): over blocks of `grain` in parallel for Part{} (whole), or over
-// the part's runs (or its equal contiguous part) on this thread.
+// the part's runs, or the blocks it takes off the shared counter, or its equal contiguous part,
+// on this thread.
 template <class I, class Body>
 void for_part(I begin, I end, std::size_t grain, Part part, const Body& body) {
   if (part.whole()) {
@@ -34,6 +36,12 @@ void for_part(I begin, I end, std::size_t grain, Part part, const Body& body) {
   }
   if (part.runs) {
     for (const Run& r : *part.runs) body(static_cast<I>(r.begin), static_cast<I>(r.end));
+    return;
+  }
+  if (part.next) {
+    const std::size_t n = static_cast<std::size_t>(end - begin);
+    for (std::size_t b = part.next->fetch_add(grain); b < n; b = part.next->fetch_add(grain))
+      body(static_cast<I>(begin + b), static_cast<I>(begin + std::min(n, b + grain)));
     return;
   }
   const I b = part_bound(begin, end, part.index, part.count);

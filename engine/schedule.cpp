@@ -120,6 +120,8 @@ Schedule::Schedule(const Model& model, std::size_t parts) {
     active_.push_back(&s);
     if (s.phase == Phase::force) force_.push_back(&s);
   }
+  // Systems with owned runs first; those that share blocks last (engine/parts.h).
+  std::stable_partition(force_.begin(), force_.end(), [](const System* s) { return s->entities != nullptr; });
   // Node part p is [n p / P, n (p + 1) / P); an entity belongs to the part of its first node.
   parts_ = parts ? parts : static_cast<std::size_t>(tbb::this_task_arena::max_concurrency());
   const std::size_t n = model.nodes.size();
@@ -168,12 +170,17 @@ void Schedule::step(const Model& model, State& state, const StepInfo& info) cons
   };
   // Force phase: one region, each system writes only its own slots.
   const bool owned = parts == parts_;
+  std::vector<std::atomic<std::size_t>> next(force_.size());
+  for (auto& c : next) c.store(0, std::memory_order_relaxed);
   if (!force_.empty())
     each_part([&](std::size_t p) {
       for (std::size_t i = 0; i < force_.size(); ++i) {
         const System* s = force_[i];
         Part part{p, parts};
-        if (owned && s->entities) part.runs = &runs_[i][p];
+        if (!s->entities)
+          part.next = &next[i];
+        else if (owned)
+          part.runs = &runs_[i][p];
         s->part(model, state, info, part);
       }
     });
@@ -213,7 +220,7 @@ std::string Schedule::describe() const {
     for (std::size_t i = 0; i < force_.size(); ++i) {
       os << (i ? "; " : " ") << force_[i]->name;
       if (!force_[i]->entities) {
-        os << " equal parts";
+        os << " shared blocks";
         continue;
       }
       for (std::size_t p = 0; p < parts_; ++p) {

@@ -1,5 +1,6 @@
 #pragma once
 #include <cstddef>
+#include <atomic>
 #include <cstdint>
 #include <vector>
 
@@ -32,6 +33,10 @@ struct Run {
 struct Part {
   std::size_t index = 0, count = 0;
   const std::vector<Run>* runs = nullptr;
+  // Shared among the parts: they take blocks of the range off this counter until none is left
+  // (the systems without owned runs, last in the force phase, so that a thread done early
+  // with its own part takes more of them). An index counter, never a sum of doubles.
+  std::atomic<std::size_t>* next = nullptr;
   bool whole() const { return count == 0; }
 };
 
