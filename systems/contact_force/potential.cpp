@@ -195,13 +195,10 @@ void potential_contact(const Model& model, State& state, const StepInfo& step, P
       S.friction_work[k] += wf;
       S.spring_energy[k] = spring;
       S.touching[k] = len > 0;
-      if (len > 0) {
-        S.quiet[k] = 0;
-      } else {
-        uint64_t bits = bits_of(S.slip[k]) | bits_of(spring);
-        for (int i = 0; i < 6; ++i) bits |= bits_of(fx[i]) | bits_of(fy[i]) | bits_of(gx[i]) | bits_of(gy[i]);
-        S.quiet[k] = bits == 0;
-      }
+      uint64_t bits = bits_of(S.slip[k]) | bits_of(spring) | (len > 0 ? 1u : 0u);
+      for (int i = 0; i < 6; ++i)
+        bits |= bits_of(S.fx[6 * k + i]) | bits_of(S.fy[6 * k + i]) | bits_of(S.ffx[6 * k + i]) | bits_of(S.ffy[6 * k + i]);
+      S.quiet[k] = bits == 0;
     }
   });
 }
