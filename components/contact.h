@@ -38,13 +38,6 @@ struct ContactState {
   std::vector<double> friction_work;          // work of the friction forces so far, J/m (n_pairs)
   std::vector<double> spring_energy;          // friction spring energy now, J/m (n_pairs)
   std::vector<uint8_t> touching;              // 1 = overlapping at the last evaluation (n_pairs)
-  // Pairs provably apart are skipped: `clear` is the gap between the two bounding boxes at the
-  // last search, less the narrowphase's tolerance and a rounding margin, m (n_pairs); `quiet`
-  // is 1 where the pair's slots, slip and spring are exactly +0 (n_pairs); `travel` is the
-  // largest node travel since the last search, m (the NBS check of this step).
-  std::vector<double> clear;
-  std::vector<uint8_t> quiet;
-  double travel = 0;
   std::vector<uint32_t> offsets, slots;       // node -> contact slots CSR (n_nodes + 1, 6 n_pairs)
   std::vector<double> ref_x, ref_y;           // node positions at the last search, m (n_nodes)
   double retired_normal_work = 0;             // work of pairs that left the list, J/m

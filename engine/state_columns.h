@@ -86,9 +86,6 @@ void visit_state(State& s, V&& v) {
   v("contact/friction_work", s.contact.friction_work);
   v("contact/spring_energy", s.contact.spring_energy);
   v("contact/touching", s.contact.touching);
-  v("contact/clear", s.contact.clear);
-  v("contact/quiet", s.contact.quiet);
-  v("contact/travel", s.contact.travel);
   v("contact/offsets", s.contact.offsets);
   v("contact/slots", s.contact.slots);
   v("contact/ref_x", s.contact.ref_x);

@@ -2,22 +2,16 @@
 // no pass-through at 50 m/s, determinism with many contacts, and the moving-body check.
 #include <gtest/gtest.h>
 
-#include <tbb/task_arena.h>
-
 #include <cmath>
-#include <cstring>
 #include <filesystem>
-#include <limits>
 #include <random>
 #include <set>
 
 #include <spdlog/fmt/fmt.h>
 
 #include "engine/hdf5_file.h"
-#include "engine/schedule.h"
 #include "engine/simulation.h"
 #include "systems/contact_broadphase/nbs.h"
-#include "systems/contact_force/potential.h"
 #include "tests/builders.h"
 
 using namespace shatter;
@@ -338,96 +332,4 @@ TEST(Contact, HertzLineContact) {
   }
   std::printf("Hertz profile RMS error %.3f of p0 (second load reached at %.3g s)\n", rms_at_second, reached);
   EXPECT_LT(rms_at_second, 0.15);
-}
-
-// Pairs provably apart are skipped (potential_contact: boxes `clear` apart at the search, nodes
-// moved at most `travel` since, slots and slip +0). The oracle is the evaluation of every pair:
-// at every step of the six-disc collision, from the state the skipping run has reached, the
-// same contact evaluation with the skip ruled out (travel = infinity) writes bitwise the same
-// forces, friction parts, slips, works, spring energies and touching flags. By induction the
-// skipping run is then the run without the skip, step for step.
-TEST(Contact, SkippedPairsAreThoseWhoseEvaluationChangesNothing) {
-  std::string s = header(4e-5);
-  for (int i = 0; i < 6; ++i) {
-    const double a = 2 * M_PI * i / 6;
-    s += disc("d" + std::to_string(i), 0.0125 * std::cos(a), 0.0125 * std::sin(a), 0.006, -20 * std::cos(a), -20 * std::sin(a), 0.0012);
-  }
-  s += "[contact]\npairs = \"all\"\nfriction = 0.2\n";
-  World w = world_from(s);
-  const Schedule schedule(w.model, 1);
-  tbb::task_arena arena(1);
-  uint64_t skipped = 0, evaluated = 0, touching = 0;
-  const uint64_t steps = static_cast<uint64_t>(std::ceil(w.model.end_time / w.model.dt));
-  arena.execute([&] {
-    for (uint64_t n = 0; n < steps; ++n) {
-      StepInfo info;
-      info.n = n;
-      info.dt = w.model.dt;
-      info.t = static_cast<double>(n) * info.dt;
-      info.sample = n % 100 == 0;
-      for (const System* sys : schedule.systems()) {
-        if (sys->phase == Phase::sample && !info.sample) continue;
-        if (std::string(sys->name) != "potential_contact") {
-          sys->run(w.model, w.state, info);
-          continue;
-        }
-        State all = w.state;
-        all.contact.travel = std::numeric_limits<double>::infinity();
-        const ContactState& c = w.state.contact;
-        for (std::size_t k = 0; k < c.a.size(); ++k) (c.quiet[k] && c.clear[k] > 2.000001 * c.travel ? skipped : evaluated)++;
-        sys->run(w.model, w.state, info);
-        sys->run(w.model, all, info);
-        const ContactState& r = all.contact;
-        ASSERT_TRUE(c.fx == r.fx && c.fy == r.fy && c.ffx == r.ffx && c.ffy == r.ffy) << "step " << n;
-        ASSERT_EQ(std::memcmp(c.slip.data(), r.slip.data(), c.slip.size() * sizeof(double)), 0) << "step " << n;
-        ASSERT_EQ(std::memcmp(c.normal_work.data(), r.normal_work.data(), c.normal_work.size() * sizeof(double)), 0) << "step " << n;
-        ASSERT_EQ(std::memcmp(c.friction_work.data(), r.friction_work.data(), c.friction_work.size() * sizeof(double)), 0) << "step " << n;
-        ASSERT_EQ(std::memcmp(c.spring_energy.data(), r.spring_energy.data(), c.spring_energy.size() * sizeof(double)), 0) << "step " << n;
-        ASSERT_EQ(std::memcmp(c.fx.data(), r.fx.data(), c.fx.size() * sizeof(double)), 0) << "step " << n;  // the sign of zero too
-        ASSERT_EQ(std::memcmp(c.fy.data(), r.fy.data(), c.fy.size() * sizeof(double)), 0) << "step " << n;
-        ASSERT_EQ(std::memcmp(c.ffx.data(), r.ffx.data(), c.ffx.size() * sizeof(double)), 0) << "step " << n;
-        ASSERT_EQ(std::memcmp(c.ffy.data(), r.ffy.data(), c.ffy.size() * sizeof(double)), 0) << "step " << n;
-        ASSERT_TRUE(c.touching == r.touching && c.quiet == r.quiet) << "step " << n;
-        for (uint8_t t : c.touching) touching += t;
-      }
-      w.state.step = n + 1;
-    }
-  });
-  EXPECT_GT(3 * skipped, skipped + evaluated) << "the skip is not exercised";  // 49 % of the pair evaluations skipped here
-  EXPECT_GT(touching, 1000u) << "the discs do not collide";
-}
-
-// A pair that is pressed together and then, in one step, moved apart past its box gap just as
-// the broadphase searches: it is apart now, but its slots still hold the pressing force, so it
-// must be evaluated once (to +0) and not skipped. Oracle: after the separation every contact
-// slot is exactly zero.
-TEST(Contact, APairLeftWithForcesIsEvaluatedOnceMore) {
-  std::string s = header(1e-6);
-  s += "[[bodies]]\nname = \"low\"\nmaterial = \"glass\"\nmesh_size = 0.002\n"
-       "shape = { type = \"rectangle\", min = [0.0, 0.0], max = [0.01, 0.004] }\n"
-       "[[bodies]]\nname = \"high\"\nmaterial = \"glass\"\nmesh_size = 0.002\nvelocity = [0.0, -1.0]\n"
-       "shape = { type = \"rectangle\", min = [0.0, 0.00401], max = [0.01, 0.008] }\n"
-       "[contact]\npairs = [[\"low\", \"high\"]]\nfriction = 0.3\n";
-  World w = world_from(s);
-  auto lift = [&](double dy) {
-    for (std::size_t k = 0; k < w.model.nodes.size(); ++k)
-      if (w.model.nodes.body[k] == 1) w.state.nodes.y[k] += dy;
-  };
-  lift(-2e-5);  // pressed 10 um into the lower block
-  StepInfo info;
-  info.dt = w.model.dt;
-  auto evaluate = [&] {
-    nbs_broadphase(w.model, w.state, info);
-    potential_contact(w.model, w.state, info);
-  };
-  evaluate();
-  double pressed = 0;
-  for (double f : w.state.contact.fy) pressed = std::max(pressed, std::abs(f));
-  ASSERT_GT(pressed, 0.0) << "the blocks do not overlap";
-  lift(4e-5);  // up by 40 um: apart by 20 um (within the search buffer, so the pair stays listed)
-  w.state.contact.refresh = true;
-  evaluate();
-  ASSERT_FALSE(w.state.contact.a.empty()) << "the pairs left the list: the test would not test the skip";
-  for (std::size_t i = 0; i < w.state.contact.fy.size(); ++i)
-    ASSERT_TRUE(w.state.contact.fx[i] == 0 && w.state.contact.fy[i] == 0) << "slot " << i << " kept its force";
 }

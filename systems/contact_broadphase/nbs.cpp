@@ -243,7 +243,6 @@ void search(const Model& model, State& state) {
   const auto cand = nbs_candidates(x0, x1, y0, y1, C.buffer);
   const std::size_t nbody = model.bodies.size();
   std::vector<uint32_t> na, nb2, law;
-  std::vector<double> clear;
   for (const auto& [i, k] : cand) {
     const uint32_t a = ids[i], b = ids[k];
     const int32_t l = C.law_of[T.body[a] * nbody + T.body[b]];
@@ -251,13 +250,6 @@ void search(const Model& model, State& state) {
     na.push_back(a);
     nb2.push_back(b);
     law.push_back(static_cast<uint32_t>(l));
-    // The narrowphase finds nothing while some axis gap between the boxes exceeds 1e-9 of
-    // their largest extent (pair_normal_force). Every node has moved at most `travel` since,
-    // so a gap shrinks by at most 2 travel and an extent grows by at most 2 travel; 2e-9 of the
-    // extent and 1e-10 m cover the tolerance and the rounding of the comparison.
-    const double gap = std::max({x0[k] - x1[i], x0[i] - x1[k], y0[k] - y1[i], y0[i] - y1[k]});
-    const double ext = std::max({x1[i] - x0[i], y1[i] - y0[i], x1[k] - x0[k], y1[k] - y0[k]});
-    clear.push_back(gap - 2e-9 * ext - 1e-10);
   }
   // Merge with the old list (both sorted by (a, b)): persisting pairs keep their state.
   ContactState next;
@@ -274,8 +266,6 @@ void search(const Model& model, State& state) {
   next.friction_work.assign(m, 0.0);
   next.spring_energy.assign(m, 0.0);
   next.touching.assign(m, 0);
-  next.clear = std::move(clear);
-  next.quiet.assign(m, 1);  // new pairs: zero slots, slip and spring
   std::size_t o = 0;
   for (std::size_t k = 0; k < m; ++k) {
     const uint64_t key = (static_cast<uint64_t>(na[k]) << 32) | nb2[k];
@@ -296,7 +286,6 @@ void search(const Model& model, State& state) {
       next.friction_work[k] = S.friction_work[o];
       next.spring_energy[k] = S.spring_energy[o];
       next.touching[k] = S.touching[o];
-      next.quiet[k] = S.quiet[o];
       ++o;
     }
   }
@@ -350,10 +339,7 @@ void nbs_broadphase(const Model& model, State& state, const StepInfo&) {
         [](double a, double b) { return std::max(a, b); },
         tbb::static_partitioner());  // each thread the same half of the nodes every step (engine/parts.h)
     const double half = 0.5 * model.contact.buffer;
-    if (travel2 <= half * half) {
-      S.travel = std::sqrt(travel2) * (1 + 1e-12);  // rounded up (potential_contact skips by it)
-      return;
-    }
+    if (travel2 <= half * half) return;
   }
   search(model, state);
 }

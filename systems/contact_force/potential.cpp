@@ -4,7 +4,6 @@
 #include "engine/parts.h"
 
 #include <algorithm>
-#include <cstring>
 #include <cmath>
 
 namespace shatter {
@@ -102,14 +101,6 @@ double pair_normal_force(const double px[6], const double py[6], double penalty,
   return role(px, py, A, B, penalty, fx, fy) + role(px, py, B, A, penalty, fx, fy);
 }
 
-namespace {
-uint64_t bits_of(double v) {
-  uint64_t u;
-  std::memcpy(&u, &v, sizeof u);
-  return u;
-}
-}  // namespace
-
 void potential_contact(const Model& model, State& state, const StepInfo& step, Part part) {
   const auto& T = model.triangles;
   const auto& C = model.contact;
@@ -120,14 +111,8 @@ void potential_contact(const Model& model, State& state, const StepInfo& step, P
   const double* vy = state.nodes.vy.data();
   const double dt = step.dt;
   const std::size_t m = S.a.size();
-  // A pair whose boxes were `clear` apart at the search, after every node has moved at most
-  // `travel`, is still apart beyond the narrowphase's tolerance; where its slots, slip and
-  // spring are +0 as well, its evaluation would write back what is there (+0 forces, +0 added
-  // to its work: bitwise nothing), so it is skipped without reading its nodes.
-  const double reach = 2.000001 * S.travel;
   for_part(std::size_t{0}, m, 256, part, [&](std::size_t rb, std::size_t re) {
     for (std::size_t k = rb; k != re; ++k) {
-      if (S.quiet[k] && S.clear[k] > reach) continue;
       const uint32_t a = S.a[k], b = S.b[k], l = S.law[k];
       const uint32_t nd[6] = {T.n0[a], T.n1[a], T.n2[a], T.n0[b], T.n1[b], T.n2[b]};
       double px[6], py[6], fx[6], fy[6], gx[6] = {0, 0, 0, 0, 0, 0}, gy[6] = {0, 0, 0, 0, 0, 0};
@@ -195,10 +180,6 @@ void potential_contact(const Model& model, State& state, const StepInfo& step, P
       S.friction_work[k] += wf;
       S.spring_energy[k] = spring;
       S.touching[k] = len > 0;
-      uint64_t bits = bits_of(S.slip[k]) | bits_of(spring) | (len > 0 ? 1u : 0u);
-      for (int i = 0; i < 6; ++i)
-        bits |= bits_of(S.fx[6 * k + i]) | bits_of(S.fy[6 * k + i]) | bits_of(S.ffx[6 * k + i]) | bits_of(S.ffy[6 * k + i]);
-      S.quiet[k] = bits == 0;
     }
   });
 }
