@@ -6,8 +6,8 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
-
 #include <sstream>
+#include <stdexcept>
 
 #include "engine/parts.h"
 #include "systems/contact_broadphase/nbs.h"
@@ -120,6 +120,7 @@ Schedule::Schedule(const Model& model, std::size_t parts) {
     active_.push_back(&s);
     if (s.phase == Phase::force) force_.push_back(&s);
   }
+  if (force_.size() > kMaxForce) throw std::logic_error("schedule: more force systems than kMaxForce");
   // Systems with owned runs first; those that share blocks last (engine/parts.h).
   std::stable_partition(force_.begin(), force_.end(), [](const System* s) { return s->entities != nullptr; });
   // Node part p is [n p / P, n (p + 1) / P); an entity belongs to the part of its first node.
@@ -170,7 +171,7 @@ void Schedule::step(const Model& model, State& state, const StepInfo& info) cons
   };
   // Force phase: one region, each system writes only its own slots.
   const bool owned = parts == parts_;
-  std::vector<std::atomic<std::size_t>> next(force_.size());
+  std::atomic<std::size_t> next[kMaxForce];  // the shared block counters (no allocation per step)
   for (auto& c : next) c.store(0, std::memory_order_relaxed);
   if (!force_.empty())
     each_part([&](std::size_t p) {

@@ -68,6 +68,7 @@ class Schedule {
   std::vector<const System*> force_;
   std::size_t parts_ = 1;
   std::vector<std::vector<std::vector<Run>>> runs_;  // [force system][part]: its owned runs
+  static constexpr std::size_t kMaxForce = 8;         // force systems a schedule can hold
   // The phases after the force phase, in order: one system, or consecutive node-local
   // systems fused into one pass.
   std::vector<std::vector<const System*>> passes_;

@@ -28,6 +28,16 @@ std::set<std::string> scheduled(const World& w) {
   return names;
 }
 
+// Step n of a world, sampled every `sample_every` steps.
+StepInfo step_of(const World& w, uint64_t n, uint64_t sample_every) {
+  StepInfo info;
+  info.dt = w.model.dt;
+  info.n = n;
+  info.t = static_cast<double>(n) * w.model.dt;
+  info.sample = n % sample_every == 0;
+  return info;
+}
+
 // Every scene integrates, gathers and accounts energy.
 const std::set<std::string> kAlways = {"gather", "central_difference", "energy"};
 
@@ -101,11 +111,7 @@ TEST(Schedule, FusedNodePassEqualsTheSystemsOneByOne) {
       << schedule.describe();
   tbb::task_arena arena(2);
   for (uint64_t n = 0; n < 200; ++n) {
-    StepInfo info;
-    info.dt = a.model.dt;
-    info.n = n;
-    info.t = static_cast<double>(n) * a.model.dt;
-    info.sample = n % 50 == 0;
+    const StepInfo info = step_of(a, n, 50);
     arena.execute([&] {
       schedule.step(a.model, a.state, info);
       for (const System* s : schedule.systems())
@@ -152,11 +158,7 @@ TEST(Schedule, FixedPartsGiveTheOneThreadResultsBitwise) {
     EXPECT_NE(line.find(name), std::string::npos) << name << " is not in the force phase: " << line;
   tbb::task_arena a1(1), a3(3);
   for (uint64_t n = 0; n < 100; ++n) {
-    StepInfo info;
-    info.dt = one.model.dt;
-    info.n = n;
-    info.t = static_cast<double>(n) * one.model.dt;
-    info.sample = n % 25 == 0;
+    const StepInfo info = step_of(one, n, 25);
     a1.execute([&] { s1.step(one.model, one.state, info); });
     a3.execute([&] {
       s3.step(owned.model, owned.state, info);

@@ -1,10 +1,9 @@
 #include "systems/contact_force/potential.h"
 
-#include <tbb/blocked_range.h>
-#include "engine/parts.h"
-
 #include <algorithm>
 #include <cmath>
+
+#include "engine/parts.h"
 
 namespace shatter {
 

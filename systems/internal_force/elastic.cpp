@@ -1,10 +1,8 @@
 #include "systems/internal_force/elastic.h"
 
-#include <tbb/blocked_range.h>
-#include "engine/parts.h"
-
 #include <cmath>
 
+#include "engine/parts.h"
 #include "systems/internal_force/torn.h"
 #include "systems/two_lanes.h"
 

@@ -1,10 +1,9 @@
 #include "systems/internal_force/mooney_rivlin.h"
 
-#include "engine/parts.h"
-
 #include <array>
 #include <cmath>
 
+#include "engine/parts.h"
 #include "systems/internal_force/torn.h"
 #include "systems/sensors/sensors.h"
 

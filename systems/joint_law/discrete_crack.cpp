@@ -1,11 +1,9 @@
 #include "systems/joint_law/discrete_crack.h"
 
-#include <tbb/blocked_range.h>
-#include "engine/parts.h"
-
 #include <algorithm>
 #include <cmath>
 
+#include "engine/parts.h"
 #include "systems/joint_law/joint_frame.h"
 #include "systems/two_lanes.h"
 

@@ -1,9 +1,8 @@
 #include "systems/joint_law/xu_needleman.h"
 
-#include "engine/parts.h"
-
 #include <cmath>
 
+#include "engine/parts.h"
 #include "systems/joint_law/joint_frame.h"
 
 namespace shatter {
