@@ -69,7 +69,20 @@ add_library(shatter_core STATIC
   systems/supports/supports.cpp
   systems/sensors/sensors.cpp
   systems/energy/energy.cpp
+  systems/lanes/kernels.cpp
+  systems/lanes/kernels_w2.cpp
 )
+# The 4- and 8-lane kernels: only these files are compiled for AVX2 and AVX-512 (which
+# brings FMA instructions; -ffp-contract=off still keeps a*b+c unfused, and nothing there
+# calls fma); systems/lanes/kernels.cpp calls them only on a CPU that has the instructions.
+# (-Wno-maybe-uninitialized: GCC 12's own intrinsic headers trip it with their
+# _mm256/_mm512_undefined_pd.)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  target_sources(shatter_core PRIVATE systems/lanes/kernels_w4.cpp systems/lanes/kernels_w8.cpp)
+  set_source_files_properties(systems/lanes/kernels_w4.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-Wno-maybe-uninitialized")
+  set_source_files_properties(systems/lanes/kernels_w8.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq;-Wno-maybe-uninitialized")
+  set_source_files_properties(systems/lanes/kernels.cpp PROPERTIES COMPILE_DEFINITIONS SHATTER_WIDE_LANES)
+endif()
 add_dependencies(shatter_core gitinfo)
 target_include_directories(shatter_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_compile_definitions(shatter_core PUBLIC SHATTER_VERSION="${PROJECT_VERSION}"

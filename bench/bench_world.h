@@ -23,6 +23,12 @@ inline World& plate_world(double mesh) {
   return mesh >= 0.002 ? small : large;
 }
 
+// The lane request of a benchmark argument: 1, 2, 4 or 8 lanes at most (a width the CPU
+// lacks runs the next narrower; systems/lanes/kernels.h).
+inline Lanes lanes_of(int64_t arg) {
+  return arg == 1 ? Lanes::one : arg == 2 ? Lanes::two : arg == 4 ? Lanes::four : Lanes::eight;
+}
+
 inline StepInfo step_info(const World& w, bool sample) {
   StepInfo s;
   s.dt = w.model.dt;

@@ -29,16 +29,16 @@ static void BM_DiscreteCrack(benchmark::State& st) {
 }
 BENCHMARK(BM_DiscreteCrack)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime();
 
-// The two-lane (SSE2) path against the one-joint path, the same plate, one thread.
+// The lane paths (2, 4, 8 lanes) against the one-joint path, the same plate, one thread.
 static void BM_DiscreteCrackLanes(benchmark::State& st) {
   World& w = jointed_world();
   tbb::task_arena arena(1);
   const StepInfo info = bench::step_info(w, false);
-  const Lanes lanes = st.range(0) == 2 ? Lanes::two : Lanes::one;
+  const Lanes lanes = bench::lanes_of(st.range(0));
   for (auto _ : st) arena.execute([&] { discrete_crack(w.model, w.state, info, lanes); });
   st.SetItemsProcessed(st.iterations() * w.model.joints.size());
 }
-BENCHMARK(BM_DiscreteCrackLanes)->ArgName("lanes")->Arg(1)->Arg(2)->UseRealTime();
+BENCHMARK(BM_DiscreteCrackLanes)->ArgName("lanes")->Arg(1)->Arg(2)->Arg(4)->Arg(8)->UseRealTime();
 
 static void BM_JointedWholeStep(benchmark::State& st) {
   World& w = jointed_world();

@@ -59,7 +59,7 @@ World& beam_of(double fine) {
   });
 }
 
-void step_throughput(benchmark::State& st, World& w, int threads, bool sample = false, Lanes lanes = Lanes::two) {
+void step_throughput(benchmark::State& st, World& w, int threads, bool sample = false, Lanes lanes = Lanes::widest) {
   const Schedule schedule(w.model, static_cast<std::size_t>(threads));
   tbb::task_arena arena(threads);
   StepInfo info = bench::step_info(w, sample);
@@ -92,14 +92,14 @@ BENCHMARK(BM_BeamStep)
     ->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 // The production fine zone (0.5 mm, 20,058 triangles) after 60 us, on 1 and 2 threads, with
-// the two-lane paths (lanes = 2) and without them (lanes = 1, the one-entity reference): the
-// ratios between the four, measured in one run (interleaved), are what the lanes and the
-// second thread gain. Building the world steps 60 us first (about half a minute).
+// the lane paths (lanes = 2 or 8: at most 8, the widest the CPU has) and without them
+// (lanes = 1, the one-entity reference): the ratios, measured in one run (interleaved), are
+// what the lanes and the second thread gain. Building the world steps 60 us first (about half a minute).
 static void BM_BeamLanes(benchmark::State& st) {
   step_throughput(st, beam_of(static_cast<double>(st.range(0)) * 1e-4), static_cast<int>(st.range(1)), false,
-                  st.range(2) == 2 ? Lanes::two : Lanes::one);
+                  bench::lanes_of(st.range(2)));
 }
 BENCHMARK(BM_BeamLanes)
     ->ArgNames({"fine_1e-4m", "threads", "lanes"})
-    ->Args({5, 1, 1})->Args({5, 1, 2})->Args({5, 2, 1})->Args({5, 2, 2})
+    ->Args({5, 1, 1})->Args({5, 1, 2})->Args({5, 1, 8})->Args({5, 2, 1})->Args({5, 2, 2})->Args({5, 2, 8})
     ->UseRealTime()->Unit(benchmark::kMicrosecond);

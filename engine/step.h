@@ -6,10 +6,11 @@
 
 namespace shatter {
 
-// How a loop with a two-lane (SSE2) path takes its entities: two at a time wherever both
-// are in the common case (the default; the results are bitwise the same), or one at a time
-// (the reference that tests compare against, and the benchmarks' baseline).
-enum class Lanes : uint8_t { two, one };
+// How a loop with a lane path (systems/lanes/) takes its entities: W at a time wherever they
+// are in the common case, the widest W the CPU runs (the default), at most 8 or 4, or 2; or
+// one at a time (the reference that tests compare against, and the benchmarks' baseline).
+// The results are bitwise the same in every case.
+enum class Lanes : uint8_t { widest, eight, four, two, one };
 
 // What one step is: time t^n, the step size, the step number, and whether the sample
 // systems run (series, sensors, frames) at this step.
@@ -18,7 +19,7 @@ struct StepInfo {
   double dt = 0;
   uint64_t n = 0;
   bool sample = false;
-  Lanes lanes = Lanes::two;  // the two-lane paths (Lanes::one: the reference, for comparisons)
+  Lanes lanes = Lanes::widest;  // the lane paths (Lanes::one: the reference, for comparisons)
 };
 
 // A run of consecutive entities [begin, end).

@@ -11,6 +11,7 @@
 
 #include "engine/step.h"
 #include "systems/joint_law/discrete_crack.h"
+#include "systems/lanes/kernels.h"
 #include "tests/builders.h"
 
 using namespace shatter;
@@ -284,13 +285,14 @@ TEST(DiscreteCrack, FtgStrengthWithTooLowAPenalty) {
   EXPECT_TRUE(std::isfinite(w));
 }
 
-// The two-lane path against the one-joint path: the same results bit for bit. A jointed
+// The lane paths (2, 4 and 8 lanes, as far as the CPU has them: a width it lacks runs the
+// next narrower) against the one-joint path: the same results bit for bit. A jointed
 // plate with random jumps up to twice the peak opening (so that a good share of the joints
 // is past a peak, and pairs of every mix occur), random velocities and previous slot forces,
 // a few damaged and a few broken joints; then again with an initial opening and slip
 // (a residual stress). Exact equality is the oracle: the lanes do the same operations in the
 // same order, so any difference is a defect.
-TEST(DiscreteCrack, TwoLanesGiveTheOneJointResultsBitwise) {
+TEST(DiscreteCrack, LanesGiveTheOneJointResultsBitwise) {
   World w = world_from(plate_scene(0.03, 0.01, 0.001, 1e-3,
                                    "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n", 1.0));
   const auto& J = w.model.joints;
@@ -321,19 +323,24 @@ TEST(DiscreteCrack, TwoLanesGiveTheOneJointResultsBitwise) {
         w.model.joints.s0[j] = 0.3 * op * u(rng);
       }
     }
-    State two = S, one = S;
-    discrete_crack(w.model, two, info, Lanes::two);
+    State one = S;
     discrete_crack(w.model, one, info, Lanes::one);
     auto same = [](const auto& a, const auto& b) {
       return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0;
     };
-    EXPECT_TRUE(same(two.slots.fx, one.slots.fx)) << "prestress " << prestress;
-    EXPECT_TRUE(same(two.slots.fy, one.slots.fy)) << "prestress " << prestress;
-    EXPECT_TRUE(same(two.joints.work, one.joints.work)) << "prestress " << prestress;
-    EXPECT_TRUE(same(two.joints.dmax0, one.joints.dmax0) && same(two.joints.dmax1, one.joints.dmax1) &&
-                same(two.joints.dmax2, one.joints.dmax2))
-        << "prestress " << prestress;
-    EXPECT_TRUE(same(two.joints.failing, one.joints.failing)) << "prestress " << prestress;
+    for (Lanes lanes : {Lanes::two, Lanes::four, Lanes::eight}) {
+      const int width = lane_width(lanes);
+      State many = S;
+      discrete_crack(w.model, many, info, lanes);
+      const std::string what = "prestress " + std::to_string(prestress) + ", lanes " + std::to_string(width);
+      EXPECT_TRUE(same(many.slots.fx, one.slots.fx)) << what;
+      EXPECT_TRUE(same(many.slots.fy, one.slots.fy)) << what;
+      EXPECT_TRUE(same(many.joints.work, one.joints.work)) << what;
+      EXPECT_TRUE(same(many.joints.dmax0, one.joints.dmax0) && same(many.joints.dmax1, one.joints.dmax1) &&
+                  same(many.joints.dmax2, one.joints.dmax2))
+          << what;
+      EXPECT_TRUE(same(many.joints.failing, one.joints.failing)) << what;
+    }
     // Both paths were taken: joints still undamaged (pairs of them go through the lanes) and
     // joints the step damaged (the one-joint path).
     uint32_t undamaged = 0, damaged = 0;

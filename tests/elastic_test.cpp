@@ -9,6 +9,7 @@
 #include "engine/step.h"
 #include "systems/gather/gather.h"
 #include "systems/internal_force/elastic.h"
+#include "systems/lanes/kernels.h"
 #include "tests/builders.h"
 
 using namespace shatter;
@@ -167,11 +168,11 @@ TEST(Elastic, NodalForcesAreHalfStressTimesEdgeNormals) {
   EXPECT_LT(worst / scale, 1e-12);
 }
 
-// The two-lane path against the one-triangle path: the same forces and damping work bit for
-// bit, on a damped plate under a random deformation and random velocities, with some
+// The lane paths (2, 4 and 8 lanes, as far as the CPU has them) against the one-triangle
+// path: the same forces and damping work bit for bit, on a damped plate under a random deformation and random velocities, with some
 // triangles torn (the one-triangle path), and again with a residual stress. Exact equality is
 // the oracle: the lanes do the same operations in the same order.
-TEST(Elastic, TwoLanesGiveTheOneTriangleResultsBitwise) {
+TEST(Elastic, LanesGiveTheOneTriangleResultsBitwise) {
   World w = world_from(plate_scene(0.03, 0.01, 0.001, 1e-3, "", 1.0));
   const uint32_t nt = static_cast<uint32_t>(w.model.triangles.size());
   ASSERT_GT(nt, 300u);
@@ -193,15 +194,20 @@ TEST(Elastic, TwoLanesGiveTheOneTriangleResultsBitwise) {
       w.model.triangles.s0xx.resize(nt);
       for (double& s : w.model.triangles.s0xx) s = 1e8 * u(rng);
     }
-    State two = S, one = S;
-    elastic_force(w.model, two, info, 0, nt, Lanes::two);
+    State one = S;
     elastic_force(w.model, one, info, 0, nt, Lanes::one);
     auto same = [](const auto& a, const auto& b) {
       return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0;
     };
-    EXPECT_TRUE(same(two.slots.fx, one.slots.fx)) << "prestress " << prestress;
-    EXPECT_TRUE(same(two.slots.fy, one.slots.fy)) << "prestress " << prestress;
-    EXPECT_TRUE(same(two.triangles.damping_dissipated, one.triangles.damping_dissipated)) << "prestress " << prestress;
+    for (Lanes lanes : {Lanes::two, Lanes::four, Lanes::eight}) {
+      const int width = lane_width(lanes);
+      State many = S;
+      elastic_force(w.model, many, info, 0, nt, lanes);
+      const std::string what = "prestress " + std::to_string(prestress) + ", lanes " + std::to_string(width);
+      EXPECT_TRUE(same(many.slots.fx, one.slots.fx)) << what;
+      EXPECT_TRUE(same(many.slots.fy, one.slots.fy)) << what;
+      EXPECT_TRUE(same(many.triangles.damping_dissipated, one.triangles.damping_dissipated)) << what;
+    }
     // The forces are those of a deformed, moving plate (not all zero).
     double largest = 0;
     for (double f : one.slots.fx) largest = std::max(largest, std::abs(f));

@@ -5,7 +5,7 @@
 
 #include "engine/parts.h"
 #include "systems/joint_law/joint_frame.h"
-#include "systems/two_lanes.h"
+#include "systems/lanes/kernels.h"
 
 namespace shatter {
 
@@ -159,97 +159,15 @@ inline void crack_one(const Columns& c, uint32_t j) {
   if (kSample) JS.stored[j] = psi_total;
 }
 
-#if defined(__SSE2__)
-// Joints j and j + 1 together, two lanes of SSE2, where both are intact and undamaged and
-// stay before both peaks at all three points (most joints, most steps): z = 1, no damage
-// grows and neither fails, so crack_one reduces to the frame, the pre-peak tractions, the
-// forces and the work. Each lane does crack_one's operations in crack_one's order (no
-// contraction: -ffp-contract=off), so the results are bitwise the same; the branches become
-// selects that pick what crack_one's branch would compute. Returns false, having written
-// nothing, where either joint is outside that case; crack_one then takes it.
-inline bool pre_peak_pair(const Columns& c, uint32_t j) {
-  using two_lanes::load;
-  using two_lanes::pick;
-  const auto& J = c.J;
-  const auto& C = c.C;
-  auto& JS = c.JS;
-  const uint32_t k = j + 1;
-  if (JS.broken[j] | JS.broken[k]) return false;
-  if (JS.dmax0[j] != 0 || JS.dmax1[j] != 0 || JS.dmax2[j] != 0 || JS.dmax0[k] != 0 || JS.dmax1[k] != 0 ||
-      JS.dmax2[k] != 0)
-    return false;
-  const uint32_t a[4] = {J.i0[j], J.i1[j], J.j0[j], J.j1[j]};
-  const uint32_t b[4] = {J.i0[k], J.i1[k], J.j0[k], J.j1[k]};
-  __m128d X[4], Y[4];
-  for (int n = 0; n < 4; ++n) {
-    X[n] = load(c.x, a[n], b[n]);
-    Y[n] = load(c.y, a[n], b[n]);
-  }
-  // joint::frame
-  const __m128d tx = (X[1] - X[0]) + (X[3] - X[2]);
-  const __m128d ty = (Y[1] - Y[0]) + (Y[3] - Y[2]);
-  const __m128d len = _mm_sqrt_pd(tx * tx + ty * ty);
-  const __m128d ux = tx / len, uy = ty / len, nx = uy, ny = -ux;
-  const __m128d half = _mm_set1_pd(0.5);
-  const __m128d dx0 = X[2] - X[0], dy0 = Y[2] - Y[0], dx1 = X[3] - X[1], dy1 = Y[3] - Y[1];
-  const __m128d px[3] = {dx0, dx1, half * (dx0 + dx1)};
-  const __m128d py[3] = {dy0, dy1, half * (dy0 + dy1)};
-  const uint32_t mj = J.material[j], mk = J.material[k];
-  const __m128d op = load(J.o_p.data(), j, k), sp = load(J.s_p.data(), j, k);
-  const __m128d ft = _mm_set_pd(C.f_t[mk], C.f_t[mj]), fs = _mm_set_pd(C.f_s[mk], C.f_s[mj]);
-  const __m128d zero = _mm_setzero_pd(), two = _mm_set1_pd(2.0), one = _mm_set1_pd(1.0);
-  const __m128d oi = c.o0 ? load(c.o0, j, k) : zero, si = c.si0 ? load(c.si0, j, k) : zero;
-  const __m128d sign = _mm_set1_pd(-0.0);
-  __m128d ok = _mm_cmpeq_pd(zero, zero);
-  __m128d tnx[3], tny[3];
-  for (int q = 0; q < 3; ++q) {
-    const __m128d o = (px[q] * nx + py[q] * ny) + oi, s = (px[q] * ux + py[q] * uy) + si;
-    const __m128d as = _mm_andnot_pd(sign, s);
-    // damage() is 0 where neither peak is passed (and a NaN falls back too).
-    ok = _mm_and_pd(ok, _mm_and_pd(_mm_cmple_pd(o, op), _mm_cmple_pd(as, sp)));
-    // traction(): compression penalty, or the pre-peak branch with z = 1.
-    const __m128d r = o / op;
-    const __m128d sig = pick(_mm_cmplt_pd(o, zero), two * o * ft / op, (two * r - r * r) * ft);
-    const __m128d rs = as / sp;
-    const __m128d sg = pick(_mm_cmplt_pd(s, zero), -one, one);
-    const __m128d tau = sg * (two * rs - rs * rs) * fs;
-    tnx[q] = sig * nx + tau * ux;
-    tny[q] = sig * ny + tau * uy;
-  }
-  if (_mm_movemask_pd(ok) != 3) return false;
-  // joint::forces
-  const __m128d h = half * len;
-  const __m128d h6 = h / _mm_set1_pd(6.0), h3 = h / _mm_set1_pd(3.0);
-  const __m128d f0x = h6 * tnx[0] + h3 * tnx[2], f0y = h6 * tny[0] + h3 * tny[2];
-  const __m128d f1x = h6 * tnx[1] + h3 * tnx[2], f1y = h6 * tny[1] + h3 * tny[2];
-  const __m128d FX[4] = {f0x, f1x, -f0x, -f1x}, FY[4] = {f0y, f1y, -f0y, -f1y};
-  // joint::commit
-  const uint32_t sj = c.base + 4 * j, sk = sj + 4;
-  const __m128d hdt = _mm_set1_pd(0.5 * c.dt);
-  __m128d w = zero;
-  for (int n = 0; n < 4; ++n) {
-    const __m128d gx = load(c.sfx, sj + n, sk + n), gy = load(c.sfy, sj + n, sk + n);
-    w = w - hdt * ((gx + FX[n]) * load(c.vx, a[n], b[n]) + (gy + FY[n]) * load(c.vy, a[n], b[n]));
-    _mm_storel_pd(c.sfx + sj + n, FX[n]);
-    _mm_storeh_pd(c.sfx + sk + n, FX[n]);
-    _mm_storel_pd(c.sfy + sj + n, FY[n]);
-    _mm_storeh_pd(c.sfy + sk + n, FY[n]);
-  }
-  JS.failing[j] = 0;
-  JS.failing[k] = 0;
-  JS.work[j] += _mm_cvtsd_f64(w);
-  JS.work[k] += _mm_cvtsd_f64(_mm_unpackhi_pd(w, w));
-  return true;
-}
-#endif
-
-// The joints [begin, end).
+// The joints [begin, end): through the lane kernel where one is given (plain steps), the
+// joints it leaves one at a time.
 template <bool kSample>
-void crack_range(const Model& model, State& state, double dt, uint32_t begin, uint32_t end, bool pairs) {
+void crack_range(const Model& model, State& state, double dt, uint32_t begin, uint32_t end, CrackKernel kernel) {
   const auto& J = model.joints;
+  auto& JS = state.joints;
   const Columns c{J,
                   model.crack,
-                  state.joints,
+                  JS,
                   state.nodes.x.data(),
                   state.nodes.y.data(),
                   state.nodes.vx.data(),
@@ -260,15 +178,39 @@ void crack_range(const Model& model, State& state, double dt, uint32_t begin, ui
                   J.o0.empty() ? nullptr : J.o0.data(),
                   J.s0.empty() ? nullptr : J.s0.data(),
                   dt};
-  for (uint32_t j = begin; j != end;) {
-#if defined(__SSE2__)
-    if (!kSample && pairs && j + 1 != end && pre_peak_pair(c, j)) {
-      j += 2;
-      continue;
-    }
-#endif
-    crack_one<kSample>(c, j);
-    ++j;
+  if (!kernel) {
+    for (uint32_t j = begin; j != end; ++j) crack_one<kSample>(c, j);
+    return;
+  }
+  const CrackColumns k{.i0 = J.i0.data(),
+                       .i1 = J.i1.data(),
+                       .j0 = J.j0.data(),
+                       .j1 = J.j1.data(),
+                       .material = J.material.data(),
+                       .o_p = J.o_p.data(),
+                       .s_p = J.s_p.data(),
+                       .f_t = model.crack.f_t.data(),
+                       .f_s = model.crack.f_s.data(),
+                       .broken = JS.broken.data(),
+                       .dmax0 = JS.dmax0.data(),
+                       .dmax1 = JS.dmax1.data(),
+                       .dmax2 = JS.dmax2.data(),
+                       .failing = JS.failing.data(),
+                       .work = JS.work.data(),
+                       .x = c.x,
+                       .y = c.y,
+                       .vx = c.vx,
+                       .vy = c.vy,
+                       .sfx = c.sfx,
+                       .sfy = c.sfy,
+                       .base = c.base,
+                       .o0 = c.o0,
+                       .si0 = c.si0,
+                       .dt = dt};
+  uint32_t rest[kLaneChunk];
+  for (uint32_t b = begin; b < end; b += kLaneChunk) {
+    const uint32_t n = kernel(k, b, end - b < kLaneChunk ? end : b + kLaneChunk, rest);
+    for (uint32_t r = 0; r != n; ++r) crack_one<kSample>(c, rest[r]);
   }
 }
 
@@ -277,11 +219,12 @@ void crack_range(const Model& model, State& state, double dt, uint32_t begin, ui
 void discrete_crack(const Model& model, State& state, const StepInfo& step, Lanes lanes, Part part) {
   const double dt = step.dt;
   const bool sample = step.sample;
+  const CrackKernel kernel = crack_kernel(lane_width(lanes));
   for_part(model.crack_begin, model.crack_end, kTriangleGrain, part, [&](uint32_t b, uint32_t e) {
     if (sample)
-      crack_range<true>(model, state, dt, b, e, false);
+      crack_range<true>(model, state, dt, b, e, nullptr);
     else
-      crack_range<false>(model, state, dt, b, e, lanes == Lanes::two);
+      crack_range<false>(model, state, dt, b, e, kernel);
   });
 }
 

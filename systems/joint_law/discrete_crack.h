@@ -22,9 +22,10 @@
 // difference energy identity needs; `stored` is the energy the joint would give back on
 // unloading at its present damage, and dissipated fracture energy is work - stored.
 //
-// On plain steps two joints go through SSE2 lanes together where both are intact,
-// undamaged and before both peaks at all three points (the same operations in the same
-// order, so bitwise the same results); any other joint takes the one-joint path.
+// On plain steps W joints go through the lanes of a vector together (systems/lanes/: W = 8,
+// 4 or 2, the widest the CPU has) where they are intact, undamaged and before both peaks at
+// all three points (the same operations in the same order, so bitwise the same results);
+// any other joint takes the one-joint path.
 #include <cstdint>
 
 #include "engine/step.h"
@@ -50,6 +51,6 @@ Extents extents(const CrackLaws& laws, uint32_t material, double h0);
 
 }  // namespace crack
 
-void discrete_crack(const Model& model, State& state, const StepInfo& step, Lanes lanes = Lanes::two, Part part = {});
+void discrete_crack(const Model& model, State& state, const StepInfo& step, Lanes lanes = Lanes::widest, Part part = {});
 
 }  // namespace shatter

@@ -1,0 +1,56 @@
+#pragma once
+// The W-lane kernels of the force systems (systems/lanes/lanes.h): their columns as plain
+// pointers, and the kernel of each width, compiled for its instruction set in
+// systems/lanes/kernels_w*.cpp. A kernel takes the entities of [begin, end) that its lanes
+// can do in W at a time and writes every other id to `rest` (returning how many), for the
+// one-entity code to take; entities are independent, so the order is free.
+#include <cstdint>
+
+#include "engine/step.h"
+
+namespace shatter {
+
+// discrete_crack's joints on a plain step: intact, undamaged and before both peaks at all
+// three points (z = 1, nothing grows, nothing fails).
+struct CrackColumns {
+  const uint32_t *i0, *i1, *j0, *j1, *material;
+  const double *o_p, *s_p;  // per joint
+  const double *f_t, *f_s;  // per material
+  const uint8_t* broken;
+  const double *dmax0, *dmax1, *dmax2;
+  uint8_t* failing;
+  double* work;
+  const double *x, *y, *vx, *vy;
+  double *sfx, *sfy;
+  uint32_t base;            // slot of joint 0
+  const double *o0, *si0;   // initial opening and slip (engine/prestress.h), or null
+  double dt;
+};
+using CrackKernel = uint32_t (*)(const CrackColumns&, uint32_t begin, uint32_t end, uint32_t* rest);
+
+// elastic_force's triangles on a plain step: alive, damped (k_s > 0), without a tearing stress.
+struct ElasticColumns {
+  const uint32_t *n0, *n1, *n2, *material;
+  const double *dm00, *dm01, *dm10, *dm11, *area0, *h;  // per triangle
+  const double *lambda, *mu, *viscous_per_h, *failure_stress;  // per material
+  const uint8_t* alive;
+  double* damping_dissipated;
+  const double *x, *y, *vx, *vy;
+  double *sfx, *sfy;        // 3 slots per triangle from triangle 0
+  const double* s0;         // residual stress S0_xx (engine/prestress.h), or null
+  double dt;
+};
+using ElasticKernel = uint32_t (*)(const ElasticColumns&, uint32_t begin, uint32_t end, uint32_t* rest);
+
+// The lane width a request gets on this CPU: Lanes::widest the widest it has (8 with
+// AVX-512 F and DQ, 4 with AVX2, else 2), a width it lacks the next narrower; 1 for Lanes::one.
+int lane_width(Lanes lanes);
+
+// The kernels of a width (2, 4 or 8 as lane_width gives); null for 1.
+CrackKernel crack_kernel(int width);
+ElasticKernel elastic_kernel(int width);
+
+// Entities a kernel call takes at most (the size of the caller's `rest` buffer).
+constexpr uint32_t kLaneChunk = 512;
+
+}  // namespace shatter

@@ -1,0 +1,16 @@
+// The 4-lane kernels, compiled for AVX2 (-mavx2 on this file alone, CMakeLists.txt);
+// lane_width() sends work here only on a CPU that has it.
+#include "systems/internal_force/elastic_lanes.h"
+#include "systems/joint_law/crack_lanes.h"
+
+namespace shatter {
+
+uint32_t crack_lanes_w4(const CrackColumns& c, uint32_t begin, uint32_t end, uint32_t* rest) {
+  return crack_pre_peak<4>(c, begin, end, rest);
+}
+
+uint32_t elastic_lanes_w4(const ElasticColumns& c, uint32_t begin, uint32_t end, uint32_t* rest) {
+  return elastic_damped<4>(c, begin, end, rest);
+}
+
+}  // namespace shatter
