@@ -108,7 +108,8 @@ void elastic_force(const Model& model, State& state, const StepInfo& step, uint3
   const double dt = step.dt;
   const bool sample = step.sample;
   const double* s0 = T.s0xx.empty() ? nullptr : T.s0xx.data();  // residual stress (prestress.h)
-  const ElasticKernel kernel = sample ? nullptr : elastic_kernel(lane_width(lanes));
+  const LaneKernels* kernels = sample ? nullptr : lane_kernels(lane_width(lanes));
+  const ElasticKernel kernel = kernels ? kernels->elastic : nullptr;
   const ElasticColumns k{.n0 = T.n0.data(),
                          .n1 = T.n1.data(),
                          .n2 = T.n2.data(),
@@ -140,11 +141,7 @@ void elastic_force(const Model& model, State& state, const StepInfo& step, uint3
       return;
     }
     // The lane kernel where it can, the triangles it leaves one at a time.
-    uint32_t rest[kLaneChunk];
-    for (uint32_t b = rb; b < re; b += kLaneChunk) {
-      const uint32_t n = kernel(k, b, re - b < kLaneChunk ? re : b + kLaneChunk, rest);
-      for (uint32_t r = 0; r != n; ++r) elastic_one(model, state, dt, sample, s0, rest[r]);
-    }
+    through_lanes(kernel, k, rb, re, [&](uint32_t t) { elastic_one(model, state, dt, sample, s0, t); });
   });
 }
 

@@ -207,11 +207,7 @@ void crack_range(const Model& model, State& state, double dt, uint32_t begin, ui
                        .o0 = c.o0,
                        .si0 = c.si0,
                        .dt = dt};
-  uint32_t rest[kLaneChunk];
-  for (uint32_t b = begin; b < end; b += kLaneChunk) {
-    const uint32_t n = kernel(k, b, end - b < kLaneChunk ? end : b + kLaneChunk, rest);
-    for (uint32_t r = 0; r != n; ++r) crack_one<kSample>(c, rest[r]);
-  }
+  through_lanes(kernel, k, begin, end, [&](uint32_t j) { crack_one<kSample>(c, j); });
 }
 
 }  // namespace
@@ -219,7 +215,8 @@ void crack_range(const Model& model, State& state, double dt, uint32_t begin, ui
 void discrete_crack(const Model& model, State& state, const StepInfo& step, Lanes lanes, Part part) {
   const double dt = step.dt;
   const bool sample = step.sample;
-  const CrackKernel kernel = crack_kernel(lane_width(lanes));
+  const LaneKernels* kernels = lane_kernels(lane_width(lanes));
+  const CrackKernel kernel = kernels ? kernels->crack : nullptr;
   for_part(model.crack_begin, model.crack_end, kTriangleGrain, part, [&](uint32_t b, uint32_t e) {
     if (sample)
       crack_range<true>(model, state, dt, b, e, nullptr);

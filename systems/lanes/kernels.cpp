@@ -3,13 +3,9 @@
 namespace shatter {
 
 // systems/lanes/kernels_w*.cpp
-uint32_t crack_lanes_w2(const CrackColumns&, uint32_t, uint32_t, uint32_t*);
-uint32_t elastic_lanes_w2(const ElasticColumns&, uint32_t, uint32_t, uint32_t*);
+extern const LaneKernels lanes_w2;
 #if defined(SHATTER_WIDE_LANES)
-uint32_t crack_lanes_w4(const CrackColumns&, uint32_t, uint32_t, uint32_t*);
-uint32_t elastic_lanes_w4(const ElasticColumns&, uint32_t, uint32_t, uint32_t*);
-uint32_t crack_lanes_w8(const CrackColumns&, uint32_t, uint32_t, uint32_t*);
-uint32_t elastic_lanes_w8(const ElasticColumns&, uint32_t, uint32_t, uint32_t*);
+extern const LaneKernels lanes_w4, lanes_w8;
 #endif
 
 namespace {
@@ -42,30 +38,15 @@ int lane_width(Lanes lanes) {
   return cpu;
 }
 
-CrackKernel crack_kernel(int width) {
+const LaneKernels* lane_kernels(int width) {
   switch (width) {
     case 2:
-      return crack_lanes_w2;
+      return &lanes_w2;
 #if defined(SHATTER_WIDE_LANES)
     case 4:
-      return crack_lanes_w4;
+      return &lanes_w4;
     case 8:
-      return crack_lanes_w8;
-#endif
-    default:
-      return nullptr;
-  }
-}
-
-ElasticKernel elastic_kernel(int width) {
-  switch (width) {
-    case 2:
-      return elastic_lanes_w2;
-#if defined(SHATTER_WIDE_LANES)
-    case 4:
-      return elastic_lanes_w4;
-    case 8:
-      return elastic_lanes_w8;
+      return &lanes_w8;
 #endif
     default:
       return nullptr;

@@ -46,11 +46,27 @@ using ElasticKernel = uint32_t (*)(const ElasticColumns&, uint32_t begin, uint32
 // AVX-512 F and DQ, 4 with AVX2, else 2), a width it lacks the next narrower; 1 for Lanes::one.
 int lane_width(Lanes lanes);
 
+// The kernels of one width (systems/lanes/kernels_w*.cpp).
+struct LaneKernels {
+  CrackKernel crack;
+  ElasticKernel elastic;
+};
+
 // The kernels of a width (2, 4 or 8 as lane_width gives); null for 1.
-CrackKernel crack_kernel(int width);
-ElasticKernel elastic_kernel(int width);
+const LaneKernels* lane_kernels(int width);
 
 // Entities a kernel call takes at most (the size of the caller's `rest` buffer).
 constexpr uint32_t kLaneChunk = 512;
+
+// The entities [begin, end) through `kernel`, in chunks, and one(id) for each it leaves.
+template <class Columns, class One>
+inline void through_lanes(uint32_t (*kernel)(const Columns&, uint32_t, uint32_t, uint32_t*), const Columns& c,
+                          uint32_t begin, uint32_t end, One&& one) {
+  uint32_t rest[kLaneChunk];
+  for (uint32_t b = begin; b < end; b += kLaneChunk) {
+    const uint32_t n = kernel(c, b, end - b < kLaneChunk ? end : b + kLaneChunk, rest);
+    for (uint32_t r = 0; r != n; ++r) one(rest[r]);
+  }
+}
 
 }  // namespace shatter

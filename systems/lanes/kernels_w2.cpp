@@ -4,12 +4,6 @@
 
 namespace shatter {
 
-uint32_t crack_lanes_w2(const CrackColumns& c, uint32_t begin, uint32_t end, uint32_t* rest) {
-  return crack_pre_peak<2>(c, begin, end, rest);
-}
-
-uint32_t elastic_lanes_w2(const ElasticColumns& c, uint32_t begin, uint32_t end, uint32_t* rest) {
-  return elastic_damped<2>(c, begin, end, rest);
-}
+extern const LaneKernels lanes_w2 = {crack_pre_peak<2>, elastic_damped<2>};
 
 }  // namespace shatter

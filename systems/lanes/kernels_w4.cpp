@@ -5,12 +5,6 @@
 
 namespace shatter {
 
-uint32_t crack_lanes_w4(const CrackColumns& c, uint32_t begin, uint32_t end, uint32_t* rest) {
-  return crack_pre_peak<4>(c, begin, end, rest);
-}
-
-uint32_t elastic_lanes_w4(const ElasticColumns& c, uint32_t begin, uint32_t end, uint32_t* rest) {
-  return elastic_damped<4>(c, begin, end, rest);
-}
+extern const LaneKernels lanes_w4 = {crack_pre_peak<4>, elastic_damped<4>};
 
 }  // namespace shatter
