@@ -8,6 +8,7 @@
 
 #include "gitinfo.h"
 #include "systems/fracture_update/fracture_update.h"
+#include "systems/lanes/kernels.h"
 
 namespace shatter {
 
@@ -37,6 +38,7 @@ ResultWriter::ResultWriter(const Model& model, const State&, const std::string& 
   file_.attr("/meta", "git_dirty", static_cast<int64_t>(SHATTER_GIT_DIRTY ? 1 : 0));
   file_.attr("/meta", "build_type", std::string(SHATTER_BUILD_TYPE));
   file_.attr("/meta", "threads", static_cast<int64_t>(meta.threads));
+  file_.attr("/meta", "lanes", static_cast<int64_t>(lane_width(Lanes::widest)));  // systems/lanes/kernels.h
   file_.attr("/meta", "dt", model.dt);
   file_.attr("/meta", "dt_stable", model.dt_stable);
   if (model.mass_scaling.stable_step > 0) {  // engine/mass_scaling.h

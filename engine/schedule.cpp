@@ -20,6 +20,7 @@
 #include "systems/integrator/central_difference.h"
 #include "systems/internal_force/elastic.h"
 #include "systems/internal_force/mooney_rivlin.h"
+#include "systems/lanes/kernels.h"
 #include "systems/sensors/sensors.h"
 #include "systems/supports/supports.h"
 
@@ -216,6 +217,7 @@ std::string Schedule::describe() const {
     for (std::size_t i = 0; i < pass.size(); ++i) os << (i ? ", " : " ") << pass[i]->name;
     os << "\n";
   }
+  os << "  lane paths (elastic, discrete_crack): " << lane_width(Lanes::widest) << " lanes on this CPU\n";
   if (parts_ > 1 && !force_.empty()) {
     os << "  force phase and node pass in " << parts_ << " fixed parts (entities in runs by their first node's part):";
     for (std::size_t i = 0; i < force_.size(); ++i) {

@@ -7,6 +7,7 @@
 
 #include "engine/hdf5_file.h"
 #include "engine/simulation.h"
+#include "systems/lanes/kernels.h"
 #include "tests/builders.h"
 
 using namespace shatter;
@@ -39,6 +40,8 @@ TEST(Output, LayoutUnitsAndSeries) {
     EXPECT_TRUE(f.exists(d)) << d;
   for (const auto& d : list_datasets(f)) EXPECT_FALSE(f.read_attr_string(d, "units").empty()) << d;
   EXPECT_FALSE(f.read_attr_string("/meta", "git_revision").empty());
+  // The lane width the run's kernels took (systems/lanes/kernels.h): this CPU's widest.
+  EXPECT_EQ(f.read_attr_double("/meta", "lanes"), lane_width(Lanes::widest));
   const auto t = f.read_doubles("/series/time");
   const auto v = f.read_doubles("/series/sensors/RF1/velocity_x");
   EXPECT_EQ(t.size(), v.size());
