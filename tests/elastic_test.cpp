@@ -169,7 +169,8 @@ TEST(Elastic, NodalForcesAreHalfStressTimesEdgeNormals) {
 }
 
 // The lane paths (2, 4 and 8 lanes, as far as the CPU has them) against the one-triangle
-// path: the same forces and damping work bit for bit, on a damped plate under a random deformation and random velocities, with some
+// path: the same forces and damping work bit for bit, on a plate (damped but for every
+// seventh triangle) under a random deformation and random velocities, with some
 // triangles torn (the one-triangle path), and again with a residual stress. Exact equality is
 // the oracle: the lanes do the same operations in the same order.
 TEST(Elastic, LanesGiveTheOneTriangleResultsBitwise) {
@@ -186,6 +187,8 @@ TEST(Elastic, LanesGiveTheOneTriangleResultsBitwise) {
     S.nodes.vy[k] = u(rng);
   }
   for (uint32_t t = 3; t < nt; t += 29) S.triangles.alive[t] = 0;
+  // Undamped triangles (k_s = h beta' = 0) among the damped ones, as steel beside glass.
+  for (uint32_t t = 1; t < nt; t += 7) w.model.triangles.h[t] = 0.0;
   for (double& d : S.triangles.damping_dissipated) d = 1e-3 * (1 + u(rng));
   StepInfo info;
   info.dt = w.model.dt;

@@ -1,8 +1,8 @@
 #pragma once
 // elastic_force's W-lane kernel (systems/lanes/kernels.h): triangles first .. first + W - 1
-// together on a plain step where they are alive, damped (k_s > 0) and without a tearing
-// stress, so that no Cauchy stress is needed: elastic_one (elastic.cpp) with its branches
-// taken that way, each lane doing its operations in its order. A lane outside that case
+// together on a plain step where they are alive and without a tearing stress, so that no
+// Cauchy stress is needed: elastic_one (elastic.cpp) with its branches taken that way, each
+// lane doing its operations in its order, its damping taken where k_s > 0 (a select). A lane outside that case
 // writes nothing and is left to elastic_one. Included only by systems/lanes/kernels_w*.cpp.
 #include "systems/lanes/kernels.h"
 #include "systems/lanes/lanes.h"
@@ -24,8 +24,8 @@ uint32_t elastic_damped(const ElasticColumns& c, uint32_t begin, uint32_t end, u
     const D ks = load<W>(c.h + t) * gather<W>(c.viscous_per_h, mat);
     unsigned alive = 0;
     for (int l = 0; l < W; ++l) alive |= static_cast<unsigned>(c.alive[t + l] != 0) << l;
-    const unsigned eligible =
-        alive & lanes::bits<W>((ks > zero) & ~(gather<W>(c.failure_stress, mat) > zero));
+    const unsigned eligible = alive & lanes::bits<W>(~(gather<W>(c.failure_stress, mat) > zero));
+    const auto damped = ks > zero;  // elastic_one's `ks > 0`: the others keep the elastic forces
     if (eligible == 0) {
       for (int l = 0; l < W; ++l) rest[left++] = t + l;
       continue;
@@ -51,22 +51,26 @@ uint32_t elastic_damped(const ElasticColumns& c, uint32_t begin, uint32_t end, u
     const D mA0 = -load<W>(c.area0 + t);
     D h00 = mA0 * (p00 * i00 + p01 * i01), h01 = mA0 * (p00 * i10 + p01 * i11);
     D h10 = mA0 * (p10 * i00 + p11 * i01), h11 = mA0 * (p10 * i10 + p11 * i11);
-    // Damping: L = Vd Ds^-1, sigma_v = k_s sym(L), forces -A sigma_v Ds^-T with A = J A0.
-    const D detd = d00 * d11 - d01 * d10;
-    const D j00 = d11 / detd, j01 = -d01 / detd, j10 = -d10 / detd, j11 = d00 / detd;
-    const D vxa = gather<W>(c.vx, c.n0 + t), vya = gather<W>(c.vy, c.n0 + t);
-    const D w00 = gather<W>(c.vx, c.n1 + t) - vxa, w01 = gather<W>(c.vx, c.n2 + t) - vxa;
-    const D w10 = gather<W>(c.vy, c.n1 + t) - vya, w11 = gather<W>(c.vy, c.n2 + t) - vya;
-    const D l00 = w00 * j00 + w01 * j10, l01 = w00 * j01 + w01 * j11;
-    const D l10 = w10 * j00 + w11 * j10, l11 = w10 * j01 + w11 * j11;
-    const D D00 = l00, D11 = l11, D01 = half * (l01 + l10);
-    const D v00 = ks * D00, v11 = ks * D11, v01 = ks * D01;
-    const D A = half * detd;
-    h00 = h00 - A * (v00 * j00 + v01 * j01);
-    h01 = h01 - A * (v00 * j10 + v01 * j11);
-    h10 = h10 - A * (v01 * j00 + v11 * j01);
-    h11 = h11 - A * (v01 * j10 + v11 * j11);
-    const D dis = dt * A * ks * (D00 * D00 + D11 * D11 + two * D01 * D01);
+    // Damping: L = Vd Ds^-1, sigma_v = k_s sym(L), forces -A sigma_v Ds^-T with A = J A0
+    // (computed where any lane is damped, taken where its lane is).
+    D dis = zero;
+    if (lanes::bits<W>(damped) & eligible) {
+      const D detd = d00 * d11 - d01 * d10;
+      const D j00 = d11 / detd, j01 = -d01 / detd, j10 = -d10 / detd, j11 = d00 / detd;
+      const D vxa = gather<W>(c.vx, c.n0 + t), vya = gather<W>(c.vy, c.n0 + t);
+      const D w00 = gather<W>(c.vx, c.n1 + t) - vxa, w01 = gather<W>(c.vx, c.n2 + t) - vxa;
+      const D w10 = gather<W>(c.vy, c.n1 + t) - vya, w11 = gather<W>(c.vy, c.n2 + t) - vya;
+      const D l00 = w00 * j00 + w01 * j10, l01 = w00 * j01 + w01 * j11;
+      const D l10 = w10 * j00 + w11 * j10, l11 = w10 * j01 + w11 * j11;
+      const D D00 = l00, D11 = l11, D01 = half * (l01 + l10);
+      const D v00 = ks * D00, v11 = ks * D11, v01 = ks * D01;
+      const D A = half * detd;
+      h00 = damped ? h00 - A * (v00 * j00 + v01 * j01) : h00;
+      h01 = damped ? h01 - A * (v00 * j10 + v01 * j11) : h01;
+      h10 = damped ? h10 - A * (v01 * j00 + v11 * j01) : h10;
+      h11 = damped ? h11 - A * (v01 * j10 + v11 * j11) : h11;
+      dis = dt * A * ks * (D00 * D00 + D11 * D11 + two * D01 * D01);
+    }
     const D g0x = -(h00 + h01), g0y = -(h10 + h11);
     double* sx = c.sfx + 3 * t;
     double* sy = c.sfy + 3 * t;
@@ -75,7 +79,7 @@ uint32_t elastic_damped(const ElasticColumns& c, uint32_t begin, uint32_t end, u
         rest[left++] = t + l;
         continue;
       }
-      c.damping_dissipated[t + l] += dis[l];
+      if (damped[l]) c.damping_dissipated[t + l] += dis[l];
       sx[3 * l] = g0x[l];
       sy[3 * l] = g0y[l];
       sx[3 * l + 1] = h00[l];

@@ -28,7 +28,7 @@ struct CrackColumns {
 };
 using CrackKernel = uint32_t (*)(const CrackColumns&, uint32_t begin, uint32_t end, uint32_t* rest);
 
-// elastic_force's triangles on a plain step: alive, damped (k_s > 0), without a tearing stress.
+// elastic_force's triangles on a plain step: alive, without a tearing stress (damped or not).
 struct ElasticColumns {
   const uint32_t *n0, *n1, *n2, *material;
   const double *dm00, *dm01, *dm10, *dm11, *area0, *h;  // per triangle
