@@ -90,7 +90,7 @@ const std::vector<System>& system_catalogue() {
       {"gather", Phase::gather, {"slots", "incidence"}, {"nodes.f"},
        [](const Model& m) { return m.nodes.size() > 0; },
        [](const Model& m, State& s, const StepInfo&) { gather_forces(m, s); },
-       [](const Model& m, State& s, const StepInfo&, std::size_t b, std::size_t e) { gather_nodes(m, s, b, e); }},
+       [](const Model& m, State& s, const StepInfo& i, std::size_t b, std::size_t e) { gather_nodes(m, s, b, e, i.lanes); }},
       {"central_difference", Phase::integrate, {"nodes.f", "nodes.mass"}, {"nodes.x", "nodes.v", "sample"},
        [](const Model& m) { return m.nodes.size() > 0; },
        [](const Model& m, State& s, const StepInfo& i) { central_difference(m, s, i); },

@@ -288,7 +288,8 @@ TEST(DiscreteCrack, FtgStrengthWithTooLowAPenalty) {
 // The lane paths (2, 4 and 8 lanes, as far as the CPU has them: a width it lacks runs the
 // next narrower) against the one-joint path: the same results bit for bit. A jointed
 // plate with random jumps up to twice the peak opening (so that a good share of the joints
-// is past a peak, and pairs of every mix occur), random velocities and previous slot forces,
+// is past a peak, and groups of every mix occur; the left third a tenth of that, so that
+// whole groups are before the peaks), random velocities and previous slot forces,
 // a few damaged and a few broken joints; then again with an initial opening and slip
 // (a residual stress). Exact equality is the oracle: the lanes do the same operations in the
 // same order, so any difference is a defect.
@@ -303,8 +304,10 @@ TEST(DiscreteCrack, LanesGiveTheOneJointResultsBitwise) {
   const double op = J.o_p[0];
   auto& S = w.state;
   for (std::size_t k = 0; k < S.nodes.x.size(); ++k) {
-    S.nodes.x[k] += op * u(rng);
-    S.nodes.y[k] += op * u(rng);
+    // The left third moves little (all its joints before the peaks: whole groups of lanes).
+    const double amp = S.nodes.x[k] < 0.01 ? 0.1 * op : op;
+    S.nodes.x[k] += amp * u(rng);
+    S.nodes.y[k] += amp * u(rng);
     S.nodes.vx[k] = u(rng);
     S.nodes.vy[k] = u(rng);
   }

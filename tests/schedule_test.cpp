@@ -13,6 +13,7 @@
 
 #include "engine/builder.h"
 #include "engine/schedule.h"
+#include "systems/lanes/kernels.h"
 #include "tests/builders.h"
 
 namespace shatter {
@@ -171,6 +172,52 @@ TEST(Schedule, FixedPartsGiveTheOneThreadResultsBitwise) {
     for (int i = 0; i < 4; ++i)
       EXPECT_EQ(std::memcmp(got[i]->data(), ref[i]->data(), got[i]->size() * sizeof(double)), 0)
           << (w == &owned ? "owned parts" : "equal parts") << ", column " << i;
+  }
+}
+
+// Every lane path of the step (elastic, discrete crack, gather, integrator: 8, 4 or 2 lanes as
+// far as the CPU has them) against the one-entity paths, on the 4 mm beam with every force
+// system, contact and supports, from random velocities: 100 steps give the same nodes and
+// slots bit for bit. Exact equality is the oracle (each lane does the one-entity operations
+// in their order).
+TEST(Schedule, LanesGiveTheOneEntityResultsBitwise) {
+  const SceneSpec spec =
+      load_scene_file(std::string(SHATTER_SOURCE_DIR) + "/scenes/lg-beam/ANG-FTG.toml",
+                      {"bodies.top.refine.0.size=0.004", "bodies.pvb.refine.0.size=0.004",
+                       "bodies.bottom.refine.0.size=0.004", "bodies.impactor.refine.0.size=0.004"});
+  World one = build_world(spec);
+  uint64_t h = 54321;
+  for (std::size_t k = 0; k < one.state.nodes.vx.size(); ++k) {
+    if (one.model.nodes.constrained[k]) continue;
+    h = h * 6364136223846793005ull + 1442695040888963407ull;
+    one.state.nodes.vx[k] += 0.5 * (static_cast<double>(h >> 11) / 9007199254740992.0 - 0.5);
+    one.state.nodes.vy[k] += 0.5 * (static_cast<double>((h >> 3) & 0xffff) / 65536.0 - 0.5);
+  }
+  const World start = one;
+  const Schedule schedule(one.model, 1);
+  tbb::task_arena arena(1);
+  auto run = [&](World& w, Lanes lanes) {
+    for (uint64_t n = 0; n < 100; ++n) {
+      StepInfo info = step_of(w, n, 25);
+      info.lanes = lanes;
+      arena.execute([&] { schedule.step(w.model, w.state, info); });
+    }
+  };
+  run(one, Lanes::one);
+  ASSERT_GT(one.state.contact.a.size(), 0u);
+  for (Lanes lanes : {Lanes::two, Lanes::four, Lanes::eight}) {
+    World w = start;
+    run(w, lanes);
+    const std::vector<double>* got[] = {&w.state.nodes.x, &w.state.nodes.y, &w.state.nodes.vx, &w.state.nodes.vy,
+                                        &w.state.nodes.fx, &w.state.slots.fx, &w.state.contact.fx};
+    const std::vector<double>* ref[] = {&one.state.nodes.x, &one.state.nodes.y, &one.state.nodes.vx,
+                                        &one.state.nodes.vy, &one.state.nodes.fx, &one.state.slots.fx,
+                                        &one.state.contact.fx};
+    for (int i = 0; i < 7; ++i) {
+      ASSERT_EQ(got[i]->size(), ref[i]->size()) << "column " << i;
+      EXPECT_EQ(std::memcmp(got[i]->data(), ref[i]->data(), got[i]->size() * sizeof(double)), 0)
+          << lane_width(lanes) << " lanes, column " << i;
+    }
   }
 }
 

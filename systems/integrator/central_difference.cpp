@@ -3,35 +3,62 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "systems/lanes/kernels.h"
+
 namespace shatter {
 
-void central_difference_nodes(const Model& model, State& state, const StepInfo& step, std::size_t begin,
-                              std::size_t end) {
+namespace {
+
+// Node k: v^{n+1/2}, x^{n+1} (and on sample steps what the samples read).
+inline void integrate_one(const Model& model, State& state, const StepInfo& step, std::size_t k) {
   const auto& N = model.nodes;
   auto& S = state.nodes;
   auto& P = state.sample;
   const double dt = step.dt;
   const bool sample = step.sample;
   const double gx = model.gravity_x, gy = model.gravity_y;
-  for (std::size_t k = begin; k != end; ++k) {
-    if (N.constrained[k]) continue;
-    const double ax = S.fx[k] * N.inv_mass[k] + gx, ay = S.fy[k] * N.inv_mass[k] + gy;
-    const double ux = S.vx[k], uy = S.vy[k];
-    const double wx = ux + dt * ax, wy = uy + dt * ay;
-    if (sample) {
-      P.x[k] = S.x[k];
-      P.y[k] = S.y[k];
-      P.vx[k] = 0.5 * (ux + wx);
-      P.vy[k] = 0.5 * (uy + wy);
-      P.ax[k] = ax;
-      P.ay[k] = ay;
-      P.kinetic[k] = 0.5 * N.mass[k] * (ux * wx + uy * wy);
-    }
-    S.vx[k] = wx;
-    S.vy[k] = wy;
-    S.x[k] += dt * wx;
-    S.y[k] += dt * wy;
+  if (N.constrained[k]) return;
+  const double ax = S.fx[k] * N.inv_mass[k] + gx, ay = S.fy[k] * N.inv_mass[k] + gy;
+  const double ux = S.vx[k], uy = S.vy[k];
+  const double wx = ux + dt * ax, wy = uy + dt * ay;
+  if (sample) {
+    P.x[k] = S.x[k];
+    P.y[k] = S.y[k];
+    P.vx[k] = 0.5 * (ux + wx);
+    P.vy[k] = 0.5 * (uy + wy);
+    P.ax[k] = ax;
+    P.ay[k] = ay;
+    P.kinetic[k] = 0.5 * N.mass[k] * (ux * wx + uy * wy);
   }
+  S.vx[k] = wx;
+  S.vy[k] = wy;
+  S.x[k] += dt * wx;
+  S.y[k] += dt * wy;
+}
+
+}  // namespace
+
+void central_difference_nodes(const Model& model, State& state, const StepInfo& step, std::size_t begin,
+                              std::size_t end) {
+  const LaneKernels* kernels = step.sample ? nullptr : lane_kernels(lane_width(step.lanes));
+  if (!kernels) {
+    for (std::size_t k = begin; k != end; ++k) integrate_one(model, state, step, k);
+    return;
+  }
+  auto& S = state.nodes;
+  const IntegrateColumns c{.fx = S.fx.data(),
+                           .fy = S.fy.data(),
+                           .inv_mass = model.nodes.inv_mass.data(),
+                           .constrained = model.nodes.constrained.data(),
+                           .x = S.x.data(),
+                           .y = S.y.data(),
+                           .vx = S.vx.data(),
+                           .vy = S.vy.data(),
+                           .gx = model.gravity_x,
+                           .gy = model.gravity_y,
+                           .dt = step.dt};
+  through_lanes(kernels->integrate, c, static_cast<uint32_t>(begin), static_cast<uint32_t>(end),
+                [&](uint32_t k) { integrate_one(model, state, step, k); });
 }
 
 void central_difference(const Model& model, State& state, const StepInfo& step) {

@@ -8,7 +8,9 @@
 //         acceleration, kinetic energy m v^{n-1/2}.v^{n+1/2}/2, which is the energy the
 //         scheme conserves for linear undamped motion).
 // Parallel shape: parallel_for over nodes, each node independent. Constrained nodes are
-// left to the supports system.
+// left to the supports system. On plain steps W nodes at a time in the lanes of a vector
+// (systems/lanes/: the same operations, bitwise the same; a constrained node's lane stores
+// its own x and v back).
 #include <cstddef>
 
 #include "engine/step.h"

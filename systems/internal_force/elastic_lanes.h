@@ -74,6 +74,15 @@ uint32_t elastic_damped(const ElasticColumns& c, uint32_t begin, uint32_t end, u
     const D g0x = -(h00 + h01), g0y = -(h10 + h11);
     double* sx = c.sfx + 3 * t;
     double* sy = c.sfy + 3 * t;
+    if (eligible == (1u << W) - 1) {  // every lane: whole vectors
+      const D VX[3] = {g0x, h00, h01}, VY[3] = {g0y, h10, h11};
+      lanes::store_triples<W>(VX, sx);
+      lanes::store_triples<W>(VY, sy);
+      const D dd = load<W>(c.damping_dissipated + t);  // added to only where damped
+      const D sum = damped ? dd + dis : dd;
+      __builtin_memcpy(c.damping_dissipated + t, &sum, sizeof sum);
+      continue;
+    }
     for (int l = 0; l < W; ++l) {
       if (!(eligible >> l & 1)) {
         rest[left++] = t + l;

@@ -77,14 +77,18 @@ uint32_t crack_pre_peak(const CrackColumns& c, uint32_t begin, uint32_t end, uin
     // joint::commit: the work from the slots' last forces, then the new ones.
     double* sx = c.sfx + c.base + 4 * j;
     double* sy = c.sfy + c.base + 4 * j;
+    D GX[4], GY[4];
+    lanes::load_quads<W>(sx, GX);
+    lanes::load_quads<W>(sy, GY);
     D w = zero;
-    for (int n = 0; n < 4; ++n) {
-      D gx, gy;
-      for (int l = 0; l < W; ++l) {
-        gx[l] = sx[4 * l + n];
-        gy[l] = sy[4 * l + n];
-      }
-      w = w - hdt * ((gx + FX[n]) * gather<W>(c.vx, nd[n]) + (gy + FY[n]) * gather<W>(c.vy, nd[n]));
+    for (int n = 0; n < 4; ++n)
+      w = w - hdt * ((GX[n] + FX[n]) * gather<W>(c.vx, nd[n]) + (GY[n] + FY[n]) * gather<W>(c.vy, nd[n]));
+    if (done == (1u << W) - 1) {  // every lane: whole vectors
+      lanes::store_quads<W>(FX, sx);
+      lanes::store_quads<W>(FY, sy);
+      for (int l = 0; l < W; ++l) c.failing[j + l] = 0;
+      lanes::add_to<W>(c.work + j, w);
+      continue;
     }
     for (int l = 0; l < W; ++l) {
       if (!(done >> l & 1)) {

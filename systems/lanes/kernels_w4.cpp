@@ -1,10 +1,13 @@
 // The 4-lane kernels, compiled for AVX2 (-mavx2 on this file alone, CMakeLists.txt);
 // lane_width() sends work here only on a CPU that has it.
+#include "systems/integrator/central_difference_lanes.h"
 #include "systems/internal_force/elastic_lanes.h"
 #include "systems/joint_law/crack_lanes.h"
 
 namespace shatter {
 
-extern const LaneKernels lanes_w4 = {crack_pre_peak<4>, elastic_damped<4>};
+// gather: none (its kernel needs the masked gathers of AVX-512).
+
+extern const LaneKernels lanes_w4 = {crack_pre_peak<4>, elastic_damped<4>, nullptr, integrate_nodes<4>};
 
 }  // namespace shatter

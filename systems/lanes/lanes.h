@@ -82,5 +82,109 @@ inline unsigned bits(typename Vec<W>::M m) {
   return b;
 }
 
+
+// The slots of W entities with 4 slots each, p[0 .. 4W): G[n] = {p[n], p[4 + n], ...} (slot n
+// of every lane's entity), by contiguous loads and shuffles.
+template <int W>
+inline void load_quads(const double* p, typename Vec<W>::D G[4]) {
+  using D = typename Vec<W>::D;
+  using M = typename Vec<W>::M;
+  D in[4];
+  for (int m = 0; m < 4; ++m) in[m] = load<W>(p + W * m);
+  if constexpr (W == 8) {
+    const D P = __builtin_shuffle(in[0], in[1], M{0, 4, 8, 12, 1, 5, 9, 13});
+    const D Q = __builtin_shuffle(in[0], in[1], M{2, 6, 10, 14, 3, 7, 11, 15});
+    const D R = __builtin_shuffle(in[2], in[3], M{0, 4, 8, 12, 1, 5, 9, 13});
+    const D S = __builtin_shuffle(in[2], in[3], M{2, 6, 10, 14, 3, 7, 11, 15});
+    G[0] = __builtin_shuffle(P, R, M{0, 1, 2, 3, 8, 9, 10, 11});
+    G[1] = __builtin_shuffle(P, R, M{4, 5, 6, 7, 12, 13, 14, 15});
+    G[2] = __builtin_shuffle(Q, S, M{0, 1, 2, 3, 8, 9, 10, 11});
+    G[3] = __builtin_shuffle(Q, S, M{4, 5, 6, 7, 12, 13, 14, 15});
+  } else if constexpr (W == 4) {
+    const D P = __builtin_shuffle(in[0], in[1], M{0, 4, 1, 5});
+    const D Q = __builtin_shuffle(in[0], in[1], M{2, 6, 3, 7});
+    const D R = __builtin_shuffle(in[2], in[3], M{0, 4, 1, 5});
+    const D S = __builtin_shuffle(in[2], in[3], M{2, 6, 3, 7});
+    G[0] = __builtin_shuffle(P, R, M{0, 1, 4, 5});
+    G[1] = __builtin_shuffle(P, R, M{2, 3, 6, 7});
+    G[2] = __builtin_shuffle(Q, S, M{0, 1, 4, 5});
+    G[3] = __builtin_shuffle(Q, S, M{2, 3, 6, 7});
+  } else {
+    static_assert(W == 2);
+    G[0] = __builtin_shuffle(in[0], in[2], M{0, 2});
+    G[1] = __builtin_shuffle(in[0], in[2], M{1, 3});
+    G[2] = __builtin_shuffle(in[1], in[3], M{0, 2});
+    G[3] = __builtin_shuffle(in[1], in[3], M{1, 3});
+  }
+}
+
+// The inverse of load_quads: p[4 l + n] = F[n][l] for the W lanes, by shuffles and
+// contiguous stores.
+template <int W>
+inline void store_quads(const typename Vec<W>::D F[4], double* p) {
+  using D = typename Vec<W>::D;
+  using M = typename Vec<W>::M;
+  D out[4];
+  if constexpr (W == 8) {
+    const D lo01 = __builtin_shuffle(F[0], F[1], M{0, 8, 1, 9, 2, 10, 3, 11});
+    const D hi01 = __builtin_shuffle(F[0], F[1], M{4, 12, 5, 13, 6, 14, 7, 15});
+    const D lo23 = __builtin_shuffle(F[2], F[3], M{0, 8, 1, 9, 2, 10, 3, 11});
+    const D hi23 = __builtin_shuffle(F[2], F[3], M{4, 12, 5, 13, 6, 14, 7, 15});
+    out[0] = __builtin_shuffle(lo01, lo23, M{0, 1, 8, 9, 2, 3, 10, 11});
+    out[1] = __builtin_shuffle(lo01, lo23, M{4, 5, 12, 13, 6, 7, 14, 15});
+    out[2] = __builtin_shuffle(hi01, hi23, M{0, 1, 8, 9, 2, 3, 10, 11});
+    out[3] = __builtin_shuffle(hi01, hi23, M{4, 5, 12, 13, 6, 7, 14, 15});
+  } else if constexpr (W == 4) {
+    const D lo01 = __builtin_shuffle(F[0], F[1], M{0, 4, 1, 5});
+    const D hi01 = __builtin_shuffle(F[0], F[1], M{2, 6, 3, 7});
+    const D lo23 = __builtin_shuffle(F[2], F[3], M{0, 4, 1, 5});
+    const D hi23 = __builtin_shuffle(F[2], F[3], M{2, 6, 3, 7});
+    out[0] = __builtin_shuffle(lo01, lo23, M{0, 1, 4, 5});
+    out[1] = __builtin_shuffle(lo01, lo23, M{2, 3, 6, 7});
+    out[2] = __builtin_shuffle(hi01, hi23, M{0, 1, 4, 5});
+    out[3] = __builtin_shuffle(hi01, hi23, M{2, 3, 6, 7});
+  } else {
+    static_assert(W == 2);
+    out[0] = __builtin_shuffle(F[0], F[1], M{0, 2});
+    out[1] = __builtin_shuffle(F[2], F[3], M{0, 2});
+    out[2] = __builtin_shuffle(F[0], F[1], M{1, 3});
+    out[3] = __builtin_shuffle(F[2], F[3], M{1, 3});
+  }
+  for (int m = 0; m < 4; ++m) __builtin_memcpy(p + W * m, &out[m], sizeof out[m]);
+}
+
+// W entities with 3 slots each: p[3 l + n] = V[n][l], by shuffles and contiguous stores.
+template <int W>
+inline void store_triples(const typename Vec<W>::D V[3], double* p) {
+  using D = typename Vec<W>::D;
+  using M = typename Vec<W>::M;
+  D out[3];
+  if constexpr (W == 8) {
+    out[0] = __builtin_shuffle(__builtin_shuffle(V[0], V[1], M{0, 8, 0, 1, 9, 0, 2, 10}), V[2],
+                               M{0, 1, 8, 3, 4, 9, 6, 7});
+    out[1] = __builtin_shuffle(__builtin_shuffle(V[0], V[1], M{0, 3, 11, 0, 4, 12, 0, 5}), V[2],
+                               M{10, 1, 2, 11, 4, 5, 12, 7});
+    out[2] = __builtin_shuffle(__builtin_shuffle(V[0], V[1], M{13, 0, 6, 14, 0, 7, 15, 0}), V[2],
+                               M{0, 13, 2, 3, 14, 5, 6, 15});
+  } else if constexpr (W == 4) {
+    out[0] = __builtin_shuffle(__builtin_shuffle(V[0], V[1], M{0, 4, 0, 1}), V[2], M{0, 1, 4, 3});
+    out[1] = __builtin_shuffle(__builtin_shuffle(V[0], V[1], M{5, 0, 2, 6}), V[2], M{0, 5, 2, 3});
+    out[2] = __builtin_shuffle(__builtin_shuffle(V[0], V[1], M{0, 3, 7, 0}), V[2], M{6, 1, 2, 7});
+  } else {
+    static_assert(W == 2);
+    out[0] = __builtin_shuffle(V[0], V[1], M{0, 2});
+    out[1] = __builtin_shuffle(V[2], V[0], M{0, 3});
+    out[2] = __builtin_shuffle(V[1], V[2], M{1, 3});
+  }
+  for (int m = 0; m < 3; ++m) __builtin_memcpy(p + W * m, &out[m], sizeof out[m]);
+}
+
+// p[0 .. W) += v.
+template <int W>
+inline void add_to(double* p, typename Vec<W>::D v) {
+  const typename Vec<W>::D r = load<W>(p) + v;
+  __builtin_memcpy(p, &r, sizeof r);
+}
+
 }  // namespace
 }  // namespace shatter::lanes
