@@ -30,6 +30,24 @@ std::set<std::string> scheduled(const World& w) {
 }
 
 // Step n of a world, sampled every `sample_every` steps.
+// The 4 mm beam (every force system, contact, supports) with random velocities of up to
+// amplitude / 2 m/s added to its free nodes.
+World shaken_beam(uint64_t seed, double amplitude) {
+  const SceneSpec spec =
+      load_scene_file(std::string(SHATTER_SOURCE_DIR) + "/scenes/lg-beam/ANG-FTG.toml",
+                      {"bodies.top.refine.0.size=0.004", "bodies.pvb.refine.0.size=0.004",
+                       "bodies.bottom.refine.0.size=0.004", "bodies.impactor.refine.0.size=0.004"});
+  World w = build_world(spec);
+  uint64_t h = seed;
+  for (std::size_t k = 0; k < w.state.nodes.vx.size(); ++k) {
+    if (w.model.nodes.constrained[k]) continue;
+    h = h * 6364136223846793005ull + 1442695040888963407ull;
+    w.state.nodes.vx[k] += amplitude * (static_cast<double>(h >> 11) / 9007199254740992.0 - 0.5);
+    w.state.nodes.vy[k] += amplitude * (static_cast<double>((h >> 3) & 0xffff) / 65536.0 - 0.5);
+  }
+  return w;
+}
+
 StepInfo step_of(const World& w, uint64_t n, uint64_t sample_every) {
   StepInfo info;
   info.dt = w.model.dt;
@@ -137,18 +155,7 @@ TEST(Schedule, FusedNodePassEqualsTheSystemsOneByOne) {
 // made for 2 (equal contiguous parts instead). A part that missed or repeated an entity would
 // leave a stale or doubled slot.
 TEST(Schedule, FixedPartsGiveTheOneThreadResultsBitwise) {
-  const SceneSpec spec =
-      load_scene_file(std::string(SHATTER_SOURCE_DIR) + "/scenes/lg-beam/ANG-FTG.toml",
-                      {"bodies.top.refine.0.size=0.004", "bodies.pvb.refine.0.size=0.004",
-                       "bodies.bottom.refine.0.size=0.004", "bodies.impactor.refine.0.size=0.004"});
-  World one = build_world(spec);
-  uint64_t h = 12345;
-  for (std::size_t k = 0; k < one.state.nodes.vx.size(); ++k) {
-    if (one.model.nodes.constrained[k]) continue;
-    h = h * 6364136223846793005ull + 1442695040888963407ull;
-    one.state.nodes.vx[k] += 0.2 * (static_cast<double>(h >> 11) / 9007199254740992.0 - 0.5);
-    one.state.nodes.vy[k] += 0.2 * (static_cast<double>((h >> 3) & 0xffff) / 65536.0 - 0.5);
-  }
+  World one = shaken_beam(12345, 0.2);
   World owned = one, equal = one;
   const Schedule s1(one.model, 1), s3(owned.model, 3), s2(equal.model, 2);
   const std::string d = s3.describe();
@@ -181,18 +188,7 @@ TEST(Schedule, FixedPartsGiveTheOneThreadResultsBitwise) {
 // slots bit for bit. Exact equality is the oracle (each lane does the one-entity operations
 // in their order).
 TEST(Schedule, LanesGiveTheOneEntityResultsBitwise) {
-  const SceneSpec spec =
-      load_scene_file(std::string(SHATTER_SOURCE_DIR) + "/scenes/lg-beam/ANG-FTG.toml",
-                      {"bodies.top.refine.0.size=0.004", "bodies.pvb.refine.0.size=0.004",
-                       "bodies.bottom.refine.0.size=0.004", "bodies.impactor.refine.0.size=0.004"});
-  World one = build_world(spec);
-  uint64_t h = 54321;
-  for (std::size_t k = 0; k < one.state.nodes.vx.size(); ++k) {
-    if (one.model.nodes.constrained[k]) continue;
-    h = h * 6364136223846793005ull + 1442695040888963407ull;
-    one.state.nodes.vx[k] += 0.5 * (static_cast<double>(h >> 11) / 9007199254740992.0 - 0.5);
-    one.state.nodes.vy[k] += 0.5 * (static_cast<double>((h >> 3) & 0xffff) / 65536.0 - 0.5);
-  }
+  World one = shaken_beam(54321, 0.5);
   const World start = one;
   const Schedule schedule(one.model, 1);
   tbb::task_arena arena(1);
