@@ -25,3 +25,16 @@ static void BM_CentralDifference(benchmark::State& st) {
   st.SetItemsProcessed(st.iterations() * w.model.nodes.size());
 }
 BENCHMARK(BM_CentralDifference)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime();
+
+// The lane paths (at most 2, 4 or 8 lanes) against one node at a time, the same plate, one
+// thread: the ratios are what the lanes gain.
+static void BM_CentralDifferenceLanes(benchmark::State& st) {
+  World& w = bench::plate_world(0.001);
+  StepInfo info = bench::step_info(w, false);
+  info.lanes = bench::lanes_of(st.range(0));
+  std::fill(w.state.nodes.fx.begin(), w.state.nodes.fx.end(), 0.0);
+  std::fill(w.state.nodes.fy.begin(), w.state.nodes.fy.end(), 0.0);
+  for (auto _ : st) central_difference_nodes(w.model, w.state, info, 0, w.model.nodes.size());
+  st.SetItemsProcessed(st.iterations() * w.model.nodes.size());
+}
+BENCHMARK(BM_CentralDifferenceLanes)->ArgName("lanes")->Arg(1)->Arg(2)->Arg(4)->Arg(8)->UseRealTime();

@@ -90,7 +90,7 @@ const std::vector<System>& system_catalogue() {
       {"gather", Phase::gather, {"slots", "incidence"}, {"nodes.f"},
        [](const Model& m) { return m.nodes.size() > 0; },
        [](const Model& m, State& s, const StepInfo&) { gather_forces(m, s); },
-       [](const Model& m, State& s, const StepInfo& i, std::size_t b, std::size_t e) { gather_nodes(m, s, b, e, i.lanes); }},
+       [](const Model& m, State& s, const StepInfo&, std::size_t b, std::size_t e) { gather_nodes(m, s, b, e); }},
       {"central_difference", Phase::integrate, {"nodes.f", "nodes.mass"}, {"nodes.x", "nodes.v", "sample"},
        [](const Model& m) { return m.nodes.size() > 0; },
        [](const Model& m, State& s, const StepInfo& i) { central_difference(m, s, i); },
@@ -217,7 +217,7 @@ std::string Schedule::describe() const {
     for (std::size_t i = 0; i < pass.size(); ++i) os << (i ? ", " : " ") << pass[i]->name;
     os << "\n";
   }
-  os << "  lane paths (elastic, discrete_crack): " << lane_width(Lanes::widest) << " lanes on this CPU\n";
+  os << "  lane paths (elastic, discrete_crack, central_difference): " << lane_width(Lanes::widest) << " lanes on this CPU\n";
   if (parts_ > 1 && !force_.empty()) {
     os << "  force phase and node pass in " << parts_ << " fixed parts (entities in runs by their first node's part):";
     for (std::size_t i = 0; i < force_.size(); ++i) {

@@ -182,7 +182,7 @@ TEST(Schedule, FixedPartsGiveTheOneThreadResultsBitwise) {
   }
 }
 
-// Every lane path of the step (elastic, discrete crack, gather, integrator: 8, 4 or 2 lanes as
+// Every lane path of the step (elastic, discrete crack, integrator: 8, 4 or 2 lanes as
 // far as the CPU has them) against the one-entity paths, on the 4 mm beam with every force
 // system, contact and supports, from random velocities: 100 steps give the same nodes and
 // slots bit for bit. Exact equality is the oracle (each lane does the one-entity operations

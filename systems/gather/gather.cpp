@@ -4,51 +4,36 @@
 #include <tbb/parallel_for.h>
 
 #include "engine/step.h"
-#include "systems/lanes/kernels.h"
 
 namespace shatter {
 
-namespace {
-
-// Node k: its slots in incidence order, then its contact slots.
-inline void gather_one(const GatherColumns& c, std::size_t k) {
-  double sx = 0, sy = 0;
-  for (uint32_t i = c.off[k]; i < c.off[k + 1]; ++i) {
-    sx += c.sfx[c.slot[i]];
-    sy += c.sfy[c.slot[i]];
-  }
-  if (c.coff)
-    for (uint32_t i = c.coff[k]; i < c.coff[k + 1]; ++i) {
-      sx += c.cfx[c.cslot[i]];
-      sy += c.cfy[c.cslot[i]];
-    }
-  c.fx[k] = sx;
-  c.fy[k] = sy;
-}
-
-}  // namespace
-
-void gather_nodes(const Model& model, State& state, std::size_t begin, std::size_t end, Lanes lanes) {
+void gather_nodes(const Model& model, State& state, std::size_t begin, std::size_t end) {
+  const uint32_t* off = model.incidence.offsets.data();
+  const uint32_t* slot = model.incidence.slots.data();
+  const double* sfx = state.slots.fx.data();
+  const double* sfy = state.slots.fy.data();
+  double* fx = state.nodes.fx.data();
+  double* fy = state.nodes.fy.data();
   // Contact pairs have their own slots and incidence list (rebuilt with the pair list).
   const bool has_contact = !state.contact.a.empty();
-  const GatherColumns c{.off = model.incidence.offsets.data(),
-                        .slot = model.incidence.slots.data(),
-                        .sfx = state.slots.fx.data(),
-                        .sfy = state.slots.fy.data(),
-                        .coff = has_contact ? state.contact.offsets.data() : nullptr,
-                        .cslot = state.contact.slots.data(),
-                        .cfx = state.contact.fx.data(),
-                        .cfy = state.contact.fy.data(),
-                        .fx = state.nodes.fx.data(),
-                        .fy = state.nodes.fy.data()};
-  const LaneKernels* kernels = lane_kernels(lane_width(lanes));
-  const GatherKernel kernel = kernels ? kernels->gather : nullptr;
-  if (!kernel) {
-    for (std::size_t k = begin; k != end; ++k) gather_one(c, k);
-    return;
+  const uint32_t* coff = state.contact.offsets.data();
+  const uint32_t* cslot = state.contact.slots.data();
+  const double* cfx = state.contact.fx.data();
+  const double* cfy = state.contact.fy.data();
+  for (std::size_t k = begin; k != end; ++k) {
+    double sx = 0, sy = 0;
+    for (uint32_t i = off[k]; i < off[k + 1]; ++i) {
+      sx += sfx[slot[i]];
+      sy += sfy[slot[i]];
+    }
+    if (has_contact)
+      for (uint32_t i = coff[k]; i < coff[k + 1]; ++i) {
+        sx += cfx[cslot[i]];
+        sy += cfy[cslot[i]];
+      }
+    fx[k] = sx;
+    fy[k] = sy;
   }
-  through_lanes(kernel, c, static_cast<uint32_t>(begin), static_cast<uint32_t>(end),
-                [&](uint32_t k) { gather_one(c, k); });
 }
 
 void gather_forces(const Model& model, State& state) {

@@ -7,16 +7,13 @@
 // order of the incidence list, so the sum is the same for any thread count (no atomics).
 #include <cstddef>
 
-#include "engine/step.h"
 #include "engine/world.h"
 
 namespace shatter {
 
 void gather_forces(const Model& model, State& state);
 
-// The nodes [begin, end) only (what the schedule's fused node pass calls per block); eight
-// nodes at a time in the lanes of AVX-512 where the CPU has it (the same sums, bitwise).
-void gather_nodes(const Model& model, State& state, std::size_t begin, std::size_t end,
-                  Lanes lanes = Lanes::widest);
+// The nodes [begin, end) only (what the schedule's fused node pass calls per block).
+void gather_nodes(const Model& model, State& state, std::size_t begin, std::size_t end);
 
 }  // namespace shatter

@@ -46,16 +46,6 @@ using ElasticKernel = uint32_t (*)(const ElasticColumns&, uint32_t begin, uint32
 // AVX-512 F and DQ, 4 with AVX2, else 2), a width it lacks the next narrower; 1 for Lanes::one.
 int lane_width(Lanes lanes);
 
-// gather's nodes: each node's slots summed in incidence order, then its contact slots.
-struct GatherColumns {
-  const uint32_t *off, *slot;    // node -> slots CSR (Model)
-  const double *sfx, *sfy;
-  const uint32_t *coff, *cslot;  // node -> contact slots CSR, or null without pairs
-  const double *cfx, *cfy;
-  double *fx, *fy;
-};
-using GatherKernel = uint32_t (*)(const GatherColumns&, uint32_t begin, uint32_t end, uint32_t* rest);
-
 // central_difference's nodes on a plain step (a constrained node keeps its x and v).
 struct IntegrateColumns {
   const double *fx, *fy, *inv_mass;
@@ -65,11 +55,10 @@ struct IntegrateColumns {
 };
 using IntegrateKernel = uint32_t (*)(const IntegrateColumns&, uint32_t begin, uint32_t end, uint32_t* rest);
 
-// The kernels of one width (systems/lanes/kernels_w*.cpp); null where a width has none.
+// The kernels of one width (systems/lanes/kernels_w*.cpp).
 struct LaneKernels {
   CrackKernel crack;
   ElasticKernel elastic;
-  GatherKernel gather;
   IntegrateKernel integrate;
 };
 

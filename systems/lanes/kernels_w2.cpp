@@ -5,8 +5,6 @@
 
 namespace shatter {
 
-// gather: none (its kernel needs the masked gathers of AVX-512).
-
-extern const LaneKernels lanes_w2 = {crack_pre_peak<2>, elastic_damped<2>, nullptr, integrate_nodes<2>};
+extern const LaneKernels lanes_w2 = {crack_pre_peak<2>, elastic_damped<2>, integrate_nodes<2>};
 
 }  // namespace shatter

@@ -6,8 +6,6 @@
 
 namespace shatter {
 
-// gather: none (its kernel needs the masked gathers of AVX-512).
-
-extern const LaneKernels lanes_w4 = {crack_pre_peak<4>, elastic_damped<4>, nullptr, integrate_nodes<4>};
+extern const LaneKernels lanes_w4 = {crack_pre_peak<4>, elastic_damped<4>, integrate_nodes<4>};
 
 }  // namespace shatter

@@ -37,15 +37,11 @@ inline typename Vec<W>::D load(const double* p) {
   return r;
 }
 
-// {a[idx[0]], ..., a[idx[W - 1]]} (indices below 2^31: the hardware gathers take int32).
+// {a[idx[0]], ..., a[idx[W - 1]]}: element loads, which the compiler inserts into the vector.
+// (The hardware gathers, vgatherdpd, measured slower on this project's machine: the elastic
+// kernel 1.28x, the 4-lane joint kernel 1.27x; docs/performance.md.)
 template <int W>
 inline typename Vec<W>::D gather(const double* a, const uint32_t* idx) {
-#if defined(__AVX512F__)
-  if constexpr (W == 8) return _mm512_i32gather_pd(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(idx)), a, 8);
-#endif
-#if defined(__AVX2__)
-  if constexpr (W == 4) return _mm256_i32gather_pd(a, _mm_loadu_si128(reinterpret_cast<const __m128i*>(idx)), 8);
-#endif
   typename Vec<W>::D r;
   for (int l = 0; l < W; ++l) r[l] = a[idx[l]];
   return r;
