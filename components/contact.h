@@ -48,7 +48,7 @@ struct ContactState {
   bool refresh = true;                        // search at the next step (start, or a joint broke)
   std::vector<double> probe_fx, probe_fy;     // probe forces at the last sample, N/m (n_probes)
   // Derived, for the schedule's fixed parts (engine/parts.h): the pairs by the part of their
-  // contactor's first node, in short runs, for runs_parts parts, at search runs_search; rebuilt when either
+  // contactor's first node, for runs_parts parts, at search runs_search; rebuilt when either
   // differs (a search replaces the whole state, so runs_parts is 0 again). Not checkpointed.
   std::vector<std::vector<Run>> runs;
   std::size_t runs_parts = 0;

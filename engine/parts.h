@@ -26,8 +26,8 @@ I part_bound(I begin, I end, std::size_t index, std::size_t count) {
 }
 
 // body(b, e) over [begin, end): over blocks of `grain` in parallel for Part{} (whole), or over
-// the part's runs, or its owned blocks and then the others' left (Part::blocks), or the blocks
-// it takes off the shared counter, or its equal contiguous part, on this thread.
+// the part's runs, or the blocks it takes off the shared counter, or its equal contiguous part,
+// on this thread.
 template <class I, class Body>
 void for_part(I begin, I end, std::size_t grain, Part part, const Body& body) {
   if (part.whole()) {
@@ -37,15 +37,6 @@ void for_part(I begin, I end, std::size_t grain, Part part, const Body& body) {
   }
   if (part.runs) {
     for (const Run& r : *part.runs) body(static_cast<I>(r.begin), static_cast<I>(r.end));
-    return;
-  }
-  if (part.blocks) {
-    for (std::size_t i = 0; i < part.count; ++i) {
-      const std::size_t q = (part.index + i) % part.count;
-      const std::vector<Run>& b = (*part.blocks)[q];
-      for (std::size_t k = part.taken[q].fetch_add(1); k < b.size(); k = part.taken[q].fetch_add(1))
-        body(static_cast<I>(b[k].begin), static_cast<I>(b[k].end));
-    }
     return;
   }
   if (part.next) {

@@ -181,22 +181,16 @@ void Schedule::step(const Model& model, State& state, const StepInfo& info) cons
   for (auto& c : next) c.store(0, std::memory_order_relaxed);
   // Owned runs of the systems whose entities change (rebuilt here, serially, after a search).
   const std::vector<std::vector<Run>>* changing[kMaxForce] = {};
-  std::atomic<std::size_t> taken[kMaxForce][kMaxParts];  // their block counters, per part
-  if (owned && parts > 1 && parts <= kMaxParts)
+  if (owned && parts > 1)
     for (std::size_t i = 0; i < force_.size(); ++i)
-      if (force_[i]->changing_runs) {
-        changing[i] = &force_[i]->changing_runs(model, state, parts);
-        for (std::size_t p = 0; p < parts; ++p) taken[i][p].store(0, std::memory_order_relaxed);
-      }
+      if (force_[i]->changing_runs) changing[i] = &force_[i]->changing_runs(model, state, parts);
   if (!force_.empty())
     each_part([&](std::size_t p) {
       for (std::size_t i = 0; i < force_.size(); ++i) {
         const System* s = force_[i];
         Part part{p, parts};
-        if (changing[i]) {
-          part.blocks = changing[i];
-          part.taken = taken[i];
-        }
+        if (changing[i])
+          part.runs = &(*changing[i])[p];
         else if (!s->entities)
           part.next = &next[i];
         else if (owned)
@@ -241,7 +235,7 @@ std::string Schedule::describe() const {
     for (std::size_t i = 0; i < force_.size(); ++i) {
       os << (i ? "; " : " ") << force_[i]->name;
       if (force_[i]->changing_runs) {
-        os << " owned blocks by their first node's part (then helping the other parts), rebuilt after each search";
+        os << " owned runs by their first node's part, rebuilt after each search";
         continue;
       }
       if (!force_[i]->entities) {

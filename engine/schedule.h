@@ -72,7 +72,6 @@ class Schedule {
   std::size_t parts_ = 1;
   std::vector<std::vector<std::vector<Run>>> runs_;  // [force system][part]: its owned runs
   static constexpr std::size_t kMaxForce = 8;         // force systems a schedule can hold
-  static constexpr std::size_t kMaxParts = 64;        // parts with owned blocks (more: shared blocks)
   // The phases after the force phase, in order: one system, or consecutive node-local
   // systems fused into one pass.
   std::vector<std::vector<const System*>> passes_;

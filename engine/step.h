@@ -38,11 +38,6 @@ struct Part {
   // (the systems without owned runs, last in the force phase, so that a thread done early
   // with its own part takes more of them). An index counter, never a sum of doubles.
   std::atomic<std::size_t>* next = nullptr;
-  // Owned blocks with help: blocks[q] are part q's runs (short ones); part `index` takes its
-  // own blocks off taken[index], then helps the other parts with theirs (taken[q]), so each
-  // block runs once, mostly on its owner's core, and a thread done early takes more.
-  const std::vector<std::vector<Run>>* blocks = nullptr;
-  std::atomic<std::size_t>* taken = nullptr;
   bool whole() const { return count == 0; }
 };
 

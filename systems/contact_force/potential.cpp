@@ -110,7 +110,7 @@ const std::vector<std::vector<Run>>& contact_runs(const Model& model, State& sta
     std::size_t p = 0;
     while (p + 1 < parts && part_bound(std::size_t{0}, n, p + 1, parts) <= node) ++p;
     std::vector<Run>& r = S.runs[p];
-    if (!r.empty() && r.back().end == k && k - r.back().begin < kContactBlock)
+    if (!r.empty() && r.back().end == k)
       ++r.back().end;
     else
       r.push_back({k, k + 1});

@@ -24,9 +24,7 @@ namespace shatter {
 void potential_contact(const Model& model, State& state, const StepInfo& step, Part part = {});
 
 // The pairs by the part of their contactor triangle's first node among `parts` equal node
-// parts, in runs of at most kContactBlock pairs (the blocks the schedule's part p takes
-// first, before it helps the others), rebuilt after each search.
-inline constexpr uint32_t kContactBlock = 256;
+// parts (the runs the schedule's part p takes), rebuilt after each search.
 const std::vector<std::vector<Run>>& contact_runs(const Model& model, State& state, std::size_t parts);
 
 // Normal contact forces of one triangle pair (positions of the 3 + 3 nodes, counter-
