@@ -7,8 +7,6 @@
 #include <string>
 #include <vector>
 
-#include "engine/step.h"  // Run
-
 namespace shatter {
 
 // Constant: which bodies touch which, with what law (Model).
@@ -47,12 +45,6 @@ struct ContactState {
   uint64_t searches = 0;                      // broadphase runs so far
   bool refresh = true;                        // search at the next step (start, or a joint broke)
   std::vector<double> probe_fx, probe_fy;     // probe forces at the last sample, N/m (n_probes)
-  // Derived, for the schedule's fixed parts (engine/parts.h): the pairs by the part of their
-  // contactor's first node, for runs_parts parts, at search runs_search; rebuilt when either
-  // differs (a search replaces the whole state, so runs_parts is 0 again). Not checkpointed.
-  std::vector<std::vector<Run>> runs;
-  std::size_t runs_parts = 0;
-  uint64_t runs_search = 0;
 };
 
 }  // namespace shatter

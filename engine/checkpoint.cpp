@@ -138,7 +138,6 @@ CheckpointInfo read_checkpoint(const std::string& path, const Model& model, Stat
       static_cast<std::size_t>(joints) != model.joints.size() || dt != model.dt)
     throw SceneError(where, "--resume", "the checkpoint's mesh or time step differs from this build of the scene");
   visit_state(state, Reader{f.id()});
-  state.contact.runs_parts = 0;  // derived from the pair list just read: rebuilt at the next step
   CheckpointInfo info;
   info.series_samples = static_cast<uint64_t>(samples);
   info.frames = static_cast<uint64_t>(frames);

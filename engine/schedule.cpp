@@ -78,12 +78,7 @@ const std::vector<System>& system_catalogue() {
        [](const Model& m) { return m.contact.any; },
        [](const Model& m, State& s, const StepInfo& i) { potential_contact(m, s, i); },
        nullptr,
-       [](const Model& m, State& s, const StepInfo& i, Part p) { potential_contact(m, s, i, p); },
-       nullptr,
-       nullptr,
-       [](const Model& m, State& s, std::size_t parts) -> const std::vector<std::vector<Run>>& {
-         return contact_runs(m, s, parts);
-       }},
+       [](const Model& m, State& s, const StepInfo& i, Part p) { potential_contact(m, s, i, p); }},
       {"xu_needleman", Phase::force, {"nodes.x", "nodes.v", "joints", "interface_laws"},
        {"slots.joints", "interface.state", "joints.failing", "joints.work", "joints.stored"},
        [](const Model& m) { return m.xn_end > m.xn_begin; },
@@ -179,19 +174,12 @@ void Schedule::step(const Model& model, State& state, const StepInfo& info) cons
   const bool owned = parts == parts_;
   std::atomic<std::size_t> next[kMaxForce];  // the shared block counters (no allocation per step)
   for (auto& c : next) c.store(0, std::memory_order_relaxed);
-  // Owned runs of the systems whose entities change (rebuilt here, serially, after a search).
-  const std::vector<std::vector<Run>>* changing[kMaxForce] = {};
-  if (owned && parts > 1)
-    for (std::size_t i = 0; i < force_.size(); ++i)
-      if (force_[i]->changing_runs) changing[i] = &force_[i]->changing_runs(model, state, parts);
   if (!force_.empty())
     each_part([&](std::size_t p) {
       for (std::size_t i = 0; i < force_.size(); ++i) {
         const System* s = force_[i];
         Part part{p, parts};
-        if (changing[i])
-          part.runs = &(*changing[i])[p];
-        else if (!s->entities)
+        if (!s->entities)
           part.next = &next[i];
         else if (owned)
           part.runs = &runs_[i][p];
@@ -234,10 +222,6 @@ std::string Schedule::describe() const {
     os << "  force phase and node pass in " << parts_ << " fixed parts (entities in runs by their first node's part):";
     for (std::size_t i = 0; i < force_.size(); ++i) {
       os << (i ? "; " : " ") << force_[i]->name;
-      if (force_[i]->changing_runs) {
-        os << " owned runs by their first node's part, rebuilt after each search";
-        continue;
-      }
       if (!force_[i]->entities) {
         os << " shared blocks";
         continue;

@@ -49,9 +49,6 @@ struct System {
   // own nodes). Without them (contact pairs) it takes equal contiguous parts.
   Run (*entities)(const Model&) = nullptr;
   uint32_t (*first_node)(const Model&, uint32_t entity) = nullptr;
-  // A force system whose entities change during the run (contact pairs) gives its owned runs
-  // for `parts` parts instead, rebuilt in the state when its entities have changed.
-  const std::vector<std::vector<Run>>& (*changing_runs)(const Model&, State&, std::size_t parts) = nullptr;
 };
 
 // Every system this build has, in phase order (constant data).

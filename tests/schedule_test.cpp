@@ -173,13 +173,6 @@ TEST(Schedule, FixedPartsGiveTheOneThreadResultsBitwise) {
       s2.step(equal.model, equal.state, info);
     });
   }
-  // The contact pairs went through owned runs: every pair in one of the three parts.
-  ASSERT_EQ(owned.state.contact.runs_parts, 3u);
-  std::size_t in_runs = 0;
-  for (const auto& part : owned.state.contact.runs)
-    for (const shatter::Run& r : part) in_runs += r.end - r.begin;
-  EXPECT_EQ(in_runs, owned.state.contact.a.size());
-  EXPECT_GT(in_runs, 0u);
   for (const World* w : {&owned, &equal}) {
     const std::vector<double>* got[] = {&w->state.nodes.x, &w->state.nodes.y, &w->state.nodes.vx, &w->state.nodes.vy};
     const std::vector<double>* ref[] = {&one.state.nodes.x, &one.state.nodes.y, &one.state.nodes.vx, &one.state.nodes.vy};

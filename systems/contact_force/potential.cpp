@@ -100,26 +100,6 @@ double pair_normal_force(const double px[6], const double py[6], double penalty,
   return role(px, py, A, B, penalty, fx, fy) + role(px, py, B, A, penalty, fx, fy);
 }
 
-const std::vector<std::vector<Run>>& contact_runs(const Model& model, State& state, std::size_t parts) {
-  auto& S = state.contact;
-  if (S.runs_parts == parts && S.runs_search == S.searches) return S.runs;
-  S.runs.assign(parts, {});
-  const std::size_t n = model.nodes.size();
-  for (uint32_t k = 0; k < static_cast<uint32_t>(S.a.size()); ++k) {
-    const std::size_t node = model.triangles.n0[S.a[k]];
-    std::size_t p = 0;
-    while (p + 1 < parts && part_bound(std::size_t{0}, n, p + 1, parts) <= node) ++p;
-    std::vector<Run>& r = S.runs[p];
-    if (!r.empty() && r.back().end == k)
-      ++r.back().end;
-    else
-      r.push_back({k, k + 1});
-  }
-  S.runs_parts = parts;
-  S.runs_search = S.searches;
-  return S.runs;
-}
-
 void potential_contact(const Model& model, State& state, const StepInfo& step, Part part) {
   const auto& T = model.triangles;
   const auto& C = model.contact;

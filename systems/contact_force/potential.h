@@ -23,10 +23,6 @@ namespace shatter {
 
 void potential_contact(const Model& model, State& state, const StepInfo& step, Part part = {});
 
-// The pairs by the part of their contactor triangle's first node among `parts` equal node
-// parts (the runs the schedule's part p takes), rebuilt after each search.
-const std::vector<std::vector<Run>>& contact_runs(const Model& model, State& state, std::size_t parts);
-
 // Normal contact forces of one triangle pair (positions of the 3 + 3 nodes, counter-
 // clockwise), both roles; f[0..2] on the first triangle's nodes, f[3..5] on the second's.
 // Returns the length of boundary inside the other triangle (m).
