@@ -1,7 +1,7 @@
 #pragma once
-// The W-lane kernels of the force systems (systems/lanes/lanes.h): their columns as plain
-// pointers, and the kernel of each width, compiled for its instruction set in
-// systems/lanes/kernels_w*.cpp. A kernel takes the entities of [begin, end) that its lanes
+// The W-lane kernels (systems/lanes/lanes.h) of discrete_crack, elastic_force and
+// central_difference: their columns as plain pointers, and the kernel of each width,
+// compiled for its instruction set in systems/lanes/kernels_w*.cpp. A kernel takes the entities of [begin, end) that its lanes
 // can do in W at a time and writes every other id to `rest` (returning how many), for the
 // one-entity code to take; entities are independent, so the order is free.
 #include <cstdint>

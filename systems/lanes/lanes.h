@@ -1,5 +1,5 @@
 #pragma once
-// Helpers of the W-lane paths of the force systems (discrete_crack, elastic), on GCC's vector
+// Helpers of the W-lane paths (discrete_crack, elastic, central_difference), on GCC's vector
 // extensions: lane l holds entity first + l. Included only by the kernel files of
 // systems/lanes/, each compiled for one instruction set (CMakeLists.txt). Everything here and
 // in the kernel headers has internal linkage, so no function compiled for a wider set can be
