@@ -40,7 +40,7 @@ inline void integrate_one(const Model& model, State& state, const StepInfo& step
 
 void central_difference_nodes(const Model& model, State& state, const StepInfo& step, std::size_t begin,
                               std::size_t end) {
-  const LaneKernels* kernels = step.sample ? nullptr : lane_kernels(lane_width(step.lanes));
+  const LaneKernels* kernels = step.sample ? nullptr : lane_kernels(step.lanes);
   if (!kernels) {
     for (std::size_t k = begin; k != end; ++k) integrate_one(model, state, step, k);
     return;

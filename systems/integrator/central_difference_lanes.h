@@ -25,12 +25,10 @@ uint32_t integrate_nodes(const IntegrateColumns& c, uint32_t begin, uint32_t end
     const D ux = load<W>(c.vx + k), uy = load<W>(c.vy + k);
     const D wx = ux + dt * ax, wy = uy + dt * ay;
     const D x = load<W>(c.x + k), y = load<W>(c.y + k);
-    const D nvx = fixed ? ux : wx, nvy = fixed ? uy : wy;
-    const D nx = fixed ? x : x + dt * wx, ny = fixed ? y : y + dt * wy;
-    __builtin_memcpy(c.vx + k, &nvx, sizeof nvx);
-    __builtin_memcpy(c.vy + k, &nvy, sizeof nvy);
-    __builtin_memcpy(c.x + k, &nx, sizeof nx);
-    __builtin_memcpy(c.y + k, &ny, sizeof ny);
+    lanes::store<W>(c.vx + k, fixed ? ux : wx);
+    lanes::store<W>(c.vy + k, fixed ? uy : wy);
+    lanes::store<W>(c.x + k, fixed ? x : x + dt * wx);
+    lanes::store<W>(c.y + k, fixed ? y : y + dt * wy);
   }
   uint32_t left = 0;
   for (; k != end; ++k) rest[left++] = k;

@@ -108,7 +108,7 @@ void elastic_force(const Model& model, State& state, const StepInfo& step, uint3
   const double dt = step.dt;
   const bool sample = step.sample;
   const double* s0 = T.s0xx.empty() ? nullptr : T.s0xx.data();  // residual stress (prestress.h)
-  const LaneKernels* kernels = sample ? nullptr : lane_kernels(lane_width(lanes));
+  const LaneKernels* kernels = sample ? nullptr : lane_kernels(lanes);
   const ElasticKernel kernel = kernels ? kernels->elastic : nullptr;
   const ElasticColumns k{.n0 = T.n0.data(),
                          .n1 = T.n1.data(),

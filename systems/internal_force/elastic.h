@@ -17,8 +17,8 @@
 // the same; it was rejected because it has no stored-energy function.) Plane stress uses
 // the reduced lambda* = 2 lambda mu/(lambda + 2 mu) of the material table.
 // Viscous damping: sigma_v = k_s D, D = sym(L), k_s = 2 h beta sqrt(E rho).
-// On plain steps, W damped triangles without a tearing stress go through the lanes of a
-// vector together (systems/lanes/: W = 8, 4 or 2, the widest the CPU has; the same
+// On plain steps, W triangles without a tearing stress go through the lanes of a vector
+// together (systems/lanes/: W = 8, 4 or 2, the widest the CPU has; the same
 // operations in the same order, so bitwise the same forces).
 #include <cstdint>
 

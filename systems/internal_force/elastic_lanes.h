@@ -2,8 +2,8 @@
 // elastic_force's W-lane kernel (systems/lanes/kernels.h): triangles first .. first + W - 1
 // together on a plain step where they are alive and without a tearing stress, so that no
 // Cauchy stress is needed: elastic_one (elastic.cpp) with its branches taken that way, each
-// lane doing its operations in its order, its damping taken where k_s > 0 (a select). A lane outside that case
-// writes nothing and is left to elastic_one. Included only by systems/lanes/kernels_w*.cpp.
+// lane doing its operations in its order, its damping taken where k_s > 0 (a select). A lane
+// outside that case writes nothing and is left to elastic_one. Included only by systems/lanes/kernels_w*.cpp.
 #include "systems/lanes/kernels.h"
 #include "systems/lanes/lanes.h"
 
@@ -11,7 +11,7 @@ namespace shatter {
 namespace {
 
 template <int W>
-uint32_t elastic_damped(const ElasticColumns& c, uint32_t begin, uint32_t end, uint32_t* rest) {
+uint32_t elastic_plain(const ElasticColumns& c, uint32_t begin, uint32_t end, uint32_t* rest) {
   using D = typename lanes::Vec<W>::D;
   using lanes::gather;
   using lanes::load;
@@ -79,8 +79,7 @@ uint32_t elastic_damped(const ElasticColumns& c, uint32_t begin, uint32_t end, u
       lanes::store_triples<W>(VX, sx);
       lanes::store_triples<W>(VY, sy);
       const D dd = load<W>(c.damping_dissipated + t);  // added to only where damped
-      const D sum = damped ? dd + dis : dd;
-      __builtin_memcpy(c.damping_dissipated + t, &sum, sizeof sum);
+      lanes::store<W>(c.damping_dissipated + t, damped ? dd + dis : dd);
       continue;
     }
     for (int l = 0; l < W; ++l) {

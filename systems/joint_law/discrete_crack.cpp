@@ -215,7 +215,7 @@ void crack_range(const Model& model, State& state, double dt, uint32_t begin, ui
 void discrete_crack(const Model& model, State& state, const StepInfo& step, Lanes lanes, Part part) {
   const double dt = step.dt;
   const bool sample = step.sample;
-  const LaneKernels* kernels = lane_kernels(lane_width(lanes));
+  const LaneKernels* kernels = lane_kernels(lanes);
   const CrackKernel kernel = kernels ? kernels->crack : nullptr;
   for_part(model.crack_begin, model.crack_end, kTriangleGrain, part, [&](uint32_t b, uint32_t e) {
     if (sample)

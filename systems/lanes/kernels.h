@@ -65,6 +65,9 @@ struct LaneKernels {
 // The kernels of a width (2, 4 or 8 as lane_width gives); null for 1.
 const LaneKernels* lane_kernels(int width);
 
+// The kernels a request gets on this CPU (lane_width); null for Lanes::one.
+inline const LaneKernels* lane_kernels(Lanes lanes) { return lane_kernels(lane_width(lanes)); }
+
 // Entities a kernel call takes at most (the size of the caller's `rest` buffer).
 constexpr uint32_t kLaneChunk = 512;
 

@@ -5,6 +5,6 @@
 
 namespace shatter {
 
-extern const LaneKernels lanes_w2 = {crack_pre_peak<2>, elastic_damped<2>, integrate_nodes<2>};
+extern const LaneKernels lanes_w2 = {crack_pre_peak<2>, elastic_plain<2>, integrate_nodes<2>};
 
 }  // namespace shatter

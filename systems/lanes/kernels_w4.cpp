@@ -6,6 +6,6 @@
 
 namespace shatter {
 
-extern const LaneKernels lanes_w4 = {crack_pre_peak<4>, elastic_damped<4>, integrate_nodes<4>};
+extern const LaneKernels lanes_w4 = {crack_pre_peak<4>, elastic_plain<4>, integrate_nodes<4>};
 
 }  // namespace shatter

@@ -6,6 +6,6 @@
 
 namespace shatter {
 
-extern const LaneKernels lanes_w8 = {crack_pre_peak<8>, elastic_damped<8>, integrate_nodes<8>};
+extern const LaneKernels lanes_w8 = {crack_pre_peak<8>, elastic_plain<8>, integrate_nodes<8>};
 
 }  // namespace shatter

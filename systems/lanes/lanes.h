@@ -37,6 +37,12 @@ inline typename Vec<W>::D load(const double* p) {
   return r;
 }
 
+// p[0 .. W) = v.
+template <int W>
+inline void store(double* p, typename Vec<W>::D v) {
+  __builtin_memcpy(p, &v, sizeof v);
+}
+
 // {a[idx[0]], ..., a[idx[W - 1]]}: element loads, which the compiler inserts into the vector.
 // (The hardware gathers, vgatherdpd, measured slower on this project's machine: the elastic
 // kernel 1.28x, the 4-lane joint kernel 1.27x; docs/performance.md.)
@@ -77,7 +83,6 @@ inline unsigned bits(typename Vec<W>::M m) {
   for (int l = 0; l < W; ++l) b |= static_cast<unsigned>(m[l] != 0) << l;
   return b;
 }
-
 
 // The slots of W entities with 4 slots each, p[0 .. 4W): G[n] = {p[n], p[4 + n], ...} (slot n
 // of every lane's entity), by contiguous loads and shuffles.
@@ -146,7 +151,7 @@ inline void store_quads(const typename Vec<W>::D F[4], double* p) {
     out[2] = __builtin_shuffle(F[0], F[1], M{1, 3});
     out[3] = __builtin_shuffle(F[2], F[3], M{1, 3});
   }
-  for (int m = 0; m < 4; ++m) __builtin_memcpy(p + W * m, &out[m], sizeof out[m]);
+  for (int m = 0; m < 4; ++m) store<W>(p + W * m, out[m]);
 }
 
 // W entities with 3 slots each: p[3 l + n] = V[n][l], by shuffles and contiguous stores.
@@ -172,14 +177,13 @@ inline void store_triples(const typename Vec<W>::D V[3], double* p) {
     out[1] = __builtin_shuffle(V[2], V[0], M{0, 3});
     out[2] = __builtin_shuffle(V[1], V[2], M{1, 3});
   }
-  for (int m = 0; m < 3; ++m) __builtin_memcpy(p + W * m, &out[m], sizeof out[m]);
+  for (int m = 0; m < 3; ++m) store<W>(p + W * m, out[m]);
 }
 
 // p[0 .. W) += v.
 template <int W>
 inline void add_to(double* p, typename Vec<W>::D v) {
-  const typename Vec<W>::D r = load<W>(p) + v;
-  __builtin_memcpy(p, &r, sizeof r);
+  store<W>(p, load<W>(p) + v);
 }
 
 }  // namespace
