@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <functional>
+#include <random>
 
 #include <spdlog/fmt/fmt.h>
 
@@ -66,6 +68,85 @@ double work_to_failure(const std::function<void(double, double&, double&)>& path
   }
   return w;
 }
+
+// The law as physics.md writes it, each F, pbar and g taking its own exponential: the oracle
+// for the system's update, which takes each history value's exponential once.
+bool update_written_out(const InterfaceLaws& L, double o, double s, xn::Point& p, double& tn, double& tt) {
+  const double dn = L.delta_n[0], ds = L.delta_s[0], Kn = L.k_n[0], Kt = L.k_t[0];
+  auto Fn = [&](double k) { return Kn * k * std::exp(-k / dn); };
+  auto Ft = [&](double k) { return Kt * k * std::exp(-k * k / (2 * ds * ds)); };
+  auto pbar_n = [&](double k) { return std::min(k * (1 - std::exp(-k / dn)), L.o_pl[0]); };
+  auto pbar_t = [&](double k) { return std::min(k * (1 - std::exp(-k * k / (2 * ds * ds))), L.s_pl[0]); };
+  const double gn = (1 + p.kn / dn) * std::exp(-p.kn / dn);
+  const double se = s - p.pt;
+  const double kut = p.kt > 0 ? Ft(p.kt) / (p.kt - pbar_t(p.kt)) : Kt;
+  const double trial = kut * se;
+  if (std::abs(trial) <= Ft(p.kt)) {
+    tt = gn * trial;
+  } else {
+    const double k2 = std::abs(se) + pbar_t(p.kt);
+    const double sg = se < 0 ? -1.0 : 1.0;
+    p.pt += sg * (pbar_t(k2) - pbar_t(p.kt));
+    p.kt = k2;
+    tt = sg * gn * Ft(k2);
+  }
+  const double gt = std::exp(-p.kt * p.kt / (2 * ds * ds));
+  if (o - p.pn <= 0) {
+    tn = L.k_c[0] * (o - p.pn);
+  } else if (o > p.kn) {
+    p.kn = o;
+    p.pn = pbar_n(p.kn);
+    tn = gt * Fn(p.kn);
+  } else {
+    const double kun = Fn(p.kn) / (p.kn - p.pn);
+    tn = gt * kun * (o - p.pn);
+  }
+  const double a = p.kn / L.o_t[0], b = p.kt / L.s_t[0];
+  if (a * a + b * b >= 1.0) {
+    tn = tt = 0.0;
+    return true;
+  }
+  return false;
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+}  // namespace
+
+// Random walks of opening and slip through every branch (loading, unloading, compression,
+// shear growth and reversal, failure): the update gives the written-out law's bits exactly
+// (tolerance 0: the same operations on the same values; only repeated exp calls are gone).
+TEST(XuNeedleman, EachExponentialOnceGivesTheWrittenOutLawBitwise) {
+  const InterfaceLaws L = table2();
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> step(-1.0, 1.0);
+  int branches[5] = {0, 0, 0, 0, 0};  // compression, normal loading, unloading, shear growth, failure
+  for (int walk = 0; walk < 200; ++walk) {
+    xn::Point p, q;
+    double o = 0, s = 0;
+    const double so = 0.02 * kOt * (1 + walk % 5), ss = 0.02 * kSt * (1 + walk % 3);
+    for (int i = 0; i < 400; ++i) {
+      o += so * step(rng) + 0.1 * so * (walk % 2);
+      s += ss * step(rng);
+      const xn::Point before = p;
+      double tn, tt, rn, rt;
+      const bool f1 = xn::update(L, 0, o, s, p, tn, tt);
+      const bool f2 = update_written_out(L, o, s, q, rn, rt);
+      branches[0] += o - before.pn <= 0;
+      branches[1] += p.kn > before.kn;
+      branches[2] += o - before.pn > 0 && p.kn == before.kn;
+      branches[3] += p.kt > before.kt;
+      branches[4] += f1;
+      ASSERT_EQ(f1, f2);
+      ASSERT_TRUE(same_bits(tn, rn) && same_bits(tt, rt)) << walk << " " << i << ": " << tn << " " << rn << ", " << tt << " " << rt;
+      ASSERT_TRUE(same_bits(p.kn, q.kn) && same_bits(p.kt, q.kt) && same_bits(p.pn, q.pn) && same_bits(p.pt, q.pt));
+      if (f1) break;
+    }
+  }
+  for (int b : branches) EXPECT_GT(b, 50);
+}
+
+namespace {
 
 }  // namespace
 

@@ -11,35 +11,45 @@ namespace xn {
 
 bool update(const InterfaceLaws& L, uint32_t i, double o, double s, Point& p, double& tn, double& tt) {
   const double dn = L.delta_n[i], ds = L.delta_s[i], Kn = L.k_n[i], Kt = L.k_t[i];
-  auto Fn = [&](double k) { return Kn * k * std::exp(-k / dn); };
-  auto Ft = [&](double k) { return Kt * k * std::exp(-k * k / (2 * ds * ds)); };
-  auto pbar_n = [&](double k) { return std::min(k * (1 - std::exp(-k / dn)), L.o_pl[i]); };
-  auto pbar_t = [&](double k) { return std::min(k * (1 - std::exp(-k * k / (2 * ds * ds))), L.s_pl[i]); };
+  // The two exponentials of a history value, each taken once per value (the law would
+  // otherwise take the same exp(-k_t^2/(2 delta_s^2)) up to four times a step): e is
+  // exp(-k/delta_n) or exp(-k^2/(2 delta_s^2)) of the k given.
+  auto en = [&](double k) { return std::exp(-k / dn); };
+  auto et = [&](double k) { return std::exp(-k * k / (2 * ds * ds)); };
+  auto Fn = [&](double k, double e) { return Kn * k * e; };
+  auto Ft = [&](double k, double e) { return Kt * k * e; };
+  auto pbar_n = [&](double k, double e) { return std::min(k * (1 - e), L.o_pl[i]); };
+  auto pbar_t = [&](double k, double e) { return std::min(k * (1 - e), L.s_pl[i]); };
   // Shear first (its coupling factor on the normal traction uses the updated history), with
   // the normal history of the last step for g_n.
-  const double gn = (1 + p.kn / dn) * std::exp(-p.kn / dn);
+  const double en0 = en(p.kn);
+  double et0 = et(p.kt);
+  const double gn = (1 + p.kn / dn) * en0;
   const double se = s - p.pt;
-  const double kut = p.kt > 0 ? Ft(p.kt) / (p.kt - pbar_t(p.kt)) : Kt;
+  const double kut = p.kt > 0 ? Ft(p.kt, et0) / (p.kt - pbar_t(p.kt, et0)) : Kt;
   const double trial = kut * se;
-  if (std::abs(trial) <= Ft(p.kt)) {
+  if (std::abs(trial) <= Ft(p.kt, et0)) {
     tt = gn * trial;
   } else {
-    const double k2 = std::abs(se) + pbar_t(p.kt);
+    const double k2 = std::abs(se) + pbar_t(p.kt, et0);
+    const double et2 = et(k2);
     const double sg = se < 0 ? -1.0 : 1.0;
-    p.pt += sg * (pbar_t(k2) - pbar_t(p.kt));
+    p.pt += sg * (pbar_t(k2, et2) - pbar_t(p.kt, et0));
     p.kt = k2;
-    tt = sg * gn * Ft(k2);
+    et0 = et2;
+    tt = sg * gn * Ft(k2, et2);
   }
   // Normal.
-  const double gt = std::exp(-p.kt * p.kt / (2 * ds * ds));
+  const double gt = et0;  // of the updated k_t
   if (o - p.pn <= 0) {
     tn = L.k_c[i] * (o - p.pn);
   } else if (o > p.kn) {
     p.kn = o;
-    p.pn = pbar_n(p.kn);
-    tn = gt * Fn(p.kn);
+    const double en2 = en(p.kn);
+    p.pn = pbar_n(p.kn, en2);
+    tn = gt * Fn(p.kn, en2);
   } else {
-    const double kun = Fn(p.kn) / (p.kn - p.pn);
+    const double kun = Fn(p.kn, en0) / (p.kn - p.pn);
     tn = gt * kun * (o - p.pn);
   }
   // Failure of the point (persistent: k_n and k_t never decrease): it carries nothing more.
