@@ -138,6 +138,7 @@ CheckpointInfo read_checkpoint(const std::string& path, const Model& model, Stat
       static_cast<std::size_t>(joints) != model.joints.size() || dt != model.dt)
     throw SceneError(where, "--resume", "the checkpoint's mesh or time step differs from this build of the scene");
   visit_state(state, Reader{f.id()});
+  state.contact.quiet.assign(state.contact.a.size(), 0);  // derived: each pair evaluates once
   CheckpointInfo info;
   info.series_samples = static_cast<uint64_t>(samples);
   info.frames = static_cast<uint64_t>(frames);

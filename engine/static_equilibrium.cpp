@@ -200,6 +200,7 @@ std::size_t apply_ties(const Model& M, State& S, const Ties& ties, std::vector<u
       S.contact.fx[6 * k + i] = f[2 * i];
       S.contact.fy[6 * k + i] = f[2 * i + 1];
     }
+    S.contact.quiet[k] = 0;
     if (tense) {
       const double Fx = f[0] + f[2] + f[4], Fy = f[1] + f[3] + f[5];
       const double dx = (px[0] + px[1] + px[2] - px[3] - px[4] - px[5]) / 3, dy = (py[0] + py[1] + py[2] - py[3] - py[4] - py[5]) / 3;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <random>
 #include <set>
@@ -11,7 +12,9 @@
 
 #include "engine/hdf5_file.h"
 #include "engine/simulation.h"
+#include "engine/schedule.h"
 #include "systems/contact_broadphase/nbs.h"
+#include "systems/contact_force/potential.h"
 #include "tests/builders.h"
 
 using namespace shatter;
@@ -138,6 +141,57 @@ TEST(Contact, DiscCollisionConservesMomentumAndEnergy) {
   EXPECT_GT(m1.ke / m0.ke, 0.99);
   std::printf("discs: momentum change %.3g (relative), kinetic energy after %.4f of before\n",
               std::abs(m1.px - m0.px) / scale, m1.ke / m0.ke);
+}
+
+// Pairs whose last evaluation left them all +0 skip the pair loop while their boxes stay
+// apart. Two discs collide with friction and separate: the world that skips gives the bits of
+// one that evaluates every pair every step (tolerance 0: the skip only leaves out writes of the
+// values a pair already holds), with pairs skipped before, during and after the contact.
+TEST(Contact, QuietPairsSkippedGiveTheEvaluatedBits) {
+  const std::string s = header(6e-5) + disc("left", -0.0101, 0.0, 0.01, 5.0, 0.0, 0.001) +
+                        disc("right", 0.0101, 0.0, 0.01, -3.0, 0.0, 0.001) + "[contact]\npairs = \"all\"\nfriction = 0.3\n";
+  World a = world_from(s), b = world_from(s);
+  const Schedule sa(a.model, 1), sb(b.model, 1);
+  const uint64_t steps = static_cast<uint64_t>(6e-5 / a.model.dt);
+  uint64_t skipped = 0, skipped_after_touching = 0;
+  std::vector<uint8_t> touched;
+  for (uint64_t i = 0; i < steps; ++i) {
+    StepInfo info;
+    info.n = i;
+    info.dt = a.model.dt;
+    info.t = static_cast<double>(i) * info.dt;
+    info.sample = i % 10 == 0;
+    const auto& C = a.state.contact;
+    if (touched.size() != C.a.size()) touched.assign(C.a.size(), 0);  // the list changed: count afresh
+    for (std::size_t k = 0; k < C.a.size(); ++k) {
+      double px[6], py[6];
+      const auto& T = a.model.triangles;
+      const uint32_t nd[6] = {T.n0[C.a[k]], T.n1[C.a[k]], T.n2[C.a[k]], T.n0[C.b[k]], T.n1[C.b[k]], T.n2[C.b[k]]};
+      for (int j = 0; j < 6; ++j) px[j] = a.state.nodes.x[nd[j]], py[j] = a.state.nodes.y[nd[j]];
+      const bool skip = C.quiet[k] && boxes_apart(px, py);
+      skipped += skip;
+      skipped_after_touching += skip && touched[k];
+      touched[k] = touched[k] || C.touching[k];
+    }
+    sa.step(a.model, a.state, info);
+    std::fill(b.state.contact.quiet.begin(), b.state.contact.quiet.end(), 0);  // evaluate every pair
+    sb.step(b.model, b.state, info);
+    a.state.step = b.state.step = i + 1;
+  }
+  auto same = [](const auto& u, const auto& v) {
+    return u.size() == v.size() && std::memcmp(u.data(), v.data(), u.size() * sizeof(u[0])) == 0;
+  };
+  EXPECT_TRUE(same(a.state.nodes.x, b.state.nodes.x) && same(a.state.nodes.y, b.state.nodes.y));
+  EXPECT_TRUE(same(a.state.nodes.vx, b.state.nodes.vx) && same(a.state.nodes.vy, b.state.nodes.vy));
+  const auto &P = a.state.contact, &Q = b.state.contact;
+  EXPECT_TRUE(same(P.fx, Q.fx) && same(P.fy, Q.fy) && same(P.ffx, Q.ffx) && same(P.ffy, Q.ffy));
+  EXPECT_TRUE(same(P.slip, Q.slip) && same(P.spring_energy, Q.spring_energy) && same(P.touching, Q.touching));
+  EXPECT_TRUE(same(P.normal_work, Q.normal_work) && same(P.friction_work, Q.friction_work));
+  EXPECT_TRUE(a.state.energy.contact == b.state.energy.contact && a.state.energy.dissipated_friction == b.state.energy.dissipated_friction);
+  EXPECT_GT(skipped, 10 * steps) << "few pairs skipped";
+  EXPECT_GT(skipped_after_touching, steps) << "no pair went quiet after touching";
+  std::printf("quiet pairs: %llu pair-steps skipped of %llu steps, %llu after touching\n", (unsigned long long)skipped,
+              (unsigned long long)steps, (unsigned long long)skipped_after_touching);
 }
 
 // A glass block (10 x 5 mm) on a fixed glass plate under gravity tilted by theta (the same as

@@ -266,6 +266,7 @@ void search(const Model& model, State& state) {
   next.friction_work.assign(m, 0.0);
   next.spring_energy.assign(m, 0.0);
   next.touching.assign(m, 0);
+  next.quiet.assign(m, 1);  // a new pair's columns are all +0
   std::size_t o = 0;
   for (std::size_t k = 0; k < m; ++k) {
     const uint64_t key = (static_cast<uint64_t>(na[k]) << 32) | nb2[k];
@@ -286,6 +287,7 @@ void search(const Model& model, State& state) {
       next.friction_work[k] = S.friction_work[o];
       next.spring_energy[k] = S.spring_energy[o];
       next.touching[k] = S.touching[o];
+      next.quiet[k] = o < S.quiet.size() ? S.quiet[o] : 0;
       ++o;
     }
   }

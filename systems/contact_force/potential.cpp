@@ -2,12 +2,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "engine/parts.h"
 
 namespace shatter {
 
 namespace {
+
+uint64_t bits_of(double v) {
+  uint64_t b;
+  std::memcpy(&b, &v, sizeof b);
+  return b;
+}
 
 // One role: the edges of triangle c (indices c0..c2 into px/py) against triangle t.
 double role(const double* px, const double* py, const int c[3], const int t[3], double pn, double* fx, double* fy) {
@@ -85,17 +92,20 @@ double role(const double* px, const double* py, const int c[3], const int t[3], 
 
 }  // namespace
 
-double pair_normal_force(const double px[6], const double py[6], double penalty, double fx[6], double fy[6]) {
-  for (int k = 0; k < 6; ++k) fx[k] = fy[k] = 0;
-  // Most candidate pairs are only within the buffer: where the two bounding boxes are apart
-  // by more than 1e-9 of their size no edge point of one lies in the other, and both roles
-  // would integrate nothing, so they are skipped. (Boxes that touch or overlap go through.)
+bool boxes_apart(const double px[6], const double py[6]) {
   const double ax0 = std::min({px[0], px[1], px[2]}), ax1 = std::max({px[0], px[1], px[2]});
   const double ay0 = std::min({py[0], py[1], py[2]}), ay1 = std::max({py[0], py[1], py[2]});
   const double bx0 = std::min({px[3], px[4], px[5]}), bx1 = std::max({px[3], px[4], px[5]});
   const double by0 = std::min({py[3], py[4], py[5]}), by1 = std::max({py[3], py[4], py[5]});
   const double gap = 1e-9 * std::max({ax1 - ax0, ay1 - ay0, bx1 - bx0, by1 - by0});
-  if (ax1 + gap < bx0 || bx1 + gap < ax0 || ay1 + gap < by0 || by1 + gap < ay0) return 0;
+  return ax1 + gap < bx0 || bx1 + gap < ax0 || ay1 + gap < by0 || by1 + gap < ay0;
+}
+
+double pair_normal_force(const double px[6], const double py[6], double penalty, double fx[6], double fy[6]) {
+  for (int k = 0; k < 6; ++k) fx[k] = fy[k] = 0;
+  // Most candidate pairs are only within the buffer: where the two bounding boxes are apart
+  // no edge point of one lies in the other, and both roles would integrate nothing.
+  if (boxes_apart(px, py)) return 0;
   const int A[3] = {0, 1, 2}, B[3] = {3, 4, 5};
   return role(px, py, A, B, penalty, fx, fy) + role(px, py, B, A, penalty, fx, fy);
 }
@@ -119,6 +129,9 @@ void potential_contact(const Model& model, State& state, const StepInfo& step, P
         px[i] = x[nd[i]];
         py[i] = y[nd[i]];
       }
+      // A quiet pair whose boxes are apart would be written what it holds (+0 slots, slip and
+      // spring, +0 work added, not touching): nothing to do.
+      if (S.quiet[k] && boxes_apart(px, py)) continue;
       const bool alive = state.triangles.alive[a] && state.triangles.alive[b];
       const double len = alive ? pair_normal_force(px, py, C.normal_penalty[l], fx, fy) : 0.0;
       if (!alive)
@@ -165,6 +178,7 @@ void potential_contact(const Model& model, State& state, const StepInfo& step, P
       }
       // Work on the pair, trapezoidal in time (as for joints), normal and friction apart.
       double wn = 0, wf = 0;
+      uint64_t bits = bits_of(S.slip[k]) | bits_of(spring);  // all +0: the pair is quiet
       for (int i = 0; i < 6; ++i) {
         const std::size_t s = 6 * k + i;
         const double ox = S.fx[s] - S.ffx[s], oy = S.fy[s] - S.ffy[s];
@@ -174,11 +188,13 @@ void potential_contact(const Model& model, State& state, const StepInfo& step, P
         S.fy[s] = fy[i] + gy[i];
         S.ffx[s] = gx[i];
         S.ffy[s] = gy[i];
+        bits |= bits_of(S.fx[s]) | bits_of(S.fy[s]) | bits_of(gx[i]) | bits_of(gy[i]);
       }
       S.normal_work[k] += wn;
       S.friction_work[k] += wf;
       S.spring_energy[k] = spring;
       S.touching[k] = len > 0;
+      S.quiet[k] = bits == 0 && !(len > 0);
     }
   });
 }

@@ -23,6 +23,10 @@ namespace shatter {
 
 void potential_contact(const Model& model, State& state, const StepInfo& step, Part part = {});
 
+// The two triangles' bounding boxes (the 3 + 3 nodes) apart by more than 1e-9 of their size:
+// no edge point of one can lie in the other, and the pair carries no normal force.
+bool boxes_apart(const double px[6], const double py[6]);
+
 // Normal contact forces of one triangle pair (positions of the 3 + 3 nodes, counter-
 // clockwise), both roles; f[0..2] on the first triangle's nodes, f[3..5] on the second's.
 // Returns the length of boundary inside the other triangle (m).
