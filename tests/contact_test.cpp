@@ -143,6 +143,46 @@ TEST(Contact, DiscCollisionConservesMomentumAndEnergy) {
               std::abs(m1.px - m0.px) / scale, m1.ke / m0.ke);
 }
 
+// The pair force leaves out, before their divisions, the edges whose ends are both outside
+// one side of the other triangle. On 20,000 random pairs (neighbours across a shared edge, exactly
+// or with a small overlap or gap, and pairs at random offsets and turns) it gives the bits of taking
+// every edge through the clip (tolerance 0: a left-out edge integrates nothing).
+TEST(Contact, OutsideEdgesLeftOutGiveTheSameForces) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int touching = 0, near = 0;
+  for (int i = 0; i < 20000; ++i) {
+    double px[6], py[6];
+    const double ax = u(rng), ay = u(rng);
+    px[0] = ax, py[0] = ay;
+    px[1] = ax + 1 + 0.3 * u(rng), py[1] = ay + 0.3 * u(rng);
+    px[2] = ax + 0.5 + 0.3 * u(rng), py[2] = ay + 0.8 + 0.3 * u(rng);
+    if (i % 2 == 0) {  // the neighbour across edge 0-1, its nodes moved by up to 2 % of the size
+      const double e = i % 4 == 0 ? 0.0 : 0.02;  // every fourth shares the edge exactly
+      px[3] = px[1] + e * u(rng), py[3] = py[1] + e * u(rng);
+      px[4] = px[0] + e * u(rng), py[4] = py[0] + e * u(rng);
+      px[5] = 0.5 * (px[0] + px[1]) + 0.3 * u(rng), py[5] = py[0] - 0.8 + 0.3 * u(rng);
+    } else {  // the same triangle turned and moved by up to its size
+      const double th = M_PI * u(rng), c = std::cos(th), sn = std::sin(th), dx = u(rng), dy = u(rng);
+      for (int k = 0; k < 3; ++k) {
+        px[3 + k] = ax + dx + c * (px[k] - ax) - sn * (py[k] - ay);
+        py[3 + k] = ay + dy + sn * (px[k] - ax) + c * (py[k] - ay);
+      }
+    }
+    double fx[6], fy[6], gx[6], gy[6];
+    const double len = pair_normal_force(px, py, 1e10, fx, fy);
+    const double ref = pair_normal_force_every_edge(px, py, 1e10, gx, gy);
+    ASSERT_EQ(std::memcmp(&len, &ref, sizeof len), 0) << i;
+    ASSERT_EQ(std::memcmp(fx, gx, sizeof fx), 0) << i;
+    ASSERT_EQ(std::memcmp(fy, gy, sizeof fy), 0) << i;
+    touching += len > 0;
+    near += len == 0 && !boxes_apart(px, py);
+  }
+  EXPECT_GT(touching, 5000);
+  EXPECT_GT(near, 1000);
+  std::printf("outside edges: %d of 20000 pairs touching, %d with boxes overlapping and no force\n", touching, near);
+}
+
 // Pairs whose last evaluation left them all +0 skip the pair loop while their boxes stay
 // apart. Two discs collide with friction and separate: the world that skips gives the bits of
 // one that evaluates every pair every step (tolerance 0: the skip only leaves out writes of the

@@ -16,24 +16,38 @@ uint64_t bits_of(double v) {
   return b;
 }
 
-// One role: the edges of triangle c (indices c0..c2 into px/py) against triangle t.
+// One role: the edges of triangle c (indices c0..c2 into px/py) against triangle t. With
+// kSkipOutside an edge whose ends are both outside one side of t is left out before its
+// divisions (it would integrate nothing); without, every edge goes through the clip (the
+// oracle of the skip's test).
+template <bool kSkipOutside>
 double role(const double* px, const double* py, const int c[3], const int t[3], double pn, double* fx, double* fy) {
   const double ta2 = (px[t[1]] - px[t[0]]) * (py[t[2]] - py[t[0]]) - (px[t[2]] - px[t[0]]) * (py[t[1]] - py[t[0]]);
   if (!(ta2 > 0)) return 0;
+  // Below this a numerator's quotient by ta2 might round to zero; above it, it keeps its sign.
+  const double tiny = ta2 * 0x1p-1000;
   double inside = 0;
   for (int e = 0; e < 3; ++e) {
     const int p = c[e], q = c[(e + 1) % 3];
     const double X0 = px[p], Y0 = py[p], DX = px[q] - X0, DY = py[q] - Y0;
+    const double X1 = X0 + DX, Y1 = Y0 + DY;
     // Barycentric coordinate of target node k along the edge, linear in s:
     // lambda_k(s) = twice the area of (X(s), t_{k+1}, t_{k+2}) over ta2.
     double l0[3], l1[3];
+    bool outside = false;
     for (int k = 0; k < 3; ++k) {
       const int u = t[(k + 1) % 3], v = t[(k + 2) % 3];
-      auto lam = [&](double x, double y) {
-        return ((px[u] - x) * (py[v] - y) - (px[v] - x) * (py[u] - y)) / ta2;
-      };
-      l0[k] = lam(X0, Y0);
-      l1[k] = lam(X0 + DX, Y0 + DY);
+      l0[k] = (px[u] - X0) * (py[v] - Y0) - (px[v] - X0) * (py[u] - Y0);
+      l1[k] = (px[u] - X1) * (py[v] - Y1) - (px[v] - X1) * (py[u] - Y1);
+      outside = outside || (l0[k] < -tiny && l1[k] < -tiny);
+    }
+    // Both ends strictly outside one side of the target: the clip below would leave s0 >= s1
+    // (lambda_k < 0 at both ends puts its root at or beyond an end), so the edge integrates
+    // nothing and its divisions are not taken.
+    if (kSkipOutside && outside) continue;
+    for (int k = 0; k < 3; ++k) {
+      l0[k] /= ta2;
+      l1[k] /= ta2;
     }
     // Clip s in [0, 1] to lambda_k >= 0 for all k.
     double s0 = 0, s1 = 1;
@@ -101,13 +115,22 @@ bool boxes_apart(const double px[6], const double py[6]) {
   return ax1 + gap < bx0 || bx1 + gap < ax0 || ay1 + gap < by0 || by1 + gap < ay0;
 }
 
-double pair_normal_force(const double px[6], const double py[6], double penalty, double fx[6], double fy[6]) {
+template <bool kSkipOutside>
+double pair_force(const double px[6], const double py[6], double penalty, double fx[6], double fy[6]) {
   for (int k = 0; k < 6; ++k) fx[k] = fy[k] = 0;
   // Most candidate pairs are only within the buffer: where the two bounding boxes are apart
   // no edge point of one lies in the other, and both roles would integrate nothing.
   if (boxes_apart(px, py)) return 0;
   const int A[3] = {0, 1, 2}, B[3] = {3, 4, 5};
-  return role(px, py, A, B, penalty, fx, fy) + role(px, py, B, A, penalty, fx, fy);
+  return role<kSkipOutside>(px, py, A, B, penalty, fx, fy) + role<kSkipOutside>(px, py, B, A, penalty, fx, fy);
+}
+
+double pair_normal_force(const double px[6], const double py[6], double penalty, double fx[6], double fy[6]) {
+  return pair_force<true>(px, py, penalty, fx, fy);
+}
+
+double pair_normal_force_every_edge(const double px[6], const double py[6], double penalty, double fx[6], double fy[6]) {
+  return pair_force<false>(px, py, penalty, fx, fy);
 }
 
 void potential_contact(const Model& model, State& state, const StepInfo& step, Part part) {

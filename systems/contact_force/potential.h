@@ -31,5 +31,7 @@ bool boxes_apart(const double px[6], const double py[6]);
 // clockwise), both roles; f[0..2] on the first triangle's nodes, f[3..5] on the second's.
 // Returns the length of boundary inside the other triangle (m).
 double pair_normal_force(const double px[6], const double py[6], double penalty, double fx[6], double fy[6]);
+// The same with every edge taken through the clip (the oracle of the outside-edge skip).
+double pair_normal_force_every_edge(const double px[6], const double py[6], double penalty, double fx[6], double fy[6]);
 
 }  // namespace shatter
