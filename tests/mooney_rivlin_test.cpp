@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <random>
 
@@ -143,6 +144,24 @@ INSTANTIATE_TEST_SUITE_P(Idealisations, Uniaxial, ::testing::Values("plane_strai
 // spurious one and both vanish. (This is the "about 2.65" of physics.md section 5; it is the
 // existence limit of the uniaxial state, not where strong ellipticity is lost, see below.)
 // Plane stress has its root at every stretch up to 4.
+// sigma33 alone, as the plane-stress solve's slope and root check take it, is the bits of the
+// full stress evaluation's sigma33 (tolerance 0: the same operations) over random deformations
+// and thickness stretches, for the PVB law, mu2 < 0 and a neo-Hookean one.
+TEST(MooneyRivlin, Sigma33AloneIsTheFullEvaluationsBits) {
+  const mr::Params laws[] = {{kMu1, kMu2, kK, true}, {kMu1, -0.4 * kMu1, kK, true}, {7.9310345e5, 0.0, 7.6666667e6, true}};
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-0.6, 0.6), l(0.3, 3.0);
+  for (const mr::Params& p : laws)
+    for (int i = 0; i < 5000; ++i) {
+      const double f[4] = {1 + u(rng), u(rng), u(rng), 1 + u(rng)};
+      const double l3 = l(rng);
+      double s[3], s33, e;
+      mr::stress_at(p, f, l3, s, s33, e);
+      const double alone = mr::s33_at(p, f, l3);
+      ASSERT_EQ(std::memcmp(&alone, &s33, sizeof s33), 0) << i << ": " << alone << " " << s33;
+    }
+}
+
 TEST(MooneyRivlin, UniaxialPlaneStrainStateEndsNear2p6) {
   double q;
   EXPECT_TRUE(lateral_root(2.55, false, q));

@@ -11,27 +11,50 @@ namespace shatter {
 
 namespace mr {
 
+namespace {
+
+// What sigma33 and the in-plane stress share at thickness stretch l3: Bb = J^(-2/3) B and the
+// diagonal of T = c Bb - mu2 Bb^2 with its trace.
+struct Diagonal {
+  double J, a, b00, b11, b01, b33, i1, c, t00, t11, t33, tr3;
+};
+
+inline Diagonal diagonal(const Params& p, const double f[4], double l3) {
+  Diagonal d;
+  const double J2 = f[0] * f[3] - f[1] * f[2];
+  d.J = J2 * l3;
+  d.a = std::pow(d.J, -2.0 / 3.0);
+  d.b00 = f[0] * f[0] + f[1] * f[1], d.b11 = f[2] * f[2] + f[3] * f[3], d.b01 = f[0] * f[2] + f[1] * f[3];
+  d.b33 = l3 * l3;
+  d.i1 = d.a * (d.b00 + d.b11 + d.b33);
+  d.c = p.mu1 + p.mu2 * d.i1;
+  const double a = d.a, c = d.c;
+  d.t00 = c * a * d.b00 - p.mu2 * a * a * (d.b00 * d.b00 + d.b01 * d.b01);
+  d.t11 = c * a * d.b11 - p.mu2 * a * a * (d.b11 * d.b11 + d.b01 * d.b01);
+  d.t33 = c * a * d.b33 - p.mu2 * a * a * d.b33 * d.b33;
+  d.tr3 = (d.t00 + d.t11 + d.t33) / 3.0;
+  return d;
+}
+
+}  // namespace
+
+double s33_at(const Params& p, const double f[4], double l3) {
+  const Diagonal d = diagonal(p, f, l3);
+  return (d.t33 - d.tr3) / d.J + p.k1 * (d.J - 1.0);
+}
+
 // Stress for a given thickness stretch l3.
 void stress_at(const Params& p, const double f[4], double l3, double s[3], double& s33, double& energy) {
-  const double J2 = f[0] * f[3] - f[1] * f[2];
-  const double J = J2 * l3;
-  const double a = std::pow(J, -2.0 / 3.0);
-  const double b00 = f[0] * f[0] + f[1] * f[1], b11 = f[2] * f[2] + f[3] * f[3], b01 = f[0] * f[2] + f[1] * f[3];
-  const double b33 = l3 * l3;
-  const double i1 = a * (b00 + b11 + b33);
+  const Diagonal d = diagonal(p, f, l3);
+  const double J = d.J, a = d.a, b00 = d.b00, b11 = d.b11, b01 = d.b01, b33 = d.b33, i1 = d.i1, c = d.c;
   const double trb2 = a * a * (b00 * b00 + b11 * b11 + 2 * b01 * b01 + b33 * b33);
-  const double c = p.mu1 + p.mu2 * i1;
   // T = c Bb - mu2 Bb^2 (components 00, 11, 01, 33), then its deviator.
-  const double t00 = c * a * b00 - p.mu2 * a * a * (b00 * b00 + b01 * b01);
-  const double t11 = c * a * b11 - p.mu2 * a * a * (b11 * b11 + b01 * b01);
   const double t01 = c * a * b01 - p.mu2 * a * a * b01 * (b00 + b11);
-  const double t33 = c * a * b33 - p.mu2 * a * a * b33 * b33;
-  const double tr3 = (t00 + t11 + t33) / 3.0;
   const double pv = p.k1 * (J - 1.0);
-  s[0] = (t00 - tr3) / J + pv;
-  s[1] = (t11 - tr3) / J + pv;
+  s[0] = (d.t00 - d.tr3) / J + pv;
+  s[1] = (d.t11 - d.tr3) / J + pv;
   s[2] = t01 / J;
-  s33 = (t33 - tr3) / J + pv;
+  s33 = (d.t33 - d.tr3) / J + pv;
   const double i2 = 0.5 * (i1 * i1 - trb2);
   energy = 0.5 * p.mu1 * (i1 - 3.0) + 0.5 * p.mu2 * (i2 - 3.0) + 0.5 * p.k1 * (J - 1.0) * (J - 1.0);
 }
@@ -54,10 +77,7 @@ void stress(const Params& p, const double f[4], double& stretch3, double s[3], d
       break;
     }
     const double h = 1e-7 * l3;
-    double sp[3], sm[3], s33p, s33m, ep, em;
-    stress_at(p, f, l3 + h, sp, s33p, ep);
-    stress_at(p, f, l3 - h, sm, s33m, em);
-    const double slope = (s33p - s33m) / (2 * h);
+    const double slope = (s33_at(p, f, l3 + h) - s33_at(p, f, l3 - h)) / (2 * h);
     double next = l3 - s33 / slope;
     if (!(next > 0.05 * l3)) next = 0.5 * l3;  // keep the thickness positive
     if (!(next < 20 * l3)) next = 2 * l3;
@@ -67,30 +87,24 @@ void stress(const Params& p, const double f[4], double& stretch3, double s[3], d
   // second root at a strongly compressed thickness; if Newton did not converge or landed
   // there, bisect on a bracket around the incompressible thickness 1/sqrt(J2).
   const double h = 1e-7 * l3;
-  double sp[3], sm[3], s33p, s33m, ep, em;
-  stress_at(p, f, l3 + h, sp, s33p, ep);
-  stress_at(p, f, l3 - h, sm, s33m, em);
-  if (converged && s33p > s33m) {
+  if (converged && s33_at(p, f, l3 + h) > s33_at(p, f, l3 - h)) {
     stretch3 = l3;  // the stress of the converged iteration stands
     return;
   }
   const double J2 = f[0] * f[3] - f[1] * f[2];
   const double q0 = 1.0 / std::sqrt(std::max(J2, 1e-12));
-  double lo = 0.9 * q0, hi = 1.6 * q0, t[3], t33, e;
+  double lo = 0.9 * q0, hi = 1.6 * q0;
   for (int k = 0; k < 20; ++k) {
-    stress_at(p, f, hi, t, t33, e);
-    if (t33 > 0) break;
+    if (s33_at(p, f, hi) > 0) break;
     hi *= 1.5;
   }
   for (int k = 0; k < 20; ++k) {
-    stress_at(p, f, lo, t, t33, e);
-    if (t33 < 0) break;
+    if (s33_at(p, f, lo) < 0) break;
     lo *= 0.97;
   }
   for (int k = 0; k < 100; ++k) {
     l3 = 0.5 * (lo + hi);
-    stress_at(p, f, l3, t, t33, e);
-    (t33 > 0 ? hi : lo) = l3;
+    (s33_at(p, f, l3) > 0 ? hi : lo) = l3;
   }
   stretch3 = l3;
   stress_at(p, f, l3, s, s33, energy);

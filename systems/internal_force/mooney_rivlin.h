@@ -44,6 +44,8 @@ void stress(const Params& p, const double f[4], double& stretch3, double s[3], d
 
 // The same at a given thickness stretch l3 (no solve): sigma33 need not vanish.
 void stress_at(const Params& p, const double f[4], double l3, double s[3], double& s33, double& energy);
+// sigma33 alone, stress_at's value to the bit (the Newton slope and the root check need no more).
+double s33_at(const Params& p, const double f[4], double l3);
 
 // True where the tangent stiffness keeps strong ellipticity at f (stretch3 as for stress()).
 bool strongly_elliptic(const Params& p, const double f[4], double stretch3);
