@@ -24,8 +24,9 @@ template <bool kSkipOutside>
 double role(const double* px, const double* py, const int c[3], const int t[3], double pn, double* fx, double* fy) {
   const double ta2 = (px[t[1]] - px[t[0]]) * (py[t[2]] - py[t[0]]) - (px[t[2]] - px[t[0]]) * (py[t[1]] - py[t[0]]);
   if (!(ta2 > 0)) return 0;
-  // Below this a numerator's quotient by ta2 might round to zero; above it, it keeps its sign.
-  const double tiny = ta2 * 0x1p-1000;
+  // Above this a numerator's quotient by ta2 keeps its sign (it cannot round to zero). The
+  // margin 2^-600 keeps tiny itself a normal number: subnormal operands cost a microcode assist.
+  const double tiny = ta2 * 0x1p-600;
   double inside = 0;
   for (int e = 0; e < 3; ++e) {
     const int p = c[e], q = c[(e + 1) % 3];
