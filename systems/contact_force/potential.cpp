@@ -73,7 +73,12 @@ double role(const double* px, const double* py, const int c[3], const int t[3], 
         const double r = (l0[j] - l0[i]) / d;
         if (r > s0 && r < s1) br[nb++] = r;
       }
-    std::sort(br + 1, br + nb);
+    for (int i = 2; i < nb; ++i) {  // at most three, all positive: sorted in place
+      const double v = br[i];
+      int k = i;
+      for (; k > 1 && br[k - 1] > v; --k) br[k] = br[k - 1];
+      br[k] = v;
+    }
     br[nb++] = s1;
     // Outward normal of the contactor edge times its length (counter-clockwise triangle).
     const double nx = DY, ny = -DX;
@@ -106,15 +111,6 @@ double role(const double* px, const double* py, const int c[3], const int t[3], 
 }
 
 }  // namespace
-
-bool boxes_apart(const double px[6], const double py[6]) {
-  const double ax0 = std::min({px[0], px[1], px[2]}), ax1 = std::max({px[0], px[1], px[2]});
-  const double ay0 = std::min({py[0], py[1], py[2]}), ay1 = std::max({py[0], py[1], py[2]});
-  const double bx0 = std::min({px[3], px[4], px[5]}), bx1 = std::max({px[3], px[4], px[5]});
-  const double by0 = std::min({py[3], py[4], py[5]}), by1 = std::max({py[3], py[4], py[5]});
-  const double gap = 1e-9 * std::max({ax1 - ax0, ay1 - ay0, bx1 - bx0, by1 - by0});
-  return ax1 + gap < bx0 || bx1 + gap < ax0 || ay1 + gap < by0 || by1 + gap < ay0;
-}
 
 template <bool kSkipOutside>
 double pair_force(const double px[6], const double py[6], double penalty, double fx[6], double fy[6]) {

@@ -16,6 +16,8 @@
 // mu |F_n| (Coulomb, elastic-perfectly-plastic), stiffness k_t = tangential_penalty / h
 // (h the mean size of the two triangles) per unit length of the contact boundary. It acts
 // along the tangent of the pair's normal force, on the nodes in the normal force's shares.
+#include <algorithm>
+
 #include "engine/step.h"
 #include "engine/world.h"
 
@@ -25,7 +27,15 @@ void potential_contact(const Model& model, State& state, const StepInfo& step, P
 
 // The two triangles' bounding boxes (the 3 + 3 nodes) apart by more than 1e-9 of their size:
 // no edge point of one can lie in the other, and the pair carries no normal force.
-bool boxes_apart(const double px[6], const double py[6]);
+// (Inline: the pair loop takes it for every pair.)
+inline bool boxes_apart(const double px[6], const double py[6]) {
+  const double ax0 = std::min({px[0], px[1], px[2]}), ax1 = std::max({px[0], px[1], px[2]});
+  const double ay0 = std::min({py[0], py[1], py[2]}), ay1 = std::max({py[0], py[1], py[2]});
+  const double bx0 = std::min({px[3], px[4], px[5]}), bx1 = std::max({px[3], px[4], px[5]});
+  const double by0 = std::min({py[3], py[4], py[5]}), by1 = std::max({py[3], py[4], py[5]});
+  const double gap = 1e-9 * std::max({ax1 - ax0, ay1 - ay0, bx1 - bx0, by1 - by0});
+  return ax1 + gap < bx0 || bx1 + gap < ax0 || ay1 + gap < by0 || by1 + gap < ay0;
+}
 
 // Normal contact forces of one triangle pair (positions of the 3 + 3 nodes, counter-
 // clockwise), both roles; f[0..2] on the first triangle's nodes, f[3..5] on the second's.
