@@ -60,9 +60,7 @@ uint32_t crack_pre_peak(const CrackColumns& c, uint32_t begin, uint32_t end, uin
       ok &= (o <= op) & (as <= sp);
       // traction(): the compression penalty, or the pre-peak branch with z = 1.
       const D r = o / op;
-      const M comp = o < zero;
-      D sig = (two * r - r * r) * ft;
-      if (lanes::bits<W>(comp)) sig = comp ? two * o * ft / op : sig;  // the division where it is used
+      const D sig = o < zero ? two * o * ft / op : (two * r - r * r) * ft;
       const D rs = as / sp;
       const D sg = s < zero ? -one : one;
       const D tau = sg * (two * rs - rs * rs) * fs;
