@@ -332,11 +332,20 @@ void nbs_broadphase(const Model& model, State& state, const StepInfo&) {
     const double travel2 = tbb::parallel_reduce(
         tbb::blocked_range<std::size_t>(0, x.size(), kNodeGrain), 0.0,
         [&](const tbb::blocked_range<std::size_t>& r, double m) {
-          for (std::size_t i = r.begin(); i != r.end(); ++i) {
+          // Four running maxima, not one: a chain of dependent max instructions was the loop's
+          // bound. The largest of them is the same value.
+          double q[4] = {m, m, m, m};
+          std::size_t i = r.begin();
+          for (; i + 4 <= r.end(); i += 4)
+            for (int l = 0; l < 4; ++l) {
+              const double dx = x[i + l] - S.ref_x[i + l], dy = y[i + l] - S.ref_y[i + l];
+              q[l] = std::max(q[l], dx * dx + dy * dy);
+            }
+          for (; i != r.end(); ++i) {
             const double dx = x[i] - S.ref_x[i], dy = y[i] - S.ref_y[i];
-            m = std::max(m, dx * dx + dy * dy);
+            q[0] = std::max(q[0], dx * dx + dy * dy);
           }
-          return m;
+          return std::max(std::max(q[0], q[1]), std::max(q[2], q[3]));
         },
         [](double a, double b) { return std::max(a, b); },
         tbb::static_partitioner());  // each thread the same half of the nodes every step (engine/parts.h)
