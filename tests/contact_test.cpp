@@ -143,6 +143,37 @@ TEST(Contact, DiscCollisionConservesMomentumAndEnergy) {
               std::abs(m1.px - m0.px) / scale, m1.ke / m0.ke);
 }
 
+// The broadphase searches again exactly when some node has moved more than half the buffer
+// since the last search. Each node in turn is moved by 0.49 and then 0.51 of the buffer
+// (along x or y), all others where the last search left them: the first must not search,
+// the second must (the oracle: the rule itself, node by node, against the check's reduction).
+TEST(Contact, TravelCheckSearchesWhenANodeHasMovedHalfTheBuffer) {
+  const std::string s = header(1e-5) + disc("left", -0.0101, 0.0, 0.01, 0.0, 0.0, 0.001) +
+                        disc("right", 0.0101, 0.0, 0.01, 0.0, 0.0, 0.001) + "[contact]\npairs = \"all\"\n";
+  World w = world_from(s);
+  auto& S = w.state.contact;
+  const StepInfo info;
+  nbs_broadphase(w.model, w.state, info);  // the first search
+  const double b = w.model.contact.buffer;
+  ASSERT_GT(b, 0.0);
+  const std::size_t n = w.model.nodes.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    double& c = k % 2 ? w.state.nodes.y[k] : w.state.nodes.x[k];
+    const double c0 = c;
+    c = c0 + 0.49 * b;
+    const uint64_t before = S.searches;
+    nbs_broadphase(w.model, w.state, info);
+    ASSERT_EQ(S.searches, before) << "node " << k << " moved 0.49 of the buffer";
+    c = c0 + 0.51 * b;
+    nbs_broadphase(w.model, w.state, info);
+    ASSERT_EQ(S.searches, before + 1) << "node " << k << " moved 0.51 of the buffer";
+    c = c0;
+    S.ref_x[k] = w.state.nodes.x[k];
+    S.ref_y[k] = w.state.nodes.y[k];
+  }
+  std::printf("travel check: %zu nodes, each found\n", n);
+}
+
 // The pair force leaves out, before their divisions, the edges whose ends are both outside
 // one side of the other triangle. On 20,000 random pairs (neighbours across a shared edge, exactly
 // or with a small overlap or gap, and pairs at random offsets and turns) it gives the bits of taking
