@@ -287,7 +287,7 @@ void search(const Model& model, State& state) {
       next.friction_work[k] = S.friction_work[o];
       next.spring_energy[k] = S.spring_energy[o];
       next.touching[k] = S.touching[o];
-      next.quiet[k] = o < S.quiet.size() ? S.quiet[o] : 0;
+      next.quiet[k] = S.quiet[o];
       ++o;
     }
   }
@@ -334,17 +334,15 @@ void nbs_broadphase(const Model& model, State& state, const StepInfo&) {
         [&](const tbb::blocked_range<std::size_t>& r, double m) {
           // Four running maxima, not one: a chain of dependent max instructions was the loop's
           // bound. The largest of them is the same value.
+          auto travel2 = [&](std::size_t i) {
+            const double dx = x[i] - S.ref_x[i], dy = y[i] - S.ref_y[i];
+            return dx * dx + dy * dy;
+          };
           double q[4] = {m, m, m, m};
           std::size_t i = r.begin();
           for (; i + 4 <= r.end(); i += 4)
-            for (int l = 0; l < 4; ++l) {
-              const double dx = x[i + l] - S.ref_x[i + l], dy = y[i + l] - S.ref_y[i + l];
-              q[l] = std::max(q[l], dx * dx + dy * dy);
-            }
-          for (; i != r.end(); ++i) {
-            const double dx = x[i] - S.ref_x[i], dy = y[i] - S.ref_y[i];
-            q[0] = std::max(q[0], dx * dx + dy * dy);
-          }
+            for (int l = 0; l < 4; ++l) q[l] = std::max(q[l], travel2(i + l));
+          for (; i != r.end(); ++i) q[0] = std::max(q[0], travel2(i));
           return std::max(std::max(q[0], q[1]), std::max(q[2], q[3]));
         },
         [](double a, double b) { return std::max(a, b); },

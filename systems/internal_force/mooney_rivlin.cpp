@@ -36,12 +36,12 @@ inline Diagonal diagonal(const Params& p, const double f[4], double l3) {
   return d;
 }
 
+// sigma33 from the shared part: the one formula for s33_at and stress_at.
+inline double sigma33(const Params& p, const Diagonal& d) { return (d.t33 - d.tr3) / d.J + p.k1 * (d.J - 1.0); }
+
 }  // namespace
 
-double s33_at(const Params& p, const double f[4], double l3) {
-  const Diagonal d = diagonal(p, f, l3);
-  return (d.t33 - d.tr3) / d.J + p.k1 * (d.J - 1.0);
-}
+double s33_at(const Params& p, const double f[4], double l3) { return sigma33(p, diagonal(p, f, l3)); }
 
 // Stress for a given thickness stretch l3.
 void stress_at(const Params& p, const double f[4], double l3, double s[3], double& s33, double& energy) {
@@ -54,7 +54,7 @@ void stress_at(const Params& p, const double f[4], double l3, double s[3], doubl
   s[0] = (d.t00 - d.tr3) / J + pv;
   s[1] = (d.t11 - d.tr3) / J + pv;
   s[2] = t01 / J;
-  s33 = (d.t33 - d.tr3) / J + pv;
+  s33 = sigma33(p, d);
   const double i2 = 0.5 * (i1 * i1 - trb2);
   energy = 0.5 * p.mu1 * (i1 - 3.0) + 0.5 * p.mu2 * (i2 - 3.0) + 0.5 * p.k1 * (J - 1.0) * (J - 1.0);
 }

@@ -22,25 +22,25 @@ bool update(const InterfaceLaws& L, uint32_t i, double o, double s, Point& p, do
   auto pbar_t = [&](double k, double e) { return std::min(k * (1 - e), L.s_pl[i]); };
   // Shear first (its coupling factor on the normal traction uses the updated history), with
   // the normal history of the last step for g_n.
-  const double en0 = en(p.kn);
-  double et0 = et(p.kt);
-  const double gn = (1 + p.kn / dn) * en0;
+  const double en_kn = en(p.kn);
+  double et_kt = et(p.kt);
+  const double gn = (1 + p.kn / dn) * en_kn;
   const double se = s - p.pt;
-  const double kut = p.kt > 0 ? Ft(p.kt, et0) / (p.kt - pbar_t(p.kt, et0)) : Kt;
+  const double kut = p.kt > 0 ? Ft(p.kt, et_kt) / (p.kt - pbar_t(p.kt, et_kt)) : Kt;
   const double trial = kut * se;
-  if (std::abs(trial) <= Ft(p.kt, et0)) {
+  if (std::abs(trial) <= Ft(p.kt, et_kt)) {
     tt = gn * trial;
   } else {
-    const double k2 = std::abs(se) + pbar_t(p.kt, et0);
+    const double k2 = std::abs(se) + pbar_t(p.kt, et_kt);
     const double et2 = et(k2);
     const double sg = se < 0 ? -1.0 : 1.0;
-    p.pt += sg * (pbar_t(k2, et2) - pbar_t(p.kt, et0));
+    p.pt += sg * (pbar_t(k2, et2) - pbar_t(p.kt, et_kt));
     p.kt = k2;
-    et0 = et2;
+    et_kt = et2;
     tt = sg * gn * Ft(k2, et2);
   }
   // Normal.
-  const double gt = et0;  // of the updated k_t
+  const double gt = et_kt;  // et_kt follows k_t: here of the updated one
   if (o - p.pn <= 0) {
     tn = L.k_c[i] * (o - p.pn);
   } else if (o > p.kn) {
@@ -49,7 +49,7 @@ bool update(const InterfaceLaws& L, uint32_t i, double o, double s, Point& p, do
     p.pn = pbar_n(p.kn, en2);
     tn = gt * Fn(p.kn, en2);
   } else {
-    const double kun = Fn(p.kn, en0) / (p.kn - p.pn);
+    const double kun = Fn(p.kn, en_kn) / (p.kn - p.pn);
     tn = gt * kun * (o - p.pn);
   }
   // Failure of the point (persistent: k_n and k_t never decrease): it carries nothing more.
