@@ -39,7 +39,8 @@ struct ContactState {
   std::vector<double> spring_energy;          // friction spring energy now, J/m (n_pairs)
   std::vector<uint8_t> touching;              // 1 = overlapping at the last evaluation (n_pairs)
   // 1 = its last evaluation left every slot, the slip and the spring energy +0 and it was not
-  // touching: while its boxes stay apart the pair has nothing to do (n_pairs). Derived, not
+  // touching: while its boxes stay apart, or its triangles give no normal force, the pair has
+  // nothing to do (n_pairs). Derived, not
   // checkpointed: 0 (evaluate) is always safe, and whatever writes slots outside the contact
   // system sets 0.
   std::vector<uint8_t> quiet;

@@ -215,7 +215,7 @@ TEST(Contact, OutsideEdgesLeftOutGiveTheSameForces) {
 }
 
 // Pairs whose last evaluation left them all +0 skip the pair loop while their boxes stay
-// apart. Two discs collide with friction and separate: the world that skips gives the bits of
+// apart, and skip its friction and writes where the normal force gives none. Two discs collide with friction and separate: the world that skips gives the bits of
 // one that evaluates every pair every step (tolerance 0: the skip only leaves out writes of the
 // values a pair already holds), with pairs skipped before, during and after the contact.
 TEST(Contact, QuietPairsSkippedGiveTheEvaluatedBits) {
@@ -224,7 +224,7 @@ TEST(Contact, QuietPairsSkippedGiveTheEvaluatedBits) {
   World a = world_from(s), b = world_from(s);
   const Schedule sa(a.model, 1), sb(b.model, 1);
   const uint64_t steps = static_cast<uint64_t>(6e-5 / a.model.dt);
-  uint64_t skipped = 0, skipped_after_touching = 0;
+  uint64_t skipped = 0, skipped_after_touching = 0, skipped_overlapping = 0;
   std::vector<uint8_t> touched;
   for (uint64_t i = 0; i < steps; ++i) {
     StepInfo info;
@@ -241,6 +241,10 @@ TEST(Contact, QuietPairsSkippedGiveTheEvaluatedBits) {
       for (int j = 0; j < 6; ++j) px[j] = a.state.nodes.x[nd[j]], py[j] = a.state.nodes.y[nd[j]];
       const bool skip = C.quiet[k] && boxes_apart(px, py);
       skipped += skip;
+      if (C.quiet[k] && !skip) {  // skipped after the normal force where it gives none
+        double fx[6], fy[6];
+        skipped_overlapping += !(pair_normal_force(px, py, a.model.contact.normal_penalty[C.law[k]], fx, fy) > 0);
+      }
       skipped_after_touching += skip && touched[k];
       touched[k] = touched[k] || C.touching[k];
     }
@@ -261,8 +265,10 @@ TEST(Contact, QuietPairsSkippedGiveTheEvaluatedBits) {
   EXPECT_TRUE(a.state.energy.contact == b.state.energy.contact && a.state.energy.dissipated_friction == b.state.energy.dissipated_friction);
   EXPECT_GT(skipped, 10 * steps) << "few pairs skipped";
   EXPECT_GT(skipped_after_touching, steps) << "no pair went quiet after touching";
-  std::printf("quiet pairs: %llu pair-steps skipped of %llu steps, %llu after touching\n", (unsigned long long)skipped,
-              (unsigned long long)steps, (unsigned long long)skipped_after_touching);
+  EXPECT_GT(skipped_overlapping, 300u) << "few quiet pairs skipped after the normal force";
+  std::printf("quiet pairs: %llu pair-steps skipped of %llu steps, %llu after touching, %llu more after the normal force\n",
+              (unsigned long long)skipped, (unsigned long long)steps, (unsigned long long)skipped_after_touching,
+              (unsigned long long)skipped_overlapping);
 }
 
 // A glass block (10 x 5 mm) on a fixed glass plate under gravity tilted by theta (the same as

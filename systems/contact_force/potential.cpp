@@ -156,6 +156,15 @@ void potential_contact(const Model& model, State& state, const StepInfo& step, P
       const double len = alive ? pair_normal_force(px, py, C.normal_penalty[l], fx, fy) : 0.0;
       if (!alive)
         for (int i = 0; i < 6; ++i) fx[i] = fy[i] = 0;
+      // A quiet pair left without a normal force (its boxes overlap, its triangles do not) would
+      // also be written what it holds: no friction without len > 0, so +0 slots, slip and spring,
+      // and +0 work added (never -0: a sum is -0 only of two -0, and a pair's work starts at +0).
+      // Leaving its slot lines unwritten also keeps them valid in the other core's cache.
+      if (S.quiet[k] && !(len > 0)) {
+        uint64_t any = 0;
+        for (int i = 0; i < 6; ++i) any |= bits_of(fx[i]) | bits_of(fy[i]);
+        if (any == 0) continue;
+      }
       // Friction on the normal force's tangent.
       double Fx = fx[0] + fx[1] + fx[2], Fy = fy[0] + fy[1] + fy[2];
       const double Fn = std::sqrt(Fx * Fx + Fy * Fy);
