@@ -162,6 +162,78 @@ TEST(MooneyRivlin, Sigma33AloneIsTheFullEvaluationsBits) {
     }
 }
 
+// The analytic slope of sigma33 in the thickness stretch against the central difference
+// quotient (h = 1e-5 l3; its truncation, h^2 times the third derivative, and its rounding,
+// eps M / h, are both below 1e-6 of the scale |slope| + k1 + mu), for the three laws.
+TEST(MooneyRivlin, Sigma33SlopeIsItsDifferenceQuotient) {
+  const mr::Params laws[] = {{kMu1, kMu2, kK, true}, {kMu1, -0.4 * kMu1, kK, true}, {7.9310345e5, 0.0, 7.6666667e6, true}};
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-0.6, 0.6), l(0.3, 3.0);
+  for (const mr::Params& p : laws)
+    for (int i = 0; i < 2000; ++i) {
+      const double f[4] = {1 + u(rng), u(rng), u(rng), 1 + u(rng)};
+      if (!(f[0] * f[3] - f[1] * f[2] > 0.05)) continue;
+      const double l3 = l(rng), h = 1e-5 * l3;
+      const double fd = (mr::s33_at(p, f, l3 + h) - mr::s33_at(p, f, l3 - h)) / (2 * h);
+      const double slope = mr::s33_slope(p, f, l3);
+      ASSERT_NEAR(slope, fd, 1e-6 * (std::abs(fd) + p.k1 + std::abs(p.mu1) + std::abs(p.mu2))) << i;
+    }
+}
+
+// The plane-stress root check (sigma33 rising through zero: s33_at(l3 + h) > s33_at(l3 - h),
+// h = 1e-7 l3) is left to the analytic slope where it settles the answer. Where it does, the
+// two evaluations compare as greater: at the roots the solve finds (the physical one, and
+// for mu2 < 0 the spurious compressed one, where sigma33 falls), and at random thickness
+// stretches, for the three laws. It settles most physical roots (98.5 % of these, over
+// deformations up to 60 % in every component), so the evaluations are
+// rarely taken; it never settles a falling root.
+TEST(MooneyRivlin, RootCheckSettledBySlopeIsTheEvaluationsAnswer) {
+  const mr::Params laws[] = {{kMu1, kMu2, kK, true}, {kMu1, -0.4 * kMu1, kK, true}, {7.9310345e5, 0.0, 7.6666667e6, true}};
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> u(-0.6, 0.6), l(0.3, 3.0);
+  int settled_roots = 0, roots = 0, falling = 0, settled_random = 0, random = 0;
+  for (const mr::Params& p : laws)
+    for (int i = 0; i < 5000; ++i) {
+      const double f[4] = {1 + u(rng), u(rng), u(rng), 1 + u(rng)};
+      const double J2 = f[0] * f[3] - f[1] * f[2];
+      if (!(J2 > 0.05)) continue;
+      double points[3] = {l(rng), 0, 0};
+      int n = 1;
+      double l3 = 1.0, s[3], s33, e;
+      mr::stress(p, f, l3, s, s33, e);
+      points[n++] = l3;
+      // sigma33's zeros below the physical one: a falling root for mu2 < 0 (bisected on a sign change)
+      double lo = 0.02 / std::sqrt(J2), hi = 0.5 / std::sqrt(J2);
+      if (mr::s33_at(p, f, lo) > 0 && mr::s33_at(p, f, hi) < 0) {
+        for (int k = 0; k < 200; ++k) {
+          const double mid = 0.5 * (lo + hi);
+          (mr::s33_at(p, f, mid) > 0 ? lo : hi) = mid;
+        }
+        points[n++] = lo;
+        ++falling;
+      }
+      for (int k = 0; k < n; ++k) {
+        const double x = points[k], h = 1e-7 * x;
+        const bool by_evaluations = mr::s33_at(p, f, x + h) > mr::s33_at(p, f, x - h);
+        const bool settled = mr::rise_settled_by_slope(p, f, x);
+        if (settled) ASSERT_TRUE(by_evaluations) << i << " l3 " << x;
+        if (k == 0) {
+          ++random;
+          settled_random += settled;
+        } else if (k == 1) {
+          ++roots;
+          settled_roots += settled;
+        } else {
+          EXPECT_FALSE(settled) << "a falling root settled as rising: " << i;
+        }
+      }
+    }
+  EXPECT_GT(falling, 100) << "few falling roots tried";
+  EXPECT_GT(settled_roots, 0.95 * roots) << "the slope seldom settles the check";
+  std::printf("root check: %d of %d physical roots settled by the slope, %d of %d random stretches; %d falling roots\n",
+              settled_roots, roots, settled_random, random, falling);
+}
+
 TEST(MooneyRivlin, UniaxialPlaneStrainStateEndsNear2p6) {
   double q;
   EXPECT_TRUE(lateral_root(2.55, false, q));

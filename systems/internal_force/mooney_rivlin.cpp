@@ -39,12 +39,8 @@ inline Diagonal diagonal(const Params& p, const double f[4], double l3) {
 // sigma33 from the shared part: the one formula for s33_at and stress_at.
 inline double sigma33(const Params& p, const Diagonal& d) { return (d.t33 - d.tr3) / d.J + p.k1 * (d.J - 1.0); }
 
-}  // namespace
-
-double s33_at(const Params& p, const double f[4], double l3) { return sigma33(p, diagonal(p, f, l3)); }
-
-// Stress for a given thickness stretch l3.
-void stress_at(const Params& p, const double f[4], double l3, double s[3], double& s33, double& energy) {
+// stress_at's work, returning the shared part (the root check's slope reads it).
+inline Diagonal stress_from(const Params& p, const double f[4], double l3, double s[3], double& s33, double& energy) {
   const Diagonal d = diagonal(p, f, l3);
   const double J = d.J, a = d.a, b00 = d.b00, b11 = d.b11, b01 = d.b01, b33 = d.b33, i1 = d.i1, c = d.c;
   const double trb2 = a * a * (b00 * b00 + b11 * b11 + 2 * b01 * b01 + b33 * b33);
@@ -57,6 +53,64 @@ void stress_at(const Params& p, const double f[4], double l3, double s[3], doubl
   s33 = sigma33(p, d);
   const double i2 = 0.5 * (i1 * i1 - trb2);
   energy = 0.5 * p.mu1 * (i1 - 3.0) + 0.5 * p.mu2 * (i2 - 3.0) + 0.5 * p.k1 * (J - 1.0) * (J - 1.0);
+  return d;
+}
+
+// d sigma33 / d l3 at l3 (from the shared part there), and M, a bound on the magnitudes of
+// the terms one evaluation of sigma33 sums (its rounding is below 100 eps M, pow's error
+// included: about 30 roundings, each at most eps times the terms it combines).
+struct Slope {
+  double value, terms;
+};
+
+inline Slope sigma33_slope(const Params& p, const Diagonal& d, double J2, double l3) {
+  const double a = d.a, J = d.J, b00 = d.b00, b11 = d.b11, b01 = d.b01, b33 = d.b33, c = d.c;
+  const double da = -2.0 / 3.0 * a / l3;  // a = J^(-2/3), J = J2 l3
+  const double di1 = da * (b00 + b11 + b33) + 2.0 * a * l3;
+  const double dc = p.mu2 * di1;
+  const double q0 = b00 * b00 + b01 * b01, q1 = b11 * b11 + b01 * b01, q3 = b33 * b33;
+  const double dca = dc * a + c * da;  // d(c a)
+  const double dt00 = dca * b00 - 2.0 * p.mu2 * a * da * q0;
+  const double dt11 = dca * b11 - 2.0 * p.mu2 * a * da * q1;
+  const double dt33 = dca * b33 + 2.0 * c * a * l3 - p.mu2 * (2.0 * a * da * q3 + 4.0 * a * a * b33 * l3);
+  const double dtr3 = (dt00 + dt11 + dt33) / 3.0;
+  Slope r;
+  r.value = (dt33 - dtr3) / J - (d.t33 - d.tr3) * J2 / (J * J) + p.k1 * J2;
+  const double cm = std::abs(p.mu1) + std::abs(p.mu2) * d.i1;  // bounds |c| and its terms
+  r.terms = (cm * a * (b00 + b11 + b33) + std::abs(p.mu2) * a * a * (q0 + q1 + q3)) / J + std::abs(p.k1) * (J + 1.0);
+  return r;
+}
+
+// The root check, s33_at(l3 + h) > s33_at(l3 - h), decided without its two evaluations where
+// the slope settles it. The exact difference is 2 h slope to within h^3 times the third
+// derivative (below 1e-20 M here); each evaluation is within 100 eps M of the exact value; the
+// slope's own rounding moves 2 h slope by less than 1e-20 M. So where 2 h slope > 1e-9 M (a
+// margin 10^4 times all of them) the two evaluations compare as greater, bit for bit.
+// Elsewhere they are taken.
+inline bool settled_rising(const Params& p, const double f[4], const Diagonal& d, double l3, double h) {
+  const Slope sl = sigma33_slope(p, d, f[0] * f[3] - f[1] * f[2], l3);
+  return 2.0 * h * sl.value > 1e-9 * sl.terms;
+}
+
+inline bool rising(const Params& p, const double f[4], const Diagonal& d, double l3, double h) {
+  return settled_rising(p, f, d, l3, h) || s33_at(p, f, l3 + h) > s33_at(p, f, l3 - h);
+}
+
+}  // namespace
+
+double s33_at(const Params& p, const double f[4], double l3) { return sigma33(p, diagonal(p, f, l3)); }
+
+// Stress for a given thickness stretch l3.
+void stress_at(const Params& p, const double f[4], double l3, double s[3], double& s33, double& energy) {
+  stress_from(p, f, l3, s, s33, energy);
+}
+
+double s33_slope(const Params& p, const double f[4], double l3) {
+  return sigma33_slope(p, diagonal(p, f, l3), f[0] * f[3] - f[1] * f[2], l3).value;
+}
+
+bool rise_settled_by_slope(const Params& p, const double f[4], double l3) {
+  return settled_rising(p, f, diagonal(p, f, l3), l3, 1e-7 * l3);
 }
 
 void stress(const Params& p, const double f[4], double& stretch3, double s[3], double& s33, double& energy) {
@@ -69,9 +123,10 @@ void stress(const Params& p, const double f[4], double& stretch3, double s[3], d
   // iterations from the last step's value. Tolerance 1e-12 of the moduli.
   double l3 = stretch3 > 0 ? stretch3 : 1.0;
   const double tol = 1e-12 * (std::abs(p.mu1) + std::abs(p.mu2) + p.k1);
-  bool converged = false;  // s, s33 and energy then hold the stress at l3
+  bool converged = false;  // s, s33 and energy then hold the stress at l3, d its shared part
+  Diagonal d{};
   for (int it = 0; it < 30; ++it) {
-    stress_at(p, f, l3, s, s33, energy);
+    d = stress_from(p, f, l3, s, s33, energy);
     if (std::abs(s33) < tol) {
       converged = true;
       break;
@@ -87,7 +142,7 @@ void stress(const Params& p, const double f[4], double& stretch3, double s[3], d
   // second root at a strongly compressed thickness; if Newton did not converge or landed
   // there, bisect on a bracket around the incompressible thickness 1/sqrt(J2).
   const double h = 1e-7 * l3;
-  if (converged && s33_at(p, f, l3 + h) > s33_at(p, f, l3 - h)) {
+  if (converged && rising(p, f, d, l3, h)) {
     stretch3 = l3;  // the stress of the converged iteration stands
     return;
   }

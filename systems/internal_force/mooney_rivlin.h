@@ -46,6 +46,12 @@ void stress(const Params& p, const double f[4], double& stretch3, double s[3], d
 void stress_at(const Params& p, const double f[4], double l3, double s[3], double& s33, double& energy);
 // sigma33 alone, stress_at's value to the bit (the Newton slope and the root check need no more).
 double s33_at(const Params& p, const double f[4], double l3);
+// d sigma33 / d l3, analytic.
+double s33_slope(const Params& p, const double f[4], double l3);
+// The plane-stress solve's root check at l3 is s33_at(l3 + h) > s33_at(l3 - h), h = 1e-7 l3.
+// True where s33_slope settles it: 2 h slope exceeds a margin 10^4 times the rounding of the
+// two evaluations, so they would compare as greater. The solve takes them only elsewhere.
+bool rise_settled_by_slope(const Params& p, const double f[4], double l3);
 
 // True where the tangent stiffness keeps strong ellipticity at f (stretch3 as for stress()).
 bool strongly_elliptic(const Params& p, const double f[4], double stretch3);
