@@ -51,3 +51,34 @@ static void BM_JointedWholeStep(benchmark::State& st) {
   st.counters["joints"] = static_cast<double>(w.model.joints.size());
 }
 BENCHMARK(BM_JointedWholeStep)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime();
+
+// Damaged joints, one thread: the plate above with its nodes moved at random by up to the
+// peak opening, evaluated once so that a good share of the points is past a peak; then every
+// evaluation takes those joints one at a time, with damage that no longer grows (a cracked
+// plate between load changes). `damaged` counts the joints with a damaged point.
+static void BM_DiscreteCrackDamaged(benchmark::State& st) {
+  static World w = [] {
+    World v = jointed_world();
+    uint64_t r = 12345;
+    auto u = [&r] {  // a fixed sequence in [-1, 1)
+      r = r * 6364136223846793005ull + 1442695040888963407ull;
+      return static_cast<double>(r >> 11) * 0x1p-52 - 1.0;
+    };
+    const double op = v.model.joints.o_p[0];
+    for (std::size_t k = 0; k < v.state.nodes.x.size(); ++k) {
+      v.state.nodes.x[k] += op * u();
+      v.state.nodes.y[k] += op * u();
+    }
+    discrete_crack(v.model, v.state, bench::step_info(v, false));
+    return v;
+  }();
+  tbb::task_arena arena(1);
+  const StepInfo info = bench::step_info(w, false);
+  for (auto _ : st) arena.execute([&] { discrete_crack(w.model, w.state, info); });
+  std::size_t damaged = 0;
+  for (std::size_t j = 0; j < w.model.joints.size(); ++j)
+    damaged += !w.state.joints.broken[j] && (w.state.joints.dmax0[j] > 0 || w.state.joints.dmax1[j] > 0 || w.state.joints.dmax2[j] > 0);
+  st.SetItemsProcessed(st.iterations() * w.model.joints.size());
+  st.counters["damaged"] = static_cast<double>(damaged);
+}
+BENCHMARK(BM_DiscreteCrackDamaged)->UseRealTime();

@@ -61,6 +61,12 @@ struct JointState {
   std::vector<uint8_t> failing;             // 1 = the law reports failure this step (n_joint)
   std::vector<double> work;                 // work done on the joint so far, J/m (n_joint)
   std::vector<double> stored;               // recoverable energy at x^n (sample steps), J/m (n_joint)
+  // The discrete crack law's softening factor z(D) of each point, with the damage D it was
+  // taken at: {D0, z0, D1, z1, D2, z2} per joint (6 n_joint). A point whose damage has not
+  // grown reads its z here instead of an exp and a pow. Derived, not checkpointed: an entry
+  // is right for its own D whoever wrote it (the law of a joint never changes), and the
+  // builder's D = 0 is never looked up (z = 1 there without the law).
+  std::vector<double> softening;
 };
 
 }  // namespace shatter

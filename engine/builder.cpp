@@ -738,6 +738,7 @@ World build_world(const SceneSpec& spec) {
   for (auto* v : {&S.joints.dmax0, &S.joints.dmax1, &S.joints.dmax2, &S.joints.work, &S.joints.stored})
     v->assign(nj, 0.0);
   S.joints.broken.assign(nj, 0);
+  S.joints.softening.assign(6 * nj, 0.0);
   {
     const std::size_t nx = M.xn_end - M.xn_begin;
     auto& I = S.iface;

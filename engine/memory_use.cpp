@@ -55,6 +55,8 @@ MemoryUse component_memory(const Model& m, State& s) {
     else add(name, sizeof(x));
   });
   for (auto& g : groups) u.parts.push_back(g);
+  u.parts.emplace_back("state: derived (not checkpointed)",
+                       s.contact.quiet.size() * sizeof(uint8_t) + s.joints.softening.size() * sizeof(double));
   for (const auto& p : u.parts) u.total += p.second;
   return u;
 }

@@ -66,7 +66,7 @@ const std::vector<System>& system_catalogue() {
        [](const Model& m) { return Run{m.mr_begin, m.mr_end}; },
        [](const Model& m, uint32_t t) { return m.triangles.n0[t]; }},
       {"discrete_crack", Phase::force, {"nodes.x", "nodes.v", "joints", "crack_laws"},
-       {"slots.joints", "joints.damage", "joints.failing", "joints.work", "joints.stored"},
+       {"slots.joints", "joints.damage", "joints.failing", "joints.work", "joints.stored", "joints.softening"},
        [](const Model& m) { return m.crack_end > m.crack_begin; },
        [](const Model& m, State& s, const StepInfo& i) { discrete_crack(m, s, i, i.lanes); },
        nullptr,

@@ -356,3 +356,58 @@ TEST(DiscreteCrack, LanesGiveTheOneJointResultsBitwise) {
     EXPECT_GT(damaged, nj / 20) << "prestress " << prestress << " undamaged " << undamaged;
   }
 }
+
+// The softening factor z(D) kept per point with its D (JointState::softening) against z taken
+// afresh at every evaluation (the kept values cleared before each): the same bits, tolerance 0.
+// A jointed plate is opened at random up to twice the peak opening (damage grows), closed to
+// a third of that (it holds), opened again (it grows further in part), and then some joints'
+// damage is set from outside (the kept z must not be read for another D); on every pass, on
+// sample and plain steps, the kept z is read at many points.
+TEST(DiscreteCrack, SofteningKeptPerPointGivesTheComputedBits) {
+  World w = world_from(plate_scene(0.03, 0.01, 0.001, 1e-3,
+                                   "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n", 1.0));
+  const auto& J = w.model.joints;
+  const uint32_t nj = static_cast<uint32_t>(J.size());
+  std::mt19937_64 rng(777);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double op = J.o_p[0];
+  const std::vector<double> x0 = w.state.nodes.x, y0 = w.state.nodes.y;
+  std::vector<double> dx(x0.size()), dy(x0.size());
+  for (std::size_t k = 0; k < x0.size(); ++k) dx[k] = op * u(rng), dy[k] = op * u(rng);
+  State kept = w.state, fresh = w.state;
+  auto same = [](const auto& a, const auto& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0;
+  };
+  uint64_t reads = 0;
+  const double scales[] = {1.0, 1.0 / 3.0, 1.2, 1.2, 0.5};
+  for (int pass = 0; pass < 5; ++pass) {
+    for (State* s : {&kept, &fresh})
+      for (std::size_t k = 0; k < x0.size(); ++k) {
+        s->nodes.x[k] = x0[k] + scales[pass] * dx[k];
+        s->nodes.y[k] = y0[k] + scales[pass] * dy[k];
+      }
+    if (pass == 3)  // damage written from outside: a kept z for the old D must not be read
+      for (uint32_t j = 0; j < nj; j += 7)
+        for (State* s : {&kept, &fresh}) s->joints.dmax2[j] = std::min(1.0, s->joints.dmax2[j] + 0.125);
+    for (uint32_t j = 0; j < nj; ++j)
+      for (int q = 0; q < 3; ++q) {
+        const double D = (q == 0 ? kept.joints.dmax0 : q == 1 ? kept.joints.dmax1 : kept.joints.dmax2)[j];
+        reads += D > 0 && kept.joints.softening[6 * j + 2 * q] == D;
+      }
+    StepInfo info;
+    info.dt = w.model.dt;
+    info.sample = pass % 2 == 1;
+    std::fill(fresh.joints.softening.begin(), fresh.joints.softening.end(), 0.0);
+    discrete_crack(w.model, kept, info, Lanes::widest);
+    discrete_crack(w.model, fresh, info, Lanes::widest);
+    const std::string what = "pass " + std::to_string(pass);
+    ASSERT_TRUE(same(kept.slots.fx, fresh.slots.fx) && same(kept.slots.fy, fresh.slots.fy)) << what;
+    ASSERT_TRUE(same(kept.joints.work, fresh.joints.work) && same(kept.joints.stored, fresh.joints.stored)) << what;
+    ASSERT_TRUE(same(kept.joints.dmax0, fresh.joints.dmax0) && same(kept.joints.dmax1, fresh.joints.dmax1) &&
+                same(kept.joints.dmax2, fresh.joints.dmax2))
+        << what;
+    ASSERT_TRUE(same(kept.joints.failing, fresh.joints.failing)) << what;
+  }
+  EXPECT_GT(reads, nj) << "the kept softening was seldom read";
+  std::printf("softening kept: %llu point evaluations read it (%u joints, 5 passes)\n", (unsigned long long)reads, nj);
+}

@@ -216,7 +216,9 @@ TEST(MooneyRivlin, RootCheckSettledBySlopeIsTheEvaluationsAnswer) {
         const double x = points[k], h = 1e-7 * x;
         const bool by_evaluations = mr::s33_at(p, f, x + h) > mr::s33_at(p, f, x - h);
         const bool settled = mr::rise_settled_by_slope(p, f, x);
-        if (settled) ASSERT_TRUE(by_evaluations) << i << " l3 " << x;
+        if (settled) {
+          ASSERT_TRUE(by_evaluations) << i << " l3 " << x;
+        }
         if (k == 0) {
           ++random;
           settled_random += settled;

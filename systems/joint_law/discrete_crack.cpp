@@ -110,6 +110,7 @@ struct Columns {
   double *sfx, *sfy;
   uint32_t base;       // slot of joint 0
   const double *o0, *si0;  // initial opening and slip of joints holding a residual stress (engine/prestress.h), or null
+  double* soft;            // JointState::softening
   double dt;
 };
 
@@ -144,7 +145,15 @@ inline void crack_one(const Columns& c, uint32_t j) {
         *dmax[q] = D;
       }
       failed += D >= 1.0;
-      const double z = D > 0 ? crack::softening(D, L.a, L.b, L.c, L.form) : 1.0;
+      double z = 1.0;
+      if (D > 0) {
+        double* e = c.soft + 6 * j + 2 * q;  // {D, z(D)} of the last time z was taken here
+        if (e[0] != D) {
+          e[0] = D;
+          e[1] = crack::softening(D, L.a, L.b, L.c, L.form);
+        }
+        z = e[1];
+      }
       double sig, tau, psi = 0;
       traction<kSample>(L, o, s, z, sig, tau, psi);
       tnx[q] = sig * nx + tau * ux;
@@ -177,6 +186,7 @@ void crack_range(const Model& model, State& state, double dt, uint32_t begin, ui
                   model.joint_slot_base,
                   J.o0.empty() ? nullptr : J.o0.data(),
                   J.s0.empty() ? nullptr : J.s0.data(),
+                  JS.softening.data(),
                   dt};
   if (!kernel) {
     for (uint32_t j = begin; j != end; ++j) crack_one<kSample>(c, j);

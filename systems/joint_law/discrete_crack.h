@@ -3,7 +3,8 @@
 // (physics.md section 3, seed Eqs 21-24 with the softening function's parenthesis fixed).
 //
 // Reads:  nodes.x/y/vx/vy, joints (Model), crack laws. Writes: slots of its joints (4 per
-//         joint), joints.dmax*, joints.failing, joints.work, joints.stored (sample steps).
+//         joint), joints.dmax*, joints.failing, joints.work, joints.stored (sample steps),
+//         joints.softening (z(D) kept with its D, where D has grown).
 // Parallel shape: parallel_for over its joint range; a joint writes only its own slots and
 // columns. Topology is not changed here: `failing` is a candidate bit that the fracture
 // update applies serially in id order.
