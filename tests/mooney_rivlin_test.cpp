@@ -139,19 +139,17 @@ TEST_P(Uniaxial, NominalStressEqualsClosedForm) {
 
 INSTANTIATE_TEST_SUITE_P(Idealisations, Uniaxial, ::testing::Values("plane_strain", "plane_stress"));
 
-// With the seed's constants a homogeneous uniaxial plane-strain state exists only up to a
-// stretch of about 2.62: there the physical lateral root of sigma_yy = 0 merges with the
-// spurious one and both vanish. (This is the "about 2.65" of physics.md section 5; it is the
-// existence limit of the uniaxial state, not where strong ellipticity is lost, see below.)
-// Plane stress has its root at every stretch up to 4.
+// Plane-stress laws for the random checks of the solve's parts: the PVB law, one with
+// mu2 < 0 (a second, falling root of sigma33 at compressed thickness) and a neo-Hookean one.
+const mr::Params kThreeLaws[] = {{kMu1, kMu2, kK, true}, {kMu1, -0.4 * kMu1, kK, true}, {7.9310345e5, 0.0, 7.6666667e6, true}};
+
 // sigma33 alone, as the plane-stress solve's slope and root check take it, is the bits of the
 // full stress evaluation's sigma33 (tolerance 0: the same operations) over random deformations
 // and thickness stretches, for the PVB law, mu2 < 0 and a neo-Hookean one.
 TEST(MooneyRivlin, Sigma33AloneIsTheFullEvaluationsBits) {
-  const mr::Params laws[] = {{kMu1, kMu2, kK, true}, {kMu1, -0.4 * kMu1, kK, true}, {7.9310345e5, 0.0, 7.6666667e6, true}};
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(-0.6, 0.6), l(0.3, 3.0);
-  for (const mr::Params& p : laws)
+  for (const mr::Params& p : kThreeLaws)
     for (int i = 0; i < 5000; ++i) {
       const double f[4] = {1 + u(rng), u(rng), u(rng), 1 + u(rng)};
       const double l3 = l(rng);
@@ -166,10 +164,9 @@ TEST(MooneyRivlin, Sigma33AloneIsTheFullEvaluationsBits) {
 // quotient (h = 1e-5 l3; its truncation, h^2 times the third derivative, and its rounding,
 // eps M / h, are both below 1e-6 of the scale |slope| + k1 + mu), for the three laws.
 TEST(MooneyRivlin, Sigma33SlopeIsItsDifferenceQuotient) {
-  const mr::Params laws[] = {{kMu1, kMu2, kK, true}, {kMu1, -0.4 * kMu1, kK, true}, {7.9310345e5, 0.0, 7.6666667e6, true}};
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(-0.6, 0.6), l(0.3, 3.0);
-  for (const mr::Params& p : laws)
+  for (const mr::Params& p : kThreeLaws)
     for (int i = 0; i < 2000; ++i) {
       const double f[4] = {1 + u(rng), u(rng), u(rng), 1 + u(rng)};
       if (!(f[0] * f[3] - f[1] * f[2] > 0.05)) continue;
@@ -185,14 +182,13 @@ TEST(MooneyRivlin, Sigma33SlopeIsItsDifferenceQuotient) {
 // two evaluations compare as greater: at the roots the solve finds (the physical one, and
 // for mu2 < 0 the spurious compressed one, where sigma33 falls), and at random thickness
 // stretches, for the three laws. It settles most physical roots (98.5 % of these, over
-// deformations up to 60 % in every component), so the evaluations are
-// rarely taken; it never settles a falling root.
+// deformations up to 60 % in every component), so the evaluations are rarely taken; it never
+// settles a falling root.
 TEST(MooneyRivlin, RootCheckSettledBySlopeIsTheEvaluationsAnswer) {
-  const mr::Params laws[] = {{kMu1, kMu2, kK, true}, {kMu1, -0.4 * kMu1, kK, true}, {7.9310345e5, 0.0, 7.6666667e6, true}};
   std::mt19937_64 rng(13);
   std::uniform_real_distribution<double> u(-0.6, 0.6), l(0.3, 3.0);
   int settled_roots = 0, roots = 0, falling = 0, settled_random = 0, random = 0;
-  for (const mr::Params& p : laws)
+  for (const mr::Params& p : kThreeLaws)
     for (int i = 0; i < 5000; ++i) {
       const double f[4] = {1 + u(rng), u(rng), u(rng), 1 + u(rng)};
       const double J2 = f[0] * f[3] - f[1] * f[2];
@@ -236,6 +232,11 @@ TEST(MooneyRivlin, RootCheckSettledBySlopeIsTheEvaluationsAnswer) {
               settled_roots, roots, settled_random, random, falling);
 }
 
+// With the seed's constants a homogeneous uniaxial plane-strain state exists only up to a
+// stretch of about 2.62: there the physical lateral root of sigma_yy = 0 merges with the
+// spurious one and both vanish. (This is the "about 2.65" of physics.md section 5; it is the
+// existence limit of the uniaxial state, not where strong ellipticity is lost, see below.)
+// Plane stress has its root at every stretch up to 4.
 TEST(MooneyRivlin, UniaxialPlaneStrainStateEndsNear2p6) {
   double q;
   EXPECT_TRUE(lateral_root(2.55, false, q));
