@@ -143,16 +143,31 @@ INSTANTIATE_TEST_SUITE_P(Idealisations, Uniaxial, ::testing::Values("plane_strai
 // mu2 < 0 (a second, falling root of sigma33 at compressed thickness) and a neo-Hookean one.
 const mr::Params kThreeLaws[] = {{kMu1, kMu2, kK, true}, {kMu1, -0.4 * kMu1, kK, true}, {7.9310345e5, 0.0, 7.6666667e6, true}};
 
+// Random in-plane deformation gradients (each component within 0.6 of the identity's) and
+// thickness stretches in [0.3, 3], from a fixed seed.
+struct RandomDeformation {
+  std::mt19937_64 rng;
+  std::uniform_real_distribution<double> u{-0.6, 0.6}, l{0.3, 3.0};
+  explicit RandomDeformation(uint64_t seed) : rng(seed) {}
+  void gradient(double f[4]) {
+    f[0] = 1 + u(rng);
+    f[1] = u(rng);
+    f[2] = u(rng);
+    f[3] = 1 + u(rng);
+  }
+  double stretch() { return l(rng); }
+};
+
 // sigma33 alone, as the plane-stress solve's slope and root check take it, is the bits of the
 // full stress evaluation's sigma33 (tolerance 0: the same operations) over random deformations
 // and thickness stretches, for the PVB law, mu2 < 0 and a neo-Hookean one.
 TEST(MooneyRivlin, Sigma33AloneIsTheFullEvaluationsBits) {
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> u(-0.6, 0.6), l(0.3, 3.0);
+  RandomDeformation r(5);
   for (const mr::Params& p : kThreeLaws)
     for (int i = 0; i < 5000; ++i) {
-      const double f[4] = {1 + u(rng), u(rng), u(rng), 1 + u(rng)};
-      const double l3 = l(rng);
+      double f[4];
+      r.gradient(f);
+      const double l3 = r.stretch();
       double s[3], s33, e;
       mr::stress_at(p, f, l3, s, s33, e);
       const double alone = mr::s33_at(p, f, l3);
@@ -164,13 +179,13 @@ TEST(MooneyRivlin, Sigma33AloneIsTheFullEvaluationsBits) {
 // quotient (h = 1e-5 l3; its truncation, h^2 times the third derivative, and its rounding,
 // eps M / h, are both below 1e-6 of the scale |slope| + k1 + mu), for the three laws.
 TEST(MooneyRivlin, Sigma33SlopeIsItsDifferenceQuotient) {
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> u(-0.6, 0.6), l(0.3, 3.0);
+  RandomDeformation r(11);
   for (const mr::Params& p : kThreeLaws)
     for (int i = 0; i < 2000; ++i) {
-      const double f[4] = {1 + u(rng), u(rng), u(rng), 1 + u(rng)};
+      double f[4];
+      r.gradient(f);
       if (!(f[0] * f[3] - f[1] * f[2] > 0.05)) continue;
-      const double l3 = l(rng), h = 1e-5 * l3;
+      const double l3 = r.stretch(), h = 1e-5 * l3;
       const double fd = (mr::s33_at(p, f, l3 + h) - mr::s33_at(p, f, l3 - h)) / (2 * h);
       const double slope = mr::s33_slope(p, f, l3);
       ASSERT_NEAR(slope, fd, 1e-6 * (std::abs(fd) + p.k1 + std::abs(p.mu1) + std::abs(p.mu2))) << i;
@@ -185,15 +200,15 @@ TEST(MooneyRivlin, Sigma33SlopeIsItsDifferenceQuotient) {
 // deformations up to 60 % in every component), so the evaluations are rarely taken; it never
 // settles a falling root.
 TEST(MooneyRivlin, RootCheckSettledBySlopeIsTheEvaluationsAnswer) {
-  std::mt19937_64 rng(13);
-  std::uniform_real_distribution<double> u(-0.6, 0.6), l(0.3, 3.0);
+  RandomDeformation r(13);
   int settled_roots = 0, roots = 0, falling = 0, settled_random = 0, random = 0;
   for (const mr::Params& p : kThreeLaws)
     for (int i = 0; i < 5000; ++i) {
-      const double f[4] = {1 + u(rng), u(rng), u(rng), 1 + u(rng)};
+      double f[4];
+      r.gradient(f);
       const double J2 = f[0] * f[3] - f[1] * f[2];
       if (!(J2 > 0.05)) continue;
-      double points[3] = {l(rng), 0, 0};
+      double points[3] = {r.stretch(), 0, 0};
       int n = 1;
       double l3 = 1.0, s[3], s33, e;
       mr::stress(p, f, l3, s, s33, e);
