@@ -40,9 +40,8 @@ struct ContactState {
   std::vector<uint8_t> touching;              // 1 = overlapping at the last evaluation (n_pairs)
   // 1 = its last evaluation left every slot, the slip and the spring energy +0 and it was not
   // touching: while its boxes stay apart, or its triangles give no normal force, the pair has
-  // nothing to do (n_pairs). Derived, not
-  // checkpointed: 0 (evaluate) is always safe, and whatever writes slots outside the contact
-  // system sets 0.
+  // nothing to do (n_pairs). Derived, not checkpointed: 0 (evaluate) is always safe, and
+  // whatever writes slots outside the contact system sets 0.
   std::vector<uint8_t> quiet;
   std::vector<uint32_t> offsets, slots;       // node -> contact slots CSR (n_nodes + 1, 6 n_pairs)
   std::vector<double> ref_x, ref_y;           // node positions at the last search, m (n_nodes)

@@ -55,8 +55,7 @@ MemoryUse component_memory(const Model& m, State& s) {
     else add(name, sizeof(x));
   });
   for (auto& g : groups) u.parts.push_back(g);
-  u.parts.emplace_back("state: derived (not checkpointed)",
-                       s.contact.quiet.size() * sizeof(uint8_t) + s.joints.softening.size() * sizeof(double));
+  u.parts.emplace_back("state: derived (not checkpointed)", sum(s.contact.quiet, s.joints.softening));
   for (const auto& p : u.parts) u.total += p.second;
   return u;
 }

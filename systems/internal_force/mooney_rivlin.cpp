@@ -16,13 +16,13 @@ namespace {
 // What sigma33 and the in-plane stress share at thickness stretch l3: Bb = J^(-2/3) B and the
 // diagonal of T = c Bb - mu2 Bb^2 with its trace.
 struct Diagonal {
-  double J, a, b00, b11, b01, b33, i1, c, t00, t11, t33, tr3;
+  double J2, J, a, b00, b11, b01, b33, i1, c, t00, t11, t33, tr3;
 };
 
 inline Diagonal diagonal(const Params& p, const double f[4], double l3) {
   Diagonal d;
-  const double J2 = f[0] * f[3] - f[1] * f[2];
-  d.J = J2 * l3;
+  d.J2 = f[0] * f[3] - f[1] * f[2];
+  d.J = d.J2 * l3;
   d.a = std::pow(d.J, -2.0 / 3.0);
   d.b00 = f[0] * f[0] + f[1] * f[1], d.b11 = f[2] * f[2] + f[3] * f[3], d.b01 = f[0] * f[2] + f[1] * f[3];
   d.b33 = l3 * l3;
@@ -63,8 +63,8 @@ struct Slope {
   double value, terms;
 };
 
-inline Slope sigma33_slope(const Params& p, const Diagonal& d, double J2, double l3) {
-  const double a = d.a, J = d.J, b00 = d.b00, b11 = d.b11, b01 = d.b01, b33 = d.b33, c = d.c;
+inline Slope sigma33_slope(const Params& p, const Diagonal& d, double l3) {
+  const double J2 = d.J2, a = d.a, J = d.J, b00 = d.b00, b11 = d.b11, b01 = d.b01, b33 = d.b33, c = d.c;
   const double da = -2.0 / 3.0 * a / l3;  // a = J^(-2/3), J = J2 l3
   const double di1 = da * (b00 + b11 + b33) + 2.0 * a * l3;
   const double dc = p.mu2 * di1;
@@ -87,13 +87,13 @@ inline Slope sigma33_slope(const Params& p, const Diagonal& d, double J2, double
 // slope's own rounding moves 2 h slope by less than 1e-20 M. So where 2 h slope > 1e-9 M (a
 // margin 10^4 times all of them) the two evaluations compare as greater, bit for bit.
 // Elsewhere they are taken.
-inline bool settled_rising(const Params& p, const double f[4], const Diagonal& d, double l3, double h) {
-  const Slope sl = sigma33_slope(p, d, f[0] * f[3] - f[1] * f[2], l3);
+inline bool settled_rising(const Params& p, const Diagonal& d, double l3, double h) {
+  const Slope sl = sigma33_slope(p, d, l3);
   return 2.0 * h * sl.value > 1e-9 * sl.terms;
 }
 
 inline bool rising(const Params& p, const double f[4], const Diagonal& d, double l3, double h) {
-  return settled_rising(p, f, d, l3, h) || s33_at(p, f, l3 + h) > s33_at(p, f, l3 - h);
+  return settled_rising(p, d, l3, h) || s33_at(p, f, l3 + h) > s33_at(p, f, l3 - h);
 }
 
 }  // namespace
@@ -106,11 +106,11 @@ void stress_at(const Params& p, const double f[4], double l3, double s[3], doubl
 }
 
 double s33_slope(const Params& p, const double f[4], double l3) {
-  return sigma33_slope(p, diagonal(p, f, l3), f[0] * f[3] - f[1] * f[2], l3).value;
+  return sigma33_slope(p, diagonal(p, f, l3), l3).value;
 }
 
 bool rise_settled_by_slope(const Params& p, const double f[4], double l3) {
-  return settled_rising(p, f, diagonal(p, f, l3), l3, 1e-7 * l3);
+  return settled_rising(p, diagonal(p, f, l3), l3, 1e-7 * l3);
 }
 
 void stress(const Params& p, const double f[4], double& stretch3, double s[3], double& s33, double& energy) {
