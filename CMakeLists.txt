@@ -49,6 +49,7 @@ add_library(shatter_core STATIC
   engine/reorder.cpp
   engine/timestep.cpp
   engine/schedule.cpp
+  engine/clock.cpp
   engine/simulation.cpp
   engine/output.cpp
   engine/checkpoint.cpp
@@ -114,6 +115,7 @@ if(SHATTER_BUILD_TESTS)
     tests/vibration_test.cpp
     tests/wave_test.cpp
     tests/timestep_test.cpp
+    tests/clock_test.cpp
     tests/determinism_test.cpp
     tests/scene_test.cpp
     tests/mesher_test.cpp

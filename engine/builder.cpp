@@ -764,6 +764,7 @@ World build_world(const SceneSpec& spec) {
   const DtEstimate est = estimate_stable_dt(M);
   M.dt_stable = est.dt;
   M.dt_limiter = "triangle " + std::to_string(est.triangle) + " of body \"" + M.bodies.name[T.body[est.triangle]] + "\"";
+  M.dt_auto = spec.dt_auto;
   if (spec.dt_auto) {
     M.dt = spec.safety * est.dt;
   } else {

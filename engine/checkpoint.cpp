@@ -99,6 +99,8 @@ void write_checkpoint(const std::string& path, const Model& model, const State& 
     f.group("/state");
     f.attr("/state", "series_samples", static_cast<int64_t>(info.series_samples));
     f.attr("/state", "frames", static_cast<int64_t>(info.frames));
+    f.attr("/state", "end_sample", static_cast<int64_t>(info.end_sample));
+    f.attr("/state", "end_frame", static_cast<int64_t>(info.end_frame));
     f.attr("/state", "result_file", info.result_file);
     f.attr("/state", "nodes", static_cast<int64_t>(model.nodes.size()));
     f.attr("/state", "triangles", static_cast<int64_t>(model.triangles.size()));
@@ -129,6 +131,9 @@ CheckpointInfo read_checkpoint(const std::string& path, const Model& model, Stat
   read_i64("joints", joints);
   read_i64("series_samples", samples);
   read_i64("frames", frames);
+  int64_t end_sample = 0, end_frame = 0;
+  read_i64("end_sample", end_sample);
+  read_i64("end_frame", end_frame);
   {
     hid_t a = H5Aopen_by_name(f.id(), "/state", "dt", H5P_DEFAULT, H5P_DEFAULT);
     H5Aread(a, H5T_NATIVE_DOUBLE, &dt);
@@ -140,8 +145,8 @@ CheckpointInfo read_checkpoint(const std::string& path, const Model& model, Stat
   visit_state(state, Reader{f.id()});
   state.contact.quiet.assign(state.contact.a.size(), 0);  // derived: each pair evaluates once
   CheckpointInfo info;
-  info.series_samples = static_cast<uint64_t>(samples);
-  info.frames = static_cast<uint64_t>(frames);
+  info.series_samples = static_cast<uint64_t>(samples - end_sample);
+  info.frames = static_cast<uint64_t>(frames - end_frame);
   info.result_file = f.read_attr_string("/state", "result_file");
   return info;
 }

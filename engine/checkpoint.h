@@ -13,6 +13,10 @@ struct CheckpointInfo {
   uint64_t series_samples = 0;   // samples in the result file when it was written
   uint64_t frames = 0;           // frames in the result file
   std::string result_file;       // the result file it continues
+  // Written at the end of a run: its last sample and frame were taken only because the run
+  // ended there. The reader leaves them out of series_samples and frames, so that the run
+  // continued to a later end writes the series and frames of the uninterrupted run.
+  bool end_sample = false, end_frame = false;
 };
 
 void write_checkpoint(const std::string& path, const Model& model, const State& state, const CheckpointInfo& info);

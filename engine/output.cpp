@@ -109,6 +109,7 @@ ResultWriter::ResultWriter(const Model& model, const State&, const std::string& 
 
 void ResultWriter::set_columns(const Model& model) {
   columns_ = {{"time", "s"},
+              {"dt", "s"},
               {"energy/kinetic", "J/m"},
               {"energy/strain", "J/m"},
               {"energy/dissipated_damping", "J/m"},
@@ -184,7 +185,7 @@ void ResultWriter::sample(const Model& model, const State& state, const StepInfo
                          (e.kinetic + e.strain + e.dissipated_damping + e.joint_stored + e.dissipated_fracture +
                           e.contact + e.dissipated_friction);
   std::size_t c = 0;
-  for (double v : {step.t, e.kinetic, e.strain, e.dissipated_damping, e.external_work, balance}) pending_[c++].push_back(v);
+  for (double v : {step.t, step.dt, e.kinetic, e.strain, e.dissipated_damping, e.external_work, balance}) pending_[c++].push_back(v);
   if (n_joints_)
     for (double v : {e.joint_stored, e.dissipated_fracture, static_cast<double>(state.events.broken)})
       pending_[c++].push_back(v);

@@ -11,6 +11,7 @@
 
 #include "engine/builder.h"
 #include "engine/checkpoint.h"
+#include "engine/clock.h"
 #include "engine/output.h"
 
 namespace spdlog { class logger; }
@@ -28,7 +29,7 @@ struct RunOptions {
   bool quiet = true;
   std::string output;          // result path; empty = no file (tests, benchmarks)
   RunMeta meta;
-  double checkpoint_every = 0;  // s; 0 = none
+  double checkpoint_every = 0;  // s; 0 = none (else also one at the end, to continue the run later)
   std::string checkpoint;      // checkpoint path (default: OUT.checkpoint.h5)
   const std::atomic<bool>* stop = nullptr;  // set by a signal handler: checkpoint and stop
   uint64_t stop_after_step = std::numeric_limits<uint64_t>::max();  // tests: stop as if signalled
@@ -38,21 +39,12 @@ struct RunOptions {
 struct RunResult {
   uint64_t steps = 0;
   double wall_seconds = 0;
+  uint64_t dt_changes = 0;     // changes of the auto step in this run (engine/clock.h)
   bool stopped = false;        // stopped on request, after writing a checkpoint
   std::string checkpoint;      // the last checkpoint written
 };
 
 std::string default_checkpoint_path(const std::string& result);
-
-// Step numbers that are series samples and frames for the model's intervals.
-struct SampleClock {
-  uint64_t last_step = 0;      // N: the step whose state is t^N >= end
-  uint64_t series_stride = 1;
-  uint64_t frame_stride = 0;   // 0 = only the last step
-  explicit SampleClock(const Model& m);
-  bool frame(uint64_t n) const { return n == last_step || (frame_stride && n % frame_stride == 0); }
-  bool sample(uint64_t n) const { return frame(n) || n % series_stride == 0; }
-};
 
 RunResult run_simulation(World& world, const RunOptions& options, spdlog::logger* log);
 

@@ -13,6 +13,11 @@ template <class V>
 void visit_state(State& s, V&& v) {
   v("step", s.step);
   v("time", s.time);
+  v("clock/dt", s.clock.dt);
+  v("clock/dt_previous", s.clock.dt_previous);
+  v("clock/anchor_step", s.clock.anchor_step);
+  v("clock/anchor_time", s.clock.anchor_time);
+  v("clock/changes", s.clock.changes);
   v("kinetic0", s.kinetic0);
   v("energy0", s.energy0);
   v("nodes/x", s.nodes.x);

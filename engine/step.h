@@ -16,10 +16,14 @@ enum class Lanes : uint8_t { widest, eight, four, two, one };
 // systems run (series, sensors, frames) at this step.
 struct StepInfo {
   double t = 0;
-  double dt = 0;
+  double dt = 0;                // t^{n+1} - t^n: the position update's step
+  // t^{n+1/2} - t^{n-1/2}, the velocity update's step in the variable-step central difference:
+  // (dt^{n-1} + dt^n) / 2 on the first step after a change of dt, else 0, meaning dt.
+  double dt_mid = 0;
   uint64_t n = 0;
   bool sample = false;
   Lanes lanes = Lanes::widest;  // the lane paths (Lanes::one: the reference, for comparisons)
+  double velocity_dt() const { return dt_mid > 0 ? dt_mid : dt; }
 };
 
 // A run of consecutive entities [begin, end).

@@ -129,13 +129,12 @@ StepCheck::StepCheck(const Model& model) {
 }
 
 namespace {
-// 0: stable in its current shape; 1: inverted; 2: its current stable step is below dt (the
-// element eigenvalue bound in `e`).
+// 0: its current limit is at least `threshold`; 1: inverted; 2: its current stable step is
+// below `threshold` (the element eigenvalue bound in `e`).
 int check_triangle(const Model& model, const State& state, const std::vector<double>& rows, uint32_t t,
-                   DtEstimate& e) {
+                   double threshold, DtEstimate& e) {
   const auto& T = model.triangles;
   const auto& M = model.materials;
-  const double dt = model.dt;
   const uint32_t n[3] = {T.n0[t], T.n1[t], T.n2[t]};
   double X[3], Y[3];
   for (int i = 0; i < 3; ++i) {
@@ -159,42 +158,60 @@ int check_triangle(const Model& model, const State& state, const std::vector<dou
   const double w2 = 1.5 * a2 * (M.lambda[m] + 3 * M.mu[m]) * g2 / rhoA0 + extra;
   const double c = 1.5 * a2 * 1.5 * ks * g2 / rhoA0;
   const double w = std::sqrt(w2), xi = c / (2 * w);
-  if (2.0 / w * (std::sqrt(1 + xi * xi) - xi) >= dt) return 0;
+  if (2.0 / w * (std::sqrt(1 + xi * xi) - xi) >= threshold) return 0;
   // Not cleared by the bound: the element eigenvalue bound of the current shape, with the
   // element's mass (rho A0 / 3 per node, i.e. density rho A0 / A at the current area).
   e = triangle_dt_reduced(X, Y, rhoA0 / (0.5 * a2), M.lambda[m], M.mu[m], ks, extra);
-  return e.dt < dt ? 2 : 0;
+  e.triangle = t;
+  return e.dt < threshold ? 2 : 0;
+}
+
+// The smaller of two limits, the lower id on a tie (so the reduction is order-free).
+CurrentLimit smaller(const CurrentLimit& a, const CurrentLimit& b) {
+  if (a.inverted != b.inverted) return a.inverted ? a : b;
+  if (a.inverted) return a.triangle < b.triangle ? a : b;
+  if (a.dt != b.dt) return a.dt < b.dt ? a : b;
+  return a.triangle < b.triangle ? a : b;
 }
 }  // namespace
 
-std::string StepCheck::operator()(const Model& model, const State& state) const {
+CurrentLimit StepCheck::limit(const Model& model, const State& state, double threshold) const {
   const auto& T = model.triangles;
-  // The first failing triangle in id order, whatever the partition (a minimum).
-  const uint32_t none = std::numeric_limits<uint32_t>::max();
-  const uint32_t first = tbb::parallel_reduce(
+  CurrentLimit none;
+  return tbb::parallel_reduce(
       tbb::blocked_range<uint32_t>(0, static_cast<uint32_t>(T.size()), 1024), none,
-      [&](const tbb::blocked_range<uint32_t>& r, uint32_t found) {
+      [&](const tbb::blocked_range<uint32_t>& r, CurrentLimit found) {
         DtEstimate e;
-        for (uint32_t t = r.begin(); t < r.end() && t < found; ++t)
-          if (state.triangles.alive[t] && check_triangle(model, state, rows_, t, e) != 0) return t;
+        for (uint32_t t = r.begin(); t < r.end(); ++t) {
+          if (!state.triangles.alive[t]) continue;
+          const int k = check_triangle(model, state, rows_, t, threshold, e);
+          if (k == 1) return smaller(found, CurrentLimit{0, t, true});
+          if (k == 2) found = smaller(found, CurrentLimit{e.dt, t, false});
+        }
         return found;
       },
-      [](uint32_t a, uint32_t b) { return std::min(a, b); });
-  if (first == none) return {};
-  DtEstimate e;
-  const uint32_t t = first;
-  if (check_triangle(model, state, rows_, t, e) == 1)
+      smaller);
+}
+
+std::string StepCheck::operator()(const Model& model, const State& state) const {
+  return diagnose(model, state, limit(model, state, model.dt), model.dt);
+}
+
+std::string StepCheck::diagnose(const Model& model, const State& state, const CurrentLimit& l, double dt) const {
+  const auto& T = model.triangles;
+  if (l.triangle == CurrentLimit::none || (!l.inverted && l.dt >= dt)) return {};
+  const uint32_t t = l.triangle;
+  if (l.inverted)
     return "triangle " + std::to_string(t) + " of body \"" + model.bodies.name[T.body[t]] + "\" is inverted";
   const auto& x = state.nodes.x;
   const auto& y = state.nodes.y;
   const double area = 0.5 * ((x[T.n1[t]] - x[T.n0[t]]) * (y[T.n2[t]] - y[T.n0[t]]) -
                              (x[T.n2[t]] - x[T.n0[t]]) * (y[T.n1[t]] - y[T.n0[t]]));
-  const double dt = model.dt;
   return fmt::format(
       "the time step {:.6g} s exceeds the stable step {:.6g} s of triangle {} of body \"{}\" in its current "
       "shape (area ratio {:.3g}); large deformation shortened its stable step. Rerun with a smaller time.safety "
-      "(for instance --set time.safety={:.3g})",
-      dt, e.dt, t, model.bodies.name[T.body[t]], area / T.area0[t], 0.5 * model.safety * e.dt / dt);
+      "(for instance --set time.safety={:.3g}), or with dt = \"auto\", which follows the shape",
+      dt, l.dt, t, model.bodies.name[T.body[t]], area / T.area0[t], 0.5 * model.safety * l.dt / dt);
 }
 
 std::string check_current_step(const Model& model, const State& state) { return StepCheck(model)(model, state); }

@@ -15,6 +15,7 @@
 // (the sum of p over a node's joints, over its mass). Per triangle, omega^2 is its element
 // bound plus the largest joint bound among its nodes.
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -64,11 +65,24 @@ inline double inertial_density(const Model& model, uint32_t t) {
 // clear get the element eigenvalue bound of the current shape. Returns an empty string when
 // dt is still stable, else a diagnosis naming the triangle.
 // StepCheck holds the per-node joint and contact row sums (fixed by the model) and checks the
-// triangles in parallel; the diagnosis names the first failing triangle in id order.
+// triangles in parallel; the diagnosis names the triangle with the smallest current limit
+// (the lowest id among equals, whatever the partition), or the first inverted one.
+struct CurrentLimit {
+  static constexpr uint32_t none = std::numeric_limits<uint32_t>::max();
+  double dt = std::numeric_limits<double>::infinity();  // the smallest current limit found, s
+  uint32_t triangle = none;                            // its triangle (none: all cleared)
+  bool inverted = false;                               // `triangle` is inverted
+};
 class StepCheck {
  public:
   explicit StepCheck(const Model& model);
+  // Diagnosis against Model::dt: empty when it is still stable.
   std::string operator()(const Model& model, const State& state) const;
+  // The smallest current limit among the alive triangles whose limit is below `threshold`
+  // (those whose cheap bound clears it are not evaluated), or the first inverted one.
+  CurrentLimit limit(const Model& model, const State& state, double threshold) const;
+  // The diagnosis of a limit found against the step `dt`: empty when dt is stable.
+  std::string diagnose(const Model& model, const State& state, const CurrentLimit& l, double dt) const;
 
  private:
   std::vector<double> rows_;  // joint and contact stiffness row sums per node (empty: none)

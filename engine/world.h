@@ -58,6 +58,7 @@ struct Model {
   double dt = 0.0;                 // time step in use, s
   double dt_stable = 0.0;          // estimated stable step (no safety factor), s
   double safety = 0.5;             // fraction of dt_stable used when dt = "auto"
+  bool dt_auto = true;             // dt = "auto": the run follows the current shape (engine/clock.h)
   std::string dt_limiter;          // which entity set the estimate, for the log
   struct {
     uint64_t steps = 0;            // relaxation of a residual stress field before t = 0 (prestress.h)
@@ -105,6 +106,17 @@ struct FractureEvents {
   std::vector<uint32_t> tri_broken;     // per triangle: broken joints around it (n_tri)
 };
 
+// The time step in use and where it last changed (engine/clock.h): t^n = anchor_time +
+// (n - anchor_step) dt. With dt = "auto" the run's step check changes it as the elements
+// deform; a fixed dt never changes. Part of the checkpoint.
+struct ClockState {
+  double dt = 0;                   // s; 0 before the run sets it from Model::dt
+  double dt_previous = 0;          // the step before anchor_step, s (0: none, the first step)
+  uint64_t anchor_step = 0;        // the step where dt took its value
+  double anchor_time = 0;          // t at anchor_step, s
+  uint64_t changes = 0;            // how often dt changed
+};
+
 struct State {
   NodeState nodes;
   NodeSample sample;
@@ -117,6 +129,7 @@ struct State {
   ForceSlots slots;
   double time = 0.0;               // t^n, s
   uint64_t step = 0;               // n
+  ClockState clock;
   double kinetic0 = 0.0;           // kinetic energy at t = 0, J/m
   double energy0 = 0.0;            // stored energy at t = 0 (a residual stress field), J/m
   EnergyTotals energy;             // filled by the energy system on sample steps

@@ -76,7 +76,7 @@ TEST(Checkpoint, ResumeIsBitwiseIdenticalToAnUninterruptedRun) {
   ASSERT_GT(full.state.events.time.size(), 3u) << "no fracture in the test scene";
 
   World first = world_from(scene());
-  const uint64_t half = SampleClock(first.model).last_step / 2;
+  const uint64_t half = StepClock(first.model).last_step() / 2;
   RunOptions ob;
   ob.threads = 1;  // the halves on other thread counts than the full run, on purpose
   ob.output = b;

@@ -138,39 +138,90 @@ TEST(HardCases, MassiveFragmentation) {
   EXPECT_LT(worst, 0.02 * input);  // the beam's bound
 }
 
+std::string pvb_strip(const std::string& extra_material) {
+  return "[time]\nend = 3e-3\n[materials.pvb]\nmodel = \"mooney_rivlin\"\ndensity = 1100.0\n"
+         "idealisation = \"plane_strain\"\ndamping = 0.1\n" + extra_material +
+         "[[bodies]]\nname = \"strip\"\nmaterial = \"pvb\"\nmesh_size = 0.00076\n"
+         "shape = { type = \"rectangle\", min = [0.0, 0.0], max = [0.01, 0.00152] }\n"
+         "[[supports]]\nbody = \"strip\"\nmin = [0.0, 0.0]\nmax = [0.0, 0.00152]\nfix = [\"x\", \"y\"]\n"
+         "[[supports]]\nbody = \"strip\"\nmin = [0.01, 0.0]\nmax = [0.01, 0.00152]\nvelocity = [10.0, 0.0]\n";
+}
+
 TEST(HardCases, PvbStretchedToFour) {
-  // A 10 mm x 1.52 mm PVB strip (the seed's Mooney-Rivlin, plane strain) pulled to stretch 4
-  // at 10 m/s, at 0.1 of the initial stable step (stretching shortens it). Plane strain loses strong ellipticity at a uniaxial stretch of about 2.65
-  // (physics.md section 5): the run must either finish with those elements counted (and a
-  // finite state), or stop with a diagnosis naming the element; never finish silently.
-  const std::string text =
-      "[time]\nend = 3e-3\nsafety = 0.1\n[materials.pvb]\nmodel = \"mooney_rivlin\"\ndensity = 1100.0\n"
-      "idealisation = \"plane_strain\"\ndamping = 0.1\n"
-      "[[bodies]]\nname = \"strip\"\nmaterial = \"pvb\"\nmesh_size = 0.00076\n"
-      "shape = { type = \"rectangle\", min = [0.0, 0.0], max = [0.01, 0.00152] }\n"
-      "[[supports]]\nbody = \"strip\"\nmin = [0.0, 0.0]\nmax = [0.0, 0.00152]\nfix = [\"x\", \"y\"]\n"
-      "[[supports]]\nbody = \"strip\"\nmin = [0.01, 0.0]\nmax = [0.01, 0.00152]\nvelocity = [10.0, 0.0]\n";
-  World w = world_from(text);
+  // A 10 mm x 1.52 mm strip of the seed's PVB (Mooney-Rivlin, plane strain, tearing at a
+  // principal Cauchy stress of 25 MPa, physics.md section 5) pulled to stretch 4 at 10 m/s,
+  // at the default safety 0.5 with dt = "auto": stretching shortens the elements' stable
+  // step, and the step follows it (engine/clock.h). Plane strain loses strong ellipticity at
+  // a uniaxial stretch of about 2.65; those elements are counted. The run must finish.
+  World w = world_from(pvb_strip("failure_stress = 25e6\n"));
+  ASSERT_EQ(w.model.safety, 0.5);
   RunOptions o;
-  std::string failure;
+  const RunResult r = run_simulation(w, o, nullptr);  // a RuntimeFailure fails the test
+  // The stretch of the pulled end (torn elements leave free nodes that fly off).
+  double xmax = 0;
+  for (std::size_t k = 0; k < w.model.nodes.size(); ++k)
+    if (w.model.nodes.x0[k] == 0.01) xmax = std::max(xmax, w.state.nodes.x[k]);
+  std::printf("stretch %.3f, %llu dt changes (last %.3g s of %.3g s), %llu unstable, %llu torn\n", xmax / 0.01,
+              static_cast<unsigned long long>(r.dt_changes), w.state.clock.dt, w.model.dt,
+              static_cast<unsigned long long>(w.state.energy.unstable_elements),
+              static_cast<unsigned long long>(w.state.events.dead));
+  EXPECT_NEAR(xmax / 0.01, 4.0, 0.01);
+  EXPECT_TRUE(all_finite(w.state));
+  EXPECT_EQ(inverted(w), 0u);
+  EXPECT_GT(r.dt_changes, 0u);                      // the step followed the shape
+  EXPECT_GT(w.state.energy.unstable_elements, 0u);  // beyond 2.65: detected, not silent
+  EXPECT_GT(w.state.events.dead, 0u);
+}
+
+TEST(HardCases, PvbWithoutTearingCollapsesWhereTheFitLosesEllipticity) {
+  // The same strip without tearing: past its ellipticity limit the fit has no stable state,
+  // and an element collapses. That is the material, not the step: the collapse comes at the
+  // same moment at safety 0.5 and 0.1 (also seen at 0.02 and a fixed dt of 2e-8 s, 1.436 ms),
+  // after the elements that lost ellipticity were counted, at a stretch past 2.3 (the
+  // fixed step of the safety 0.5 stopped at 1.66 before the step followed the shape).
+  std::string why[2];
+  double stretch[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    std::string text = pvb_strip("");
+    text.replace(text.find("end = "), 0, k == 0 ? "safety = 0.5\n" : "safety = 0.1\n");
+    World w = world_from(text);
+    RunOptions o;
+    try {
+      run_simulation(w, o, nullptr);
+    } catch (const RuntimeFailure& e) {
+      why[k] = e.what();
+    }
+    for (double x : w.state.nodes.x) stretch[k] = std::max(stretch[k], x / 0.01);
+    EXPECT_GT(w.state.energy.unstable_elements, 0u);
+  }
+  std::printf("safety 0.5: stretch %.4f: %s\nsafety 0.1: stretch %.4f: %s\n", stretch[0], why[0].c_str(), stretch[1],
+              why[1].c_str());
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_NE(why[k].find("triangle 29 of body \"strip\" is inverted"), std::string::npos) << why[k];
+    EXPECT_GT(stretch[k], 2.3);
+  }
+  EXPECT_NEAR(stretch[0], stretch[1], 0.01);  // within 0.1 ms of each other at 10 m/s on 10 mm
+}
+
+TEST(HardCases, PvbAtAFixedStepStopsWithTheStepDiagnosis) {
+  // A fixed dt is the user's: where stretching takes the current stable step below it, the
+  // run stops and names the triangle and a safety that would do (the auto step's half of the
+  // initial estimate, here given by hand).
+  World probe = world_from(pvb_strip(""));
+  std::string text = pvb_strip("");
+  text.replace(text.find("end = "), 0, fmt::format("dt = {:.17g}\n", probe.model.dt));
+  World w = world_from(text);
+  ASSERT_FALSE(w.model.dt_auto);
+  RunOptions o;
+  std::string why;
   try {
     run_simulation(w, o, nullptr);
   } catch (const RuntimeFailure& e) {
-    failure = e.what();
+    why = e.what();
   }
-  double xmax = 0;
-  for (double x : w.state.nodes.x) xmax = std::max(xmax, x);
-  std::printf("stretch reached %.3f; %s%s\n", xmax / 0.01,
-              failure.empty() ? "finished, unstable elements counted: " : "stopped: ",
-              failure.empty() ? std::to_string(w.state.energy.unstable_elements).c_str() : failure.c_str());
-  if (failure.empty()) {
-    EXPECT_NEAR(xmax / 0.01, 4.0, 0.01);
-    EXPECT_TRUE(all_finite(w.state));
-    EXPECT_GT(w.state.energy.unstable_elements, 0u);  // beyond 2.65: detected, not silent
-  } else {
-    EXPECT_NE(failure.find("triangle"), std::string::npos) << failure;  // names the entity
-    EXPECT_GT(xmax / 0.01, 2.0);
-  }
+  EXPECT_NE(why.find("exceeds the stable step"), std::string::npos) << why;
+  EXPECT_NE(why.find("of body \"strip\" in its current shape"), std::string::npos) << why;
+  EXPECT_EQ(w.state.clock.changes, 0u);
 }
 
 }  // namespace

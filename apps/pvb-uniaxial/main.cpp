@@ -74,17 +74,17 @@ Curve run(const std::string& idealisation, double stretch, double speed, double 
   World w = build_world(load_scene_text(scene(idealisation, stretch, speed, mesh), "pvb-uniaxial"));
   const Schedule schedule(w.model);
   tbb::task_arena arena(threads);
-  const SampleClock clock(w.model);
-  const uint64_t every = std::max<uint64_t>(1, clock.last_step / 200);
+  const StepClock clock(w.model);
+  const uint64_t every = std::max<uint64_t>(1, clock.last_step() / 200);
   Curve c;
   const bool ps = idealisation == "plane_stress";
   arena.execute([&] {
-    for (uint64_t n = 0; n <= clock.last_step; ++n) {
+    for (uint64_t n = 0; n <= clock.last_step(); ++n) {
       StepInfo info;
       info.n = n;
       info.dt = w.model.dt;
       info.t = n * info.dt;
-      info.sample = n % every == 0 || n == clock.last_step;
+      info.sample = n % every == 0 || n == clock.last_step();
       schedule.step(w.model, w.state, info);
       w.state.step = n + 1;
       if (!info.sample) continue;

@@ -35,7 +35,7 @@ int cmd_check(const std::string& scene, const std::vector<std::string>& sets) {
   World w = build_world(spec);
   const Model& m = w.model;
   const Schedule sched(m);
-  const SampleClock clock(m);
+  const StepClock clock(m);
   std::printf("scene %s: valid\n", scene.c_str());
   std::printf("bodies:\n");
   for (std::size_t b = 0; b < m.bodies.size(); ++b) {
@@ -52,7 +52,7 @@ int cmd_check(const std::string& scene, const std::vector<std::string>& sets) {
   if (m.mass_scaling.stable_step > 0) std::printf("%s\n", mass_scaling_summary(m).c_str());
   std::printf("time step: estimate %.6g s (limited by %s), used %.6g s (safety %.3g), %llu steps to %.6g s\n",
               m.dt_stable, m.dt_limiter.c_str(), m.dt, m.dt / m.dt_stable,
-              static_cast<unsigned long long>(clock.last_step + 1), m.end_time);
+              static_cast<unsigned long long>(clock.last_step() + 1), m.end_time);
   // Where the step comes from: the spread of the per-triangle limits (a few small or badly
   // shaped triangles far below the median are what time.mass_scaling lifts).
   {

@@ -14,13 +14,13 @@ inline void integrate_one(const Model& model, State& state, const StepInfo& step
   const auto& N = model.nodes;
   auto& S = state.nodes;
   auto& P = state.sample;
-  const double dt = step.dt;
+  const double dt = step.dt, dt_v = step.velocity_dt();
   const bool sample = step.sample;
   const double gx = model.gravity_x, gy = model.gravity_y;
   if (N.constrained[k]) return;
   const double ax = S.fx[k] * N.inv_mass[k] + gx, ay = S.fy[k] * N.inv_mass[k] + gy;
   const double ux = S.vx[k], uy = S.vy[k];
-  const double wx = ux + dt * ax, wy = uy + dt * ay;
+  const double wx = ux + dt_v * ax, wy = uy + dt_v * ay;
   if (sample) {
     P.x[k] = S.x[k];
     P.y[k] = S.y[k];
@@ -56,7 +56,8 @@ void central_difference_nodes(const Model& model, State& state, const StepInfo& 
                            .vy = S.vy.data(),
                            .gx = model.gravity_x,
                            .gy = model.gravity_y,
-                           .dt = step.dt};
+                           .dt = step.dt,
+                           .dt_v = step.velocity_dt()};
   through_lanes(kernels->integrate, c, static_cast<uint32_t>(begin), static_cast<uint32_t>(end),
                 [&](uint32_t k) { integrate_one(model, state, step, k); });
 }

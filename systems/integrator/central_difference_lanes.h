@@ -15,7 +15,8 @@ uint32_t integrate_nodes(const IntegrateColumns& c, uint32_t begin, uint32_t end
   using D = typename lanes::Vec<W>::D;
   using M = typename lanes::Vec<W>::M;
   using lanes::load;
-  const D gx = lanes::splat<W>(c.gx), gy = lanes::splat<W>(c.gy), dt = lanes::splat<W>(c.dt);
+  const D gx = lanes::splat<W>(c.gx), gy = lanes::splat<W>(c.gy), dt = lanes::splat<W>(c.dt),
+          dt_v = lanes::splat<W>(c.dt_v);
   uint32_t k = begin;
   for (; k + W <= end; k += W) {
     M fixed;
@@ -23,7 +24,7 @@ uint32_t integrate_nodes(const IntegrateColumns& c, uint32_t begin, uint32_t end
     const D im = load<W>(c.inv_mass + k);
     const D ax = load<W>(c.fx + k) * im + gx, ay = load<W>(c.fy + k) * im + gy;
     const D ux = load<W>(c.vx + k), uy = load<W>(c.vy + k);
-    const D wx = ux + dt * ax, wy = uy + dt * ay;
+    const D wx = ux + dt_v * ax, wy = uy + dt_v * ay;
     const D x = load<W>(c.x + k), y = load<W>(c.y + k);
     lanes::store<W>(c.vx + k, fixed ? ux : wx);
     lanes::store<W>(c.vy + k, fixed ? uy : wy);

@@ -52,6 +52,7 @@ struct IntegrateColumns {
   const uint8_t* constrained;
   double *x, *y, *vx, *vy;
   double gx, gy, dt;
+  double dt_v;  // the velocity update's step (StepInfo::velocity_dt)
 };
 using IntegrateKernel = uint32_t (*)(const IntegrateColumns&, uint32_t begin, uint32_t end, uint32_t* rest);
 

@@ -1,0 +1,205 @@
+// The run's clock (engine/clock.h) and the step that follows the shape: times, strides and
+// the velocity step across a change of dt; the variable-step central difference against the
+// closed form of uniform acceleration; the auto step's rule; determinism and resume of a run
+// whose step changed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <functional>
+
+#include <spdlog/fmt/fmt.h>
+#include <tbb/task_arena.h>
+
+#include "engine/checkpoint.h"
+#include "engine/hdf5_file.h"
+#include "engine/clock.h"
+#include "engine/schedule.h"
+#include "engine/simulation.h"
+#include "engine/state_columns.h"
+#include "tests/builders.h"
+
+namespace shatter {
+namespace {
+
+using testing::plate_scene;
+using testing::world_from;
+
+std::string sampled_plate(double series_every, double frames_every) {
+  std::string s = plate_scene(0.04, 0.02, 0.004, 1e-4);
+  return s + fmt::format("[output]\nseries_every = {:.17g}\nframes_every = {:.17g}\n", series_every, frames_every);
+}
+
+TEST(Clock, FixedStepIsNTimesDtWithItsStrides) {
+  // Before any change the clock is the fixed-step clock it replaced: t = n dt bit for bit,
+  // samples every round(every / dt) steps, the last step the first with t >= end.
+  const World w = world_from(sampled_plate(1e-6, 1e-5));
+  const StepClock c(w.model);
+  const double dt = w.model.dt;
+  const uint64_t stride = static_cast<uint64_t>(std::llround(1e-6 / dt));
+  EXPECT_EQ(c.last_step(), static_cast<uint64_t>(std::ceil(1e-4 / dt - 1e-9)));
+  for (uint64_t n = 0; n <= c.last_step(); ++n) {
+    ASSERT_EQ(c.time(n), static_cast<double>(n) * dt) << n;
+    ASSERT_EQ(c.regular_sample(n), n % stride == 0 || c.regular_frame(n)) << n;
+    ASSERT_EQ(c.info(n).velocity_dt(), dt);
+  }
+}
+
+TEST(Clock, AChangeKeepsTheTimeTheGridAndTheEnd) {
+  const World w = world_from(sampled_plate(1e-6, 1e-5));
+  StepClock c(w.model);
+  const double dt = w.model.dt, every = 1e-6;
+  const uint64_t at = c.last_step() / 3;
+  ASSERT_GT(at, 100u);
+  const double t_at = c.time(at);
+  ASSERT_TRUE(c.change(at, 0.37 * dt));
+  EXPECT_FALSE(c.change(at, 0.37 * dt));  // the step in use: no change
+  EXPECT_EQ(c.time(at), t_at);
+  EXPECT_DOUBLE_EQ(c.time(at + 10), t_at + 10 * 0.37 * dt);
+  // The velocity step of the first step after the change spans half of each.
+  EXPECT_DOUBLE_EQ(c.info(at).velocity_dt(), 0.5 * (dt + 0.37 * dt));
+  EXPECT_EQ(c.info(at + 1).velocity_dt(), 0.37 * dt);
+  // The end: the last step reaches 1e-4 s, the one before does not.
+  EXPECT_GE(c.time(c.last_step()), 1e-4 * (1 - 1e-12));
+  EXPECT_LT(c.time(c.last_step() - 1), 1e-4);
+  // After the change one sample per multiple of `every`, on the first step at or past it.
+  uint64_t samples = 0;
+  for (uint64_t n = at + 1; n <= c.last_step(); ++n)
+    if (c.regular_sample(n)) {
+      ++samples;
+      const double k = std::floor(c.time(n) / every + 1e-6);
+      ASSERT_LT(c.time(n) - k * every, 0.37 * dt * (1 + 1e-6)) << n;  // within one step past the grid point
+    }
+  const double expected = std::floor(1e-4 / every) - std::floor(t_at / every);
+  EXPECT_NEAR(static_cast<double>(samples), expected, 1.0);
+}
+
+TEST(Clock, AutoStepRule) {
+  // Lowered to safety L where dt exceeds it by more than 1e-3; raised where min(dt_first,
+  // safety L) exceeds dt by more than 10 %; never above dt_first.
+  const double s = 0.5, first = 1e-7;
+  EXPECT_EQ(adapted_dt(first, first, s, 2 * first), first);             // the estimate itself: unchanged
+  EXPECT_EQ(adapted_dt(first, first, s, 2 * first * (1 - 5e-4)), first);  // rounding band
+  EXPECT_DOUBLE_EQ(adapted_dt(first, first, s, 1.6 * first), 0.8 * first);
+  EXPECT_EQ(adapted_dt(0.8 * first, first, s, 1.7 * first), 0.8 * first);  // within 10 %: kept
+  EXPECT_DOUBLE_EQ(adapted_dt(0.8 * first, first, s, 1.8 * first), 0.9 * first);
+  EXPECT_EQ(adapted_dt(0.5 * first, first, s, INFINITY), first);  // every triangle clear: back to the first
+}
+
+// A free plate under gravity: uniform acceleration, so the elastic forces vanish (up to
+// rounding) and the variable-step scheme must give the closed form of its discrete
+// velocities v^{n+1/2} = v(t^{n+1/2}) with v(t) = v0 + g (t + dt0/2): x = x0 + v0 t +
+// g (t^2/2 + dt0 t/2), exactly, since the midpoint rule integrates a linear v exactly. The
+// constant-step form (dt^n for the velocity too) misses it by g (dt1 - dt0)/2 times the time
+// left after each change: 5e-7 of the displacement here (measured with that form), far above
+// the 1e-9 tolerance (the rounding of 1,200 steps is about 1e-13).
+TEST(CentralDifference, VariableStepIsExactUnderUniformAcceleration) {
+  std::string text = plate_scene(0.02, 0.01, 0.005, 1.0) + "[gravity]\nacceleration = [3.0, -9.81]\n";
+  text.replace(text.find("mesh_size"), 0, "velocity = [0.5, 0.25]\n");
+  World w = world_from(text);
+  const Schedule schedule(w.model, 1);
+  StepClock clock(w.model);
+  const double dt0 = w.model.dt;
+  const double steps[] = {0.5 * dt0, 0.8 * dt0, 0.3 * dt0};
+  uint64_t n = 0;
+  for (int phase = 0; phase < 4; ++phase) {
+    if (phase > 0) clock.change(n, steps[phase - 1]);
+    for (int k = 0; k < 300; ++k, ++n) {
+      StepInfo info = clock.info(n);
+      info.sample = false;
+      schedule.step(w.model, w.state, info);
+    }
+  }
+  const double t = clock.time(n);
+  double worst = 0, scale = 0;
+  for (std::size_t k = 0; k < w.model.nodes.size(); ++k) {
+    const double ux = 0.5 * t + 3.0 * (0.5 * t * t + 0.5 * dt0 * t);
+    const double uy = 0.25 * t - 9.81 * (0.5 * t * t + 0.5 * dt0 * t);
+    worst = std::max({worst, std::abs(w.state.nodes.x[k] - w.model.nodes.x0[k] - ux),
+                      std::abs(w.state.nodes.y[k] - w.model.nodes.y0[k] - uy)});
+    scale = std::max(scale, std::hypot(ux, uy));
+  }
+  EXPECT_LT(worst, 1e-9 * scale) << "t = " << t;
+}
+
+// The plate squeezed fast enough that its elements' current limits fall below dt / safety:
+// the auto step changes, the same on 1 and 2 threads, and a run checkpointed after the
+// change and resumed equals the uninterrupted one in every state column.
+std::string squeezed_plate() {
+  std::string s = plate_scene(0.02, 0.01, 0.0025, 4e-5,
+                              "[[supports]]\nbody = \"plate\"\nmin = [0.0, 0.0]\nmax = [0.0, 0.01]\nfix = [\"x\"]\n"
+                              "[[supports]]\nbody = \"plate\"\nmin = [0.02, 0.0]\nmax = [0.02, 0.01]\n"
+                              "velocity = [-150.0, 0.0]\n",
+                              0.05);
+  s.replace(s.find("end = "), 0, "safety = 0.8\n");
+  return s + "[output]\nseries_every = 2e-7\n";
+}
+
+std::vector<std::string> differing_columns(State& a, State& b) {
+  std::vector<std::string> names;
+  std::vector<std::vector<unsigned char>> bytes_a, bytes_b;
+  auto take = [](std::vector<std::vector<unsigned char>>& out, std::vector<std::string>* nm) {
+    return [&out, nm](const std::string& name, auto& v) {
+      using T = std::decay_t<decltype(v)>;
+      std::vector<unsigned char> raw;
+      if constexpr (requires { v.data(); v.size(); }) {
+        raw.resize(v.size() * sizeof(typename T::value_type));
+        if (!raw.empty()) std::memcpy(raw.data(), v.data(), raw.size());
+      } else {
+        raw.resize(sizeof(T));
+        std::memcpy(raw.data(), &v, sizeof(T));
+      }
+      out.push_back(std::move(raw));
+      if (nm) nm->push_back(name);
+    };
+  };
+  visit_state(a, take(bytes_a, &names));
+  visit_state(b, take(bytes_b, nullptr));
+  std::vector<std::string> differ;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (bytes_a[i] != bytes_b[i]) differ.push_back(names[i]);
+  return differ;
+}
+
+TEST(Clock, TheAutoStepChangesDeterministicallyAndResumes) {
+  World one = world_from(squeezed_plate()), two = world_from(squeezed_plate());
+  RunOptions o1, o2;
+  const std::string whole = testing::temp_path("clock_whole.h5");
+  o1.output = whole;
+  o1.threads = 1;
+  o2.threads = 2;
+  const RunResult r1 = run_simulation(one, o1, nullptr);
+  run_simulation(two, o2, nullptr);
+  ASSERT_GT(r1.dt_changes, 0u) << "the squeeze did not change the step";
+  EXPECT_LT(one.state.clock.dt, one.model.dt);
+  EXPECT_TRUE(differing_columns(one.state, two.state).empty()) << differing_columns(one.state, two.state)[0];
+
+  // Stopped after the first change, checkpointed, resumed.
+  const std::string out = testing::temp_path("clock_resume.h5"), cp = testing::temp_path("clock_resume.cp.h5");
+  World first = world_from(squeezed_plate());
+  RunOptions ob;
+  ob.output = out;
+  ob.checkpoint = cp;
+  ob.stop_after_step = r1.steps * 3 / 4;
+  const RunResult half = run_simulation(first, ob, nullptr);
+  ASSERT_TRUE(half.stopped);
+  ASSERT_GT(first.state.clock.changes, 0u) << "stopped before the step changed";
+  World second = world_from(squeezed_plate());
+  const CheckpointInfo info = read_checkpoint(cp, second.model, second.state);
+  RunOptions oc;
+  oc.threads = 2;
+  oc.output = out;
+  oc.resume = &info;
+  run_simulation(second, oc, nullptr);
+  const auto d = differing_columns(one.state, second.state);
+  EXPECT_TRUE(d.empty()) << d[0];
+  // The continued result file holds the uninterrupted one's series and frames.
+  H5File fa = H5File::open_read(whole), fb = H5File::open_read(out);
+  const auto da = list_datasets(fa);
+  ASSERT_EQ(da, list_datasets(fb));
+  for (const auto& name : da)
+    if (name.rfind("/meta", 0) != 0) EXPECT_TRUE(read_raw(fa, name) == read_raw(fb, name)) << name;
+}
+
+}  // namespace
+}  // namespace shatter
