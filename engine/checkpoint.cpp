@@ -102,6 +102,8 @@ void write_checkpoint(const std::string& path, const Model& model, const State& 
     f.attr("/state", "end_sample", static_cast<int64_t>(info.end_sample));
     f.attr("/state", "end_frame", static_cast<int64_t>(info.end_frame));
     f.attr("/state", "result_file", info.result_file);
+    f.attr("/state", "scene_file", model.scene_file);
+    f.attr("/state", "checkpoint_every", info.checkpoint_every);
     f.attr("/state", "nodes", static_cast<int64_t>(model.nodes.size()));
     f.attr("/state", "triangles", static_cast<int64_t>(model.triangles.size()));
     f.attr("/state", "joints", static_cast<int64_t>(model.joints.size()));
@@ -113,11 +115,34 @@ void write_checkpoint(const std::string& path, const Model& model, const State& 
   std::filesystem::rename(tmp, path);
 }
 
+CheckpointSource read_checkpoint_source(const std::string& path) {
+  H5File f = H5File::open_read(path);
+  CheckpointSource s;
+  s.scene_text = f.read_string("/scene");
+  s.scene_file = f.read_attr_string("/state", "scene_file");
+  s.result_file = f.read_attr_string("/state", "result_file");
+  hid_t a = H5Aopen_by_name(f.id(), "/state", "checkpoint_every", H5P_DEFAULT, H5P_DEFAULT);
+  if (a < 0) throw std::runtime_error("checkpoint " + path + ": missing attribute checkpoint_every");
+  H5Aread(a, H5T_NATIVE_DOUBLE, &s.checkpoint_every);
+  H5Aclose(a);
+  // A relative result path is relative to where the first run started; failing that, the
+  // result is looked for beside the checkpoint (where the default checkpoint path puts it).
+  namespace fs = std::filesystem;
+  if (!fs::exists(s.result_file)) {
+    const fs::path beside = fs::path(path).parent_path() / fs::path(s.result_file).filename();
+    if (fs::exists(beside)) s.result_file = beside.string();
+  }
+  return s;
+}
+
 CheckpointInfo read_checkpoint(const std::string& path, const Model& model, State& state) {
   H5File f = H5File::open_read(path);
   const SourcePos where{path, 0, 0};
-  if (f.read_string("/scene") != model.scene_text)
-    throw SceneError(where, "--resume", "the checkpoint belongs to another scene (or other --set overrides)");
+  if (const std::string d = physics_difference(f.read_string("/scene"), model.scene_text, "the checkpoint", "this run");
+      !d.empty())
+    throw SceneError(where, "--resume",
+                     "the checkpoint belongs to another scene: " + d +
+                         " (only time.end and the output's file and cadence may change when a run is continued)");
   int64_t nodes = 0, tris = 0, joints = 0, samples = 0, frames = 0;
   double dt = 0;
   auto read_i64 = [&](const char* name, int64_t& v) {
@@ -148,6 +173,13 @@ CheckpointInfo read_checkpoint(const std::string& path, const Model& model, Stat
   info.series_samples = static_cast<uint64_t>(samples - end_sample);
   info.frames = static_cast<uint64_t>(frames - end_frame);
   info.result_file = f.read_attr_string("/state", "result_file");
+  {
+    hid_t a = H5Aopen_by_name(f.id(), "/state", "checkpoint_every", H5P_DEFAULT, H5P_DEFAULT);
+    if (a >= 0) {
+      H5Aread(a, H5T_NATIVE_DOUBLE, &info.checkpoint_every);
+      H5Aclose(a);
+    }
+  }
   return info;
 }
 

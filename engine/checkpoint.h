@@ -17,7 +17,18 @@ struct CheckpointInfo {
   // ended there. The reader leaves them out of series_samples and frames, so that the run
   // continued to a later end writes the series and frames of the uninterrupted run.
   bool end_sample = false, end_frame = false;
+  double checkpoint_every = 0;   // s: the cadence of the run that wrote it (a continued run keeps it)
 };
+
+// What a checkpoint says about the run it belongs to, read without building it: enough for
+// `shatter run --resume CP` alone to continue that run.
+struct CheckpointSource {
+  std::string scene_text;        // the scene after its overrides
+  std::string scene_file;        // where it was read from (relative mesh files are found beside it)
+  std::string result_file;       // the result it continues, found as written or beside the checkpoint
+  double checkpoint_every = 0;
+};
+CheckpointSource read_checkpoint_source(const std::string& path);
 
 void write_checkpoint(const std::string& path, const Model& model, const State& state, const CheckpointInfo& info);
 

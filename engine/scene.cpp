@@ -1,5 +1,6 @@
 #include "engine/scene.h"
 
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -661,6 +662,74 @@ SceneSpec load_scene_text(const std::string& text, const std::string& file,
     s.gravity = g.vec2("acceleration");
   }
   return s;
+}
+
+namespace {
+std::string show(const toml::node* n) {
+  if (!n) return "absent";
+  if (n->is_floating_point()) {  // the shortest text that reads back as the same double
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, n->value<double>().value());
+    return std::string(buf, r.ptr);
+  }
+  std::ostringstream os;
+  if (const auto* t = n->as_table()) os << "a table";
+  else if (const auto* a = n->as_array()) os << *a;
+  else n->visit([&](auto&& v) { os << v; });
+  return os.str();
+}
+
+bool same_leaf(const toml::node& a, const toml::node& b) {
+  if (a.is_number() && b.is_number()) return to_double(a) == to_double(b);  // 1 and 1.0 are one value
+  if (a.type() != b.type()) return false;
+  if (a.is_string()) return a.value<std::string>() == b.value<std::string>();
+  if (a.is_boolean()) return a.value<bool>() == b.value<bool>();
+  return show(&a) == show(&b);
+}
+
+// The first differing key of two tables (in the order of the first, then keys only in the second).
+std::string first_difference(const toml::node* a, const toml::node* b, const std::string& path) {
+  static const std::set<std::string> may_change{"time.end", "output.file", "output.series_every", "output.frames_every"};
+  if (may_change.count(path)) return {};
+  auto key = [&](const std::string& k) { return path.empty() ? k : path + "." + k; };
+  const toml::table* ta = a ? a->as_table() : nullptr;
+  const toml::table* tb = b ? b->as_table() : nullptr;
+  if (ta && tb) {
+    for (auto&& [k, v] : *ta)
+      if (std::string d = first_difference(&v, tb->get(k.str()), key(std::string(k.str()))); !d.empty()) return d;
+    for (auto&& [k, v] : *tb)
+      if (!ta->get(k.str()))
+        if (std::string d = first_difference(nullptr, &v, key(std::string(k.str()))); !d.empty()) return d;
+    return {};
+  }
+  const toml::array* aa = a ? a->as_array() : nullptr;
+  const toml::array* ab = b ? b->as_array() : nullptr;
+  if (aa && ab && aa->size() == ab->size()) {
+    for (std::size_t i = 0; i < aa->size(); ++i)
+      if (std::string d = first_difference(aa->get(i), ab->get(i), path + "[" + std::to_string(i) + "]"); !d.empty())
+        return d;
+    return {};
+  }
+  if (!a && !b) return {};
+  if (a && b && same_leaf(*a, *b)) return {};
+  return (path.empty() ? "(scene)" : path) + ": " + show(a) + " | " + show(b);
+}
+}  // namespace
+
+std::string physics_difference(const std::string& first, const std::string& second, const std::string& first_name,
+                               const std::string& second_name) {
+  toml::table a, b;
+  try {
+    a = toml::parse(first);
+    b = toml::parse(second);
+  } catch (const toml::parse_error&) {
+    return "(scene): the text does not parse";
+  }
+  const std::string d = first_difference(&a, &b, "");
+  if (d.empty()) return d;
+  const auto colon = d.find(": "), bar = d.rfind(" | ");
+  return d.substr(0, colon) + " differs: " + d.substr(colon + 2, bar - colon - 2) + " in " + first_name + ", " +
+         d.substr(bar + 3) + " in " + second_name;
 }
 
 MemoryEstimate estimate_memory(const SceneSpec& spec) {

@@ -169,6 +169,13 @@ const std::vector<std::string>& known_frame_fields();
 
 // Parse and validate. `overrides` are "dotted.key=VALUE" strings (--set), applied before
 // validation; VALUE is read as TOML, or as a string when it is not valid TOML.
+// Continuing a run (engine/checkpoint.h): the first key whose value differs between two scene
+// texts, other than what may change when a run is continued (time.end, output.file,
+// output.series_every, output.frames_every), as "KEY differs: A in FIRST, B in SECOND" (the
+// names given); empty when the physics is the same. Text that does not parse differs at "(scene)".
+std::string physics_difference(const std::string& first, const std::string& second,
+                               const std::string& first_name = "the first", const std::string& second_name = "the second");
+
 SceneSpec load_scene_text(const std::string& text, const std::string& file,
                           const std::vector<std::string>& overrides = {});
 SceneSpec load_scene_file(const std::string& path, const std::vector<std::string>& overrides = {});

@@ -171,6 +171,7 @@ class Loop {
     if (!writer_ || cp_path_.empty()) return;
     writer_->flush(state_);
     CheckpointInfo info{writer_->samples_written(), writer_->frames(), options_.output};
+    info.checkpoint_every = options_.checkpoint_every;
     if (at_end) {
       const uint64_t last = clock_.last_step();
       info.end_sample = !clock_.regular_sample(last);

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <thread>
 
 #include "engine/checkpoint.h"
@@ -121,7 +122,97 @@ TEST(Checkpoint, ResumeOfAnotherSceneIsRefused) {
   std::string other = scene();
   other.replace(other.find("friction = 0.2"), 14, "friction = 0.3");
   World x = world_from(other);
-  EXPECT_THROW(read_checkpoint(cp, x.model, x.state), SceneError);
+  try {
+    read_checkpoint(cp, x.model, x.state);
+    ADD_FAILURE() << "another friction was accepted";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("contact.friction differs: 0.2 in the checkpoint, 0.3 in this run"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+// Continuing a finished run to a later end: the first run's end-of-run checkpoint, resumed
+// with only time.end changed, gives the series, events and frames of the run made to the
+// later end at once, bit for bit. The first end is no sample or frame of the cadence, so the
+// sample and frame the first run took there (because it ended) must be left out.
+TEST(Checkpoint, ContinuedToALaterEndEqualsTheUninterruptedRun) {
+  const std::string whole = tmp("shatter_cont_whole.h5"), part = tmp("shatter_cont_part.h5");
+  const std::string cp = default_checkpoint_path(part);
+  std::filesystem::remove(cp);
+  World full = world_from(scene());
+  RunOptions oa;
+  oa.threads = 2;
+  oa.output = whole;
+  run_simulation(full, oa, nullptr);
+
+  std::string early = scene();
+  early.replace(early.find("end = 1.6e-5"), 12, "end = 0.77e-5");
+  World first = world_from(early);
+  const StepClock c(first.model);
+  ASSERT_FALSE(c.regular_sample(c.last_step()));
+  ASSERT_FALSE(c.regular_frame(c.last_step()));
+  RunOptions ob;
+  ob.output = part;
+  ob.checkpoint_every = 1e-5;  // after the end: only the end-of-run checkpoint
+  const RunResult r1 = run_simulation(first, ob, nullptr);
+  ASSERT_FALSE(r1.stopped);
+  ASSERT_EQ(r1.checkpoint, cp);
+
+  World second = world_from(scene());
+  const CheckpointInfo info = read_checkpoint(cp, second.model, second.state);
+  EXPECT_EQ(info.checkpoint_every, 1e-5);
+  RunOptions oc;
+  oc.threads = 2;
+  oc.output = part;
+  oc.resume = &info;
+  run_simulation(second, oc, nullptr);
+  H5File fa = H5File::open_read(whole), fb = H5File::open_read(part);
+  const auto names = list_datasets(fa);
+  ASSERT_EQ(names, list_datasets(fb));
+  std::size_t compared = 0;
+  for (const auto& d : names)
+    if (d.rfind("/meta", 0) != 0) {
+      EXPECT_TRUE(read_raw(fa, d) == read_raw(fb, d)) << "dataset " << d << " differs";
+      ++compared;
+    }
+  EXPECT_GT(compared, 40u);
+  EXPECT_GT(full.state.events.time.size(), 3u);
+}
+
+// The command a run prints when it is stopped by a signal works as printed: a run with --set
+// overrides, stopped by SIGTERM, continued by the printed `shatter run --resume CP` (no scene,
+// no overrides repeated) and a later --end-time, gives the run made to that end at once.
+TEST(Checkpoint, ThePrintedResumeCommandContinuesTheRun) {
+  const std::string scene_file = std::string(SHATTER_SOURCE_DIR) + "/scenes/examples/default.toml";
+  const std::string dir = tmp("resume_cli");
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string sets = " --set time.safety=0.45 --set output.series_every=2e-6";
+  ASSERT_EQ(run_cli("run " + scene_file + " --quiet --end-time 4e-4 -o " + dir + "/whole.h5" + sets), 0);
+  const std::string part = dir + "/part.h5";
+  const int term = run_cli("run " + scene_file + " --quiet --end-time 2e-4 -o " + part + sets +
+                           " & pid=$!; for i in $(seq 600); do [ -f " + part + " ] && break; sleep 0.05; done; "
+                           "sleep 0.5; kill -TERM $pid; wait $pid; exit $?");
+  ASSERT_EQ(term, 130);
+  std::ifstream log(dir + "/part.log");
+  std::string line, printed;
+  while (std::getline(log, line))
+    if (auto at = line.find("resume with: "); at != std::string::npos) printed = line.substr(at + 13);
+  ASSERT_EQ(printed.rfind("shatter run --resume ", 0), 0u) << printed;
+  // Run as printed (the binary by its path), then on to a later end.
+  ASSERT_EQ(run_cli(printed.substr(8) + " --quiet"), 0) << printed;
+  ASSERT_EQ(run_cli(printed.substr(8) + " --quiet --end-time 4e-4"), 0) << printed;
+  H5File fa = H5File::open_read(dir + "/whole.h5"), fb = H5File::open_read(part);
+  const auto names = list_datasets(fa);
+  ASSERT_EQ(names, list_datasets(fb));
+  for (const auto& d : names)
+    if (d.rfind("/meta", 0) != 0) EXPECT_TRUE(read_raw(fa, d) == read_raw(fb, d)) << "dataset " << d << " differs";
+  // A physics key given anew that differs is refused by name (exit 2).
+  EXPECT_EQ(run_cli(printed.substr(8) + " --quiet --end-time 5e-4 --set time.safety=0.4 2> " + dir + "/refused.txt"), 2);
+  std::ifstream why(dir + "/refused.txt");
+  const std::string text((std::istreambuf_iterator<char>(why)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("time.safety differs: 0.45 in the checkpoint, 0.4 in this run"), std::string::npos) << text;
 }
 
 // A child run killed with SIGTERM finishes its step, writes a checkpoint and exits 130;

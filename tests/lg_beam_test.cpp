@@ -188,3 +188,29 @@ TEST(LgBeam, ReducedBeamAgainstItsOracles) {
 
 }  // namespace
 }  // namespace shatter
+
+namespace shatter {
+namespace {
+// lg-impact --resume continues a finished make-up to a later end with nothing but the new
+// --end-time: the checkpoint holds the first run's --fine and --set. The continued result
+// holds the series and frames of the run made to that end at once, bit for bit.
+TEST(LgBeam, ResumeContinuesAFinishedRunToALaterEnd) {
+  const std::string dir = testing::temp_path("lg-resume"), whole = dir + "/whole", part = dir + "/part";
+  fs::remove_all(dir);
+  const std::string sets =
+      " --fine 0.004 --set bodies.top.mesh_size=0.004 --set bodies.bottom.mesh_size=0.004"
+      " --set bodies.pvb.mesh_size=0.004 --set output.frames_every=2e-5 --threads 2 --quiet --no-pictures";
+  const std::string app = std::string(LG_IMPACT_BINARY) + " ANG-FTG";
+  ASSERT_EQ(std::system((app + sets + " --end-time 1e-4 --out-dir " + whole).c_str()), 0);
+  ASSERT_EQ(std::system((app + sets + " --end-time 5e-5 --checkpoint-every 1 --out-dir " + part).c_str()), 0);
+  ASSERT_TRUE(fs::exists(part + "/ANG-FTG.checkpoint.h5"));
+  ASSERT_EQ(std::system((app + " --resume --end-time 1e-4 --quiet --no-pictures --out-dir " + part).c_str()), 0);
+  H5File fa = H5File::open_read(whole + "/ANG-FTG.h5"), fb = H5File::open_read(part + "/ANG-FTG.h5");
+  const auto names = list_datasets(fa);
+  ASSERT_EQ(names, list_datasets(fb));
+  for (const auto& d : names)
+    if (d.rfind("/meta", 0) != 0) EXPECT_TRUE(read_raw(fa, d) == read_raw(fb, d)) << "dataset " << d << " differs";
+  EXPECT_GT(fb.read_doubles("/series/time").back(), 0.99e-4);
+}
+}  // namespace
+}  // namespace shatter

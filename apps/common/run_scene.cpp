@@ -22,11 +22,24 @@ std::string utc_now() {
   return buf;
 }
 
-SceneRunResult run_scene(const SceneRun& rq) {
+namespace {
+// The scene of a run: the file with its overrides, or for `--resume CP` without a scene the
+// checkpoint's own scene text (after the first run's overrides), continuing its result file.
+SceneSpec scene_of(const SceneRun& rq, const CheckpointSource* cp) {
   std::vector<std::string> sets = rq.sets;
   if (rq.end_time > 0) sets.push_back(fmt::format("time.end={:.17g}", rq.end_time));
-  if (!rq.out.empty()) sets.push_back("output.file=\"" + rq.out + "\"");
-  SceneSpec spec = load_scene_file(rq.scene, sets);
+  const std::string out = !rq.out.empty() ? rq.out : cp ? cp->result_file : std::string();
+  if (!out.empty()) sets.push_back("output.file=\"" + out + "\"");
+  if (!rq.scene.empty()) return load_scene_file(rq.scene, sets);
+  if (!cp) throw SceneError(SourcePos{"(command line)", 0, 0}, "scene", "a scene file or --resume CHECKPOINT is needed");
+  return load_scene_text(cp->scene_text, cp->scene_file, sets);
+}
+}  // namespace
+
+SceneRunResult run_scene(const SceneRun& rq) {
+  CheckpointSource source;
+  if (!rq.resume.empty()) source = read_checkpoint_source(rq.resume);
+  SceneSpec spec = scene_of(rq, rq.resume.empty() ? nullptr : &source);
   World w = build_world(spec);
   SceneRunResult res;
   res.result = w.model.output.file;
@@ -54,7 +67,8 @@ SceneRunResult run_scene(const SceneRun& rq) {
     log.info("resuming from {} at step {} (t = {:.6g} s)", rq.resume, w.state.step, w.state.time);
   }
   RunOptions opt;
-  opt.checkpoint_every = rq.checkpoint_every;
+  opt.checkpoint_every = rq.checkpoint_every >= 0 || rq.resume.empty() ? rq.checkpoint_every : cp.checkpoint_every;
+  if (!rq.resume.empty()) opt.checkpoint = rq.resume;
   opt.stop = rq.stop;
   if (!rq.resume.empty()) opt.resume = &cp;
   opt.threads = rq.threads;
@@ -77,8 +91,7 @@ SceneRunResult run_scene(const SceneRun& rq) {
            human_bytes(static_cast<double>(mem.total)), static_cast<double>(mem.total) / ntri,
            human_bytes(static_cast<double>(peak_resident())), static_cast<double>(peak_resident()) / ntri);
   if (res.run.stopped) {
-    log.warn("stopped by a signal at step {}; resume with: shatter run {} --resume {}", res.run.steps, rq.scene,
-             res.run.checkpoint);
+    log.warn("stopped by a signal at step {}; resume with: shatter run --resume {}", res.run.steps, res.run.checkpoint);
     res.status = 130;
   }
   log.flush();

@@ -72,10 +72,6 @@ int run_makeup(const std::string& makeup, const std::string& scenes, const std::
       if (fine > 0) sets.push_back(fmt::format("bodies.{}.refine.{}.size={:.17g}", b.name, i, fine));
       else fine_used = b.refine[i].size;
     }
-  const double mass = impactor_mass(spec);
-  std::fprintf(stderr, "lg-impact %s: fine zone %.4g mm, impactor %.2f kg per m of thickness\n", makeup.c_str(),
-               fine_used * 1e3, mass);
-
   SceneRun rq;
   rq.scene = scene;
   rq.sets = sets;
@@ -90,7 +86,17 @@ int run_makeup(const std::string& makeup, const std::string& scenes, const std::
     rq.resume = (fs::path(out_dir) / (makeup + ".checkpoint.h5")).string();
     if (!fs::exists(rq.resume))
       throw std::runtime_error(fmt::format("--resume: no checkpoint {} (write one with --checkpoint-every)", rq.resume));
+    // The checkpoint's own scene (the first run's --fine and --set included); what is given
+    // now applies on top of it, and must agree with it in everything but time and output.
+    rq.scene.clear();
+    if (fine <= 0) rq.sets = user_sets;
+    const SceneSpec ran = load_scene_text(read_checkpoint_source(rq.resume).scene_text, scene);
+    for (const auto& b : ran.bodies)
+      if (!b.refine.empty()) fine_used = b.refine[0].size;
   }
+  const double mass = impactor_mass(spec);
+  std::fprintf(stderr, "lg-impact %s: fine zone %.4g mm, impactor %.2f kg per m of thickness\n", makeup.c_str(),
+               fine_used * 1e3, mass);
   SceneRunResult res;
   if (analyse_only) {
     res.result = rq.out;
@@ -179,8 +185,9 @@ int main(int argc, char** argv) {
   app.add_option("--checkpoint-every", checkpoint_every, "checkpoint interval, s (DIR/<MAKEUP>.checkpoint.h5)");
   app.add_flag("--analyse-only", analyse_only, "do not run: analyse and draw the existing DIR/<MAKEUP>.h5");
   app.add_flag("--resume", resume,
-               "continue each make-up from DIR/<MAKEUP>.checkpoint.h5 (give the first run's --fine, --set and "
-               "--end-time; the thread count may differ: results do not depend on it)");
+               "continue each make-up from DIR/<MAKEUP>.checkpoint.h5 with the first run's scene, --fine and "
+               "--set (stored in the checkpoint); --end-time may be later than the first run's, the thread count "
+               "may differ: results do not depend on either");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -129,13 +129,14 @@ int main(int argc, char** argv) {
   bool quiet = false;
 
   auto* run = app.add_subcommand("run", "run a scene and write the HDF5 result (and .xdmf, .log beside it)");
-  run->add_option("scene", scene, "scene file (TOML)")->required();
+  run->add_option("scene", scene, "scene file (TOML); with --resume it may be left out (the checkpoint holds it)");
   run->add_option("-o,--output", out, "result file (overrides output.file)");
   run->add_option("--threads", threads, "worker threads")->check(CLI::Range(1, 1024));
   run->add_option("--end-time", end_time, "end time, s (overrides time.end)");
   run->add_option("--set", sets, "override a scene value by its dotted key: KEY=VALUE");
   run->add_option("--checkpoint-every", checkpoint_every, "checkpoint interval, s (written to OUT.checkpoint.h5)");
-  run->add_option("--resume", resume, "continue from a checkpoint of the same scene, appending to its result");
+  run->add_option("--resume", resume, "continue the run of a checkpoint (to a later --end-time, or with another output cadence), "
+                  "appending to its result");
   run->add_flag("--quiet", quiet, "no progress on stderr");
 
   auto* check = app.add_subcommand("check", "validate and mesh a scene; print counts, dt, memory and the systems");
