@@ -43,6 +43,7 @@ add_custom_target(gitinfo ALL
 add_library(shatter_core STATIC
   engine/scene.cpp
   engine/scene_override.cpp
+  engine/scene_keys.cpp
   engine/mesher.cpp
   engine/builder.cpp
   engine/mass_scaling.cpp
@@ -174,7 +175,7 @@ endif()
 # libFuzzer target over the scene parser (clang++ only): -DSHATTER_FUZZ=ON.
 option(SHATTER_FUZZ "Build the libFuzzer target scene_fuzz (needs clang++)" OFF)
 if(SHATTER_FUZZ)
-  add_executable(scene_fuzz tests/fuzz/scene_fuzz.cpp engine/scene.cpp engine/scene_override.cpp)
+  add_executable(scene_fuzz tests/fuzz/scene_fuzz.cpp engine/scene.cpp engine/scene_override.cpp engine/scene_keys.cpp)
   target_include_directories(scene_fuzz PRIVATE ${CMAKE_SOURCE_DIR})
   target_link_libraries(scene_fuzz PRIVATE tomlplusplus::tomlplusplus)
   target_compile_options(scene_fuzz PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)

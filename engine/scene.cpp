@@ -1,5 +1,6 @@
 #include "engine/scene.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -54,16 +55,14 @@ class Reader {
   Reader(const toml::table& t, std::string path, const std::string& file, SourcePos fallback)
       : t_(t), path_(std::move(path)), file_(file), fallback_(std::move(fallback)) {}
 
-  void allow(std::initializer_list<const char*> keys) {
-    std::set<std::string> ok(keys.begin(), keys.end());
-    for (auto&& [k, v] : t_) {
-      if (!ok.count(std::string(k.str()))) {
-        std::string list;
-        for (const auto& a : ok) list += (list.empty() ? "" : ", ") + a;
-        throw SceneError(where(v), join(std::string(k.str())),
-                         "unknown key (allowed here: " + list + ")");
-      }
-    }
+  // Every key of the table among those of its kind (engine/scene_keys.cpp); load_scene_text
+  // checks the whole scene this way before reading, so here it is a guard for the reader.
+  void allow(const std::string& pattern) const {
+    const std::vector<std::string>* ok = detail::keys_of(pattern, t_);
+    if (!ok) return;
+    for (auto&& [k, v] : t_)
+      if (std::find(ok->begin(), ok->end(), std::string(k.str())) == ok->end())
+        throw SceneError(where(v), join(std::string(k.str())), detail::unknown_key_message(std::string(k.str()), *ok));
   }
 
   std::string join(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
@@ -111,11 +110,14 @@ class Reader {
                      const std::string& fallback) const {
     std::string v = string(key, fallback);
     std::string list;
+    std::vector<std::string> known;
     for (const char* o : options) {
       if (v == o) return v;
       list += (list.empty() ? "" : ", ") + std::string("\"") + o + "\"";
+      known.emplace_back(o);
     }
-    fail(key, "\"" + v + "\" is not one of " + list);
+    const std::string near = detail::nearest(v, known);
+    fail(key, "\"" + v + "\" is not one of " + list + (near.empty() ? "" : "; did you mean \"" + near + "\"?"));
   }
   Vec2 vec2(const char* key) const {
     const toml::node* n = t_.get(key);
@@ -194,7 +196,7 @@ std::string indexed(const char* key, std::size_t i) { return std::string(key) + 
 
 void read_time(const Reader& root, SceneSpec& s) {
   Reader t(root.subtable("time"), "time", s.file, root.here());
-  t.allow({"end", "dt", "safety", "mass_scaling"});
+  t.allow("time");
   s.end_time = t.positive("end");
   s.safety = t.number("safety", 0.5);
   if (!(s.safety > 0 && s.safety <= 1)) t.fail("safety", "must lie in (0, 1], got " + Reader::num(s.safety));
@@ -211,7 +213,7 @@ void read_time(const Reader& root, SceneSpec& s) {
   }
   if (t.has("mass_scaling")) {
     Reader m(t.subtable("mass_scaling"), t.join("mass_scaling"), s.file, t.here());
-    m.allow({"stable_step", "max_added_mass"});
+    m.allow("time.mass_scaling");
     s.mass_scaling_pos = m.here();
     s.mass_scaling_step = m.positive("stable_step");
     s.mass_scaling_max = m.number("max_added_mass", 0.01);
@@ -225,7 +227,7 @@ void read_output(const Reader& root, SceneSpec& s) {
   s.fields = known_frame_fields();
   if (!root.has("output")) return;
   Reader o(root.subtable("output"), "output", s.file, root.here());
-  o.allow({"file", "series_every", "frames_every", "fields"});
+  o.allow("output");
   s.output_file = o.string("file", s.output_file);
   s.series_every = o.number("series_every", 0.0);
   s.frames_every = o.number("frames_every", 0.0);
@@ -266,7 +268,7 @@ void read_materials(const Reader& root, SceneSpec& s) {
       m.fail("model", "model \"rigid\" is part of the scene format but is not built yet in this version");
     ms.density = m.positive("density");
     if (ms.model == "elastic") {
-      m.allow({"model", "density", "young", "poisson", "idealisation", "damping", "failure_stress", "fracture"});
+      m.allow("materials.*:elastic");
       ms.young = m.positive("young");
       ms.poisson = m.number("poisson");
       if (!(ms.poisson > -1.0 && ms.poisson < 0.5))
@@ -274,7 +276,7 @@ void read_materials(const Reader& root, SceneSpec& s) {
       ms.idealisation = m.choice("idealisation", {"plane_stress", "plane_strain"}, "plane_stress");
     } else {
       // Decoupled Mooney-Rivlin (physics.md section 5); seed constants by default.
-      m.allow({"model", "density", "mu1", "mu2", "k1", "idealisation", "damping", "failure_stress"});
+      m.allow("materials.*:mooney_rivlin");
       ms.mu1 = m.number("mu1", 5.212e6);
       ms.mu2 = m.number("mu2", -3.264e6);
       ms.k1 = m.has("k1") ? m.positive("k1") : 20e6;
@@ -290,8 +292,7 @@ void read_materials(const Reader& root, SceneSpec& s) {
     ms.failure_stress = m.has("failure_stress") ? m.positive("failure_stress") : 0.0;
     if (m.has("fracture")) {
       Reader f(m.subtable("fracture"), m.join("fracture"), s.file, m.here());
-      f.allow({"model", "tensile_strength", "shear_strength", "fracture_energy", "fracture_energy_shear", "penalty",
-               "softening", "softening_form", "energy"});
+      f.allow("materials.*.fracture");
       FractureSpec& fs = ms.fracture;
       fs.present = true;
       fs.pos = f.here();
@@ -303,7 +304,7 @@ void read_materials(const Reader& root, SceneSpec& s) {
       fs.penalty = f.has("penalty") ? f.positive("penalty") : 10.0 * ms.young;
       if (f.has("softening")) {
         Reader z(f.subtable("softening"), f.join("softening"), s.file, f.here());
-        z.allow({"a", "b", "c"});
+        z.allow("materials.*.fracture.softening");
         fs.a = z.number("a", fs.a);
         fs.b = z.number("b", fs.b);
         fs.c = z.number("c", fs.c);
@@ -323,7 +324,7 @@ void read_bodies(const Reader& root, SceneSpec& s, const std::string& scene_dir)
   std::set<std::string> names;
   for (std::size_t i = 0; i < items.size(); ++i) {
     Reader b(*items[i], indexed("bodies", i), s.file, root.here());
-    b.allow({"name", "material", "mesh_size", "velocity", "shape", "refine", "residual_stress"});
+    b.allow("bodies[]");
     BodySpec bs;
     bs.pos = b.here();
     bs.name = b.string("name");
@@ -335,7 +336,11 @@ void read_bodies(const Reader& root, SceneSpec& s, const std::string& scene_dir)
         bs.material = static_cast<uint32_t>(m);
         found = true;
       }
-    if (!found) b.fail("material", "no material named \"" + mat + "\" in [materials]");
+    if (!found) {
+      std::vector<std::string> known;
+      for (const auto& m : s.materials) known.push_back(m.name);
+      b.fail("material", detail::unknown_name_message("material", mat, known) + " in [materials]");
+    }
     bs.mesh_size = b.positive("mesh_size");
     if (b.has("velocity")) bs.velocity = b.vec2("velocity");
     s.velocity_pos.push_back(b.has("velocity") ? b.where(*b.get("velocity")) : b.here());
@@ -344,14 +349,14 @@ void read_bodies(const Reader& root, SceneSpec& s, const std::string& scene_dir)
     ShapeSpec& shape = bs.shape;
     const std::string type = sh.choice("type", {"rectangle", "impactor", "polygon", "gmsh"}, "");
     if (type == "rectangle") {
-      sh.allow({"type", "min", "max"});
+      sh.allow("bodies[].shape:rectangle");
       shape.type = ShapeSpec::Type::rectangle;
       shape.min = sh.vec2("min");
       shape.max = sh.vec2("max");
       if (!(shape.max[0] > shape.min[0] && shape.max[1] > shape.min[1]))
         sh.fail("max", "max must exceed min in both x and y");
     } else if (type == "impactor") {
-      sh.allow({"type", "tip", "width", "height", "radius"});
+      sh.allow("bodies[].shape:impactor");
       shape.type = ShapeSpec::Type::impactor;
       shape.tip = sh.vec2("tip");
       shape.width = sh.positive("width");
@@ -362,7 +367,7 @@ void read_bodies(const Reader& root, SceneSpec& s, const std::string& scene_dir)
       if (shape.height <= shape.radius)
         sh.fail("height", "the total height must exceed the head radius");
     } else if (type == "polygon") {
-      sh.allow({"type", "points"});
+      sh.allow("bodies[].shape:polygon");
       shape.type = ShapeSpec::Type::polygon;
       const toml::node* n = sh.get("points");
       if (!n) sh.fail("points", "missing required key (an array of [x, y])");
@@ -378,7 +383,7 @@ void read_bodies(const Reader& root, SceneSpec& s, const std::string& scene_dir)
       }
       if (std::abs(area2) <= 0) sh.fail("points", "the polygon has zero area");
     } else {
-      sh.allow({"type", "file", "group"});
+      sh.allow("bodies[].shape:gmsh");
       shape.type = ShapeSpec::Type::gmsh;
       std::filesystem::path f = sh.string("file");
       if (f.is_relative()) f = std::filesystem::path(scene_dir) / f;
@@ -389,7 +394,7 @@ void read_bodies(const Reader& root, SceneSpec& s, const std::string& scene_dir)
 
     for (const toml::table* rt : tables_of(b, "refine")) {
       Reader r(*rt, b.join("refine"), s.file, b.here());
-      r.allow({"min", "max", "size"});
+      r.allow("bodies[].refine[]");
       RefineSpec rs;
       rs.min = r.vec2("min");
       rs.max = r.vec2("max");
@@ -399,7 +404,7 @@ void read_bodies(const Reader& root, SceneSpec& s, const std::string& scene_dir)
     }
     if (b.has("residual_stress")) {
       Reader r(b.subtable("residual_stress"), b.join("residual_stress"), s.file, b.here());
-      r.allow({"mid_plane_tension", "surface_compression"});
+      r.allow("bodies[].residual_stress");
       bs.residual_pos = r.here();
       const bool mid = r.has("mid_plane_tension"), surf = r.has("surface_compression");
       if (mid == surf)
@@ -422,18 +427,24 @@ void read_bodies(const Reader& root, SceneSpec& s, const std::string& scene_dir)
   }
 }
 
+std::vector<std::string> body_names(const SceneSpec& s) {
+  std::vector<std::string> out;
+  for (const auto& b : s.bodies) out.push_back(b.name);
+  return out;
+}
+
 uint32_t body_by_name(const Reader& r, const char* key, const SceneSpec& s) {
   const std::string name = r.string(key);
   for (std::size_t b = 0; b < s.bodies.size(); ++b)
     if (s.bodies[b].name == name) return static_cast<uint32_t>(b);
-  r.fail(key, "no body named \"" + name + "\"");
+  r.fail(key, detail::unknown_name_message("body", name, body_names(s)));
 }
 
 void read_supports(const Reader& root, SceneSpec& s) {
   auto items = tables_of(root, "supports");
   for (std::size_t i = 0; i < items.size(); ++i) {
     Reader r(*items[i], indexed("supports", i), s.file, root.here());
-    r.allow({"body", "min", "max", "fix", "velocity", "directions", "until"});
+    r.allow("supports[]");
     SupportSpec sp;
     sp.pos = r.here();
     sp.body = body_by_name(r, "body", s);
@@ -482,7 +493,7 @@ void read_sensors(const Reader& root, SceneSpec& s) {
   std::set<std::string> names;
   for (std::size_t i = 0; i < items.size(); ++i) {
     Reader r(*items[i], indexed("sensors", i), s.file, root.here());
-    r.allow({"name", "point", "quantities"});
+    r.allow("sensors[]");
     SensorSpec ss;
     ss.pos = r.here();
     ss.name = r.string("name");
@@ -525,7 +536,7 @@ std::pair<uint32_t, uint32_t> body_pair(const Reader& q, const SceneSpec& s) {
       }
     if (!found)
       throw SceneError(q.where((*a)[k]), q.join("between") + "[" + std::to_string(k) + "]",
-                       "no body named \"" + name.value_or("?") + "\"");
+                       detail::unknown_name_message("body", name.value_or("?"), body_names(s)));
   }
   return {ids[0], ids[1]};
 }
@@ -533,7 +544,7 @@ std::pair<uint32_t, uint32_t> body_pair(const Reader& q, const SceneSpec& s) {
 void read_contact(const Reader& root, SceneSpec& s) {
   if (!root.has("contact")) return;
   Reader c(root.subtable("contact"), "contact", s.file, root.here());
-  c.allow({"normal_penalty", "tangential_penalty", "friction", "buffer", "pairs"});
+  c.allow("contact");
   ContactSpec& cs = s.contact;
   cs.present = true;
   cs.pos = c.here();
@@ -551,7 +562,7 @@ void read_contact(const Reader& root, SceneSpec& s) {
     const auto name = n.value<std::string>();
     for (std::size_t b = 0; b < s.bodies.size(); ++b)
       if (name && s.bodies[b].name == *name) return static_cast<uint32_t>(b);
-    throw SceneError(c.where(n), key, "no body named \"" + name.value_or("?") + "\"");
+    throw SceneError(c.where(n), key, detail::unknown_name_message("body", name.value_or("?"), body_names(s)));
   };
   for (std::size_t i = 0; i < a->size(); ++i) {
     const std::string key = "contact.pairs[" + std::to_string(i) + "]";
@@ -560,7 +571,7 @@ void read_contact(const Reader& root, SceneSpec& s) {
     const toml::array* names = el.as_array();
     if (const toml::table* t = el.as_table()) {
       Reader e(*t, key, s.file, c.where(el));
-      e.allow({"between", "normal_penalty", "tangential_penalty", "friction"});
+      e.allow("contact.pairs[]");
       if (!e.has("between")) e.fail("between", "missing required key (two body names)");
       names = e.get("between")->as_array();
       if (e.has("normal_penalty")) ps.normal_penalty = e.positive("normal_penalty");
@@ -601,8 +612,9 @@ SceneSpec load_scene_text(const std::string& text, const std::string& file,
     s.text = os.str();
   }
 
+  detail::check_unknown_keys(root, file);
   Reader r(root, "", file, SourcePos{file, 1, 1});
-  r.allow({"time", "output", "materials", "bodies", "interfaces", "contact", "supports", "sensors", "probes", "gravity"});
+  r.allow("");
   const std::string scene_dir = std::filesystem::path(file).parent_path().string();
   read_time(r, s);
   read_output(r, s);
@@ -615,8 +627,7 @@ SceneSpec load_scene_text(const std::string& text, const std::string& file,
     auto items = tables_of(r, "interfaces");
     for (std::size_t i = 0; i < items.size(); ++i) {
       Reader q(*items[i], indexed("interfaces", i), s.file, r.here());
-      q.allow({"between", "model", "normal_strength", "shear_strength", "g1c", "g2c", "plastic_limit_normal",
-               "plastic_limit_shear", "compression_penalty"});
+      q.allow("interfaces[]");
       InterfaceSpec is;
       is.pos = q.here();
       q.choice("model", {"xu_needleman"}, "xu_needleman");
@@ -645,7 +656,7 @@ SceneSpec load_scene_text(const std::string& text, const std::string& file,
     std::set<std::string> names;
     for (std::size_t i = 0; i < items.size(); ++i) {
       Reader q(*items[i], indexed("probes", i), s.file, r.here());
-      q.allow({"name", "kind", "between"});
+      q.allow("probes[]");
       ProbeSpec ps;
       ps.pos = q.here();
       ps.name = q.string("name");
@@ -658,7 +669,7 @@ SceneSpec load_scene_text(const std::string& text, const std::string& file,
   }
   if (r.has("gravity")) {
     Reader g(r.subtable("gravity"), "gravity", s.file, r.here());
-    g.allow({"acceleration"});
+    g.allow("gravity");
     s.gravity = g.vec2("acceleration");
   }
   return s;

@@ -60,13 +60,30 @@ struct Bad {
   std::string text;
   std::string key;   // expected in the error's key
   int line;          // expected line (0 = any line > 0)
+  std::string message = "";  // expected in the message (the suggestion, where there is one)
+  int column = 0;            // expected column (0 = any)
 };
 
 std::vector<Bad> bad_scenes() {
   const std::string v = kValid;
   return {
       {"unknown top-level key", v + "[loads]\nq = 9.81\n", "loads", 31},
-      {"misspelt key", replace(v, "mesh_size = 0.01", "mesh_sise = 0.01"), "bodies[0].mesh_sise", 18},
+      {"misspelt key", replace(v, "mesh_size = 0.01", "mesh_sise = 0.01"), "bodies[0].mesh_sise", 18,
+       "unknown key; did you mean mesh_size?", 1},
+      {"misspelt required key", replace(v, "density = 2500.0", "densty = 2500.0"), "materials.glass.densty", 11,
+       "unknown key; did you mean density?", 1},
+      {"unknown key before a bad value above it",
+       replace(replace(v, "dt = \"auto\"", "safety = 1.5"), "density = 2500.0", "densty = 2500.0"),
+       "materials.glass.densty", 11, "did you mean density?", 1},
+      {"misspelt key in an inline table",
+       replace(v, "shape = { type = \"rectangle\", min", "shape = { type = \"rectangle\", mni = [0.0, 0.0], min"),
+       "bodies[0].shape.mni", 19, "did you mean min?", 31},
+      {"misspelt material name", replace(v, "material = \"glass\"", "material = \"glsas\""), "bodies[0].material", 17,
+       "no material named \"glsas\"; did you mean \"glass\"?"},
+      {"misspelt body name", replace(v, "body = \"plate\"", "body = \"plat\""), "supports[0].body", 22,
+       "no body named \"plat\"; did you mean \"plate\"?"},
+      {"misspelt choice", replace(v, "poisson = 0.2", "poisson = 0.2\nidealisation = \"plane_strian\""),
+       "materials.glass.idealisation", 14, "did you mean \"plane_strain\"?"},
       {"wrong type", replace(v, "density = 2500.0", "density = \"heavy\""), "materials.glass.density", 11},
       {"missing reference", replace(v, "material = \"glass\"", "material = \"glas\""), "bodies[0].material", 17},
       {"negative density", replace(v, "density = 2500.0", "density = -1.0"), "materials.glass.density", 11},
@@ -96,7 +113,8 @@ std::vector<Bad> bad_scenes() {
                "residual_stress = { surface_compression = 100e6 }"),
        "bodies[0].residual_stress.surface_compression", 0},
       {"inverted rectangle", replace(v, "max = [0.1, 0.05] }", "max = [-0.1, 0.05] }"), "bodies[0].shape.max", 19},
-      {"support on a missing body", replace(v, "body = \"plate\"", "body = \"slab\""), "supports[0].body", 22},
+      {"support on a missing body", replace(v, "body = \"plate\"", "body = \"slab\""), "supports[0].body", 22,
+       "no body named \"slab\" (known: plate)"},
       {"support with fix and velocity", replace(v, "fix = [\"x\", \"y\"]", "fix = [\"x\"]\nvelocity = [1.0, 0.0]"),
        "supports[0].velocity", 26},
       {"bad fix component", replace(v, "fix = [\"x\", \"y\"]", "fix = [\"z\"]"), "supports[0].fix[0]", 25},
@@ -158,6 +176,8 @@ TEST(Scene, MalformedScenesNameFileLineAndKey) {
       if (c.line > 0) EXPECT_EQ(e.pos.line, c.line) << c.what << ": " << msg;
       else EXPECT_GT(e.pos.line, 0) << c.what << ": " << msg;
       EXPECT_NE(e.key.find(c.key), std::string::npos) << c.what << ": key '" << e.key << "' in " << msg;
+      EXPECT_NE(msg.find(c.message), std::string::npos) << c.what << ": " << msg;
+      if (c.column > 0) EXPECT_EQ(e.pos.column, c.column) << c.what << ": " << msg;
     } catch (const std::exception& e) {
       ADD_FAILURE() << c.what << ": wrong exception type: " << e.what();
     }
@@ -181,6 +201,22 @@ TEST(Scene, OverridesAreAppliedValidatedAndStored) {
     EXPECT_NE(std::string(e.what()).find("--set"), std::string::npos) << e.what();
   }
   EXPECT_THROW(load_scene_text(kValid, "valid.toml", {"bodies.nobody.mesh_size=1"}), SceneError);
+  // Misspelt --set paths are named with the nearest key or name, before anything is added.
+  const std::pair<const char*, const char*> typos[] = {
+      {"bodies.plate.mesh_sise=0.02", "bodies.plate.mesh_sise: unknown key; did you mean mesh_size?"},
+      {"bodies.plat.mesh_size=0.02", "no element named \"plat\"; did you mean \"plate\"?"},
+      {"tme.end=1e-5", "'tme': unknown key; did you mean time?"},
+      {"materials.glass.densty=2400", "unknown key; did you mean density?"},
+      {"bodies.7.mesh_size=0.02", "no element 7 in this array (it has 1)"}};
+  for (const auto& [set, expected] : typos) {
+    try {
+      load_scene_text(kValid, "valid.toml", {set});
+      ADD_FAILURE() << set << ": accepted";
+    } catch (const SceneError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+      EXPECT_NE(e.pos.file.find("--set " + std::string(set)), std::string::npos) << e.pos.file;
+    }
+  }
   EXPECT_THROW(load_scene_text(kValid, "valid.toml", {"noequals"}), SceneError);
 }
 
