@@ -141,6 +141,11 @@ if(SHATTER_BUILD_TESTS)
                              SHATTER_BINARY="$<TARGET_FILE:shatter>" LG_IMPACT_BINARY="$<TARGET_FILE:lg-impact>")
   add_dependencies(shatter_tests shatter lg-impact)
   gtest_discover_tests(shatter_tests DISCOVERY_TIMEOUT 60)
+  # ParaView's own reader on a short beam result (Debian's paraview under xvfb-run).
+  add_test(NAME ParaView.OpensTheBeamResultAndRenders
+           COMMAND ${CMAKE_SOURCE_DIR}/tools/paraview-check.sh ${CMAKE_BINARY_DIR}/paraview-check)
+  set_tests_properties(ParaView.OpensTheBeamResultAndRenders PROPERTIES
+                       ENVIRONMENT "SHATTER_BINARY=$<TARGET_FILE:shatter>" TIMEOUT 300)
 endif()
 
 if(SHATTER_BUILD_BENCH)
