@@ -43,6 +43,30 @@ DtEstimate damped_limit(double k_max, double c_max, double extra_omega2) {
   return e;
 }
 
+// An upper bound on the largest eigenvalue of a 3 x 3 matrix with real eigenvalues from its
+// trace and the trace of its square (Wolkowicz and Styan 1980: lambda_max <= m + s sqrt(n - 1),
+// m the mean and s^2 the variance of the eigenvalues), and for non-negative ones never above
+// the trace; raised by 1e-12 so that rounding cannot take it below the largest eigenvalue
+// where the bound is attained (two equal smaller eigenvalues).
+inline double largest_eigenvalue_bound(double tr, double tr2) {
+  const double mean = tr / 3, var = std::max(0.0, tr2 / 3 - mean * mean);
+  return std::min(tr, mean + std::sqrt(2 * var)) * (1 + 1e-12);
+}
+
+// The bound for G C, G = [[sxx, 0, sxy], [0, syy, sxy], [sxy, sxy, sxx + syy]] and the
+// elasticity-like C = [[a, b, 0], [b, a, 0], [0, 0, d]].
+inline double strain_space_bound(double sxx, double syy, double sxy, double a, double b, double d) {
+  const double g[3][3] = {{sxx, 0, sxy}, {0, syy, sxy}, {sxy, sxy, sxx + syy}};
+  const double C[3][3] = {{a, b, 0}, {b, a, 0}, {0, 0, d}};
+  double P[3][3];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) P[i][j] = g[i][0] * C[0][j] + g[i][1] * C[1][j] + g[i][2] * C[2][j];
+  double tr2 = 0;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) tr2 += P[i][j] * P[j][i];
+  return largest_eigenvalue_bound(P[0][0] + P[1][1] + P[2][2], tr2);
+}
+
 }  // namespace
 
 DtEstimate triangle_dt(const double X[3], const double Y[3], double density, double lambda,
@@ -89,6 +113,22 @@ DtEstimate triangle_dt_reduced(const double X[3], const double Y[3], double dens
   ek.computeDirect(K, Eigen::EigenvaluesOnly);
   ed.computeDirect(D, Eigen::EigenvaluesOnly);
   return damped_limit(ek.eigenvalues().maxCoeff(), ed.eigenvalues().maxCoeff(), extra_omega2);
+}
+
+double triangle_dt_bound(const double X[3], const double Y[3], double density, double lambda, double mu, double k_s,
+                         double extra_omega2) {
+  const Gradients g = gradients(X, Y);
+  double sxx = 0, syy = 0, sxy = 0;
+  for (int i = 0; i < 3; ++i) {
+    sxx += g.bx[i] * g.bx[i];
+    syy += g.by[i] * g.by[i];
+    sxy += g.bx[i] * g.by[i];
+  }
+  const double per_mass = 3.0 / density;  // A / m, m = rho A / 3 per node
+  const double w2 = per_mass * strain_space_bound(sxx, syy, sxy, lambda + 2 * mu, lambda, mu) + extra_omega2;
+  const double c = per_mass * strain_space_bound(sxx, syy, sxy, k_s, 0.0, 0.5 * k_s);
+  const double w = std::sqrt(w2), xi = c / (2 * w);
+  return 2.0 / w * (std::sqrt(1 + xi * xi) - xi);
 }
 
 // Row sums of the stiffness that joints and contact add per node. A contact penalty p_n
@@ -143,25 +183,17 @@ int check_triangle(const Model& model, const State& state, const std::vector<dou
   }
   const double a2 = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
   if (!(a2 > 0)) return 1;
-  // Trace bound: tr(M^-1 K) = 3 A (lambda + 3 mu) sum |grad N|^2 / (rho A0), same for C.
-  double g2 = 0;
-  for (int i = 0; i < 3; ++i) {
-    const double ex = X[(i + 2) % 3] - X[(i + 1) % 3], ey = Y[(i + 2) % 3] - Y[(i + 1) % 3];
-    g2 += (ex * ex + ey * ey) / (a2 * a2);
-  }
   const uint32_t m = T.material[t];
   const double rhoA0 = inertial_density(model, t) * T.area0[t];
   const double ks = viscous_coefficient(T.h[t], M.damping[m], M.young[m], M.density[m]);
   double extra = 0;
   if (!rows.empty())
     for (int i = 0; i < 3; ++i) extra = std::max(extra, rows[n[i]] * model.nodes.inv_mass[n[i]]);
-  const double w2 = 1.5 * a2 * (M.lambda[m] + 3 * M.mu[m]) * g2 / rhoA0 + extra;
-  const double c = 1.5 * a2 * 1.5 * ks * g2 / rhoA0;
-  const double w = std::sqrt(w2), xi = c / (2 * w);
-  if (2.0 / w * (std::sqrt(1 + xi * xi) - xi) >= threshold) return 0;
-  // Not cleared by the bound: the element eigenvalue bound of the current shape, with the
-  // element's mass (rho A0 / 3 per node, i.e. density rho A0 / A at the current area).
-  e = triangle_dt_reduced(X, Y, rhoA0 / (0.5 * a2), M.lambda[m], M.mu[m], ks, extra);
+  // The element's mass: rho A0 / 3 per node, i.e. density rho A0 / A at the current area.
+  const double density = rhoA0 / (0.5 * a2);
+  if (triangle_dt_bound(X, Y, density, M.lambda[m], M.mu[m], ks, extra) >= threshold) return 0;
+  // Not cleared by the bound: the element eigenvalue bound of the current shape.
+  e = triangle_dt_reduced(X, Y, density, M.lambda[m], M.mu[m], ks, extra);
   e.triangle = t;
   return e.dt < threshold ? 2 : 0;
 }

@@ -41,6 +41,13 @@ DtEstimate triangle_dt(const double X[3], const double Y[3], double density, dou
 DtEstimate triangle_dt_reduced(const double X[3], const double Y[3], double density, double lambda, double mu,
                                double k_s, double extra_omega2 = 0.0);
 
+// A lower bound on that limit, from bounds on the largest eigenvalues of M^-1 K and M^-1 C by
+// their traces and the traces of their squares (Wolkowicz-Styan): a few dozen operations,
+// within a few per cent of the limit for well-shaped triangles (tests/timestep_test.cpp). The
+// step check evaluates the limit only where this bound does not clear the step.
+double triangle_dt_bound(const double X[3], const double Y[3], double density, double lambda, double mu, double k_s,
+                         double extra_omega2 = 0.0);
+
 DtEstimate estimate_stable_dt(const Model& model);
 
 // The pieces of the estimate, for the mass scaling (engine/mass_scaling.h): the joint and

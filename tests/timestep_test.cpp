@@ -2,6 +2,7 @@
 // and refusal of a hand-set step above it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <spdlog/fmt/fmt.h>
@@ -74,6 +75,42 @@ TEST(TimeStep, ReducedElementLimitEqualsTheFullOne) {
     slivers += Y[2] < 0.1e-3;
   }
   EXPECT_GT(slivers, 20);
+}
+
+// The step check's cheap bound is a lower bound on the element limit (it may only clear a
+// triangle whose limit is at least the step) for any shape, damping and joint term, and it is
+// tighter than the trace bound it replaced: the median bound is within 10 % of the limit for
+// shapes from equilateral to slivers (measured 0.97; the trace bound, written out here: 0.66).
+TEST(TimeStep, CheapBoundIsALowerBoundAndTight) {
+  std::mt19937_64 rng(4242);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double lam = 19.4e9, mu = 29.2e9, rho = 2500;
+  std::vector<double> ratio, trace_ratio;
+  for (int i = 0; i < 2000; ++i) {
+    const double X[3] = {0, 1e-3, (u(rng) - 0.25) * 1.5e-3};
+    const double Y[3] = {0, 0, (0.02 + u(rng)) * 1e-3};
+    const double ks = i % 3 == 0 ? 0.0 : 2 * 1e-3 * std::sqrt(70e9 * rho) * u(rng);
+    const double extra = i % 2 ? 0.0 : 1e15 * u(rng);
+    const double exact = triangle_dt_reduced(X, Y, rho, lam, mu, ks, extra).dt;
+    const double bound = triangle_dt_bound(X, Y, rho, lam, mu, ks, extra);
+    ASSERT_LE(bound, exact) << "triangle " << i;
+    ratio.push_back(bound / exact);
+    // The trace bound: tr(M^-1 K) = (A/m) (lambda + 3 mu) sum |grad N|^2, tr(M^-1 C) = (A/m) 1.5 k_s sum |grad N|^2.
+    const double a2 = X[1] * Y[2] - X[2] * Y[1];
+    double g2 = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double ex = X[(k + 2) % 3] - X[(k + 1) % 3], ey = Y[(k + 2) % 3] - Y[(k + 1) % 3];
+      g2 += (ex * ex + ey * ey) / (a2 * a2);
+    }
+    const double w = std::sqrt(3 / rho * (lam + 3 * mu) * g2 + extra), xi = 3 / rho * 1.5 * ks * g2 / (2 * w);
+    trace_ratio.push_back(2 / w * (std::sqrt(1 + xi * xi) - xi) / exact);
+  }
+  std::sort(ratio.begin(), ratio.end());
+  std::sort(trace_ratio.begin(), trace_ratio.end());
+  std::printf("bound / limit: median %.3f, 10 %% %.3f; trace bound / limit: median %.3f\n", ratio[1000], ratio[200],
+              trace_ratio[1000]);
+  EXPECT_GT(ratio[1000], 0.9);
+  EXPECT_GT(ratio[1000], trace_ratio[1000] + 0.05);
 }
 
 // At the estimate itself (safety 1), 1e5 steps stay bounded: energy never exceeds its
