@@ -40,25 +40,27 @@ add_custom_target(gitinfo ALL
           -P ${CMAKE_SOURCE_DIR}/cmake/gitinfo.cmake
   BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/gitinfo.h)
 
+# The layers, each its own library linked only to the one below it (README, "Layout"):
+#   components/ (header-only) < engine/core/ < systems/ < engine/io/ < engine/run/ < engine/setup/ < apps/
+# tools/check_layers.py runs on every build (target `layers`) and fails it on an include that
+# reaches upward; a call that reaches upward fails the link, as the libraries come in order.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_custom_target(layers ALL
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tools/check_layers.py ${CMAKE_SOURCE_DIR}
+  COMMENT "Checking that includes go only downward through the layers")
+
 add_library(shatter_core STATIC
-  engine/scene.cpp
-  engine/scene_override.cpp
-  engine/scene_keys.cpp
-  engine/mesher.cpp
-  engine/builder.cpp
-  engine/mass_scaling.cpp
-  engine/reorder.cpp
-  engine/timestep.cpp
-  engine/schedule.cpp
-  engine/clock.cpp
-  engine/simulation.cpp
-  engine/output.cpp
-  engine/checkpoint.cpp
-  engine/prestress.cpp
-  engine/static_equilibrium.cpp
-  engine/memory_use.cpp
-  engine/hdf5_file.cpp
-  engine/progress.cpp
+  engine/core/errors.cpp
+  engine/core/timestep.cpp
+  engine/core/memory_use.cpp
+)
+add_dependencies(shatter_core layers gitinfo)
+target_include_directories(shatter_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
+target_compile_definitions(shatter_core PUBLIC SHATTER_VERSION="${PROJECT_VERSION}"
+                           SHATTER_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+target_link_libraries(shatter_core PUBLIC Eigen3::Eigen TBB::tbb)
+
+add_library(shatter_systems STATIC
   systems/joint_law/discrete_crack.cpp
   systems/joint_law/xu_needleman.cpp
   systems/fracture_update/fracture_update.cpp
@@ -80,20 +82,36 @@ add_library(shatter_core STATIC
 # (-Wno-maybe-uninitialized: GCC 12's own intrinsic headers trip it with their
 # _mm256/_mm512_undefined_pd.)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  target_sources(shatter_core PRIVATE systems/lanes/kernels_w4.cpp systems/lanes/kernels_w8.cpp)
+  target_sources(shatter_systems PRIVATE systems/lanes/kernels_w4.cpp systems/lanes/kernels_w8.cpp)
   set_source_files_properties(systems/lanes/kernels_w4.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-Wno-maybe-uninitialized")
   set_source_files_properties(systems/lanes/kernels_w8.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq;-Wno-maybe-uninitialized")
   set_source_files_properties(systems/lanes/kernels.cpp PROPERTIES COMPILE_DEFINITIONS SHATTER_WIDE_LANES)
 endif()
-add_dependencies(shatter_core gitinfo)
-target_include_directories(shatter_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
-target_compile_definitions(shatter_core PUBLIC SHATTER_VERSION="${PROJECT_VERSION}"
-                           SHATTER_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
-target_link_libraries(shatter_core PUBLIC Eigen3::Eigen TBB::tbb HDF5::HDF5
-                      tomlplusplus::tomlplusplus spdlog::spdlog gmsh::gmsh)
+target_link_libraries(shatter_systems PUBLIC shatter_core)
+
+add_library(shatter_io STATIC engine/io/hdf5_file.cpp engine/io/output.cpp engine/io/checkpoint.cpp)
+target_link_libraries(shatter_io PUBLIC shatter_systems HDF5::HDF5 spdlog::spdlog)
+
+add_library(shatter_run STATIC engine/run/schedule.cpp engine/run/clock.cpp engine/run/simulation.cpp
+            engine/run/progress.cpp)
+target_link_libraries(shatter_run PUBLIC shatter_io)
+
+add_library(shatter_setup STATIC
+  engine/setup/scene.cpp
+  engine/setup/scene_override.cpp
+  engine/setup/scene_keys.cpp
+  engine/setup/mesher.cpp
+  engine/setup/builder.cpp
+  engine/setup/mass_scaling.cpp
+  engine/setup/reorder.cpp
+  engine/setup/prestress.cpp
+  engine/setup/static_equilibrium.cpp
+  engine/setup/continuation.cpp
+)
+target_link_libraries(shatter_setup PUBLIC shatter_run tomlplusplus::tomlplusplus gmsh::gmsh)
 
 add_library(shatter_app STATIC apps/common/run_scene.cpp apps/lg-impact/analysis.cpp)
-target_link_libraries(shatter_app PUBLIC shatter_core)
+target_link_libraries(shatter_app PUBLIC shatter_setup)
 
 add_executable(shatter apps/shatter/main.cpp)
 target_link_libraries(shatter PRIVATE shatter_app CLI11::CLI11)
@@ -135,6 +153,7 @@ if(SHATTER_BUILD_TESTS)
     tests/mass_scaling_test.cpp
     tests/hard_cases_test.cpp
     tests/memory_use_test.cpp
+    tests/layers_test.cpp
   )
   target_link_libraries(shatter_tests PRIVATE shatter_app GTest::gtest_main)
   target_compile_definitions(shatter_tests PRIVATE SHATTER_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
@@ -155,23 +174,23 @@ if(SHATTER_BUILD_BENCH)
                  bench/xu_needleman_bench.cpp bench/scaling_bench.cpp bench/static_bench.cpp
                  bench/mass_scaling_bench.cpp bench/machine_bench.cpp
                  tests/builders.cpp)
-  target_link_libraries(shatter_bench PRIVATE shatter_core benchmark::benchmark_main)
+  target_link_libraries(shatter_bench PRIVATE shatter_setup benchmark::benchmark_main)
   target_compile_definitions(shatter_bench PRIVATE SHATTER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()
 
 add_executable(pvb-uniaxial apps/pvb-uniaxial/main.cpp)
-target_link_libraries(pvb-uniaxial PRIVATE shatter_core CLI11::CLI11)
+target_link_libraries(pvb-uniaxial PRIVATE shatter_setup CLI11::CLI11)
 
 # Sanitizers for the whole build: -DSHATTER_SANITIZE=address (AddressSanitizer with UBSan)
 # or -DSHATTER_SANITIZE=thread (ThreadSanitizer). The test suite passes under both.
 set(SHATTER_SANITIZE "" CACHE STRING "address | thread | empty")
 if(SHATTER_SANITIZE STREQUAL "address")
-  foreach(t shatter_core shatter_app shatter lg-impact pvb-uniaxial)
+  foreach(t shatter_core shatter_systems shatter_io shatter_run shatter_setup shatter_app shatter lg-impact pvb-uniaxial)
     target_compile_options(${t} PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
     target_link_options(${t} PUBLIC -fsanitize=address,undefined)
   endforeach()
 elseif(SHATTER_SANITIZE STREQUAL "thread")
-  foreach(t shatter_core shatter_app shatter lg-impact pvb-uniaxial)
+  foreach(t shatter_core shatter_systems shatter_io shatter_run shatter_setup shatter_app shatter lg-impact pvb-uniaxial)
     target_compile_options(${t} PUBLIC -fsanitize=thread -fno-omit-frame-pointer)
     target_link_options(${t} PUBLIC -fsanitize=thread)
   endforeach()
@@ -180,7 +199,8 @@ endif()
 # libFuzzer target over the scene parser (clang++ only): -DSHATTER_FUZZ=ON.
 option(SHATTER_FUZZ "Build the libFuzzer target scene_fuzz (needs clang++)" OFF)
 if(SHATTER_FUZZ)
-  add_executable(scene_fuzz tests/fuzz/scene_fuzz.cpp engine/scene.cpp engine/scene_override.cpp engine/scene_keys.cpp)
+  add_executable(scene_fuzz tests/fuzz/scene_fuzz.cpp engine/setup/scene.cpp engine/setup/scene_override.cpp
+                 engine/setup/scene_keys.cpp engine/core/errors.cpp)
   target_include_directories(scene_fuzz PRIVATE ${CMAKE_SOURCE_DIR})
   target_link_libraries(scene_fuzz PRIVATE tomlplusplus::tomlplusplus)
   target_compile_options(scene_fuzz PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)

@@ -2,7 +2,7 @@
 // Worlds shared by the benchmarks (built once per process, from the tests' scene builders).
 #include <tbb/task_arena.h>
 
-#include "engine/schedule.h"
+#include "engine/run/schedule.h"
 #include "tests/builders.h"
 
 namespace shatter::bench {

@@ -1,6 +1,6 @@
 // What the machine charges for sharing: BM_CacheLineRoundTrip passes one cache line back and
 // forth between two threads (each waits for the other's write, then writes), the cost that
-// the schedule's fixed parts avoid (engine/parts.h). Reported per round trip (`round_trip`).
+// the schedule's fixed parts avoid (engine/core/parts.h). Reported per round trip (`round_trip`).
 #include <benchmark/benchmark.h>
 
 #include <atomic>

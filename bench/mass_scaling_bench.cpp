@@ -1,13 +1,13 @@
-// BM_MassScaling: the selective mass scaling of the beam (engine/mass_scaling.h) at the
+// BM_MassScaling: the selective mass scaling of the beam (engine/setup/mass_scaling.h) at the
 // 0.5 mm fine zone, a stable step of 7e-9 s (650 triangles scaled): every triangle's limit
 // (two 6x6 eigenvalue problems) in each round, the bisections of the ones below, the node
 // masses summed again. A set-up cost, once per run; items are triangles.
 #include <benchmark/benchmark.h>
 #include <spdlog/fmt/fmt.h>
 
-#include "engine/builder.h"
-#include "engine/mass_scaling.h"
-#include "engine/scene.h"
+#include "engine/setup/builder.h"
+#include "engine/setup/mass_scaling.h"
+#include "engine/setup/scene.h"
 
 using namespace shatter;
 

@@ -14,7 +14,7 @@
 #include <memory>
 
 #include "bench/bench_world.h"
-#include "engine/scene.h"
+#include "engine/setup/scene.h"
 
 using namespace shatter;
 

@@ -1,10 +1,10 @@
-// The static Newton solve (engine/static_equilibrium.h): unknowns per second of a whole solve,
+// The static Newton solve (engine/setup/static_equilibrium.h): unknowns per second of a whole solve,
 // a glass plate hanging under gravity from its top edge, from rest.
 #include <benchmark/benchmark.h>
 
 #include <tbb/task_arena.h>
 
-#include "engine/static_equilibrium.h"
+#include "engine/setup/static_equilibrium.h"
 #include "tests/builders.h"
 
 using namespace shatter;

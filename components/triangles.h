@@ -14,7 +14,7 @@ struct TriangleModel {
   std::vector<double> area0;               // reference area, m^2 (n_tri)
   std::vector<double> h;                   // characteristic size sqrt(2 A0), m (n_tri)
   std::vector<double> s0xx;                // initial (residual) stress S0_xx, Pa (n_tri; empty = none)
-  std::vector<double> mass_scale;          // inertia over the material's, >= 1 (engine/mass_scaling.h; n_tri; empty = none)
+  std::vector<double> mass_scale;          // inertia over the material's, >= 1 (engine/setup/mass_scaling.h; n_tri; empty = none)
   std::size_t size() const { return n0.size(); }
 };
 

@@ -9,8 +9,8 @@
 
 #include <spdlog/fmt/fmt.h>
 
-#include "engine/schedule.h"
-#include "engine/scene.h"
+#include "engine/run/schedule.h"
+#include "engine/setup/scene.h"
 
 namespace shatter::testing {
 

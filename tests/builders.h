@@ -4,7 +4,7 @@
 #include <functional>
 #include <string>
 
-#include "engine/builder.h"
+#include "engine/setup/builder.h"
 
 namespace shatter::testing {
 

@@ -12,11 +12,12 @@
 #include <fstream>
 #include <thread>
 
-#include "engine/checkpoint.h"
-#include "engine/progress.h"
-#include "engine/hdf5_file.h"
-#include "engine/simulation.h"
-#include "engine/state_columns.h"
+#include "engine/io/checkpoint.h"
+#include "engine/setup/continuation.h"
+#include "engine/run/progress.h"
+#include "engine/io/hdf5_file.h"
+#include "engine/run/simulation.h"
+#include "engine/core/state_columns.h"
 #include "tests/builders.h"
 
 using namespace shatter;
@@ -88,7 +89,7 @@ TEST(Checkpoint, ResumeIsBitwiseIdenticalToAnUninterruptedRun) {
   ASSERT_EQ(r1.checkpoint, cp);
 
   World second = world_from(scene());
-  const CheckpointInfo info = read_checkpoint(cp, second.model, second.state);
+  const CheckpointInfo info = resume_checkpoint(cp, second.model, second.state);
   EXPECT_EQ(second.state.step, half);
   RunOptions oc;
   oc.threads = 2;
@@ -123,7 +124,7 @@ TEST(Checkpoint, ResumeOfAnotherSceneIsRefused) {
   other.replace(other.find("friction = 0.2"), 14, "friction = 0.3");
   World x = world_from(other);
   try {
-    read_checkpoint(cp, x.model, x.state);
+    resume_checkpoint(cp, x.model, x.state);
     ADD_FAILURE() << "another friction was accepted";
   } catch (const SceneError& e) {
     EXPECT_NE(std::string(e.what()).find("contact.friction differs: 0.2 in the checkpoint, 0.3 in this run"),
@@ -160,7 +161,7 @@ TEST(Checkpoint, ContinuedToALaterEndEqualsTheUninterruptedRun) {
   ASSERT_EQ(r1.checkpoint, cp);
 
   World second = world_from(scene());
-  const CheckpointInfo info = read_checkpoint(cp, second.model, second.state);
+  const CheckpointInfo info = resume_checkpoint(cp, second.model, second.state);
   EXPECT_EQ(info.checkpoint_every, 1e-5);
   RunOptions oc;
   oc.threads = 2;
@@ -235,7 +236,7 @@ TEST(Checkpoint, SignalsLeaveUsableFiles) {
   {
     const SceneSpec spec = load_scene_file(scene_file, {"time.end=0.01", "output.file=\"" + out + "\""});
     World w = build_world(spec);
-    const CheckpointInfo info = read_checkpoint(cp, w.model, w.state);
+    const CheckpointInfo info = resume_checkpoint(cp, w.model, w.state);
     EXPECT_GT(w.state.step, 0u);
     H5File f = H5File::open_read(out);
     EXPECT_EQ(f.read_doubles("/series/time").size(), info.series_samples);

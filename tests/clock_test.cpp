@@ -1,4 +1,4 @@
-// The run's clock (engine/clock.h) and the step that follows the shape: times, strides and
+// The run's clock (engine/run/clock.h) and the step that follows the shape: times, strides and
 // the velocity step across a change of dt; the variable-step central difference against the
 // closed form of uniform acceleration; the auto step's rule; determinism and resume of a run
 // whose step changed.
@@ -11,12 +11,13 @@
 #include <spdlog/fmt/fmt.h>
 #include <tbb/task_arena.h>
 
-#include "engine/checkpoint.h"
-#include "engine/hdf5_file.h"
-#include "engine/clock.h"
-#include "engine/schedule.h"
-#include "engine/simulation.h"
-#include "engine/state_columns.h"
+#include "engine/io/checkpoint.h"
+#include "engine/setup/continuation.h"
+#include "engine/io/hdf5_file.h"
+#include "engine/run/clock.h"
+#include "engine/run/schedule.h"
+#include "engine/run/simulation.h"
+#include "engine/core/state_columns.h"
 #include "tests/builders.h"
 
 namespace shatter {
@@ -185,7 +186,7 @@ TEST(Clock, TheAutoStepChangesDeterministicallyAndResumes) {
   ASSERT_TRUE(half.stopped);
   ASSERT_GT(first.state.clock.changes, 0u) << "stopped before the step changed";
   World second = world_from(squeezed_plate());
-  const CheckpointInfo info = read_checkpoint(cp, second.model, second.state);
+  const CheckpointInfo info = resume_checkpoint(cp, second.model, second.state);
   RunOptions oc;
   oc.threads = 2;
   oc.output = out;

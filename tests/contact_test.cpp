@@ -10,9 +10,9 @@
 
 #include <spdlog/fmt/fmt.h>
 
-#include "engine/hdf5_file.h"
-#include "engine/simulation.h"
-#include "engine/schedule.h"
+#include "engine/io/hdf5_file.h"
+#include "engine/run/simulation.h"
+#include "engine/run/schedule.h"
 #include "systems/contact_broadphase/nbs.h"
 #include "systems/contact_force/potential.h"
 #include "tests/builders.h"

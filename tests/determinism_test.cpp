@@ -4,8 +4,8 @@
 
 #include <filesystem>
 
-#include "engine/hdf5_file.h"
-#include "engine/simulation.h"
+#include "engine/io/hdf5_file.h"
+#include "engine/run/simulation.h"
 #include "tests/builders.h"
 
 using namespace shatter;

@@ -9,7 +9,7 @@
 
 #include <spdlog/fmt/fmt.h>
 
-#include "engine/step.h"
+#include "engine/core/step.h"
 #include "systems/joint_law/discrete_crack.h"
 #include "systems/lanes/kernels.h"
 #include "tests/builders.h"

@@ -6,7 +6,7 @@
 #include <cstring>
 #include <random>
 
-#include "engine/step.h"
+#include "engine/core/step.h"
 #include "systems/gather/gather.h"
 #include "systems/internal_force/elastic.h"
 #include "systems/lanes/kernels.h"

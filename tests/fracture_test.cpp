@@ -5,9 +5,9 @@
 #include <cmath>
 #include <filesystem>
 
-#include "engine/hdf5_file.h"
-#include "engine/schedule.h"
-#include "engine/simulation.h"
+#include "engine/io/hdf5_file.h"
+#include "engine/run/schedule.h"
+#include "engine/run/simulation.h"
 #include "tests/builders.h"
 
 using namespace shatter;

@@ -9,7 +9,7 @@
 
 #include <set>
 
-#include "engine/simulation.h"
+#include "engine/run/simulation.h"
 #include "systems/fracture_update/fracture_update.h"
 #include "tests/builders.h"
 
@@ -151,7 +151,7 @@ TEST(HardCases, PvbStretchedToFour) {
   // A 10 mm x 1.52 mm strip of the seed's PVB (Mooney-Rivlin, plane strain, tearing at a
   // principal Cauchy stress of 25 MPa, physics.md section 5) pulled to stretch 4 at 10 m/s,
   // at the default safety 0.5 with dt = "auto": stretching shortens the elements' stable
-  // step, and the step follows it (engine/clock.h). Plane strain loses strong ellipticity at
+  // step, and the step follows it (engine/run/clock.h). Plane strain loses strong ellipticity at
   // a uniaxial stretch of about 2.65; those elements are counted. The run must finish.
   World w = world_from(pvb_strip("failure_stress = 25e6\n"));
   ASSERT_EQ(w.model.safety, 0.5);

@@ -12,7 +12,7 @@
 #include <sstream>
 
 #include "apps/lg-impact/analysis.h"
-#include "engine/hdf5_file.h"
+#include "engine/io/hdf5_file.h"
 #include "tests/builders.h"
 
 namespace shatter {

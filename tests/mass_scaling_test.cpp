@@ -1,4 +1,4 @@
-// Selective mass scaling (engine/mass_scaling.h): the factors against the closed form of an
+// Selective mass scaling (engine/setup/mass_scaling.h): the factors against the closed form of an
 // undamped element, the step reached on a jointed, damped glass plate with nothing else
 // changed, the run stable at the scaled step where the unscaled model is not, the default
 // left bit for bit, and the refusals naming their keys.
@@ -9,9 +9,9 @@
 #include <numeric>
 #include <spdlog/fmt/fmt.h>
 
-#include "engine/mass_scaling.h"
-#include "engine/scene.h"
-#include "engine/timestep.h"
+#include "engine/setup/mass_scaling.h"
+#include "engine/setup/scene.h"
+#include "engine/core/timestep.h"
 #include "tests/builders.h"
 
 using namespace shatter;

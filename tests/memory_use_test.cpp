@@ -5,7 +5,7 @@
 
 #include <cstdio>
 
-#include "engine/memory_use.h"
+#include "engine/core/memory_use.h"
 #include "tests/builders.h"
 
 using namespace shatter;

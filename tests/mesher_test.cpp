@@ -8,7 +8,7 @@
 #include <fstream>
 #include <numeric>
 
-#include "engine/mesher.h"
+#include "engine/setup/mesher.h"
 #include "tests/builders.h"
 
 using namespace shatter;

@@ -11,11 +11,11 @@
 
 #include <spdlog/fmt/fmt.h>
 
-#include "engine/hdf5_file.h"
-#include "engine/schedule.h"
-#include "engine/simulation.h"
-#include "engine/timestep.h"
-#include "engine/step.h"
+#include "engine/io/hdf5_file.h"
+#include "engine/run/schedule.h"
+#include "engine/run/simulation.h"
+#include "engine/core/timestep.h"
+#include "engine/core/step.h"
 #include "systems/fracture_update/fracture_update.h"
 #include "systems/gather/gather.h"
 #include "systems/internal_force/mooney_rivlin.h"

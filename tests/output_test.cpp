@@ -5,8 +5,8 @@
 #include <fstream>
 #include <regex>
 
-#include "engine/hdf5_file.h"
-#include "engine/simulation.h"
+#include "engine/io/hdf5_file.h"
+#include "engine/run/simulation.h"
 #include "systems/lanes/kernels.h"
 #include "tests/builders.h"
 

@@ -1,4 +1,4 @@
-// Residual stress of tempered glass (engine/prestress.h): the field, equilibrium at rest,
+// Residual stress of tempered glass (engine/setup/prestress.h): the field, equilibrium at rest,
 // and the fragmentation its stored energy drives.
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 
 #include <fmt/format.h>
 
-#include "engine/prestress.h"
+#include "engine/setup/prestress.h"
 #include "systems/fracture_update/fracture_update.h"
 #include "tests/builders.h"
 

@@ -8,8 +8,8 @@
 #include <fstream>
 #include <sys/wait.h>
 
-#include "engine/builder.h"
-#include "engine/scene.h"
+#include "engine/setup/builder.h"
+#include "engine/setup/scene.h"
 #include "tests/builders.h"
 
 using namespace shatter;

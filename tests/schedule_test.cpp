@@ -11,8 +11,8 @@
 #include <set>
 #include <string>
 
-#include "engine/builder.h"
-#include "engine/schedule.h"
+#include "engine/setup/builder.h"
+#include "engine/run/schedule.h"
 #include "systems/lanes/kernels.h"
 #include "tests/builders.h"
 

@@ -1,11 +1,11 @@
-// The static Newton solve (engine/static_equilibrium.h) against a closed-form equilibrium.
+// The static Newton solve (engine/setup/static_equilibrium.h) against a closed-form equilibrium.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include <fmt/format.h>
 
-#include "engine/static_equilibrium.h"
+#include "engine/setup/static_equilibrium.h"
 #include "tests/builders.h"
 
 namespace shatter {

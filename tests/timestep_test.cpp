@@ -7,8 +7,8 @@
 #include <random>
 #include <spdlog/fmt/fmt.h>
 
-#include "engine/scene.h"
-#include "engine/timestep.h"
+#include "engine/setup/scene.h"
+#include "engine/core/timestep.h"
 #include "tests/builders.h"
 
 using namespace shatter;

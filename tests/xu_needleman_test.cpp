@@ -10,7 +10,7 @@
 
 #include <spdlog/fmt/fmt.h>
 
-#include "engine/step.h"
+#include "engine/core/step.h"
 #include "systems/joint_law/xu_needleman.h"
 #include "tests/builders.h"
 

@@ -215,7 +215,7 @@ def report(s, src, dst):
     msc = r.get("mass_scaling")
     if msc:
         L.append("")
-        L.append(f"Selective mass scaling (`time.mass_scaling`, engine/mass_scaling.h): stable step "
+        L.append(f"Selective mass scaling (`time.mass_scaling`, engine/setup/mass_scaling.h): stable step "
                  f"{msc['stable_step']:.4g} s asked, {msc['triangles']} triangles given "
                  f"{msc['added_mass']:.4g} kg/m ({100 * msc['added_mass'] / msc['total_mass']:.3g} % of the "
                  f"total mass {msc['total_mass']:.4g} kg/m).")

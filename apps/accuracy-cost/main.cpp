@@ -21,7 +21,7 @@
 
 #include "apps/common/run_scene.h"
 #include "apps/lg-impact/analysis.h"
-#include "engine/scene.h"
+#include "engine/setup/scene.h"
 
 using namespace shatter;
 namespace fs = std::filesystem;

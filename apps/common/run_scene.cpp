@@ -8,9 +8,11 @@
 #include <ctime>
 #include <filesystem>
 
-#include "engine/builder.h"
-#include "engine/memory_use.h"
-#include "engine/prestress.h"
+#include "engine/setup/builder.h"
+#include "engine/setup/continuation.h"
+#include "engine/setup/mass_scaling.h"
+#include "engine/core/memory_use.h"
+#include "engine/setup/prestress.h"
 #include "gitinfo.h"
 
 namespace shatter {
@@ -60,10 +62,11 @@ SceneRunResult run_scene(const SceneRun& rq) {
   log.info("command: {}", rq.command_line);
   for (const auto& warning : w.model.warnings) log.warn("{}", warning);
   if (w.model.relax.steps) log.info("{}", relax_summary(w.model));
+  if (w.model.mass_scaling.stable_step > 0) log.info("{}", mass_scaling_summary(w.model));
 
   CheckpointInfo cp;
   if (!rq.resume.empty()) {
-    cp = read_checkpoint(rq.resume, w.model, w.state);
+    cp = resume_checkpoint(rq.resume, w.model, w.state);
     log.info("resuming from {} at step {} (t = {:.6g} s)", rq.resume, w.state.step, w.state.time);
   }
   RunOptions opt;

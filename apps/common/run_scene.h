@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/simulation.h"
+#include "engine/run/simulation.h"
 
 namespace shatter {
 

@@ -10,7 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "engine/hdf5_file.h"
+#include "engine/io/hdf5_file.h"
 
 namespace shatter::lg {
 

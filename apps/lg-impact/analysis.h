@@ -100,7 +100,7 @@ struct BeamReport {
   std::size_t broken_joints = 0, dead_elements = 0;
   bool finite = true;                           // every series finite
   std::vector<PlyFragments> fragments;          // the glass plies ("top", "bottom")
-  // Selective mass scaling of the run (engine/mass_scaling.h; stable_step 0: none).
+  // Selective mass scaling of the run (engine/setup/mass_scaling.h; stable_step 0: none).
   double mass_scaling_step = 0, mass_scaling_added = 0, mass_scaling_total = 0;
   std::size_t mass_scaling_triangles = 0;
   // Run facts, filled by the app.

@@ -21,8 +21,8 @@
 
 #include "apps/common/run_scene.h"
 #include "apps/lg-impact/analysis.h"
-#include "engine/hdf5_file.h"
-#include "engine/scene.h"
+#include "engine/io/hdf5_file.h"
+#include "engine/setup/scene.h"
 
 using namespace shatter;
 namespace fs = std::filesystem;

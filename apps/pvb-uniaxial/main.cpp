@@ -15,12 +15,12 @@
 #include <filesystem>
 #include <fstream>
 
-#include "engine/builder.h"
-#include "engine/hdf5_file.h"
-#include "engine/schedule.h"
-#include "engine/scene.h"
-#include "engine/simulation.h"
-#include "engine/timestep.h"
+#include "engine/setup/builder.h"
+#include "engine/io/hdf5_file.h"
+#include "engine/run/schedule.h"
+#include "engine/setup/scene.h"
+#include "engine/run/simulation.h"
+#include "engine/core/timestep.h"
 #include "systems/internal_force/mooney_rivlin.h"
 
 using namespace shatter;

@@ -12,14 +12,14 @@
 #include <cstdio>
 
 #include "apps/common/run_scene.h"
-#include "engine/mass_scaling.h"
-#include "engine/memory_use.h"
-#include "engine/timestep.h"
-#include "engine/prestress.h"
-#include "engine/builder.h"
-#include "engine/hdf5_file.h"
-#include "engine/schedule.h"
-#include "engine/simulation.h"
+#include "engine/setup/mass_scaling.h"
+#include "engine/core/memory_use.h"
+#include "engine/core/timestep.h"
+#include "engine/setup/prestress.h"
+#include "engine/setup/builder.h"
+#include "engine/io/hdf5_file.h"
+#include "engine/run/schedule.h"
+#include "engine/run/simulation.h"
 
 using namespace shatter;
 

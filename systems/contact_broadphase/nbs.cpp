@@ -346,7 +346,7 @@ void nbs_broadphase(const Model& model, State& state, const StepInfo&) {
           return std::max(std::max(q[0], q[1]), std::max(q[2], q[3]));
         },
         [](double a, double b) { return std::max(a, b); },
-        tbb::static_partitioner());  // each thread the same half of the nodes every step (engine/parts.h)
+        tbb::static_partitioner());  // each thread the same half of the nodes every step (engine/core/parts.h)
     const double half = 0.5 * model.contact.buffer;
     if (travel2 <= half * half) return;
   }

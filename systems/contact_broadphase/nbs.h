@@ -28,8 +28,8 @@
 #include <utility>
 #include <vector>
 
-#include "engine/step.h"
-#include "engine/world.h"
+#include "engine/core/step.h"
+#include "engine/core/world.h"
 
 namespace shatter {
 

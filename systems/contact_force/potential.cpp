@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "engine/parts.h"
+#include "engine/core/parts.h"
 
 namespace shatter {
 

@@ -18,8 +18,8 @@
 // along the tangent of the pair's normal force, on the nodes in the normal force's shares.
 #include <algorithm>
 
-#include "engine/step.h"
-#include "engine/world.h"
+#include "engine/core/step.h"
+#include "engine/core/world.h"
 
 namespace shatter {
 

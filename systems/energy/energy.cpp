@@ -5,7 +5,7 @@
 
 #include <functional>
 
-#include "engine/step.h"
+#include "engine/core/step.h"
 
 namespace shatter {
 

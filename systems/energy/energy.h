@@ -8,7 +8,7 @@
 // bitwise the same for any thread count and on a rerun.
 #include <vector>
 
-#include "engine/world.h"
+#include "engine/core/world.h"
 
 namespace shatter {
 

@@ -11,8 +11,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "engine/step.h"
-#include "engine/world.h"
+#include "engine/core/step.h"
+#include "engine/core/world.h"
 
 namespace shatter {
 

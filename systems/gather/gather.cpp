@@ -3,7 +3,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include "engine/step.h"
+#include "engine/core/step.h"
 
 namespace shatter {
 

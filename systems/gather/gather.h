@@ -7,7 +7,7 @@
 // order of the incidence list, so the sum is the same for any thread count (no atomics).
 #include <cstddef>
 
-#include "engine/world.h"
+#include "engine/core/world.h"
 
 namespace shatter {
 

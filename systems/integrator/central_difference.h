@@ -2,7 +2,7 @@
 // System `central_difference`: explicit central-difference update of the free nodes,
 // velocity then position as in Munjiza's codes:
 //   v^{n+1/2} = v^{n-1/2} + dt f^n / m,   x^{n+1} = x^n + dt v^{n+1/2},
-// in its variable-step form where dt changes (engine/clock.h): the velocity update takes
+// in its variable-step form where dt changes (engine/run/clock.h): the velocity update takes
 // t^{n+1/2} - t^{n-1/2} = (dt^{n-1} + dt^n) / 2 (StepInfo::velocity_dt), the position dt^n.
 //
 // Reads:  nodes.fx/fy, nodes.inv_mass, nodes.constrained. Writes: nodes.x/y/vx/vy of the
@@ -15,8 +15,8 @@
 // its own x and v back).
 #include <cstddef>
 
-#include "engine/step.h"
-#include "engine/world.h"
+#include "engine/core/step.h"
+#include "engine/core/world.h"
 
 namespace shatter {
 

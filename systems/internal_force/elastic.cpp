@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "engine/parts.h"
+#include "engine/core/parts.h"
 #include "systems/internal_force/torn.h"
 #include "systems/lanes/kernels.h"
 

@@ -22,8 +22,8 @@
 // operations in the same order, so bitwise the same forces).
 #include <cstdint>
 
-#include "engine/step.h"
-#include "engine/world.h"
+#include "engine/core/step.h"
+#include "engine/core/world.h"
 
 namespace shatter {
 

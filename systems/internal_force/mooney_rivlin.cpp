@@ -3,7 +3,7 @@
 #include <array>
 #include <cmath>
 
-#include "engine/parts.h"
+#include "engine/core/parts.h"
 #include "systems/internal_force/torn.h"
 #include "systems/sensors/sensors.h"
 

@@ -23,8 +23,8 @@
 // with a margin) is counted elliptic without it; only the others run the numerical tangent.
 #include <cstdint>
 
-#include "engine/step.h"
-#include "engine/world.h"
+#include "engine/core/step.h"
+#include "engine/core/world.h"
 
 namespace shatter {
 

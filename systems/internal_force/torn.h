@@ -3,7 +3,7 @@
 // stress and puts no force on its nodes (its mass stays there).
 #include <cstdint>
 
-#include "engine/world.h"
+#include "engine/core/world.h"
 
 namespace shatter {
 

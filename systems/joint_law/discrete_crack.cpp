@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/parts.h"
+#include "engine/core/parts.h"
 #include "systems/joint_law/joint_frame.h"
 #include "systems/lanes/kernels.h"
 
@@ -109,7 +109,7 @@ struct Columns {
   const double *x, *y, *vx, *vy;
   double *sfx, *sfy;
   uint32_t base;       // slot of joint 0
-  const double *o0, *si0;  // initial opening and slip of joints holding a residual stress (engine/prestress.h), or null
+  const double *o0, *si0;  // initial opening and slip of joints holding a residual stress (engine/setup/prestress.h), or null
   double* soft;            // JointState::softening
   double dt;
 };

@@ -29,8 +29,8 @@
 // any other joint takes the one-joint path.
 #include <cstdint>
 
-#include "engine/step.h"
-#include "engine/world.h"
+#include "engine/core/step.h"
+#include "engine/core/world.h"
 
 namespace shatter {
 

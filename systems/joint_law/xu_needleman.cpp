@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "engine/parts.h"
+#include "engine/core/parts.h"
 #include "systems/joint_law/joint_frame.h"
 
 namespace shatter {

@@ -22,8 +22,8 @@
 //   g_t = exp(-k_t^2/(2 delta_s^2)) (on T_n when opening), g_n = (1 + k_n/delta_n) exp(-k_n/delta_n);
 //   failure at (k_n/o_t)^2 + (k_t/s_t)^2 >= 1: the point carries nothing from then on. The
 //   joint fails (is retired, its faces left to contact) when all three points have.
-#include "engine/step.h"
-#include "engine/world.h"
+#include "engine/core/step.h"
+#include "engine/core/world.h"
 
 namespace shatter {
 

@@ -6,7 +6,7 @@
 // one-entity code to take; entities are independent, so the order is free.
 #include <cstdint>
 
-#include "engine/step.h"
+#include "engine/core/step.h"
 
 namespace shatter {
 
@@ -23,7 +23,7 @@ struct CrackColumns {
   const double *x, *y, *vx, *vy;
   double *sfx, *sfy;
   uint32_t base;            // slot of joint 0
-  const double *o0, *si0;   // initial opening and slip (engine/prestress.h), or null
+  const double *o0, *si0;   // initial opening and slip (engine/setup/prestress.h), or null
   double dt;
 };
 using CrackKernel = uint32_t (*)(const CrackColumns&, uint32_t begin, uint32_t end, uint32_t* rest);
@@ -37,7 +37,7 @@ struct ElasticColumns {
   double* damping_dissipated;
   const double *x, *y, *vx, *vy;
   double *sfx, *sfy;        // 3 slots per triangle from triangle 0
-  const double* s0;         // residual stress S0_xx (engine/prestress.h), or null
+  const double* s0;         // residual stress S0_xx (engine/setup/prestress.h), or null
   double dt;
 };
 using ElasticKernel = uint32_t (*)(const ElasticColumns&, uint32_t begin, uint32_t end, uint32_t* rest);

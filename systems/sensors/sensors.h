@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/world.h"
+#include "engine/core/world.h"
 
 namespace shatter {
 

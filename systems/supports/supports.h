@@ -8,8 +8,8 @@
 // Reads:  nodes.fx/fy, supports (Model). Writes: nodes.x/y/vx/vy of constrained nodes,
 //         supports.external_work/work_at_sample, NodeSample columns of those nodes on sample steps.
 // Serial over the constrained nodes (few, and disjoint from the integrator's nodes).
-#include "engine/step.h"
-#include "engine/world.h"
+#include "engine/core/step.h"
+#include "engine/core/world.h"
 
 namespace shatter {
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/scene.h"
+#include "engine/setup/scene.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string input(reinterpret_cast<const char*>(data), size);

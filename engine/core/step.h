@@ -1,0 +1,54 @@
+#pragma once
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace shatter {
+
+// How a loop with a lane path (systems/lanes/) takes its entities: W at a time wherever they
+// are in the common case, the widest W the CPU runs (the default), at most 8 or 4, or 2; or
+// one at a time (the reference that tests compare against, and the benchmarks' baseline).
+// The results are bitwise the same in every case.
+enum class Lanes : uint8_t { widest, eight, four, two, one };
+
+// What one step is: time t^n, the step size, the step number, and whether the sample
+// systems run (series, sensors, frames) at this step.
+struct StepInfo {
+  double t = 0;
+  double dt = 0;                // t^{n+1} - t^n: the position update's step
+  // t^{n+1/2} - t^{n-1/2}, the velocity update's step in the variable-step central difference:
+  // (dt^{n-1} + dt^n) / 2 on the first step after a change of dt, else 0, meaning dt.
+  double dt_mid = 0;
+  uint64_t n = 0;
+  bool sample = false;
+  Lanes lanes = Lanes::widest;  // the lane paths (Lanes::one: the reference, for comparisons)
+  double velocity_dt() const { return dt_mid > 0 ? dt_mid : dt; }
+};
+
+// A run of consecutive entities [begin, end).
+struct Run {
+  uint32_t begin = 0, end = 0;
+};
+
+// Which part of its entities a system's call takes (engine/core/parts.h): count 0, the whole
+// range as a parallel loop of its own (the default); else, on the calling thread, the runs
+// given (the entities the schedule's part `index` owns), or without runs part `index` of
+// `count` equal contiguous parts.
+struct Part {
+  std::size_t index = 0, count = 0;
+  const std::vector<Run>* runs = nullptr;
+  // Shared among the parts: they take blocks of the range off this counter until none is left
+  // (the systems without owned runs, last in the force phase, so that a thread done early
+  // with its own part takes more of them). An index counter, never a sum of doubles.
+  std::atomic<std::size_t>* next = nullptr;
+  bool whole() const { return count == 0; }
+};
+
+// Grain sizes of the parallel loops, fixed so that partitioning, and with it every
+// deterministic reduction, is the same for any thread count.
+inline constexpr std::size_t kTriangleGrain = 1024;
+inline constexpr std::size_t kNodeGrain = 2048;
+inline constexpr std::size_t kReduceGrain = 4096;
+
+}  // namespace shatter

@@ -1,0 +1,243 @@
+#include "engine/run/schedule.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <sstream>
+#include <stdexcept>
+
+#include "engine/core/parts.h"
+#include "systems/contact_broadphase/nbs.h"
+#include "systems/contact_force/potential.h"
+#include "systems/energy/energy.h"
+#include "systems/fracture_update/fracture_update.h"
+#include "systems/joint_law/discrete_crack.h"
+#include "systems/joint_law/xu_needleman.h"
+#include "systems/gather/gather.h"
+#include "systems/integrator/central_difference.h"
+#include "systems/internal_force/elastic.h"
+#include "systems/internal_force/mooney_rivlin.h"
+#include "systems/lanes/kernels.h"
+#include "systems/sensors/sensors.h"
+#include "systems/supports/supports.h"
+
+namespace shatter {
+
+namespace {
+const char* phase_name(Phase p) {
+  switch (p) {
+    case Phase::broadphase: return "broadphase";
+    case Phase::force: return "force";
+    case Phase::gather: return "gather";
+    case Phase::integrate: return "integrate";
+    case Phase::constrain: return "constrain";
+    case Phase::update: return "update";
+    case Phase::sample: return "sample";
+  }
+  return "?";
+}
+}  // namespace
+
+const std::vector<System>& system_catalogue() {
+  static const std::vector<System> catalogue{
+      {"nbs", Phase::broadphase, {"nodes.x", "triangles", "contact_laws", "joints.broken"},
+       {"contact.pairs", "contact.incidence"},
+       [](const Model& m) { return m.contact.any; },
+       [](const Model& m, State& s, const StepInfo& i) { nbs_broadphase(m, s, i); }},
+      {"elastic", Phase::force, {"nodes.x", "nodes.v", "triangles", "materials"},
+       {"slots.triangles", "triangles.stress", "triangles.energy"},
+       [](const Model& m) { return m.elastic_end > m.elastic_begin; },
+       [](const Model& m, State& s, const StepInfo& i) { elastic_force(m, s, i, m.elastic_begin, m.elastic_end, i.lanes); },
+       nullptr,
+       [](const Model& m, State& s, const StepInfo& i, Part p) {
+         elastic_force(m, s, i, m.elastic_begin, m.elastic_end, i.lanes, p);
+       },
+       [](const Model& m) { return Run{m.elastic_begin, m.elastic_end}; },
+       [](const Model& m, uint32_t t) { return m.triangles.n0[t]; }},
+      {"mooney_rivlin", Phase::force, {"nodes.x", "nodes.v", "triangles", "materials"},
+       {"slots.triangles", "triangles.stress", "triangles.energy", "triangles.stretch3", "triangles.tearing"},
+       [](const Model& m) { return m.mr_end > m.mr_begin; },
+       [](const Model& m, State& s, const StepInfo& i) { mooney_rivlin(m, s, i); },
+       nullptr,
+       [](const Model& m, State& s, const StepInfo& i, Part p) { mooney_rivlin(m, s, i, p); },
+       [](const Model& m) { return Run{m.mr_begin, m.mr_end}; },
+       [](const Model& m, uint32_t t) { return m.triangles.n0[t]; }},
+      {"discrete_crack", Phase::force, {"nodes.x", "nodes.v", "joints", "crack_laws"},
+       {"slots.joints", "joints.damage", "joints.failing", "joints.work", "joints.stored", "joints.softening"},
+       [](const Model& m) { return m.crack_end > m.crack_begin; },
+       [](const Model& m, State& s, const StepInfo& i) { discrete_crack(m, s, i, i.lanes); },
+       nullptr,
+       [](const Model& m, State& s, const StepInfo& i, Part p) { discrete_crack(m, s, i, i.lanes, p); },
+       [](const Model& m) { return Run{m.crack_begin, m.crack_end}; },
+       [](const Model& m, uint32_t j) { return m.joints.i0[j]; }},
+      {"potential_contact", Phase::force, {"nodes.x", "nodes.v", "contact.pairs", "contact_laws"},
+       {"contact.slots", "contact.slip", "contact.work"},
+       [](const Model& m) { return m.contact.any; },
+       [](const Model& m, State& s, const StepInfo& i) { potential_contact(m, s, i); },
+       nullptr,
+       [](const Model& m, State& s, const StepInfo& i, Part p) { potential_contact(m, s, i, p); }},
+      {"xu_needleman", Phase::force, {"nodes.x", "nodes.v", "joints", "interface_laws"},
+       {"slots.joints", "interface.state", "joints.failing", "joints.work", "joints.stored"},
+       [](const Model& m) { return m.xn_end > m.xn_begin; },
+       [](const Model& m, State& s, const StepInfo& i) { xu_needleman(m, s, i); },
+       nullptr,
+       [](const Model& m, State& s, const StepInfo& i, Part p) { xu_needleman(m, s, i, p); },
+       [](const Model& m) { return Run{m.xn_begin, m.xn_end}; },
+       [](const Model& m, uint32_t j) { return m.joints.i0[j]; }},
+      {"gather", Phase::gather, {"slots", "incidence"}, {"nodes.f"},
+       [](const Model& m) { return m.nodes.size() > 0; },
+       [](const Model& m, State& s, const StepInfo&) { gather_forces(m, s); },
+       [](const Model& m, State& s, const StepInfo&, std::size_t b, std::size_t e) { gather_nodes(m, s, b, e); }},
+      {"central_difference", Phase::integrate, {"nodes.f", "nodes.mass"}, {"nodes.x", "nodes.v", "sample"},
+       [](const Model& m) { return m.nodes.size() > 0; },
+       [](const Model& m, State& s, const StepInfo& i) { central_difference(m, s, i); },
+       [](const Model& m, State& s, const StepInfo& i, std::size_t b, std::size_t e) {
+         central_difference_nodes(m, s, i, b, e);
+       }},
+      {"supports", Phase::constrain, {"nodes.f", "supports"}, {"nodes.x (constrained)", "nodes.v (constrained)", "supports.work"},
+       [](const Model& m) { return m.supports.size() > 0; },
+       [](const Model& m, State& s, const StepInfo& i) { apply_supports(m, s, i); }},
+      {"fracture_update", Phase::update, {"joints.failing", "triangles.tearing", "nodes.x"},
+       {"joints.broken", "triangles.alive", "events"},
+       [](const Model& m) { return m.joints.size() > 0 || m.any_tearing; },
+       [](const Model& m, State& s, const StepInfo& i) { fracture_update(m, s, i); }},
+      {"energy", Phase::sample, {"sample.kinetic", "triangles.energy", "joints.work", "joints.stored", "supports.work"},
+       {"energy", "probes"},
+       [](const Model& m) { return m.nodes.size() > 0; },
+       [](const Model& m, State& s, const StepInfo&) { sum_energy(m, s); }},
+      {"sensors", Phase::sample, {"triangles.stress", "sample"}, {"sensor_values"},
+       [](const Model& m) { return m.sensors.size() > 0; },
+       [](const Model& m, State& s, const StepInfo&) { sample_sensors(m, s); }},
+  };
+  return catalogue;
+}
+
+Schedule::Schedule(const Model& model, std::size_t parts) {
+  for (const System& s : system_catalogue()) {
+    if (!s.needed(model)) continue;
+    active_.push_back(&s);
+    if (s.phase == Phase::force) force_.push_back(&s);
+  }
+  if (force_.size() > kMaxForce) throw std::logic_error("schedule: more force systems than kMaxForce");
+  // Systems with owned runs first; those that share blocks last (engine/core/parts.h).
+  std::stable_partition(force_.begin(), force_.end(), [](const System* s) { return s->entities != nullptr; });
+  // Node part p is [n p / P, n (p + 1) / P); an entity belongs to the part of its first node.
+  parts_ = parts ? parts : static_cast<std::size_t>(tbb::this_task_arena::max_concurrency());
+  const std::size_t n = model.nodes.size();
+  for (const System* s : force_) {
+    std::vector<std::vector<Run>> own(parts_);
+    if (s->entities) {
+      const Run range = s->entities(model);
+      for (uint32_t e = range.begin; e != range.end; ++e) {
+        const std::size_t k = s->first_node(model, e);
+        std::size_t p = 0;
+        while (p + 1 < parts_ && part_bound(std::size_t{0}, n, p + 1, parts_) <= k) ++p;
+        std::vector<Run>& r = own[p];
+        if (!r.empty() && r.back().end == e)
+          ++r.back().end;
+        else
+          r.push_back({e, e + 1});
+      }
+    }
+    runs_.push_back(std::move(own));
+  }
+  for (const System* s : active_) {
+    if (s->phase == Phase::force || s->phase == Phase::broadphase) continue;
+    const bool fuse = s->nodes && !passes_.empty() && passes_.back().back()->nodes &&
+                      (s->phase == Phase::sample) == (passes_.back().back()->phase == Phase::sample);
+    if (fuse)
+      passes_.back().push_back(s);
+    else
+      passes_.push_back({s});
+  }
+}
+
+void Schedule::step(const Model& model, State& state, const StepInfo& info) const {
+  for (const System* s : active_)
+    if (s->phase == Phase::broadphase) s->run(model, state, info);
+  // Thread p of P takes part p (engine/core/parts.h). The static partitioner splits [0, P) into
+  // P pieces and hands piece p to the arena's slot p: the calling thread keeps part 0.
+  const std::size_t parts = static_cast<std::size_t>(tbb::this_task_arena::max_concurrency());
+  auto each_part = [&](const auto& body) {
+    if (parts == 1) {
+      body(std::size_t{0});
+      return;
+    }
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, parts, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t p = r.begin(); p != r.end(); ++p) body(p);
+    }, tbb::static_partitioner());
+  };
+  // Force phase: one region, each system writes only its own slots.
+  const bool owned = parts == parts_;
+  std::atomic<std::size_t> next[kMaxForce];  // the shared block counters (no allocation per step)
+  for (auto& c : next) c.store(0, std::memory_order_relaxed);
+  if (!force_.empty())
+    each_part([&](std::size_t p) {
+      for (std::size_t i = 0; i < force_.size(); ++i) {
+        const System* s = force_[i];
+        Part part{p, parts};
+        if (!s->entities)
+          part.next = &next[i];
+        else if (owned)
+          part.runs = &runs_[i][p];
+        s->part(model, state, info, part);
+      }
+    });
+  for (const auto& pass : passes_) {
+    if (pass[0]->phase == Phase::sample && !info.sample) continue;
+    if (pass.size() == 1) {
+      pass[0]->run(model, state, info);
+      continue;
+    }
+    // The node pass: each part in blocks, every system of the pass on a block before the next.
+    each_part([&](std::size_t p) {
+      const std::size_t n = model.nodes.size();
+      const std::size_t end = part_bound(std::size_t{0}, n, p + 1, parts);
+      for (std::size_t b = part_bound(std::size_t{0}, n, p, parts); b < end; b += kNodeGrain)
+        for (const System* s : pass) s->nodes(model, state, info, b, std::min(end, b + kNodeGrain));
+    });
+  }
+}
+
+std::string Schedule::describe() const {
+  std::ostringstream os;
+  for (const System* s : active_) {
+    os << "  " << phase_name(s->phase) << "  " << s->name << "  reads [";
+    for (std::size_t i = 0; i < s->reads.size(); ++i) os << (i ? ", " : "") << s->reads[i];
+    os << "] writes [";
+    for (std::size_t i = 0; i < s->writes.size(); ++i) os << (i ? ", " : "") << s->writes[i];
+    os << "]\n";
+  }
+  for (const auto& pass : passes_) {
+    if (pass.size() < 2) continue;
+    os << "  one pass over node blocks:";
+    for (std::size_t i = 0; i < pass.size(); ++i) os << (i ? ", " : " ") << pass[i]->name;
+    os << "\n";
+  }
+  os << "  lane paths (elastic, discrete_crack, central_difference): " << lane_width(Lanes::widest) << " lanes on this CPU\n";
+  if (parts_ > 1 && !force_.empty()) {
+    os << "  force phase and node pass in " << parts_ << " fixed parts (entities in runs by their first node's part):";
+    for (std::size_t i = 0; i < force_.size(); ++i) {
+      os << (i ? "; " : " ") << force_[i]->name;
+      if (!force_[i]->entities) {
+        os << " shared blocks";
+        continue;
+      }
+      for (std::size_t p = 0; p < parts_; ++p) {
+        uint64_t count = 0;
+        for (const Run& r : runs_[i][p]) count += r.end - r.begin;
+        os << (p ? " / " : " ") << count;
+      }
+      std::size_t runs = 0;
+      for (const auto& r : runs_[i]) runs += r.size();
+      os << " (" << runs << " runs)";
+    }
+    os << "\n";
+  }
+  return os.str();
+}
+
+}  // namespace shatter

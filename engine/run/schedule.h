@@ -1,0 +1,77 @@
+#pragma once
+// The step as a declared list of systems. Each system states what it reads and writes,
+// when it is needed for a scene, and in which phase it runs. The schedule keeps only the
+// needed systems; the force phase runs its systems concurrently (they write disjoint
+// slots), the other phases run in order. `shatter check` prints the schedule.
+//
+// Phases of one step (what each waits for):
+//   broadphase refreshes the contact pairs when travel requires it (reads x^n)
+//   force      internal forces, joint laws, contact: read x^n, v^{n-1/2}; write own slots
+//              (one parallel region: thread p of P takes part p of every force system, in
+//              order, the same part every step, so its entities and their nodes stay in
+//              its core's caches; the node pass is split the same way)
+//   gather     waits for every force system; sums slots into nodes
+//   integrate  waits for the gather; free nodes to v^{n+1/2}, x^{n+1} (the gather and the
+//              integrator run as one pass over node blocks: node k's force is all it needs)
+//   constrain  after integrate (disjoint nodes); constrained nodes
+//   update     after the state is advanced: topology changes (joints retired), serial
+//   sample     sample steps only, after the state is complete: energy totals, sensors
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "engine/core/step.h"
+#include "engine/core/world.h"
+
+namespace shatter {
+
+enum class Phase { broadphase, force, gather, integrate, constrain, update, sample };
+
+struct System {
+  const char* name;
+  Phase phase;
+  std::vector<const char*> reads;
+  std::vector<const char*> writes;
+  bool (*needed)(const Model&);
+  void (*run)(const Model&, State&, const StepInfo&);
+  // Node-local systems (what node k gets depends on node k's own columns and on what earlier
+  // phases wrote) also give their work on the nodes [begin, end): the schedule then runs
+  // consecutive ones as one pass over blocks of nodes, each block through all of them, so a
+  // node's columns are still in cache for the next system (the gather then the integrator).
+  void (*nodes)(const Model&, State&, const StepInfo&, std::size_t begin, std::size_t end) = nullptr;
+  // Force systems also give one fixed part of their entities (engine/core/parts.h): the schedule
+  // runs the force phase as one parallel region in which thread p takes part p of every
+  // force system, the same part every step.
+  void (*part)(const Model&, State&, const StepInfo&, Part part) = nullptr;
+  // A force system over entities fixed to nodes also names its entity range and an entity's
+  // first node: thread p then owns the entities whose first node is in its node part (the
+  // nodes are in Morton order, so these are a few hundred runs that touch almost only its
+  // own nodes). Without them (contact pairs) it takes equal contiguous parts.
+  Run (*entities)(const Model&) = nullptr;
+  uint32_t (*first_node)(const Model&, uint32_t entity) = nullptr;
+};
+
+// Every system this build has, in phase order (constant data).
+const std::vector<System>& system_catalogue();
+
+class Schedule {
+ public:
+  // `parts`: the number of threads the steps will run on (0: the current arena's); steps on
+  // another number of threads take equal contiguous parts, with the same results.
+  explicit Schedule(const Model& model, std::size_t parts = 0);
+  void step(const Model& model, State& state, const StepInfo& info) const;
+  const std::vector<const System*>& systems() const { return active_; }
+  std::string describe() const;
+
+ private:
+  std::vector<const System*> active_;
+  std::vector<const System*> force_;
+  std::size_t parts_ = 1;
+  std::vector<std::vector<std::vector<Run>>> runs_;  // [force system][part]: its owned runs
+  static constexpr std::size_t kMaxForce = 8;         // force systems a schedule can hold
+  // The phases after the force phase, in order: one system, or consecutive node-local
+  // systems fused into one pass.
+  std::vector<std::vector<const System*>> passes_;
+};
+
+}  // namespace shatter

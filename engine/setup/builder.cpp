@@ -1,0 +1,804 @@
+#include "engine/setup/builder.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <tuple>
+#include <unordered_map>
+
+#include <spdlog/fmt/fmt.h>
+
+#include "engine/setup/mass_scaling.h"
+#include "engine/setup/mesher.h"
+#include "engine/setup/prestress.h"
+#include "engine/setup/reorder.h"
+#include "engine/core/timestep.h"
+#include "systems/internal_force/mooney_rivlin.h"
+#include "systems/joint_law/discrete_crack.h"
+
+namespace shatter {
+
+namespace {
+
+struct Box {
+  double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
+  void add(double x, double y) {
+    x0 = std::min(x0, x); y0 = std::min(y0, y); x1 = std::max(x1, x); y1 = std::max(y1, y);
+  }
+  bool overlaps(const Box& o) const { return x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1; }
+};
+
+// Barycentric inside test with a relative tolerance: `strict` excludes the boundary band.
+bool inside_triangle(double px, double py, const double X[3], const double Y[3], double tol) {
+  const double a2 = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
+  const double l0 = ((X[1] - px) * (Y[2] - py) - (X[2] - px) * (Y[1] - py)) / a2;
+  const double l1 = ((X[2] - px) * (Y[0] - py) - (X[0] - px) * (Y[2] - py)) / a2;
+  const double l2 = 1.0 - l0 - l1;
+  return l0 > tol && l1 > tol && l2 > tol;
+}
+
+// Uniform grid over the triangles of one body, for point location at build time.
+struct TriangleGrid {
+  double x0 = 0, y0 = 0, cell = 1;
+  int nx = 1, ny = 1;
+  std::vector<std::vector<uint32_t>> cells;
+
+  TriangleGrid(const RawMesh& m, const Box& box) {
+    const std::size_t nt = m.triangles();
+    const double w = box.x1 - box.x0, h = box.y1 - box.y0;
+    cell = std::max(std::sqrt(w * h / std::max<std::size_t>(nt, 1)) * 2.0, 1e-12);
+    nx = std::max(1, static_cast<int>(std::ceil(w / cell)));
+    ny = std::max(1, static_cast<int>(std::ceil(h / cell)));
+    x0 = box.x0;
+    y0 = box.y0;
+    cells.resize(static_cast<std::size_t>(nx) * ny);
+    for (uint32_t t = 0; t < nt; ++t) {
+      Box b;
+      for (int i = 0; i < 3; ++i) b.add(m.x[m.tri[3 * t + i]], m.y[m.tri[3 * t + i]]);
+      for (int j = clampy(b.y0); j <= clampy(b.y1); ++j)
+        for (int i = clampx(b.x0); i <= clampx(b.x1); ++i) cells[j * nx + i].push_back(t);
+    }
+  }
+  int clampx(double x) const { return std::clamp(static_cast<int>((x - x0) / cell), 0, nx - 1); }
+  int clampy(double y) const { return std::clamp(static_cast<int>((y - y0) / cell), 0, ny - 1); }
+
+  // The first triangle (lowest id) containing the point, or -1.
+  long locate(const RawMesh& m, double px, double py, double tol) const {
+    const auto& c = cells[clampy(py) * nx + clampx(px)];
+    long found = -1;
+    for (uint32_t t : c) {
+      double X[3], Y[3];
+      for (int i = 0; i < 3; ++i) {
+        X[i] = m.x[m.tri[3 * t + i]];
+        Y[i] = m.y[m.tri[3 * t + i]];
+      }
+      if (inside_triangle(px, py, X, Y, tol) && (found < 0 || t < found)) found = t;
+    }
+    return found;
+  }
+};
+
+void orient_counter_clockwise(RawMesh& m) {
+  for (std::size_t t = 0; t < m.triangles(); ++t) {
+    uint32_t* n = &m.tri[3 * t];
+    const double a2 = (m.x[n[1]] - m.x[n[0]]) * (m.y[n[2]] - m.y[n[0]]) -
+                      (m.x[n[2]] - m.x[n[0]]) * (m.y[n[1]] - m.y[n[0]]);
+    if (a2 < 0) std::swap(n[1], n[2]);
+  }
+}
+
+struct RawJoint {
+  uint32_t i0, i1, j0, j1, ta, tb;
+};
+
+// Node splitting for a cracking body: each triangle gets its own three nodes (ids 3t + c)
+// and every interior edge becomes a joint between the two triangles that share it. Side
+// A is the triangle met first (lower id), with its edge in counter-clockwise order; on
+// side B the same edge runs the other way, so j0 = B's end of the edge at i0.
+std::vector<RawJoint> split_for_cracking(RawMesh& m) {
+  const std::size_t nt = m.triangles();
+  std::unordered_map<uint64_t, std::pair<uint32_t, int>> first;
+  first.reserve(3 * nt);
+  std::vector<RawJoint> joints;
+  for (uint32_t t = 0; t < nt; ++t) {
+    for (int e = 0; e < 3; ++e) {
+      const uint64_t a = m.tri[3 * t + e], b = m.tri[3 * t + (e + 1) % 3];
+      const uint64_t key = std::min(a, b) << 32 | std::max(a, b);
+      auto [it, inserted] = first.emplace(key, std::make_pair(t, e));
+      if (inserted) continue;
+      const uint32_t ta = it->second.first;
+      const int ea = it->second.second;
+      joints.push_back({3 * ta + ea, 3 * ta + (ea + 1) % 3, 3 * t + (e + 1) % 3, 3 * t + e, ta, t});
+    }
+  }
+  RawMesh split;
+  split.x.resize(3 * nt);
+  split.y.resize(3 * nt);
+  split.tri.resize(3 * nt);
+  for (uint32_t k = 0; k < 3 * nt; ++k) {
+    split.x[k] = m.x[m.tri[k]];
+    split.y[k] = m.y[m.tri[k]];
+    split.tri[k] = k;
+  }
+  m = std::move(split);
+  return joints;
+}
+
+void fill_crack_laws(const SceneSpec& spec, CrackLaws& C) {
+  for (const auto& ms : spec.materials) {
+    const FractureSpec& f = ms.fracture;
+    C.has_fracture.push_back(f.present);
+    C.f_t.push_back(f.tensile_strength);
+    C.f_s.push_back(f.shear_strength);
+    C.g1.push_back(f.fracture_energy);
+    C.g2.push_back(f.fracture_energy_shear);
+    C.penalty.push_back(f.penalty);
+    C.a.push_back(f.a);
+    C.b.push_back(f.b);
+    C.c.push_back(f.c);
+    const SofteningForm form = f.softening_form == "as_printed" ? SofteningForm::as_printed : SofteningForm::munjiza;
+    C.form.push_back(form);
+    C.energy_exact.push_back(f.energy == "exact");
+    C.iz.push_back(f.present ? crack::softening_integral(f.a, f.b, f.c, form) : 0.0);
+  }
+}
+
+// Interface laws with the consistent characteristic lengths of physics.md section 4.
+void fill_interface_laws(const SceneSpec& spec, InterfaceLaws& L) {
+  const double e = std::exp(1.0);
+  for (const auto& is : spec.interfaces) {
+    L.body_a.push_back(is.a);
+    L.body_b.push_back(is.b);
+    L.f_t.push_back(is.normal_strength);
+    L.f_s.push_back(is.shear_strength);
+    L.g1.push_back(is.g1c);
+    L.g2.push_back(is.g2c);
+    const double dn = is.g1c / (e * is.normal_strength), ds = is.g2c / (std::sqrt(e) * is.shear_strength);
+    L.delta_n.push_back(dn);
+    L.delta_s.push_back(ds);
+    L.k_n.push_back(is.g1c / (dn * dn));
+    L.k_t.push_back(is.g2c / (ds * ds));
+    L.k_c.push_back(is.compression_penalty > 0 ? is.compression_penalty : is.g1c / (dn * dn));
+    const double ot = 3 * is.g1c / is.normal_strength, st = 3 * is.g2c / is.shear_strength;
+    L.o_t.push_back(ot);
+    L.s_t.push_back(st);
+    // Eqs 27-28 with the consistent lengths: (peak length + ultimate separation) / 2.
+    L.o_pl.push_back(is.plastic_limit_normal > 0 ? is.plastic_limit_normal : 0.5 * (dn + ot));
+    L.s_pl.push_back(is.plastic_limit_shear > 0 ? is.plastic_limit_shear : 0.5 * (ds + st));
+  }
+}
+
+// Joints along the common boundary of bodies a and b (meshed together, so the boundary
+// nodes coincide exactly): side A is a's boundary edge in its counter-clockwise order,
+// side B is b's edge with the same end points (running the other way).
+std::vector<RawJoint> interface_joints(const RawMesh& a, const RawMesh& b) {
+  using Key = std::tuple<double, double, double, double>;
+  auto boundary = [](const RawMesh& m) {
+    std::map<Key, std::pair<uint32_t, int>> edges;  // directed edge (from, to) -> (triangle, local edge)
+    std::map<Key, int> count;
+    for (uint32_t t = 0; t < m.triangles(); ++t)
+      for (int e = 0; e < 3; ++e) {
+        const uint32_t p = m.tri[3 * t + e], q = m.tri[3 * t + (e + 1) % 3];
+        edges[{m.x[p], m.y[p], m.x[q], m.y[q]}] = {t, e};
+        const bool lo = std::make_pair(m.x[p], m.y[p]) < std::make_pair(m.x[q], m.y[q]);
+        ++count[lo ? Key{m.x[p], m.y[p], m.x[q], m.y[q]} : Key{m.x[q], m.y[q], m.x[p], m.y[p]}];
+      }
+    std::map<Key, std::pair<uint32_t, int>> out;
+    for (const auto& [k, te] : edges) {
+      const auto& [x0, y0, x1, y1] = k;
+      const bool lo = std::make_pair(x0, y0) < std::make_pair(x1, y1);
+      if (count[lo ? k : Key{x1, y1, x0, y0}] == 1) out[k] = te;
+    }
+    return out;
+  };
+  const auto ea = boundary(a), eb = boundary(b);
+  std::vector<RawJoint> joints;
+  for (const auto& [k, te] : ea) {
+    const auto& [x0, y0, x1, y1] = k;
+    auto it = eb.find(Key{x1, y1, x0, y0});
+    if (it == eb.end()) continue;
+    const auto [ta, e] = te;
+    const auto [tb, f] = it->second;
+    // b's edge runs from (x1, y1) to (x0, y0): its end node is at i0, its start node at i1.
+    joints.push_back({a.tri[3 * ta + e], a.tri[3 * ta + (e + 1) % 3], b.tri[3 * tb + (f + 1) % 3], b.tri[3 * tb + f], ta, tb});
+  }
+  return joints;
+}
+
+void fill_materials(const SceneSpec& spec, Materials& M) {
+  for (const auto& ms : spec.materials) {
+    M.name.push_back(ms.name);
+    M.model.push_back(ms.model == "mooney_rivlin" ? MaterialModel::mooney_rivlin : MaterialModel::elastic);
+    M.mu1.push_back(ms.mu1);
+    M.mu2.push_back(ms.mu2);
+    M.k1.push_back(ms.k1);
+    const bool strain = ms.idealisation == "plane_strain";
+    const mr::EllipticBounds eb = M.model.back() == MaterialModel::mooney_rivlin
+                                      ? mr::elliptic_bounds({ms.mu1, ms.mu2, ms.k1, !strain})
+                                      : mr::EllipticBounds{1.0, 1.0};
+    M.elliptic_cmin.push_back(eb.cmin);
+    M.elliptic_cmax.push_back(eb.cmax);
+    M.idealisation.push_back(strain ? Idealisation::plane_strain : Idealisation::plane_stress);
+    M.density.push_back(ms.density);
+    M.young.push_back(ms.young);
+    M.poisson.push_back(ms.poisson);
+    const double mu = ms.young / (2 * (1 + ms.poisson));
+    const double lam = ms.young * ms.poisson / ((1 + ms.poisson) * (1 - 2 * ms.poisson));
+    // Plane stress: eliminate the thickness strain, lambda* = 2 lambda mu / (lambda + 2 mu).
+    M.lambda.push_back(strain ? lam : 2 * lam * mu / (lam + 2 * mu));
+    M.mu.push_back(mu);
+    M.damping.push_back(ms.damping);
+    M.viscous_per_h.push_back(2.0 * ms.damping * std::sqrt(ms.young * ms.density));
+    M.failure_stress.push_back(ms.failure_stress);
+    M.tri_begin.push_back(0);
+    M.tri_end.push_back(0);
+  }
+}
+
+// Bodies that overlap without an interface are refused: a node or a triangle centroid of
+// one body strictly inside a triangle of another (the boundary band of relative width
+// 1e-9 is excluded, so bodies that merely touch pass).
+void check_overlaps(const SceneSpec& spec, const std::vector<RawMesh>& meshes, const std::vector<Box>& boxes) {
+  for (std::size_t b = 0; b < meshes.size(); ++b) {
+    for (std::size_t a = 0; a < meshes.size(); ++a) {
+      if (a == b || !boxes[a].overlaps(boxes[b])) continue;
+      const TriangleGrid grid(meshes[b], boxes[b]);
+      const RawMesh& ma = meshes[a];
+      auto hit = [&](double px, double py) {
+        if (grid.locate(meshes[b], px, py, 1e-9) >= 0)
+          throw SceneError(spec.bodies[a].pos, "bodies[" + std::to_string(a) + "]",
+                           "body \"" + spec.bodies[a].name + "\" overlaps body \"" + spec.bodies[b].name +
+                               "\" near " + fmt::format("({:.6g}, {:.6g})", px, py) +
+                               " and no interface joins them");
+      };
+      for (std::size_t i = 0; i < ma.x.size(); ++i) hit(ma.x[i], ma.y[i]);
+      for (std::size_t t = 0; t < ma.triangles(); ++t) {
+        const uint32_t* n = &ma.tri[3 * t];
+        hit((ma.x[n[0]] + ma.x[n[1]] + ma.x[n[2]]) / 3, (ma.y[n[0]] + ma.y[n[1]] + ma.y[n[2]]) / 3);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+World build_world(const SceneSpec& spec) {
+  World w;
+  Model& M = w.model;
+  State& S = w.state;
+  M.scene_file = spec.file;
+  M.scene_text = spec.text;
+  M.end_time = spec.end_time;
+  M.safety = spec.safety;
+  M.output.file = spec.output_file;
+  M.output.series_every = spec.series_every;
+  M.output.frames_every = spec.frames_every;
+  M.output.fields = spec.fields;
+  check_memory(spec);
+  fill_materials(spec, M.materials);
+  fill_crack_laws(spec, M.crack);
+
+  // Mesh every body (serially: Gmsh is not thread-safe).
+  std::vector<RawMesh> meshes;
+  std::vector<Box> boxes;
+  {
+    // Bodies joined by interfaces are meshed together, so their common boundaries conform.
+    const std::size_t nb = spec.bodies.size();
+    std::vector<uint32_t> group(nb);
+    for (uint32_t b = 0; b < nb; ++b) group[b] = b;
+    auto root = [&](uint32_t b) {
+      while (group[b] != b) b = group[b];
+      return b;
+    };
+    for (const auto& is : spec.interfaces) {
+      const uint32_t ra = root(is.a), rb = root(is.b);
+      group[std::max(ra, rb)] = std::min(ra, rb);
+    }
+    meshes.resize(nb);
+    GmshSession gmsh;
+    for (uint32_t b = 0; b < nb; ++b) {
+      if (root(b) != b) continue;
+      std::vector<uint32_t> members;
+      for (uint32_t c = 0; c < nb; ++c)
+        if (root(c) == b) members.push_back(c);
+      if (members.size() == 1) {
+        meshes[b] = mesh_body(gmsh, spec.bodies[b]);
+      } else {
+        std::vector<const BodySpec*> specs;
+        for (uint32_t c : members) specs.push_back(&spec.bodies[c]);
+        std::vector<RawMesh> ms = mesh_group(gmsh, specs);
+        for (std::size_t i = 0; i < members.size(); ++i) meshes[members[i]] = std::move(ms[i]);
+      }
+    }
+    for (auto& m : meshes) {
+      orient_counter_clockwise(m);
+      Box box;
+      for (std::size_t i = 0; i < m.x.size(); ++i) box.add(m.x[i], m.y[i]);
+      boxes.push_back(box);
+    }
+  }
+  check_overlaps(spec, meshes, boxes);
+
+  // Concatenate bodies; cracking bodies get their nodes split and joints inserted.
+  std::vector<double> gx, gy;
+  std::vector<uint32_t> gbody, gtri, tbody;
+  std::vector<RawJoint> gjoint;
+  std::vector<uint32_t> jmat;
+  uint32_t tri_base = 0;
+  std::vector<uint32_t> node_base(meshes.size()), tri_base_of(meshes.size());
+  for (uint32_t b = 0; b < meshes.size(); ++b) {
+    node_base[b] = static_cast<uint32_t>(gx.size());
+    tri_base_of[b] = tri_base;
+    M.bodies.name.push_back(spec.bodies[b].name);
+    M.bodies.material.push_back(spec.bodies[b].material);
+    const uint32_t base = static_cast<uint32_t>(gx.size());
+    if (M.crack.has_fracture[spec.bodies[b].material]) {
+      for (RawJoint j : split_for_cracking(meshes[b])) {
+        gjoint.push_back({base + j.i0, base + j.i1, base + j.j0, base + j.j1, tri_base + j.ta, tri_base + j.tb});
+        jmat.push_back(spec.bodies[b].material);
+      }
+    }
+    tri_base += static_cast<uint32_t>(meshes[b].triangles());
+    gx.insert(gx.end(), meshes[b].x.begin(), meshes[b].x.end());
+    gy.insert(gy.end(), meshes[b].y.begin(), meshes[b].y.end());
+    gbody.insert(gbody.end(), meshes[b].x.size(), b);
+    for (uint32_t n : meshes[b].tri) gtri.push_back(base + n);
+    tbody.insert(tbody.end(), meshes[b].triangles(), b);
+  }
+  const std::size_t n_crack_joints = gjoint.size();
+  fill_interface_laws(spec, M.interfaces);
+  for (uint32_t i = 0; i < spec.interfaces.size(); ++i) {
+    const InterfaceSpec& is = spec.interfaces[i];
+    std::size_t made = 0;
+    for (RawJoint j : interface_joints(meshes[is.a], meshes[is.b])) {
+      gjoint.push_back({node_base[is.a] + j.i0, node_base[is.a] + j.i1, node_base[is.b] + j.j0, node_base[is.b] + j.j1,
+                        tri_base_of[is.a] + j.ta, tri_base_of[is.b] + j.tb});
+      jmat.push_back(i);
+      ++made;
+    }
+    if (made == 0)
+      throw SceneError(is.pos, "interfaces[" + std::to_string(i) + "].between",
+                       "bodies \"" + spec.bodies[is.a].name + "\" and \"" + spec.bodies[is.b].name +
+                           "\" share no boundary, so the interface has no joints");
+  }
+
+  // Nodes in Morton order.
+  const std::vector<uint32_t> norder = morton_order(gx, gy);
+  std::vector<uint32_t> new_id(norder.size());
+  for (uint32_t k = 0; k < norder.size(); ++k) new_id[norder[k]] = k;
+  const std::size_t nn = norder.size();
+  auto& N = M.nodes;
+  N.x0.resize(nn); N.y0.resize(nn); N.body.resize(nn); N.mass.assign(nn, 0.0); N.inv_mass.resize(nn);
+  for (uint32_t k = 0; k < nn; ++k) {
+    N.x0[k] = gx[norder[k]];
+    N.y0[k] = gy[norder[k]];
+    N.body[k] = gbody[norder[k]];
+  }
+
+  // Triangles sorted by material model, then material (one contiguous range per model and
+  // per material: an archetype per internal-force system), then by the Morton key of their
+  // centroid.
+  const std::size_t nt = tbody.size();
+  std::vector<double> cx(nt), cy(nt);
+  for (std::size_t t = 0; t < nt; ++t) {
+    cx[t] = (gx[gtri[3 * t]] + gx[gtri[3 * t + 1]] + gx[gtri[3 * t + 2]]) / 3;
+    cy[t] = (gy[gtri[3 * t]] + gy[gtri[3 * t + 1]] + gy[gtri[3 * t + 2]]) / 3;
+  }
+  std::vector<uint32_t> torder = morton_order(cx, cy);
+  auto archetype = [&](uint32_t t) {
+    const uint32_t m = spec.bodies[tbody[t]].material;
+    return std::make_pair(static_cast<int>(M.materials.model[m]), m);
+  };
+  std::stable_sort(torder.begin(), torder.end(), [&](uint32_t a, uint32_t b) { return archetype(a) < archetype(b); });
+  auto& T = M.triangles;
+  for (auto* v : {&T.n0, &T.n1, &T.n2, &T.material, &T.body}) v->resize(nt);
+  for (auto* v : {&T.dm00, &T.dm01, &T.dm10, &T.dm11, &T.area0, &T.h}) v->resize(nt);
+  for (uint32_t k = 0; k < nt; ++k) {
+    const uint32_t t = torder[k];
+    const uint32_t a = new_id[gtri[3 * t]], b = new_id[gtri[3 * t + 1]], c = new_id[gtri[3 * t + 2]];
+    T.n0[k] = a; T.n1[k] = b; T.n2[k] = c;
+    T.body[k] = tbody[t];
+    T.material[k] = spec.bodies[tbody[t]].material;
+    const double d00 = N.x0[b] - N.x0[a], d01 = N.x0[c] - N.x0[a];
+    const double d10 = N.y0[b] - N.y0[a], d11 = N.y0[c] - N.y0[a];
+    const double det = d00 * d11 - d01 * d10;
+    if (!(det > 0))
+      throw SceneError(spec.bodies[T.body[k]].pos, "bodies[" + std::to_string(T.body[k]) + "]",
+                       "the mesh has a degenerate triangle");
+    T.dm00[k] = d11 / det; T.dm01[k] = -d01 / det;
+    T.dm10[k] = -d10 / det; T.dm11[k] = d00 / det;
+    T.area0[k] = 0.5 * det;
+    T.h[k] = std::sqrt(det);  // sqrt(2 A0): the leg of a right isosceles triangle of that area
+  }
+  sum_node_masses(M);  // lumped: a third of each triangle's mass to each of its nodes
+  std::vector<uint32_t> tri_new(nt);
+  for (uint32_t k = 0; k < nt; ++k) tri_new[torder[k]] = k;
+  for (uint32_t m = 0; m < M.materials.size(); ++m) {
+    auto lo = std::find(T.material.begin(), T.material.end(), m);
+    auto hi = std::find_if(lo, T.material.end(), [m](uint32_t v) { return v != m; });
+    M.materials.tri_begin[m] = static_cast<uint32_t>(lo - T.material.begin());
+    M.materials.tri_end[m] = static_cast<uint32_t>(hi - T.material.begin());
+    if (M.materials.damping[m] > 0 && hi > lo) M.any_damping = true;
+  }
+  {
+    const auto first_of = [&](MaterialModel mm) {
+      uint32_t k = 0;
+      while (k < nt && static_cast<int>(M.materials.model[T.material[k]]) < static_cast<int>(mm)) ++k;
+      return k;
+    };
+    M.elastic_begin = first_of(MaterialModel::elastic);
+    M.elastic_end = M.mr_begin = first_of(MaterialModel::mooney_rivlin);
+    M.mr_end = first_of(MaterialModel::rigid);
+    for (uint32_t m = 0; m < M.materials.size(); ++m)
+      if (M.materials.failure_stress[m] > 0) M.any_tearing = true;
+  }
+  for (uint32_t k = 0; k < nn; ++k) {
+    if (!(N.mass[k] > 0)) throw SceneError(spec.bodies[N.body[k]].pos, "bodies", "a mesh node belongs to no triangle");
+  }
+
+  // Supports: the nodes of the body inside the box (closed, with a tolerance of 1e-9 of
+  // the body's size so that nodes on a box edge drawn on the geometry are included).
+  {
+    std::vector<std::vector<uint32_t>> rows_of(nn);  // scene support rows per node, in scene order
+    for (uint32_t r = 0; r < spec.supports.size(); ++r) {
+      const auto& sp = spec.supports[r];
+      const Box& bb = boxes[sp.body];
+      const double tol = 1e-9 * std::max(bb.x1 - bb.x0, bb.y1 - bb.y0);
+      std::size_t count = 0;
+      for (uint32_t k = 0; k < nn; ++k) {
+        if (N.body[k] != sp.body) continue;
+        if (N.x0[k] < sp.min[0] - tol || N.x0[k] > sp.max[0] + tol || N.y0[k] < sp.min[1] - tol ||
+            N.y0[k] > sp.max[1] + tol)
+          continue;
+        rows_of[k].push_back(r);
+        ++count;
+      }
+      if (count == 0)
+        throw SceneError(sp.pos, "supports[" + std::to_string(r) + "]", "the box selects no node of the body");
+    }
+    auto& R = M.supports;
+    N.constrained.assign(nn, 0);
+    R.row_begin.push_back(0);
+    for (uint32_t k = 0; k < nn; ++k) {
+      if (rows_of[k].empty()) continue;
+      N.constrained[k] = 1;
+      R.node.push_back(k);
+      for (uint32_t r : rows_of[k]) {
+        const auto& sp = spec.supports[r];
+        R.fix_x.push_back(sp.fix_x);
+        R.fix_y.push_back(sp.fix_y);
+        R.drive_x.push_back(sp.driven && sp.drive_x);
+        R.drive_y.push_back(sp.driven && sp.drive_y);
+        R.vx.push_back(sp.velocity[0]);
+        R.vy.push_back(sp.velocity[1]);
+        R.until.push_back(sp.until);
+      }
+      R.row_begin.push_back(static_cast<uint32_t>(R.fix_x.size()));
+    }
+  }
+
+  // Sensors: the triangle containing the point (any body), and its nearest node.
+  {
+    std::vector<TriangleGrid> grids;
+    for (std::size_t b = 0; b < meshes.size(); ++b) grids.emplace_back(meshes[b], boxes[b]);
+    std::vector<uint32_t> body_tri_base(meshes.size(), 0);
+    for (std::size_t b = 1; b < meshes.size(); ++b) body_tri_base[b] = body_tri_base[b - 1] + meshes[b - 1].triangles();
+    for (std::size_t i = 0; i < spec.sensors.size(); ++i) {
+      const auto& ss = spec.sensors[i];
+      long found = -1;
+      std::size_t body = 0;
+      for (std::size_t b = 0; b < meshes.size() && found < 0; ++b) {
+        const double tol = 1e-12;
+        if (ss.point[0] < boxes[b].x0 - tol || ss.point[0] > boxes[b].x1 + tol) continue;
+        if (ss.point[1] < boxes[b].y0 - tol || ss.point[1] > boxes[b].y1 + tol) continue;
+        found = grids[b].locate(meshes[b], ss.point[0], ss.point[1], -1e-9);
+        body = b;
+      }
+      if (found < 0)
+        throw SceneError(ss.pos, "sensors[" + std::to_string(i) + "].point",
+                         fmt::format("the point ({:.6g}, {:.6g}) lies outside every body", ss.point[0],
+                                     ss.point[1]));
+      const uint32_t t = tri_new[body_tri_base[body] + static_cast<uint32_t>(found)];
+      uint32_t best = T.n0[t];
+      double bd = std::numeric_limits<double>::infinity();
+      for (uint32_t n : {T.n0[t], T.n1[t], T.n2[t]}) {
+        const double d = std::hypot(N.x0[n] - ss.point[0], N.y0[n] - ss.point[1]);
+        if (d < bd) { bd = d; best = n; }
+      }
+      M.sensors.name.push_back(ss.name);
+      M.sensors.px.push_back(ss.point[0]);
+      M.sensors.py.push_back(ss.point[1]);
+      M.sensors.triangle.push_back(t);
+      M.sensors.node.push_back(best);
+      M.sensors.quantities.push_back(ss.quantities);
+    }
+  }
+
+  // Joints: ids mapped to the new node and triangle numbering, sorted by the Morton key of
+  // their midpoint (one law here: discrete_crack), reference data per joint.
+  {
+    const std::size_t nj = gjoint.size();
+    std::vector<double> mx(nj), my(nj);
+    for (std::size_t j = 0; j < nj; ++j) {
+      mx[j] = 0.5 * (gx[gjoint[j].i0] + gx[gjoint[j].i1]);
+      my[j] = 0.5 * (gy[gjoint[j].i0] + gy[gjoint[j].i1]);
+    }
+    // Archetypes: the discrete crack joints first, then the interface joints.
+    std::vector<uint32_t> jorder = morton_order(mx, my);
+    std::stable_sort(jorder.begin(), jorder.end(),
+                     [&](uint32_t a, uint32_t b) { return (a >= n_crack_joints) < (b >= n_crack_joints); });
+    auto& J = M.joints;
+    std::vector<std::size_t> too_soft(M.materials.size(), 0);
+    std::vector<double> needed(M.materials.size(), 0.0);
+    for (uint32_t k = 0; k < nj; ++k) {
+      const RawJoint& r = gjoint[jorder[k]];
+      J.i0.push_back(new_id[r.i0]);
+      J.i1.push_back(new_id[r.i1]);
+      J.j0.push_back(new_id[r.j0]);
+      J.j1.push_back(new_id[r.j1]);
+      J.tri_a.push_back(tri_new[r.ta]);
+      J.tri_b.push_back(tri_new[r.tb]);
+      const uint32_t m = jmat[jorder[k]];
+      J.material.push_back(m);
+      const double h0 = std::hypot(gx[r.i1] - gx[r.i0], gy[r.i1] - gy[r.i0]);
+      J.h0.push_back(h0);
+      if (jorder[k] >= n_crack_joints) {  // interface joint: its law has no per-joint extents
+        for (auto* v : {&J.o_p, &J.s_p, &J.o_t, &J.s_t}) v->push_back(0.0);
+        continue;
+      }
+      const crack::Extents e = crack::extents(M.crack, m, h0);
+      J.o_p.push_back(e.o_p);
+      J.s_p.push_back(e.s_p);
+      J.o_t.push_back(e.o_t);
+      J.s_t.push_back(e.s_t);
+      if (!e.exact_ok) {
+        ++too_soft[m];
+        const auto& C = M.crack;
+        needed[m] = std::max({needed[m], 4.0 / 3.0 * h0 * C.f_t[m] * C.f_t[m] / C.g1[m],
+                              4.0 / 3.0 * h0 * C.f_s[m] * C.f_s[m] / C.g2[m]});
+      }
+    }
+    M.crack_begin = 0;
+    M.crack_end = static_cast<uint32_t>(n_crack_joints);
+    M.xn_begin = M.crack_end;
+    M.xn_end = static_cast<uint32_t>(nj);
+    for (uint32_t m = 0; m < M.materials.size(); ++m) {
+      if (!too_soft[m]) continue;
+      const auto& C = M.crack;
+      const double hmax = needed[m] * 3.0 / 4.0 * C.g1[m] / (C.f_t[m] * C.f_t[m]);
+      M.warnings.push_back(fmt::format(
+          "material \"{}\": the fracture penalty {:.4g} Pa is too low for the exact fracture energy in {} joints "
+          "(it needs p > 4/3 h f_t^2 / G, up to {:.4g} Pa for their largest edge h = {:.4g} m); those joints keep "
+          "softening that dissipates G after the peak, so they dissipate up to 2/3 f_t o_p = {:.4g} J/m^2 more "
+          "than G = {:.4g} J/m^2. Raise materials.{}.fracture.penalty or refine the mesh to remove the excess.",
+          M.materials.name[m], C.penalty[m], too_soft[m], needed[m], hmax,
+          2.0 / 3.0 * C.f_t[m] * 2.0 * hmax * C.f_t[m] / C.penalty[m], C.g1[m], M.materials.name[m]));
+    }
+  }
+  const std::size_t nj = M.joints.size();
+  M.joint_slot_base = static_cast<uint32_t>(3 * nt);
+  assign_prestress(spec, M);  // residual stress of tempered plies (none: nothing assigned)
+
+  // Incidence: node -> its slots, ascending (count, prefix sum, fill). Triangle t owns
+  // slots 3t..3t+2; joint j owns joint_slot_base + 4j + (i0, i1, j0, j1).
+  auto& I = M.incidence;
+  const auto& J = M.joints;
+  I.offsets.assign(nn + 1, 0);
+  for (uint32_t k = 0; k < nt; ++k)
+    for (uint32_t n : {T.n0[k], T.n1[k], T.n2[k]}) ++I.offsets[n + 1];
+  for (uint32_t j = 0; j < nj; ++j)
+    for (uint32_t n : {J.i0[j], J.i1[j], J.j0[j], J.j1[j]}) ++I.offsets[n + 1];
+  for (std::size_t k = 0; k < nn; ++k) I.offsets[k + 1] += I.offsets[k];
+  I.slots.resize(3 * nt + 4 * nj);
+  {
+    std::vector<uint32_t> fill(I.offsets.begin(), I.offsets.end() - 1);
+    for (uint32_t k = 0; k < nt; ++k) {
+      I.slots[fill[T.n0[k]]++] = 3 * k;
+      I.slots[fill[T.n1[k]]++] = 3 * k + 1;
+      I.slots[fill[T.n2[k]]++] = 3 * k + 2;
+    }
+    for (uint32_t j = 0; j < nj; ++j) {
+      const uint32_t b = M.joint_slot_base + 4 * j;
+      I.slots[fill[J.i0[j]]++] = b;
+      I.slots[fill[J.i1[j]]++] = b + 1;
+      I.slots[fill[J.j0[j]]++] = b + 2;
+      I.slots[fill[J.j1[j]]++] = b + 3;
+    }
+  }
+
+  // Contact laws per body pair; the triangles that take part; each triangle's joints.
+  {
+    auto& C = M.contact;
+    const ContactSpec& cs = spec.contact;
+    const std::size_t nb = M.bodies.size();
+    C.law_of.assign(nb * nb, -1);
+    auto add = [&](uint32_t a, uint32_t b, const ContactPairSpec* ps) {
+      if (C.law_of[a * nb + b] >= 0) return;
+      const double Ea = M.materials.young[M.bodies.material[a]], Eb = M.materials.young[M.bodies.material[b]];
+      double pn = ps && ps->normal_penalty > 0 ? ps->normal_penalty : cs.normal_penalty > 0 ? cs.normal_penalty : std::max(Ea, Eb);
+      double kt = ps && ps->tangential_penalty > 0 ? ps->tangential_penalty : cs.tangential_penalty > 0 ? cs.tangential_penalty : 10 * pn;
+      double mu = ps && ps->friction >= 0 ? ps->friction : cs.friction;
+      C.law_of[a * nb + b] = C.law_of[b * nb + a] = static_cast<int32_t>(C.body_a.size());
+      C.body_a.push_back(a);
+      C.body_b.push_back(b);
+      C.normal_penalty.push_back(pn);
+      C.tangential_penalty.push_back(kt);
+      C.friction.push_back(mu);
+    };
+    if (cs.present) {
+      if (cs.all) {
+        for (uint32_t a = 0; a < nb; ++a)
+          for (uint32_t b = a; b < nb; ++b)
+            if (a != b || M.crack.has_fracture[M.bodies.material[a]]) add(a, b, nullptr);
+      } else {
+        for (const auto& ps : cs.pairs) add(ps.a, ps.b, &ps);
+      }
+    }
+    C.any = !C.body_a.empty();
+    C.bonded.assign(nb * nb, 0);
+    for (const auto& is : spec.interfaces) C.bonded[is.a * nb + is.b] = C.bonded[is.b * nb + is.a] = 1;
+    std::vector<uint8_t> body_in(nb, 0);
+    for (std::size_t k = 0; k < C.body_a.size(); ++k) body_in[C.body_a[k]] = body_in[C.body_b[k]] = 1;
+    C.capable.assign(nt, 0);
+    double hmin = std::numeric_limits<double>::infinity();
+    for (uint32_t t = 0; t < nt; ++t) {
+      if (!body_in[T.body[t]]) continue;
+      C.capable[t] = 1;
+      hmin = std::min(hmin, T.h[t]);
+    }
+    C.buffer = cs.buffer > 0 ? cs.buffer : (std::isfinite(hmin) ? 0.5 * hmin : 0.0);
+    C.tri_joints.assign(3 * nt, UINT32_MAX);
+    for (uint32_t j = 0; j < nj; ++j)
+      for (uint32_t t : {J.tri_a[j], J.tri_b[j]})
+        for (int k = 0; k < 3; ++k)
+          if (C.tri_joints[3 * t + k] == UINT32_MAX) {
+            C.tri_joints[3 * t + k] = j;
+            break;
+          }
+    for (const auto& pr : spec.probes) {
+      C.probe_name.push_back(pr.name);
+      C.probe_a.push_back(pr.a);
+      C.probe_b.push_back(pr.b);
+    }
+    // A body set moving towards another with no contact between them would pass through it.
+    for (uint32_t a = 0; a < nb; ++a) {
+      const Vec2 v = spec.bodies[a].velocity;
+      if (v[0] == 0 && v[1] == 0) continue;
+      for (uint32_t b = 0; b < nb; ++b) {
+        if (b == a || C.law_of[a * nb + b] >= 0) continue;
+        // Swept boxes: the interval of t >= 0 in which box a + v t overlaps box b.
+        double t0 = 0, t1 = std::numeric_limits<double>::infinity();
+        const double lo_a[2] = {boxes[a].x0, boxes[a].y0}, hi_a[2] = {boxes[a].x1, boxes[a].y1};
+        const double lo_b[2] = {boxes[b].x0, boxes[b].y0}, hi_b[2] = {boxes[b].x1, boxes[b].y1};
+        for (int d = 0; d < 2 && t0 <= t1; ++d) {
+          if (v[d] == 0) {
+            if (hi_a[d] <= lo_b[d] || hi_b[d] <= lo_a[d]) t1 = -1;
+            continue;
+          }
+          double e0 = (lo_b[d] - hi_a[d]) / v[d], e1 = (hi_b[d] - lo_a[d]) / v[d];
+          if (e0 > e1) std::swap(e0, e1);
+          t0 = std::max(t0, e0);
+          t1 = std::min(t1, e1);
+        }
+        if (t0 < t1)
+          throw SceneError(spec.velocity_pos[a], "bodies[" + std::to_string(a) + "].velocity",
+                           "body \"" + spec.bodies[a].name + "\" moves towards body \"" + spec.bodies[b].name +
+                               "\" but no contact pair joins them, so it would pass through; add [contact] with "
+                               "pairs = \"all\" or a pair [\"" + spec.bodies[a].name + "\", \"" + spec.bodies[b].name + "\"]");
+      }
+    }
+  }
+  M.gravity_x = spec.gravity[0];
+  M.gravity_y = spec.gravity[1];
+
+  // Selective mass scaling (engine/setup/mass_scaling.h), before the kinetic energy and the step.
+  if (spec.mass_scaling_step > 0) {
+    try {
+      M.mass_scaling = scale_mass(M, spec.mass_scaling_step, spec.mass_scaling_max);
+    } catch (const std::runtime_error& e) {
+      throw SceneError(spec.mass_scaling_pos, "time.mass_scaling.stable_step", std::string("mass scaling: ") + e.what());
+    }
+    const MassScalingReport& r = M.mass_scaling;
+    if (r.exceeded)
+      throw SceneError(spec.mass_scaling_pos, "time.mass_scaling.max_added_mass",
+                       fmt::format("a stable step of {:.6g} s needs more than max_added_mass = {:.4g} % of the "
+                                   "total mass {:.6g} kg/m (after {} rounds: {} triangles, largest factor {:.4g}); "
+                                   "ask for a shorter step or allow more",
+                                   r.stable_step, 100.0 * spec.mass_scaling_max, r.total_mass, r.rounds, r.triangles,
+                                   r.largest_scale));
+  }
+
+  // Initial state.
+  S.nodes.x = N.x0;
+  S.nodes.y = N.y0;
+  S.nodes.vx.resize(nn);
+  S.nodes.vy.resize(nn);
+  for (uint32_t k = 0; k < nn; ++k) {
+    S.nodes.vx[k] = spec.bodies[N.body[k]].velocity[0];
+    S.nodes.vy[k] = spec.bodies[N.body[k]].velocity[1];
+  }
+  S.nodes.fx.assign(nn, 0.0);
+  S.nodes.fy.assign(nn, 0.0);
+  for (auto* v : {&S.sample.x, &S.sample.y, &S.sample.vx, &S.sample.vy, &S.sample.ax, &S.sample.ay,
+                  &S.sample.kinetic})
+    v->assign(nn, 0.0);
+  for (auto* v : {&S.triangles.sxx, &S.triangles.syy, &S.triangles.sxy, &S.triangles.strain_energy,
+                  &S.triangles.damping_dissipated})
+    v->assign(nt, 0.0);
+  S.triangles.alive.assign(nt, 1);
+  S.triangles.tearing.assign(nt, 0);
+  S.triangles.unstable.assign(nt, 0);
+  S.triangles.stretch3.assign(nt, 1.0);
+  S.supports.external_work.assign(M.supports.size(), 0.0);
+  S.supports.work_at_sample.assign(M.supports.size(), 0.0);
+  S.slots.fx.assign(3 * nt + 4 * nj, 0.0);
+  S.slots.fy.assign(3 * nt + 4 * nj, 0.0);
+  for (auto* v : {&S.joints.dmax0, &S.joints.dmax1, &S.joints.dmax2, &S.joints.work, &S.joints.stored})
+    v->assign(nj, 0.0);
+  S.joints.broken.assign(nj, 0);
+  S.joints.softening.assign(6 * nj, 0.0);
+  {
+    const std::size_t nx = M.xn_end - M.xn_begin;
+    auto& I = S.iface;
+    for (int q = 0; q < 3; ++q)
+      for (auto* v : {&I.kn[q], &I.kt[q], &I.pn[q], &I.pt[q], &I.o_prev[q], &I.s_prev[q]}) v->assign(nx, 0.0);
+    I.work_normal.assign(nx, 0.0);
+    I.work_shear.assign(nx, 0.0);
+    I.mode_ratio.assign(nx, std::numeric_limits<double>::quiet_NaN());
+  }
+  S.joints.failing.assign(nj, 0);
+  S.events.first_break.assign(M.bodies.size(), std::numeric_limits<double>::quiet_NaN());
+  S.events.tri_broken.assign(nt, 0);
+  S.contact.offsets.assign(nn + 1, 0);
+  S.contact.ref_x = N.x0;
+  S.contact.ref_y = N.y0;
+  S.contact.probe_fx.assign(M.contact.probe_name.size(), 0.0);
+  S.contact.probe_fy.assign(M.contact.probe_name.size(), 0.0);
+  double ke = 0;
+  for (uint32_t k = 0; k < nn; ++k) ke += 0.5 * N.mass[k] * (S.nodes.vx[k] * S.nodes.vx[k] + S.nodes.vy[k] * S.nodes.vy[k]);
+  S.kinetic0 = ke;
+
+  // Time step.
+  const DtEstimate est = estimate_stable_dt(M);
+  M.dt_stable = est.dt;
+  M.dt_limiter = "triangle " + std::to_string(est.triangle) + " of body \"" + M.bodies.name[T.body[est.triangle]] + "\"";
+  M.dt_auto = spec.dt_auto;
+  if (spec.dt_auto) {
+    M.dt = spec.safety * est.dt;
+  } else {
+    if (spec.dt > est.dt)
+      throw SceneError(spec.dt_pos, "time.dt",
+                       fmt::format("dt = {:.6g} s exceeds the estimated stable step {:.6g} s (limited by {})",
+                                       spec.dt, est.dt, M.dt_limiter));
+    M.dt = spec.dt;
+  }
+  // A residual stress field: relax to static equilibrium before t = 0 (engine/setup/prestress.h).
+  if (!M.triangles.s0xx.empty()) {
+    const RelaxReport r = relax_prestress(w, spec);
+    M.relax.steps = r.steps;
+    M.relax.first_peak = r.first_peak;
+    M.relax.last_peak = r.kinetic_peak;
+    M.relax.residual_stress = r.residual_stress;
+    M.relax.field_stress = r.field_stress;
+    M.relax.converged = r.converged;
+    M.relax.newton_iterations = r.newton.iterations;
+    M.relax.newton_evaluations = r.newton.evaluations;
+    M.relax.newton_residual = r.newton.residual0 > 0 ? r.newton.residual / r.newton.residual0 : 0.0;
+    M.relax.newton_seconds = r.newton.seconds;
+    M.relax.newton_contact_residual = r.newton.residual0 > 0 ? r.newton.residual_contact / r.newton.residual0 : 0.0;
+    M.relax.newton_ties = r.newton.ties;
+    M.relax.newton_released = r.newton.released;
+    M.relax.newton_converged = r.newton.converged;
+    M.relax.newton_used = r.newton_used;
+    if (!r.converged)
+      M.warnings.push_back(fmt::format("residual stress: relaxation to equilibrium did not converge in {} steps "
+                                       "(last kinetic energy peak {:.3g} J/m, field energy {:.3g} J/m: a remaining "
+                                       "motion of stress amplitude {:.3g} Pa against the field's rms {:.3g} Pa)",
+                                       r.steps, r.kinetic_peak, r.prestress_energy, r.residual_stress, r.field_stress));
+  }
+  return w;
+}
+
+}  // namespace shatter
