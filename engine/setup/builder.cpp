@@ -262,12 +262,22 @@ void check_overlaps(const SceneSpec& spec, const std::vector<RawMesh>& meshes, c
   }
 }
 
-}  // namespace
+// What the stages hand on to each other: the bodies' meshes and boxes, the concatenated mesh
+// before renumbering, and the renumbering maps.
+struct Build {
+  std::vector<RawMesh> meshes;
+  std::vector<Box> boxes;
+  std::vector<double> gx, gy;                // node positions in body order, m
+  std::vector<uint32_t> gbody, gtri, tbody;  // node body, triangle nodes (3 per), triangle body
+  std::vector<RawJoint> gjoint;              // crack joints, then interface joints
+  std::vector<uint32_t> jmat;                // material (crack) or interface id of each joint
+  std::size_t n_crack_joints = 0;
+  std::vector<uint32_t> node_base, tri_base;  // per body: first node and first triangle
+  std::vector<uint32_t> new_id;              // old node id -> Morton-ordered id
+  std::vector<uint32_t> tri_new;             // old triangle id -> sorted id
+};
 
-World build_world(const SceneSpec& spec) {
-  World w;
-  Model& M = w.model;
-  State& S = w.state;
+void settings(const SceneSpec& spec, Model& M) {
   M.scene_file = spec.file;
   M.scene_text = spec.text;
   M.end_time = spec.end_time;
@@ -276,86 +286,84 @@ World build_world(const SceneSpec& spec) {
   M.output.series_every = spec.series_every;
   M.output.frames_every = spec.frames_every;
   M.output.fields = spec.fields;
-  check_memory(spec);
-  fill_materials(spec, M.materials);
-  fill_crack_laws(spec, M.crack);
+}
 
-  // Mesh every body (serially: Gmsh is not thread-safe).
-  std::vector<RawMesh> meshes;
-  std::vector<Box> boxes;
-  {
-    // Bodies joined by interfaces are meshed together, so their common boundaries conform.
-    const std::size_t nb = spec.bodies.size();
-    std::vector<uint32_t> group(nb);
-    for (uint32_t b = 0; b < nb; ++b) group[b] = b;
-    auto root = [&](uint32_t b) {
-      while (group[b] != b) b = group[b];
-      return b;
-    };
-    for (const auto& is : spec.interfaces) {
-      const uint32_t ra = root(is.a), rb = root(is.b);
-      group[std::max(ra, rb)] = std::min(ra, rb);
-    }
-    meshes.resize(nb);
-    GmshSession gmsh;
-    for (uint32_t b = 0; b < nb; ++b) {
-      if (root(b) != b) continue;
-      std::vector<uint32_t> members;
-      for (uint32_t c = 0; c < nb; ++c)
-        if (root(c) == b) members.push_back(c);
-      if (members.size() == 1) {
-        meshes[b] = mesh_body(gmsh, spec.bodies[b]);
-      } else {
-        std::vector<const BodySpec*> specs;
-        for (uint32_t c : members) specs.push_back(&spec.bodies[c]);
-        std::vector<RawMesh> ms = mesh_group(gmsh, specs);
-        for (std::size_t i = 0; i < members.size(); ++i) meshes[members[i]] = std::move(ms[i]);
-      }
-    }
-    for (auto& m : meshes) {
-      orient_counter_clockwise(m);
-      Box box;
-      for (std::size_t i = 0; i < m.x.size(); ++i) box.add(m.x[i], m.y[i]);
-      boxes.push_back(box);
+// Mesh every body (serially: Gmsh is not thread-safe). Bodies joined by interfaces are
+// meshed together, so their common boundaries conform.
+void mesh_bodies(const SceneSpec& spec, Build& B) {
+  const std::size_t nb = spec.bodies.size();
+  std::vector<uint32_t> group(nb);
+  for (uint32_t b = 0; b < nb; ++b) group[b] = b;
+  auto root = [&](uint32_t b) {
+    while (group[b] != b) b = group[b];
+    return b;
+  };
+  for (const auto& is : spec.interfaces) {
+    const uint32_t ra = root(is.a), rb = root(is.b);
+    group[std::max(ra, rb)] = std::min(ra, rb);
+  }
+  B.meshes.resize(nb);
+  GmshSession gmsh;
+  for (uint32_t b = 0; b < nb; ++b) {
+    if (root(b) != b) continue;
+    std::vector<uint32_t> members;
+    for (uint32_t c = 0; c < nb; ++c)
+      if (root(c) == b) members.push_back(c);
+    if (members.size() == 1) {
+      B.meshes[b] = mesh_body(gmsh, spec.bodies[b]);
+    } else {
+      std::vector<const BodySpec*> specs;
+      for (uint32_t c : members) specs.push_back(&spec.bodies[c]);
+      std::vector<RawMesh> ms = mesh_group(gmsh, specs);
+      for (std::size_t i = 0; i < members.size(); ++i) B.meshes[members[i]] = std::move(ms[i]);
     }
   }
-  check_overlaps(spec, meshes, boxes);
+  for (auto& m : B.meshes) {
+    orient_counter_clockwise(m);
+    Box box;
+    for (std::size_t i = 0; i < m.x.size(); ++i) box.add(m.x[i], m.y[i]);
+    B.boxes.push_back(box);
+  }
+}
 
-  // Concatenate bodies; cracking bodies get their nodes split and joints inserted.
-  std::vector<double> gx, gy;
-  std::vector<uint32_t> gbody, gtri, tbody;
-  std::vector<RawJoint> gjoint;
-  std::vector<uint32_t> jmat;
+// Concatenate bodies; cracking bodies get their nodes split and joints inserted.
+void concatenate(const SceneSpec& spec, Model& M, Build& B) {
   uint32_t tri_base = 0;
-  std::vector<uint32_t> node_base(meshes.size()), tri_base_of(meshes.size());
-  for (uint32_t b = 0; b < meshes.size(); ++b) {
-    node_base[b] = static_cast<uint32_t>(gx.size());
-    tri_base_of[b] = tri_base;
+  B.node_base.resize(B.meshes.size());
+  B.tri_base.resize(B.meshes.size());
+  for (uint32_t b = 0; b < B.meshes.size(); ++b) {
+    B.node_base[b] = static_cast<uint32_t>(B.gx.size());
+    B.tri_base[b] = tri_base;
     M.bodies.name.push_back(spec.bodies[b].name);
     M.bodies.material.push_back(spec.bodies[b].material);
-    const uint32_t base = static_cast<uint32_t>(gx.size());
+    const uint32_t base = static_cast<uint32_t>(B.gx.size());
+    RawMesh& m = B.meshes[b];
     if (M.crack.has_fracture[spec.bodies[b].material]) {
-      for (RawJoint j : split_for_cracking(meshes[b])) {
-        gjoint.push_back({base + j.i0, base + j.i1, base + j.j0, base + j.j1, tri_base + j.ta, tri_base + j.tb});
-        jmat.push_back(spec.bodies[b].material);
+      for (RawJoint j : split_for_cracking(m)) {
+        B.gjoint.push_back({base + j.i0, base + j.i1, base + j.j0, base + j.j1, tri_base + j.ta, tri_base + j.tb});
+        B.jmat.push_back(spec.bodies[b].material);
       }
     }
-    tri_base += static_cast<uint32_t>(meshes[b].triangles());
-    gx.insert(gx.end(), meshes[b].x.begin(), meshes[b].x.end());
-    gy.insert(gy.end(), meshes[b].y.begin(), meshes[b].y.end());
-    gbody.insert(gbody.end(), meshes[b].x.size(), b);
-    for (uint32_t n : meshes[b].tri) gtri.push_back(base + n);
-    tbody.insert(tbody.end(), meshes[b].triangles(), b);
+    tri_base += static_cast<uint32_t>(m.triangles());
+    B.gx.insert(B.gx.end(), m.x.begin(), m.x.end());
+    B.gy.insert(B.gy.end(), m.y.begin(), m.y.end());
+    B.gbody.insert(B.gbody.end(), m.x.size(), b);
+    for (uint32_t n : m.tri) B.gtri.push_back(base + n);
+    B.tbody.insert(B.tbody.end(), m.triangles(), b);
   }
-  const std::size_t n_crack_joints = gjoint.size();
+  B.n_crack_joints = B.gjoint.size();
+}
+
+// The joints of every interface, after the crack joints; an interface without any is refused.
+void add_interface_joints(const SceneSpec& spec, Model& M, Build& B) {
   fill_interface_laws(spec, M.interfaces);
   for (uint32_t i = 0; i < spec.interfaces.size(); ++i) {
     const InterfaceSpec& is = spec.interfaces[i];
     std::size_t made = 0;
-    for (RawJoint j : interface_joints(meshes[is.a], meshes[is.b])) {
-      gjoint.push_back({node_base[is.a] + j.i0, node_base[is.a] + j.i1, node_base[is.b] + j.j0, node_base[is.b] + j.j1,
-                        tri_base_of[is.a] + j.ta, tri_base_of[is.b] + j.tb});
-      jmat.push_back(i);
+    for (RawJoint j : interface_joints(B.meshes[is.a], B.meshes[is.b])) {
+      B.gjoint.push_back({B.node_base[is.a] + j.i0, B.node_base[is.a] + j.i1, B.node_base[is.b] + j.j0,
+                          B.node_base[is.b] + j.j1, B.tri_base[is.a] + j.ta, B.tri_base[is.b] + j.tb});
+      B.jmat.push_back(i);
       ++made;
     }
     if (made == 0)
@@ -363,24 +371,31 @@ World build_world(const SceneSpec& spec) {
                        "bodies \"" + spec.bodies[is.a].name + "\" and \"" + spec.bodies[is.b].name +
                            "\" share no boundary, so the interface has no joints");
   }
+}
 
-  // Nodes in Morton order.
-  const std::vector<uint32_t> norder = morton_order(gx, gy);
-  std::vector<uint32_t> new_id(norder.size());
-  for (uint32_t k = 0; k < norder.size(); ++k) new_id[norder[k]] = k;
+// Nodes in Morton order.
+void number_nodes(Model& M, Build& B) {
+  const std::vector<uint32_t> norder = morton_order(B.gx, B.gy);
+  B.new_id.resize(norder.size());
+  for (uint32_t k = 0; k < norder.size(); ++k) B.new_id[norder[k]] = k;
   const std::size_t nn = norder.size();
   auto& N = M.nodes;
   N.x0.resize(nn); N.y0.resize(nn); N.body.resize(nn); N.mass.assign(nn, 0.0); N.inv_mass.resize(nn);
   for (uint32_t k = 0; k < nn; ++k) {
-    N.x0[k] = gx[norder[k]];
-    N.y0[k] = gy[norder[k]];
-    N.body[k] = gbody[norder[k]];
+    N.x0[k] = B.gx[norder[k]];
+    N.y0[k] = B.gy[norder[k]];
+    N.body[k] = B.gbody[norder[k]];
   }
+}
 
-  // Triangles sorted by material model, then material (one contiguous range per model and
-  // per material: an archetype per internal-force system), then by the Morton key of their
-  // centroid.
-  const std::size_t nt = tbody.size();
+// Triangles sorted by material model, then material (one contiguous range per model and
+// per material: an archetype per internal-force system), then by the Morton key of their
+// centroid; their reference shape.
+void build_triangles(const SceneSpec& spec, Model& M, Build& B) {
+  const std::size_t nt = B.tbody.size();
+  const auto& gx = B.gx;
+  const auto& gy = B.gy;
+  const auto& gtri = B.gtri;
   std::vector<double> cx(nt), cy(nt);
   for (std::size_t t = 0; t < nt; ++t) {
     cx[t] = (gx[gtri[3 * t]] + gx[gtri[3 * t + 1]] + gx[gtri[3 * t + 2]]) / 3;
@@ -388,19 +403,20 @@ World build_world(const SceneSpec& spec) {
   }
   std::vector<uint32_t> torder = morton_order(cx, cy);
   auto archetype = [&](uint32_t t) {
-    const uint32_t m = spec.bodies[tbody[t]].material;
+    const uint32_t m = spec.bodies[B.tbody[t]].material;
     return std::make_pair(static_cast<int>(M.materials.model[m]), m);
   };
   std::stable_sort(torder.begin(), torder.end(), [&](uint32_t a, uint32_t b) { return archetype(a) < archetype(b); });
   auto& T = M.triangles;
+  const auto& N = M.nodes;
   for (auto* v : {&T.n0, &T.n1, &T.n2, &T.material, &T.body}) v->resize(nt);
   for (auto* v : {&T.dm00, &T.dm01, &T.dm10, &T.dm11, &T.area0, &T.h}) v->resize(nt);
   for (uint32_t k = 0; k < nt; ++k) {
     const uint32_t t = torder[k];
-    const uint32_t a = new_id[gtri[3 * t]], b = new_id[gtri[3 * t + 1]], c = new_id[gtri[3 * t + 2]];
+    const uint32_t a = B.new_id[gtri[3 * t]], b = B.new_id[gtri[3 * t + 1]], c = B.new_id[gtri[3 * t + 2]];
     T.n0[k] = a; T.n1[k] = b; T.n2[k] = c;
-    T.body[k] = tbody[t];
-    T.material[k] = spec.bodies[tbody[t]].material;
+    T.body[k] = B.tbody[t];
+    T.material[k] = spec.bodies[B.tbody[t]].material;
     const double d00 = N.x0[b] - N.x0[a], d01 = N.x0[c] - N.x0[a];
     const double d10 = N.y0[b] - N.y0[a], d11 = N.y0[c] - N.y0[a];
     const double det = d00 * d11 - d01 * d10;
@@ -412,9 +428,17 @@ World build_world(const SceneSpec& spec) {
     T.area0[k] = 0.5 * det;
     T.h[k] = std::sqrt(det);  // sqrt(2 A0): the leg of a right isosceles triangle of that area
   }
-  sum_node_masses(M);  // lumped: a third of each triangle's mass to each of its nodes
-  std::vector<uint32_t> tri_new(nt);
-  for (uint32_t k = 0; k < nt; ++k) tri_new[torder[k]] = k;
+  B.tri_new.resize(nt);
+  for (uint32_t k = 0; k < nt; ++k) B.tri_new[torder[k]] = k;
+}
+
+// The node masses (lumped: a third of each triangle's mass to each of its nodes), each
+// material's and each model's triangle range, and the flags the schedule reads.
+void material_ranges(const SceneSpec& spec, Model& M) {
+  const auto& T = M.triangles;
+  const auto& N = M.nodes;
+  const uint32_t nt = static_cast<uint32_t>(T.size());
+  sum_node_masses(M);
   for (uint32_t m = 0; m < M.materials.size(); ++m) {
     auto lo = std::find(T.material.begin(), T.material.end(), m);
     auto hi = std::find_if(lo, T.material.end(), [m](uint32_t v) { return v != m; });
@@ -422,169 +446,174 @@ World build_world(const SceneSpec& spec) {
     M.materials.tri_end[m] = static_cast<uint32_t>(hi - T.material.begin());
     if (M.materials.damping[m] > 0 && hi > lo) M.any_damping = true;
   }
-  {
-    const auto first_of = [&](MaterialModel mm) {
-      uint32_t k = 0;
-      while (k < nt && static_cast<int>(M.materials.model[T.material[k]]) < static_cast<int>(mm)) ++k;
-      return k;
-    };
-    M.elastic_begin = first_of(MaterialModel::elastic);
-    M.elastic_end = M.mr_begin = first_of(MaterialModel::mooney_rivlin);
-    M.mr_end = first_of(MaterialModel::rigid);
-    for (uint32_t m = 0; m < M.materials.size(); ++m)
-      if (M.materials.failure_stress[m] > 0) M.any_tearing = true;
-  }
-  for (uint32_t k = 0; k < nn; ++k) {
+  const auto first_of = [&](MaterialModel mm) {
+    uint32_t k = 0;
+    while (k < nt && static_cast<int>(M.materials.model[T.material[k]]) < static_cast<int>(mm)) ++k;
+    return k;
+  };
+  M.elastic_begin = first_of(MaterialModel::elastic);
+  M.elastic_end = M.mr_begin = first_of(MaterialModel::mooney_rivlin);
+  M.mr_end = first_of(MaterialModel::rigid);
+  for (uint32_t m = 0; m < M.materials.size(); ++m)
+    if (M.materials.failure_stress[m] > 0) M.any_tearing = true;
+  for (uint32_t k = 0; k < N.size(); ++k)
     if (!(N.mass[k] > 0)) throw SceneError(spec.bodies[N.body[k]].pos, "bodies", "a mesh node belongs to no triangle");
-  }
+}
 
-  // Supports: the nodes of the body inside the box (closed, with a tolerance of 1e-9 of
-  // the body's size so that nodes on a box edge drawn on the geometry are included).
-  {
-    std::vector<std::vector<uint32_t>> rows_of(nn);  // scene support rows per node, in scene order
-    for (uint32_t r = 0; r < spec.supports.size(); ++r) {
-      const auto& sp = spec.supports[r];
-      const Box& bb = boxes[sp.body];
-      const double tol = 1e-9 * std::max(bb.x1 - bb.x0, bb.y1 - bb.y0);
-      std::size_t count = 0;
-      for (uint32_t k = 0; k < nn; ++k) {
-        if (N.body[k] != sp.body) continue;
-        if (N.x0[k] < sp.min[0] - tol || N.x0[k] > sp.max[0] + tol || N.y0[k] < sp.min[1] - tol ||
-            N.y0[k] > sp.max[1] + tol)
-          continue;
-        rows_of[k].push_back(r);
-        ++count;
-      }
-      if (count == 0)
-        throw SceneError(sp.pos, "supports[" + std::to_string(r) + "]", "the box selects no node of the body");
-    }
-    auto& R = M.supports;
-    N.constrained.assign(nn, 0);
-    R.row_begin.push_back(0);
+// Supports: the nodes of the body inside the box (closed, with a tolerance of 1e-9 of
+// the body's size so that nodes on a box edge drawn on the geometry are included).
+void build_supports(const SceneSpec& spec, const Build& B, Model& M) {
+  auto& N = M.nodes;
+  const std::size_t nn = N.size();
+  std::vector<std::vector<uint32_t>> rows_of(nn);  // scene support rows per node, in scene order
+  for (uint32_t r = 0; r < spec.supports.size(); ++r) {
+    const auto& sp = spec.supports[r];
+    const Box& bb = B.boxes[sp.body];
+    const double tol = 1e-9 * std::max(bb.x1 - bb.x0, bb.y1 - bb.y0);
+    std::size_t count = 0;
     for (uint32_t k = 0; k < nn; ++k) {
-      if (rows_of[k].empty()) continue;
-      N.constrained[k] = 1;
-      R.node.push_back(k);
-      for (uint32_t r : rows_of[k]) {
-        const auto& sp = spec.supports[r];
-        R.fix_x.push_back(sp.fix_x);
-        R.fix_y.push_back(sp.fix_y);
-        R.drive_x.push_back(sp.driven && sp.drive_x);
-        R.drive_y.push_back(sp.driven && sp.drive_y);
-        R.vx.push_back(sp.velocity[0]);
-        R.vy.push_back(sp.velocity[1]);
-        R.until.push_back(sp.until);
-      }
-      R.row_begin.push_back(static_cast<uint32_t>(R.fix_x.size()));
-    }
-  }
-
-  // Sensors: the triangle containing the point (any body), and its nearest node.
-  {
-    std::vector<TriangleGrid> grids;
-    for (std::size_t b = 0; b < meshes.size(); ++b) grids.emplace_back(meshes[b], boxes[b]);
-    std::vector<uint32_t> body_tri_base(meshes.size(), 0);
-    for (std::size_t b = 1; b < meshes.size(); ++b) body_tri_base[b] = body_tri_base[b - 1] + meshes[b - 1].triangles();
-    for (std::size_t i = 0; i < spec.sensors.size(); ++i) {
-      const auto& ss = spec.sensors[i];
-      long found = -1;
-      std::size_t body = 0;
-      for (std::size_t b = 0; b < meshes.size() && found < 0; ++b) {
-        const double tol = 1e-12;
-        if (ss.point[0] < boxes[b].x0 - tol || ss.point[0] > boxes[b].x1 + tol) continue;
-        if (ss.point[1] < boxes[b].y0 - tol || ss.point[1] > boxes[b].y1 + tol) continue;
-        found = grids[b].locate(meshes[b], ss.point[0], ss.point[1], -1e-9);
-        body = b;
-      }
-      if (found < 0)
-        throw SceneError(ss.pos, "sensors[" + std::to_string(i) + "].point",
-                         fmt::format("the point ({:.6g}, {:.6g}) lies outside every body", ss.point[0],
-                                     ss.point[1]));
-      const uint32_t t = tri_new[body_tri_base[body] + static_cast<uint32_t>(found)];
-      uint32_t best = T.n0[t];
-      double bd = std::numeric_limits<double>::infinity();
-      for (uint32_t n : {T.n0[t], T.n1[t], T.n2[t]}) {
-        const double d = std::hypot(N.x0[n] - ss.point[0], N.y0[n] - ss.point[1]);
-        if (d < bd) { bd = d; best = n; }
-      }
-      M.sensors.name.push_back(ss.name);
-      M.sensors.px.push_back(ss.point[0]);
-      M.sensors.py.push_back(ss.point[1]);
-      M.sensors.triangle.push_back(t);
-      M.sensors.node.push_back(best);
-      M.sensors.quantities.push_back(ss.quantities);
-    }
-  }
-
-  // Joints: ids mapped to the new node and triangle numbering, sorted by the Morton key of
-  // their midpoint (one law here: discrete_crack), reference data per joint.
-  {
-    const std::size_t nj = gjoint.size();
-    std::vector<double> mx(nj), my(nj);
-    for (std::size_t j = 0; j < nj; ++j) {
-      mx[j] = 0.5 * (gx[gjoint[j].i0] + gx[gjoint[j].i1]);
-      my[j] = 0.5 * (gy[gjoint[j].i0] + gy[gjoint[j].i1]);
-    }
-    // Archetypes: the discrete crack joints first, then the interface joints.
-    std::vector<uint32_t> jorder = morton_order(mx, my);
-    std::stable_sort(jorder.begin(), jorder.end(),
-                     [&](uint32_t a, uint32_t b) { return (a >= n_crack_joints) < (b >= n_crack_joints); });
-    auto& J = M.joints;
-    std::vector<std::size_t> too_soft(M.materials.size(), 0);
-    std::vector<double> needed(M.materials.size(), 0.0);
-    for (uint32_t k = 0; k < nj; ++k) {
-      const RawJoint& r = gjoint[jorder[k]];
-      J.i0.push_back(new_id[r.i0]);
-      J.i1.push_back(new_id[r.i1]);
-      J.j0.push_back(new_id[r.j0]);
-      J.j1.push_back(new_id[r.j1]);
-      J.tri_a.push_back(tri_new[r.ta]);
-      J.tri_b.push_back(tri_new[r.tb]);
-      const uint32_t m = jmat[jorder[k]];
-      J.material.push_back(m);
-      const double h0 = std::hypot(gx[r.i1] - gx[r.i0], gy[r.i1] - gy[r.i0]);
-      J.h0.push_back(h0);
-      if (jorder[k] >= n_crack_joints) {  // interface joint: its law has no per-joint extents
-        for (auto* v : {&J.o_p, &J.s_p, &J.o_t, &J.s_t}) v->push_back(0.0);
+      if (N.body[k] != sp.body) continue;
+      if (N.x0[k] < sp.min[0] - tol || N.x0[k] > sp.max[0] + tol || N.y0[k] < sp.min[1] - tol ||
+          N.y0[k] > sp.max[1] + tol)
         continue;
-      }
-      const crack::Extents e = crack::extents(M.crack, m, h0);
-      J.o_p.push_back(e.o_p);
-      J.s_p.push_back(e.s_p);
-      J.o_t.push_back(e.o_t);
-      J.s_t.push_back(e.s_t);
-      if (!e.exact_ok) {
-        ++too_soft[m];
-        const auto& C = M.crack;
-        needed[m] = std::max({needed[m], 4.0 / 3.0 * h0 * C.f_t[m] * C.f_t[m] / C.g1[m],
-                              4.0 / 3.0 * h0 * C.f_s[m] * C.f_s[m] / C.g2[m]});
-      }
+      rows_of[k].push_back(r);
+      ++count;
     }
-    M.crack_begin = 0;
-    M.crack_end = static_cast<uint32_t>(n_crack_joints);
-    M.xn_begin = M.crack_end;
-    M.xn_end = static_cast<uint32_t>(nj);
-    for (uint32_t m = 0; m < M.materials.size(); ++m) {
-      if (!too_soft[m]) continue;
+    if (count == 0) throw SceneError(sp.pos, "supports[" + std::to_string(r) + "]", "the box selects no node of the body");
+  }
+  auto& R = M.supports;
+  N.constrained.assign(nn, 0);
+  R.row_begin.push_back(0);
+  for (uint32_t k = 0; k < nn; ++k) {
+    if (rows_of[k].empty()) continue;
+    N.constrained[k] = 1;
+    R.node.push_back(k);
+    for (uint32_t r : rows_of[k]) {
+      const auto& sp = spec.supports[r];
+      R.fix_x.push_back(sp.fix_x);
+      R.fix_y.push_back(sp.fix_y);
+      R.drive_x.push_back(sp.driven && sp.drive_x);
+      R.drive_y.push_back(sp.driven && sp.drive_y);
+      R.vx.push_back(sp.velocity[0]);
+      R.vy.push_back(sp.velocity[1]);
+      R.until.push_back(sp.until);
+    }
+    R.row_begin.push_back(static_cast<uint32_t>(R.fix_x.size()));
+  }
+}
+
+// Sensors: the triangle containing the point (any body), and its nearest node.
+void build_sensors(const SceneSpec& spec, const Build& B, Model& M) {
+  const auto& T = M.triangles;
+  const auto& N = M.nodes;
+  std::vector<TriangleGrid> grids;
+  for (std::size_t b = 0; b < B.meshes.size(); ++b) grids.emplace_back(B.meshes[b], B.boxes[b]);
+  for (std::size_t i = 0; i < spec.sensors.size(); ++i) {
+    const auto& ss = spec.sensors[i];
+    long found = -1;
+    std::size_t body = 0;
+    for (std::size_t b = 0; b < B.meshes.size() && found < 0; ++b) {
+      const double tol = 1e-12;
+      if (ss.point[0] < B.boxes[b].x0 - tol || ss.point[0] > B.boxes[b].x1 + tol) continue;
+      if (ss.point[1] < B.boxes[b].y0 - tol || ss.point[1] > B.boxes[b].y1 + tol) continue;
+      found = grids[b].locate(B.meshes[b], ss.point[0], ss.point[1], -1e-9);
+      body = b;
+    }
+    if (found < 0)
+      throw SceneError(ss.pos, "sensors[" + std::to_string(i) + "].point",
+                       fmt::format("the point ({:.6g}, {:.6g}) lies outside every body", ss.point[0], ss.point[1]));
+    const uint32_t t = B.tri_new[B.tri_base[body] + static_cast<uint32_t>(found)];
+    uint32_t best = T.n0[t];
+    double bd = std::numeric_limits<double>::infinity();
+    for (uint32_t n : {T.n0[t], T.n1[t], T.n2[t]}) {
+      const double d = std::hypot(N.x0[n] - ss.point[0], N.y0[n] - ss.point[1]);
+      if (d < bd) { bd = d; best = n; }
+    }
+    M.sensors.name.push_back(ss.name);
+    M.sensors.px.push_back(ss.point[0]);
+    M.sensors.py.push_back(ss.point[1]);
+    M.sensors.triangle.push_back(t);
+    M.sensors.node.push_back(best);
+    M.sensors.quantities.push_back(ss.quantities);
+  }
+}
+
+// The warning for crack joints whose penalty is too low for the exact fracture energy.
+void warn_soft_joints(Model& M, const std::vector<std::size_t>& too_soft, const std::vector<double>& needed) {
+  for (uint32_t m = 0; m < M.materials.size(); ++m) {
+    if (!too_soft[m]) continue;
+    const auto& C = M.crack;
+    const double hmax = needed[m] * 3.0 / 4.0 * C.g1[m] / (C.f_t[m] * C.f_t[m]);
+    M.warnings.push_back(fmt::format(
+        "material \"{}\": the fracture penalty {:.4g} Pa is too low for the exact fracture energy in {} joints "
+        "(it needs p > 4/3 h f_t^2 / G, up to {:.4g} Pa for their largest edge h = {:.4g} m); those joints keep "
+        "softening that dissipates G after the peak, so they dissipate up to 2/3 f_t o_p = {:.4g} J/m^2 more "
+        "than G = {:.4g} J/m^2. Raise materials.{}.fracture.penalty or refine the mesh to remove the excess.",
+        M.materials.name[m], C.penalty[m], too_soft[m], needed[m], hmax,
+        2.0 / 3.0 * C.f_t[m] * 2.0 * hmax * C.f_t[m] / C.penalty[m], C.g1[m], M.materials.name[m]));
+  }
+}
+
+// Joints: ids mapped to the new node and triangle numbering, the discrete crack joints first
+// and then the interface joints (one archetype each), each sorted by the Morton key of its
+// midpoint; reference data per joint.
+void build_joints(const Build& B, Model& M) {
+  const std::size_t nj = B.gjoint.size();
+  std::vector<double> mx(nj), my(nj);
+  for (std::size_t j = 0; j < nj; ++j) {
+    mx[j] = 0.5 * (B.gx[B.gjoint[j].i0] + B.gx[B.gjoint[j].i1]);
+    my[j] = 0.5 * (B.gy[B.gjoint[j].i0] + B.gy[B.gjoint[j].i1]);
+  }
+  std::vector<uint32_t> jorder = morton_order(mx, my);
+  const std::size_t n_crack = B.n_crack_joints;
+  std::stable_sort(jorder.begin(), jorder.end(), [&](uint32_t a, uint32_t b) { return (a >= n_crack) < (b >= n_crack); });
+  auto& J = M.joints;
+  std::vector<std::size_t> too_soft(M.materials.size(), 0);
+  std::vector<double> needed(M.materials.size(), 0.0);
+  for (uint32_t k = 0; k < nj; ++k) {
+    const RawJoint& r = B.gjoint[jorder[k]];
+    J.i0.push_back(B.new_id[r.i0]);
+    J.i1.push_back(B.new_id[r.i1]);
+    J.j0.push_back(B.new_id[r.j0]);
+    J.j1.push_back(B.new_id[r.j1]);
+    J.tri_a.push_back(B.tri_new[r.ta]);
+    J.tri_b.push_back(B.tri_new[r.tb]);
+    const uint32_t m = B.jmat[jorder[k]];
+    J.material.push_back(m);
+    const double h0 = std::hypot(B.gx[r.i1] - B.gx[r.i0], B.gy[r.i1] - B.gy[r.i0]);
+    J.h0.push_back(h0);
+    if (jorder[k] >= n_crack) {  // interface joint: its law has no per-joint extents
+      for (auto* v : {&J.o_p, &J.s_p, &J.o_t, &J.s_t}) v->push_back(0.0);
+      continue;
+    }
+    const crack::Extents e = crack::extents(M.crack, m, h0);
+    J.o_p.push_back(e.o_p);
+    J.s_p.push_back(e.s_p);
+    J.o_t.push_back(e.o_t);
+    J.s_t.push_back(e.s_t);
+    if (!e.exact_ok) {
+      ++too_soft[m];
       const auto& C = M.crack;
-      const double hmax = needed[m] * 3.0 / 4.0 * C.g1[m] / (C.f_t[m] * C.f_t[m]);
-      M.warnings.push_back(fmt::format(
-          "material \"{}\": the fracture penalty {:.4g} Pa is too low for the exact fracture energy in {} joints "
-          "(it needs p > 4/3 h f_t^2 / G, up to {:.4g} Pa for their largest edge h = {:.4g} m); those joints keep "
-          "softening that dissipates G after the peak, so they dissipate up to 2/3 f_t o_p = {:.4g} J/m^2 more "
-          "than G = {:.4g} J/m^2. Raise materials.{}.fracture.penalty or refine the mesh to remove the excess.",
-          M.materials.name[m], C.penalty[m], too_soft[m], needed[m], hmax,
-          2.0 / 3.0 * C.f_t[m] * 2.0 * hmax * C.f_t[m] / C.penalty[m], C.g1[m], M.materials.name[m]));
+      needed[m] = std::max({needed[m], 4.0 / 3.0 * h0 * C.f_t[m] * C.f_t[m] / C.g1[m],
+                            4.0 / 3.0 * h0 * C.f_s[m] * C.f_s[m] / C.g2[m]});
     }
   }
-  const std::size_t nj = M.joints.size();
-  M.joint_slot_base = static_cast<uint32_t>(3 * nt);
-  assign_prestress(spec, M);  // residual stress of tempered plies (none: nothing assigned)
+  M.crack_begin = 0;
+  M.crack_end = static_cast<uint32_t>(n_crack);
+  M.xn_begin = M.crack_end;
+  M.xn_end = static_cast<uint32_t>(nj);
+  warn_soft_joints(M, too_soft, needed);
+  M.joint_slot_base = static_cast<uint32_t>(3 * M.triangles.size());
+}
 
-  // Incidence: node -> its slots, ascending (count, prefix sum, fill). Triangle t owns
-  // slots 3t..3t+2; joint j owns joint_slot_base + 4j + (i0, i1, j0, j1).
+// Incidence: node -> its slots, ascending (count, prefix sum, fill). Triangle t owns
+// slots 3t..3t+2; joint j owns joint_slot_base + 4j + (i0, i1, j0, j1).
+void build_incidence(Model& M) {
   auto& I = M.incidence;
+  const auto& T = M.triangles;
   const auto& J = M.joints;
+  const uint32_t nt = static_cast<uint32_t>(T.size()), nj = static_cast<uint32_t>(J.size());
+  const std::size_t nn = M.nodes.size();
   I.offsets.assign(nn + 1, 0);
   for (uint32_t k = 0; k < nt; ++k)
     for (uint32_t n : {T.n0[k], T.n1[k], T.n2[k]}) ++I.offsets[n + 1];
@@ -592,125 +621,140 @@ World build_world(const SceneSpec& spec) {
     for (uint32_t n : {J.i0[j], J.i1[j], J.j0[j], J.j1[j]}) ++I.offsets[n + 1];
   for (std::size_t k = 0; k < nn; ++k) I.offsets[k + 1] += I.offsets[k];
   I.slots.resize(3 * nt + 4 * nj);
-  {
-    std::vector<uint32_t> fill(I.offsets.begin(), I.offsets.end() - 1);
-    for (uint32_t k = 0; k < nt; ++k) {
-      I.slots[fill[T.n0[k]]++] = 3 * k;
-      I.slots[fill[T.n1[k]]++] = 3 * k + 1;
-      I.slots[fill[T.n2[k]]++] = 3 * k + 2;
-    }
-    for (uint32_t j = 0; j < nj; ++j) {
-      const uint32_t b = M.joint_slot_base + 4 * j;
-      I.slots[fill[J.i0[j]]++] = b;
-      I.slots[fill[J.i1[j]]++] = b + 1;
-      I.slots[fill[J.j0[j]]++] = b + 2;
-      I.slots[fill[J.j1[j]]++] = b + 3;
+  std::vector<uint32_t> fill(I.offsets.begin(), I.offsets.end() - 1);
+  for (uint32_t k = 0; k < nt; ++k) {
+    I.slots[fill[T.n0[k]]++] = 3 * k;
+    I.slots[fill[T.n1[k]]++] = 3 * k + 1;
+    I.slots[fill[T.n2[k]]++] = 3 * k + 2;
+  }
+  for (uint32_t j = 0; j < nj; ++j) {
+    const uint32_t b = M.joint_slot_base + 4 * j;
+    I.slots[fill[J.i0[j]]++] = b;
+    I.slots[fill[J.i1[j]]++] = b + 1;
+    I.slots[fill[J.j0[j]]++] = b + 2;
+    I.slots[fill[J.j1[j]]++] = b + 3;
+  }
+}
+
+// Contact laws per body pair: a pair's own values, else the [contact] table's, else the
+// defaults (the larger Young's modulus; 10 x normal; no friction).
+void contact_laws(const SceneSpec& spec, Model& M) {
+  auto& C = M.contact;
+  const ContactSpec& cs = spec.contact;
+  const std::size_t nb = M.bodies.size();
+  C.law_of.assign(nb * nb, -1);
+  auto add = [&](uint32_t a, uint32_t b, const ContactPairSpec* ps) {
+    if (C.law_of[a * nb + b] >= 0) return;
+    const double Ea = M.materials.young[M.bodies.material[a]], Eb = M.materials.young[M.bodies.material[b]];
+    double pn = ps && ps->normal_penalty > 0 ? ps->normal_penalty : cs.normal_penalty > 0 ? cs.normal_penalty : std::max(Ea, Eb);
+    double kt = ps && ps->tangential_penalty > 0 ? ps->tangential_penalty : cs.tangential_penalty > 0 ? cs.tangential_penalty : 10 * pn;
+    double mu = ps && ps->friction >= 0 ? ps->friction : cs.friction;
+    C.law_of[a * nb + b] = C.law_of[b * nb + a] = static_cast<int32_t>(C.body_a.size());
+    C.body_a.push_back(a);
+    C.body_b.push_back(b);
+    C.normal_penalty.push_back(pn);
+    C.tangential_penalty.push_back(kt);
+    C.friction.push_back(mu);
+  };
+  if (cs.present) {
+    if (cs.all) {
+      for (uint32_t a = 0; a < nb; ++a)
+        for (uint32_t b = a; b < nb; ++b)
+          if (a != b || M.crack.has_fracture[M.bodies.material[a]]) add(a, b, nullptr);
+    } else {
+      for (const auto& ps : cs.pairs) add(ps.a, ps.b, &ps);
     }
   }
+  C.any = !C.body_a.empty();
+  C.bonded.assign(nb * nb, 0);
+  for (const auto& is : spec.interfaces) C.bonded[is.a * nb + is.b] = C.bonded[is.b * nb + is.a] = 1;
+}
 
-  // Contact laws per body pair; the triangles that take part; each triangle's joints.
-  {
-    auto& C = M.contact;
-    const ContactSpec& cs = spec.contact;
-    const std::size_t nb = M.bodies.size();
-    C.law_of.assign(nb * nb, -1);
-    auto add = [&](uint32_t a, uint32_t b, const ContactPairSpec* ps) {
-      if (C.law_of[a * nb + b] >= 0) return;
-      const double Ea = M.materials.young[M.bodies.material[a]], Eb = M.materials.young[M.bodies.material[b]];
-      double pn = ps && ps->normal_penalty > 0 ? ps->normal_penalty : cs.normal_penalty > 0 ? cs.normal_penalty : std::max(Ea, Eb);
-      double kt = ps && ps->tangential_penalty > 0 ? ps->tangential_penalty : cs.tangential_penalty > 0 ? cs.tangential_penalty : 10 * pn;
-      double mu = ps && ps->friction >= 0 ? ps->friction : cs.friction;
-      C.law_of[a * nb + b] = C.law_of[b * nb + a] = static_cast<int32_t>(C.body_a.size());
-      C.body_a.push_back(a);
-      C.body_b.push_back(b);
-      C.normal_penalty.push_back(pn);
-      C.tangential_penalty.push_back(kt);
-      C.friction.push_back(mu);
-    };
-    if (cs.present) {
-      if (cs.all) {
-        for (uint32_t a = 0; a < nb; ++a)
-          for (uint32_t b = a; b < nb; ++b)
-            if (a != b || M.crack.has_fracture[M.bodies.material[a]]) add(a, b, nullptr);
-      } else {
-        for (const auto& ps : cs.pairs) add(ps.a, ps.b, &ps);
-      }
-    }
-    C.any = !C.body_a.empty();
-    C.bonded.assign(nb * nb, 0);
-    for (const auto& is : spec.interfaces) C.bonded[is.a * nb + is.b] = C.bonded[is.b * nb + is.a] = 1;
-    std::vector<uint8_t> body_in(nb, 0);
-    for (std::size_t k = 0; k < C.body_a.size(); ++k) body_in[C.body_a[k]] = body_in[C.body_b[k]] = 1;
-    C.capable.assign(nt, 0);
-    double hmin = std::numeric_limits<double>::infinity();
-    for (uint32_t t = 0; t < nt; ++t) {
-      if (!body_in[T.body[t]]) continue;
-      C.capable[t] = 1;
-      hmin = std::min(hmin, T.h[t]);
-    }
-    C.buffer = cs.buffer > 0 ? cs.buffer : (std::isfinite(hmin) ? 0.5 * hmin : 0.0);
-    C.tri_joints.assign(3 * nt, UINT32_MAX);
-    for (uint32_t j = 0; j < nj; ++j)
-      for (uint32_t t : {J.tri_a[j], J.tri_b[j]})
-        for (int k = 0; k < 3; ++k)
-          if (C.tri_joints[3 * t + k] == UINT32_MAX) {
-            C.tri_joints[3 * t + k] = j;
-            break;
-          }
-    for (const auto& pr : spec.probes) {
-      C.probe_name.push_back(pr.name);
-      C.probe_a.push_back(pr.a);
-      C.probe_b.push_back(pr.b);
-    }
-    // A body set moving towards another with no contact between them would pass through it.
-    for (uint32_t a = 0; a < nb; ++a) {
-      const Vec2 v = spec.bodies[a].velocity;
-      if (v[0] == 0 && v[1] == 0) continue;
-      for (uint32_t b = 0; b < nb; ++b) {
-        if (b == a || C.law_of[a * nb + b] >= 0) continue;
-        // Swept boxes: the interval of t >= 0 in which box a + v t overlaps box b.
-        double t0 = 0, t1 = std::numeric_limits<double>::infinity();
-        const double lo_a[2] = {boxes[a].x0, boxes[a].y0}, hi_a[2] = {boxes[a].x1, boxes[a].y1};
-        const double lo_b[2] = {boxes[b].x0, boxes[b].y0}, hi_b[2] = {boxes[b].x1, boxes[b].y1};
-        for (int d = 0; d < 2 && t0 <= t1; ++d) {
-          if (v[d] == 0) {
-            if (hi_a[d] <= lo_b[d] || hi_b[d] <= lo_a[d]) t1 = -1;
-            continue;
-          }
-          double e0 = (lo_b[d] - hi_a[d]) / v[d], e1 = (hi_b[d] - lo_a[d]) / v[d];
-          if (e0 > e1) std::swap(e0, e1);
-          t0 = std::max(t0, e0);
-          t1 = std::min(t1, e1);
+// The triangles that take part in contact, the buffer, each triangle's joints, the probes.
+void contact_participants(const SceneSpec& spec, Model& M) {
+  auto& C = M.contact;
+  const auto& T = M.triangles;
+  const auto& J = M.joints;
+  const uint32_t nt = static_cast<uint32_t>(T.size()), nj = static_cast<uint32_t>(J.size());
+  std::vector<uint8_t> body_in(M.bodies.size(), 0);
+  for (std::size_t k = 0; k < C.body_a.size(); ++k) body_in[C.body_a[k]] = body_in[C.body_b[k]] = 1;
+  C.capable.assign(nt, 0);
+  double hmin = std::numeric_limits<double>::infinity();
+  for (uint32_t t = 0; t < nt; ++t) {
+    if (!body_in[T.body[t]]) continue;
+    C.capable[t] = 1;
+    hmin = std::min(hmin, T.h[t]);
+  }
+  C.buffer = spec.contact.buffer > 0 ? spec.contact.buffer : (std::isfinite(hmin) ? 0.5 * hmin : 0.0);
+  C.tri_joints.assign(3 * nt, UINT32_MAX);
+  for (uint32_t j = 0; j < nj; ++j)
+    for (uint32_t t : {J.tri_a[j], J.tri_b[j]})
+      for (int k = 0; k < 3; ++k)
+        if (C.tri_joints[3 * t + k] == UINT32_MAX) {
+          C.tri_joints[3 * t + k] = j;
+          break;
         }
-        if (t0 < t1)
-          throw SceneError(spec.velocity_pos[a], "bodies[" + std::to_string(a) + "].velocity",
-                           "body \"" + spec.bodies[a].name + "\" moves towards body \"" + spec.bodies[b].name +
-                               "\" but no contact pair joins them, so it would pass through; add [contact] with "
-                               "pairs = \"all\" or a pair [\"" + spec.bodies[a].name + "\", \"" + spec.bodies[b].name + "\"]");
+  for (const auto& pr : spec.probes) {
+    C.probe_name.push_back(pr.name);
+    C.probe_a.push_back(pr.a);
+    C.probe_b.push_back(pr.b);
+  }
+}
+
+// A body moving towards another with no contact between them would pass through it: the
+// swept boxes (box a + v t, t >= 0, against box b) are refused where they meet.
+void check_swept_paths(const SceneSpec& spec, const Build& B, const Model& M) {
+  const auto& C = M.contact;
+  const uint32_t nb = static_cast<uint32_t>(M.bodies.size());
+  for (uint32_t a = 0; a < nb; ++a) {
+    const Vec2 v = spec.bodies[a].velocity;
+    if (v[0] == 0 && v[1] == 0) continue;
+    for (uint32_t b = 0; b < nb; ++b) {
+      if (b == a || C.law_of[a * nb + b] >= 0) continue;
+      double t0 = 0, t1 = std::numeric_limits<double>::infinity();
+      const double lo_a[2] = {B.boxes[a].x0, B.boxes[a].y0}, hi_a[2] = {B.boxes[a].x1, B.boxes[a].y1};
+      const double lo_b[2] = {B.boxes[b].x0, B.boxes[b].y0}, hi_b[2] = {B.boxes[b].x1, B.boxes[b].y1};
+      for (int d = 0; d < 2 && t0 <= t1; ++d) {
+        if (v[d] == 0) {
+          if (hi_a[d] <= lo_b[d] || hi_b[d] <= lo_a[d]) t1 = -1;
+          continue;
+        }
+        double e0 = (lo_b[d] - hi_a[d]) / v[d], e1 = (hi_b[d] - lo_a[d]) / v[d];
+        if (e0 > e1) std::swap(e0, e1);
+        t0 = std::max(t0, e0);
+        t1 = std::min(t1, e1);
       }
+      if (t0 < t1)
+        throw SceneError(spec.velocity_pos[a], "bodies[" + std::to_string(a) + "].velocity",
+                         "body \"" + spec.bodies[a].name + "\" moves towards body \"" + spec.bodies[b].name +
+                             "\" but no contact pair joins them, so it would pass through; add [contact] with "
+                             "pairs = \"all\" or a pair [\"" + spec.bodies[a].name + "\", \"" + spec.bodies[b].name + "\"]");
     }
   }
-  M.gravity_x = spec.gravity[0];
-  M.gravity_y = spec.gravity[1];
+}
 
-  // Selective mass scaling (engine/setup/mass_scaling.h), before the kinetic energy and the step.
-  if (spec.mass_scaling_step > 0) {
-    try {
-      M.mass_scaling = scale_mass(M, spec.mass_scaling_step, spec.mass_scaling_max);
-    } catch (const std::runtime_error& e) {
-      throw SceneError(spec.mass_scaling_pos, "time.mass_scaling.stable_step", std::string("mass scaling: ") + e.what());
-    }
-    const MassScalingReport& r = M.mass_scaling;
-    if (r.exceeded)
-      throw SceneError(spec.mass_scaling_pos, "time.mass_scaling.max_added_mass",
-                       fmt::format("a stable step of {:.6g} s needs more than max_added_mass = {:.4g} % of the "
-                                   "total mass {:.6g} kg/m (after {} rounds: {} triangles, largest factor {:.4g}); "
-                                   "ask for a shorter step or allow more",
-                                   r.stable_step, 100.0 * spec.mass_scaling_max, r.total_mass, r.rounds, r.triangles,
-                                   r.largest_scale));
+// Selective mass scaling (engine/setup/mass_scaling.h), before the kinetic energy and the step.
+void apply_mass_scaling(const SceneSpec& spec, Model& M) {
+  if (!(spec.mass_scaling_step > 0)) return;
+  try {
+    M.mass_scaling = scale_mass(M, spec.mass_scaling_step, spec.mass_scaling_max);
+  } catch (const std::runtime_error& e) {
+    throw SceneError(spec.mass_scaling_pos, "time.mass_scaling.stable_step", std::string("mass scaling: ") + e.what());
   }
+  const MassScalingReport& r = M.mass_scaling;
+  if (r.exceeded)
+    throw SceneError(spec.mass_scaling_pos, "time.mass_scaling.max_added_mass",
+                     fmt::format("a stable step of {:.6g} s needs more than max_added_mass = {:.4g} % of the "
+                                 "total mass {:.6g} kg/m (after {} rounds: {} triangles, largest factor {:.4g}); "
+                                 "ask for a shorter step or allow more",
+                                 r.stable_step, 100.0 * spec.mass_scaling_max, r.total_mass, r.rounds, r.triangles,
+                                 r.largest_scale));
+}
 
-  // Initial state.
+// The initial state of the nodes (the bodies' velocities), their samples and the kinetic energy.
+void initial_nodes(const SceneSpec& spec, const Model& M, State& S) {
+  const auto& N = M.nodes;
+  const std::size_t nn = N.size();
   S.nodes.x = N.x0;
   S.nodes.y = N.y0;
   S.nodes.vx.resize(nn);
@@ -724,6 +768,19 @@ World build_world(const SceneSpec& spec) {
   for (auto* v : {&S.sample.x, &S.sample.y, &S.sample.vx, &S.sample.vy, &S.sample.ax, &S.sample.ay,
                   &S.sample.kinetic})
     v->assign(nn, 0.0);
+  S.contact.offsets.assign(nn + 1, 0);
+  S.contact.ref_x = N.x0;
+  S.contact.ref_y = N.y0;
+  S.contact.probe_fx.assign(M.contact.probe_name.size(), 0.0);
+  S.contact.probe_fy.assign(M.contact.probe_name.size(), 0.0);
+  double ke = 0;
+  for (uint32_t k = 0; k < nn; ++k) ke += 0.5 * N.mass[k] * (S.nodes.vx[k] * S.nodes.vx[k] + S.nodes.vy[k] * S.nodes.vy[k]);
+  S.kinetic0 = ke;
+}
+
+// The initial state of the triangles, supports, slots, joints, interfaces and events.
+void initial_entities(const Model& M, State& S) {
+  const std::size_t nt = M.triangles.size(), nj = M.joints.size();
   for (auto* v : {&S.triangles.sxx, &S.triangles.syy, &S.triangles.sxy, &S.triangles.strain_energy,
                   &S.triangles.damping_dissipated})
     v->assign(nt, 0.0);
@@ -739,65 +796,96 @@ World build_world(const SceneSpec& spec) {
     v->assign(nj, 0.0);
   S.joints.broken.assign(nj, 0);
   S.joints.softening.assign(6 * nj, 0.0);
-  {
-    const std::size_t nx = M.xn_end - M.xn_begin;
-    auto& I = S.iface;
-    for (int q = 0; q < 3; ++q)
-      for (auto* v : {&I.kn[q], &I.kt[q], &I.pn[q], &I.pt[q], &I.o_prev[q], &I.s_prev[q]}) v->assign(nx, 0.0);
-    I.work_normal.assign(nx, 0.0);
-    I.work_shear.assign(nx, 0.0);
-    I.mode_ratio.assign(nx, std::numeric_limits<double>::quiet_NaN());
-  }
+  const std::size_t nx = M.xn_end - M.xn_begin;
+  auto& I = S.iface;
+  for (int q = 0; q < 3; ++q)
+    for (auto* v : {&I.kn[q], &I.kt[q], &I.pn[q], &I.pt[q], &I.o_prev[q], &I.s_prev[q]}) v->assign(nx, 0.0);
+  I.work_normal.assign(nx, 0.0);
+  I.work_shear.assign(nx, 0.0);
+  I.mode_ratio.assign(nx, std::numeric_limits<double>::quiet_NaN());
   S.joints.failing.assign(nj, 0);
   S.events.first_break.assign(M.bodies.size(), std::numeric_limits<double>::quiet_NaN());
   S.events.tri_broken.assign(nt, 0);
-  S.contact.offsets.assign(nn + 1, 0);
-  S.contact.ref_x = N.x0;
-  S.contact.ref_y = N.y0;
-  S.contact.probe_fx.assign(M.contact.probe_name.size(), 0.0);
-  S.contact.probe_fy.assign(M.contact.probe_name.size(), 0.0);
-  double ke = 0;
-  for (uint32_t k = 0; k < nn; ++k) ke += 0.5 * N.mass[k] * (S.nodes.vx[k] * S.nodes.vx[k] + S.nodes.vy[k] * S.nodes.vy[k]);
-  S.kinetic0 = ke;
+}
 
-  // Time step.
+// The time step: safety times the estimate, or the scene's own (refused above the estimate).
+void set_time_step(const SceneSpec& spec, Model& M) {
   const DtEstimate est = estimate_stable_dt(M);
   M.dt_stable = est.dt;
-  M.dt_limiter = "triangle " + std::to_string(est.triangle) + " of body \"" + M.bodies.name[T.body[est.triangle]] + "\"";
+  M.dt_limiter = "triangle " + std::to_string(est.triangle) + " of body \"" +
+                 M.bodies.name[M.triangles.body[est.triangle]] + "\"";
   M.dt_auto = spec.dt_auto;
   if (spec.dt_auto) {
     M.dt = spec.safety * est.dt;
-  } else {
-    if (spec.dt > est.dt)
-      throw SceneError(spec.dt_pos, "time.dt",
-                       fmt::format("dt = {:.6g} s exceeds the estimated stable step {:.6g} s (limited by {})",
-                                       spec.dt, est.dt, M.dt_limiter));
-    M.dt = spec.dt;
+    return;
   }
-  // A residual stress field: relax to static equilibrium before t = 0 (engine/setup/prestress.h).
-  if (!M.triangles.s0xx.empty()) {
-    const RelaxReport r = relax_prestress(w, spec);
-    M.relax.steps = r.steps;
-    M.relax.first_peak = r.first_peak;
-    M.relax.last_peak = r.kinetic_peak;
-    M.relax.residual_stress = r.residual_stress;
-    M.relax.field_stress = r.field_stress;
-    M.relax.converged = r.converged;
-    M.relax.newton_iterations = r.newton.iterations;
-    M.relax.newton_evaluations = r.newton.evaluations;
-    M.relax.newton_residual = r.newton.residual0 > 0 ? r.newton.residual / r.newton.residual0 : 0.0;
-    M.relax.newton_seconds = r.newton.seconds;
-    M.relax.newton_contact_residual = r.newton.residual0 > 0 ? r.newton.residual_contact / r.newton.residual0 : 0.0;
-    M.relax.newton_ties = r.newton.ties;
-    M.relax.newton_released = r.newton.released;
-    M.relax.newton_converged = r.newton.converged;
-    M.relax.newton_used = r.newton_used;
-    if (!r.converged)
-      M.warnings.push_back(fmt::format("residual stress: relaxation to equilibrium did not converge in {} steps "
-                                       "(last kinetic energy peak {:.3g} J/m, field energy {:.3g} J/m: a remaining "
-                                       "motion of stress amplitude {:.3g} Pa against the field's rms {:.3g} Pa)",
-                                       r.steps, r.kinetic_peak, r.prestress_energy, r.residual_stress, r.field_stress));
-  }
+  if (spec.dt > est.dt)
+    throw SceneError(spec.dt_pos, "time.dt",
+                     fmt::format("dt = {:.6g} s exceeds the estimated stable step {:.6g} s (limited by {})", spec.dt,
+                                 est.dt, M.dt_limiter));
+  M.dt = spec.dt;
+}
+
+// A residual stress field: relax to static equilibrium before t = 0 (engine/setup/prestress.h).
+void relax(const SceneSpec& spec, World& w) {
+  Model& M = w.model;
+  if (M.triangles.s0xx.empty()) return;
+  const RelaxReport r = relax_prestress(w, spec);
+  M.relax.steps = r.steps;
+  M.relax.first_peak = r.first_peak;
+  M.relax.last_peak = r.kinetic_peak;
+  M.relax.residual_stress = r.residual_stress;
+  M.relax.field_stress = r.field_stress;
+  M.relax.converged = r.converged;
+  M.relax.newton_iterations = r.newton.iterations;
+  M.relax.newton_evaluations = r.newton.evaluations;
+  M.relax.newton_residual = r.newton.residual0 > 0 ? r.newton.residual / r.newton.residual0 : 0.0;
+  M.relax.newton_seconds = r.newton.seconds;
+  M.relax.newton_contact_residual = r.newton.residual0 > 0 ? r.newton.residual_contact / r.newton.residual0 : 0.0;
+  M.relax.newton_ties = r.newton.ties;
+  M.relax.newton_released = r.newton.released;
+  M.relax.newton_converged = r.newton.converged;
+  M.relax.newton_used = r.newton_used;
+  if (!r.converged)
+    M.warnings.push_back(fmt::format("residual stress: relaxation to equilibrium did not converge in {} steps "
+                                     "(last kinetic energy peak {:.3g} J/m, field energy {:.3g} J/m: a remaining "
+                                     "motion of stress amplitude {:.3g} Pa against the field's rms {:.3g} Pa)",
+                                     r.steps, r.kinetic_peak, r.prestress_energy, r.residual_stress, r.field_stress));
+}
+
+}  // namespace
+
+// The stages, each filling its tables from the scene and what the stages before it left.
+World build_world(const SceneSpec& spec) {
+  World w;
+  Model& M = w.model;
+  Build B;
+  settings(spec, M);
+  check_memory(spec);
+  fill_materials(spec, M.materials);
+  fill_crack_laws(spec, M.crack);
+  mesh_bodies(spec, B);
+  check_overlaps(spec, B.meshes, B.boxes);
+  concatenate(spec, M, B);
+  add_interface_joints(spec, M, B);
+  number_nodes(M, B);
+  build_triangles(spec, M, B);
+  material_ranges(spec, M);
+  build_supports(spec, B, M);
+  build_sensors(spec, B, M);
+  build_joints(B, M);
+  assign_prestress(spec, M);  // residual stress of tempered plies (none: nothing assigned)
+  build_incidence(M);
+  contact_laws(spec, M);
+  contact_participants(spec, M);
+  check_swept_paths(spec, B, M);
+  M.gravity_x = spec.gravity[0];
+  M.gravity_y = spec.gravity[1];
+  apply_mass_scaling(spec, M);
+  initial_nodes(spec, M, w.state);
+  initial_entities(M, w.state);
+  set_time_step(spec, M);
+  relax(spec, w);
   return w;
 }
 

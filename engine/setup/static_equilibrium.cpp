@@ -220,219 +220,266 @@ void reset_crack_damage(const Model& M, State& S) {
     std::fill(v->begin() + M.crack_begin, v->begin() + M.crack_end, 0.0);
 }
 
-StaticReport solve_static_equilibrium(const Model& M, State& S, const std::vector<uint8_t>& held_bodies, int max_iterations,
-                                      double tolerance) {
-  const auto start = std::chrono::steady_clock::now();
-  StaticReport rep;
-  const std::size_t nn = M.nodes.size();
-  std::vector<int64_t> dof(nn, -1);
-  std::size_t nfree = 0;
-  for (std::size_t k = 0; k < nn; ++k)
-    if (!M.nodes.constrained[k] && !(M.nodes.body[k] < held_bodies.size() && held_bodies[M.nodes.body[k]]))
-      dof[k] = static_cast<int64_t>(nfree++);
-  rep.unknowns = 2 * nfree;
-  if (nfree == 0) return rep;
+namespace {
 
-  const Schedule schedule(M);
-  std::vector<const System*> broadphase, force, gather;
-  for (const System* s : schedule.systems()) {
-    if (s->phase == Phase::broadphase) broadphase.push_back(s);
-    if (s->phase == Phase::force) force.push_back(s);
-    if (s->phase == Phase::gather) gather.push_back(s);
+// One static solve: the free unknowns, the force evaluation through the schedule's systems,
+// the residual, the Jacobian by coloured central differences and the damped Newton steps.
+class NewtonSolve {
+ public:
+  NewtonSolve(const Model& M, State& S, const std::vector<uint8_t>& held_bodies, int max_iterations, double tolerance)
+      : M_(M), S_(S), schedule_(M), max_iterations_(max_iterations), tolerance_(tolerance), iface0_(S.iface) {
+    const std::size_t nn = M.nodes.size();
+    dof_.assign(nn, -1);
+    for (std::size_t k = 0; k < nn; ++k)
+      if (!M.nodes.constrained[k] && !(M.nodes.body[k] < held_bodies.size() && held_bodies[M.nodes.body[k]]))
+        dof_[k] = static_cast<int64_t>(nfree_++);
+    rep.unknowns = 2 * nfree_;
+    for (const System* s : schedule_.systems()) {
+      if (s->phase == Phase::broadphase) broadphase_.push_back(s);
+      if (s->phase == Phase::force) force_.push_back(s);
+      if (s->phase == Phase::gather) gather_.push_back(s);
+    }
+    info_.dt = M.dt;
+    r_.resize(static_cast<Eigen::Index>(2 * nfree_));
+    // The perturbation: 1e-6 of the smallest element's size (round-off of the force
+    // differences is then about 1e-7 of the column, its truncation error below that).
+    double amin = std::numeric_limits<double>::infinity();
+    for (double a : M.triangles.area0) amin = std::min(amin, a);
+    h_ = 1e-6 * std::sqrt(2.0 * amin);
+    A_.resize(static_cast<Eigen::Index>(2 * nfree_), static_cast<Eigen::Index>(2 * nfree_));
   }
-  StepInfo info;
-  info.dt = M.dt;
-  Ties ties;
-  bool tied = false;  // the held ties act (off for the final evaluation by the plain contact force)
-  const InterfaceState iface0 = S.iface;
-  auto evaluate = [&] {
-    S.iface = iface0;
-    for (const System* s : force) s->run(M, S, info);
-    if (tied) apply_ties(M, S, ties);
-    for (const System* s : gather) s->run(M, S, info);
-    reset_crack_damage(M, S);
+
+  bool anything_free() const { return nfree_ > 0; }
+
+  // The ties of the pairs touching at the start, and the first residual; false when it is 0.
+  bool start() {
+    for (const System* s : broadphase_) s->run(M_, S_, info_);
+    ties_ = tie_touching_pairs(M_, S_, h_);
+    map_ties(S_, ties_);
+    rep.ties = ties_.key.size();
+    tied_ = true;
+    evaluate();
+    rep.residual0 = rep.residual = residual();
+    if (rep.residual0 == 0) rep.converged = true;
+    return rep.residual0 != 0;
+  }
+
+  // Rounds: solve with the ties held, release those in tension, again until none is.
+  void rounds() {
+    std::vector<uint8_t> tense(ties_.key.size(), 0);
+    for (;;) {
+      const bool reached = newton();  // false: stalled at the kinks of released pairs
+      ++rep.rounds;
+      std::fill(tense.begin(), tense.end(), 0);
+      evaluate();
+      const std::size_t n = apply_ties(M_, S_, ties_, &tense);
+      if (n == 0 || rep.rounds == kMaxRounds) {
+        rep.converged = reached && n == 0;
+        break;
+      }
+      for (std::size_t t = 0; t < tense.size(); ++t)
+        if (tense[t]) ties_.held[t] = 0;
+      rep.released += n;
+      evaluate();
+      rep.residual = residual();
+    }
+  }
+
+  // Last, the plain contact force: where the pairs held have overlapped by more than the
+  // perturbation their force is smooth, and the ties' linearisation at zero overlap (exact
+  // for an edge, not for a corner, whose force grows as the overlap squared) gives way to it.
+  void finish() {
+    tied_ = false;
+    evaluate();
+    rep.residual_contact = rep.residual = residual();
+    if (rep.converged) {
+      newton();
+      rep.residual_contact = rep.residual;
+      rep.converged = done();
+    }
+    evaluate();  // the state's forces are those of the final positions
+  }
+
+  StaticReport rep;
+
+ private:
+  void evaluate() {
+    S_.iface = iface0_;
+    for (const System* s : force_) s->run(M_, S_, info_);
+    if (tied_) apply_ties(M_, S_, ties_);
+    for (const System* s : gather_) s->run(M_, S_, info_);
+    reset_crack_damage(M_, S_);
     ++rep.evaluations;
-  };
-  auto find_pairs = [&] {
-    for (const System* s : broadphase) s->run(M, S, info);
-    map_ties(S, ties);
-  };
-  const double gx = M.gravity_x, gy = M.gravity_y;
-  Eigen::VectorXd r(2 * nfree);
-  auto residual = [&] {  // r from the last evaluation; returns its largest nodal magnitude
+  }
+  void find_pairs() {
+    for (const System* s : broadphase_) s->run(M_, S_, info_);
+    map_ties(S_, ties_);
+  }
+  // r from the last evaluation; returns its largest nodal magnitude.
+  double residual() {
     double worst = 0;
-    for (std::size_t k = 0; k < nn; ++k) {
-      if (dof[k] < 0) continue;
-      const double rx = S.nodes.fx[k] + M.nodes.mass[k] * gx, ry = S.nodes.fy[k] + M.nodes.mass[k] * gy;
-      r[2 * dof[k]] = rx;
-      r[2 * dof[k] + 1] = ry;
+    for (std::size_t k = 0; k < dof_.size(); ++k) {
+      if (dof_[k] < 0) continue;
+      const double rx = S_.nodes.fx[k] + M_.nodes.mass[k] * M_.gravity_x;
+      const double ry = S_.nodes.fy[k] + M_.nodes.mass[k] * M_.gravity_y;
+      r_[2 * dof_[k]] = rx;
+      r_[2 * dof_[k] + 1] = ry;
       worst = std::max(worst, std::hypot(rx, ry));
     }
     return worst;
-  };
+  }
+  bool done() const { return rep.residual <= std::max(tolerance_ * rep.residual0, rep.round_off); }
 
-  // The perturbation: 1e-6 of the smallest element's size (round-off of the force differences
-  // is then about 1e-7 of the column, its truncation error below that).
-  double amin = std::numeric_limits<double>::infinity();
-  for (double a : M.triangles.area0) amin = std::min(amin, a);
-  const double h = 1e-6 * std::sqrt(2.0 * amin);
-
-  for (const System* s : broadphase) s->run(M, S, info);
-  ties = tie_touching_pairs(M, S, h);
-  map_ties(S, ties);
-  rep.ties = ties.key.size();
-  tied = true;
-  evaluate();
-  rep.residual0 = rep.residual = residual();
-  if (rep.residual0 == 0) {
-    rep.converged = true;
-    return rep;
+  // The Jacobian at the current positions, by central differences over the colours (K = -dr/dx).
+  void jacobian() {
+    const Adjacency adj = node_adjacency(M_, S_);
+    const auto groups = colour_free_nodes(M_, adj);
+    rep.colours = static_cast<int>(groups.size());
+    stiffness_.clear();
+    x_save_ = S_.nodes.x;
+    y_save_ = S_.nodes.y;
+    for (const auto& g : groups)
+      for (int d = 0; d < 2; ++d) {
+        std::vector<double>& coord = d == 0 ? S_.nodes.x : S_.nodes.y;
+        const std::vector<double>& saved = d == 0 ? x_save_ : y_save_;
+        for (uint32_t q : g) coord[q] += h_;
+        evaluate();
+        fp_x_ = S_.nodes.fx;
+        fp_y_ = S_.nodes.fy;
+        for (uint32_t q : g) coord[q] = saved[q] - h_;
+        evaluate();
+        for (uint32_t q : g) coord[q] = saved[q];
+        for (uint32_t q : g) {
+          const int64_t col = 2 * dof_[q] + d;
+          for (uint32_t i = adj.offsets[q]; i < adj.offsets[q + 1]; ++i) {
+            const uint32_t m = adj.nodes[i];
+            if (dof_[m] < 0) continue;
+            const double kx = -(fp_x_[m] - S_.nodes.fx[m]) / (2 * h_), ky = -(fp_y_[m] - S_.nodes.fy[m]) / (2 * h_);
+            if (kx != 0) stiffness_.emplace_back(2 * dof_[m], col, kx);
+            if (ky != 0) stiffness_.emplace_back(2 * dof_[m] + 1, col, ky);
+          }
+        }
+      }
   }
 
-  std::vector<double> fp_x(nn), fp_y(nn);
-  std::vector<Eigen::Triplet<double>> stiffness;
-  Eigen::SparseMatrix<double> A(2 * nfree, 2 * nfree);
-  Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
-  std::vector<double> x_save, y_save;
-  double c = -1, c_min = 0;
-  auto done = [&] { return rep.residual <= std::max(tolerance * rep.residual0, rep.round_off); };
-  // One Newton solve with the ties held; true when it reached the tolerance.
-  auto newton = [&] {
-    int stalls = 0;
-    for (int steps = 0; steps < max_iterations && !done();) {
-      // The Jacobian at the current positions, by central differences over the colours.
-      const Adjacency adj = node_adjacency(M, S);
-      const auto groups = colour_free_nodes(M, adj);
-      rep.colours = static_cast<int>(groups.size());
-      stiffness.clear();
-      x_save = S.nodes.x;
-      y_save = S.nodes.y;
-      for (const auto& g : groups)
-        for (int d = 0; d < 2; ++d) {
-          std::vector<double>& coord = d == 0 ? S.nodes.x : S.nodes.y;
-          for (uint32_t q : g) coord[q] += h;
-          evaluate();
-          fp_x = S.nodes.fx;
-          fp_y = S.nodes.fy;
-          for (uint32_t q : g) coord[q] = (d == 0 ? x_save : y_save)[q] - h;
-          evaluate();
-          for (uint32_t q : g) coord[q] = (d == 0 ? x_save : y_save)[q];
-          for (uint32_t q : g) {
-            const int64_t col = 2 * dof[q] + d;
-            for (uint32_t i = adj.offsets[q]; i < adj.offsets[q + 1]; ++i) {
-              const uint32_t m = adj.nodes[i];
-              if (dof[m] < 0) continue;
-              // K = -dr/dx.
-              const double kx = -(fp_x[m] - S.nodes.fx[m]) / (2 * h), ky = -(fp_y[m] - S.nodes.fy[m]) / (2 * h);
-              if (kx != 0) stiffness.emplace_back(2 * dof[m], col, kx);
-              if (ky != 0) stiffness.emplace_back(2 * dof[m] + 1, col, ky);
-            }
-          }
+  // From the first Jacobian: omega_c^2 from the stiffest node (its diagonal over its mass): c
+  // starts at 1e-10 of it (a period of 1e5 of the shortest) and never goes below 1e-14 of it
+  // (the LU's pivots of a free rigid motion stay well above the round-off of the stiff
+  // terms); and the residual's floor, ten times the force a one-ulp change of the largest
+  // coordinate makes at the stiffest node: below it the residual is round-off.
+  void first_scales() {
+    std::vector<double> diag(2 * nfree_, 0.0);
+    for (const auto& t : stiffness_)
+      if (t.row() == t.col()) diag[t.row()] += t.value();
+    double wmax = 0;
+    for (std::size_t k = 0; k < dof_.size(); ++k)
+      if (dof_[k] >= 0) wmax = std::max(wmax, std::max(diag[2 * dof_[k]], diag[2 * dof_[k] + 1]) / M_.nodes.mass[k]);
+    c_ = 1e-10 * wmax;
+    c_min_ = 1e-14 * wmax;
+    double kmax = 0, xmax = 0;
+    for (double d : diag) kmax = std::max(kmax, d);
+    for (std::size_t k = 0; k < dof_.size(); ++k) xmax = std::max({xmax, std::abs(S_.nodes.x[k]), std::abs(S_.nodes.y[k])});
+    rep.round_off = 10.0 * kmax * xmax * std::numeric_limits<double>::epsilon();
+  }
+
+  // Newton steps with this Jacobian until one lowers the residual (c raised after each that
+  // does not); true when one did.
+  bool step(int& steps) {
+    const double before = rep.residual;
+    const std::size_t n_stiffness = stiffness_.size();
+    for (int attempt = 0; attempt < 4; ++attempt) {
+      // The mass term after the stiffness, taken off again after the factorisation.
+      for (std::size_t k = 0; k < dof_.size(); ++k)
+        if (dof_[k] >= 0) {
+          stiffness_.emplace_back(2 * dof_[k], 2 * dof_[k], c_ * M_.nodes.mass[k]);
+          stiffness_.emplace_back(2 * dof_[k] + 1, 2 * dof_[k] + 1, c_ * M_.nodes.mass[k]);
         }
-      if (c < 0) {
-        // omega_c^2 from the stiffest node (its diagonal over its mass): c starts at 1e-10 of it
-        // (a period of 1e5 of the shortest) and never goes below 1e-14 of it (the LU's pivots of
-        // a free rigid motion stay well above the round-off of the stiff terms).
-        std::vector<double> diag(2 * nfree, 0.0);
-        for (const auto& t : stiffness)
-          if (t.row() == t.col()) diag[t.row()] += t.value();
-        double wmax = 0;
-        for (std::size_t k = 0; k < nn; ++k)
-          if (dof[k] >= 0) wmax = std::max(wmax, std::max(diag[2 * dof[k]], diag[2 * dof[k] + 1]) / M.nodes.mass[k]);
-        c = 1e-10 * wmax;
-        c_min = 1e-14 * wmax;
-        // The force a one-ulp change of the largest coordinate makes at the stiffest node, ten
-        // times: below it the residual is round-off and no step can lower it.
-        double kmax = 0, xmax = 0;
-        for (double d : diag) kmax = std::max(kmax, d);
-        for (std::size_t k = 0; k < nn; ++k) xmax = std::max({xmax, std::abs(S.nodes.x[k]), std::abs(S.nodes.y[k])});
-        rep.round_off = 10.0 * kmax * xmax * std::numeric_limits<double>::epsilon();
+      A_.setFromTriplets(stiffness_.begin(), stiffness_.end());
+      stiffness_.resize(n_stiffness);
+      lu_.compute(A_);
+      if (lu_.info() != Eigen::Success) {
+        c_ *= 100;
+        ++rep.rejected;
+        continue;
+      }
+      const Eigen::VectorXd du = lu_.solve(r_);
+      for (std::size_t k = 0; k < dof_.size(); ++k)
+        if (dof_[k] >= 0) {
+          S_.nodes.x[k] = x_save_[k] + du[2 * dof_[k]];
+          S_.nodes.y[k] = y_save_[k] + du[2 * dof_[k] + 1];
+        }
+      find_pairs();
+      evaluate();
+      const double after = residual();
+      if (after < before) {
+        rep.residual = after;
+        ++rep.iterations;
+        ++steps;
+        c_ = std::max(c_min_, 0.1 * c_);
+        return true;
+      }
+      S_.nodes.x = x_save_;
+      S_.nodes.y = y_save_;
+      find_pairs();
+      evaluate();
+      residual();
+      c_ *= 100;
+      ++rep.rejected;
+    }
+    return false;
+  }
+
+  // One Newton solve with the ties as they are; true when it reached the tolerance.
+  bool newton() {
+    int stalls = 0;
+    for (int steps = 0; steps < max_iterations_ && !done();) {
+      jacobian();
+      if (c_ < 0) {
+        first_scales();
         if (done()) break;
       }
-      // Newton steps with this Jacobian until one lowers the residual (c raised after each
-      // that does not).
       const double before = rep.residual;
-      bool accepted = false;
-      const std::size_t n_stiffness = stiffness.size();
-      for (int attempt = 0; attempt < 4 && !accepted; ++attempt) {
-        // The mass term after the stiffness, taken off again after the factorisation.
-        for (std::size_t k = 0; k < nn; ++k)
-          if (dof[k] >= 0) {
-            stiffness.emplace_back(2 * dof[k], 2 * dof[k], c * M.nodes.mass[k]);
-            stiffness.emplace_back(2 * dof[k] + 1, 2 * dof[k] + 1, c * M.nodes.mass[k]);
-          }
-        A.setFromTriplets(stiffness.begin(), stiffness.end());
-        stiffness.resize(n_stiffness);
-        lu.compute(A);
-        if (lu.info() != Eigen::Success) {
-          c *= 100;
-          ++rep.rejected;
-          continue;
-        }
-        const Eigen::VectorXd du = lu.solve(r);
-        for (std::size_t k = 0; k < nn; ++k)
-          if (dof[k] >= 0) {
-            S.nodes.x[k] = x_save[k] + du[2 * dof[k]];
-            S.nodes.y[k] = y_save[k] + du[2 * dof[k] + 1];
-          }
-        find_pairs();
-        evaluate();
-        const double after = residual();
-        if (after < before) {
-          accepted = true;
-          rep.residual = after;
-          ++rep.iterations;
-          ++steps;
-          c = std::max(c_min, 0.1 * c);
-        } else {
-          S.nodes.x = x_save;
-          S.nodes.y = y_save;
-          find_pairs();
-          evaluate();
-          residual();
-          c *= 100;
-          ++rep.rejected;
-        }
-      }
-      // At round-off the residual no longer falls: stop.
-      if (!accepted) break;
+      if (!step(steps)) break;  // at round-off the residual no longer falls: stop
       stalls = rep.residual > 0.9 * before ? stalls + 1 : 0;
       if (stalls >= 2) break;
     }
     return done();
-  };
-  // Rounds: solve with the ties held, release those in tension, again until none is.
-  std::vector<uint8_t> tense(ties.key.size(), 0);
-  for (;;) {
-    const bool reached = newton();  // false: stalled at the kinks of released pairs
-    ++rep.rounds;
-    std::fill(tense.begin(), tense.end(), 0);
-    evaluate();
-    const std::size_t n = apply_ties(M, S, ties, &tense);
-    if (n == 0 || rep.rounds == kMaxRounds) {
-      rep.converged = reached && n == 0;
-      break;
-    }
-    for (std::size_t t = 0; t < tense.size(); ++t)
-      if (tense[t]) ties.held[t] = 0;
-    rep.released += n;
-    evaluate();
-    rep.residual = residual();
   }
-  // Last, the plain contact force: where the pairs held have overlapped by more than the
-  // perturbation their force is smooth, and the ties' linearisation at zero overlap (exact
-  // for an edge, not for a corner, whose force grows as the overlap squared) gives way to it.
-  tied = false;
-  evaluate();
-  rep.residual_contact = rep.residual = residual();
-  if (rep.converged) {
-    newton();
-    rep.residual_contact = rep.residual;
-    rep.converged = done();
+
+  const Model& M_;
+  State& S_;
+  const Schedule schedule_;
+  const int max_iterations_;
+  const double tolerance_;
+  const InterfaceState iface0_;
+  std::vector<int64_t> dof_;
+  std::size_t nfree_ = 0;
+  std::vector<const System*> broadphase_, force_, gather_;
+  StepInfo info_;
+  Ties ties_;
+  bool tied_ = false;  // the held ties act (off for the final evaluation by the plain contact force)
+  Eigen::VectorXd r_;
+  double h_ = 0;
+  std::vector<double> fp_x_, fp_y_, x_save_, y_save_;
+  std::vector<Eigen::Triplet<double>> stiffness_;
+  Eigen::SparseMatrix<double> A_;
+  Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu_;
+  double c_ = -1, c_min_ = 0;
+};
+
+}  // namespace
+
+StaticReport solve_static_equilibrium(const Model& M, State& S, const std::vector<uint8_t>& held_bodies, int max_iterations,
+                                      double tolerance) {
+  const auto start = std::chrono::steady_clock::now();
+  NewtonSolve solve(M, S, held_bodies, max_iterations, tolerance);
+  if (!solve.anything_free()) return solve.rep;
+  if (solve.start()) {
+    solve.rounds();
+    solve.finish();
   }
-  evaluate();  // the state's forces are those of the final positions
-  rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return rep;
+  solve.rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return solve.rep;
 }
 
 }  // namespace shatter
