@@ -154,6 +154,7 @@ if(SHATTER_BUILD_TESTS)
     tests/hard_cases_test.cpp
     tests/memory_use_test.cpp
     tests/layers_test.cpp
+    tests/reference_test.cpp
   )
   target_link_libraries(shatter_tests PRIVATE shatter_app GTest::gtest_main)
   target_compile_definitions(shatter_tests PRIVATE SHATTER_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

@@ -2,6 +2,7 @@
 // Helpers shared by scene parsing and --set overrides (internal to engine/).
 #include <toml++/toml.h>
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,8 @@ void apply_override(toml::table& root, const std::string& assignment, const std:
 // table of material names), with the variant the table's model or type selects.
 const std::vector<std::string>* keys_of(const std::string& pattern);
 const std::vector<std::string>* keys_of(const std::string& pattern, const toml::table& t);
+// Every kind of table and its keys (for the reference test, docs/reference.md).
+const std::map<std::string, std::vector<std::string>>& table_keys();
 // The pattern of table `key` inside a table of `pattern` (array elements add "[]").
 std::string child_pattern(const std::string& pattern, const std::string& key);
 

@@ -7,7 +7,6 @@
 
 namespace shatter::detail {
 
-namespace {
 // Kinds of table: a dotted pattern where `*` stands for a name (materials.NAME) and `[]` for
 // the elements of an array of tables; `:V` a variant chosen by the table's model or type.
 const std::map<std::string, std::vector<std::string>>& table_keys() {
@@ -43,6 +42,7 @@ const std::map<std::string, std::vector<std::string>>& table_keys() {
   return keys;
 }
 
+namespace {
 std::size_t edit_distance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> row(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
