@@ -155,6 +155,13 @@ if(SHATTER_BUILD_TESTS)
     tests/memory_use_test.cpp
     tests/layers_test.cpp
     tests/reference_test.cpp
+    tests/nbs_test.cpp
+    tests/gather_test.cpp
+    tests/central_difference_test.cpp
+    tests/supports_test.cpp
+    tests/sensors_test.cpp
+    tests/energy_test.cpp
+    tests/golden_test.cpp
   )
   target_link_libraries(shatter_tests PRIVATE shatter_app GTest::gtest_main)
   target_compile_definitions(shatter_tests PRIVATE SHATTER_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

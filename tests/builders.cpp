@@ -35,6 +35,20 @@ std::string temp_path(const std::string& name) {
   return (std::filesystem::temp_directory_path() / ("shatter_" + std::to_string(::getpid()) + "_" + name)).string();
 }
 
+std::string disc_body(const std::string& name, double cx, double cy, double r, double vx, double vy, double mesh) {
+  std::string pts;
+  for (int i = 0; i < 48; ++i)
+    pts += fmt::format("{}[{:.12g}, {:.12g}]", i ? ", " : "", cx + r * std::cos(2 * M_PI * i / 48), cy + r * std::sin(2 * M_PI * i / 48));
+  return fmt::format(
+      "[[bodies]]\nname = \"{}\"\nmaterial = \"glass\"\nmesh_size = {}\nvelocity = [{}, {}]\n"
+      "shape = {{ type = \"polygon\", points = [{}] }}\n",
+      name, mesh, vx, vy, pts);
+}
+
+std::string contact_header(double end, const std::string& extra_material) {
+  return fmt::format("[time]\nend = {}\n[output]\nseries_every = 1e-7\n", end) + glass_material() + extra_material;
+}
+
 World world_from(const std::string& scene_text) { return build_world(load_scene_text(scene_text, "test.toml")); }
 
 void advance(World& world, uint64_t steps, int threads, uint64_t sample_every,

@@ -18,6 +18,11 @@ std::string plate_scene(double width, double height, double mesh_size, double en
 
 World world_from(const std::string& scene_text);
 
+// A glass disc as a 48-gon [[bodies]] table (material "glass"), with its velocity.
+std::string disc_body(const std::string& name, double cx, double cy, double r, double vx, double vy, double mesh);
+// [time] to `end`, series every 0.1 us, the glass material and any extra material tables.
+std::string contact_header(double end, const std::string& extra_material = "");
+
 // A file in the temporary directory whose name carries this process's id, so that suites
 // running at the same time (or a sanitizer build beside the normal one) never share files.
 std::string temp_path(const std::string& name);

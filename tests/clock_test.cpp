@@ -1,7 +1,6 @@
 // The run's clock (engine/run/clock.h) and the step that follows the shape: times, strides and
-// the velocity step across a change of dt; the variable-step central difference against the
-// closed form of uniform acceleration; the auto step's rule; determinism and resume of a run
-// whose step changed.
+// the velocity step across a change of dt; the auto step's rule; determinism and resume of a
+// run whose step changed. (The variable-step scheme itself: tests/central_difference_test.cpp.)
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -85,42 +84,6 @@ TEST(Clock, AutoStepRule) {
   EXPECT_EQ(adapted_dt(0.8 * first, first, s, 1.7 * first), 0.8 * first);  // within 10 %: kept
   EXPECT_DOUBLE_EQ(adapted_dt(0.8 * first, first, s, 1.8 * first), 0.9 * first);
   EXPECT_EQ(adapted_dt(0.5 * first, first, s, INFINITY), first);  // every triangle clear: back to the first
-}
-
-// A free plate under gravity: uniform acceleration, so the elastic forces vanish (up to
-// rounding) and the variable-step scheme must give the closed form of its discrete
-// velocities v^{n+1/2} = v(t^{n+1/2}) with v(t) = v0 + g (t + dt0/2): x = x0 + v0 t +
-// g (t^2/2 + dt0 t/2), exactly, since the midpoint rule integrates a linear v exactly. The
-// constant-step form (dt^n for the velocity too) misses it by g (dt1 - dt0)/2 times the time
-// left after each change: 5e-7 of the displacement here (measured with that form), far above
-// the 1e-9 tolerance (the rounding of 1,200 steps is about 1e-13).
-TEST(CentralDifference, VariableStepIsExactUnderUniformAcceleration) {
-  std::string text = plate_scene(0.02, 0.01, 0.005, 1.0) + "[gravity]\nacceleration = [3.0, -9.81]\n";
-  text.replace(text.find("mesh_size"), 0, "velocity = [0.5, 0.25]\n");
-  World w = world_from(text);
-  const Schedule schedule(w.model, 1);
-  StepClock clock(w.model);
-  const double dt0 = w.model.dt;
-  const double steps[] = {0.5 * dt0, 0.8 * dt0, 0.3 * dt0};
-  uint64_t n = 0;
-  for (int phase = 0; phase < 4; ++phase) {
-    if (phase > 0) clock.change(n, steps[phase - 1]);
-    for (int k = 0; k < 300; ++k, ++n) {
-      StepInfo info = clock.info(n);
-      info.sample = false;
-      schedule.step(w.model, w.state, info);
-    }
-  }
-  const double t = clock.time(n);
-  double worst = 0, scale = 0;
-  for (std::size_t k = 0; k < w.model.nodes.size(); ++k) {
-    const double ux = 0.5 * t + 3.0 * (0.5 * t * t + 0.5 * dt0 * t);
-    const double uy = 0.25 * t - 9.81 * (0.5 * t * t + 0.5 * dt0 * t);
-    worst = std::max({worst, std::abs(w.state.nodes.x[k] - w.model.nodes.x0[k] - ux),
-                      std::abs(w.state.nodes.y[k] - w.model.nodes.y0[k] - uy)});
-    scale = std::max(scale, std::hypot(ux, uy));
-  }
-  EXPECT_LT(worst, 1e-9 * scale) << "t = " << t;
 }
 
 // The plate squeezed fast enough that its elements' current limits fall below dt / safety:

@@ -1,4 +1,4 @@
-// Contact: NBS against brute force, a head-on collision of discs, friction on an incline,
+// Contact force (the NBS broadphase: tests/nbs_test.cpp): a head-on collision of discs, friction on an incline,
 // no pass-through at 50 m/s, determinism with many contacts, and the moving-body check.
 #include <gtest/gtest.h>
 
@@ -22,20 +22,6 @@ using namespace shatter::testing;
 
 namespace {
 
-std::string disc(const std::string& name, double cx, double cy, double r, double vx, double vy, double mesh) {
-  std::string pts;
-  for (int i = 0; i < 48; ++i)
-    pts += fmt::format("{}[{:.12g}, {:.12g}]", i ? ", " : "", cx + r * std::cos(2 * M_PI * i / 48), cy + r * std::sin(2 * M_PI * i / 48));
-  return fmt::format(
-      "[[bodies]]\nname = \"{}\"\nmaterial = \"glass\"\nmesh_size = {}\nvelocity = [{}, {}]\n"
-      "shape = {{ type = \"polygon\", points = [{}] }}\n",
-      name, mesh, vx, vy, pts);
-}
-
-std::string header(double end, const std::string& extra_material = "") {
-  return fmt::format("[time]\nend = {}\n[output]\nseries_every = 1e-7\n", end) + glass_material() + extra_material;
-}
-
 struct Momentum {
   double px = 0, py = 0, ke = 0;
 };
@@ -50,78 +36,14 @@ Momentum momentum(const World& w) {
   return m;
 }
 
-// The oracle of the NBS tests: every pair (a < b) whose boxes, grown by the buffer, overlap.
-std::vector<std::pair<uint32_t, uint32_t>> brute_pairs(const std::vector<double>& x0, const std::vector<double>& x1,
-                                                       const std::vector<double>& y0, const std::vector<double>& y1,
-                                                       double buffer) {
-  std::vector<std::pair<uint32_t, uint32_t>> out;
-  const uint32_t n = static_cast<uint32_t>(x0.size());
-  for (uint32_t a = 0; a < n; ++a)
-    for (uint32_t b = a + 1; b < n; ++b)
-      if (x0[a] - buffer < x1[b] && x0[b] - buffer < x1[a] && y0[a] - buffer < y1[b] && y0[b] - buffer < y1[a])
-        out.emplace_back(a, b);
-  return out;
-}
-
 }  // namespace
-
-// NBS returns exactly the pairs of a brute-force search (boxes closer than the buffer) on
-// 10 random sets of 1k to 10k boxes of mixed sizes (1 to 10 length units).
-TEST(Contact, NbsEqualsBruteForce) {
-  std::mt19937_64 rng(12345);
-  for (int set = 0; set < 10; ++set) {
-    const std::size_t n = 1000 + set * 1000;
-    std::uniform_real_distribution<double> pos(0.0, std::sqrt(static_cast<double>(n)) * 6.0), size(1.0, 10.0);
-    std::vector<double> x0(n), x1(n), y0(n), y1(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      x0[i] = pos(rng);
-      y0[i] = pos(rng) * 0.5;
-      x1[i] = x0[i] + size(rng);
-      y1[i] = y0[i] + size(rng);
-    }
-    const double buffer = 0.5 + 0.2 * set;
-    const auto nbs = nbs_candidates(x0, x1, y0, y1, buffer);
-    const auto brute = brute_pairs(x0, x1, y0, y1, buffer);
-    EXPECT_EQ(nbs, brute) << "set " << set << ": " << nbs.size() << " vs " << brute.size() << " pairs";
-    EXPECT_GT(brute.size(), n / 2) << "the sets must be dense enough to test anything";
-  }
-}
-
-// The same on graded sets, where the search splits the boxes into size classes: a fine zone
-// of boxes 0.05-0.1 in the middle, coarser ones of 0.5-1 and 4-8 around and over it (every
-// class meets the others), a few slivers of zero height and one box spanning the set; the
-// pairs must be exactly the brute-force ones, for buffers of 0 and 0.02.
-TEST(Contact, NbsEqualsBruteForceOnGradedSets) {
-  std::mt19937_64 rng(321);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  for (int set = 0; set < 4; ++set) {
-    std::vector<double> x0, x1, y0, y1;
-    auto add = [&](double xa, double ya, double w, double h) {
-      x0.push_back(xa);
-      y0.push_back(ya);
-      x1.push_back(xa + w);
-      y1.push_back(ya + h);
-    };
-    for (int i = 0; i < 3000; ++i) add(4.0 + 2.0 * u(rng), 4.0 + 2.0 * u(rng), 0.05 + 0.05 * u(rng), 0.05 + 0.05 * u(rng));
-    for (int i = 0; i < 400; ++i) add(10.0 * u(rng), 10.0 * u(rng), 0.5 + 0.5 * u(rng), 0.5 + 0.5 * u(rng));
-    for (int i = 0; i < 20; ++i) add(10.0 * u(rng), 10.0 * u(rng), 4.0 + 4.0 * u(rng), 4.0 + 4.0 * u(rng));
-    for (int i = 0; i < 10; ++i) add(4.0 + 2.0 * u(rng), 4.0 + 2.0 * u(rng), 0.3 * u(rng), 0.0);
-    add(-1.0, 5.0, 12.0, 0.01);
-    const double buffer = set % 2 ? 0.02 : 0.0;
-    const uint32_t n = static_cast<uint32_t>(x0.size());
-    const auto nbs = nbs_candidates(x0, x1, y0, y1, buffer);
-    const auto brute = brute_pairs(x0, x1, y0, y1, buffer);
-    EXPECT_EQ(nbs, brute) << "set " << set << ": " << nbs.size() << " vs " << brute.size() << " pairs";
-    EXPECT_GT(brute.size(), n) << "the sets must be dense enough to test anything";
-  }
-}
 
 // Two undamped glass discs collide head on (5 and -3 m/s): momentum is conserved to 1e-12
 // of |m v|, and after separation the kinetic energy is at least 99 % of the initial one
 // (the rest rings on as elastic vibration, which E_kin + E_strain accounts for).
 TEST(Contact, DiscCollisionConservesMomentumAndEnergy) {
-  const std::string s = header(6e-5) + disc("left", -0.0101, 0.0, 0.01, 5.0, 0.0, 0.001) +
-                        disc("right", 0.0101, 0.0, 0.01, -3.0, 0.0, 0.001) + "[contact]\npairs = \"all\"\n";
+  const std::string s = contact_header(6e-5) + disc_body("left", -0.0101, 0.0, 0.01, 5.0, 0.0, 0.001) +
+                        disc_body("right", 0.0101, 0.0, 0.01, -3.0, 0.0, 0.001) + "[contact]\npairs = \"all\"\n";
   World w = world_from(s);
   const Momentum m0 = momentum(w);
   double touch_after = -1;
@@ -141,37 +63,6 @@ TEST(Contact, DiscCollisionConservesMomentumAndEnergy) {
   EXPECT_GT(m1.ke / m0.ke, 0.99);
   std::printf("discs: momentum change %.3g (relative), kinetic energy after %.4f of before\n",
               std::abs(m1.px - m0.px) / scale, m1.ke / m0.ke);
-}
-
-// The broadphase searches again exactly when some node has moved more than half the buffer
-// since the last search. Each node in turn is moved by 0.49 and then 0.51 of the buffer
-// (along x or y), all others where the last search left them: the first must not search,
-// the second must (the oracle: the rule itself, node by node, against the check's reduction).
-TEST(Contact, TravelCheckSearchesWhenANodeHasMovedHalfTheBuffer) {
-  const std::string s = header(1e-5) + disc("left", -0.0101, 0.0, 0.01, 0.0, 0.0, 0.001) +
-                        disc("right", 0.0101, 0.0, 0.01, 0.0, 0.0, 0.001) + "[contact]\npairs = \"all\"\n";
-  World w = world_from(s);
-  auto& S = w.state.contact;
-  const StepInfo info;
-  nbs_broadphase(w.model, w.state, info);  // the first search
-  const double b = w.model.contact.buffer;
-  ASSERT_GT(b, 0.0);
-  const std::size_t n = w.model.nodes.size();
-  for (std::size_t k = 0; k < n; ++k) {
-    double& c = k % 2 ? w.state.nodes.y[k] : w.state.nodes.x[k];
-    const double c0 = c;
-    c = c0 + 0.49 * b;
-    const uint64_t before = S.searches;
-    nbs_broadphase(w.model, w.state, info);
-    ASSERT_EQ(S.searches, before) << "node " << k << " moved 0.49 of the buffer";
-    c = c0 + 0.51 * b;
-    nbs_broadphase(w.model, w.state, info);
-    ASSERT_EQ(S.searches, before + 1) << "node " << k << " moved 0.51 of the buffer";
-    c = c0;
-    S.ref_x[k] = w.state.nodes.x[k];
-    S.ref_y[k] = w.state.nodes.y[k];
-  }
-  std::printf("travel check: %zu nodes, each found\n", n);
 }
 
 // The pair force leaves out, before their divisions, the edges whose ends are both outside
@@ -219,8 +110,8 @@ TEST(Contact, OutsideEdgesLeftOutGiveTheSameForces) {
 // one that evaluates every pair every step (tolerance 0: the skip only leaves out writes of the
 // values a pair already holds), with pairs skipped before, during and after the contact.
 TEST(Contact, QuietPairsSkippedGiveTheEvaluatedBits) {
-  const std::string s = header(6e-5) + disc("left", -0.0101, 0.0, 0.01, 5.0, 0.0, 0.001) +
-                        disc("right", 0.0101, 0.0, 0.01, -3.0, 0.0, 0.001) + "[contact]\npairs = \"all\"\nfriction = 0.3\n";
+  const std::string s = contact_header(6e-5) + disc_body("left", -0.0101, 0.0, 0.01, 5.0, 0.0, 0.001) +
+                        disc_body("right", 0.0101, 0.0, 0.01, -3.0, 0.0, 0.001) + "[contact]\npairs = \"all\"\nfriction = 0.3\n";
   World a = world_from(s), b = world_from(s);
   const Schedule sa(a.model, 1), sb(b.model, 1);
   const uint64_t steps = static_cast<uint64_t>(6e-5 / a.model.dt);
@@ -280,7 +171,7 @@ TEST(Contact, BlockOnInclineWithFriction) {
   for (double theta_deg : {30.0, 10.0}) {
     const double th = theta_deg * M_PI / 180;
     const std::string s =
-        header(2e-3) + fmt::format("[gravity]\nacceleration = [{}, {}]\n", g * std::sin(th), -g * std::cos(th)) +
+        contact_header(2e-3) + fmt::format("[gravity]\nacceleration = [{}, {}]\n", g * std::sin(th), -g * std::cos(th)) +
         "[[bodies]]\nname = \"plate\"\nmaterial = \"glass\"\nmesh_size = 0.002\n"
         "shape = { type = \"rectangle\", min = [-0.02, -0.004], max = [0.04, 0.0] }\n"
         "[[bodies]]\nname = \"block\"\nmaterial = \"glass\"\nmesh_size = 0.0025\n"
@@ -318,7 +209,7 @@ TEST(Contact, BlockOnInclineWithFriction) {
 // -0.5 element sizes (a penetration of half an element at the most), and it rebounds.
 TEST(Contact, NoPassThroughAt50MetresPerSecond) {
   const std::string s =
-      header(4e-5) +
+      contact_header(4e-5) +
       "[[bodies]]\nname = \"plate\"\nmaterial = \"glass\"\nmesh_size = 0.001\n"
       "shape = { type = \"rectangle\", min = [-0.02, -0.005], max = [0.02, 0.0] }\n"
       "[[bodies]]\nname = \"block\"\nmaterial = \"glass\"\nmesh_size = 0.001\nvelocity = [0.0, -50.0]\n"
@@ -342,11 +233,11 @@ TEST(Contact, NoPassThroughAt50MetresPerSecond) {
 
 // Many contacts (six discs in a ring, all converging): 1 and 2 threads bitwise identical.
 TEST(Contact, DeterministicWithManyContacts) {
-  std::string s = header(4e-5);
+  std::string s = contact_header(4e-5);
   s.replace(s.find("[output]\n"), 9, "[output]\nframes_every = 1e-5\n");
   for (int i = 0; i < 6; ++i) {
     const double a = 2 * M_PI * i / 6;
-    s += disc("d" + std::to_string(i), 0.0125 * std::cos(a), 0.0125 * std::sin(a), 0.006, -20 * std::cos(a), -20 * std::sin(a), 0.0012);
+    s += disc_body("d" + std::to_string(i), 0.0125 * std::cos(a), 0.0125 * std::sin(a), 0.006, -20 * std::cos(a), -20 * std::sin(a), 0.0012);
   }
   s += "[contact]\npairs = \"all\"\nfriction = 0.2\n";
   auto run = [&](int threads, const char* name) {
@@ -370,8 +261,8 @@ TEST(Contact, DeterministicWithManyContacts) {
 
 // A body moving towards another with no contact pair is refused, naming both.
 TEST(Contact, MovingBodyWithoutContactIsRefused) {
-  const std::string s = header(1e-5) + disc("left", -0.0101, 0.0, 0.01, 5.0, 0.0, 0.002) +
-                        disc("right", 0.0101, 0.0, 0.01, 0.0, 0.0, 0.002);
+  const std::string s = contact_header(1e-5) + disc_body("left", -0.0101, 0.0, 0.01, 5.0, 0.0, 0.002) +
+                        disc_body("right", 0.0101, 0.0, 0.01, 0.0, 0.0, 0.002);
   try {
     world_from(s);
     FAIL() << "accepted";
@@ -381,8 +272,8 @@ TEST(Contact, MovingBodyWithoutContactIsRefused) {
     EXPECT_EQ(e.key, "bodies[0].velocity");
   }
   // Moving away is fine.
-  EXPECT_NO_THROW(world_from(header(1e-5) + disc("left", -0.0101, 0.0, 0.01, -5.0, 0.0, 0.002) +
-                             disc("right", 0.0101, 0.0, 0.01, 0.0, 0.0, 0.002)));
+  EXPECT_NO_THROW(world_from(contact_header(1e-5) + disc_body("left", -0.0101, 0.0, 0.01, -5.0, 0.0, 0.002) +
+                             disc_body("right", 0.0101, 0.0, 0.01, 0.0, 0.0, 0.002)));
 }
 
 // 2D Hertz: a steel cylinder (R = 40 mm, the impactor's head) pressed slowly onto a glass
