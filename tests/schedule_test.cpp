@@ -13,6 +13,7 @@
 
 #include "engine/setup/builder.h"
 #include "engine/run/schedule.h"
+#include "engine/core/state_columns.h"
 #include "systems/lanes/kernels.h"
 #include "tests/builders.h"
 
@@ -215,6 +216,98 @@ TEST(Schedule, LanesGiveTheOneEntityResultsBitwise) {
           << lane_width(lanes) << " lanes, column " << i;
     }
   }
+}
+
+}  // namespace
+}  // namespace shatter
+
+namespace shatter {
+namespace {
+
+// Every State column by name, its bytes (engine/core/state_columns.h).
+std::vector<std::pair<std::string, std::vector<unsigned char>>> columns(State& s) {
+  std::vector<std::pair<std::string, std::vector<unsigned char>>> out;
+  visit_state(s, [&](const std::string& name, auto& v) {
+    std::vector<unsigned char> b;
+    if constexpr (requires { v.data(); v.size(); }) {
+      b.resize(v.size() * sizeof(v[0]));
+      if (!b.empty()) std::memcpy(b.data(), v.data(), b.size());
+    } else {
+      b.resize(sizeof v);
+      std::memcpy(b.data(), &v, sizeof v);
+    }
+    out.emplace_back(name, std::move(b));
+  });
+  return out;
+}
+
+bool declared(const System& s, const std::string& column) {
+  for (const char* w : s.writes) {
+    const std::string d = w;
+    if (d == column || (d.back() == '/' && column.rfind(d, 0) == 0)) return true;
+  }
+  return false;
+}
+
+// A glass plate (cracking, tearing at 60 MPa) under a Mooney-Rivlin layer (plane stress,
+// tearing at 0.5 MPa) bonded by an interface, both held on the left and pulled to the right,
+// the layer also up; contact among all, a sensor and a probe: every system of the catalogue.
+std::string every_system_scene() {
+  return std::string("[time]\nend = 1e-4\n") +
+         "[materials.glass]\ndensity = 2500.0\nyoung = 70.0e9\npoisson = 0.2\ndamping = 0.1\nfailure_stress = 60e6\n"
+         "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n"
+         "[materials.pvb]\nmodel = \"mooney_rivlin\"\ndensity = 1100.0\nfailure_stress = 0.5e6\ndamping = 0.1\n"
+         "idealisation = \"plane_stress\"\n"
+         "[[bodies]]\nname = \"plate\"\nmaterial = \"glass\"\nmesh_size = 0.002\n"
+         "shape = { type = \"rectangle\", min = [0.0, 0.0], max = [0.02, 0.01] }\n"
+         "[[bodies]]\nname = \"pvb\"\nmaterial = \"pvb\"\nmesh_size = 0.002\n"
+         "shape = { type = \"rectangle\", min = [0.0, 0.01], max = [0.02, 0.012] }\n"
+         "[[interfaces]]\nbetween = [\"plate\", \"pvb\"]\nnormal_strength = 1e6\nshear_strength = 1e6\ng1c = 10.0\ng2c = 10.0\n"
+         "[[supports]]\nbody = \"plate\"\nmin = [0.0, 0.0]\nmax = [0.0, 0.01]\nfix = [\"x\", \"y\"]\n"
+         "[[supports]]\nbody = \"plate\"\nmin = [0.02, 0.0]\nmax = [0.02, 0.01]\nvelocity = [30.0, 0.0]\n"
+         "[[supports]]\nbody = \"pvb\"\nmin = [0.0, 0.01]\nmax = [0.0, 0.012]\nfix = [\"x\", \"y\"]\n"
+         "[[supports]]\nbody = \"pvb\"\nmin = [0.02, 0.01]\nmax = [0.02, 0.012]\nvelocity = [30.0, 5.0]\n"
+         "[[sensors]]\nname = \"s\"\npoint = [0.01, 0.005]\nquantities = [\"stress\", \"velocity\"]\n"
+         "[contact]\npairs = \"all\"\nfriction = 0.2\n"
+         "[[probes]]\nname = \"p\"\nbetween = [\"plate\", \"pvb\"]\n";
+}
+
+// Each system changes only the State columns it declares as writes: each runs alone, in the
+// schedule's order, for 1,500 steps (every tenth a sample), and the columns are compared
+// before and after it. (Declarations wider than the code are not caught: a declared column
+// need not change in this scene; the scene's reach is checked by a few of the pairs.)
+TEST(Schedule, SystemsWriteOnlyWhatTheyDeclare) {
+  World w = world_from(every_system_scene());
+  const Schedule schedule(w.model, 1);
+  ASSERT_EQ(schedule.systems().size(), system_catalogue().size());  // every system takes part
+  std::set<std::string> seen;
+  for (uint64_t n = 0; n < 1500; ++n) {
+    StepInfo info;
+    info.n = n;
+    info.dt = w.model.dt;
+    info.t = static_cast<double>(n) * info.dt;
+    info.sample = n % 10 == 0;
+    for (const System* s : schedule.systems()) {
+      if (s->phase == Phase::sample && !info.sample) continue;
+      const auto before = columns(w.state);
+      s->run(w.model, w.state, info);
+      const auto after = columns(w.state);
+      for (std::size_t c = 0; c < before.size(); ++c) {
+        if (before[c].second == after[c].second) continue;
+        ASSERT_TRUE(declared(*s, before[c].first))
+            << s->name << " wrote " << before[c].first << ", which it does not declare (step " << n << ")";
+        seen.insert(std::string(s->name) + ":" + before[c].first);
+      }
+    }
+    w.state.step = n + 1;
+  }
+  // The run reached what the systems write only in its later part.
+  for (const char* k : {"elastic:triangles/tearing", "mooney_rivlin:triangles/stretch3", "mooney_rivlin:triangles/tearing",
+                        "xu_needleman:interface/0/kn", "fracture_update:triangles/alive", "fracture_update:events/dead",
+                        "supports:supports/external_work", "sensors:sensor_values", "energy:energy/kinetic"})
+    EXPECT_TRUE(seen.count(k)) << k << " never changed: the scene no longer reaches it";
+  std::printf("%zu system-column pairs seen changing, each declared\n", seen.size());
+  EXPECT_GT(w.state.events.dead, 0u);
 }
 
 }  // namespace
