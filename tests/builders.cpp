@@ -5,12 +5,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 
 #include <spdlog/fmt/fmt.h>
 
 #include "engine/run/schedule.h"
 #include "engine/setup/scene.h"
+#include "engine/core/state_columns.h"
 
 namespace shatter::testing {
 
@@ -82,6 +84,31 @@ double energy_growth(World& world, uint64_t steps, uint64_t sample_every) {
     if (e1 > 0) worst = std::max(worst, e / e1);
   });
   return worst;
+}
+
+std::vector<std::pair<std::string, std::vector<unsigned char>>> state_bytes(State& s) {
+  std::vector<std::pair<std::string, std::vector<unsigned char>>> out;
+  visit_state(s, [&](const std::string& name, auto& v) {
+    std::vector<unsigned char> b;
+    if constexpr (requires { v.data(); v.size(); }) {
+      b.resize(v.size() * sizeof(v[0]));
+      if (!b.empty()) std::memcpy(b.data(), v.data(), b.size());
+    } else {
+      b.resize(sizeof v);
+      std::memcpy(b.data(), &v, sizeof v);
+    }
+    out.emplace_back(name, std::move(b));
+  });
+  return out;
+}
+
+std::vector<std::string> differing_columns(State& a, State& b) {
+  const auto ca = state_bytes(a), cb = state_bytes(b);
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < ca.size() && i < cb.size(); ++i)
+    if (ca[i].second != cb[i].second) out.push_back(ca[i].first);
+  if (ca.size() != cb.size()) out.push_back("(the number of columns)");
+  return out;
 }
 
 }  // namespace shatter::testing

@@ -3,6 +3,8 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "engine/setup/builder.h"
 
@@ -36,5 +38,10 @@ void advance(World& world, uint64_t steps, int threads, uint64_t sample_every,
 // the energy at the first sample after step 1; infinity once it is not finite. A run past its
 // stable step grows without bound; a stable one without input never exceeds its start.
 double energy_growth(World& world, uint64_t steps, uint64_t sample_every);
+
+// Every State column (engine/core/state_columns.h) by name, with its bytes; and the names of
+// the columns in which two states differ (the determinism and resume tests' comparison).
+std::vector<std::pair<std::string, std::vector<unsigned char>>> state_bytes(State& s);
+std::vector<std::string> differing_columns(State& a, State& b);
 
 }  // namespace shatter::testing

@@ -45,22 +45,6 @@ std::string scene() {
 
 std::string tmp(const char* name) { return temp_path(name); }
 
-struct Columns {
-  std::vector<std::pair<std::string, std::vector<unsigned char>>> bytes;
-  template <class T>
-  void operator()(const std::string& name, std::vector<T>& v) {
-    std::vector<unsigned char> b(v.size() * sizeof(T));
-    if (!b.empty()) std::memcpy(b.data(), v.data(), b.size());
-    bytes.emplace_back(name, std::move(b));
-  }
-  template <class T>
-  void operator()(const std::string& name, T& x) {
-    std::vector<unsigned char> b(sizeof(T));
-    std::memcpy(b.data(), &x, sizeof(T));
-    bytes.emplace_back(name, std::move(b));
-  }
-};
-
 int run_cli(const std::string& args) {
   const int status = std::system((std::string(SHATTER_BINARY) + " " + args).c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -97,12 +81,7 @@ TEST(Checkpoint, ResumeIsBitwiseIdenticalToAnUninterruptedRun) {
   oc.resume = &info;
   run_simulation(second, oc, nullptr);
 
-  Columns ca, cb;
-  visit_state(full.state, ca);
-  visit_state(second.state, cb);
-  ASSERT_EQ(ca.bytes.size(), cb.bytes.size());
-  for (std::size_t i = 0; i < ca.bytes.size(); ++i)
-    EXPECT_TRUE(ca.bytes[i].second == cb.bytes[i].second) << "state column " << ca.bytes[i].first << " differs";
+  for (const auto& c : differing_columns(full.state, second.state)) ADD_FAILURE() << "state column " << c << " differs";
 
   H5File fa = H5File::open_read(a), fb = H5File::open_read(b);
   const auto names = list_datasets(fa);

@@ -99,32 +99,6 @@ std::string squeezed_plate() {
   return s + "[output]\nseries_every = 2e-7\n";
 }
 
-std::vector<std::string> differing_columns(State& a, State& b) {
-  std::vector<std::string> names;
-  std::vector<std::vector<unsigned char>> bytes_a, bytes_b;
-  auto take = [](std::vector<std::vector<unsigned char>>& out, std::vector<std::string>* nm) {
-    return [&out, nm](const std::string& name, auto& v) {
-      using T = std::decay_t<decltype(v)>;
-      std::vector<unsigned char> raw;
-      if constexpr (requires { v.data(); v.size(); }) {
-        raw.resize(v.size() * sizeof(typename T::value_type));
-        if (!raw.empty()) std::memcpy(raw.data(), v.data(), raw.size());
-      } else {
-        raw.resize(sizeof(T));
-        std::memcpy(raw.data(), &v, sizeof(T));
-      }
-      out.push_back(std::move(raw));
-      if (nm) nm->push_back(name);
-    };
-  };
-  visit_state(a, take(bytes_a, &names));
-  visit_state(b, take(bytes_b, nullptr));
-  std::vector<std::string> differ;
-  for (std::size_t i = 0; i < names.size(); ++i)
-    if (bytes_a[i] != bytes_b[i]) differ.push_back(names[i]);
-  return differ;
-}
-
 TEST(Clock, TheAutoStepChangesDeterministicallyAndResumes) {
   World one = world_from(squeezed_plate()), two = world_from(squeezed_plate());
   RunOptions o1, o2;
@@ -136,7 +110,7 @@ TEST(Clock, TheAutoStepChangesDeterministicallyAndResumes) {
   run_simulation(two, o2, nullptr);
   ASSERT_GT(r1.dt_changes, 0u) << "the squeeze did not change the step";
   EXPECT_LT(one.state.clock.dt, one.model.dt);
-  EXPECT_TRUE(differing_columns(one.state, two.state).empty()) << differing_columns(one.state, two.state)[0];
+  EXPECT_TRUE(testing::differing_columns(one.state, two.state).empty()) << testing::differing_columns(one.state, two.state)[0];
 
   // Stopped after the first change, checkpointed, resumed.
   const std::string out = testing::temp_path("clock_resume.h5"), cp = testing::temp_path("clock_resume.cp.h5");
@@ -155,7 +129,7 @@ TEST(Clock, TheAutoStepChangesDeterministicallyAndResumes) {
   oc.output = out;
   oc.resume = &info;
   run_simulation(second, oc, nullptr);
-  const auto d = differing_columns(one.state, second.state);
+  const auto d = testing::differing_columns(one.state, second.state);
   EXPECT_TRUE(d.empty()) << d[0];
   // The continued result file holds the uninterrupted one's series and frames.
   H5File fa = H5File::open_read(whole), fb = H5File::open_read(out);

@@ -2,8 +2,10 @@
 // datasets. On a mismatch the test names the dataset.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
 
+#include "engine/core/state_columns.h"
 #include "engine/io/hdf5_file.h"
 #include "engine/run/simulation.h"
 #include "tests/builders.h"
@@ -54,4 +56,32 @@ TEST(Determinism, OneAndTwoThreadsAndRerunAreBitwiseIdentical) {
   // The compared datasets carry motion: successive frames differ.
   H5File f = H5File::open_read(one);
   EXPECT_FALSE(f.read_doubles("/frames/000001/nodes/position") == f.read_doubles("/frames/000002/nodes/position"));
+}
+
+// Column by column (engine/core/state_columns.h, the list the checkpoint uses): a scene with
+// fracture, an interface, a Mooney-Rivlin layer and contact gives every State column
+// bitwise the same on 1 and 2 threads; a difference names the column.
+TEST(Determinism, EveryStateColumnOnOneAndTwoThreads) {
+  const std::string scene =
+      std::string("[time]\nend = 1.6e-5\n") +
+      "[materials.glass]\ndensity = 2500.0\nyoung = 70.0e9\npoisson = 0.2\n"
+      "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n"
+      "[materials.pvb]\nmodel = \"mooney_rivlin\"\ndensity = 1100.0\n"
+      "[[bodies]]\nname = \"plate\"\nmaterial = \"glass\"\nmesh_size = 0.001\n"
+      "shape = { type = \"rectangle\", min = [0.0, 0.0], max = [0.03, 0.015] }\n"
+      "[[bodies]]\nname = \"pvb\"\nmaterial = \"pvb\"\nmesh_size = 0.001\n"
+      "shape = { type = \"rectangle\", min = [0.0, 0.015], max = [0.03, 0.0165] }\n"
+      "[[interfaces]]\nbetween = [\"plate\", \"pvb\"]\nnormal_strength = 5e6\nshear_strength = 2e6\ng1c = 450.0\ng2c = 450.0\n"
+      "[[supports]]\nbody = \"plate\"\nmin = [0.0, 0.0]\nmax = [0.03, 0.0]\nvelocity = [0.0, -10.0]\n"
+      "[[supports]]\nbody = \"pvb\"\nmin = [0.0, 0.0165]\nmax = [0.03, 0.0165]\nvelocity = [0.0, 10.0]\n"
+      "[contact]\npairs = \"all\"\nfriction = 0.2\n";
+  World a = world_from(scene), b = world_from(scene);
+  RunOptions o1, o2;
+  o1.threads = 1;
+  o2.threads = 2;
+  run_simulation(a, o1, nullptr);
+  run_simulation(b, o2, nullptr);
+  ASSERT_GT(a.state.events.broken, 0u) << "no fracture: the test would compare little";
+  for (const auto& c : differing_columns(a.state, b.state)) ADD_FAILURE() << "state column " << c << " differs";
+  EXPECT_GT(state_bytes(a.state).size(), 90u);
 }

@@ -224,23 +224,6 @@ TEST(Schedule, LanesGiveTheOneEntityResultsBitwise) {
 namespace shatter {
 namespace {
 
-// Every State column by name, its bytes (engine/core/state_columns.h).
-std::vector<std::pair<std::string, std::vector<unsigned char>>> columns(State& s) {
-  std::vector<std::pair<std::string, std::vector<unsigned char>>> out;
-  visit_state(s, [&](const std::string& name, auto& v) {
-    std::vector<unsigned char> b;
-    if constexpr (requires { v.data(); v.size(); }) {
-      b.resize(v.size() * sizeof(v[0]));
-      if (!b.empty()) std::memcpy(b.data(), v.data(), b.size());
-    } else {
-      b.resize(sizeof v);
-      std::memcpy(b.data(), &v, sizeof v);
-    }
-    out.emplace_back(name, std::move(b));
-  });
-  return out;
-}
-
 bool declared(const System& s, const std::string& column) {
   for (const char* w : s.writes) {
     const std::string d = w;
@@ -289,9 +272,9 @@ TEST(Schedule, SystemsWriteOnlyWhatTheyDeclare) {
     info.sample = n % 10 == 0;
     for (const System* s : schedule.systems()) {
       if (s->phase == Phase::sample && !info.sample) continue;
-      const auto before = columns(w.state);
+      const auto before = testing::state_bytes(w.state);
       s->run(w.model, w.state, info);
-      const auto after = columns(w.state);
+      const auto after = testing::state_bytes(w.state);
       for (std::size_t c = 0; c < before.size(); ++c) {
         if (before[c].second == after[c].second) continue;
         ASSERT_TRUE(declared(*s, before[c].first))
