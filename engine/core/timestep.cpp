@@ -27,6 +27,20 @@ Gradients gradients(const double X[3], const double Y[3]) {
           {(X[2] - X[1]) / a2, (X[0] - X[2]) / a2, (X[1] - X[0]) / a2}};
 }
 
+// G = B B^T in strain space (the rows of B: xx, yy, engineering xy) is made of these three sums.
+struct Gram {
+  double sxx, syy, sxy;
+};
+Gram gram(const Gradients& g) {
+  Gram r{0, 0, 0};
+  for (int i = 0; i < 3; ++i) {
+    r.sxx += g.bx[i] * g.bx[i];
+    r.syy += g.by[i] * g.by[i];
+    r.sxy += g.bx[i] * g.by[i];
+  }
+  return r;
+}
+
 Eigen::Matrix3d elasticity(double lambda, double mu) {
   Eigen::Matrix3d C;
   C << lambda + 2 * mu, lambda, 0, lambda, lambda + 2 * mu, 0, 0, 0, mu;
@@ -93,13 +107,7 @@ DtEstimate triangle_dt(const double X[3], const double Y[3], double density, dou
 DtEstimate triangle_dt_reduced(const double X[3], const double Y[3], double density, double lambda, double mu,
                                double k_s, double extra_omega2) {
   const Gradients g = gradients(X, Y);
-  // G = B B^T in strain space (the rows of B: xx, yy, engineering xy).
-  double sxx = 0, syy = 0, sxy = 0;
-  for (int i = 0; i < 3; ++i) {
-    sxx += g.bx[i] * g.bx[i];
-    syy += g.by[i] * g.by[i];
-    sxy += g.bx[i] * g.by[i];
-  }
+  const auto [sxx, syy, sxy] = gram(g);
   Eigen::Matrix3d G;
   G << sxx, 0, sxy, 0, syy, sxy, sxy, sxy, sxx + syy;
   // The nonzero eigenvalues of B^T C B are those of C^(1/2) G C^(1/2): with C = L L^T,
@@ -117,13 +125,7 @@ DtEstimate triangle_dt_reduced(const double X[3], const double Y[3], double dens
 
 double triangle_dt_bound(const double X[3], const double Y[3], double density, double lambda, double mu, double k_s,
                          double extra_omega2) {
-  const Gradients g = gradients(X, Y);
-  double sxx = 0, syy = 0, sxy = 0;
-  for (int i = 0; i < 3; ++i) {
-    sxx += g.bx[i] * g.bx[i];
-    syy += g.by[i] * g.by[i];
-    sxy += g.bx[i] * g.by[i];
-  }
+  const auto [sxx, syy, sxy] = gram(gradients(X, Y));
   const double per_mass = 3.0 / density;  // A / m, m = rho A / 3 per node
   const double w2 = per_mass * strain_space_bound(sxx, syy, sxy, lambda + 2 * mu, lambda, mu) + extra_omega2;
   const double c = per_mass * strain_space_bound(sxx, syy, sxy, k_s, 0.0, 0.5 * k_s);
