@@ -191,6 +191,18 @@ int check_triangle(const Model& model, const State& state, const std::vector<dou
   double extra = 0;
   if (!rows.empty())
     for (int i = 0; i < 3; ++i) extra = std::max(extra, rows[n[i]] * model.nodes.inv_mass[n[i]]);
+  // First the trace bound, the cheapest (tr(M^-1 K) = 3 A (lambda + 3 mu) sum |grad N|^2 /
+  // (rho A0), the same for C): it clears the triangles far above the threshold, most of a
+  // graded mesh. Then the tighter bound by the trace of the square, then the limit itself.
+  double g2 = 0;
+  for (int i = 0; i < 3; ++i) {
+    const double ex = X[(i + 2) % 3] - X[(i + 1) % 3], ey = Y[(i + 2) % 3] - Y[(i + 1) % 3];
+    g2 += (ex * ex + ey * ey) / (a2 * a2);
+  }
+  const double w2 = 1.5 * a2 * (M.lambda[m] + 3 * M.mu[m]) * g2 / rhoA0 + extra;
+  const double c = 1.5 * a2 * 1.5 * ks * g2 / rhoA0;
+  const double w = std::sqrt(w2), xi = c / (2 * w);
+  if (2.0 / w * (std::sqrt(1 + xi * xi) - xi) >= threshold) return 0;
   // The element's mass: rho A0 / 3 per node, i.e. density rho A0 / A at the current area.
   const double density = rhoA0 / (0.5 * a2);
   if (triangle_dt_bound(X, Y, density, M.lambda[m], M.mu[m], ks, extra) >= threshold) return 0;
