@@ -53,6 +53,36 @@ double rel(double a, double ref) { return std::isfinite(a) && std::isfinite(ref)
 
 std::string pct(double v) { return std::isfinite(v) ? fmt::format("{:.2f} %", 100 * v) : "n/a"; }
 
+// The optional effects against the base run (the given size, the scene's own safety): each
+// switched off or changed in turn.
+std::vector<Case> effect_cases(const SceneSpec& spec, double base_size, const std::vector<std::string>& base_sets) {
+  std::vector<Case> effects;
+  Case base{"base", base_size, spec.safety, base_sets};
+  effects.push_back(base);
+  Case damp = base;
+  damp.name = "damping off";
+  for (const auto& m : spec.materials) damp.sets.push_back("materials." + m.name + ".damping=0.0");
+  effects.push_back(damp);
+  Case fric = base;
+  fric.name = "friction off";
+  for (std::size_t i = 0; i < spec.contact.pairs.size(); ++i) fric.sets.push_back(fmt::format("contact.pairs.{}.friction=0.0", i));
+  effects.push_back(fric);
+  Case bond = base;
+  bond.name = "perfect bond";
+  for (std::size_t i = 0; i < spec.interfaces.size(); ++i)
+    for (const char* k : {"normal_strength", "shear_strength", "g1c", "g2c"}) {
+      const auto& is = spec.interfaces[i];
+      const double v = k[0] == 'n' ? is.normal_strength : k[0] == 's' ? is.shear_strength : k[1] == '1' ? is.g1c : is.g2c;
+      bond.sets.push_back(fmt::format("interfaces.{}.{}={:.17g}", i, k, 1000 * v));
+    }
+  effects.push_back(bond);
+  Case buf = base;
+  buf.name = "contact buffer x2";
+  buf.sets.push_back("contact.buffer=" + fmt::format("{:.17g}", base_size));  // default: half the smallest element
+  effects.push_back(buf);
+  return effects;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -97,31 +127,7 @@ int main(int argc, char** argv) {
     // Effects against the base: the second-finest size, the scene's own safety.
     const double base_size = S.size() > 1 ? S[1] : S[0];
     std::vector<Case> effects;
-    if (!no_effects) {
-      Case base{"base", base_size, spec.safety, size_sets(base_size)};
-      effects.push_back(base);
-      Case damp = base;
-      damp.name = "damping off";
-      for (const auto& m : spec.materials) damp.sets.push_back("materials." + m.name + ".damping=0.0");
-      effects.push_back(damp);
-      Case fric = base;
-      fric.name = "friction off";
-      for (std::size_t i = 0; i < spec.contact.pairs.size(); ++i) fric.sets.push_back(fmt::format("contact.pairs.{}.friction=0.0", i));
-      effects.push_back(fric);
-      Case bond = base;
-      bond.name = "perfect bond";
-      for (std::size_t i = 0; i < spec.interfaces.size(); ++i)
-        for (const char* k : {"normal_strength", "shear_strength", "g1c", "g2c"}) {
-          const auto& is = spec.interfaces[i];
-          const double v = k[0] == 'n' ? is.normal_strength : k[0] == 's' ? is.shear_strength : k[1] == '1' ? is.g1c : is.g2c;
-          bond.sets.push_back(fmt::format("interfaces.{}.{}={:.17g}", i, k, 1000 * v));
-        }
-      effects.push_back(bond);
-      Case buf = base;
-      buf.name = "contact buffer x2";
-      buf.sets.push_back("contact.buffer=" + fmt::format("{:.17g}", base_size));  // default: half the smallest element
-      effects.push_back(buf);
-    }
+    if (!no_effects) effects = effect_cases(spec, base_size, size_sets(base_size));
     std::vector<lg::PointSpec> points;
     for (const auto& s : spec.sensors) points.push_back({s.name, s.point[0], s.point[1]});
     fs::create_directories(out_dir);

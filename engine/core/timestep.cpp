@@ -27,6 +27,16 @@ Gradients gradients(const double X[3], const double Y[3]) {
           {(X[2] - X[1]) / a2, (X[0] - X[2]) / a2, (X[1] - X[0]) / a2}};
 }
 
+// The corners of triangle t in the positions x, y (current or reference).
+void corners(const TriangleModel& T, uint32_t t, const std::vector<double>& x, const std::vector<double>& y, double X[3],
+             double Y[3]) {
+  const uint32_t n[3] = {T.n0[t], T.n1[t], T.n2[t]};
+  for (int i = 0; i < 3; ++i) {
+    X[i] = x[n[i]];
+    Y[i] = y[n[i]];
+  }
+}
+
 // G = B B^T in strain space (the rows of B: xx, yy, engineering xy) is made of these three sums.
 struct Gram {
   double sxx, syy, sxy;
@@ -177,20 +187,14 @@ int check_triangle(const Model& model, const State& state, const std::vector<dou
                    double threshold, DtEstimate& e) {
   const auto& T = model.triangles;
   const auto& M = model.materials;
-  const uint32_t n[3] = {T.n0[t], T.n1[t], T.n2[t]};
   double X[3], Y[3];
-  for (int i = 0; i < 3; ++i) {
-    X[i] = state.nodes.x[n[i]];
-    Y[i] = state.nodes.y[n[i]];
-  }
+  corners(T, t, state.nodes.x, state.nodes.y, X, Y);
   const double a2 = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
   if (!(a2 > 0)) return 1;
   const uint32_t m = T.material[t];
   const double rhoA0 = inertial_density(model, t) * T.area0[t];
   const double ks = viscous_coefficient(T.h[t], M.damping[m], M.young[m], M.density[m]);
-  double extra = 0;
-  if (!rows.empty())
-    for (int i = 0; i < 3; ++i) extra = std::max(extra, rows[n[i]] * model.nodes.inv_mass[n[i]]);
+  const double extra = rows.empty() ? 0.0 : joint_term(model, rows, t);
   // First the trace bound, the cheapest (tr(M^-1 K) = 3 A (lambda + 3 mu) sum |grad N|^2 /
   // (rho A0), the same for C): it clears the triangles far above the threshold, most of a
   // graded mesh. Then the tighter bound by the trace of the square, then the limit itself.
@@ -272,12 +276,8 @@ double joint_term(const Model& model, const std::vector<double>& rows, uint32_t 
 DtEstimate triangle_limit_at(const Model& model, uint32_t t, double density, double extra) {
   const auto& T = model.triangles;
   const auto& M = model.materials;
-  const uint32_t n[3] = {T.n0[t], T.n1[t], T.n2[t]};
   double X[3], Y[3];
-  for (int i = 0; i < 3; ++i) {
-    X[i] = model.nodes.x0[n[i]];
-    Y[i] = model.nodes.y0[n[i]];
-  }
+  corners(T, t, model.nodes.x0, model.nodes.y0, X, Y);
   const uint32_t m = T.material[t];
   // The damping is the material's (k_s from its own density); a mass scale adds inertia only.
   const double ks = viscous_coefficient(T.h[t], M.damping[m], M.young[m], M.density[m]);

@@ -121,10 +121,7 @@ CheckpointSource read_checkpoint_source(const std::string& path) {
   s.scene_text = f.read_string("/scene");
   s.scene_file = f.read_attr_string("/state", "scene_file");
   s.result_file = f.read_attr_string("/state", "result_file");
-  hid_t a = H5Aopen_by_name(f.id(), "/state", "checkpoint_every", H5P_DEFAULT, H5P_DEFAULT);
-  if (a < 0) throw std::runtime_error("checkpoint " + path + ": missing attribute checkpoint_every");
-  H5Aread(a, H5T_NATIVE_DOUBLE, &s.checkpoint_every);
-  H5Aclose(a);
+  s.checkpoint_every = f.read_attr_double("/state", "checkpoint_every");
   // A relative result path is relative to where the first run started; failing that, the
   // result is looked for beside the checkpoint (where the default checkpoint path puts it).
   namespace fs = std::filesystem;
@@ -154,11 +151,7 @@ CheckpointInfo read_checkpoint(const std::string& path, const Model& model, Stat
   int64_t end_sample = 0, end_frame = 0;
   read_i64("end_sample", end_sample);
   read_i64("end_frame", end_frame);
-  {
-    hid_t a = H5Aopen_by_name(f.id(), "/state", "dt", H5P_DEFAULT, H5P_DEFAULT);
-    H5Aread(a, H5T_NATIVE_DOUBLE, &dt);
-    H5Aclose(a);
-  }
+  dt = f.read_attr_double("/state", "dt");
   if (static_cast<std::size_t>(nodes) != model.nodes.size() || static_cast<std::size_t>(tris) != model.triangles.size() ||
       static_cast<std::size_t>(joints) != model.joints.size() || dt != model.dt)
     throw SceneError(where, "--resume", "the checkpoint's mesh or time step differs from this build of the scene");
@@ -168,13 +161,7 @@ CheckpointInfo read_checkpoint(const std::string& path, const Model& model, Stat
   info.series_samples = static_cast<uint64_t>(samples - end_sample);
   info.frames = static_cast<uint64_t>(frames - end_frame);
   info.result_file = f.read_attr_string("/state", "result_file");
-  {
-    hid_t a = H5Aopen_by_name(f.id(), "/state", "checkpoint_every", H5P_DEFAULT, H5P_DEFAULT);
-    if (a >= 0) {
-      H5Aread(a, H5T_NATIVE_DOUBLE, &info.checkpoint_every);
-      H5Aclose(a);
-    }
-  }
+  info.checkpoint_every = f.read_attr_double("/state", "checkpoint_every");
   return info;
 }
 

@@ -685,8 +685,15 @@ bool same_leaf(const toml::node& a, const toml::node& b) {
   return show(&a) == show(&b);
 }
 
+// Where two trees first differ: the dotted path and the two nodes there (null: absent).
+struct Difference {
+  bool found = false;
+  std::string path;
+  const toml::node *a = nullptr, *b = nullptr;
+};
+
 // The first differing key of two tables (in the order of the first, then keys only in the second).
-std::string first_difference(const toml::node* a, const toml::node* b, const std::string& path) {
+Difference first_difference(const toml::node* a, const toml::node* b, const std::string& path) {
   static const std::set<std::string> may_change{"time.end", "output.file", "output.series_every", "output.frames_every"};
   if (may_change.count(path)) return {};
   auto key = [&](const std::string& k) { return path.empty() ? k : path + "." + k; };
@@ -694,23 +701,23 @@ std::string first_difference(const toml::node* a, const toml::node* b, const std
   const toml::table* tb = b ? b->as_table() : nullptr;
   if (ta && tb) {
     for (auto&& [k, v] : *ta)
-      if (std::string d = first_difference(&v, tb->get(k.str()), key(std::string(k.str()))); !d.empty()) return d;
+      if (Difference d = first_difference(&v, tb->get(k.str()), key(std::string(k.str()))); d.found) return d;
     for (auto&& [k, v] : *tb)
       if (!ta->get(k.str()))
-        if (std::string d = first_difference(nullptr, &v, key(std::string(k.str()))); !d.empty()) return d;
+        if (Difference d = first_difference(nullptr, &v, key(std::string(k.str()))); d.found) return d;
     return {};
   }
   const toml::array* aa = a ? a->as_array() : nullptr;
   const toml::array* ab = b ? b->as_array() : nullptr;
   if (aa && ab && aa->size() == ab->size()) {
     for (std::size_t i = 0; i < aa->size(); ++i)
-      if (std::string d = first_difference(aa->get(i), ab->get(i), path + "[" + std::to_string(i) + "]"); !d.empty())
+      if (Difference d = first_difference(aa->get(i), ab->get(i), path + "[" + std::to_string(i) + "]"); d.found)
         return d;
     return {};
   }
   if (!a && !b) return {};
   if (a && b && same_leaf(*a, *b)) return {};
-  return (path.empty() ? "(scene)" : path) + ": " + show(a) + " | " + show(b);
+  return {true, path.empty() ? "(scene)" : path, a, b};
 }
 }  // namespace
 
@@ -723,11 +730,9 @@ std::string physics_difference(const std::string& first, const std::string& seco
   } catch (const toml::parse_error&) {
     return "(scene): the text does not parse";
   }
-  const std::string d = first_difference(&a, &b, "");
-  if (d.empty()) return d;
-  const auto colon = d.find(": "), bar = d.rfind(" | ");
-  return d.substr(0, colon) + " differs: " + d.substr(colon + 2, bar - colon - 2) + " in " + first_name + ", " +
-         d.substr(bar + 3) + " in " + second_name;
+  const Difference d = first_difference(&a, &b, "");
+  if (!d.found) return {};
+  return d.path + " differs: " + show(d.a) + " in " + first_name + ", " + show(d.b) + " in " + second_name;
 }
 
 MemoryEstimate estimate_memory(const SceneSpec& spec) {
