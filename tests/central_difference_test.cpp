@@ -28,7 +28,7 @@ TEST(CentralDifference, VariableStepIsExactUnderUniformAcceleration) {
   text.replace(text.find("mesh_size"), 0, "velocity = [0.5, 0.25]\n");
   World w = world_from(text);
   const Schedule schedule(w.model, 1);
-  StepClock clock(w.model);
+  StepClock clock(w);
   const double dt0 = w.model.dt;
   const double steps[] = {0.5 * dt0, 0.8 * dt0, 0.3 * dt0};
   uint64_t n = 0;

@@ -62,7 +62,7 @@ TEST(Checkpoint, ResumeIsBitwiseIdenticalToAnUninterruptedRun) {
   ASSERT_GT(full.state.events.time.size(), 3u) << "no fracture in the test scene";
 
   World first = world_from(scene());
-  const uint64_t half = StepClock(first.model).last_step() / 2;
+  const uint64_t half = StepClock(first).last_step() / 2;
   RunOptions ob;
   ob.threads = 1;  // the halves on other thread counts than the full run, on purpose
   ob.output = b;
@@ -73,7 +73,7 @@ TEST(Checkpoint, ResumeIsBitwiseIdenticalToAnUninterruptedRun) {
   ASSERT_EQ(r1.checkpoint, cp);
 
   World second = world_from(scene());
-  const CheckpointInfo info = resume_checkpoint(cp, second.model, second.state);
+  const CheckpointInfo info = resume_checkpoint(cp, second);
   EXPECT_EQ(second.state.step, half);
   RunOptions oc;
   oc.threads = 2;
@@ -103,7 +103,7 @@ TEST(Checkpoint, ResumeOfAnotherSceneIsRefused) {
   other.replace(other.find("friction = 0.2"), 14, "friction = 0.3");
   World x = world_from(other);
   try {
-    resume_checkpoint(cp, x.model, x.state);
+    resume_checkpoint(cp, x);
     ADD_FAILURE() << "another friction was accepted";
   } catch (const SceneError& e) {
     EXPECT_NE(std::string(e.what()).find("contact.friction differs: 0.2 in the checkpoint, 0.3 in this run"),
@@ -129,7 +129,7 @@ TEST(Checkpoint, ContinuedToALaterEndEqualsTheUninterruptedRun) {
   std::string early = scene();
   early.replace(early.find("end = 1.6e-5"), 12, "end = 0.77e-5");
   World first = world_from(early);
-  const StepClock c(first.model);
+  const StepClock c(first);
   ASSERT_FALSE(c.regular_sample(c.last_step()));
   ASSERT_FALSE(c.regular_frame(c.last_step()));
   RunOptions ob;
@@ -140,7 +140,7 @@ TEST(Checkpoint, ContinuedToALaterEndEqualsTheUninterruptedRun) {
   ASSERT_EQ(r1.checkpoint, cp);
 
   World second = world_from(scene());
-  const CheckpointInfo info = resume_checkpoint(cp, second.model, second.state);
+  const CheckpointInfo info = resume_checkpoint(cp, second);
   EXPECT_EQ(info.checkpoint_every, 1e-5);
   RunOptions oc;
   oc.threads = 2;
@@ -215,7 +215,7 @@ TEST(Checkpoint, SignalsLeaveUsableFiles) {
   {
     const SceneSpec spec = load_scene_file(scene_file, {"time.end=0.01", "output.file=\"" + out + "\""});
     World w = build_world(spec);
-    const CheckpointInfo info = resume_checkpoint(cp, w.model, w.state);
+    const CheckpointInfo info = resume_checkpoint(cp, w);
     EXPECT_GT(w.state.step, 0u);
     H5File f = H5File::open_read(out);
     EXPECT_EQ(f.read_doubles("/series/time").size(), info.series_samples);

@@ -34,7 +34,7 @@ TEST(Clock, FixedStepIsNTimesDtWithItsStrides) {
   // Before any change the clock is the fixed-step clock it replaced: t = n dt bit for bit,
   // samples every round(every / dt) steps, the last step the first with t >= end.
   const World w = world_from(sampled_plate(1e-6, 1e-5));
-  const StepClock c(w.model);
+  const StepClock c(w);
   const double dt = w.model.dt;
   const uint64_t stride = static_cast<uint64_t>(std::llround(1e-6 / dt));
   EXPECT_EQ(c.last_step(), static_cast<uint64_t>(std::ceil(1e-4 / dt - 1e-9)));
@@ -47,7 +47,7 @@ TEST(Clock, FixedStepIsNTimesDtWithItsStrides) {
 
 TEST(Clock, AChangeKeepsTheTimeTheGridAndTheEnd) {
   const World w = world_from(sampled_plate(1e-6, 1e-5));
-  StepClock c(w.model);
+  StepClock c(w);
   const double dt = w.model.dt, every = 1e-6;
   const uint64_t at = c.last_step() / 3;
   ASSERT_GT(at, 100u);
@@ -123,7 +123,7 @@ TEST(Clock, TheAutoStepChangesDeterministicallyAndResumes) {
   ASSERT_TRUE(half.stopped);
   ASSERT_GT(first.state.clock.changes, 0u) << "stopped before the step changed";
   World second = world_from(squeezed_plate());
-  const CheckpointInfo info = resume_checkpoint(cp, second.model, second.state);
+  const CheckpointInfo info = resume_checkpoint(cp, second);
   RunOptions oc;
   oc.threads = 2;
   oc.output = out;

@@ -271,7 +271,7 @@ TEST(DiscreteCrack, FtgStrengthWithTooLowAPenalty) {
   const double ft = 150e6;
   OneJoint J(fmt::format("[materials.glass.fracture]\ntensile_strength = {}\nfracture_energy = {}\n", ft, kG1));
   bool warned = false;
-  for (const auto& m : J.w.model.warnings) warned = warned || m.find("too low for the exact fracture energy") != std::string::npos;
+  for (const auto& m : J.w.report.warnings) warned = warned || m.find("too low for the exact fracture energy") != std::string::npos;
   EXPECT_TRUE(warned);
   const double op = 2 * J.h0 * ft / kP;
   ASSERT_GT(4.0 / 3.0 * J.h0 * ft * ft / kG1, kP);  // the case is the one named

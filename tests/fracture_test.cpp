@@ -222,9 +222,9 @@ TEST(Fracture, ScheduledOnlyWithACrackingBody) {
 TEST(Fracture, PenaltyTooLowForExactEnergyIsReported) {
   const World w = world_from(plate_scene(
       0.01, 0.01, 0.002, 1e-6, "[materials.glass.fracture]\ntensile_strength = 150e6\nfracture_energy = 10.0\n"));
-  ASSERT_EQ(w.model.warnings.size(), 1u);
-  EXPECT_NE(w.model.warnings[0].find("too low for the exact fracture energy"), std::string::npos) << w.model.warnings[0];
+  ASSERT_EQ(w.report.warnings.size(), 1u);
+  EXPECT_NE(w.report.warnings[0].find("too low for the exact fracture energy"), std::string::npos) << w.report.warnings[0];
   const World ok = world_from(plate_scene(
       0.01, 0.01, 0.002, 1e-6, "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n"));
-  EXPECT_TRUE(ok.model.warnings.empty());
+  EXPECT_TRUE(ok.report.warnings.empty());
 }

@@ -72,14 +72,14 @@ TEST(MassScaling, UndampedElementScaleIsTheSquareOfTheStepRatio) {
       added += (T.mass_scale[t] - 1.0) * 2500.0 * T.area0[t];
     }
   }
-  EXPECT_EQ(w.model.mass_scaling.triangles, scaled);
+  EXPECT_EQ(w.report.mass_scaling.triangles, scaled);
   EXPECT_GT(scaled, T.size() / 10);
-  EXPECT_NEAR(w.model.mass_scaling.added_mass, added, 1e-12 * added);
+  EXPECT_NEAR(w.report.mass_scaling.added_mass, added, 1e-12 * added);
   // Mass is where the report says: the node masses sum to the scaled total (round-off of
   // a few thousand additions, 1e-12).
   const double total = node_mass_sum(plain.model);
   EXPECT_NEAR(node_mass_sum(w.model), total + added, 1e-12 * total);
-  EXPECT_NEAR(w.model.mass_scaling.total_mass, total, 1e-12 * total);
+  EXPECT_NEAR(w.report.mass_scaling.total_mass, total, 1e-12 * total);
   EXPECT_GE(w.model.dt_stable, step * (1 - 1e-12));
 }
 
@@ -93,7 +93,7 @@ TEST(MassScaling, JointedDampedGlassReachesTheStepInOneRound) {
   const double step = quantile(dt0, 0.1);
   const World w = world_from(graded_plate(1.0, true, scaling(step)));
   const auto& T = w.model.triangles;
-  EXPECT_EQ(w.model.mass_scaling.rounds, 1);
+  EXPECT_EQ(w.report.mass_scaling.rounds, 1);
   EXPECT_GE(w.model.dt_stable, step * (1 - 1e-12));
   EXPECT_LT(plain.model.dt_stable, 0.9 * step);  // the case is not trivial
   const std::vector<double> dt1 = limits(w.model);
@@ -118,7 +118,7 @@ TEST(MassScaling, StepAlreadyMetLeavesTheModelUnchanged) {
   const World plain = world_from(graded_plate(1.0, true));
   const World w = world_from(graded_plate(1.0, true, scaling(0.5 * plain.model.dt_stable)));
   EXPECT_TRUE(w.model.triangles.mass_scale.empty());
-  EXPECT_EQ(w.model.mass_scaling.triangles, 0u);
+  EXPECT_EQ(w.report.mass_scaling.triangles, 0u);
   EXPECT_EQ(w.model.nodes.mass, plain.model.nodes.mass);
   EXPECT_EQ(w.model.dt_stable, plain.model.dt_stable);
 }
@@ -137,7 +137,7 @@ TEST(MassScaling, ScaledModelIsStableAtAStepTheUnscaledOneIsNot) {
   World plain = world_from(scene(""));
   const double step = 2.0 * plain.model.dt_stable;
   World scaled = world_from(scene(scaling(step, 0.2)));
-  ASSERT_GT(scaled.model.mass_scaling.triangles, 0u);
+  ASSERT_GT(scaled.report.mass_scaling.triangles, 0u);
   scaled.model.dt = 0.95 * step;
   plain.model.dt = 0.95 * step;
   EXPECT_LE(energy_growth(scaled, 4000, 50), 1.0 + 1e-9);

@@ -95,17 +95,17 @@ TEST(Prestress, PlateAtRestStaysAtRest) {
   double ke_max = 0;
   advance(w, 10000, 2, 100, [&](const World& ww, double) { ke_max = std::max(ke_max, ww.state.energy.kinetic); });
   std::printf("field energy %.4g J/m, stored at t = 0 %.4g J/m, largest kinetic energy over 1e4 steps %.3g J/m (%s)\n",
-              field, w.state.energy0, ke_max, relax_summary(w.model).c_str());
+              field, w.state.energy0, ke_max, relax_summary(w.report.relax).c_str());
   // Bound: 1e-9 of the field's energy, the relaxation's own tolerance. The static solve leaves
   // round-off (measured 5e-12 of it; the dynamic relaxation alone left 5e-8).
-  EXPECT_TRUE(w.model.relax.newton_converged);
+  EXPECT_TRUE(w.report.relax.newton_converged);
   EXPECT_LT(ke_max, 1e-9 * field);
   EXPECT_EQ(w.state.events.broken, 0u);
   // The plate converges (no slow mode is excited), and the report's stress amplitudes obey
   // K / U = (residual / field)^2 with the same modulus and area (round-off bound).
-  EXPECT_TRUE(w.model.relax.converged);
-  const double ratio = w.model.relax.residual_stress / w.model.relax.field_stress;
-  EXPECT_NEAR(ratio * ratio, w.model.relax.last_peak / field, 1e-9 * w.model.relax.last_peak / field);
+  EXPECT_TRUE(w.report.relax.converged);
+  const double ratio = w.report.relax.residual_stress / w.report.relax.field_stress;
+  EXPECT_NEAR(ratio * ratio, w.report.relax.last_peak / field, 1e-9 * w.report.relax.last_peak / field);
   EXPECT_LT(ratio, std::sqrt(1e-9) * (1 + 1e-12));
 }
 
@@ -138,12 +138,12 @@ TEST(Prestress, LaminatePrestressedOnOneSideStaysAtRest) {
   double ke_max = 0;
   advance(w, 10000, 2, 100, [&](const World& ww, double) { ke_max = std::max(ke_max, ww.state.energy.kinetic); });
   std::printf("field energy %.4g J/m; %s; bond energy at t = 0 %.3g J/m; largest kinetic energy over 1e4 steps %.3g J/m\n",
-              field, relax_summary(M).c_str(), bonds, ke_max);
-  EXPECT_TRUE(M.relax.converged);
+              field, relax_summary(w.report.relax).c_str(), bonds, ke_max);
+  EXPECT_TRUE(w.report.relax.converged);
   // The same bound as for the plate: 1e-9 of the field's energy (measured 2e-14 of it after
   // the static solve; the dynamic relaxation alone, which the laminate's slow bending held
   // back, left 1.4e-10 after 15,766 steps).
-  EXPECT_TRUE(M.relax.newton_converged);
+  EXPECT_TRUE(w.report.relax.newton_converged);
   EXPECT_LT(ke_max, 1e-9 * field);
   EXPECT_EQ(w.state.events.broken, 0u);
 }
@@ -181,10 +181,10 @@ TEST(Prestress, PlyClampedBetweenRubberStripsStaysAtRest) {
   double ke_max = 0;
   advance(w, 10000, 2, 100, [&](const World& ww, double) { ke_max = std::max(ke_max, ww.state.energy.kinetic); });
   std::printf("field energy %.4g J/m; %s; largest kinetic energy over 1e4 steps %.3g J/m\n", field,
-              relax_summary(M).c_str(), ke_max);
-  EXPECT_GT(M.relax.newton_ties, 0u);
-  EXPECT_TRUE(M.relax.newton_used);
-  EXPECT_TRUE(M.relax.converged);
+              relax_summary(w.report.relax).c_str(), ke_max);
+  EXPECT_GT(w.report.relax.newton_ties, 0u);
+  EXPECT_TRUE(w.report.relax.newton_used);
+  EXPECT_TRUE(w.report.relax.converged);
   EXPECT_LT(ke_max, 1e-9 * field);
   EXPECT_EQ(w.state.events.broken, 0u);
 }
@@ -207,8 +207,8 @@ TEST(Prestress, DynamicRelaxationClosesInOnTheStaticSolve) {
           "[[interfaces]]\nbetween = [\"pvb\", \"top\"]\nnormal_strength = 5e6\nshear_strength = 2e6\ng1c = 450.0\ng2c = 450.0\n",
       "test.toml");
   World w = build_world(spec);
-  std::printf("%s\n", relax_summary(w.model).c_str());
-  ASSERT_TRUE(w.model.relax.newton_converged);  // the static solve is what was used
+  std::printf("%s\n", relax_summary(w.report.relax).c_str());
+  ASSERT_TRUE(w.report.relax.newton_converged);  // the static solve is what was used
   const std::vector<double> xs = w.state.nodes.x, ys = w.state.nodes.y;
   const std::size_t n = xs.size();
   double moved = 0;

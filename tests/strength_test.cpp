@@ -106,7 +106,7 @@ TEST(Strength, BarSurfaceWeakestLinkDoesNotDependOnTheMesh) {
     std::vector<double> s(n);
     for (int k = 0; k < n; ++k) {
       spec.materials[0].fracture.strength.seed = static_cast<uint64_t>(k + 1);
-      assign_strengths(spec, M);
+      assign_strengths(spec, M, world.report.warnings);
       s[k] = first_peak_stress(M).first;
     }
     const double mean = std::accumulate(s.begin(), s.end(), 0.0) / n;
@@ -140,7 +140,7 @@ TEST(Strength, VolumeSharesSumToTheAreaAndDrawAtTheirScale) {
   EXPECT_NEAR(area, kL * kH, 1e-12 * kL * kH);
   for (uint64_t seed = 1; seed <= 40; ++seed) {
     spec.materials[0].fracture.strength.seed = seed;
-    assign_strengths(spec, M);
+    assign_strengths(spec, M, world.report.warnings);
     for (uint32_t j = M.crack_begin; j < M.crack_end; ++j) {
       sum += std::pow(J.f_t[j] / (kScale * std::pow(kRef / J.flaw_share[j], 1 / kM)), kM);
       ++count;

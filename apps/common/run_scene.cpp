@@ -45,7 +45,7 @@ SceneRunResult run_scene(const SceneRun& rq) {
   SceneSpec spec = scene_of(rq, rq.resume.empty() ? nullptr : &source);
   World w = build_world(spec);
   SceneRunResult res;
-  res.result = w.model.output.file;
+  res.result = w.settings.output.file;
   res.dt = w.model.dt;
   res.triangles = w.model.triangles.size();
   if (auto dir = std::filesystem::path(res.result).parent_path(); !dir.empty()) std::filesystem::create_directories(dir);
@@ -61,14 +61,14 @@ SceneRunResult run_scene(const SceneRun& rq) {
   log.info("shatter {} ({}{}, {}), scene {}", SHATTER_VERSION, SHATTER_GIT_REVISION, SHATTER_GIT_DIRTY ? "-dirty" : "",
            SHATTER_BUILD_TYPE, rq.scene);
   log.info("command: {}", rq.command_line);
-  for (const auto& warning : w.model.warnings) log.warn("{}", warning);
+  for (const auto& warning : w.report.warnings) log.warn("{}", warning);
   if (const std::string s = strength_summary(w.model); !s.empty()) log.info("{}", s);
-  if (w.model.relax.steps) log.info("{}", relax_summary(w.model));
-  if (w.model.mass_scaling.stable_step > 0) log.info("{}", mass_scaling_summary(w.model));
+  if (w.report.relax.steps) log.info("{}", relax_summary(w.report.relax));
+  if (w.report.mass_scaling.stable_step > 0) log.info("{}", mass_scaling_summary(w.report.mass_scaling, w.model.bodies));
 
   CheckpointInfo cp;
   if (!rq.resume.empty()) {
-    cp = resume_checkpoint(rq.resume, w.model, w.state);
+    cp = resume_checkpoint(rq.resume, w);
     log.info("resuming from {} at step {} (t = {:.6g} s)", rq.resume, w.state.step, w.state.time);
   }
   RunOptions opt;

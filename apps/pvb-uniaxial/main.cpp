@@ -74,7 +74,7 @@ Curve run(const std::string& idealisation, double stretch, double speed, double 
   World w = build_world(load_scene_text(scene(idealisation, stretch, speed, mesh), "pvb-uniaxial"));
   const Schedule schedule(w.model);
   tbb::task_arena arena(threads);
-  const StepClock clock(w.model);
+  const StepClock clock(w);
   const uint64_t every = std::max<uint64_t>(1, clock.last_step() / 200);
   Curve c;
   const bool ps = idealisation == "plane_stress";

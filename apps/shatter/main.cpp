@@ -41,7 +41,7 @@ int cmd_check(const std::string& scene, const std::vector<std::string>& sets) {
   World w = build_world(spec);
   const Model& m = w.model;
   const Schedule sched(m);
-  const StepClock clock(m);
+  const StepClock clock(w);
   std::printf("scene %s: valid\n", scene.c_str());
   std::printf("bodies:\n");
   for (std::size_t b = 0; b < m.bodies.size(); ++b) {
@@ -53,12 +53,13 @@ int cmd_check(const std::string& scene, const std::vector<std::string>& sets) {
   }
   std::printf("entities: %zu nodes, %zu triangles, %zu joints, %zu constrained nodes, %zu sensors\n", m.nodes.size(),
               m.triangles.size(), m.joints.size(), m.supports.size(), m.sensors.size());
-  for (const auto& warning : m.warnings) std::printf("warning: %s\n", warning.c_str());
+  for (const auto& warning : w.report.warnings) std::printf("warning: %s\n", warning.c_str());
   if (const std::string s = strength_summary(m); !s.empty()) std::printf("%s\n", s.c_str());
-  if (m.relax.steps) std::printf("%s\n", relax_summary(m).c_str());
-  if (m.mass_scaling.stable_step > 0) std::printf("%s\n", mass_scaling_summary(m).c_str());
+  if (w.report.relax.steps) std::printf("%s\n", relax_summary(w.report.relax).c_str());
+  if (w.report.mass_scaling.stable_step > 0)
+    std::printf("%s\n", mass_scaling_summary(w.report.mass_scaling, m.bodies).c_str());
   std::printf("time step: estimate %.6g s (limited by %s), used %.6g s (safety %.3g), %llu steps to %.6g s\n",
-              m.dt_stable, m.dt_limiter.c_str(), m.dt, m.dt / m.dt_stable,
+              m.dt_stable, w.report.dt_limiter.c_str(), m.dt, m.dt / m.dt_stable,
               static_cast<unsigned long long>(clock.last_step() + 1), m.end_time);
   // Where the step comes from: the spread of the per-triangle limits (a few small or badly
   // shaped triangles far below the median are what time.mass_scaling lifts).

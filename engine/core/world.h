@@ -1,6 +1,7 @@
 #pragma once
 // The world: a constant Model (what the scene is) and a changing State (where it is now).
 // Systems take `const Model&` and `State&`, so a signature says what a system may change.
+// Beside them the world keeps what no system reads: the setup's report and the run's settings.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -37,6 +38,37 @@ struct MassScalingReport {
   std::vector<double> mass_by_body;   // before scaling, kg per m of thickness (n_body)
 };
 
+// What the relaxation of a residual stress field did before t = 0 (engine/setup/prestress.h).
+struct PrestressReport {
+  uint64_t steps = 0;            // relaxation of a residual stress field before t = 0 (prestress.h)
+  double first_peak = 0, last_peak = 0;  // kinetic energy peaks of its first and last cycle, J/m
+  double residual_stress = 0, field_stress = 0;  // the last peak and the field as stress amplitudes, Pa
+  bool converged = false;
+  int newton_iterations = 0;     // the static solve before it (static_equilibrium.h)
+  uint64_t newton_evaluations = 0;
+  double newton_residual = 0;    // its largest free-node force at the end over the start
+  double newton_seconds = 0;
+  double newton_contact_residual = 0;  // the same by the plain contact force (the ties let go)
+  std::size_t newton_ties = 0, newton_released = 0;  // contact ties held, released in tension
+  bool newton_converged = false;
+  bool newton_used = false;      // false: the relaxation started unrelaxed
+};
+
+// What the setup did and found, for the log, `shatter check` and /meta. No system reads it.
+struct SetupReport {
+  PrestressReport relax;           // steps 0: no residual stress field
+  MassScalingReport mass_scaling;  // time.mass_scaling (stable_step 0: none)
+  std::vector<std::string> warnings;  // printed by check and logged by run
+  std::string dt_limiter;          // which entity set the step estimate
+};
+
+// What a run was built from and where it writes: the run and io layers read it, no system does.
+struct RunSettings {
+  OutputSettings output;
+  std::string scene_file;          // path as given
+  std::string scene_text;          // scene text after overrides (stored in /meta and the checkpoint)
+};
+
 struct Model {
   NodeModel nodes;
   TriangleModel triangles;
@@ -59,27 +91,6 @@ struct Model {
   double dt_stable = 0.0;          // estimated stable step (no safety factor), s
   double safety = 0.5;             // fraction of dt_stable used when dt = "auto"
   bool dt_auto = true;             // dt = "auto": the run follows the current shape (engine/run/clock.h)
-  std::string dt_limiter;          // which entity set the estimate, for the log
-  struct {
-    uint64_t steps = 0;            // relaxation of a residual stress field before t = 0 (prestress.h)
-    double first_peak = 0, last_peak = 0;  // kinetic energy peaks of its first and last cycle, J/m
-    double residual_stress = 0, field_stress = 0;  // the last peak and the field as stress amplitudes, Pa
-    bool converged = false;
-    int newton_iterations = 0;     // the static solve before it (static_equilibrium.h)
-    uint64_t newton_evaluations = 0;
-    double newton_residual = 0;    // its largest free-node force at the end over the start
-    double newton_seconds = 0;
-    double newton_contact_residual = 0;  // the same by the plain contact force (the ties let go)
-    std::size_t newton_ties = 0, newton_released = 0;  // contact ties held, released in tension
-    bool newton_converged = false;
-    bool newton_used = false;      // false: the relaxation started unrelaxed
-  } relax;
-  MassScalingReport mass_scaling;  // time.mass_scaling (stable_step 0: none)
-  std::vector<std::string> warnings;  // found at build time; printed by check and logged by run
-  OutputSettings output;
-
-  std::string scene_file;          // path as given
-  std::string scene_text;          // scene text after overrides (stored in /meta)
   uint32_t elastic_begin = 0, elastic_end = 0;  // triangle range of the elastic model
   uint32_t mr_begin = 0, mr_end = 0;            // triangle range of the Mooney-Rivlin model
   bool any_tearing = false;                     // some material has a failure stress
@@ -140,6 +151,8 @@ struct State {
 struct World {
   Model model;
   State state;
+  SetupReport report;
+  RunSettings settings;
 };
 
 }  // namespace shatter

@@ -91,24 +91,25 @@ struct Reader {
 
 }  // namespace
 
-void write_checkpoint(const std::string& path, const Model& model, const State& state, const CheckpointInfo& info) {
+void write_checkpoint(const std::string& path, const World& w, const CheckpointInfo& info) {
+  const Model& model = w.model;
   const std::string tmp = path + ".tmp";
   {
     H5File f = H5File::create(tmp);
-    f.write_string("/scene", model.scene_text, "text");
+    f.write_string("/scene", w.settings.scene_text, "text");
     f.group("/state");
     f.attr("/state", "series_samples", static_cast<int64_t>(info.series_samples));
     f.attr("/state", "frames", static_cast<int64_t>(info.frames));
     f.attr("/state", "end_sample", static_cast<int64_t>(info.end_sample));
     f.attr("/state", "end_frame", static_cast<int64_t>(info.end_frame));
     f.attr("/state", "result_file", info.result_file);
-    f.attr("/state", "scene_file", model.scene_file);
+    f.attr("/state", "scene_file", w.settings.scene_file);
     f.attr("/state", "checkpoint_every", info.checkpoint_every);
     f.attr("/state", "nodes", static_cast<int64_t>(model.nodes.size()));
     f.attr("/state", "triangles", static_cast<int64_t>(model.triangles.size()));
     f.attr("/state", "joints", static_cast<int64_t>(model.joints.size()));
     f.attr("/state", "dt", model.dt);
-    State& s = const_cast<State&>(state);  // the visitor only reads here
+    State& s = const_cast<State&>(w.state);  // the visitor only reads here
     visit_state(s, Writer{f.id()});
     f.flush();
   }

@@ -30,7 +30,7 @@ struct CheckpointSource {
 };
 CheckpointSource read_checkpoint_source(const std::string& path);
 
-void write_checkpoint(const std::string& path, const Model& model, const State& state, const CheckpointInfo& info);
+void write_checkpoint(const std::string& path, const World& world, const CheckpointInfo& info);
 
 // Reads into `state` (built from the same scene); throws SceneError when the checkpoint is of
 // another mesh or time step, std::runtime_error when it is unreadable. That the scene is the

@@ -25,8 +25,10 @@ std::string ResultWriter::xdmf_path(const std::string& h5_path) {
   return p.string();
 }
 
-ResultWriter::ResultWriter(const Model& model, const State&, const std::string& path, const RunMeta& meta)
-    : path_(path), file_(H5File::create(path)), fields_(model.output.fields) {
+ResultWriter::ResultWriter(const World& w, const std::string& path, const RunMeta& meta)
+    : path_(path), file_(H5File::create(path)), fields_(w.settings.output.fields) {
+  const Model& model = w.model;
+  const MassScalingReport& ms = w.report.mass_scaling;
   const auto& N = model.nodes;
   const auto& T = model.triangles;
   n_nodes_ = N.size();
@@ -41,16 +43,16 @@ ResultWriter::ResultWriter(const Model& model, const State&, const std::string& 
   file_.attr("/meta", "lanes", static_cast<int64_t>(lane_width(Lanes::widest)));  // systems/lanes/kernels.h
   file_.attr("/meta", "dt", model.dt);
   file_.attr("/meta", "dt_stable", model.dt_stable);
-  if (model.mass_scaling.stable_step > 0) {  // engine/setup/mass_scaling.h
-    file_.attr("/meta", "mass_scaling_stable_step", model.mass_scaling.stable_step);
-    file_.attr("/meta", "mass_scaling_added_mass", model.mass_scaling.added_mass);
-    file_.attr("/meta", "mass_scaling_total_mass", model.mass_scaling.total_mass);
-    file_.attr("/meta", "mass_scaling_triangles", static_cast<int64_t>(model.mass_scaling.triangles));
+  if (ms.stable_step > 0) {  // engine/setup/mass_scaling.h
+    file_.attr("/meta", "mass_scaling_stable_step", ms.stable_step);
+    file_.attr("/meta", "mass_scaling_added_mass", ms.added_mass);
+    file_.attr("/meta", "mass_scaling_total_mass", ms.total_mass);
+    file_.attr("/meta", "mass_scaling_triangles", static_cast<int64_t>(ms.triangles));
   }
   file_.attr("/meta", "start_time", meta.start_time);
   file_.attr("/meta", "command_line", meta.command_line);
-  file_.attr("/meta", "scene_file", model.scene_file);
-  file_.write_string("/meta/scene", model.scene_text, "text");
+  file_.attr("/meta", "scene_file", w.settings.scene_file);
+  file_.write_string("/meta/scene", w.settings.scene_text, "text");
 
   std::vector<double> xy(2 * n_nodes_);
   for (std::size_t k = 0; k < n_nodes_; ++k) {
@@ -151,9 +153,10 @@ void ResultWriter::set_columns(const Model& model) {
   for (const auto& c : sensor_columns(model.sensors)) columns_.push_back(c);
 }
 
-ResultWriter::ResultWriter(const Model& model, const State& state, const std::string& path, uint64_t series_samples,
-                           uint64_t frames)
-    : path_(path), file_(H5File::open_rw(path)), fields_(model.output.fields) {
+ResultWriter::ResultWriter(const World& w, const std::string& path, uint64_t series_samples, uint64_t frames)
+    : path_(path), file_(H5File::open_rw(path)), fields_(w.settings.output.fields) {
+  const Model& model = w.model;
+  const State& state = w.state;
   n_nodes_ = model.nodes.size();
   n_tri_ = model.triangles.size();
   n_joints_ = model.joints.size();

@@ -21,11 +21,10 @@ struct RunMeta {
 
 class ResultWriter {
  public:
-  ResultWriter(const Model& model, const State& state, const std::string& path, const RunMeta& meta);
+  ResultWriter(const World& world, const std::string& path, const RunMeta& meta);
   // Continue a result file from a checkpoint: series and events cut back to their extent
   // at the checkpoint, later frames removed, then appended to as if never interrupted.
-  ResultWriter(const Model& model, const State& state, const std::string& path, uint64_t series_samples,
-               uint64_t frames);
+  ResultWriter(const World& world, const std::string& path, uint64_t series_samples, uint64_t frames);
   uint64_t samples_written() const { return samples_written_; }
   void sample(const Model& model, const State& state, const StepInfo& step);
   void frame(const Model& model, const State& state, double t);

@@ -5,14 +5,14 @@
 
 namespace shatter {
 
-StepClock::StepClock(const Model& model, const State& state)
-    : end_(model.end_time), series_every_(model.output.series_every), frames_every_(model.output.frames_every) {
+StepClock::StepClock(const Model& model, const OutputSettings& output, const State& state)
+    : end_(model.end_time), series_every_(output.series_every), frames_every_(output.frames_every) {
   c_ = state.clock;
   if (!(c_.dt > 0)) c_ = ClockState{model.dt, 0, 0, 0, 0};
   derive();
 }
 
-StepClock::StepClock(const Model& model) : StepClock(model, State{}) {}
+StepClock::StepClock(const World& w) : StepClock(w.model, w.settings.output, State{}) {}
 
 namespace {
 uint64_t stride(double every, double dt) {

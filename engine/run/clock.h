@@ -27,8 +27,8 @@ namespace shatter {
 class StepClock {
  public:
   // The clock of a fresh run (anchor 0, Model::dt) or of `state.clock` where it has been set.
-  StepClock(const Model& model, const State& state);
-  explicit StepClock(const Model& model);
+  StepClock(const Model& model, const OutputSettings& output, const State& state);
+  explicit StepClock(const World& world);
 
   uint64_t last_step() const { return last_step_; }  // N: the step whose state is t^N >= end
   double dt() const { return c_.dt; }

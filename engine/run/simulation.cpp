@@ -63,12 +63,13 @@ void check_step(const Model& model, State& state, const StepCheck& check, StepCl
   }
 }
 
-void log_start(const Model& model, const Schedule& schedule, const StepClock& clock, int threads,
+void log_start(const World& w, const Schedule& schedule, const StepClock& clock, int threads,
                spdlog::logger* log) {
   if (!log) return;
+  const Model& model = w.model;
   if (model.mr_end > model.mr_begin) log->info("Mooney-Rivlin triangles: {}", model.mr_end - model.mr_begin);
   log->info("{} nodes, {} triangles, dt = {:.6g} s (stable estimate {:.6g} s, limited by {}{}), {} steps, {} threads",
-            model.nodes.size(), model.triangles.size(), clock.dt(), model.dt_stable, model.dt_limiter,
+            model.nodes.size(), model.triangles.size(), clock.dt(), model.dt_stable, w.report.dt_limiter,
             model.dt_auto ? "; auto: follows the current shape" : "", clock.last_step() + 1, threads);
   log->info("schedule:\n{}", schedule.describe());
 }
@@ -77,20 +78,21 @@ void log_start(const Model& model, const Schedule& schedule, const StepClock& cl
 class Loop {
  public:
   Loop(World& world, const RunOptions& options, spdlog::logger* log)
-      : model_(world.model), state_(world.state), options_(options), log_(log),
-        schedule_(model_, static_cast<std::size_t>(options.threads)), clock_(model_, state_), check_(model_),
+      : world_(world), model_(world.model), state_(world.state), options_(options), log_(log),
+        schedule_(model_, static_cast<std::size_t>(options.threads)),
+        clock_(model_, world.settings.output, state_), check_(model_),
         progress_(model_.end_time, options.quiet, state_.time, state_.step) {
     state_.clock = clock_.state();
     clock_.set_checkpoint_every(options.checkpoint_every);
     if (!options.output.empty()) {
       cp_path_ = options.checkpoint.empty() ? default_checkpoint_path(options.output) : options.checkpoint;
       if (options.resume)
-        writer_ = std::make_unique<ResultWriter>(model_, state_, options.output, options.resume->series_samples,
+        writer_ = std::make_unique<ResultWriter>(world_, options.output, options.resume->series_samples,
                                                  options.resume->frames);
       else
-        writer_ = std::make_unique<ResultWriter>(model_, state_, options.output, options.meta);
+        writer_ = std::make_unique<ResultWriter>(world_, options.output, options.meta);
     }
-    log_start(model_, schedule_, clock_, options.threads, log);
+    log_start(world_, schedule_, clock_, options.threads, log);
   }
 
   RunResult run() {
@@ -175,11 +177,12 @@ class Loop {
       info.end_sample = !clock_.regular_sample(last);
       info.end_frame = !clock_.regular_frame(last);
     }
-    write_checkpoint(cp_path_, model_, state_, info);
+    write_checkpoint(cp_path_, world_, info);
     result_.checkpoint = cp_path_;
     if (log_) log_->info("checkpoint at step {} (t = {:.6g} s): {}", state_.step, state_.time, cp_path_);
   }
 
+  const World& world_;
   const Model& model_;
   State& state_;
   const RunOptions& options_;

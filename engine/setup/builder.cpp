@@ -279,15 +279,15 @@ struct Build {
   std::vector<uint32_t> tri_new;             // old triangle id -> sorted id
 };
 
-void settings(const SceneSpec& spec, Model& M) {
-  M.scene_file = spec.file;
-  M.scene_text = spec.text;
+void settings(const SceneSpec& spec, Model& M, RunSettings& R) {
+  R.scene_file = spec.file;
+  R.scene_text = spec.text;
   M.end_time = spec.end_time;
   M.safety = spec.safety;
-  M.output.file = spec.output_file;
-  M.output.series_every = spec.series_every;
-  M.output.frames_every = spec.frames_every;
-  M.output.fields = spec.fields;
+  R.output.file = spec.output_file;
+  R.output.series_every = spec.series_every;
+  R.output.frames_every = spec.frames_every;
+  R.output.fields = spec.fields;
 }
 
 // Mesh every body (serially: Gmsh is not thread-safe). Bodies joined by interfaces are
@@ -549,11 +549,11 @@ struct SoftJoints {
   std::size_t count = 0;
   double needed = 0, excess = 0;
 };
-void warn_soft_joints(Model& M, const std::vector<SoftJoints>& soft) {
+void warn_soft_joints(const Model& M, const std::vector<SoftJoints>& soft, std::vector<std::string>& warnings) {
   for (uint32_t m = 0; m < M.materials.size(); ++m) {
     if (!soft[m].count) continue;
     const auto& C = M.crack;
-    M.warnings.push_back(fmt::format(
+    warnings.push_back(fmt::format(
         "material \"{}\": the fracture penalty {:.4g} Pa is too low for the exact fracture energy in {} joints "
         "(it needs p > 4/3 h f_t^2 / G, up to {:.4g} Pa); those joints keep softening that dissipates G after the "
         "peak, so they dissipate up to 2/3 f_t o_p = {:.4g} J/m^2 more than G = {:.4g} J/m^2. Raise "
@@ -564,7 +564,7 @@ void warn_soft_joints(Model& M, const std::vector<SoftJoints>& soft) {
 
 // The peak and softening extents of every crack joint from its own strengths (after
 // assign_strengths); an interface joint's law has no per-joint extents.
-void joint_extents(Model& M) {
+void joint_extents(Model& M, std::vector<std::string>& warnings) {
   auto& J = M.joints;
   const auto& C = M.crack;
   const std::size_t nj = J.size();
@@ -584,7 +584,7 @@ void joint_extents(Model& M) {
     s.needed = std::max({s.needed, 4.0 / 3.0 * h0 * J.f_t[j] * J.f_t[j] / C.g1[m], 4.0 / 3.0 * h0 * J.f_s[j] * J.f_s[j] / C.g2[m]});
     s.excess = std::max(s.excess, 4.0 / 3.0 * h0 * J.f_t[j] * J.f_t[j] / C.penalty[m]);
   }
-  warn_soft_joints(M, soft);
+  warn_soft_joints(M, soft, warnings);
 }
 
 // Joints: ids mapped to the new node and triangle numbering, the discrete crack joints first
@@ -747,14 +747,13 @@ void check_swept_paths(const SceneSpec& spec, const Build& B, const Model& M) {
 }
 
 // Selective mass scaling (engine/setup/mass_scaling.h), before the kinetic energy and the step.
-void apply_mass_scaling(const SceneSpec& spec, Model& M) {
+void apply_mass_scaling(const SceneSpec& spec, Model& M, MassScalingReport& r) {
   if (!(spec.mass_scaling_step > 0)) return;
   try {
-    M.mass_scaling = scale_mass(M, spec.mass_scaling_step, spec.mass_scaling_max);
+    r = scale_mass(M, spec.mass_scaling_step, spec.mass_scaling_max);
   } catch (const std::runtime_error& e) {
     throw SceneError(spec.mass_scaling_pos, "time.mass_scaling.stable_step", std::string("mass scaling: ") + e.what());
   }
-  const MassScalingReport& r = M.mass_scaling;
   if (r.exceeded)
     throw SceneError(spec.mass_scaling_pos, "time.mass_scaling.max_added_mass",
                      fmt::format("a stable step of {:.6g} s needs more than max_added_mass = {:.4g} % of the "
@@ -822,10 +821,10 @@ void initial_entities(const Model& M, State& S) {
 }
 
 // The time step: safety times the estimate, or the scene's own (refused above the estimate).
-void set_time_step(const SceneSpec& spec, Model& M) {
+void set_time_step(const SceneSpec& spec, Model& M, std::string& limiter) {
   const DtEstimate est = estimate_stable_dt(M);
   M.dt_stable = est.dt;
-  M.dt_limiter = "triangle " + std::to_string(est.triangle) + " of body \"" +
+  limiter = "triangle " + std::to_string(est.triangle) + " of body \"" +
                  M.bodies.name[M.triangles.body[est.triangle]] + "\"";
   M.dt_auto = spec.dt_auto;
   if (spec.dt_auto) {
@@ -835,32 +834,32 @@ void set_time_step(const SceneSpec& spec, Model& M) {
   if (spec.dt > est.dt)
     throw SceneError(spec.dt_pos, "time.dt",
                      fmt::format("dt = {:.6g} s exceeds the estimated stable step {:.6g} s (limited by {})", spec.dt,
-                                 est.dt, M.dt_limiter));
+                                 est.dt, limiter));
   M.dt = spec.dt;
 }
 
 // A residual stress field: relax to static equilibrium before t = 0 (engine/setup/prestress.h).
 void relax(const SceneSpec& spec, World& w) {
-  Model& M = w.model;
-  if (M.triangles.s0xx.empty()) return;
+  if (w.model.triangles.s0xx.empty()) return;
   const RelaxReport r = relax_prestress(w, spec);
-  M.relax.steps = r.steps;
-  M.relax.first_peak = r.first_peak;
-  M.relax.last_peak = r.kinetic_peak;
-  M.relax.residual_stress = r.residual_stress;
-  M.relax.field_stress = r.field_stress;
-  M.relax.converged = r.converged;
-  M.relax.newton_iterations = r.newton.iterations;
-  M.relax.newton_evaluations = r.newton.evaluations;
-  M.relax.newton_residual = r.newton.residual0 > 0 ? r.newton.residual / r.newton.residual0 : 0.0;
-  M.relax.newton_seconds = r.newton.seconds;
-  M.relax.newton_contact_residual = r.newton.residual0 > 0 ? r.newton.residual_contact / r.newton.residual0 : 0.0;
-  M.relax.newton_ties = r.newton.ties;
-  M.relax.newton_released = r.newton.released;
-  M.relax.newton_converged = r.newton.converged;
-  M.relax.newton_used = r.newton_used;
+  PrestressReport& P = w.report.relax;
+  P.steps = r.steps;
+  P.first_peak = r.first_peak;
+  P.last_peak = r.kinetic_peak;
+  P.residual_stress = r.residual_stress;
+  P.field_stress = r.field_stress;
+  P.converged = r.converged;
+  P.newton_iterations = r.newton.iterations;
+  P.newton_evaluations = r.newton.evaluations;
+  P.newton_residual = r.newton.residual0 > 0 ? r.newton.residual / r.newton.residual0 : 0.0;
+  P.newton_seconds = r.newton.seconds;
+  P.newton_contact_residual = r.newton.residual0 > 0 ? r.newton.residual_contact / r.newton.residual0 : 0.0;
+  P.newton_ties = r.newton.ties;
+  P.newton_released = r.newton.released;
+  P.newton_converged = r.newton.converged;
+  P.newton_used = r.newton_used;
   if (!r.converged)
-    M.warnings.push_back(fmt::format("residual stress: relaxation to equilibrium did not converge in {} steps "
+    w.report.warnings.push_back(fmt::format("residual stress: relaxation to equilibrium did not converge in {} steps "
                                      "(last kinetic energy peak {:.3g} J/m, field energy {:.3g} J/m: a remaining "
                                      "motion of stress amplitude {:.3g} Pa against the field's rms {:.3g} Pa)",
                                      r.steps, r.kinetic_peak, r.prestress_energy, r.residual_stress, r.field_stress));
@@ -873,7 +872,7 @@ World build_world(const SceneSpec& spec) {
   World w;
   Model& M = w.model;
   Build B;
-  settings(spec, M);
+  settings(spec, M, w.settings);
   check_memory(spec);
   fill_materials(spec, M.materials);
   fill_crack_laws(spec, M.crack);
@@ -887,8 +886,8 @@ World build_world(const SceneSpec& spec) {
   build_supports(spec, B, M);
   build_sensors(spec, B, M);
   build_joints(B, M);
-  assign_strengths(spec, M);  // the materials' strengths, or drawn (engine/setup/strength.h)
-  joint_extents(M);
+  assign_strengths(spec, M, w.report.warnings);  // the materials' strengths, or drawn (engine/setup/strength.h)
+  joint_extents(M, w.report.warnings);
   assign_prestress(spec, M);  // residual stress of tempered plies (none: nothing assigned)
   build_incidence(M);
   contact_laws(spec, M);
@@ -896,10 +895,10 @@ World build_world(const SceneSpec& spec) {
   check_swept_paths(spec, B, M);
   M.gravity_x = spec.gravity[0];
   M.gravity_y = spec.gravity[1];
-  apply_mass_scaling(spec, M);
+  apply_mass_scaling(spec, M, w.report.mass_scaling);
   initial_nodes(spec, M, w.state);
   initial_entities(M, w.state);
-  set_time_step(spec, M);
+  set_time_step(spec, M, w.report.dt_limiter);
   relax(spec, w);
   return w;
 }

@@ -10,6 +10,6 @@
 namespace shatter {
 
 // Throws SceneError naming the first key that differs, with both values.
-CheckpointInfo resume_checkpoint(const std::string& path, const Model& model, State& state);
+CheckpointInfo resume_checkpoint(const std::string& path, World& world);
 
 }  // namespace shatter

@@ -91,15 +91,14 @@ MassScalingReport scale_mass(Model& model, double stable_step, double max_added_
   return r;
 }
 
-std::string mass_scaling_summary(const Model& model) {
-  const MassScalingReport& r = model.mass_scaling;
+std::string mass_scaling_summary(const MassScalingReport& r, const Bodies& bodies) {
   std::string s = fmt::format("mass scaling: stable step {:.6g} s asked; {} triangles given {:.6g} kg/m ({:.4g} % of "
                               "the total mass {:.6g} kg/m), largest factor {:.4g}, {} rounds",
                               r.stable_step, r.triangles, r.added_mass, 100.0 * r.added_mass / r.total_mass,
                               r.total_mass, r.largest_scale, r.rounds);
   for (std::size_t b = 0; b < r.added_by_body.size(); ++b)
     if (r.added_by_body[b] > 0)
-      s += fmt::format("; {} +{:.4g} kg/m ({:.3g} % of the body)", model.bodies.name[b], r.added_by_body[b],
+      s += fmt::format("; {} +{:.4g} kg/m ({:.3g} % of the body)", bodies.name[b], r.added_by_body[b],
                        100.0 * r.added_by_body[b] / r.mass_by_body[b]);
   return s;
 }

@@ -34,7 +34,7 @@ namespace shatter {
 MassScalingReport scale_mass(Model& model, double stable_step, double max_added_fraction);
 
 // One line for check and the run log: the step, the triangles, the added mass by body.
-std::string mass_scaling_summary(const Model& model);
+std::string mass_scaling_summary(const MassScalingReport& report, const Bodies& bodies);
 
 // Node masses from the triangles (material density times mass scale, a third of each
 // triangle's mass to each of its nodes, summed in triangle order), and their inverses.

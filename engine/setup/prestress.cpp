@@ -225,8 +225,7 @@ RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps,
   return rep;
 }
 
-std::string relax_summary(const Model& m) {
-  const auto& r = m.relax;
+std::string relax_summary(const PrestressReport& r) {
   const std::string ties =
       r.newton_ties > 0 ? fmt::format(", {} contact ties, {} released in tension, {:.3g} by the plain contact force",
                                       r.newton_ties, r.newton_released, r.newton_contact_residual)

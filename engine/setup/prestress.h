@@ -68,6 +68,6 @@ RelaxReport relax_prestress(World& world, const SceneSpec& spec, uint64_t max_st
                             bool static_solve = true);
 
 // One line on the relaxation for the log and `shatter check`.
-std::string relax_summary(const Model& model);
+std::string relax_summary(const PrestressReport& report);
 
 }  // namespace shatter

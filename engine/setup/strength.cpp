@@ -100,7 +100,7 @@ void volume_shares(const Model& M, uint32_t mat, std::vector<double>& share) {
 
 }  // namespace
 
-void assign_strengths(const SceneSpec& spec, Model& M) {
+void assign_strengths(const SceneSpec& spec, Model& M, std::vector<std::string>& warnings) {
   auto& J = M.joints;
   const auto& C = M.crack;
   const std::size_t nj = J.size();
@@ -130,7 +130,7 @@ void assign_strengths(const SceneSpec& spec, Model& M) {
       J.f_s[j] = J.f_t[j] * (f.shear_strength / f.tensile_strength);
     }
     if (lost > 1e-3 * (total + lost))
-      M.warnings.push_back(fmt::format(
+      warnings.push_back(fmt::format(
           "material \"{}\": {:.4g} m of its {:.4g} m of surface meet no joint (corners of a single triangle), so "
           "their flaws are not drawn; refine the mesh there if the corners matter",
           spec.materials[m].name, lost, total + lost));

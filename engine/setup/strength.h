@@ -31,8 +31,9 @@ namespace shatter {
 
 // Fills JointModel::f_t and f_s (the material's strengths, an interface joint its own), and
 // for materials with a strength distribution JointModel::flaw_share and the drawn values.
-// Needs the joints, triangles and nodes numbered (after build_joints).
-void assign_strengths(const SceneSpec& spec, Model& model);
+// Needs the joints, triangles and nodes numbered (after build_joints). What it finds wrong
+// with the surface is added to `warnings`.
+void assign_strengths(const SceneSpec& spec, Model& model, std::vector<std::string>& warnings);
 
 // "material NAME: N joints draw ... (surface share S m of the body's L m ...)" per drawing material.
 std::string strength_summary(const Model& model);
