@@ -60,10 +60,9 @@ World& beam_of(double fine) {
 }
 
 void step_throughput(benchmark::State& st, World& w, int threads, bool sample = false, Lanes lanes = Lanes::widest) {
-  const Schedule schedule(w.model, static_cast<std::size_t>(threads));
+  const Schedule schedule(w.model, static_cast<std::size_t>(threads), lanes);
   tbb::task_arena arena(threads);
-  StepInfo info = bench::step_info(w, sample);
-  info.lanes = lanes;
+  const StepInfo info = bench::step_info(w, sample);
   for (auto _ : st) arena.execute([&] { schedule.step(w.model, w.state, info); });
   st.SetItemsProcessed(st.iterations() * static_cast<int64_t>(w.model.triangles.size()));
   st.counters["triangles"] = static_cast<double>(w.model.triangles.size());

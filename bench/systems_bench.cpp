@@ -30,11 +30,11 @@ BENCHMARK(BM_CentralDifference)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime
 // thread: the ratios are what the lanes gain.
 static void BM_CentralDifferenceLanes(benchmark::State& st) {
   World& w = bench::plate_world(0.001);
-  StepInfo info = bench::step_info(w, false);
-  info.lanes = bench::lanes_of(st.range(0));
+  const StepInfo info = bench::step_info(w, false);
+  const Lanes lanes = bench::lanes_of(st.range(0));
   std::fill(w.state.nodes.fx.begin(), w.state.nodes.fx.end(), 0.0);
   std::fill(w.state.nodes.fy.begin(), w.state.nodes.fy.end(), 0.0);
-  for (auto _ : st) central_difference_nodes(w.model, w.state, info, 0, w.model.nodes.size());
+  for (auto _ : st) central_difference_nodes(w.model, w.state, info, lanes, 0, w.model.nodes.size());
   st.SetItemsProcessed(st.iterations() * w.model.nodes.size());
 }
 BENCHMARK(BM_CentralDifferenceLanes)->ArgName("lanes")->Arg(1)->Arg(2)->Arg(4)->Arg(8)->UseRealTime();

@@ -135,7 +135,7 @@ TEST(Schedule, FusedNodePassEqualsTheSystemsOneByOne) {
     arena.execute([&] {
       schedule.step(a.model, a.state, info);
       for (const System* s : schedule.systems())
-        if (s->phase != Phase::sample || info.sample) s->run(b.model, b.state, info);
+        if (s->phase != Phase::sample || info.sample) s->run(b.model, b.state, info, Lanes::widest);
     });
   }
   const std::vector<double>* fused[] = {&a.state.nodes.x, &a.state.nodes.y, &a.state.nodes.vx, &a.state.nodes.vy};
@@ -191,12 +191,11 @@ TEST(Schedule, FixedPartsGiveTheOneThreadResultsBitwise) {
 TEST(Schedule, LanesGiveTheOneEntityResultsBitwise) {
   World one = shaken_beam(54321, 0.5);
   const World start = one;
-  const Schedule schedule(one.model, 1);
   tbb::task_arena arena(1);
   auto run = [&](World& w, Lanes lanes) {
+    const Schedule schedule(w.model, 1, lanes);
     for (uint64_t n = 0; n < 100; ++n) {
       StepInfo info = step_of(w, n, 25);
-      info.lanes = lanes;
       arena.execute([&] { schedule.step(w.model, w.state, info); });
     }
   };
@@ -273,7 +272,7 @@ TEST(Schedule, SystemsWriteOnlyWhatTheyDeclare) {
     for (const System* s : schedule.systems()) {
       if (s->phase == Phase::sample && !info.sample) continue;
       const auto before = testing::state_bytes(w.state);
-      s->run(w.model, w.state, info);
+      s->run(w.model, w.state, info, Lanes::widest);
       const auto after = testing::state_bytes(w.state);
       for (std::size_t c = 0; c < before.size(); ++c) {
         if (before[c].second == after[c].second) continue;

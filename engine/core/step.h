@@ -9,7 +9,8 @@ namespace shatter {
 // How a loop with a lane path (systems/lanes/) takes its entities: W at a time wherever they
 // are in the common case, the widest W the CPU runs (the default), at most 8 or 4, or 2; or
 // one at a time (the reference that tests compare against, and the benchmarks' baseline).
-// The results are bitwise the same in every case.
+// The results are bitwise the same in every case. The run layer chooses (engine/run/schedule.h);
+// a step's StepInfo does not carry it.
 enum class Lanes : uint8_t { widest, eight, four, two, one };
 
 // What one step is: time t^n, the step size, the step number, and whether the sample
@@ -22,7 +23,6 @@ struct StepInfo {
   double dt_mid = 0;
   uint64_t n = 0;
   bool sample = false;
-  Lanes lanes = Lanes::widest;  // the lane paths (Lanes::one: the reference, for comparisons)
   double velocity_dt() const { return dt_mid > 0 ? dt_mid : dt; }
 };
 

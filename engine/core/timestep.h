@@ -96,7 +96,5 @@ class StepCheck {
 };
 std::string check_current_step(const Model& model, const State& state);  // StepCheck(model)(model, state)
 
-// Viscous coefficient k_s = 2 h beta sqrt(E rho) of a triangle, Pa s.
-double viscous_coefficient(double h, double beta, double young, double density);
 
 }  // namespace shatter

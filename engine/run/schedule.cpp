@@ -46,15 +46,15 @@ const std::vector<System>& system_catalogue() {
       {"nbs", Phase::broadphase, {"nodes/x", "nodes/y", "triangles/alive", "joints/broken", "contact/"},
        {"contact/"},
        [](const Model& m) { return m.contact.any; },
-       [](const Model& m, State& s, const StepInfo& i) { nbs_broadphase(m, s, i); }},
+       [](const Model& m, State& s, const StepInfo& i, Lanes) { nbs_broadphase(m, s, i); }},
       {"elastic", Phase::force, {"nodes/x", "nodes/y", "nodes/vx", "nodes/vy", "triangles/alive"},
        {"slots/fx", "slots/fy", "triangles/sxx", "triangles/syy", "triangles/sxy", "triangles/strain_energy",
         "triangles/damping_dissipated", "triangles/tearing"},
        [](const Model& m) { return m.elastic_end > m.elastic_begin; },
-       [](const Model& m, State& s, const StepInfo& i) { elastic_force(m, s, i, m.elastic_begin, m.elastic_end, i.lanes); },
+       [](const Model& m, State& s, const StepInfo& i, Lanes l) { elastic_force(m, s, i, m.elastic_begin, m.elastic_end, l); },
        nullptr,
-       [](const Model& m, State& s, const StepInfo& i, Part p) {
-         elastic_force(m, s, i, m.elastic_begin, m.elastic_end, i.lanes, p);
+       [](const Model& m, State& s, const StepInfo& i, Lanes l, Part p) {
+         elastic_force(m, s, i, m.elastic_begin, m.elastic_end, l, p);
        },
        [](const Model& m) { return Run{m.elastic_begin, m.elastic_end}; },
        [](const Model& m, uint32_t t) { return m.triangles.n0[t]; }},
@@ -62,9 +62,9 @@ const std::vector<System>& system_catalogue() {
        {"slots/fx", "slots/fy", "triangles/sxx", "triangles/syy", "triangles/sxy", "triangles/strain_energy",
         "triangles/damping_dissipated", "triangles/stretch3", "triangles/tearing", "triangles/unstable"},
        [](const Model& m) { return m.mr_end > m.mr_begin; },
-       [](const Model& m, State& s, const StepInfo& i) { mooney_rivlin(m, s, i); },
+       [](const Model& m, State& s, const StepInfo& i, Lanes) { mooney_rivlin(m, s, i); },
        nullptr,
-       [](const Model& m, State& s, const StepInfo& i, Part p) { mooney_rivlin(m, s, i, p); },
+       [](const Model& m, State& s, const StepInfo& i, Lanes, Part p) { mooney_rivlin(m, s, i, p); },
        [](const Model& m) { return Run{m.mr_begin, m.mr_end}; },
        [](const Model& m, uint32_t t) { return m.triangles.n0[t]; }},
       {"discrete_crack", Phase::force, {"nodes/x", "nodes/y", "nodes/vx", "nodes/vy", "joints/broken", "joints/dmax0",
@@ -72,9 +72,9 @@ const std::vector<System>& system_catalogue() {
        {"slots/fx", "slots/fy", "joints/dmax0", "joints/dmax1", "joints/dmax2", "joints/failing", "joints/work",
         "joints/stored"},
        [](const Model& m) { return m.crack_end > m.crack_begin; },
-       [](const Model& m, State& s, const StepInfo& i) { discrete_crack(m, s, i, i.lanes); },
+       [](const Model& m, State& s, const StepInfo& i, Lanes l) { discrete_crack(m, s, i, l); },
        nullptr,
-       [](const Model& m, State& s, const StepInfo& i, Part p) { discrete_crack(m, s, i, i.lanes, p); },
+       [](const Model& m, State& s, const StepInfo& i, Lanes l, Part p) { discrete_crack(m, s, i, l, p); },
        [](const Model& m) { return Run{m.crack_begin, m.crack_end}; },
        [](const Model& m, uint32_t j) { return m.joints.i0[j]; }},
       {"potential_contact", Phase::force, {"nodes/x", "nodes/y", "nodes/vx", "nodes/vy", "contact/a", "contact/b",
@@ -82,51 +82,51 @@ const std::vector<System>& system_catalogue() {
        {"contact/fx", "contact/fy", "contact/ffx", "contact/ffy", "contact/slip", "contact/normal_work",
         "contact/friction_work", "contact/spring_energy", "contact/touching"},
        [](const Model& m) { return m.contact.any; },
-       [](const Model& m, State& s, const StepInfo& i) { potential_contact(m, s, i); },
+       [](const Model& m, State& s, const StepInfo& i, Lanes) { potential_contact(m, s, i); },
        nullptr,
-       [](const Model& m, State& s, const StepInfo& i, Part p) { potential_contact(m, s, i, p); }},
+       [](const Model& m, State& s, const StepInfo& i, Lanes, Part p) { potential_contact(m, s, i, p); }},
       {"xu_needleman", Phase::force, {"nodes/x", "nodes/y", "nodes/vx", "nodes/vy", "joints/broken", "interface/"},
        {"slots/fx", "slots/fy", "interface/", "joints/failing", "joints/work", "joints/stored"},
        [](const Model& m) { return m.xn_end > m.xn_begin; },
-       [](const Model& m, State& s, const StepInfo& i) { xu_needleman(m, s, i); },
+       [](const Model& m, State& s, const StepInfo& i, Lanes) { xu_needleman(m, s, i); },
        nullptr,
-       [](const Model& m, State& s, const StepInfo& i, Part p) { xu_needleman(m, s, i, p); },
+       [](const Model& m, State& s, const StepInfo& i, Lanes, Part p) { xu_needleman(m, s, i, p); },
        [](const Model& m) { return Run{m.xn_begin, m.xn_end}; },
        [](const Model& m, uint32_t j) { return m.joints.i0[j]; }},
       {"gather", Phase::gather, {"slots/fx", "slots/fy", "contact/fx", "contact/fy", "contact/offsets", "contact/slots"},
        {"nodes/fx", "nodes/fy"},
        [](const Model& m) { return m.nodes.size() > 0; },
-       [](const Model& m, State& s, const StepInfo&) { gather_forces(m, s); },
-       [](const Model& m, State& s, const StepInfo&, std::size_t b, std::size_t e) { gather_nodes(m, s, b, e); }},
+       [](const Model& m, State& s, const StepInfo&, Lanes) { gather_forces(m, s); },
+       [](const Model& m, State& s, const StepInfo&, Lanes, std::size_t b, std::size_t e) { gather_nodes(m, s, b, e); }},
       {"central_difference", Phase::integrate, {"nodes/fx", "nodes/fy"},
        {"nodes/x", "nodes/y", "nodes/vx", "nodes/vy", "sample/"},
        [](const Model& m) { return m.nodes.size() > 0; },
-       [](const Model& m, State& s, const StepInfo& i) { central_difference(m, s, i); },
-       [](const Model& m, State& s, const StepInfo& i, std::size_t b, std::size_t e) {
-         central_difference_nodes(m, s, i, b, e);
+       [](const Model& m, State& s, const StepInfo& i, Lanes l) { central_difference(m, s, i, l); },
+       [](const Model& m, State& s, const StepInfo& i, Lanes l, std::size_t b, std::size_t e) {
+         central_difference_nodes(m, s, i, l, b, e);
        }},
       {"supports", Phase::constrain, {"nodes/fx", "nodes/fy", "supports/external_work"},
        {"nodes/x", "nodes/y", "nodes/vx", "nodes/vy", "sample/", "supports/external_work", "supports/work_at_sample"},
        [](const Model& m) { return m.supports.size() > 0; },
-       [](const Model& m, State& s, const StepInfo& i) { apply_supports(m, s, i); }},
+       [](const Model& m, State& s, const StepInfo& i, Lanes) { apply_supports(m, s, i); }},
       {"fracture_update", Phase::update, {"joints/failing", "joints/broken", "triangles/tearing", "triangles/alive",
                                           "nodes/x", "nodes/y", "interface/work_normal", "interface/work_shear"},
        {"joints/broken", "triangles/alive", "events/", "interface/mode_ratio", "contact/refresh"},
        [](const Model& m) { return m.joints.size() > 0 || m.any_tearing; },
-       [](const Model& m, State& s, const StepInfo& i) { fracture_update(m, s, i); }},
+       [](const Model& m, State& s, const StepInfo& i, Lanes) { fracture_update(m, s, i); }},
       {"energy", Phase::sample, {"sample/", "triangles/strain_energy", "triangles/damping_dissipated", "joints/work",
                                  "joints/stored", "supports/work_at_sample", "contact/"},
        {"energy/", "contact/probe_fx", "contact/probe_fy"},
        [](const Model& m) { return m.nodes.size() > 0; },
-       [](const Model& m, State& s, const StepInfo&) { sum_energy(m, s); }},
+       [](const Model& m, State& s, const StepInfo&, Lanes) { sum_energy(m, s); }},
       {"sensors", Phase::sample, {"triangles/sxx", "triangles/syy", "triangles/sxy", "sample/"}, {"sensor_values"},
        [](const Model& m) { return m.sensors.size() > 0; },
-       [](const Model& m, State& s, const StepInfo&) { sample_sensors(m, s); }},
+       [](const Model& m, State& s, const StepInfo&, Lanes) { sample_sensors(m, s); }},
   };
   return catalogue;
 }
 
-Schedule::Schedule(const Model& model, std::size_t parts) {
+Schedule::Schedule(const Model& model, std::size_t parts, Lanes lanes) : lanes_(lanes) {
   for (const System& s : system_catalogue()) {
     if (!s.needed(model)) continue;
     active_.push_back(&s);
@@ -168,7 +168,7 @@ Schedule::Schedule(const Model& model, std::size_t parts) {
 
 void Schedule::step(const Model& model, State& state, const StepInfo& info) const {
   for (const System* s : active_)
-    if (s->phase == Phase::broadphase) s->run(model, state, info);
+    if (s->phase == Phase::broadphase) s->run(model, state, info, lanes_);
   // Thread p of P takes part p (engine/core/parts.h). The static partitioner splits [0, P) into
   // P pieces and hands piece p to the arena's slot p: the calling thread keeps part 0.
   const std::size_t parts = static_cast<std::size_t>(tbb::this_task_arena::max_concurrency());
@@ -194,13 +194,13 @@ void Schedule::step(const Model& model, State& state, const StepInfo& info) cons
           part.next = &next[i];
         else if (owned)
           part.runs = &runs_[i][p];
-        s->part(model, state, info, part);
+        s->part(model, state, info, lanes_, part);
       }
     });
   for (const auto& pass : passes_) {
     if (pass[0]->phase == Phase::sample && !info.sample) continue;
     if (pass.size() == 1) {
-      pass[0]->run(model, state, info);
+      pass[0]->run(model, state, info, lanes_);
       continue;
     }
     // The node pass: each part in blocks, every system of the pass on a block before the next.
@@ -208,7 +208,7 @@ void Schedule::step(const Model& model, State& state, const StepInfo& info) cons
       const std::size_t n = model.nodes.size();
       const std::size_t end = part_bound(std::size_t{0}, n, p + 1, parts);
       for (std::size_t b = part_bound(std::size_t{0}, n, p, parts); b < end; b += kNodeGrain)
-        for (const System* s : pass) s->nodes(model, state, info, b, std::min(end, b + kNodeGrain));
+        for (const System* s : pass) s->nodes(model, state, info, lanes_, b, std::min(end, b + kNodeGrain));
     });
   }
 }
@@ -228,7 +228,7 @@ std::string Schedule::describe() const {
     for (std::size_t i = 0; i < pass.size(); ++i) os << (i ? ", " : " ") << pass[i]->name;
     os << "\n";
   }
-  os << "  lane paths (elastic, discrete_crack, central_difference): " << lane_width(Lanes::widest) << " lanes on this CPU\n";
+  os << "  lane paths (elastic, discrete_crack, central_difference): " << lane_width(lanes_) << " lanes on this CPU\n";
   if (parts_ > 1 && !force_.empty()) {
     os << "  force phase and node pass in " << parts_ << " fixed parts (entities in runs by their first node's part):";
     for (std::size_t i = 0; i < force_.size(); ++i) {

@@ -39,16 +39,16 @@ struct System {
   std::vector<const char*> reads;
   std::vector<const char*> writes;
   bool (*needed)(const Model&);
-  void (*run)(const Model&, State&, const StepInfo&);
+  void (*run)(const Model&, State&, const StepInfo&, Lanes);
   // Node-local systems (what node k gets depends on node k's own columns and on what earlier
   // phases wrote) also give their work on the nodes [begin, end): the schedule then runs
   // consecutive ones as one pass over blocks of nodes, each block through all of them, so a
   // node's columns are still in cache for the next system (the gather then the integrator).
-  void (*nodes)(const Model&, State&, const StepInfo&, std::size_t begin, std::size_t end) = nullptr;
+  void (*nodes)(const Model&, State&, const StepInfo&, Lanes, std::size_t begin, std::size_t end) = nullptr;
   // Force systems also give one fixed part of their entities (engine/core/parts.h): the schedule
   // runs the force phase as one parallel region in which thread p takes part p of every
   // force system, the same part every step.
-  void (*part)(const Model&, State&, const StepInfo&, Part part) = nullptr;
+  void (*part)(const Model&, State&, const StepInfo&, Lanes, Part part) = nullptr;
   // A force system over entities fixed to nodes also names its entity range and an entity's
   // first node: thread p then owns the entities whose first node is in its node part (the
   // nodes are in Morton order, so these are a few hundred runs that touch almost only its
@@ -63,8 +63,10 @@ const std::vector<System>& system_catalogue();
 class Schedule {
  public:
   // `parts`: the number of threads the steps will run on (0: the current arena's); steps on
-  // another number of threads take equal contiguous parts, with the same results.
-  explicit Schedule(const Model& model, std::size_t parts = 0);
+  // another number of threads take equal contiguous parts, with the same results. `lanes`:
+  // how the systems with lane paths take their entities (Lanes::one: the one-entity
+  // reference that tests and benchmarks compare against), the same bits either way.
+  explicit Schedule(const Model& model, std::size_t parts = 0, Lanes lanes = Lanes::widest);
   void step(const Model& model, State& state, const StepInfo& info) const;
   const std::vector<const System*>& systems() const { return active_; }
   std::string describe() const;
@@ -73,6 +75,7 @@ class Schedule {
   std::vector<const System*> active_;
   std::vector<const System*> force_;
   std::size_t parts_ = 1;
+  Lanes lanes_ = Lanes::widest;
   std::vector<std::vector<std::vector<Run>>> runs_;  // [force system][part]: its owned runs
   static constexpr std::size_t kMaxForce = 8;         // force systems a schedule can hold
   // The phases after the force phase, in order: one system, or consecutive node-local

@@ -18,7 +18,9 @@
 #include "engine/setup/strength.h"
 #include "engine/core/timestep.h"
 #include "systems/internal_force/mooney_rivlin.h"
+#include "systems/internal_force/elastic.h"
 #include "systems/joint_law/discrete_crack.h"
+#include "systems/joint_law/xu_needleman.h"
 
 namespace shatter {
 
@@ -136,7 +138,7 @@ void fill_crack_laws(const SceneSpec& spec, CrackLaws& C) {
     C.f_s.push_back(f.shear_strength);
     C.g1.push_back(f.fracture_energy);
     C.g2.push_back(f.fracture_energy_shear);
-    C.penalty.push_back(f.penalty);
+    C.penalty.push_back(f.penalty > 0 ? f.penalty : crack::default_penalty(ms.young));
     C.a.push_back(f.a);
     C.b.push_back(f.b);
     C.c.push_back(f.c);
@@ -149,7 +151,6 @@ void fill_crack_laws(const SceneSpec& spec, CrackLaws& C) {
 
 // Interface laws with the consistent characteristic lengths of physics.md section 4.
 void fill_interface_laws(const SceneSpec& spec, InterfaceLaws& L) {
-  const double e = std::exp(1.0);
   for (const auto& is : spec.interfaces) {
     L.body_a.push_back(is.a);
     L.body_b.push_back(is.b);
@@ -157,18 +158,17 @@ void fill_interface_laws(const SceneSpec& spec, InterfaceLaws& L) {
     L.f_s.push_back(is.shear_strength);
     L.g1.push_back(is.g1c);
     L.g2.push_back(is.g2c);
-    const double dn = is.g1c / (e * is.normal_strength), ds = is.g2c / (std::sqrt(e) * is.shear_strength);
-    L.delta_n.push_back(dn);
-    L.delta_s.push_back(ds);
-    L.k_n.push_back(is.g1c / (dn * dn));
-    L.k_t.push_back(is.g2c / (ds * ds));
-    L.k_c.push_back(is.compression_penalty > 0 ? is.compression_penalty : is.g1c / (dn * dn));
-    const double ot = 3 * is.g1c / is.normal_strength, st = 3 * is.g2c / is.shear_strength;
-    L.o_t.push_back(ot);
-    L.s_t.push_back(st);
-    // Eqs 27-28 with the consistent lengths: (peak length + ultimate separation) / 2.
-    L.o_pl.push_back(is.plastic_limit_normal > 0 ? is.plastic_limit_normal : 0.5 * (dn + ot));
-    L.s_pl.push_back(is.plastic_limit_shear > 0 ? is.plastic_limit_shear : 0.5 * (ds + st));
+    const xn::Derived d = xn::prepare(is.normal_strength, is.shear_strength, is.g1c, is.g2c, is.compression_penalty,
+                                      is.plastic_limit_normal, is.plastic_limit_shear);
+    L.delta_n.push_back(d.delta_n);
+    L.delta_s.push_back(d.delta_s);
+    L.k_n.push_back(d.k_n);
+    L.k_t.push_back(d.k_t);
+    L.k_c.push_back(d.k_c);
+    L.o_t.push_back(d.o_t);
+    L.s_t.push_back(d.s_t);
+    L.o_pl.push_back(d.o_pl);
+    L.s_pl.push_back(d.s_pl);
   }
 }
 
@@ -226,13 +226,11 @@ void fill_materials(const SceneSpec& spec, Materials& M) {
     M.density.push_back(ms.density);
     M.young.push_back(ms.young);
     M.poisson.push_back(ms.poisson);
-    const double mu = ms.young / (2 * (1 + ms.poisson));
-    const double lam = ms.young * ms.poisson / ((1 + ms.poisson) * (1 - 2 * ms.poisson));
-    // Plane stress: eliminate the thickness strain, lambda* = 2 lambda mu / (lambda + 2 mu).
-    M.lambda.push_back(strain ? lam : 2 * lam * mu / (lam + 2 * mu));
-    M.mu.push_back(mu);
+    const ElasticConstants k = prepare_elastic(ms.young, ms.poisson, ms.density, ms.damping, strain);
+    M.lambda.push_back(k.lambda);
+    M.mu.push_back(k.mu);
     M.damping.push_back(ms.damping);
-    M.viscous_per_h.push_back(2.0 * ms.damping * std::sqrt(ms.young * ms.density));
+    M.viscous_per_h.push_back(k.viscous_per_h);
     M.failure_stress.push_back(ms.failure_stress);
     M.tri_begin.push_back(0);
     M.tri_end.push_back(0);

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "engine/run/schedule.h"
+#include "systems/joint_law/discrete_crack.h"
 #include "systems/energy/energy.h"
 #include "systems/joint_law/joint_frame.h"
 
@@ -58,11 +59,9 @@ void assign_prestress(const SceneSpec& spec, Model& M) {
                        fmt::format("the residual stress ({:.4g} Pa along the ply) exceeds the strength of joint {} "
                                    "(f_t {:.4g} Pa, f_s {:.4g} Pa) at rest",
                                    sxx, j, J.f_t[j], J.f_s[j]));
-    // Invert the pre-peak branch: sigma = (2 r - r^2) f_t for r = o / o_p in [0, 1], and the
-    // compression penalty sigma = 2 o f_t / o_p; the same for the slip.
-    J.o0[j] = sig >= 0 ? (1.0 - std::sqrt(1.0 - sig / J.f_t[j])) * J.o_p[j] : sig * J.o_p[j] / (2.0 * J.f_t[j]);
-    const double r = 1.0 - std::sqrt(1.0 - std::abs(tau) / J.f_s[j]);
-    J.s0[j] = (tau < 0 ? -r : r) * J.s_p[j];
+    // The opening and slip the law's pre-peak branch holds these tractions at.
+    J.o0[j] = crack::held_opening(sig, J.f_t[j], J.o_p[j]);
+    J.s0[j] = crack::held_slip(tau, J.f_s[j], J.s_p[j]);
   }
 }
 
@@ -145,7 +144,7 @@ RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps,
     f_first = rep.newton.residual0;  // the scale of the report's ratio: the imbalance at the start
   }
   for (; rep.steps < max_steps; ++rep.steps) {
-    for (const System* s : run) s->run(M, S, info);
+    for (const System* s : run) s->run(M, S, info, Lanes::widest);
     reset_crack_damage(M, S);
     if (f_first < 0) f_first = imbalance();  // without the static solve: the first step's forces
     const double ke = kinetic();
@@ -187,7 +186,7 @@ RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps,
   std::fill(S.nodes.vx.begin(), S.nodes.vx.end(), 0.0);
   std::fill(S.nodes.vy.begin(), S.nodes.vy.end(), 0.0);
   for (const System* s : schedule.systems())
-    if (s->phase == Phase::force) s->run(M, S, info);
+    if (s->phase == Phase::force) s->run(M, S, info, Lanes::widest);
   for (uint32_t j = M.crack_begin; j < M.crack_end; ++j)
     if (S.joints.dmax0[j] > 0 || S.joints.dmax1[j] > 0 || S.joints.dmax2[j] > 0) {
       const uint32_t body = M.triangles.body[M.joints.tri_a[j]];
@@ -207,7 +206,7 @@ RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps,
   std::fill(S.triangles.damping_dissipated.begin(), S.triangles.damping_dissipated.end(), 0.0);
   info.sample = true;
   for (const System* s : schedule.systems())
-    if (s->phase == Phase::force) s->run(M, S, info);
+    if (s->phase == Phase::force) s->run(M, S, info, Lanes::widest);
   S.joints.work = S.joints.stored;
   auto& C = S.contact;
   for (auto* v : {&C.slip, &C.normal_work, &C.friction_work, &C.spring_energy, &C.ffx, &C.ffy})

@@ -309,7 +309,7 @@ void read_materials(const Reader& root, SceneSpec& s) {
       fs.shear_strength = f.has("shear_strength") ? f.positive("shear_strength") : fs.tensile_strength;
       fs.fracture_energy = f.positive("fracture_energy");
       fs.fracture_energy_shear = f.has("fracture_energy_shear") ? f.positive("fracture_energy_shear") : fs.fracture_energy;
-      fs.penalty = f.has("penalty") ? f.positive("penalty") : 10.0 * ms.young;
+      fs.penalty = f.has("penalty") ? f.positive("penalty") : 0.0;  // 0: the law's default (crack::default_penalty)
       if (f.has("softening")) {
         Reader z(f.subtable("softening"), f.join("softening"), s.file, f.here());
         z.allow("materials.*.fracture.softening");

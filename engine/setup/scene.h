@@ -46,7 +46,7 @@ struct FractureSpec {
   bool present = false;
   double tensile_strength = 0, shear_strength = 0;      // Pa (shear defaults to tensile)
   double fracture_energy = 0, fracture_energy_shear = 0;  // J/m^2 (shear defaults to mode I)
-  double penalty = 0;                                   // Pa (default 10 E)
+  double penalty = 0;                                   // Pa (0: crack::default_penalty, 10 E)
   double a = 1.2, b = -1.0, c = 1.0;                    // softening constants (the seed's)
   std::string softening_form = "munjiza";               // "munjiza" | "as_printed"
   std::string energy = "exact";                         // "exact" | "y_geo"

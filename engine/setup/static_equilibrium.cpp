@@ -253,7 +253,7 @@ class NewtonSolve {
 
   // The ties of the pairs touching at the start, and the first residual; false when it is 0.
   bool start() {
-    for (const System* s : broadphase_) s->run(M_, S_, info_);
+    for (const System* s : broadphase_) s->run(M_, S_, info_, Lanes::widest);
     ties_ = tie_touching_pairs(M_, S_, h_);
     map_ties(S_, ties_);
     rep.ties = ties_.key.size();
@@ -305,14 +305,14 @@ class NewtonSolve {
  private:
   void evaluate() {
     S_.iface = iface0_;
-    for (const System* s : force_) s->run(M_, S_, info_);
+    for (const System* s : force_) s->run(M_, S_, info_, Lanes::widest);
     if (tied_) apply_ties(M_, S_, ties_);
-    for (const System* s : gather_) s->run(M_, S_, info_);
+    for (const System* s : gather_) s->run(M_, S_, info_, Lanes::widest);
     reset_crack_damage(M_, S_);
     ++rep.evaluations;
   }
   void find_pairs() {
-    for (const System* s : broadphase_) s->run(M_, S_, info_);
+    for (const System* s : broadphase_) s->run(M_, S_, info_, Lanes::widest);
     map_ties(S_, ties_);
   }
   // r from the last evaluation; returns its largest nodal magnitude.

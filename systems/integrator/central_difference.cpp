@@ -38,9 +38,9 @@ inline void integrate_one(const Model& model, State& state, const StepInfo& step
 
 }  // namespace
 
-void central_difference_nodes(const Model& model, State& state, const StepInfo& step, std::size_t begin,
+void central_difference_nodes(const Model& model, State& state, const StepInfo& step, Lanes lanes, std::size_t begin,
                               std::size_t end) {
-  const LaneKernels* kernels = step.sample ? nullptr : lane_kernels(step.lanes);
+  const LaneKernels* kernels = step.sample ? nullptr : lane_kernels(lanes);
   if (!kernels) {
     for (std::size_t k = begin; k != end; ++k) integrate_one(model, state, step, k);
     return;
@@ -62,10 +62,10 @@ void central_difference_nodes(const Model& model, State& state, const StepInfo& 
                 [&](uint32_t k) { integrate_one(model, state, step, k); });
 }
 
-void central_difference(const Model& model, State& state, const StepInfo& step) {
+void central_difference(const Model& model, State& state, const StepInfo& step, Lanes lanes) {
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, model.nodes.size(), kNodeGrain),
                     [&](const tbb::blocked_range<std::size_t>& r) {
-    central_difference_nodes(model, state, step, r.begin(), r.end());
+    central_difference_nodes(model, state, step, lanes, r.begin(), r.end());
   });
 }
 

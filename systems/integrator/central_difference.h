@@ -20,10 +20,10 @@
 
 namespace shatter {
 
-void central_difference(const Model& model, State& state, const StepInfo& step);
+void central_difference(const Model& model, State& state, const StepInfo& step, Lanes lanes = Lanes::widest);
 
 // The nodes [begin, end) only (what the schedule's fused node pass calls per block).
-void central_difference_nodes(const Model& model, State& state, const StepInfo& step, std::size_t begin,
+void central_difference_nodes(const Model& model, State& state, const StepInfo& step, Lanes lanes, std::size_t begin,
                               std::size_t end);
 
 }  // namespace shatter

@@ -8,6 +8,13 @@
 
 namespace shatter {
 
+ElasticConstants prepare_elastic(double young, double poisson, double density, double damping, bool plane_strain) {
+  const double mu = young / (2 * (1 + poisson));
+  const double lam = young * poisson / ((1 + poisson) * (1 - 2 * poisson));
+  // Plane stress: eliminate the thickness strain, lambda* = 2 lambda mu / (lambda + 2 mu).
+  return {plane_strain ? lam : 2 * lam * mu / (lam + 2 * mu), mu, 2.0 * damping * std::sqrt(young * density)};
+}
+
 namespace {
 
 // One triangle: slot forces, damping work and, on sample steps or where it tears, its stress.

@@ -27,6 +27,16 @@
 
 namespace shatter {
 
+// The constants of a material's in-plane law, derived once at setup (engine/setup/builder.cpp
+// fills Materials::lambda, mu and viscous_per_h with them). This system, Mooney-Rivlin's
+// viscous term and the step estimate (engine/core/timestep.h) all read those columns.
+struct ElasticConstants {
+  double lambda;         // Lame lambda, the plane-stress reduced 2 lambda mu / (lambda + 2 mu) where not plane strain, Pa
+  double mu;             // shear modulus, Pa
+  double viscous_per_h;  // 2 beta sqrt(E rho): k_s = h * this, Pa s/m
+};
+ElasticConstants prepare_elastic(double young, double poisson, double density, double damping, bool plane_strain);
+
 void elastic_force(const Model& model, State& state, const StepInfo& step, uint32_t begin, uint32_t end,
                    Lanes lanes = Lanes::widest, Part part = {});
 

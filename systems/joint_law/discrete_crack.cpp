@@ -48,6 +48,15 @@ Extents extents(const CrackLaws& L, uint32_t m, double h0, double f_t, double f_
 
 Extents extents(const CrackLaws& L, uint32_t m, double h0) { return extents(L, m, h0, L.f_t[m], L.f_s[m]); }
 
+double held_opening(double sig, double f_t, double o_p) {
+  return sig >= 0 ? (1.0 - std::sqrt(1.0 - sig / f_t)) * o_p : sig * o_p / (2.0 * f_t);
+}
+
+double held_slip(double tau, double f_s, double s_p) {
+  const double r = 1.0 - std::sqrt(1.0 - std::abs(tau) / f_s);
+  return (tau < 0 ? -r : r) * s_p;
+}
+
 }  // namespace crack
 
 namespace {

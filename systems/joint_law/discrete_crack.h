@@ -52,6 +52,16 @@ struct Extents {
 Extents extents(const CrackLaws& laws, uint32_t material, double h0, double f_t, double f_s);
 Extents extents(const CrackLaws& laws, uint32_t material, double h0);
 
+// The fracture penalty where a material gives none: 10 E (the seed's choice).
+inline double default_penalty(double young) { return 10.0 * young; }
+
+// The opening that holds a normal traction sigma < f_t before the peak (the inverse of the
+// law's pre-peak branch sigma = (2 r - r^2) f_t, r = o / o_p, and of its compression
+// penalty sigma = 2 o f_t / o_p), and the slip that holds a shear traction |tau| < f_s: what
+// a residual stress field starts the joints at (engine/setup/prestress.h).
+double held_opening(double sigma, double f_t, double o_p);
+double held_slip(double tau, double f_s, double s_p);
+
 }  // namespace crack
 
 void discrete_crack(const Model& model, State& state, const StepInfo& step, Lanes lanes = Lanes::widest, Part part = {});

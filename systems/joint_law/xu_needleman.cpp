@@ -9,6 +9,23 @@ namespace shatter {
 
 namespace xn {
 
+Derived prepare(double f_t, double f_s, double g1, double g2, double compression_penalty, double plastic_normal,
+                double plastic_shear) {
+  const double e = std::exp(1.0);
+  Derived d;
+  d.delta_n = g1 / (e * f_t);
+  d.delta_s = g2 / (std::sqrt(e) * f_s);
+  d.k_n = g1 / (d.delta_n * d.delta_n);
+  d.k_t = g2 / (d.delta_s * d.delta_s);
+  d.k_c = compression_penalty > 0 ? compression_penalty : g1 / (d.delta_n * d.delta_n);
+  d.o_t = 3 * g1 / f_t;
+  d.s_t = 3 * g2 / f_s;
+  // Eqs 27-28 with the consistent lengths: (peak length + ultimate separation) / 2.
+  d.o_pl = plastic_normal > 0 ? plastic_normal : 0.5 * (d.delta_n + d.o_t);
+  d.s_pl = plastic_shear > 0 ? plastic_shear : 0.5 * (d.delta_s + d.s_t);
+  return d;
+}
+
 bool update(const InterfaceLaws& L, uint32_t i, double o, double s, Point& p, double& tn, double& tt) {
   const double dn = L.delta_n[i], ds = L.delta_s[i], Kn = L.k_n[i], Kt = L.k_t[i];
   // The two exponentials of a history value, each taken once per value (the law would

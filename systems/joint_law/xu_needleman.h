@@ -39,6 +39,16 @@ struct Point {
 // Returns true when the point has failed.
 bool update(const InterfaceLaws& L, uint32_t i, double o, double s, Point& p, double& tn, double& tt);
 
+// The law's derived constants of one interface (InterfaceLaws' columns), from its strengths,
+// fracture energies and the optional compression penalty and plastic limits (0: derived):
+// the consistent characteristic lengths of physics.md section 4, the initial stiffnesses
+// G / delta^2, the ultimate separations 3 G / f and Eqs 27-28's plastic limits.
+struct Derived {
+  double delta_n, delta_s, k_n, k_t, k_c, o_t, s_t, o_pl, s_pl;
+};
+Derived prepare(double f_t, double f_s, double g1, double g2, double compression_penalty, double plastic_normal,
+                double plastic_shear);
+
 }  // namespace xn
 
 }  // namespace shatter
