@@ -10,6 +10,7 @@
 #include <cstring>
 #include <set>
 #include <string>
+#include <type_traits>
 
 #include "engine/setup/builder.h"
 #include "engine/run/schedule.h"
@@ -223,13 +224,14 @@ TEST(Schedule, LanesGiveTheOneEntityResultsBitwise) {
 namespace shatter {
 namespace {
 
-bool declared(const System& s, const std::string& column) {
-  for (const char* w : s.writes) {
+bool listed(const std::vector<const char*>& names, const std::string& column) {
+  for (const char* w : names) {
     const std::string d = w;
     if (d == column || (d.back() == '/' && column.rfind(d, 0) == 0)) return true;
   }
   return false;
 }
+bool declared(const System& s, const std::string& column) { return listed(s.writes, column); }
 
 // A glass plate (cracking, tearing at 60 MPa) under a Mooney-Rivlin layer (plane stress,
 // tearing at 0.5 MPa) bonded by an interface, both held on the left and pulled to the right,
@@ -290,6 +292,56 @@ TEST(Schedule, SystemsWriteOnlyWhatTheyDeclare) {
     EXPECT_TRUE(seen.count(k)) << k << " never changed: the scene no longer reaches it";
   std::printf("%zu system-column pairs seen changing, each declared\n", seen.size());
   EXPECT_GT(w.state.events.dead, 0u);
+}
+
+
+// Each system reads only the State columns it declares (reads or writes): every tenth step of
+// the same run, each system runs once on the state as it is and once on a copy whose every
+// other floating-point column and scalar is NaN and every other flag column flipped; the
+// columns it declares as writes must come out bitwise the same. (Index columns, such as the
+// contact pairs' offsets, are left as they are: scrambled, a read of one would crash the run
+// rather than fail the test.) Mutation-checked: dropping "nodes/vx" from elastic's reads, or
+// "joints/failing" from the fracture update's, fails it.
+TEST(Schedule, SystemsReadOnlyWhatTheyDeclare) {
+  World w = world_from(every_system_scene());
+  const Schedule schedule(w.model, 1);
+  uint64_t compared = 0;
+  for (uint64_t n = 0; n < 1500; ++n) {
+    StepInfo info;
+    info.n = n;
+    info.dt = w.model.dt;
+    info.t = static_cast<double>(n) * info.dt;
+    info.sample = n % 20 == 0;
+    for (const System* s : schedule.systems()) {
+      if (s->phase == Phase::sample && !info.sample) continue;
+      if (n % 10 == 0) {
+        State other = w.state;
+        visit_state(other, [&](const std::string& name, auto& x) {
+          if (listed(s->reads, name) || listed(s->writes, name)) return;
+          using X = std::decay_t<decltype(x)>;
+          if constexpr (std::is_same_v<X, std::vector<double>>)
+            std::fill(x.begin(), x.end(), std::nan(""));
+          else if constexpr (std::is_same_v<X, std::vector<uint8_t>>)
+            for (auto& v : x) v = v ? 0 : 1;
+          else if constexpr (std::is_same_v<X, double>)
+            x = std::nan("");
+        });
+        s->run(w.model, other, info, Lanes::widest);
+        s->run(w.model, w.state, info, Lanes::widest);
+        const auto a = testing::state_bytes(w.state), b = testing::state_bytes(other);
+        for (std::size_t c = 0; c < a.size(); ++c)
+          if (declared(*s, a[c].first))
+            ASSERT_EQ(a[c].second, b[c].second) << s->name << " wrote " << a[c].first << " differently with the "
+                                                 << "columns it does not declare scrambled (step " << n << ")";
+        ++compared;
+      } else {
+        s->run(w.model, w.state, info, Lanes::widest);
+      }
+    }
+    w.state.step = n + 1;
+  }
+  EXPECT_GT(w.state.events.dead, 0u);  // the run reached the tearing and the retirements
+  std::printf("%llu system runs compared\n", static_cast<unsigned long long>(compared));
 }
 
 }  // namespace

@@ -115,7 +115,7 @@ const std::vector<System>& system_catalogue() {
        [](const Model& m) { return m.joints.size() > 0 || m.any_tearing; },
        [](const Model& m, State& s, const StepInfo& i, Lanes) { fracture_update(m, s, i); }},
       {"energy", Phase::sample, {"sample/", "triangles/strain_energy", "triangles/damping_dissipated", "joints/work",
-                                 "joints/stored", "supports/work_at_sample", "contact/"},
+                                 "joints/stored", "supports/work_at_sample", "contact/", "triangles/unstable"},
        {"energy/", "contact/probe_fx", "contact/probe_fy"},
        [](const Model& m) { return m.nodes.size() > 0; },
        [](const Model& m, State& s, const StepInfo&, Lanes) { sum_energy(m, s); }},

@@ -33,8 +33,9 @@ struct System {
   // The State columns it reads and writes, by their names in engine/core/state_columns.h
   // ("nodes/x"; a name ending in "/" is every column of that group). The writes are checked:
   // a system that changes a column it does not declare fails Schedule.SystemsWriteOnlyWhat-
-  // TheyDeclare. The reads are what `shatter check` prints (the Model tables it reads are
-  // constant). Scratch columns derived each step and not checkpointed (contact/quiet,
+  // TheyDeclare; so are the reads: a system whose declared writes change when every column it
+  // declares neither as a read nor a write is scrambled fails Schedule.SystemsReadOnlyWhat-
+  // TheyDeclare. `shatter check` prints both lists (the Model tables it reads are constant). Scratch columns derived each step and not checkpointed (contact/quiet,
   // joints/softening) are not State columns of that list.
   std::vector<const char*> reads;
   std::vector<const char*> writes;
