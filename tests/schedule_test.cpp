@@ -329,10 +329,11 @@ TEST(Schedule, SystemsReadOnlyWhatTheyDeclare) {
         s->run(w.model, other, info, Lanes::widest);
         s->run(w.model, w.state, info, Lanes::widest);
         const auto a = testing::state_bytes(w.state), b = testing::state_bytes(other);
-        for (std::size_t c = 0; c < a.size(); ++c)
-          if (declared(*s, a[c].first))
-            ASSERT_EQ(a[c].second, b[c].second) << s->name << " wrote " << a[c].first << " differently with the "
-                                                 << "columns it does not declare scrambled (step " << n << ")";
+        for (std::size_t c = 0; c < a.size(); ++c) {
+          if (!declared(*s, a[c].first)) continue;
+          ASSERT_EQ(a[c].second, b[c].second) << s->name << " wrote " << a[c].first << " differently with the "
+                                               << "columns it does not declare scrambled (step " << n << ")";
+        }
         ++compared;
       } else {
         s->run(w.model, w.state, info, Lanes::widest);

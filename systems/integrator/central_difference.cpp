@@ -3,6 +3,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "systems/integrator/central_difference_law.h"
 #include "systems/lanes/kernels.h"
 
 namespace shatter {
@@ -18,9 +19,9 @@ inline void integrate_one(const Model& model, State& state, const StepInfo& step
   const bool sample = step.sample;
   const double gx = model.gravity_x, gy = model.gravity_y;
   if (N.constrained[k]) return;
-  const double ax = S.fx[k] * N.inv_mass[k] + gx, ay = S.fy[k] * N.inv_mass[k] + gy;
   const double ux = S.vx[k], uy = S.vy[k];
-  const double wx = ux + dt_v * ax, wy = uy + dt_v * ay;
+  const auto u = cd::update(S.fx[k], S.fy[k], N.inv_mass[k], ux, uy, S.x[k], S.y[k], gx, gy, dt, dt_v);
+  const double ax = u.ax, ay = u.ay, wx = u.wx, wy = u.wy;
   if (sample) {
     P.x[k] = S.x[k];
     P.y[k] = S.y[k];
@@ -32,8 +33,8 @@ inline void integrate_one(const Model& model, State& state, const StepInfo& step
   }
   S.vx[k] = wx;
   S.vy[k] = wy;
-  S.x[k] += dt * wx;
-  S.y[k] += dt * wy;
+  S.x[k] = u.x;
+  S.y[k] = u.y;
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "engine/core/parts.h"
+#include "systems/internal_force/elastic_law.h"
 #include "systems/internal_force/torn.h"
 #include "systems/lanes/kernels.h"
 
@@ -32,56 +33,36 @@ inline void elastic_one(const Model& model, State& state, double dt, bool sample
   const uint32_t a = T.n0[t], b = T.n1[t], c = T.n2[t];
   const uint32_t m = T.material[t];
   const double lambda = M.lambda[m], mu = M.mu[m];
-  // Current edge matrix Ds and F = Ds Dm^-1.
-  const double d00 = x[b] - x[a], d01 = x[c] - x[a];
-  const double d10 = y[b] - y[a], d11 = y[c] - y[a];
   const double i00 = T.dm00[t], i01 = T.dm01[t], i10 = T.dm10[t], i11 = T.dm11[t];
-  const double f00 = d00 * i00 + d01 * i10, f01 = d00 * i01 + d01 * i11;
-  const double f10 = d10 * i00 + d11 * i10, f11 = d10 * i01 + d11 * i11;
-  // Green-Lagrange strain and second Piola-Kirchhoff stress.
-  const double e00 = 0.5 * (f00 * f00 + f10 * f10 - 1.0);
-  const double e11 = 0.5 * (f01 * f01 + f11 * f11 - 1.0);
-  const double e01 = 0.5 * (f00 * f01 + f10 * f11);
-  const double tr = e00 + e11;
   const double s0xx = s0 ? s0[t] : 0.0;
-  const double s00 = lambda * tr + 2 * mu * e00 + s0xx, s11 = lambda * tr + 2 * mu * e11, s01 = 2 * mu * e01;
-  // First Piola-Kirchhoff P = F S; nodal forces H = -A0 P Dm^-T (columns: nodes b, c).
-  const double p00 = f00 * s00 + f01 * s01, p01 = f00 * s01 + f01 * s11;
-  const double p10 = f10 * s00 + f11 * s01, p11 = f10 * s01 + f11 * s11;
   const double A0 = T.area0[t];
-  double h00 = -A0 * (p00 * i00 + p01 * i01), h01 = -A0 * (p00 * i10 + p01 * i11);
-  double h10 = -A0 * (p10 * i00 + p11 * i01), h11 = -A0 * (p10 * i10 + p11 * i11);
+  // The law (elastic_law.h, which the lane kernel runs too): strain, stress, nodal forces.
+  const auto e = elastic_law::green_strain(x[a], x[b], x[c], y[a], y[b], y[c], i00, i01, i10, i11);
+  const auto P = elastic_law::elastic_forces(e, lambda, mu, s0xx, A0, i00, i01, i10, i11);
+  double h00 = P.h00, h01 = P.h01, h10 = P.h10, h11 = P.h11;
+  const double tr = e.tr, e00 = e.e00, e11 = e.e11, e01 = e.e01;
   // The Cauchy stress is read on sample steps (sensors, frames, the step check) and by
   // the tearing test; other steps skip it.
   const bool cauchy = sample || M.failure_stress[m] > 0;
   double sxx = 0, syy = 0, sxy = 0;
   if (cauchy) {
-    const double J = f00 * f11 - f01 * f10;
-    sxx = (p00 * f00 + p01 * f01) / J;
-    syy = (p10 * f10 + p11 * f11) / J;
-    sxy = (p00 * f10 + p01 * f11) / J;
+    const double J = e.f00 * e.f11 - e.f01 * e.f10;
+    sxx = (P.p00 * e.f00 + P.p01 * e.f01) / J;
+    syy = (P.p10 * e.f10 + P.p11 * e.f11) / J;
+    sxy = (P.p00 * e.f10 + P.p01 * e.f11) / J;
   }
 
   const double ks = T.h[t] * M.viscous_per_h[m];
   if (ks > 0) {
-    // L = Vd Ds^-1, sigma_v = k_s sym(L), forces -A sigma_v Ds^-T with A = J A0.
-    const double detd = d00 * d11 - d01 * d10;
-    const double j00 = d11 / detd, j01 = -d01 / detd, j10 = -d10 / detd, j11 = d00 / detd;
-    const double w00 = vx[b] - vx[a], w01 = vx[c] - vx[a];
-    const double w10 = vy[b] - vy[a], w11 = vy[c] - vy[a];
-    const double l00 = w00 * j00 + w01 * j10, l01 = w00 * j01 + w01 * j11;
-    const double l10 = w10 * j00 + w11 * j10, l11 = w10 * j01 + w11 * j11;
-    const double D00 = l00, D11 = l11, D01 = 0.5 * (l01 + l10);
-    const double v00 = ks * D00, v11 = ks * D11, v01 = ks * D01;
-    const double A = 0.5 * detd;
-    h00 -= A * (v00 * j00 + v01 * j01);
-    h01 -= A * (v00 * j10 + v01 * j11);
-    h10 -= A * (v01 * j00 + v11 * j01);
-    h11 -= A * (v01 * j10 + v11 * j11);
-    sxx += v00;
-    syy += v11;
-    sxy += v01;
-    TS.damping_dissipated[t] += dt * A * ks * (D00 * D00 + D11 * D11 + 2 * D01 * D01);
+    const auto v = elastic_law::viscous(e, ks, vx[b] - vx[a], vx[c] - vx[a], vy[b] - vy[a], vy[c] - vy[a], dt);
+    h00 -= v.g00;
+    h01 -= v.g01;
+    h10 -= v.g10;
+    h11 -= v.g11;
+    sxx += v.v00;
+    syy += v.v11;
+    sxy += v.v01;
+    TS.damping_dissipated[t] += v.dissipated;
   }
   sfx[3 * t + 1] = h00;
   sfy[3 * t + 1] = h10;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "engine/core/parts.h"
+#include "systems/joint_law/crack_law.h"
 #include "systems/joint_law/joint_frame.h"
 #include "systems/lanes/kernels.h"
 
@@ -83,27 +84,29 @@ inline double damage(const Law& L, double o, double s) {
 }
 
 // Tractions (normal sigma, shear tau) at one point with damage factor z, and (kEnergy: on
-// sample steps only) its recoverable energy density psi (J/m^2) at that damage.
+// sample steps only) its recoverable energy density psi (J/m^2) at that damage. Before the
+// peaks the law of crack_law.h, which the lane kernel runs too.
 template <bool kEnergy>
 inline void traction(const Law& L, double o, double s, double z, double& sigma, double& tau, double& psi) {
-  if (o < 0) {
-    sigma = 2.0 * o * L.f_t / L.o_p;
-    if (kEnergy) psi = L.f_t * o * o / L.o_p;
-  } else if (o <= L.o_p) {
-    const double r = o / L.o_p;
-    sigma = (2.0 * r - r * r) * z * L.f_t;
-    if (kEnergy) psi = z * L.f_t * L.o_p * (r * r - r * r * r / 3.0);
+  if (o <= L.o_p) {
+    sigma = crack::normal_before_peak(o, L.o_p, L.f_t, z);
+    if (kEnergy) {
+      const double r = o / L.o_p;
+      psi = o < 0 ? L.f_t * o * o / L.o_p : z * L.f_t * L.o_p * (r * r - r * r * r / 3.0);
+    }
   } else {
     sigma = z * L.f_t;
     if (kEnergy) psi = z * L.f_t * (2.0 / 3.0 * L.o_p + (o - L.o_p));
   }
-  const double as = std::abs(s), sg = s < 0 ? -1.0 : 1.0;
+  const double as = std::abs(s);
   if (as <= L.s_p) {
-    const double r = as / L.s_p;
-    tau = sg * (2.0 * r - r * r) * z * L.f_s;
-    if (kEnergy) psi += z * L.f_s * L.s_p * (r * r - r * r * r / 3.0);
+    tau = crack::shear_before_peak(s, as, L.s_p, L.f_s, z);
+    if (kEnergy) {
+      const double r = as / L.s_p;
+      psi += z * L.f_s * L.s_p * (r * r - r * r * r / 3.0);
+    }
   } else {
-    tau = sg * z * L.f_s;
+    tau = (s < 0 ? -1.0 : 1.0) * z * L.f_s;
     if (kEnergy) psi += z * L.f_s * (2.0 / 3.0 * L.s_p + (as - L.s_p));
   }
 }

@@ -1,13 +1,13 @@
 #pragma once
 // Helpers of the W-lane paths (discrete_crack, elastic, central_difference), on GCC's vector
-// extensions: lane l holds entity first + l. Included only by the kernel files of
-// systems/lanes/, each compiled for one instruction set (CMakeLists.txt). Everything here and
-// in the kernel headers has internal linkage, so no function compiled for a wider set can be
-// shared with the rest of the program (the linker would be free to keep that copy).
+// extensions: lane l holds entity first + l. Included by the kernel files of systems/lanes/,
+// each compiled for one instruction set (CMakeLists.txt), and through systems/lanes/number.h by
+// the laws written on a number type. Everything here and in the kernel headers has internal
+// linkage, so no function compiled for a wider set can be shared with the rest of the program
+// (the linker would be free to keep that copy).
 //
-// Each lane does the one-entity code's operations in its order; IEEE +, -, *, / and sqrt
-// round the same in every lane width, and -ffp-contract=off keeps the compiler from fusing,
-// so a lane's result is bitwise the one-entity result.
+// The laws' arithmetic is one template on the number type for both paths (number.h); what
+// stays here is the moving of data: loads, gathers, the slot shuffles, the lane masks.
 #include <cstdint>
 #if defined(__x86_64__)
 #include <immintrin.h>
