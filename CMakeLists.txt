@@ -53,6 +53,7 @@ add_library(shatter_core STATIC
   engine/core/errors.cpp
   engine/core/timestep.cpp
   engine/core/memory_use.cpp
+  engine/core/state_columns.cpp
 )
 add_dependencies(shatter_core layers gitinfo)
 target_include_directories(shatter_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)

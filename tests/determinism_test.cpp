@@ -5,6 +5,9 @@
 #include <cstring>
 #include <filesystem>
 
+#include <tbb/task_arena.h>
+
+#include "engine/core/model_columns.h"
 #include "engine/core/state_columns.h"
 #include "engine/io/hdf5_file.h"
 #include "engine/run/simulation.h"
@@ -84,4 +87,43 @@ TEST(Determinism, EveryStateColumnOnOneAndTwoThreads) {
   ASSERT_GT(a.state.events.broken, 0u) << "no fracture: the test would compare little";
   for (const auto& c : differing_columns(a.state, b.state)) ADD_FAILURE() << "state column " << c << " differs";
   EXPECT_GT(state_bytes(a.state).size(), 90u);
+}
+
+// The setup is deterministic too: a scene that jitters its mesh and draws its joints' strengths
+// (bodies.mesh_seed, materials.glass.fracture.strength) built in an arena of one thread and in
+// one of two gives every Model column (engine/core/model_columns.h) and every initial State
+// column bitwise the same; a difference names the column.
+TEST(Determinism, EveryModelColumnOfTwoBuildsOnOneAndTwoThreads) {
+  const std::string scene =
+      std::string("[time]\nend = 1e-5\n") +
+      "[materials.glass]\ndensity = 2500.0\nyoung = 70.0e9\npoisson = 0.2\n"
+      "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n"
+      "[materials.glass.fracture.strength]\ndistribution = \"weibull\"\nmodulus = 7.0\nscale = 6.0e7\n"
+      "flaws = \"surface\"\nreference = 0.01\nseed = 3\n"
+      "[[bodies]]\nname = \"plate\"\nmaterial = \"glass\"\nmesh_size = 0.001\nmesh_seed = 5\n"
+      "shape = { type = \"rectangle\", min = [0.0, 0.0], max = [0.03, 0.015] }\n"
+      "[[supports]]\nbody = \"plate\"\nmin = [0.0, 0.0]\nmax = [0.03, 0.0]\nvelocity = [0.0, -1.0]\n";
+  World a, b;
+  tbb::task_arena(1).execute([&] { a = world_from(scene); });
+  tbb::task_arena(2).execute([&] { b = world_from(scene); });
+  std::vector<std::pair<std::string, std::string>> ca, cb;
+  auto bytes_of = [](std::vector<std::pair<std::string, std::string>>& out) {
+    return [&out](const std::string& name, const auto& x) {
+      out.emplace_back(name, std::string(reinterpret_cast<const char*>(x.data()), x.size() * sizeof(x[0])));
+    };
+  };
+  visit_model(a.model, bytes_of(ca));
+  visit_model(b.model, bytes_of(cb));
+  ASSERT_EQ(ca.size(), cb.size());
+  std::size_t filled = 0;
+  for (std::size_t i = 0; i < ca.size(); ++i) {
+    EXPECT_TRUE(ca[i].second == cb[i].second) << "model column " << ca[i].first << " differs";
+    filled += !ca[i].second.empty();
+  }
+  EXPECT_GT(filled, 35u) << "the scene fills too few columns for the comparison to mean much";
+  for (const auto& c : differing_columns(a.state, b.state)) ADD_FAILURE() << "initial state column " << c << " differs";
+  // The draws took place: the joints' strengths are not all the material's.
+  std::size_t drawn = 0;
+  for (double f : a.model.joints.f_t) drawn += f != 45e6;
+  EXPECT_GT(drawn, 10u);
 }

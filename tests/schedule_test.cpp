@@ -345,5 +345,22 @@ TEST(Schedule, SystemsReadOnlyWhatTheyDeclare) {
   std::printf("%llu system runs compared\n", static_cast<unsigned long long>(compared));
 }
 
+
+// Every name a system declares as a read or a write is a State column of engine/core/
+// state_columns.h, or a group of them (a prefix ending in "/"): a misspelt declaration would
+// otherwise check nothing.
+TEST(Schedule, DeclaredColumnsAreStateColumns) {
+  State s;
+  std::vector<std::string> columns;
+  visit_state(s, [&](const std::string& name, auto&) { columns.push_back(name); });
+  for (const System& sys : system_catalogue())
+    for (const auto* list : {&sys.reads, &sys.writes})
+      for (const char* d : *list) {
+        bool found = false;
+        for (const auto& c : columns) found = found || listed({d}, c);
+        EXPECT_TRUE(found) << sys.name << " declares " << d << ", which names no State column";
+      }
+}
+
 }  // namespace
 }  // namespace shatter

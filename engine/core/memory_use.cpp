@@ -5,6 +5,7 @@
 
 #include <fstream>
 
+#include "engine/core/model_columns.h"
 #include "engine/core/state_columns.h"
 
 namespace shatter {
@@ -23,26 +24,12 @@ std::size_t sum(const V&... v) {
 
 MemoryUse component_memory(const Model& m, State& s) {
   MemoryUse u;
-  const auto& N = m.nodes;
-  const auto& T = m.triangles;
-  const auto& J = m.joints;
-  const auto& C = m.contact;
-  const auto& P = m.supports;
-  u.parts.emplace_back("model: nodes", sum(N.x0, N.y0, N.mass, N.inv_mass, N.body, N.constrained));
-  u.parts.emplace_back("model: triangles",
-                       sum(T.n0, T.n1, T.n2, T.material, T.body, T.dm00, T.dm01, T.dm10, T.dm11, T.area0, T.h, T.s0xx));
-  u.parts.emplace_back("model: joints",
-                       sum(J.i0, J.i1, J.j0, J.j1, J.tri_a, J.tri_b, J.material, J.h0, J.f_t, J.f_s, J.flaw_share, J.o_p,
-                           J.s_p, J.o_t, J.s_t, J.o0, J.s0));
-  u.parts.emplace_back("model: incidence", sum(m.incidence.offsets, m.incidence.slots));
-  u.parts.emplace_back("model: contact (per triangle)", sum(C.capable, C.tri_joints, C.law_of, C.bonded));
-  u.parts.emplace_back("model: supports", sum(P.node, P.row_begin, P.fix_x, P.fix_y, P.drive_x, P.drive_y, P.vx,
-                                              P.vy, P.until));
-  // The state: every column the checkpoint holds, grouped by its first path element.
+  // The model and the state: every column of their tables (engine/core/model_columns.h,
+  // state_columns.h), grouped by the first element of its name.
   std::vector<std::pair<std::string, std::size_t>> groups;
-  auto add = [&](const std::string& name, std::size_t b) {
+  auto add = [&](const std::string& side, const std::string& name, std::size_t b) {
     const std::size_t slash = name.find('/');
-    const std::string g = "state: " + (slash == std::string::npos ? std::string("counters") : name.substr(0, slash));
+    const std::string g = side + (slash == std::string::npos ? std::string("counters") : name.substr(0, slash));
     for (auto& [k, v] : groups)
       if (k == g) {
         v += b;
@@ -50,9 +37,10 @@ MemoryUse component_memory(const Model& m, State& s) {
       }
     groups.emplace_back(g, b);
   };
+  visit_model(m, [&](const std::string& name, const auto& x) { add("model: ", name, bytes(x)); });
   visit_state(s, [&](const std::string& name, auto& x) {
-    if constexpr (requires { x.size(); }) add(name, x.size() * sizeof(x[0]));
-    else add(name, sizeof(x));
+    if constexpr (requires { x.size(); }) add("state: ", name, x.size() * sizeof(x[0]));
+    else add("state: ", name, sizeof(x));
   });
   for (auto& g : groups) u.parts.push_back(g);
   u.parts.emplace_back("state: derived (not checkpointed)", sum(s.contact.quiet, s.joints.softening));

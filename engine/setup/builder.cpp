@@ -16,6 +16,7 @@
 #include "engine/setup/prestress.h"
 #include "engine/setup/reorder.h"
 #include "engine/setup/strength.h"
+#include "engine/core/state_columns.h"
 #include "engine/core/timestep.h"
 #include "systems/internal_force/mooney_rivlin.h"
 #include "systems/internal_force/elastic.h"
@@ -761,61 +762,26 @@ void apply_mass_scaling(const SceneSpec& spec, Model& M, MassScalingReport& r) {
                                  r.largest_scale));
 }
 
-// The initial state of the nodes (the bodies' velocities), their samples and the kinetic energy.
-void initial_nodes(const SceneSpec& spec, const Model& M, State& S) {
+// The initial state: every column sized and set to its initial value by the column table
+// (engine/core/state_columns.h), then the nodes at their reference positions with their
+// bodies' velocities, the contact's reference positions, the derived softening cache and the
+// kinetic energy.
+void initial_state(const SceneSpec& spec, const Model& M, State& S) {
+  allocate_state(M, S);
   const auto& N = M.nodes;
   const std::size_t nn = N.size();
   S.nodes.x = N.x0;
   S.nodes.y = N.y0;
-  S.nodes.vx.resize(nn);
-  S.nodes.vy.resize(nn);
   for (uint32_t k = 0; k < nn; ++k) {
     S.nodes.vx[k] = spec.bodies[N.body[k]].velocity[0];
     S.nodes.vy[k] = spec.bodies[N.body[k]].velocity[1];
   }
-  S.nodes.fx.assign(nn, 0.0);
-  S.nodes.fy.assign(nn, 0.0);
-  for (auto* v : {&S.sample.x, &S.sample.y, &S.sample.vx, &S.sample.vy, &S.sample.ax, &S.sample.ay,
-                  &S.sample.kinetic})
-    v->assign(nn, 0.0);
-  S.contact.offsets.assign(nn + 1, 0);
   S.contact.ref_x = N.x0;
   S.contact.ref_y = N.y0;
-  S.contact.probe_fx.assign(M.contact.probe_name.size(), 0.0);
-  S.contact.probe_fy.assign(M.contact.probe_name.size(), 0.0);
+  S.joints.softening.assign(6 * M.joints.size(), 0.0);
   double ke = 0;
   for (uint32_t k = 0; k < nn; ++k) ke += 0.5 * N.mass[k] * (S.nodes.vx[k] * S.nodes.vx[k] + S.nodes.vy[k] * S.nodes.vy[k]);
   S.kinetic0 = ke;
-}
-
-// The initial state of the triangles, supports, slots, joints, interfaces and events.
-void initial_entities(const Model& M, State& S) {
-  const std::size_t nt = M.triangles.size(), nj = M.joints.size();
-  for (auto* v : {&S.triangles.sxx, &S.triangles.syy, &S.triangles.sxy, &S.triangles.strain_energy,
-                  &S.triangles.damping_dissipated})
-    v->assign(nt, 0.0);
-  S.triangles.alive.assign(nt, 1);
-  S.triangles.tearing.assign(nt, 0);
-  S.triangles.unstable.assign(nt, 0);
-  S.triangles.stretch3.assign(nt, 1.0);
-  S.supports.external_work.assign(M.supports.size(), 0.0);
-  S.supports.work_at_sample.assign(M.supports.size(), 0.0);
-  S.slots.fx.assign(3 * nt + 4 * nj, 0.0);
-  S.slots.fy.assign(3 * nt + 4 * nj, 0.0);
-  for (auto* v : {&S.joints.dmax0, &S.joints.dmax1, &S.joints.dmax2, &S.joints.work, &S.joints.stored})
-    v->assign(nj, 0.0);
-  S.joints.broken.assign(nj, 0);
-  S.joints.softening.assign(6 * nj, 0.0);
-  const std::size_t nx = M.xn_end - M.xn_begin;
-  auto& I = S.iface;
-  for (int q = 0; q < 3; ++q)
-    for (auto* v : {&I.kn[q], &I.kt[q], &I.pn[q], &I.pt[q], &I.o_prev[q], &I.s_prev[q]}) v->assign(nx, 0.0);
-  I.work_normal.assign(nx, 0.0);
-  I.work_shear.assign(nx, 0.0);
-  I.mode_ratio.assign(nx, std::numeric_limits<double>::quiet_NaN());
-  S.joints.failing.assign(nj, 0);
-  S.events.first_break.assign(M.bodies.size(), std::numeric_limits<double>::quiet_NaN());
-  S.events.tri_broken.assign(nt, 0);
 }
 
 // The time step: safety times the estimate, or the scene's own (refused above the estimate).
@@ -894,8 +860,7 @@ World build_world(const SceneSpec& spec) {
   M.gravity_x = spec.gravity[0];
   M.gravity_y = spec.gravity[1];
   apply_mass_scaling(spec, M, w.report.mass_scaling);
-  initial_nodes(spec, M, w.state);
-  initial_entities(M, w.state);
+  initial_state(spec, M, w.state);
   set_time_step(spec, M, w.report.dt_limiter);
   relax(spec, w);
   return w;
