@@ -68,8 +68,7 @@ World& fragmented_world() {
     // Squeeze it slightly so that neighbouring fragments overlap.
     for (std::size_t k = 0; k < v.model.nodes.size(); ++k) v.state.nodes.x[k] *= 0.9999;
     v.state.contact.refresh = true;
-    StepInfo info;
-    info.dt = v.model.dt;
+    StepInfo info = StepInfo::fixed(v.model.dt);
     nbs_broadphase(v.model, v.state, info);
     return v;
   }();

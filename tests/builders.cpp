@@ -53,17 +53,36 @@ std::string contact_header(double end, const std::string& extra_material) {
 
 World world_from(const std::string& scene_text) { return build_world(load_scene_text(scene_text, "test.toml")); }
 
+RawMesh grid_mesh(double x0, double y0, double w, double h, int nx, int ny) {
+  RawMesh m;
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i) {
+      m.x.push_back(x0 + w * i / nx);
+      m.y.push_back(y0 + h * j / ny);
+    }
+  auto id = [&](int i, int j) { return static_cast<uint32_t>(j * (nx + 1) + i); };
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const uint32_t a = id(i, j), b = id(i + 1, j), c = id(i + 1, j + 1), d = id(i, j + 1);
+      if ((i + j) % 2 == 0)
+        m.tri.insert(m.tri.end(), {a, b, c, a, c, d});
+      else
+        m.tri.insert(m.tri.end(), {a, b, d, b, c, d});
+    }
+  return m;
+}
+
+World world_from_tables(const std::string& scene_text, std::vector<RawMesh> meshes) {
+  return build_world(load_scene_text(scene_text, "test.toml"), std::move(meshes));
+}
+
 void advance(World& world, uint64_t steps, int threads, uint64_t sample_every,
              const std::function<void(const World&, double t)>& on_sample) {
   const Schedule schedule(world.model, static_cast<std::size_t>(threads));
   tbb::task_arena arena(threads);
   arena.execute([&] {
     for (uint64_t i = 0; i < steps; ++i) {
-      StepInfo info;
-      info.n = world.state.step;
-      info.dt = world.model.dt;
-      info.t = static_cast<double>(info.n) * info.dt;
-      info.sample = sample_every > 0 && info.n % sample_every == 0;
+      StepInfo info = StepInfo::fixed(world.model.dt, world.state.step, sample_every > 0 && world.state.step % sample_every == 0);
       schedule.step(world.model, world.state, info);
       world.state.step = info.n + 1;
       if (info.sample && on_sample) on_sample(world, info.t);

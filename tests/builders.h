@@ -20,6 +20,12 @@ std::string plate_scene(double width, double height, double mesh_size, double en
 
 World world_from(const std::string& scene_text);
 
+// A structured mesh of the rectangle [x0, x0 + w] x [y0, y0 + h]: nx by ny cells, each split
+// into two triangles along alternating diagonals. With world_from_tables, a world whose mesh
+// is given as tables (build_world(spec, meshes)): no Gmsh, one mesh per body in scene order.
+RawMesh grid_mesh(double x0, double y0, double w, double h, int nx, int ny);
+World world_from_tables(const std::string& scene_text, std::vector<RawMesh> meshes);
+
 // A glass disc as a 48-gon [[bodies]] table (material "glass"), with its velocity.
 std::string disc_body(const std::string& name, double cx, double cy, double r, double vx, double vy, double mesh);
 // [time] to `end`, series every 0.1 us, the glass material and any extra material tables.

@@ -62,8 +62,7 @@ TEST(CentralDifference, LeavesConstrainedNodesToTheSupports) {
     w.state.nodes.vx[k] = 0.25;
   }
   const State before = w.state;
-  StepInfo info;
-  info.dt = w.model.dt;
+  StepInfo info = StepInfo::fixed(w.model.dt);
   central_difference(w.model, w.state, info);
   std::size_t held_nodes = 0, moved = 0;
   for (std::size_t k = 0; k < w.model.nodes.size(); ++k) {

@@ -118,11 +118,7 @@ TEST(Contact, QuietPairsSkippedGiveTheEvaluatedBits) {
   uint64_t skipped = 0, skipped_after_touching = 0, skipped_overlapping = 0;
   std::vector<uint8_t> touched;
   for (uint64_t i = 0; i < steps; ++i) {
-    StepInfo info;
-    info.n = i;
-    info.dt = a.model.dt;
-    info.t = static_cast<double>(i) * info.dt;
-    info.sample = i % 10 == 0;
+    StepInfo info = StepInfo::fixed(a.model.dt, i, i % 10 == 0);
     const auto& C = a.state.contact;
     if (touched.size() != C.a.size()) touched.assign(C.a.size(), 0);  // the list changed: count afresh
     for (std::size_t k = 0; k < C.a.size(); ++k) {

@@ -112,9 +112,7 @@ struct OneJoint {
     }
   }
   void evaluate(double dt) {
-    StepInfo info;
-    info.dt = dt;
-    info.sample = true;
+    StepInfo info = StepInfo::fixed(dt, 0, true);
     discrete_crack(w.model, w.state, info);
   }
   // Traction on side A recovered from the slot force of node i0: F = h/2 T.
@@ -315,8 +313,7 @@ TEST(DiscreteCrack, LanesGiveTheOneJointResultsBitwise) {
     for (double& v : *f) v = 1e3 * u(rng);
   for (uint32_t j = 0; j < nj; j += 37) S.joints.dmax1[j] = 0.25;
   for (uint32_t j = 5; j < nj; j += 53) S.joints.broken[j] = 1;
-  StepInfo info;
-  info.dt = w.model.dt;
+  StepInfo info = StepInfo::fixed(w.model.dt);
   for (bool prestress : {false, true}) {
     if (prestress) {
       w.model.joints.o0.resize(nj);
@@ -394,9 +391,7 @@ TEST(DiscreteCrack, SofteningKeptPerPointGivesTheComputedBits) {
         const double D = (q == 0 ? kept.joints.dmax0 : q == 1 ? kept.joints.dmax1 : kept.joints.dmax2)[j];
         reads += D > 0 && kept.joints.softening[6 * j + 2 * q] == D;
       }
-    StepInfo info;
-    info.dt = w.model.dt;
-    info.sample = pass % 2 == 1;
+    StepInfo info = StepInfo::fixed(w.model.dt, 0, pass % 2 == 1);
     std::fill(fresh.joints.softening.begin(), fresh.joints.softening.end(), 0.0);
     discrete_crack(w.model, kept, info, Lanes::widest);
     discrete_crack(w.model, fresh, info, Lanes::widest);

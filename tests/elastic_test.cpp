@@ -40,9 +40,7 @@ void deform(World& w, const Eigen::Matrix2d& F, const Eigen::Vector2d& c) {
 }
 
 void forces(World& w) {
-  StepInfo info;
-  info.dt = w.model.dt;
-  info.sample = true;
+  StepInfo info = StepInfo::fixed(w.model.dt, 0, true);
   elastic_force(w.model, w.state, info, 0, static_cast<uint32_t>(w.model.triangles.size()));
   gather_forces(w.model, w.state);
 }
@@ -54,9 +52,7 @@ class PatchTest : public ::testing::TestWithParam<const char*> {};
 // A homogeneous deformation of an unstructured mesh gives the exact uniform stress in every
 // element, and interior nodes carry no net force. Tolerance: the strain is ~3e-2, so the
 // cancellation in F^T F - I costs about eps / 3e-2 ~ 1e-14 relative; 1e-12 leaves margin.
-TEST_P(PatchTest, HomogeneousDeformationGivesExactUniformStress) {
-  const bool ps = std::string(GetParam()) == "plane_stress";
-  World w = world_from(plate_scene(0.1, 0.05, 0.01, 1e-6, "", 0.0, GetParam()));
+static void check_patch(World& w, bool ps) {
   Eigen::Matrix2d F;
   F << 1.03, 0.012, -0.008, 0.975;
   deform(w, F, Eigen::Vector2d(0.3, -0.1));
@@ -78,6 +74,19 @@ TEST_P(PatchTest, HomogeneousDeformationGivesExactUniformStress) {
     worst_f = std::max(worst_f, std::hypot(w.state.nodes.fx[k], w.state.nodes.fy[k]));
   }
   EXPECT_LT(worst_f / fscale, 1e-9);
+}
+
+TEST_P(PatchTest, HomogeneousDeformationGivesExactUniformStress) {
+  World w = world_from(plate_scene(0.1, 0.05, 0.01, 1e-6, "", 0.0, GetParam()));
+  check_patch(w, std::string(GetParam()) == "plane_stress");
+}
+
+// The same on a structured mesh given as tables (testing::grid_mesh, no Gmsh), 20 x 10 cells.
+TEST_P(PatchTest, HomogeneousDeformationOnATableMeshWithoutGmsh) {
+  World w = world_from_tables(plate_scene(0.1, 0.05, 0.01, 1e-6, "", 0.0, GetParam()),
+                              {grid_mesh(0.0, 0.0, 0.1, 0.05, 20, 10)});
+  ASSERT_EQ(w.model.triangles.size(), 400u);
+  check_patch(w, std::string(GetParam()) == "plane_stress");
 }
 
 INSTANTIATE_TEST_SUITE_P(Idealisations, PatchTest, ::testing::Values("plane_stress", "plane_strain"));
@@ -190,8 +199,7 @@ TEST(Elastic, LanesGiveTheOneTriangleResultsBitwise) {
   // Undamped triangles (k_s = h beta' = 0) among the damped ones, as steel beside glass.
   for (uint32_t t = 1; t < nt; t += 7) w.model.triangles.h[t] = 0.0;
   for (double& d : S.triangles.damping_dissipated) d = 1e-3 * (1 + u(rng));
-  StepInfo info;
-  info.dt = w.model.dt;
+  StepInfo info = StepInfo::fixed(w.model.dt);
   for (bool prestress : {false, true}) {
     if (prestress) {
       w.model.triangles.s0xx.resize(nt);

@@ -100,9 +100,7 @@ void deform(World& w, const Eigen::Matrix2d& F) {
 }
 
 void forces(World& w) {
-  StepInfo info;
-  info.dt = w.model.dt;
-  info.sample = true;
+  StepInfo info = StepInfo::fixed(w.model.dt, 0, true);
   mooney_rivlin(w.model, w.state, info);
   gather_forces(w.model, w.state);
 }
@@ -509,10 +507,7 @@ TEST(MooneyRivlin, TearingWithinOneStepAndNoStressAfter) {
   int torn_step = -1;
   uint32_t torn = 0;
   for (int n = 0; n < 200000 && torn_step < 0; ++n) {
-    StepInfo info;
-    info.n = n;
-    info.dt = w.model.dt;
-    info.t = n * info.dt;
+    StepInfo info = StepInfo::fixed(w.model.dt, n);
     schedule.step(w.model, w.state, info);
     w.state.step = n + 1;
     for (uint32_t t = 0; t < w.model.triangles.size(); ++t) {
@@ -533,10 +528,7 @@ TEST(MooneyRivlin, TearingWithinOneStepAndNoStressAfter) {
   ASSERT_GE(torn_step, 0) << "nothing tore";
   EXPECT_EQ(w.state.events.dead, w.state.events.tear_time.size());
   for (int k = 0; k < 20; ++k) {
-    StepInfo info;
-    info.n = torn_step + 1 + k;
-    info.dt = w.model.dt;
-    info.t = info.n * info.dt;
+    StepInfo info = StepInfo::fixed(w.model.dt, torn_step + 1 + k);
     schedule.step(w.model, w.state, info);
     EXPECT_EQ(w.state.triangles.sxx[torn], 0.0);
     for (int s = 0; s < 3; ++s) EXPECT_EQ(w.state.slots.fx[3 * torn + s], 0.0);

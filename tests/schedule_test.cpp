@@ -51,11 +51,7 @@ World shaken_beam(uint64_t seed, double amplitude) {
 }
 
 StepInfo step_of(const World& w, uint64_t n, uint64_t sample_every) {
-  StepInfo info;
-  info.dt = w.model.dt;
-  info.n = n;
-  info.t = static_cast<double>(n) * w.model.dt;
-  info.sample = n % sample_every == 0;
+  StepInfo info = StepInfo::fixed(w.model.dt, n, n % sample_every == 0);
   return info;
 }
 
@@ -266,11 +262,7 @@ TEST(Schedule, SystemsWriteOnlyWhatTheyDeclare) {
   ASSERT_EQ(schedule.systems().size(), system_catalogue().size());  // every system takes part
   std::set<std::string> seen;
   for (uint64_t n = 0; n < 1500; ++n) {
-    StepInfo info;
-    info.n = n;
-    info.dt = w.model.dt;
-    info.t = static_cast<double>(n) * info.dt;
-    info.sample = n % 10 == 0;
+    StepInfo info = StepInfo::fixed(w.model.dt, n, n % 10 == 0);
     for (const System* s : schedule.systems()) {
       if (s->phase == Phase::sample && !info.sample) continue;
       const auto before = testing::state_bytes(w.state);
@@ -307,11 +299,7 @@ TEST(Schedule, SystemsReadOnlyWhatTheyDeclare) {
   const Schedule schedule(w.model, 1);
   uint64_t compared = 0;
   for (uint64_t n = 0; n < 1500; ++n) {
-    StepInfo info;
-    info.n = n;
-    info.dt = w.model.dt;
-    info.t = static_cast<double>(n) * info.dt;
-    info.sample = n % 20 == 0;
+    StepInfo info = StepInfo::fixed(w.model.dt, n, n % 20 == 0);
     for (const System* s : schedule.systems()) {
       if (s->phase == Phase::sample && !info.sample) continue;
       if (n % 10 == 0) {

@@ -323,8 +323,7 @@ TEST(XuNeedleman, InterfaceJointsThroughTheSystem) {
         w.state.nodes.y[k] = w.model.nodes.y0[k] + o;
       }
     prev = o;
-    StepInfo info;
-    info.dt = dt;
+    StepInfo info = StepInfo::fixed(dt);
     xu_needleman(w.model, w.state, info);
   }
   double work = 0;

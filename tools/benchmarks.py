@@ -78,17 +78,17 @@ def tables(benchmarks):
     for fam, rows in groups.items():
         counters = sorted({k for b in rows for k in b if k not in STANDARD})
         out.append(f"### {fam}\n")
-        out.append("| case | time per iteration | items/s | " + " | ".join(counters) + (" |" if counters else "|"))
-        out.append("|---|---|---|" + "---|" * len(counters))
+        out.append("| " + " | ".join(["case", "time per iteration", "items/s"] + counters) + " |")
+        out.append("|" + "---|" * (3 + len(counters)))
         for b in rows:
             case = b["name"][len(fam) + 1:] or "-"
             if b.get("error_occurred"):
-                out.append(f"| {case} | error: {b.get('error_message', '')} | |" + " |" * len(counters))
+                out.append("| " + " | ".join([case, "error: " + b.get("error_message", ""), ""] + [""] * len(counters)) + " |")
                 continue
             t = b["real_time"] * TO_NS[b.get("time_unit", "ns")]
             ips = si(b["items_per_second"]) if "items_per_second" in b else ""
             cells = [si(b[k]) if isinstance(b.get(k), (int, float)) else "" for k in counters]
-            out.append(f"| {case} | {fmt_time(t)} | {ips} | " + " | ".join(cells) + (" |" if cells else "|"))
+            out.append("| " + " | ".join([case, fmt_time(t), ips] + cells) + " |")
         out.append("")
     return "\n".join(out)
 

@@ -80,11 +80,7 @@ Curve run(const std::string& idealisation, double stretch, double speed, double 
   const bool ps = idealisation == "plane_stress";
   arena.execute([&] {
     for (uint64_t n = 0; n <= clock.last_step(); ++n) {
-      StepInfo info;
-      info.n = n;
-      info.dt = w.model.dt;
-      info.t = n * info.dt;
-      info.sample = n % every == 0 || n == clock.last_step();
+      StepInfo info = StepInfo::fixed(w.model.dt, n, n % every == 0 || n == clock.last_step());
       schedule.step(w.model, w.state, info);
       w.state.step = n + 1;
       if (!info.sample) continue;

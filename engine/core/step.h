@@ -24,6 +24,17 @@ struct StepInfo {
   uint64_t n = 0;
   bool sample = false;
   double velocity_dt() const { return dt_mid > 0 ? dt_mid : dt; }
+  // Step n of a fixed step dt (t = n dt): what tests, benchmarks and the setup's own loops
+  // step with; a run takes each step's StepInfo from its clock (engine/run/clock.h), which
+  // gives these same values while dt has not changed.
+  static StepInfo fixed(double dt, uint64_t n = 0, bool sample = false) {
+    StepInfo i;
+    i.t = static_cast<double>(n) * dt;
+    i.dt = dt;
+    i.n = n;
+    i.sample = sample;
+    return i;
+  }
 };
 
 // A run of consecutive entities [begin, end).

@@ -5,6 +5,8 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <stdexcept>
+#include <string>
 #include <tuple>
 #include <unordered_map>
 
@@ -289,9 +291,11 @@ void settings(const SceneSpec& spec, Model& M, RunSettings& R) {
   R.output.fields = spec.fields;
 }
 
+}  // namespace
+
 // Mesh every body (serially: Gmsh is not thread-safe). Bodies joined by interfaces are
 // meshed together, so their common boundaries conform.
-void mesh_bodies(const SceneSpec& spec, Build& B) {
+std::vector<RawMesh> mesh_scene(const SceneSpec& spec) {
   const std::size_t nb = spec.bodies.size();
   std::vector<uint32_t> group(nb);
   for (uint32_t b = 0; b < nb; ++b) group[b] = b;
@@ -303,7 +307,7 @@ void mesh_bodies(const SceneSpec& spec, Build& B) {
     const uint32_t ra = root(is.a), rb = root(is.b);
     group[std::max(ra, rb)] = std::min(ra, rb);
   }
-  B.meshes.resize(nb);
+  std::vector<RawMesh> meshes(nb);
   GmshSession gmsh;
   for (uint32_t b = 0; b < nb; ++b) {
     if (root(b) != b) continue;
@@ -311,15 +315,27 @@ void mesh_bodies(const SceneSpec& spec, Build& B) {
     for (uint32_t c = 0; c < nb; ++c)
       if (root(c) == b) members.push_back(c);
     if (members.size() == 1) {
-      B.meshes[b] = mesh_body(gmsh, spec.bodies[b]);
+      meshes[b] = mesh_body(gmsh, spec.bodies[b]);
     } else {
       std::vector<const BodySpec*> specs;
       for (uint32_t c : members) specs.push_back(&spec.bodies[c]);
       std::vector<RawMesh> ms = mesh_group(gmsh, specs);
-      for (std::size_t i = 0; i < members.size(); ++i) B.meshes[members[i]] = std::move(ms[i]);
+      for (std::size_t i = 0; i < members.size(); ++i) meshes[members[i]] = std::move(ms[i]);
     }
   }
-  for (uint32_t b = 0; b < nb; ++b) {
+  return meshes;
+}
+
+namespace {
+
+// The bodies' meshes, oriented counter-clockwise and jittered where a body asks (mesh_seed),
+// with their bounding boxes.
+void take_meshes(const SceneSpec& spec, std::vector<RawMesh> meshes, Build& B) {
+  if (meshes.size() != spec.bodies.size())
+    throw std::invalid_argument("build_world: " + std::to_string(meshes.size()) + " meshes for " +
+                                std::to_string(spec.bodies.size()) + " bodies");
+  B.meshes = std::move(meshes);
+  for (uint32_t b = 0; b < B.meshes.size(); ++b) {
     RawMesh& m = B.meshes[b];
     orient_counter_clockwise(m);
     if (spec.bodies[b].mesh_seed) jitter_mesh(m, spec.bodies[b].mesh_seed, b);  // engine/setup/mesh_jitter.h
@@ -831,8 +847,10 @@ void relax(const SceneSpec& spec, World& w) {
 
 }  // namespace
 
+World build_world(const SceneSpec& spec) { return build_world(spec, mesh_scene(spec)); }
+
 // The stages, each filling its tables from the scene and what the stages before it left.
-World build_world(const SceneSpec& spec) {
+World build_world(const SceneSpec& spec, std::vector<RawMesh> meshes) {
   World w;
   Model& M = w.model;
   Build B;
@@ -840,7 +858,7 @@ World build_world(const SceneSpec& spec) {
   check_memory(spec);
   fill_materials(spec, M.materials);
   fill_crack_laws(spec, M.crack);
-  mesh_bodies(spec, B);
+  take_meshes(spec, std::move(meshes), B);
   check_overlaps(spec, B.meshes, B.boxes);
   concatenate(spec, M, B);
   add_interface_joints(spec, M, B);

@@ -1,11 +1,21 @@
 #pragma once
 // Scene builder: meshes the bodies, checks the geometry (overlaps, supports, sensors),
 // reorders entities for locality, fills the component tables and estimates the time step.
-#include "engine/setup/scene.h"
+#include <vector>
+
 #include "engine/core/world.h"
+#include "engine/setup/mesher.h"
+#include "engine/setup/scene.h"
 
 namespace shatter {
 
 World build_world(const SceneSpec& spec);
+
+// The same from meshes given as tables, one per body in the scene's order (no Gmsh: what tests
+// and benchmarks on made meshes use); the bodies' shapes still place supports and sensors.
+World build_world(const SceneSpec& spec, std::vector<RawMesh> meshes);
+
+// Gmsh's meshes of the scene's bodies, as build_world(spec) takes them.
+std::vector<RawMesh> mesh_scene(const SceneSpec& spec);
 
 }  // namespace shatter

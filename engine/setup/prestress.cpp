@@ -106,8 +106,7 @@ RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps,
     if (s->phase == Phase::broadphase || s->phase == Phase::force || s->phase == Phase::gather ||
         s->phase == Phase::integrate)
       run.push_back(s);
-  StepInfo info;
-  info.dt = M.dt;
+  StepInfo info = StepInfo::fixed(M.dt);
   auto kinetic = [&] {
     double ke = 0;
     for (std::size_t k = 0; k < nn; ++k)
