@@ -296,6 +296,7 @@ void settings(const SceneSpec& spec, Model& M, RunSettings& R) {
 // Mesh every body (serially: Gmsh is not thread-safe). Bodies joined by interfaces are
 // meshed together, so their common boundaries conform.
 std::vector<RawMesh> mesh_scene(const SceneSpec& spec) {
+  check_memory(spec);  // before Gmsh is asked for a mesh that cannot fit
   const std::size_t nb = spec.bodies.size();
   std::vector<uint32_t> group(nb);
   for (uint32_t b = 0; b < nb; ++b) group[b] = b;
