@@ -9,6 +9,9 @@
 
 namespace shatter {
 
+// A probe against every other body (a [[probes]] between = ["A", "*"]).
+inline constexpr uint32_t kAnyProbeBody = 0xffffffffu;
+
 // Constant: which bodies touch which, with what law (Model).
 struct ContactLaws {
   std::vector<uint32_t> body_a, body_b;       // body pairs, body_a <= body_b (n_body_pairs)
@@ -24,7 +27,7 @@ struct ContactLaws {
   bool any = false;
   // Probes: the contact force on body_a from body_b, summed over their pairs.
   std::vector<std::string> probe_name;        // (n_probes)
-  std::vector<uint32_t> probe_a, probe_b;     // (n_probes)
+  std::vector<uint32_t> probe_a, probe_b;     // (n_probes); probe_b kAnyProbeBody: every other body
 };
 
 // Changing: the current pair list and everything keyed to it (State).

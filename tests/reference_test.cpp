@@ -74,6 +74,7 @@ TEST(Reference, EveryDatasetOfARichResultIsDocumented) {
       "\"velocity\", \"acceleration\"]\n"
       "[contact]\npairs = \"all\"\nfriction = 0.2\n"
       "[[probes]]\nname = \"p\"\nbetween = [\"plate\", \"pvb\"]\n"
+      "[[probes]]\nname = \"q\"\nkind = \"section_force\"\nbody = \"pvb\"\nabove = 0.011\ncutoff = 2e6\n"
       "[gravity]\nacceleration = [0.0, -9.81]\n";
   World w = testing::world_from(scene);
   RunOptions o;
@@ -86,7 +87,7 @@ TEST(Reference, EveryDatasetOfARichResultIsDocumented) {
   for (std::string d : list_datasets(f)) {
     d = std::regex_replace(d, frame, "/frames/NNNNNN/");
     for (const auto& [from, to] : {std::pair<std::string, std::string>{"/sensors/s/", "/sensors/NAME/"},
-                                   {"/probes/p/", "/probes/NAME/"}, {"/interfaces/plate-pvb/", "/interfaces/A-B/"}})
+                                   {"/probes/p/", "/probes/NAME/"}, {"/probes/q/", "/probes/NAME/"}, {"/interfaces/plate-pvb/", "/interfaces/A-B/"}})
       if (auto at = d.find(from); at != std::string::npos) d.replace(at, from.size(), to);
     EXPECT_NE(text.find("| `" + d + "` |"), std::string::npos) << "docs/reference.md: dataset " << d << " missing";
     ++checked;

@@ -56,6 +56,14 @@ IMPACTOR_W = 0.08
 IMPACTOR_H = 0.10                       # total height from the tip
 IMPACTOR_R = 0.04
 GAP_IMPACT = 5.0e-5                     # initial clearance above the glass (t = 10 us at 5 m/s)
+# The force as the drop weight's instrument measures it (issue 29): the section force across
+# the impactor at the top of its head, IMPACTOR_R above the tip (the force the head passes to
+# the rest of the drop weight: the sum of m (a - g) over the nodes above), raw and through a
+# second-order Butterworth low-pass. The seed states no bandwidth; 20 kHz is a choice: it passes
+# the beam's oscillation (peaks 0.165 ms apart, 6 kHz, the seed's Fig. 12) and smooths the
+# local contact spike of a few microseconds (a 2D line contact's approach closes in about
+# 4.4 us). Beside it, the impactor's total contact force against every body it touches.
+LOAD_CELL_CUTOFF = 2.0e4
 
 
 def impactor_mass_per_thickness(rho=7850.0):
@@ -146,6 +154,9 @@ seed = 1
 # (lg-impact --fine SIZE changes every refine size at once). Penalties: contact E, tangential
 # 10 E, fracture 10 E; damping k_s = 2 h sqrt(E rho) (beta = 1) in glass, as in the seed.
 # Reference points on the bottom face at 76, 250 and 460 mm from the impact line.
+# Probes: the impactor's contact force on the top ply (impact) and against every body
+# (impactor_total); its section force at the top of its head (load_cell), raw and through a
+# {LOAD_CELL_CUTOFF / 1e3:g} kHz low-pass, the force as the drop weight's instrument sees it.
 # Time step: 0.8 of the estimate (a rigorous bound: element eigenvalues plus joint and contact
 # row sums; every sample step re-checks it against the deformed shapes).
 [time]
@@ -246,10 +257,22 @@ point = [{x!r}, 0.0]
 quantities = ["max_principal_stress", "stress", "acceleration", "velocity"]
 
 """
-    s += """[[probes]]
+    s += f"""[[probes]]
 name = "impact"
 kind = "contact_force"
 between = ["impactor", "top"]
+
+[[probes]]
+name = "impactor_total"
+kind = "contact_force"
+between = ["impactor", "*"]
+
+[[probes]]
+name = "load_cell"
+kind = "section_force"
+body = "impactor"
+above = {tip_y + IMPACTOR_R!r}
+cutoff = {LOAD_CELL_CUTOFF!r}
 """
     return s
 

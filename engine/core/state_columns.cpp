@@ -19,6 +19,7 @@ std::size_t entries(const Model& m, Extent e) {
     case Extent::bodies: return m.bodies.size();
     case Extent::supports: return m.supports.size();
     case Extent::probes: return m.contact.probe_name.size();
+    case Extent::section_filters: return 9 * m.sensors.sections();
   }
   return 0;
 }

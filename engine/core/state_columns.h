@@ -16,9 +16,10 @@ namespace shatter {
 // How many entries a column has when a run starts: one per node (nodes_and_one: the contact
 // offsets' n + 1), triangle, joint, interface joint, force slot (3 per triangle and 4 per
 // joint), body, constrained node or contact probe; none for scalars and for the columns the run
-// grows (events, contact pairs, sensor values), which start empty.
+// grows (events, contact pairs, sensor values), which start empty; section_filters: 9 per
+// section probe.
 enum class Extent : uint8_t {
-  none, nodes, nodes_and_one, triangles, joints, interface_joints, slots, bodies, supports, probes
+  none, nodes, nodes_and_one, triangles, joints, interface_joints, slots, bodies, supports, probes, section_filters
 };
 
 struct Shape {
@@ -131,6 +132,7 @@ void visit_state_shaped(State& s, V&& v) {
   v("energy/dissipated_friction", s.energy.dissipated_friction, Shape{Extent::none, 0});
   v("energy/gravity_work", s.energy.gravity_work, Shape{Extent::none, 0});
   v("sensor_values", s.sensor_values, Shape{Extent::none, 0});
+  v("section_filter", s.section_filter, Shape{Extent::section_filters, kNaN});
 }
 
 template <class V>

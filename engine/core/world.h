@@ -145,6 +145,10 @@ struct State {
   double energy0 = 0.0;            // stored energy at t = 0 (a residual stress field), J/m
   EnergyTotals energy;             // filled by the energy system on sample steps
   std::vector<double> sensor_values;  // filled by the sensors system on sample steps
+  // The section probes' low-pass memory (systems/sensors/sensors.h): per section the last two
+  // inputs and outputs of force_x, then of force_y, and the last sample's time (9 per section;
+  // NaN before the first sample).
+  std::vector<double> section_filter;
 };
 
 // What the setup builds (engine/setup/builder.h) and the run steps (engine/run/simulation.h).

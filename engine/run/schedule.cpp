@@ -119,9 +119,11 @@ const std::vector<System>& system_catalogue() {
        {"energy/", "contact/probe_fx", "contact/probe_fy"},
        [](const Model& m) { return m.nodes.size() > 0; },
        [](const Model& m, State& s, const StepInfo&, Lanes) { sum_energy(m, s); }},
-      {"sensors", Phase::sample, {"triangles/sxx", "triangles/syy", "triangles/sxy", "sample/"}, {"sensor_values"},
-       [](const Model& m) { return m.sensors.size() > 0; },
-       [](const Model& m, State& s, const StepInfo&, Lanes) { sample_sensors(m, s); }},
+      {"sensors", Phase::sample,
+       {"triangles/sxx", "triangles/syy", "triangles/sxy", "sample/", "nodes/fx", "nodes/fy", "section_filter"},
+       {"sensor_values", "section_filter"},
+       [](const Model& m) { return m.sensors.size() > 0 || m.sensors.sections() > 0; },
+       [](const Model& m, State& s, const StepInfo& i, Lanes) { sample_sensors(m, s, i.t); }},
   };
   return catalogue;
 }

@@ -523,6 +523,27 @@ void build_supports(const SceneSpec& spec, const Build& B, Model& M) {
 }
 
 // Sensors: the triangle containing the point (any body), and its nearest node.
+// Section-force probes: the nodes of the body at or above the section, ascending.
+void build_sections(const SceneSpec& spec, Model& M) {
+  auto& S = M.sensors;
+  const auto& N = M.nodes;
+  S.section_offsets.assign(1, 0);
+  for (std::size_t i = 0; i < spec.probes.size(); ++i) {
+    const ProbeSpec& p = spec.probes[i];
+    if (p.kind != ProbeSpec::Kind::section_force) continue;
+    const std::size_t before = S.section_nodes.size();
+    for (uint32_t k = 0; k < N.size(); ++k)
+      if (N.body[k] == p.body && N.y0[k] >= p.above) S.section_nodes.push_back(k);
+    if (S.section_nodes.size() == before)
+      throw SceneError(p.pos, "probes[" + std::to_string(i) + "].above",
+                       fmt::format("no node of body \"{}\" lies at or above y = {:.6g} m", spec.bodies[p.body].name,
+                                   p.above));
+    S.section_name.push_back(p.name);
+    S.section_cutoff.push_back(p.cutoff);
+    S.section_offsets.push_back(static_cast<uint32_t>(S.section_nodes.size()));
+  }
+}
+
 void build_sensors(const SceneSpec& spec, const Build& B, Model& M) {
   const auto& T = M.triangles;
   const auto& N = M.nodes;
@@ -556,6 +577,7 @@ void build_sensors(const SceneSpec& spec, const Build& B, Model& M) {
     M.sensors.node.push_back(best);
     M.sensors.quantities.push_back(ss.quantities);
   }
+  build_sections(spec, M);
 }
 
 // The warning for crack joints whose penalty is too low for the exact fracture energy:
@@ -724,6 +746,7 @@ void contact_participants(const SceneSpec& spec, Model& M) {
           break;
         }
   for (const auto& pr : spec.probes) {
+    if (pr.kind != ProbeSpec::Kind::contact_force) continue;
     C.probe_name.push_back(pr.name);
     C.probe_a.push_back(pr.a);
     C.probe_b.push_back(pr.b);

@@ -11,6 +11,9 @@
 #include <tuple>
 #include <unistd.h>
 
+#include <spdlog/fmt/fmt.h>
+
+#include "components/contact.h"
 #include "components/sensors.h"
 #include "engine/setup/scene_detail.h"
 
@@ -551,6 +554,40 @@ std::pair<uint32_t, uint32_t> body_pair(const Reader& q, const SceneSpec& s) {
   return {ids[0], ids[1]};
 }
 
+// between = ["A", "B"], or ["A", "*"]: A against every other body.
+void read_contact_probe(const Reader& q, const SceneSpec& s, ProbeSpec& ps) {
+  for (const char* k : {"body", "above", "cutoff"})
+    if (q.has(k)) q.fail(k, "belongs to a probe of kind = \"section_force\"; this one measures a contact force");
+  if (!s.contact.present) q.fail("between", "a contact_force probe needs a [contact] table");
+  const toml::array* a = q.has("between") ? q.get("between")->as_array() : nullptr;
+  if (a && a->size() == 2 && (*a)[1].value<std::string>() == std::string("*")) {
+    const auto name = (*a)[0].value<std::string>();
+    for (std::size_t b = 0; b < s.bodies.size(); ++b)
+      if (name && s.bodies[b].name == *name) {
+        ps.a = static_cast<uint32_t>(b);
+        ps.b = kAnyProbeBody;
+        return;
+      }
+    throw SceneError(q.where((*a)[0]), q.join("between") + "[0]",
+                     detail::unknown_name_message("body", name.value_or("?"), body_names(s)));
+  }
+  std::tie(ps.a, ps.b) = body_pair(q, s);
+}
+
+void read_section_probe(const Reader& q, const SceneSpec& s, ProbeSpec& ps) {
+  if (q.has("between")) q.fail("between", "a section_force probe names its body (body = \"NAME\"), not a pair");
+  ps.kind = ProbeSpec::Kind::section_force;
+  ps.body = body_by_name(q, "body", s);
+  ps.above = q.number("above");
+  if (q.has("cutoff")) {
+    ps.cutoff = q.positive("cutoff");
+    // The filter runs on the series samples: its cutoff must lie below their Nyquist frequency.
+    if (s.series_every > 0 && !(ps.cutoff * s.series_every < 0.5))
+      q.fail("cutoff", fmt::format("{:.6g} Hz is not below the series' Nyquist frequency 1 / (2 output.series_every) "
+                                   "= {:.6g} Hz", ps.cutoff, 0.5 / s.series_every));
+  }
+}
+
 void read_contact(const Reader& root, SceneSpec& s) {
   if (!root.has("contact")) return;
   Reader c(root.subtable("contact"), "contact", s.file, root.here());
@@ -671,9 +708,11 @@ SceneSpec load_scene_text(const std::string& text, const std::string& file,
       ps.pos = q.here();
       ps.name = q.string("name");
       if (!names.insert(ps.name).second) q.fail("name", "duplicate probe name \"" + ps.name + "\"");
-      q.choice("kind", {"contact_force"}, "contact_force");
-      std::tie(ps.a, ps.b) = body_pair(q, s);
-      if (!s.contact.present) q.fail("between", "a contact_force probe needs a [contact] table");
+      if (q.choice("kind", {"contact_force", "section_force"}, "contact_force") == "section_force") {
+        read_section_probe(q, s, ps);
+      } else {
+        read_contact_probe(q, s, ps);
+      }
       s.probes.push_back(ps);
     }
   }

@@ -109,9 +109,17 @@ struct InterfaceSpec {
   SourcePos pos;
 };
 
+// A probe: the contact force on body a from body b (b = kAnyProbeBody: from every other body), or
+// the section force of a body: what its part above a height (nodes of reference y >= above)
+// receives from the rest, the sum of m (a - g) over those nodes, as the instrumented body of
+// a drop weight measures it; with a cutoff, also through a second-order Butterworth low-pass.
 struct ProbeSpec {
+  enum class Kind { contact_force, section_force } kind = Kind::contact_force;
   std::string name;
-  uint32_t a = 0, b = 0;            // force on body a from body b
+  uint32_t a = 0, b = 0;            // contact_force: force on body a from body b (kAnyProbeBody: all others)
+  uint32_t body = 0;                // section_force: the body
+  double above = 0;                 // section_force: the section's height, m
+  double cutoff = 0;                // section_force: low-pass cutoff, Hz (0 = none)
   SourcePos pos;
 };
 

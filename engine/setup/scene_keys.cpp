@@ -37,7 +37,7 @@ const std::map<std::string, std::vector<std::string>>& table_keys() {
       {"interfaces[]",
        {"between", "model", "normal_strength", "shear_strength", "g1c", "g2c", "plastic_limit_normal",
         "plastic_limit_shear", "compression_penalty"}},
-      {"probes[]", {"name", "kind", "between"}},
+      {"probes[]", {"name", "kind", "between", "body", "above", "cutoff"}},
       {"gravity", {"acceleration"}},
   };
   return keys;

@@ -45,15 +45,18 @@ void sum_energy(const Model& model, State& state) {
         },
         std::plus<double>());
   }
-  // Probes: the force on body a from body b over their pairs (contactor side 0..2, target 3..5).
+  // Probes: the force on body a from body b over their pairs (contactor side 0..2, target 3..5);
+  // b = kAnyProbeBody: from every other body (a's pairs with itself are internal and left out).
   const auto& L = model.contact;
   for (std::size_t p = 0; p < L.probe_name.size(); ++p) {
     double fx = 0, fy = 0;
+    const uint32_t pa = L.probe_a[p], pb = L.probe_b[p];
+    const bool any = pb == kAnyProbeBody;
     for (std::size_t k = 0; k < C.a.size(); ++k) {
       const uint32_t ba = model.triangles.body[C.a[k]], bb = model.triangles.body[C.b[k]];
       int side = -1;
-      if (ba == L.probe_a[p] && bb == L.probe_b[p]) side = 0;
-      else if (bb == L.probe_a[p] && ba == L.probe_b[p]) side = 3;
+      if (ba == pa && (any ? bb != pa : bb == pb)) side = 0;
+      else if (bb == pa && (any ? ba != pa : ba == pb)) side = 3;
       if (side < 0) continue;
       for (int i = 0; i < 3; ++i) {
         fx += C.fx[6 * k + side + i];

@@ -22,10 +22,59 @@ std::vector<SeriesColumn> sensor_columns(const Sensors& S) {
     if (q & kAcceleration)
       for (const char* c : {"acceleration_x", "acceleration_y"}) cols.push_back({base + c, "m/s^2"});
   }
+  for (std::size_t i = 0; i < S.sections(); ++i) {
+    const std::string base = "probes/" + S.section_name[i] + "/";
+    cols.push_back({base + "force_x", "N/m"});
+    cols.push_back({base + "force_y", "N/m"});
+    if (S.section_cutoff[i] > 0) {
+      cols.push_back({base + "force_x_filtered", "N/m"});
+      cols.push_back({base + "force_y_filtered", "N/m"});
+    }
+  }
   return cols;
 }
 
-void sample_sensors(const Model& model, State& state) {
+double butterworth2(double x, double cutoff, double dt, double m[4]) {
+  if (std::isnan(m[0])) {
+    m[0] = m[1] = m[2] = m[3] = x;
+    return x;
+  }
+  const double k = std::tan(M_PI * cutoff * dt), k2 = k * k, r2 = std::sqrt(2.0);
+  const double norm = 1.0 / (1.0 + r2 * k + k2);
+  const double b0 = k2 * norm, b1 = 2.0 * b0, a1 = 2.0 * (k2 - 1.0) * norm, a2 = (1.0 - r2 * k + k2) * norm;
+  const double y = b0 * x + b1 * m[0] + b0 * m[1] - a1 * m[2] - a2 * m[3];
+  m[1] = m[0];
+  m[0] = x;
+  m[3] = m[2];
+  m[2] = y;
+  return y;
+}
+
+namespace {
+// The section probes' forces (and filtered forces), appended to `out` in sensor_columns' order.
+void sample_sections(const Model& model, State& state, double t, std::vector<double>& out) {
+  const auto& S = model.sensors;
+  const auto& N = state.nodes;
+  for (std::size_t i = 0; i < S.sections(); ++i) {
+    double fx = 0, fy = 0;
+    for (uint32_t k = S.section_offsets[i]; k != S.section_offsets[i + 1]; ++k) {
+      fx += N.fx[S.section_nodes[k]];
+      fy += N.fy[S.section_nodes[k]];
+    }
+    out.push_back(fx);
+    out.push_back(fy);
+    double* f = state.section_filter.data() + 9 * i;  // {x memory, y memory, last time}
+    if (S.section_cutoff[i] > 0) {
+      const double dt = t - f[8];  // NaN at the first sample: the filters start at rest there
+      out.push_back(butterworth2(fx, S.section_cutoff[i], dt, f));
+      out.push_back(butterworth2(fy, S.section_cutoff[i], dt, f + 4));
+    }
+    f[8] = t;
+  }
+}
+}  // namespace
+
+void sample_sensors(const Model& model, State& state, double t) {
   const auto& S = model.sensors;
   const auto& T = state.triangles;
   const auto& P = state.sample;
@@ -49,6 +98,7 @@ void sample_sensors(const Model& model, State& state) {
       out.push_back(P.ay[n]);
     }
   }
+  sample_sections(model, state, t, out);
 }
 
 }  // namespace shatter

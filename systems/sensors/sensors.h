@@ -1,9 +1,15 @@
 #pragma once
 // System `sensors` (sample steps only): values at the sensor points, stress quantities
-// from the containing triangle and kinematic ones from its nearest node.
+// from the containing triangle and kinematic ones from its nearest node; and the section
+// forces of the section probes: the sum of the nodal forces f = m (a - g) over a section's
+// nodes (ascending), which is the force its part of the body gets from the rest across the
+// section (the forces among its own nodes cancel) plus any contact on that part, as an
+// instrumented drop weight measures it; where a cutoff is given, also that force through a
+// second-order Butterworth low-pass (butterworth2), as the instrument's bandwidth sees it.
 //
-// Reads:  triangles.sxx/syy/sxy, sample.vx/vy/ax/ay, sensors (Model).
-// Writes: state.sensor_values, in the column order of sensor_columns(). Serial (few sensors).
+// Reads:  triangles.sxx/syy/sxy, sample.vx/vy/ax/ay, nodes.fx/fy, section_filter, sensors (Model).
+// Writes: state.sensor_values, in the column order of sensor_columns(); section_filter.
+// Serial (few sensors).
 #include <string>
 #include <vector>
 
@@ -18,7 +24,14 @@ struct SeriesColumn {
 
 std::vector<SeriesColumn> sensor_columns(const Sensors& sensors);
 
-void sample_sensors(const Model& model, State& state);
+// t: the sample's time t^n (the low-pass takes its step from the last sample's).
+void sample_sensors(const Model& model, State& state, double t);
+
+// One sample x of a second-order Butterworth low-pass with the given cutoff (Hz) on samples dt
+// apart (the bilinear transform, the cutoff prewarped; needs cutoff dt < 1/2): returns y_n.
+// m = {x_{n-1}, x_{n-2}, y_{n-1}, y_{n-2}}, updated in place; m NaN (no sample yet) starts the
+// filter at rest at x (y = x).
+double butterworth2(double x, double cutoff, double dt, double m[4]);
 
 // In-plane maximum principal stress of (sxx, syy, sxy).
 double max_principal(double sxx, double syy, double sxy);
