@@ -36,7 +36,9 @@ def revision(root):
     try:
         rev = subprocess.run(["git", "-C", root, "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
                              check=True).stdout.strip()
-        dirty = subprocess.run(["git", "-C", root, "status", "--porcelain", "--untracked-files=no"],
+        # The page and its JSON are what this run writes: their own changes do not count.
+        dirty = subprocess.run(["git", "-C", root, "status", "--porcelain", "--untracked-files=no", "--", ".",
+                                ":!docs/benchmarks.md", ":!docs/benchmarks.json"],
                                capture_output=True, text=True, check=True).stdout.strip()
         return rev + (" (with uncommitted changes)" if dirty else "")
     except (OSError, subprocess.CalledProcessError):
@@ -126,8 +128,8 @@ def main():
         f"- run: {ctx.get('date', 'unknown')}, revision {revision(root)}, build {ctx.get('library_build_type', '?')} "
         "benchmark library",
         f"- machine: {cpu_model()}, {ctx.get('num_cpus', os.cpu_count())} cores at "
-        f"{ctx.get('mhz_per_cpu', '?')} MHz; load average {load_before[0]:.2f} before the run and "
-        f"{load_after[0]:.2f} after it (1-minute means; above 0 means other work shared the cores)",
+        f"{ctx.get('mhz_per_cpu', '?')} MHz; load average {load_before[0]:.2f} before the run (the 1-minute mean: "
+        f"other work on the machine) and {load_after[0]:.2f} after it (the run's own load included)",
         f"- command: `{shown}`",
         "",
         "The benchmarks run one after another: two rows compare only as well as the load held still",
