@@ -117,6 +117,36 @@ TEST(LgAnalysis, ContactSummaryOfAHalfSinePulse) {
   EXPECT_TRUE(contact_summary(ts, fs, 0.01).at_end);
 }
 
+// The seed's measures on a made history: contact at t0 = 0.1 ms with a spike of 3 (20 us
+// wide), a broad half-sine of 1 over 0.5 ms, then 0.4 with zero-force gaps of 20 us every
+// 0.5 ms until 2 ms, then zero. Oracles: the contact ends at the last nonzero sample (2 ms);
+// the 0.1 ms mean of the half-sine peaks at (2 T / (pi w)) sin(pi w / (2 T)) = 0.9934
+// (w = 0.1 ms, T = 0.5 ms), which the spike's mean (3 x 0.2 plus the half-sine's start, 0.71)
+// does not reach; the plateau's median over the samples in contact is the 0.4 (the gaps do
+// not count, and the samples whose window meets a gap or the half-sine are fewer than half on
+// either side); tolerances: one sample of 1e-8 s, 1e-3 of the peak for the window's rounding
+// to samples, 1e-9 for the cumulative sums' rounding.
+TEST(LgAnalysis, SeedForceMeasuresFullPeakPlateauAndZeroForGood) {
+  const double dt = 1e-8, t0 = 1e-4, T = 5e-4, w = 1e-4;
+  const auto t = times(dt, 250000);
+  std::vector<double> f(t.size(), 0.0);
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double s = t[i] - t0;
+    if (s < 0) continue;
+    if (s < 2e-5) f[i] += 3.0;
+    if (s < T) f[i] += std::sin(M_PI * s / T);
+    else if (t[i] <= 2e-3 && std::fmod(s - T, 5e-4) >= 2e-5) f[i] = 0.4;
+  }
+  const SeedForce e = seed_force(t, f, w);
+  EXPECT_NEAR(e.first, t0 + dt, dt);
+  EXPECT_NEAR(e.zero_for_good, 2e-3, dt);
+  EXPECT_NEAR(e.duration, 2e-3 - t0 - dt, 2 * dt);
+  EXPECT_NEAR(e.full_peak, 2 * T / (M_PI * w) * std::sin(M_PI * w / (2 * T)), 1e-3);
+  EXPECT_NEAR(e.t_full_peak, t0 + T / 2, 2e-6);
+  EXPECT_NEAR(e.plateau, 0.4, 1e-9);
+  EXPECT_NEAR(e.plateau_fraction, 0.4 / e.full_peak, 1e-9);
+}
+
 TEST(LgAnalysis, Extremes) {
   const std::vector<double> t{0, 1, 2, 3}, v{1, -5, 3, 2};
   EXPECT_EQ(max_of(t, v).value, 3);

@@ -120,6 +120,47 @@ ContactSummary contact_summary(const std::vector<double>& t, const std::vector<d
   return c;
 }
 
+std::vector<double> moving_average(const std::vector<double>& t, const std::vector<double>& v, double window) {
+  std::vector<double> out(v.size());
+  if (v.size() < 2) return v;
+  const auto h = static_cast<std::size_t>(std::max(1.0, std::round(0.5 * window / (t[1] - t[0]))));
+  std::vector<double> sum(v.size() + 1, 0.0);
+  for (std::size_t i = 0; i < v.size(); ++i) sum[i + 1] = sum[i] + v[i];
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const std::size_t a = i > h ? i - h : 0, b = std::min(v.size(), i + h + 1);
+    out[i] = (sum[b] - sum[a]) / static_cast<double>(b - a);
+  }
+  return out;
+}
+
+SeedForce seed_force(const std::vector<double>& t, const std::vector<double>& f, double window) {
+  SeedForce s;
+  std::size_t first = f.size(), last = f.size();
+  for (std::size_t i = 0; i < f.size(); ++i)
+    if (f[i] > 0) {
+      if (first == f.size()) first = i;
+      last = i;
+    }
+  if (first == f.size()) return s;
+  s.first = t[first];
+  s.zero_for_good = t[last];
+  s.duration = s.zero_for_good - s.first;
+  const auto m = moving_average(t, f, window);
+  std::size_t ip = first;
+  for (std::size_t i = first; i <= last; ++i)
+    if (m[i] > m[ip]) ip = i;
+  s.full_peak = m[ip];
+  s.t_full_peak = t[ip];
+  std::vector<double> after;
+  for (std::size_t i = ip + 1; i <= last; ++i)
+    if (f[i] > 0) after.push_back(m[i]);
+  if (after.empty() || !(s.full_peak > 0)) return s;
+  std::nth_element(after.begin(), after.begin() + after.size() / 2, after.end());
+  s.plateau = after[after.size() / 2];
+  s.plateau_fraction = s.plateau / s.full_peak;
+  return s;
+}
+
 Extreme max_of(const std::vector<double>& t, const std::vector<double>& v) {
   Extreme e;
   for (std::size_t i = 0; i < t.size(); ++i)
@@ -207,6 +248,10 @@ BeamReport analyse(const std::string& result, const std::string& makeup, const s
     const auto force = magnitude(f.read_doubles("/series/probes/impact/force_x"),
                                  f.read_doubles("/series/probes/impact/force_y"));
     r.contact = contact_summary(t, force, 0.01);
+    // The impactor against everything it touches where the scene has that probe.
+    const std::string p = f.exists("/series/probes/impactor_total/force_y") ? "impactor_total" : "impact";
+    r.seed = seed_force(t, magnitude(f.read_doubles("/series/probes/" + p + "/force_x"),
+                                     f.read_doubles("/series/probes/" + p + "/force_y")));
   }
   // Arrivals are picked from the first contact on (before it, nothing has been excited).
   const double t0 = std::isnan(r.contact.first) ? 0.0 : r.contact.first;
@@ -312,6 +357,12 @@ std::string to_json(const BeamReport& r) {
       "\"at_end\": {}, \"episodes\": {}, \"first_episode_end\": {}, \"first_episode\": {}}},\n",
       num(c.peak), num(c.t_peak), num(c.first), num(c.last), num(c.duration), c.at_end ? "true" : "false", c.episodes,
       num(c.first_episode_end), num(c.first_episode));
+  const auto& e = r.seed;
+  s += fmt::format(
+      "  \"seed_force\": {{\"first\": {}, \"zero_for_good\": {}, \"duration\": {}, \"full_peak\": {}, "
+      "\"time_of_full_peak\": {}, \"plateau\": {}, \"plateau_fraction\": {}}},\n",
+      num(e.first), num(e.zero_for_good), num(e.duration), num(e.full_peak), num(e.t_full_peak), num(e.plateau),
+      num(e.plateau_fraction));
   s += "  \"points\": [\n";
   for (std::size_t i = 0; i < r.points.size(); ++i) {
     const auto& p = r.points[i];

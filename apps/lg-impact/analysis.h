@@ -53,6 +53,27 @@ struct ContactSummary {
 ContactSummary contact_summary(const std::vector<double>& t, const std::vector<double>& force, double fraction,
                                double gap = 2e-4);
 
+// The force history measured as the seed measures it (issue 29), from the impactor's force
+// against everything it touches:
+// - the contact lasts from the first force to where the force drops to zero for good (its
+//   last nonzero sample);
+// - the first full peak is the largest value of the force averaged over `window` (centred, the
+//   window cut at the ends), which the local contact spike of a few microseconds does not
+//   reach;
+// - the plateau is the median of that averaged force after the full peak, up to the end of
+//   contact, over the samples in contact only (raw force > 0; the gaps of zero force do not
+//   count), and its fraction of the full peak.
+struct SeedForce {
+  double first = kNaN, zero_for_good = kNaN, duration = kNaN;  // s
+  double full_peak = kNaN, t_full_peak = kNaN;                 // N/m, s
+  double plateau = kNaN, plateau_fraction = kNaN;              // N/m, -
+};
+SeedForce seed_force(const std::vector<double>& t, const std::vector<double>& force, double window = 1e-4);
+
+// v averaged over `window` seconds centred on each sample (uniform samples; the window cut at
+// the ends of the series).
+std::vector<double> moving_average(const std::vector<double>& t, const std::vector<double>& v, double window);
+
 struct Extreme {
   double value = kNaN, time = kNaN;
 };
@@ -83,6 +104,7 @@ struct BeamReport {
   std::size_t samples = 0;
   double end_time = 0;
   ContactSummary contact;
+  SeedForce seed;                               // from the impactor_total probe (else impact)
   std::vector<ReferencePoint> points;
   // Wave speeds between consecutive reference points from the arrival picks (m/s).
   std::vector<std::string> speed_names;
