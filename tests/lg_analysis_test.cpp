@@ -147,6 +147,32 @@ TEST(LgAnalysis, SeedForceMeasuresFullPeakPlateauAndZeroForGood) {
   EXPECT_NEAR(e.plateau_fraction, 0.4 / e.full_peak, 1e-9);
 }
 
+// The seed's reading of the wave speed: the lag between the first clear extrema. Three points
+// at the reference distances get the same response, minus a Ricker wavelet of 20 kHz, at
+// x / 2000 m/s, behind a precursor of 1e-3 of it at x / 5400 m/s (a first-arrival pick at 1e-4
+// would take the precursor). Oracle: 2000 m/s from the extrema (to the sampling: the lag is
+// known to 1e-8 s of about 1e-4 s, 2e-4 relative; tolerance 1 %), and NaN for a flat signal.
+TEST(LgAnalysis, FirstClearExtremaGiveTheResponseSpeed) {
+  const double dt = 1e-8, c = 2000, cp = 5400, fr = 2e4;
+  const auto t = times(dt, 60000);
+  const double xs[3] = {0.076, 0.25, 0.46};
+  auto ricker = [&](double s) {
+    const double a = M_PI * fr * (s - 4e-5);
+    return (1 - 2 * a * a) * std::exp(-a * a);
+  };
+  double tr[3];
+  for (int k = 0; k < 3; ++k) {
+    std::vector<double> v(t.size());
+    for (std::size_t i = 0; i < t.size(); ++i)
+      v[i] = -ricker(t[i] - xs[k] / c) + 1e-3 * std::sin(2 * M_PI * 1e5 * (t[i] - xs[k] / cp)) * (t[i] > xs[k] / cp);
+    tr[k] = first_clear_extremum(t, v, 0.2, 0.0, 6e-4);
+    ASSERT_FALSE(std::isnan(tr[k]));
+  }
+  EXPECT_NEAR((xs[1] - xs[0]) / (tr[1] - tr[0]), c, 0.01 * c);
+  EXPECT_NEAR((xs[2] - xs[1]) / (tr[2] - tr[1]), c, 0.01 * c);
+  EXPECT_TRUE(std::isnan(first_clear_extremum(t, std::vector<double>(t.size(), 0.0), 0.2, 0.0, 6e-4)));
+}
+
 TEST(LgAnalysis, Extremes) {
   const std::vector<double> t{0, 1, 2, 3}, v{1, -5, 3, 2};
   EXPECT_EQ(max_of(t, v).value, 3);

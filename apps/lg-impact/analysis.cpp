@@ -87,6 +87,20 @@ FrontPick pick_front(const std::vector<double>& t, const std::vector<std::vector
   return p;
 }
 
+double first_clear_extremum(const std::vector<double>& t, const std::vector<double>& v, double fraction,
+                            double t_from, double t_window) {
+  double peak = 0;
+  for (std::size_t i = 0; i < t.size() && t[i] <= t_window; ++i)
+    if (t[i] >= t_from) peak = std::max(peak, std::abs(v[i]));
+  if (!(peak > 0)) return kNaN;
+  for (std::size_t i = 1; i + 1 < t.size() && t[i] <= t_window; ++i) {
+    if (t[i] < t_from) continue;
+    const double a = std::abs(v[i]);
+    if (a >= fraction * peak && a >= std::abs(v[i - 1]) && a > std::abs(v[i + 1])) return t[i];
+  }
+  return kNaN;
+}
+
 ContactSummary contact_summary(const std::vector<double>& t, const std::vector<double>& f, double fraction,
                                double gap) {
   ContactSummary c;
@@ -270,7 +284,9 @@ BeamReport analyse(const std::string& result, const std::string& makeup, const s
       rp.arrival_stress = arrival_time(t, s, stress_fraction, t0, window);
     }
     if (f.exists(g + "acceleration_x")) {
-      accel[k] = magnitude(f.read_doubles(g + "acceleration_x"), f.read_doubles(g + "acceleration_y"));
+      const auto ay = f.read_doubles(g + "acceleration_y");
+      rp.response_acceleration = first_clear_extremum(t, ay, 0.2, t0, window);
+      accel[k] = magnitude(f.read_doubles(g + "acceleration_x"), ay);
       rp.acceleration = max_of(t, accel[k]);
       for (std::size_t i = 0; i < t.size() && t[i] <= window; ++i) accel_peak = std::max(accel_peak, accel[k][i]);
     }
@@ -287,6 +303,7 @@ BeamReport analyse(const std::string& result, const std::string& makeup, const s
     r.speed_names.push_back(a.name + "-" + b.name);
     r.speed_acceleration.push_back(distance(i) / (b.arrival_acceleration - a.arrival_acceleration));
     r.speed_stress.push_back(distance(i) / (b.arrival_stress - a.arrival_stress));
+    r.speed_response.push_back(distance(i) / (b.response_acceleration - a.response_acceleration));
   }
   for (const double l : decades(accel_fraction, 1e-3)) {
     const FrontPick at = pick_front(t, accel, accel_peak, t0, l, l);
@@ -376,8 +393,10 @@ std::string to_json(const BeamReport& r) {
   }
   s += "  ],\n  \"wave_speeds\": [\n";
   for (std::size_t i = 0; i < r.speed_names.size(); ++i)
-    s += fmt::format("    {{\"between\": \"{}\", \"from_acceleration\": {}, \"from_stress\": {}}}{}\n", r.speed_names[i],
-                     num(r.speed_acceleration[i]), num(r.speed_stress[i]), i + 1 < r.speed_names.size() ? "," : "");
+    s += fmt::format(
+        "    {{\"between\": \"{}\", \"from_acceleration\": {}, \"from_stress\": {}, \"from_first_response\": {}}}{}\n",
+        r.speed_names[i], num(r.speed_acceleration[i]), num(r.speed_stress[i]), num(r.speed_response[i]),
+        i + 1 < r.speed_names.size() ? "," : "");
   s += fmt::format("  ],\n  \"front_pick\": {{\"level\": {}, \"motion_before_contact\": {}, \"speeds_by_level\": [",
                    num(r.front_level), num(r.front_before));
   for (std::size_t k = 0; k < r.level.size(); ++k) {

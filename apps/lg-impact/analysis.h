@@ -39,6 +39,12 @@ struct FrontPick {
 FrontPick pick_front(const std::vector<double>& t, const std::vector<std::vector<double>>& accel, double peak,
                      double t_from, double level, double max_level = 1e-3);
 
+// The first clear extremum of v from t_from on, within t_window: the first local maximum of |v|
+// (a peak or a trough of v) that reaches `fraction` of the largest |v| over [t_from, t_window],
+// as the seed reads the initial response of an acceleration (its Fig. 10). NaN when v is flat.
+double first_clear_extremum(const std::vector<double>& t, const std::vector<double>& v, double fraction,
+                            double t_from, double t_window);
+
 struct ContactSummary {
   double peak = 0, t_peak = kNaN;   // largest force magnitude (N/m) and when
   double first = kNaN;              // first sample with a force
@@ -85,6 +91,7 @@ struct ReferencePoint {
   double x = 0, y = 0;
   Extreme max_principal_stress, acceleration;   // |a| for the acceleration
   double arrival_acceleration = kNaN, arrival_stress = kNaN;  // s, from t = 0
+  double response_acceleration = kNaN;          // s: first_clear_extremum of a_y (the seed's reading)
 };
 
 // Fragments of one glass ply at the last frame: their count and the distribution of their
@@ -109,6 +116,9 @@ struct BeamReport {
   // Wave speeds between consecutive reference points from the arrival picks (m/s).
   std::vector<std::string> speed_names;
   std::vector<double> speed_acceleration, speed_stress;
+  // The same from the lag between the first clear extrema of a_y (the seed's Fig. 10 reading);
+  // the picks above measure the first arrival, the damped precursor ahead of that response.
+  std::vector<double> speed_response;
   double front_level = kNaN, front_before = 0;  // FrontPick's level and motion before contact
   // The P-front speeds picked at each decade from accel_fraction to 1e-3 alone (NaN where that
   // level is under the motion before contact or gives no ordered picks): the damped front

@@ -23,6 +23,10 @@ struct StepInfo {
   double dt_mid = 0;
   uint64_t n = 0;
   bool sample = false;
+  // A sample taken only because the run ends at this step, off the cadence: a run continued
+  // past this end leaves its output out (engine/io/checkpoint.h), so no state that later
+  // samples build on (the section probes' filters) may advance on it.
+  bool end_only = false;
   double velocity_dt() const { return dt_mid > 0 ? dt_mid : dt; }
   // Step n of a fixed step dt (t = n dt): what tests, benchmarks and the setup's own loops
   // step with; a run takes each step's StepInfo from its clock (engine/run/clock.h), which

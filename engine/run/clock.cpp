@@ -50,6 +50,7 @@ StepInfo StepClock::info(uint64_t n) const {
   s.t = time(n);
   if (n == c_.anchor_step && c_.dt_previous > 0) s.dt_mid = 0.5 * (c_.dt_previous + c_.dt);
   s.sample = sample(n);
+  s.end_only = s.sample && !regular_sample(n);
   return s;
 }
 

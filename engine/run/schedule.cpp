@@ -123,7 +123,7 @@ const std::vector<System>& system_catalogue() {
        {"triangles/sxx", "triangles/syy", "triangles/sxy", "sample/", "nodes/fx", "nodes/fy", "section_filter"},
        {"sensor_values", "section_filter"},
        [](const Model& m) { return m.sensors.size() > 0 || m.sensors.sections() > 0; },
-       [](const Model& m, State& s, const StepInfo& i, Lanes) { sample_sensors(m, s, i.t); }},
+       [](const Model& m, State& s, const StepInfo& i, Lanes) { sample_sensors(m, s, i.t, !i.end_only); }},
   };
   return catalogue;
 }

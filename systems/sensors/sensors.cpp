@@ -1,5 +1,6 @@
 #include "systems/sensors/sensors.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace shatter {
@@ -52,7 +53,7 @@ double butterworth2(double x, double cutoff, double dt, double m[4]) {
 
 namespace {
 // The section probes' forces (and filtered forces), appended to `out` in sensor_columns' order.
-void sample_sections(const Model& model, State& state, double t, std::vector<double>& out) {
+void sample_sections(const Model& model, State& state, double t, bool advance, std::vector<double>& out) {
   const auto& S = model.sensors;
   const auto& N = state.nodes;
   for (std::size_t i = 0; i < S.sections(); ++i) {
@@ -63,7 +64,10 @@ void sample_sections(const Model& model, State& state, double t, std::vector<dou
     }
     out.push_back(fx);
     out.push_back(fy);
-    double* f = state.section_filter.data() + 9 * i;  // {x memory, y memory, last time}
+    double* kept = state.section_filter.data() + 9 * i;  // {x memory, y memory, last time}
+    double scratch[9];
+    double* f = kept;
+    if (!advance) f = std::copy(kept, kept + 9, scratch) - 9;
     if (S.section_cutoff[i] > 0) {
       const double dt = t - f[8];  // NaN at the first sample: the filters start at rest there
       out.push_back(butterworth2(fx, S.section_cutoff[i], dt, f));
@@ -74,7 +78,7 @@ void sample_sections(const Model& model, State& state, double t, std::vector<dou
 }
 }  // namespace
 
-void sample_sensors(const Model& model, State& state, double t) {
+void sample_sensors(const Model& model, State& state, double t, bool advance) {
   const auto& S = model.sensors;
   const auto& T = state.triangles;
   const auto& P = state.sample;
@@ -98,7 +102,7 @@ void sample_sensors(const Model& model, State& state, double t) {
       out.push_back(P.ay[n]);
     }
   }
-  sample_sections(model, state, t, out);
+  sample_sections(model, state, t, advance, out);
 }
 
 }  // namespace shatter

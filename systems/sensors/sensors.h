@@ -24,8 +24,11 @@ struct SeriesColumn {
 
 std::vector<SeriesColumn> sensor_columns(const Sensors& sensors);
 
-// t: the sample's time t^n (the low-pass takes its step from the last sample's).
-void sample_sensors(const Model& model, State& state, double t);
+// t: the sample's time t^n (the low-pass takes its step from the last sample's). advance: false
+// for a sample taken only because the run ends (StepInfo::end_only): the filtered forces are
+// written, but the filters' memory is left as it was, so that a run continued past this end
+// filters the samples of the uninterrupted run.
+void sample_sensors(const Model& model, State& state, double t, bool advance = true);
 
 // One sample x of a second-order Butterworth low-pass with the given cutoff (Hz) on samples dt
 // apart (the bilinear transform, the cutoff prewarped; needs cutoff dt < 1/2): returns y_n.
