@@ -62,11 +62,12 @@ def main():
     ap.add_argument("dir")
     ap.add_argument("--fine", type=float, default=0.002)
     ap.add_argument("--doc", default=os.path.join(ROOT, "docs", "results", "force-normalised.md"))
+    ap.add_argument("--makeups", default=",".join(MAKEUPS), help="comma-separated; default the six")
     a = ap.parse_args()
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    found = [m for m in MAKEUPS if os.path.exists(os.path.join(a.dir, m + ".h5"))]
+    found = [m for m in a.makeups.split(",") if os.path.exists(os.path.join(a.dir, m + ".h5"))]
     if not found:
         sys.exit(f"no <MAKEUP>.h5 in {a.dir}")
     fig, axes = plt.subplots(2, 1, figsize=(9, 7), sharex=True)
@@ -109,6 +110,30 @@ def main():
             f"{s['contact']['peak_force'] / 1e3:.0f} | {ms(s['contact']['time_of_peak'])} | "
             f"{kn(e.get('full_peak'))} | {ms(e.get('time_of_full_peak'))} | "
             f"{frac(e.get('plateau_fraction'))} | {ms(breaks.get('top'))} | {ms(breaks.get('bottom'))} |")
+    c_plate = math.sqrt(70e9 / (2500 * (1 - 0.2 ** 2)))
+    lines += [
+        "",
+        "## Wave speeds between the reference points",
+        "",
+        "Two readings of the same accelerations at RF1-RF3 (76, 250, 460 mm from the impact line): the "
+        "first arrival (the front picked where |a| first reaches a small fraction of its peak, lg-impact's "
+        "`from_acceleration`), and the seed's reading, the lag between the first clear peaks or troughs of "
+        "a_y (the first local extremum reaching 0.2 of the largest |a_y| in 0.3 ms, `from_first_response`). "
+        "The first arrival is the damped precursor: the leading edge of the longitudinal wave, which the "
+        "viscous damping (beta = 1) spreads ahead of its bulk, so its pick depends on the level picked "
+        "(summary.json's speeds_by_level), and a damped (Kelvin-Voigt) medium has no finite signal speed, so "
+        "the pick can run ahead of the undamped speed; the undamped longitudinal speed of a glass "
+        f"plate in plane stress is sqrt(E / (rho (1 - nu^2))) = {c_plate:.0f} m/s. Which wave the first clear "
+        "extremum belongs to is not established by these runs; its speed stands beside the first arrival's.",
+        "",
+        "| make-up | first arrival RF1-RF2 (m/s) | RF2-RF3 | first clear extremum RF1-RF2 (m/s) | RF2-RF3 |",
+        "|---|---|---|---|---|",
+    ]
+    for m, s_, e, end in rows:
+        w = s_.get("wave_speeds", [])
+        get = lambda i, k: (f"{w[i][k]:.0f}" if i < len(w) and w[i].get(k) is not None else "n/a")
+        lines.append(f"| {m} | {get(0, 'from_acceleration')} | {get(1, 'from_acceleration')} | "
+                     f"{get(0, 'from_first_response')} | {get(1, 'from_first_response')} |")
     lines += [
         "",
         f"The seed: FTG-ANG measured in contact {SEED['contact_ms']['FTG-ANG']} ms, its simulation beyond 2.69 ms; "
