@@ -108,6 +108,61 @@ TEST(MeshJitter, ModeICrackRunsAlongTheNotchOverFiveSeeds) {
   EXPECT_LT(std::abs(sum / 5), 4.6);
 }
 
+// The same plate under mixed-mode loading: its long faces also sheared (the top moved +x, the
+// bottom -x, as fast as they are pulled apart). With the faces held in both directions the far
+// field is sigma_yy = E eps / (1 - nu^2), tau_xy = G gamma, eps = gamma, so tau / sigma =
+// (1 - nu) / 2 = 0.4 and, for the edge notch, K_II / K_I = 0.4. Oracles for the crack's first 20
+// breaks past the tip, over mesh seeds 1-5: it leaves the notch between the maximum
+// tangential stress kink of that mode mix, 2 atan((K_I / K_II - sqrt((K_I / K_II)^2 + 8)) / 4)
+// = -35.4 deg, and the direction normal to the far field's largest principal stress,
+// -(90 deg - atan(lambda_1 / tau)) = -19.3 deg, to which a Mode I path turns. The mean over the
+// five seeds lies in that band widened by the Mode I test's tolerance on a mean (4.6 deg), each
+// seed in it widened by twice that (9.2 deg).
+TEST(MeshJitter, MixedModeCrackKinksBetweenTheTipAndTheFarFieldDirections) {
+  const double kink = 2 * std::atan((2.5 - std::sqrt(2.5 * 2.5 + 8)) / 4) * 180 / M_PI;
+  const double lambda1 = 0.5 * (1 + std::sqrt(1 + 4 * 0.4 * 0.4));
+  const double far = -(90 - std::atan(lambda1 / 0.4) * 180 / M_PI);
+  EXPECT_NEAR(kink, -35.4, 0.05);
+  EXPECT_NEAR(far, -19.3, 0.05);
+  double sum = 0;
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    const std::string scene = fmt::format(
+        "[time]\nend = 2.6e-5\n[output]\nseries_every = 1e-6\n"
+        "[materials.glass]\ndensity = 2500.0\nyoung = 70.0e9\npoisson = 0.2\n"
+        "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n"
+        "[[bodies]]\nname = \"plate\"\nmaterial = \"glass\"\nmesh_size = 0.0008\nmesh_seed = {}\n"
+        "shape = {{ type = \"polygon\", points = [[0.0, 0.0], [0.05, 0.0], [0.05, 0.025], [0.0, 0.025], "
+        "[0.0, 0.0135], [0.01, 0.0125], [0.0, 0.0115]] }}\n"
+        "[[supports]]\nbody = \"plate\"\nmin = [0.0, 0.0]\nmax = [0.05, 0.0]\nvelocity = [-0.2, -0.2]\n"
+        "[[supports]]\nbody = \"plate\"\nmin = [0.0, 0.025]\nmax = [0.05, 0.025]\nvelocity = [0.2, 0.2]\n",
+        seed);
+    World w = testing::world_from(scene);
+    RunOptions o;
+    o.threads = 2;
+    run_simulation(w, o, nullptr);
+    const auto& E = w.state.events;
+    std::vector<std::size_t> order(E.time.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return E.time[a] < E.time[b]; });
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    int n = 0;
+    for (std::size_t i : order) {
+      if (E.x[i] <= 0.0105 || n == 20) continue;
+      sx += E.x[i], sy += E.y[i], sxx += E.x[i] * E.x[i], sxy += E.x[i] * E.y[i];
+      ++n;
+    }
+    ASSERT_EQ(n, 20) << "seed " << seed << ": the crack did not run 20 joints past the notch";
+    const double angle = std::atan((n * sxy - sx * sy) / (n * sxx - sx * sx)) * 180 / M_PI;
+    std::printf("mesh seed %llu: first 20 breaks past the tip run at %.2f deg (band %.1f to %.1f)\n",
+                static_cast<unsigned long long>(seed), angle, kink, far);
+    EXPECT_GT(angle, kink - 9.2) << "seed " << seed;
+    EXPECT_LT(angle, far + 9.2) << "seed " << seed;
+    sum += angle;
+  }
+  EXPECT_GT(sum / 5, kink - 4.6);
+  EXPECT_LT(sum / 5, far + 4.6);
+}
+
 TEST(MeshJitter, BadSeedNamesTheLineAndTheKey) {
   try {
     load_scene_text(testing::plate_scene(0.01, 0.01, 0.002, 1e-6) + "", "p.toml", {"bodies.plate.mesh_seed=1.5"});
