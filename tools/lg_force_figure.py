@@ -45,6 +45,16 @@ def series(path):
     return t, tot, cell
 
 
+def moving_mean(t, v, window):
+    """Centred mean over `window` seconds, the window cut at the ends (lg::moving_average)."""
+    import numpy as np
+    h = max(1, int(round(0.5 * window / (t[1] - t[0]))))
+    c = np.concatenate(([0.0], np.cumsum(v)))
+    i = np.arange(len(v))
+    a, b = np.maximum(i - h, 0), np.minimum(i + h + 1, len(v))
+    return (c[b] - c[a]) / (b - a)
+
+
 def ms(v):
     return "n/a" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v * 1e3:.3g}"
 
@@ -76,11 +86,12 @@ def main():
         s = analyse(a.dir, m, a.fine)
         t, tot, cell = series(os.path.join(a.dir, m + ".h5"))
         axes[0].plot(t * 1e3, tot / tot.max(), lw=0.8, label=m)
-        axes[1].plot(t * 1e3, cell / abs(cell).max(), lw=0.8, label=m)
+        mean = moving_mean(t, tot, 1e-4)
+        axes[1].plot(t * 1e3, mean / mean.max(), lw=0.8, label=m)
         e = s.get("seed_force", {})
         rows.append((m, s, e, float(t[-1])))
     axes[0].set_title("impactor's contact force against every body, over its largest value")
-    axes[1].set_title("load cell at the head's top, 20 kHz low-pass, over its largest |value|")
+    axes[1].set_title("the same force's 0.1 ms mean (centred), over its largest value")
     for ax in axes:
         ax.grid(alpha=0.3)
         ax.set_ylabel("normalised force")
@@ -98,18 +109,30 @@ def main():
         "lg-impact's `seed_force` (apps/lg-impact/analysis.h), from the impactor's force against every body: "
         "the contact lasts until that force is zero for good; the first full peak is the largest value of its "
         "0.1 ms mean; the plateau is the median of that mean after the full peak, over the samples in contact "
-        "only, as a fraction of the full peak.",
+        "only, as a fraction of the full peak. The first breaks are one mesh's: at 0.5 mm the FTG top ply's "
+        "first break moves by about 95 us with the mesh near the head (docs/results/force-history.md), so at "
+        "this fine zone they are not converged.",
         "",
-        "| make-up | run to (ms) | first contact (ms) | zero for good (ms) | contact (ms) | raw peak (kN/m) | at (ms) | full peak, 0.1 ms mean (kN/m) | at (ms) | plateau / full peak | first break top (ms) | first break bottom (ms) |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "| make-up | run to (ms) | first contact (ms) | zero for good (ms) | contact (ms) | episodes | raw peak (kN/m) | at (ms) | full peak, 0.1 ms mean (kN/m) | at (ms) | plateau / full peak | first break top (ms) | first break bottom (ms) |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for m, s, e, end in rows:
         breaks = s.get("first_break", {})
         lines.append(
             f"| {m} | {end * 1e3:.3g} | {ms(e.get('first'))} | {ms(e.get('zero_for_good'))} | {ms(e.get('duration'))} | "
+            f"{s['contact']['episodes']} | "
             f"{s['contact']['peak_force'] / 1e3:.0f} | {ms(s['contact']['time_of_peak'])} | "
             f"{kn(e.get('full_peak'))} | {ms(e.get('time_of_full_peak'))} | "
             f"{frac(e.get('plateau_fraction'))} | {ms(breaks.get('top'))} | {ms(breaks.get('bottom'))} |")
+    eps = [r[1]["contact"]["episodes"] for r in rows]
+    durs = [r[2].get("duration") for r in rows if r[2].get("duration") is not None]
+    lines += [
+        "",
+        f"The contact is not one episode: the impactor's force drops below 1 % of its peak for at least 0.2 ms "
+        f"and returns, {min(eps)}-{max(eps)} episodes per make-up (lg-impact's `contact.episodes`; the figure's "
+        f"top panel), so the contact by the seed's definition, {min(durs) * 1e3:.2f}-{max(durs) * 1e3:.2f} ms "
+        "here, spans all of them.",
+    ]
     c_plate = math.sqrt(70e9 / (2500 * (1 - 0.2 ** 2)))
     lines += [
         "",
@@ -124,14 +147,19 @@ def main():
         "(summary.json's speeds_by_level), and a damped (Kelvin-Voigt) medium has no finite signal speed, so "
         "the pick can run ahead of the undamped speed; the undamped longitudinal speed of a glass "
         f"plate in plane stress is sqrt(E / (rho (1 - nu^2))) = {c_plate:.0f} m/s. Which wave the first clear "
-        "extremum belongs to is not established by these runs; its speed stands beside the first arrival's.",
+        "extremum belongs to is not established by these runs; its speed stands beside the first arrival's. "
+        "\"out of order\": the later point's first clear extremum came first, so that reading gives no speed.",
         "",
         "| make-up | first arrival RF1-RF2 (m/s) | RF2-RF3 | first clear extremum RF1-RF2 (m/s) | RF2-RF3 |",
         "|---|---|---|---|---|",
     ]
     for m, s_, e, end in rows:
         w = s_.get("wave_speeds", [])
-        get = lambda i, k: (f"{w[i][k]:.0f}" if i < len(w) and w[i].get(k) is not None else "n/a")
+        def get(i, k):
+            v = w[i].get(k) if i < len(w) else None
+            if v is None:
+                return "n/a"
+            return f"{v:.0f}" if v > 0 else "out of order"
         lines.append(f"| {m} | {get(0, 'from_acceleration')} | {get(1, 'from_acceleration')} | "
                      f"{get(0, 'from_first_response')} | {get(1, 'from_first_response')} |")
     lines += [
@@ -141,6 +169,10 @@ def main():
         f"{SEED['plateau'] * 100:.0f} % of it. A run whose contact reaches its end is still in contact there.",
         "",
         "![normalised force of the six make-ups](force-normalised/force_normalised.png)",
+        "",
+        "The load cell's 20 kHz force is not drawn: after the contact ends the undamped steel impactor "
+        "keeps ringing at its own round trip (38 us for the 100 mm impactor, docs/results/force-history.md), "
+        "and that ringing dominates the filtered force over 5 ms.",
         "",
     ]
     with open(a.doc, "w") as f:
