@@ -11,8 +11,6 @@
 #include <tuple>
 #include <unistd.h>
 
-#include <spdlog/fmt/fmt.h>
-
 #include "components/contact.h"
 #include "components/sensors.h"
 #include "engine/setup/scene_detail.h"
@@ -583,8 +581,8 @@ void read_section_probe(const Reader& q, const SceneSpec& s, ProbeSpec& ps) {
     ps.cutoff = q.positive("cutoff");
     // The filter runs on the series samples: its cutoff must lie below their Nyquist frequency.
     if (s.series_every > 0 && !(ps.cutoff * s.series_every < 0.5))
-      q.fail("cutoff", fmt::format("{:.6g} Hz is not below the series' Nyquist frequency 1 / (2 output.series_every) "
-                                   "= {:.6g} Hz", ps.cutoff, 0.5 / s.series_every));
+      q.fail("cutoff", Reader::num(ps.cutoff) + " Hz is not below the series' Nyquist frequency 1 / (2 output.series_every) = " +
+                           Reader::num(0.5 / s.series_every) + " Hz");
   }
 }
 
