@@ -122,16 +122,20 @@ def plot_frame(f, key, time, out, window):
     alive = np.ones(len(tri), dtype=bool)
     alive[dead_triangles(f, time)] = False
     x0, x1, y0, y1 = window
-    # Follow the beam's deflection: the window's bottom 3 mm below the lowest laminate point
-    # inside it (its height kept).
+    # Follow the beam's deflection: the window's bottom 3 mm below the laminate inside it (its
+    # height kept). "Below the laminate" is its 1st percentile of node heights, not its lowest
+    # node: a few fragments flung far below would otherwise take the window with them and leave
+    # the beam above it (the 1 mm ANG-FTG picture at 5 ms showed only such fragments).
     lam = np.array([n in ("top", "pvb", "bottom") for n in names])
     ln = np.unique(tri[lam[tbody]].ravel())
     ln = ln[(x[ln, 0] > x0) & (x[ln, 0] < x1)]
     if ln.size:
-        shift = min(0.0, x[ln, 1].min() - 0.003 - y0)
+        shift = min(0.0, np.percentile(x[ln, 1], 1.0) - 0.003 - y0)
         y0, y1 = y0 + shift, y1 + shift
     cen = x[tri].mean(axis=1)
     inside = (cen[:, 0] > x0) & (cen[:, 0] < x1) & (cen[:, 1] > y0) & (cen[:, 1] < y1) & alive
+    glass_tri = np.array([n in ("top", "bottom") for n in names])[tbody]
+    below = int(np.count_nonzero(glass_tri & alive & (cen[:, 0] > x0) & (cen[:, 0] < x1) & (cen[:, 1] <= y0)))
     pvb = np.array([n == "pvb" for n in names])[tbody]
     glass = np.array([n in ("top", "bottom") for n in names])[tbody]
     colours = np.full((len(tri), 4), (0.75, 0.75, 0.78, 1.0))
@@ -166,8 +170,8 @@ def plot_frame(f, key, time, out, window):
     ax.set_aspect("equal")
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("y (mm)")
-    ax.set_title(f"t = {time * 1e3:.3f} ms: fragments, broken joints (black), delamination Mode I (blue) / Mode II (orange)",
-                 fontsize=8)
+    ax.set_title(f"t = {time * 1e3:.3f} ms: fragments, broken joints (black), delamination Mode I (blue) / Mode II (orange)"
+                 + (f"; {below} glass triangles below the window" if below else ""), fontsize=8)
     fig.tight_layout()
     fig.savefig(os.path.join(out, f"cracks_{time * 1e3:.3f}ms.png"), dpi=DPI)
     plt.close(fig)
