@@ -41,23 +41,6 @@ def fmt(v, scale=1.0, digits=4):
     return "n/a" if v is None or isinstance(v, str) else f"{v * scale:.{digits}g}"
 
 
-def plateau_fraction(force_csv, t_peak, t_end):
-    """Median |F|/F_peak between the first break after the peak and the end of contact."""
-    if not os.path.exists(force_csv) or t_peak is None:
-        return None
-    vals = []
-    with open(force_csv) as f:
-        next(f)
-        for line in f:
-            t, _, fn, _, _ = (float(x) for x in line.split(","))
-            if t_peak + 1e-4 < t < (t_end or t):
-                vals.append(fn)
-    if not vals:
-        return None
-    vals.sort()
-    return vals[len(vals) // 2]
-
-
 def remarks(s, force_csv):
     mk = s["makeup"]
     top, bottom = mk.split("-")[:2]
@@ -69,17 +52,18 @@ def remarks(s, force_csv):
     lo, hi = SEED["speed_sim"][top]
     elo, ehi = SEED["speed_exp"][top]
     for w in s["wave_speeds"]:
-        v = w["from_stress"]
+        v = w.get("from_first_response")
         if v is None:
-            out.append(f"No initial stress response was picked for {w['between']} (run too short).")
-            continue
-        if not (lo <= v <= hi):
+            out.append(f"No first clear extremum of the acceleration was found for {w['between']} (run too short).")
+        elif v <= 0:
+            out.append(f"The first clear extrema of the acceleration come out of order for {w['between']} (the "
+                       f"farther point's first), so the seed's reading gives no speed there.")
+        elif not (lo <= v <= hi):
             side = "above" if v > hi else "below"
             out.append(
-                f"Initial-response speed {w['between']} {v:.0f} m/s is {side} the seed's simulated {lo}-{hi} m/s "
-                f"(experiment {elo}-{ehi}): both read the lag of the first visible stress response, which is the "
-                f"dispersive flexural wave (its speed depends on the frequency content and so on the pick and the "
-                f"mesh); the seed read its curves by eye, we pick 5 % of each curve's own peak.")
+                f"Read as the seed reads it (the lag between the first clear peaks or troughs of the vertical "
+                f"acceleration), the speed {w['between']} is {v:.0f} m/s, {side} the seed's simulated {lo}-{hi} m/s "
+                f"(experiment {elo}-{ehi}); why is not shown by this run (the cause is not known).")
         vp = w["from_acceleration"]
         if vp is not None and vp > 1.5 * C_JOINTED:
             cause = ("the slow motion the relaxation left (below the pick's threshold when its window opened, above "
@@ -142,15 +126,19 @@ def remarks(s, force_csv):
             out.append(f"The {top} top ply first broke {dt * 1e3:.4f} ms after contact, later than the seed's "
                        f"under 0.025 ms for cracking through: check the fine-zone size (first break needs the "
                        f"contact stress resolved).")
-    if top == "FTG" and c["time_of_peak"] is not None and c["first"] is not None:
-        tp = c["time_of_peak"] - c["first"]
+    e = s.get("seed_force") or {}
+    if top == "FTG" and e.get("time_of_full_peak") is not None and e.get("first") is not None:
+        tp = e["time_of_full_peak"] - e["first"]
         if abs(tp * 1e3 - SEED["ftg_first_peak_ms"]) > 0.1:
-            out.append(f"The force peaks {tp * 1e3:.3f} ms after contact, against the seed's full first peak at about "
-                       f"0.25 ms; what sets our peak time is not shown by this run (the cause is not known).")
-        pf = plateau_fraction(force_csv, c["time_of_peak"], c.get("first_episode_end") or c["last"])
+            out.append(f"The force's 0.1 ms mean (its full peak, which the local contact spike does not reach) peaks "
+                       f"{tp * 1e3:.3f} ms after contact, against the seed's full first peak at about 0.25 ms; the "
+                       f"raw peak at {ms(c['time_of_peak'])} ms is the local line contact (docs/results/force-history.md "
+                       f"shows that for FTG-FTG at 0.5 mm); why the full peak comes earlier than the seed's is not "
+                       f"known.")
+        pf = e.get("plateau_fraction")
         if pf is not None and abs(pf - SEED["ftg_plateau"]) > 0.15:
-            out.append(f"From 0.1 ms after the peak to the end of the first contact the force sits at a median "
-                       f"{pf * 100:.0f} % of its peak, against the seed's plateau of about 40 %.")
+            out.append(f"After the full peak, over the contact only, the force's 0.1 ms mean sits at a median "
+                       f"{pf * 100:.0f} % of that peak, against the seed's plateau of about 40 %.")
     d1 = c.get("first_episode")
     if d1 is not None:
         d1 *= 1e3
@@ -161,9 +149,12 @@ def remarks(s, force_csv):
         elif c["at_end"]:
             out.append(f"Still in contact at the end of the run ({s['end_time'] * 1e3:.3g} ms): the contact "
                        f"duration is at least {d1:.3g} ms.")
-        if top == "FTG" and d1 < SEED["ftg_contact_min_ms"]:
-            out.append(f"The first contact episode lasted {d1:.3g} ms, shorter than the seed's above 2.69 ms for FTG "
-                       f"on the impact side; why is not shown by this run (the cause is not known).")
+        dz = e.get("duration")
+        if top == "FTG" and dz is not None:
+            out.append(f"By the seed's definition (until the force drops to zero for good) the contact lasted "
+                       f"{dz * 1e3:.3g} ms over {c.get('episodes', 1)} episodes, against above 2.69 ms in the seed's "
+                       f"simulation" + (f" and {SEED['contact_exp_ms'][mk.replace('-rs', '')]} ms measured"
+                                        if mk.replace('-rs', '') in SEED['contact_exp_ms'] else "") + ".")
         elif top != "FTG" and not c["at_end"]:
             out.append(f"Contact lasted {d1:.3g} ms; the seed gives no number for {mk.replace('-rs', '')} (only that its "
                        f"simulations overestimate the experiments' durations), so there is none to compare.")
@@ -306,9 +297,11 @@ def main():
     L = ["# Laminated glass beam: all make-ups beside the seed", "",
          "Generated by `tools/lg_report.py` from the lg-impact results; each make-up has its report "
          "(`<MAKEUP>/report.md`). Seed figures from validation.md section 6. Speeds: P front (first arrival of "
-         "|a|) and initial response (5 % of each stress curve's peak), RF1-RF2 and RF2-RF3.", "",
+         "|a|) and the seed's reading (the lag between the first clear peaks or troughs of a_y), RF1-RF2 and "
+         "RF2-RF3. Contact: by the seed's definition, until the force of the impactor against every body drops "
+         "to zero for good.", "",
          "| make-up | fine (mm) | end (ms) | peak force (kN/m) | t peak (ms) | top / bottom first break (ms) | order "
-         "| contact (ms) | P front speeds (m/s) | initial-response speeds (m/s) | seed sim speeds | seed exp speeds "
+         "| contact (ms) | P front speeds (m/s) | seed-reading speeds (m/s) | seed sim speeds | seed exp speeds "
          "| fragments top / bottom | wall (s) |",
          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for s, order, notes in rows:
@@ -316,28 +309,23 @@ def main():
         nfrag = {p["body"]: p["count"] for p in s.get("fragments", [])}
         c = s["contact"]
         sp = " / ".join(fmt(w["from_acceleration"], 1, 4) for w in s["wave_speeds"])
-        si = " / ".join(fmt(w["from_stress"], 1, 4) for w in s["wave_speeds"])
+        si = " / ".join("out of order" if (w.get("from_first_response") or 1) <= 0
+                        else fmt(w.get("from_first_response"), 1, 4) for w in s["wave_speeds"])
         lo, hi = SEED["speed_sim"][top]
         elo, ehi = SEED["speed_exp"][top]
-        cd = ms(c.get("first_episode", c["duration"])) + ("+" if c["at_end"] and c.get("episodes", 1) == 1 else "")
+        e = s.get("seed_force") or {}
+        cd = ms(e.get("duration", c.get("first_episode", c["duration"]))) + ("+" if c["at_end"] else "")
         L.append(f"| [{s['makeup']}]({s['makeup']}/report.md) | {fmt(s['run']['fine_size'], 1e3)} | "
                  f"{s['end_time'] * 1e3:.3g} | {fmt(c['peak_force'], 1e-3)} | {ms(c['time_of_peak'])} | "
                  f"{ms(s['first_break'].get('top'))} / {ms(s['first_break'].get('bottom'))} | {order} | {cd} | {sp} | {si} "
                  f"| {lo}-{hi} | {elo}-{ehi} | {nfrag.get('top', 'n/a')} / {nfrag.get('bottom', 'n/a')} "
                  f"| {s['run']['wall_seconds']:.0f} |")
     L.append("")
-    L.append("Contact: first contact until the force drops to zero for more than 0.2 ms; + still in contact at "
-             "the end.")
+    L.append("Contact: first contact until the impactor's force is zero for good; + still in contact at the end.")
     L.append("")
-    L.append("Disagreements common to every make-up (each report gives its own figures): the P-front speeds "
-             "(5,800-6,800 m/s) exceed the jointed-mesh P speed (about 4,950 m/s) because the seed's damping "
-             "(beta = 1) makes the glass a Kelvin-Voigt medium whose short waves outrun c_P (undamped, the reduced "
-             "beam test gives the P speed); the initial-response speeds read the dispersive flexural wave, near the "
-             "seed's range RF1-RF2 and above it RF2-RF3 where the response is small and the 5 % pick early; the "
-             "first arrival at RF1 comes 0.012-0.015 ms after contact against the seed's 0.02 ms (the glass path "
-             "alone takes 0.0144 ms in plane stress, and one element through the PVB couples the plies at once); "
-             "the force drops to zero well before 5 ms and the impactor later touches the broken beam again "
-             "(counted as further contact episodes, not as contact duration).")
+    L.append("Each report's sentences give their own figures and name the run or page that shows a cause; "
+             "where none does, they say the cause is not known. What sets the early force: "
+             "docs/results/force-history.md; the six make-ups' force normalised: docs/results/force-normalised.md.")
     L.append("")
     L.append("Disagreements particular to each make-up:")
     L.append("")
