@@ -65,6 +65,43 @@ TEST(MeshJitter, KeepsTheOutlineTheAreaAndTheQualityBound) {
               ra.min_quality_before, ra.min_quality_after);
 }
 
+// The 50 x 25 mm glass plate with a V notch at mid-height of the two crack tests, at 0.8 mm with
+// the given mesh seed, its long faces moved apart at 0.2 m/s and along at +-vx (0: Mode I).
+std::string notched_plate(uint64_t seed, double vx, double end) {
+  return fmt::format(
+      "[time]\nend = {}\n[output]\nseries_every = 1e-6\n"
+      "[materials.glass]\ndensity = 2500.0\nyoung = 70.0e9\npoisson = 0.2\n"
+      "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n"
+      "[[bodies]]\nname = \"plate\"\nmaterial = \"glass\"\nmesh_size = 0.0008\nmesh_seed = {}\n"
+      "shape = {{ type = \"polygon\", points = [[0.0, 0.0], [0.05, 0.0], [0.05, 0.025], [0.0, 0.025], "
+      "[0.0, 0.0135], [0.01, 0.0125], [0.0, 0.0115]] }}\n"
+      "[[supports]]\nbody = \"plate\"\nmin = [0.0, 0.0]\nmax = [0.05, 0.0]\nvelocity = [{}, -0.2]\n"
+      "[[supports]]\nbody = \"plate\"\nmin = [0.0, 0.025]\nmax = [0.05, 0.025]\nvelocity = [{}, 0.2]\n",
+      end, seed, vx == 0 ? 0.0 : -vx, vx);
+}
+
+// Runs the scene and fits a line through its first `count` breaks in x in (x_from, x_to): the
+// crack's direction in degrees (-1000 when fewer breaks came).
+double crack_direction(const std::string& scene, double x_from, double x_to, int count) {
+  World w = testing::world_from(scene);
+  RunOptions o;
+  o.threads = 2;
+  run_simulation(w, o, nullptr);
+  const auto& E = w.state.events;
+  std::vector<std::size_t> order(E.time.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return E.time[a] < E.time[b]; });
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int n = 0;
+  for (std::size_t i : order) {
+    if (E.x[i] <= x_from || E.x[i] >= x_to || n == count) continue;
+    sx += E.x[i], sy += E.y[i], sxx += E.x[i] * E.x[i], sxy += E.x[i] * E.y[i];
+    ++n;
+  }
+  if (n < count) return -1000;
+  return std::atan((n * sxy - sx * sy) / (n * sxx - sx * sx)) * 180 / M_PI;
+}
+
 // A 50 x 25 mm glass plate with a V notch at mid-height, pulled apart on its long faces
 // (Mode I): over mesh seeds 1-5 at 0.8 mm the crack's first 20 breaks beyond the tip run
 // along the notch's bisector (0 degrees). Tolerance: a line fitted through breaks scattered
@@ -73,34 +110,8 @@ TEST(MeshJitter, KeepsTheOutlineTheAreaAndTheQualityBound) {
 TEST(MeshJitter, ModeICrackRunsAlongTheNotchOverFiveSeeds) {
   double sum = 0;
   for (uint64_t seed = 1; seed <= 5; ++seed) {
-    const std::string scene = fmt::format(
-        "[time]\nend = 2.2e-5\n[output]\nseries_every = 1e-6\n"
-        "[materials.glass]\ndensity = 2500.0\nyoung = 70.0e9\npoisson = 0.2\n"
-        "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n"
-        "[[bodies]]\nname = \"plate\"\nmaterial = \"glass\"\nmesh_size = 0.0008\nmesh_seed = {}\n"
-        "shape = {{ type = \"polygon\", points = [[0.0, 0.0], [0.05, 0.0], [0.05, 0.025], [0.0, 0.025], "
-        "[0.0, 0.0135], [0.01, 0.0125], [0.0, 0.0115]] }}\n"
-        "[[supports]]\nbody = \"plate\"\nmin = [0.0, 0.0]\nmax = [0.05, 0.0]\nvelocity = [0.0, -0.2]\n"
-        "[[supports]]\nbody = \"plate\"\nmin = [0.0, 0.025]\nmax = [0.05, 0.025]\nvelocity = [0.0, 0.2]\n",
-        seed);
-    World w = testing::world_from(scene);
-    RunOptions o;
-    o.threads = 2;
-    run_simulation(w, o, nullptr);
-    const auto& E = w.state.events;
-    std::vector<std::size_t> order(E.time.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return E.time[a] < E.time[b]; });
-    double sx = 0, sy = 0, sxx = 0, sxy = 0;
-    int n = 0;
-    for (std::size_t i : order) {
-      if (E.x[i] <= 0.0105 || E.x[i] >= 0.025 || n == 20) continue;
-      sx += E.x[i], sy += E.y[i], sxx += E.x[i] * E.x[i], sxy += E.x[i] * E.y[i];
-      ++n;
-    }
-    ASSERT_EQ(n, 20) << "seed " << seed << ": the crack did not run 20 joints past the notch";
-    const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
-    const double angle = std::atan(slope) * 180 / M_PI;
+    const double angle = crack_direction(notched_plate(seed, 0.0, 2.2e-5), 0.0105, 0.025, 20);
+    ASSERT_GT(angle, -999) << "seed " << seed << ": the crack did not run 20 joints past the notch";
     std::printf("mesh seed %llu: first 20 breaks past the tip run at %.2f deg\n", static_cast<unsigned long long>(seed), angle);
     EXPECT_LT(std::abs(angle), 9.2) << "seed " << seed;
     sum += angle;
@@ -126,33 +137,8 @@ TEST(MeshJitter, MixedModeCrackKinksBetweenTheTipAndTheFarFieldDirections) {
   EXPECT_NEAR(far, -19.3, 0.05);
   double sum = 0;
   for (uint64_t seed = 1; seed <= 5; ++seed) {
-    const std::string scene = fmt::format(
-        "[time]\nend = 2.6e-5\n[output]\nseries_every = 1e-6\n"
-        "[materials.glass]\ndensity = 2500.0\nyoung = 70.0e9\npoisson = 0.2\n"
-        "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n"
-        "[[bodies]]\nname = \"plate\"\nmaterial = \"glass\"\nmesh_size = 0.0008\nmesh_seed = {}\n"
-        "shape = {{ type = \"polygon\", points = [[0.0, 0.0], [0.05, 0.0], [0.05, 0.025], [0.0, 0.025], "
-        "[0.0, 0.0135], [0.01, 0.0125], [0.0, 0.0115]] }}\n"
-        "[[supports]]\nbody = \"plate\"\nmin = [0.0, 0.0]\nmax = [0.05, 0.0]\nvelocity = [-0.2, -0.2]\n"
-        "[[supports]]\nbody = \"plate\"\nmin = [0.0, 0.025]\nmax = [0.05, 0.025]\nvelocity = [0.2, 0.2]\n",
-        seed);
-    World w = testing::world_from(scene);
-    RunOptions o;
-    o.threads = 2;
-    run_simulation(w, o, nullptr);
-    const auto& E = w.state.events;
-    std::vector<std::size_t> order(E.time.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return E.time[a] < E.time[b]; });
-    double sx = 0, sy = 0, sxx = 0, sxy = 0;
-    int n = 0;
-    for (std::size_t i : order) {
-      if (E.x[i] <= 0.0105 || n == 20) continue;
-      sx += E.x[i], sy += E.y[i], sxx += E.x[i] * E.x[i], sxy += E.x[i] * E.y[i];
-      ++n;
-    }
-    ASSERT_EQ(n, 20) << "seed " << seed << ": the crack did not run 20 joints past the notch";
-    const double angle = std::atan((n * sxy - sx * sy) / (n * sxx - sx * sx)) * 180 / M_PI;
+    const double angle = crack_direction(notched_plate(seed, 0.2, 2.6e-5), 0.0105, 1.0, 20);
+    ASSERT_GT(angle, -999) << "seed " << seed << ": the crack did not run 20 joints past the notch";
     std::printf("mesh seed %llu: first 20 breaks past the tip run at %.2f deg (band %.1f to %.1f)\n",
                 static_cast<unsigned long long>(seed), angle, kink, far);
     EXPECT_GT(angle, kink - 9.2) << "seed " << seed;
