@@ -151,8 +151,10 @@ def remarks(s, force_csv):
                        f"duration is at least {d1:.3g} ms.")
         dz = e.get("duration")
         if top == "FTG" and dz is not None:
+            lasted = (f"at least {dz * 1e3:.3g} ms (still in contact at the end of the run)" if c.get("at_end")
+                      else f"{dz * 1e3:.3g} ms")
             out.append(f"By the seed's definition (until the force drops to zero for good) the contact lasted "
-                       f"{dz * 1e3:.3g} ms over {c.get('episodes', 1)} episodes, against above 2.69 ms in the seed's "
+                       f"{lasted} over {c.get('episodes', 1)} episodes, against above 2.69 ms in the seed's "
                        f"simulation" + (f" and {SEED['contact_exp_ms'][mk.replace('-rs', '')]} ms measured"
                                         if mk.replace('-rs', '') in SEED['contact_exp_ms'] else "") + ".")
         elif top != "FTG" and not c["at_end"]:
