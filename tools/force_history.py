@@ -21,6 +21,9 @@ import subprocess
 import sys
 import time
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from lg_force_figure import moving_mean  # noqa: E402  (the one centred mean of the tools)
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 # name, --set changes, what is changed (one thing each)
@@ -58,20 +61,6 @@ def run(makeup, name, sets, out_dir, end, threads):
     return out, wall
 
 
-def smooth(t, y, window):
-    """Centred moving average over `window` seconds (uniform samples)."""
-    dt = t[1] - t[0]
-    h = max(1, int(round(window / dt / 2)))
-    c = [0.0]
-    for v in y:
-        c.append(c[-1] + v)
-    out = []
-    for i in range(len(y)):
-        a, b = max(0, i - h), min(len(y), i + h + 1)
-        out.append((c[b] - c[a]) / (b - a))
-    return out
-
-
 def peak(t, y):
     i = max(range(len(y)), key=lambda k: y[k])
     return y[i], t[i]
@@ -80,7 +69,8 @@ def peak(t, y):
 def analyse(path):
     import h5py
     with h5py.File(path, "r") as f:
-        t = f["series/time"][()].tolist()
+        ta = f["series/time"][()]
+        t = ta.tolist()
         g = lambda k: f[f"series/probes/{k}"][()].tolist()
         contact, total = g("impact/force_y"), g("impactor_total/force_y")
         cell, cellf = g("load_cell/force_y"), g("load_cell/force_y_filtered")
@@ -99,7 +89,7 @@ def analyse(path):
     r["total_peak"], r["total_peak_t"] = peak(t, total)
     r["cell_peak"], r["cell_peak_t"] = peak(t, cell)
     r["cellf_peak"], r["cellf_peak_t"] = peak(t, cellf)
-    sm = smooth(t, contact, 1e-4)
+    sm = moving_mean(ta, contact, 1e-4).tolist()
     r["smooth_peak"], r["smooth_peak_t"] = peak(t, sm)
     r["smooth"] = sm
     return r

@@ -41,7 +41,7 @@ def fmt(v, scale=1.0, digits=4):
     return "n/a" if v is None or isinstance(v, str) else f"{v * scale:.{digits}g}"
 
 
-def remarks(s, force_csv):
+def remarks(s):
     mk = s["makeup"]
     top, bottom = mk.split("-")[:2]
     out = []
@@ -196,7 +196,7 @@ def report(s, src, dst):
                   key=lambda n: (order_of.get(n, 3), n))
     for p in pics:
         shutil.copy(os.path.join(src, p), os.path.join(dst, p))
-    order, notes = remarks(s, os.path.join(src, "force.csv"))
+    order, notes = remarks(s)
     r = s["run"]
     c = s["contact"]
     L = [f"# {mk}: laminated glass beam, {top} on the impact side, {bottom} below", ""]
@@ -343,7 +343,7 @@ def main():
                 s = json.load(f)
             key = (s["makeup"], s["run"]["fine_size"])
             if key not in runs:
-                runs[key] = (s, remarks(s, os.path.join(os.path.dirname(js), "force.csv"))[0])
+                runs[key] = (s, remarks(s)[0])
     resolution = sorted({mk for mk, _ in runs if sum(1 for m, _ in runs if m == mk) > 1})
     if resolution:
         L += ["", "## Resolution: the same make-up at two fine-zone sizes", "",

@@ -532,13 +532,18 @@ void read_sensors(const Reader& root, SceneSpec& s) {
 }
 
 // The two bodies named by a table's `between = ["A", "B"]`.
-std::pair<uint32_t, uint32_t> body_pair(const Reader& q, const SceneSpec& s) {
+// between = ["A", "B"]; with any_second, ["A", "*"] too (B = kAnyProbeBody: every other body).
+std::pair<uint32_t, uint32_t> body_pair(const Reader& q, const SceneSpec& s, bool any_second = false) {
   const toml::node* n = q.get("between");
   const toml::array* a = n ? n->as_array() : nullptr;
   if (!a || a->size() != 2) q.fail("between", "expected two body names [\"A\", \"B\"]");
   uint32_t ids[2] = {0, 0};
   for (int k = 0; k < 2; ++k) {
     const auto name = (*a)[k].value<std::string>();
+    if (k == 1 && any_second && name == std::string("*")) {
+      ids[1] = kAnyProbeBody;
+      break;
+    }
     bool found = false;
     for (std::size_t b = 0; b < s.bodies.size(); ++b)
       if (name && s.bodies[b].name == *name) {
@@ -557,19 +562,7 @@ void read_contact_probe(const Reader& q, const SceneSpec& s, ProbeSpec& ps) {
   for (const char* k : {"body", "above", "cutoff"})
     if (q.has(k)) q.fail(k, "belongs to a probe of kind = \"section_force\"; this one measures a contact force");
   if (!s.contact.present) q.fail("between", "a contact_force probe needs a [contact] table");
-  const toml::array* a = q.has("between") ? q.get("between")->as_array() : nullptr;
-  if (a && a->size() == 2 && (*a)[1].value<std::string>() == std::string("*")) {
-    const auto name = (*a)[0].value<std::string>();
-    for (std::size_t b = 0; b < s.bodies.size(); ++b)
-      if (name && s.bodies[b].name == *name) {
-        ps.a = static_cast<uint32_t>(b);
-        ps.b = kAnyProbeBody;
-        return;
-      }
-    throw SceneError(q.where((*a)[0]), q.join("between") + "[0]",
-                     detail::unknown_name_message("body", name.value_or("?"), body_names(s)));
-  }
-  std::tie(ps.a, ps.b) = body_pair(q, s);
+  std::tie(ps.a, ps.b) = body_pair(q, s, true);
 }
 
 void read_section_probe(const Reader& q, const SceneSpec& s, ProbeSpec& ps) {

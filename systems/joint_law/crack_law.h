@@ -12,8 +12,9 @@ namespace {
 // with r = o / o_p.
 template <class R>
 inline R normal_before_peak(R o, R o_p, R f_t, R z) {
-  const R r = o / o_p;
-  return o < 0.0 ? 2.0 * o * f_t / o_p : (2.0 * r - r * r) * z * f_t;
+  // r = o / o_p written inside its side of the select: a double computes only the side taken
+  // (no division for a joint in compression), the lanes compute both (and the one r).
+  return o < 0.0 ? 2.0 * o * f_t / o_p : (2.0 * (o / o_p) - (o / o_p) * (o / o_p)) * z * f_t;
 }
 
 // tau for a slip s with |s| = as <= s_p: sign(s) (2 r - r^2) z f_s with r = as / s_p.

@@ -67,7 +67,10 @@ void sample_sections(const Model& model, State& state, double t, bool advance, s
     double* kept = state.section_filter.data() + 9 * i;  // {x memory, y memory, last time}
     double scratch[9];
     double* f = kept;
-    if (!advance) f = std::copy(kept, kept + 9, scratch) - 9;
+    if (!advance) {  // the end-only sample: filter a copy
+      std::copy(kept, kept + 9, scratch);
+      f = scratch;
+    }
     if (S.section_cutoff[i] > 0) {
       const double dt = t - f[8];  // NaN at the first sample: the filters start at rest there
       out.push_back(butterworth2(fx, S.section_cutoff[i], dt, f));
