@@ -19,6 +19,7 @@ struct CrackLaws {
   std::vector<double> a, b, c;           // softening constants (n_mat)
   std::vector<SofteningForm> form;       // softening function form (n_mat)
   std::vector<uint8_t> energy_exact;     // 1: o_t from G exactly; 0: Y-Geo's o_t = 3 G / f_t (n_mat)
+  std::vector<double> pre_peak_share;    // energy exact: the largest share of G worked before the peak (n_mat)
   std::vector<double> iz;                // integral of z over D in [0, 1] (n_mat)
 };
 
@@ -55,6 +56,7 @@ struct JointModel {
   // Flaw share of a joint of a material whose strength is drawn: m of surface ("surface") or
   // m^2 of area ("volume"); 0 where the joint draws nothing (n_joint; empty = nothing drawn).
   std::vector<double> flaw_share;
+  std::vector<double> penalty;           // fracture penalty p of each crack joint, Pa (crack::extents; n_joint)
   std::vector<double> o_p, s_p;          // peak opening and slip 2 h0 f / p, m (n_joint)
   std::vector<double> o_t, s_t;          // softening extents, m (n_joint)
   std::vector<double> o0, s0;            // initial opening and slip holding a residual stress, m (empty = none)

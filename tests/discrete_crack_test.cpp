@@ -261,26 +261,28 @@ TEST(DiscreteCrack, DamagedJointDoesNotHeal) {
   EXPECT_NEAR(J.w.state.joints.dmax2[0], 0.5, 1e-9);
 }
 
-// FTG strength with the penalty too low for the exact energy (a hard case): f_t = 150 MPa,
-// p = 10 E and a 0.7 mm edge need p > 4/3 h f_t^2 / G = 2.1e12 Pa. The builder warns, and
-// the joint keeps the softening that dissipates G after the peak, so its work to failure is
-// the stated G + 2/3 f_t o_p (not G), o_p = 2 h f_t / p.
-TEST(DiscreteCrack, FtgStrengthWithTooLowAPenalty) {
+// FTG strength with the material's penalty too low for the exact energy (a hard case):
+// f_t = 150 MPa, p = 10 E and a 0.7 mm edge need p > 4/3 h f_t^2 / G = 2.1e12 Pa. The joint
+// takes the penalty 4/3 h0 f_t^2 / (s G) (s = pre_peak_share: 1/2 by default, and 0.9), so
+// its work to failure is G, within the tolerance of the exact-energy test above.
+TEST(DiscreteCrack, FtgStrengthWithTooLowAPenaltyKeepsTheExactEnergy) {
   const double ft = 150e6;
-  OneJoint J(fmt::format("[materials.glass.fracture]\ntensile_strength = {}\nfracture_energy = {}\n", ft, kG1));
-  bool warned = false;
-  for (const auto& m : J.w.report.warnings) warned = warned || m.find("too low for the exact fracture energy") != std::string::npos;
-  EXPECT_TRUE(warned);
-  const double op = 2 * J.h0 * ft / kP;
-  ASSERT_GT(4.0 / 3.0 * J.h0 * ft * ft / kG1, kP);  // the case is the one named
-  const double ot = J.w.model.joints.o_t[0];
-  const double w = drive(J, [&](double l, double& o, double& s) { o = 1.05 * l * (op + ot); s = 0; }, 20000);
-  const double expected = kG1 + 2.0 / 3.0 * ft * op;
-  std::printf("h0 %.4g mm: work to failure %.4g J/m^2, G + 2/3 f_t o_p = %.4g J/m^2 (G = %.4g)\n", J.h0 * 1e3, w,
-              expected, kG1);
-  EXPECT_NEAR(w / expected, 1.0, 0.01);  // the tolerance of the exact-energy test above
-  EXPECT_TRUE(J.w.state.joints.failing[0]);
-  EXPECT_TRUE(std::isfinite(w));
+  for (double share : {0.5, 0.9}) {
+    OneJoint J(fmt::format("[materials.glass.fracture]\ntensile_strength = {}\nfracture_energy = {}\n{}", ft, kG1,
+                           share == 0.5 ? std::string() : fmt::format("pre_peak_share = {}\n", share)));
+    ASSERT_GT(4.0 / 3.0 * J.h0 * ft * ft / kG1, kP);  // the case is the one named
+    const double p = 4.0 / 3.0 * J.h0 * ft * ft / (share * kG1);
+    EXPECT_NEAR(J.w.model.joints.penalty[0], p, 1e-12 * p);
+    const double op = 2 * J.h0 * ft / p;
+    EXPECT_NEAR(J.w.model.joints.o_p[0], op, 1e-12 * op);
+    const double ot = J.w.model.joints.o_t[0];
+    const double w = drive(J, [&](double l, double& o, double& s) { o = 1.05 * l * (op + ot); s = 0; }, 20000);
+    std::printf("h0 %.4g mm, share %.2g: penalty %.4g Pa, work to failure %.4g J/m^2 (G = %.4g)\n", J.h0 * 1e3, share,
+                p, w, kG1);
+    EXPECT_NEAR(w / kG1, 1.0, 0.01) << "share " << share;
+    EXPECT_NEAR(2.0 / 3.0 * ft * op / kG1, share, 1e-12) << "share " << share;
+    EXPECT_TRUE(J.w.state.joints.failing[0]);
+  }
 }
 
 // The lane paths (2, 4 and 8 lanes, as far as the CPU has them: a width it lacks runs the

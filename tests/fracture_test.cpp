@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "engine/io/hdf5_file.h"
+#include "engine/setup/builder.h"
 #include "engine/run/schedule.h"
 #include "engine/run/simulation.h"
 #include "tests/builders.h"
@@ -217,14 +218,41 @@ TEST(Fracture, ScheduledOnlyWithACrackingBody) {
   EXPECT_EQ(plain.model.joints.size(), 0u);
 }
 
-// FTG strength with p = 10 E cannot meet the exact energy (p > 4/3 h f_t^2 / G fails):
-// the builder says so with the numbers.
-TEST(Fracture, PenaltyTooLowForExactEnergyIsReported) {
+// FTG strength with p = 10 E cannot meet the exact energy at a 2 mm mesh (it needs
+// p > 4/3 h f_t^2 / G): every joint takes the penalty 4/3 h0 f_t^2 / (s G), s = 1/2, the
+// report counts them, and the step the materials' own penalties would give is that of the
+// same plate with Y-Geo's energy (which raises nothing: the step reads only the penalties).
+// A 20 MPa strength at the same mesh needs no raise (4/3 h f^2 / p = 2.2 J/m^2 at the longest
+// edge, 2.9 mm, below G / 2).
+TEST(Fracture, PenaltyRaisedForTheExactEnergyIsReportedWithItsStep) {
   const World w = world_from(plate_scene(
       0.01, 0.01, 0.002, 1e-6, "[materials.glass.fracture]\ntensile_strength = 150e6\nfracture_energy = 10.0\n"));
-  ASSERT_EQ(w.report.warnings.size(), 1u);
-  EXPECT_NE(w.report.warnings[0].find("too low for the exact fracture energy"), std::string::npos) << w.report.warnings[0];
+  EXPECT_TRUE(w.report.warnings.empty());
+  const auto& J = w.model.joints;
+  ASSERT_GT(J.size(), 0u);
+  ASSERT_EQ(w.report.penalty.size(), 1u);
+  const RaisedPenalty& r = w.report.penalty[0];
+  EXPECT_EQ(r.joints, J.size());
+  EXPECT_EQ(r.raised, J.size());
+  double largest = 0;
+  for (std::size_t j = 0; j < J.size(); ++j) {
+    const double needed = 4.0 / 3.0 * J.h0[j] * 150e6 * 150e6 / (0.5 * 10.0);
+    EXPECT_NEAR(J.penalty[j], needed, 1e-12 * needed) << "joint " << j;
+    largest = std::max(largest, needed);
+  }
+  EXPECT_NEAR(r.largest, largest, 1e-12 * largest);
+  EXPECT_EQ(r.material_penalty, 700e9);
+  const World geo = world_from(plate_scene(0.01, 0.01, 0.002, 1e-6,
+                                           "[materials.glass.fracture]\ntensile_strength = 150e6\nfracture_energy = 10.0\n"
+                                           "energy = \"y_geo\"\n"));
+  EXPECT_EQ(geo.report.penalty[0].raised, 0u);
+  EXPECT_EQ(geo.report.dt_unraised, 0.0);
+  EXPECT_EQ(w.report.dt_unraised, geo.model.dt_stable);
+  EXPECT_LT(w.model.dt_stable, w.report.dt_unraised);
+  EXPECT_NE(penalty_summary(w).find("raised in"), std::string::npos) << penalty_summary(w);
   const World ok = world_from(plate_scene(
-      0.01, 0.01, 0.002, 1e-6, "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n"));
-  EXPECT_TRUE(ok.report.warnings.empty());
+      0.01, 0.01, 0.002, 1e-6, "[materials.glass.fracture]\ntensile_strength = 20e6\nfracture_energy = 10.0\n"));
+  EXPECT_EQ(ok.report.penalty[0].raised, 0u);
+  EXPECT_TRUE(penalty_summary(ok).empty());
+  for (double p : ok.model.joints.penalty) EXPECT_EQ(p, 700e9);
 }

@@ -20,12 +20,16 @@ namespace {
 constexpr double kL = 0.04, kH = 0.004;             // the bar, m
 constexpr double kM = 6.0, kScale = 5e7, kRef = 0.01;  // Weibull modulus, sigma_0 (Pa), S_ref (m)
 constexpr double kInterior = 5e8;                   // the joints that draw nothing: 10 sigma_0, never first
+// Y-Geo's softening (energy = "y_geo") keeps every joint at the material's penalty, 10 E: with
+// the exact energy the interior's 500 MPa stand-in would take a penalty 190 E and the drawn
+// surface joints 10 E, and that difference in the joints' compliance, not the draw, would set
+// where the bar first yields. These tests are of the strength draw, which both laws share.
 
 // The bar pulled along x: the left end held in x (and one corner in y), the right end moving
 // at v; a stress sensor in the middle.
 std::string bar_scene(double mesh, double v, double end, uint64_t seed, const std::string& flaws = "surface") {
   const std::string extra = fmt::format(
-      "[materials.glass.fracture]\ntensile_strength = {:.17g}\nfracture_energy = 10.0\n"
+      "[materials.glass.fracture]\ntensile_strength = {:.17g}\nfracture_energy = 10.0\nenergy = \"y_geo\"\n"
       "[materials.glass.fracture.strength]\nmodulus = {}\nscale = {:.17g}\nflaws = \"{}\"\nreference = {}\nseed = {}\n"
       "[output]\nseries_every = 1e-6\n"
       "[[supports]]\nbody = \"plate\"\nmin = [0.0, 0.0]\nmax = [0.0, {}]\nfix = [\"x\"]\n"
@@ -220,12 +224,12 @@ TEST(Strength, BadKeysNameTheLineAndTheKey) {
   std::string typo = text;
   typo.replace(typo.find("modulus"), 7, "modulos");
   const std::string e1 = error_of(typo);
-  EXPECT_NE(e1.find("bar.toml:21:"), std::string::npos) << e1;
+  EXPECT_NE(e1.find("bar.toml:22:"), std::string::npos) << e1;
   EXPECT_NE(e1.find("materials.glass.fracture.strength.modulos: unknown key; did you mean modulus?"), std::string::npos) << e1;
   std::string neg = text;
   neg.replace(neg.find("seed = 1"), 8, "seed = -2");
   const std::string e2 = error_of(neg);
-  EXPECT_NE(e2.find("bar.toml:25:"), std::string::npos) << e2;
+  EXPECT_NE(e2.find("bar.toml:26:"), std::string::npos) << e2;
   EXPECT_NE(e2.find("materials.glass.fracture.strength.seed: must be a whole number"), std::string::npos) << e2;
 }
 

@@ -48,7 +48,10 @@ GRIP = 0.025                            # length of each end held in its channel
 T_RUBBER = 0.003                        # rubber strip thickness, above and below the laminate
 T_FLANGE = 0.005                        # steel channel flange and web thickness
 GAP_END = 0.002                         # gap between the laminate's end and the channel web
-FINE_HALF = 0.025                       # fine zone: |x| < 25 mm, the full depth (D2 ~ 16 mm)
+FINE_HALF = 0.05                        # fine zone: |x| < 50 mm, the full depth (issue 27: at 0.5 mm the
+                                        # ANG-FTG top ply's fragments reach x = -25 mm and a through-crack
+                                        # x = +30 mm, both on the former 25 mm zone's edge)
+TRANSITION = 0.04                       # beyond it the size grows linearly to the coarse size over 40 mm
 FINE = 0.0005                           # production fine-zone size (issue: 0.5 mm)
 COARSE_GLASS = 0.003
 COARSE_PVB = 0.0015
@@ -79,8 +82,9 @@ def body(name, material, size, shape, refine=None, velocity=None, extra=""):
     out.append(f"shape = {shape}")
     if extra:
         out.append(extra.rstrip("\n"))
-    for (x0, y0, x1, y1, s) in refine or []:
+    for (x0, y0, x1, y1, s, *t) in refine or []:
         out += ["[[bodies.refine]]", f"min = [{x0!r}, {y0!r}]", f"max = [{x1!r}, {y1!r}]", f"size = {s!r}"]
+        out += [f"transition = {t[0]!r}"] if t else []
     return "\n".join(out) + "\n"
 
 
@@ -110,9 +114,9 @@ def scene(makeup, residual=False, weibull=False):
     name = makeup + ("-weibull" if weibull else "-rs" if residual else "")
     m = impactor_mass_per_thickness()
     hw = FINE_HALF
-    fine_top = [(-hw, Y_TOP, hw, Y_SURF, FINE)]
-    fine_pvb = [(-hw, Y_PVB, hw, Y_TOP, FINE)]
-    fine_bot = [(-hw, 0.0, hw, T_GLASS, FINE)]
+    fine_top = [(-hw, Y_TOP, hw, Y_SURF, FINE, TRANSITION)]
+    fine_pvb = [(-hw, Y_PVB, hw, Y_TOP, FINE, TRANSITION)]
+    fine_bot = [(-hw, 0.0, hw, T_GLASS, FINE, TRANSITION)]
     tip_y = Y_SURF + GAP_IMPACT
     weibull_note = ("# Strength as a distribution: the joints at every glass surface draw a Weibull flaw strength\n"
                     f"# (modulus {WEIBULL_MODULUS:g}, 45 MPa the 5 % fractile of {WEIBULL_REFERENCE:g} m of surface; see tools/lg_beam_scenes.py),\n"

@@ -44,6 +44,7 @@ void visit_model(const Model& m, V&& v) {
   v("joints/f_t", J.f_t);
   v("joints/f_s", J.f_s);
   v("joints/flaw_share", J.flaw_share);
+  v("joints/penalty", J.penalty);
   v("joints/o_p", J.o_p);
   v("joints/s_p", J.s_p);
   v("joints/o_t", J.o_t);

@@ -166,7 +166,7 @@ std::vector<double> stiffness_row_sums(const Model& model) {
     const uint32_t m = model.joints.material[j];
     const auto& I = model.interfaces;
     // Interface joints: stiffness per unit length K, so the row sum is K h0.
-    const double p = j < model.xn_begin ? model.crack.penalty[m]
+    const double p = j < model.xn_begin ? model.joints.penalty[j]
                                         : std::max({I.k_n[m], I.k_t[m], I.k_c[m]}) * model.joints.h0[j];
     for (uint32_t n : {model.joints.i0[j], model.joints.i1[j], model.joints.j0[j], model.joints.j1[j]}) rows[n] += p;
   }

@@ -54,12 +54,22 @@ struct PrestressReport {
   bool newton_used = false;      // false: the relaxation started unrelaxed
 };
 
+// Crack joints of one material whose penalty was raised above the material's so that the
+// fracture energy stays exact (crack::extents).
+struct RaisedPenalty {
+  std::size_t joints = 0, raised = 0;  // crack joints of the material, those raised
+  double material_penalty = 0;         // the material's penalty, Pa
+  double largest = 0;                  // the largest joint penalty, Pa
+};
+
 // What the setup did and found, for the log, `shatter check` and /meta. No system reads it.
 struct SetupReport {
   PrestressReport relax;           // steps 0: no residual stress field
   MassScalingReport mass_scaling;  // time.mass_scaling (stable_step 0: none)
   std::vector<std::string> warnings;  // printed by check and logged by run
   std::string dt_limiter;          // which entity set the step estimate
+  std::vector<RaisedPenalty> penalty;  // per material (engine/setup/builder.cpp joint_extents)
+  double dt_unraised = 0;          // the stable step with the materials' own penalties (0: none raised), s
 };
 
 // What a run was built from and where it writes: the run and io layers read it, no system does.

@@ -148,6 +148,7 @@ void fill_crack_laws(const SceneSpec& spec, CrackLaws& C) {
     const SofteningForm form = f.softening_form == "as_printed" ? SofteningForm::as_printed : SofteningForm::munjiza;
     C.form.push_back(form);
     C.energy_exact.push_back(f.energy == "exact");
+    C.pre_peak_share.push_back(f.pre_peak_share);
     C.iz.push_back(f.present ? crack::softening_integral(f.a, f.b, f.c, form) : 0.0);
   }
 }
@@ -580,49 +581,29 @@ void build_sensors(const SceneSpec& spec, const Build& B, Model& M) {
   build_sections(spec, M);
 }
 
-// The warning for crack joints whose penalty is too low for the exact fracture energy:
-// per material, how many, the largest penalty they need (4/3 h f_t^2 / G, or the shear
-// counterpart) and the largest excess 2/3 f_t o_p = 4/3 h f_t^2 / p over G.
-struct SoftJoints {
-  std::size_t count = 0;
-  double needed = 0, excess = 0;
-};
-void warn_soft_joints(const Model& M, const std::vector<SoftJoints>& soft, std::vector<std::string>& warnings) {
-  for (uint32_t m = 0; m < M.materials.size(); ++m) {
-    if (!soft[m].count) continue;
-    const auto& C = M.crack;
-    warnings.push_back(fmt::format(
-        "material \"{}\": the fracture penalty {:.4g} Pa is too low for the exact fracture energy in {} joints "
-        "(it needs p > 4/3 h f_t^2 / G, up to {:.4g} Pa); those joints keep softening that dissipates G after the "
-        "peak, so they dissipate up to 2/3 f_t o_p = {:.4g} J/m^2 more than G = {:.4g} J/m^2. Raise "
-        "materials.{}.fracture.penalty or refine the mesh to remove the excess.",
-        M.materials.name[m], C.penalty[m], soft[m].count, soft[m].needed, soft[m].excess, C.g1[m], M.materials.name[m]));
-  }
-}
-
-// The peak and softening extents of every crack joint from its own strengths (after
-// assign_strengths); an interface joint's law has no per-joint extents.
-void joint_extents(Model& M, std::vector<std::string>& warnings) {
+// The peak and softening extents and the penalty of every crack joint from its own strengths
+// (after assign_strengths); an interface joint's law has no per-joint extents. Per material,
+// how many joints took a penalty above the material's to keep the fracture energy exact.
+void joint_extents(Model& M, std::vector<RaisedPenalty>& raised) {
   auto& J = M.joints;
   const auto& C = M.crack;
   const std::size_t nj = J.size();
-  for (auto* v : {&J.o_p, &J.s_p, &J.o_t, &J.s_t}) v->assign(nj, 0.0);
-  std::vector<SoftJoints> soft(M.materials.size());
+  for (auto* v : {&J.penalty, &J.o_p, &J.s_p, &J.o_t, &J.s_t}) v->assign(nj, 0.0);
+  raised.assign(M.materials.size(), RaisedPenalty{});
+  for (uint32_t m = 0; m < M.materials.size(); ++m) raised[m].material_penalty = C.penalty[m];
   for (uint32_t j = M.crack_begin; j < M.crack_end; ++j) {
     const uint32_t m = J.material[j];
-    const double h0 = J.h0[j];
-    const crack::Extents e = crack::extents(C, m, h0, J.f_t[j], J.f_s[j]);
+    const crack::Extents e = crack::extents(C, m, J.h0[j], J.f_t[j], J.f_s[j]);
+    J.penalty[j] = e.penalty;
     J.o_p[j] = e.o_p;
     J.s_p[j] = e.s_p;
     J.o_t[j] = e.o_t;
     J.s_t[j] = e.s_t;
-    if (e.exact_ok) continue;
-    SoftJoints& s = soft[m];
-    ++s.count;
-    s.needed = std::max({s.needed, 4.0 / 3.0 * h0 * J.f_t[j] * J.f_t[j] / C.g1[m], 4.0 / 3.0 * h0 * J.f_s[j] * J.f_s[j] / C.g2[m]});
-    s.excess = std::max(s.excess, 4.0 / 3.0 * h0 * J.f_t[j] * J.f_t[j] / C.penalty[m]);
+    RaisedPenalty& r = raised[m];
+    ++r.joints;
+    if (e.penalty > C.penalty[m]) ++r.raised;
+    r.largest = std::max(r.largest, e.penalty);
   }
-  warn_soft_joints(M, soft, warnings);
 }
 
 // Joints: ids mapped to the new node and triangle numbering, the discrete crack joints first
@@ -825,9 +806,21 @@ void initial_state(const SceneSpec& spec, const Model& M, State& S) {
 }
 
 // The time step: safety times the estimate, or the scene's own (refused above the estimate).
-void set_time_step(const SceneSpec& spec, Model& M, std::string& limiter) {
+// The stable step, and where a joint's penalty was raised the step its material's own penalty
+// would give (what the exact fracture energy costs).
+void set_time_step(const SceneSpec& spec, Model& M, std::string& limiter, double& dt_unraised) {
   const DtEstimate est = estimate_stable_dt(M);
   M.dt_stable = est.dt;
+  dt_unraised = 0;
+  if (std::any_of(M.joints.penalty.begin(), M.joints.penalty.end(), [](double p) { return p > 0; })) {
+    std::vector<double> own(M.joints.penalty.size(), 0.0);
+    for (uint32_t j = M.crack_begin; j < M.crack_end; ++j) own[j] = M.crack.penalty[M.joints.material[j]];
+    if (own != M.joints.penalty) {
+      std::swap(own, M.joints.penalty);
+      dt_unraised = estimate_stable_dt(M).dt;
+      std::swap(own, M.joints.penalty);
+    }
+  }
   limiter = "triangle " + std::to_string(est.triangle) + " of body \"" +
                  M.bodies.name[M.triangles.body[est.triangle]] + "\"";
   M.dt_auto = spec.dt_auto;
@@ -873,6 +866,22 @@ void relax(const SceneSpec& spec, World& w) {
 
 World build_world(const SceneSpec& spec) { return build_world(spec, mesh_scene(spec)); }
 
+std::string penalty_summary(const World& w) {
+  std::string out;
+  const auto& P = w.report.penalty;
+  for (uint32_t m = 0; m < P.size(); ++m) {
+    if (!P[m].raised) continue;
+    out += fmt::format("{}fracture penalty of material \"{}\": raised in {} of its {} joints, from {:.4g} Pa to at most "
+                       "{:.4g} Pa, so that the work before the peak is at most {:.3g} of G (energy = \"exact\")",
+                       out.empty() ? "" : "\n", w.model.materials.name[m], P[m].raised, P[m].joints,
+                       P[m].material_penalty, P[m].largest, w.model.crack.pre_peak_share[m]);
+  }
+  if (w.report.dt_unraised > 0)
+    out += fmt::format("\nstable step {:.6g} s; {:.6g} s with the materials' own penalties ({:.3f} times the steps)",
+                       w.model.dt_stable, w.report.dt_unraised, w.report.dt_unraised / w.model.dt_stable);
+  return out;
+}
+
 // The stages, each filling its tables from the scene and what the stages before it left.
 World build_world(const SceneSpec& spec, std::vector<RawMesh> meshes) {
   World w;
@@ -893,7 +902,7 @@ World build_world(const SceneSpec& spec, std::vector<RawMesh> meshes) {
   build_sensors(spec, B, M);
   build_joints(B, M);
   assign_strengths(spec, M, w.report.warnings);  // the materials' strengths, or drawn (engine/setup/strength.h)
-  joint_extents(M, w.report.warnings);
+  joint_extents(M, w.report.penalty);
   assign_prestress(spec, M);  // residual stress of tempered plies (none: nothing assigned)
   build_incidence(M);
   contact_laws(spec, M);
@@ -903,7 +912,7 @@ World build_world(const SceneSpec& spec, std::vector<RawMesh> meshes) {
   M.gravity_y = spec.gravity[1];
   apply_mass_scaling(spec, M, w.report.mass_scaling);
   initial_state(spec, M, w.state);
-  set_time_step(spec, M, w.report.dt_limiter);
+  set_time_step(spec, M, w.report.dt_limiter, w.report.dt_unraised);
   relax(spec, w);
   return w;
 }

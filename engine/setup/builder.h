@@ -15,6 +15,11 @@ World build_world(const SceneSpec& spec);
 // and benchmarks on made meshes use); the bodies' shapes still place supports and sensors.
 World build_world(const SceneSpec& spec, std::vector<RawMesh> meshes);
 
+// Where crack joints took a penalty above their material's to keep the fracture energy exact:
+// a line per such material and the stable step the materials' own penalties would give
+// (empty: none raised).
+std::string penalty_summary(const World& w);
+
 // Gmsh's meshes of the scene's bodies, as build_world(spec) takes them.
 std::vector<RawMesh> mesh_scene(const SceneSpec& spec);
 

@@ -32,6 +32,20 @@ void set_mesh_options(double mesh_size, double min_size) {
   gmsh::option::setNumber("Mesh.RecombineAll", 0);
 }
 
+// A refinement box: its size inside, the body's outside, growing linearly across the
+// refinement's transition layer (Gmsh's Box field).
+int box_field(const RefineSpec& r, double outside) {
+  const int f = gmsh::model::mesh::field::add("Box");
+  gmsh::model::mesh::field::setNumber(f, "VIn", r.size);
+  gmsh::model::mesh::field::setNumber(f, "VOut", outside);
+  gmsh::model::mesh::field::setNumber(f, "XMin", r.min[0]);
+  gmsh::model::mesh::field::setNumber(f, "XMax", r.max[0]);
+  gmsh::model::mesh::field::setNumber(f, "YMin", r.min[1]);
+  gmsh::model::mesh::field::setNumber(f, "YMax", r.max[1]);
+  gmsh::model::mesh::field::setNumber(f, "Thickness", r.transition);
+  return f;
+}
+
 // The size field: the body's size everywhere, the refinement sizes inside their boxes,
 // with a linear transition layer around each box.
 void set_size_field(const BodySpec& b) {
@@ -39,17 +53,7 @@ void set_size_field(const BodySpec& b) {
   int constant = gmsh::model::mesh::field::add("MathEval");
   gmsh::model::mesh::field::setString(constant, "F", std::to_string(b.mesh_size));
   fields.push_back(constant);
-  for (const auto& r : b.refine) {
-    int f = gmsh::model::mesh::field::add("Box");
-    gmsh::model::mesh::field::setNumber(f, "VIn", r.size);
-    gmsh::model::mesh::field::setNumber(f, "VOut", b.mesh_size);
-    gmsh::model::mesh::field::setNumber(f, "XMin", r.min[0]);
-    gmsh::model::mesh::field::setNumber(f, "XMax", r.max[0]);
-    gmsh::model::mesh::field::setNumber(f, "YMin", r.min[1]);
-    gmsh::model::mesh::field::setNumber(f, "YMax", r.max[1]);
-    gmsh::model::mesh::field::setNumber(f, "Thickness", 3.0 * b.mesh_size);
-    fields.push_back(f);
-  }
+  for (const auto& r : b.refine) fields.push_back(box_field(r, b.mesh_size));
   int mn = gmsh::model::mesh::field::add("Min");
   gmsh::model::mesh::field::setNumbers(mn, "FieldsList", fields);
   gmsh::model::mesh::field::setAsBackgroundMesh(mn);
@@ -233,15 +237,7 @@ std::vector<RawMesh> mesh_group(const GmshSession&, const std::vector<const Body
       gmsh::model::mesh::field::setString(c, "F", std::to_string(bodies[i]->mesh_size));
       restrict_to_body(c);
       for (const auto& r : bodies[i]->refine) {
-        const int f = gmsh::model::mesh::field::add("Box");
-        gmsh::model::mesh::field::setNumber(f, "VIn", r.size);
-        gmsh::model::mesh::field::setNumber(f, "VOut", bodies[i]->mesh_size);
-        gmsh::model::mesh::field::setNumber(f, "XMin", r.min[0]);
-        gmsh::model::mesh::field::setNumber(f, "XMax", r.max[0]);
-        gmsh::model::mesh::field::setNumber(f, "YMin", r.min[1]);
-        gmsh::model::mesh::field::setNumber(f, "YMax", r.max[1]);
-        gmsh::model::mesh::field::setNumber(f, "Thickness", 3.0 * bodies[i]->mesh_size);
-        restrict_to_body(f);
+        restrict_to_body(box_field(r, bodies[i]->mesh_size));
       }
     }
     const int mn = gmsh::model::mesh::field::add("Min");

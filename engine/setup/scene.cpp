@@ -322,6 +322,10 @@ void read_materials(const Reader& root, SceneSpec& s) {
       }
       fs.softening_form = f.choice("softening_form", {"munjiza", "as_printed"}, "munjiza");
       fs.energy = f.choice("energy", {"exact", "y_geo"}, "exact");
+      fs.pre_peak_share = f.number("pre_peak_share", fs.pre_peak_share);
+      if (!(fs.pre_peak_share > 0 && fs.pre_peak_share < 1))
+        f.fail("pre_peak_share", "must lie between 0 and 1 (the share of the fracture energy worked before the "
+                                 "peak), got " + Reader::num(fs.pre_peak_share));
       if (f.has("strength")) read_strength(f, s.file, fs.strength);
     }
     s.materials.push_back(ms);
@@ -410,6 +414,7 @@ void read_bodies(const Reader& root, SceneSpec& s, const std::string& scene_dir)
       rs.min = r.vec2("min");
       rs.max = r.vec2("max");
       rs.size = r.positive("size");
+      rs.transition = r.has("transition") ? r.positive("transition") : 3.0 * bs.mesh_size;
       if (!(rs.max[0] > rs.min[0] && rs.max[1] > rs.min[1])) r.fail("max", "max must exceed min in both x and y");
       bs.refine.push_back(rs);
     }
@@ -810,6 +815,9 @@ MemoryEstimate estimate_memory(const SceneSpec& spec) {
     for (const auto& r : b.refine) {
       const double box = (r.max[0] - r.min[0]) * (r.max[1] - r.min[1]);
       tri += std::min(box, area) / (0.433 * r.size * r.size);
+      // The transition layer around the box, at the geometric mean of the two sizes.
+      const double layer = 2.0 * ((r.max[0] - r.min[0]) + (r.max[1] - r.min[1])) * r.transition;
+      tri += std::min(layer, area) / (0.433 * r.size * b.mesh_size);
     }
     const bool cracks = spec.materials[b.material].fracture.present;
     e.triangles += tri;

@@ -28,6 +28,8 @@ struct ShapeSpec {
 struct RefineSpec {
   Vec2 min{}, max{};
   double size = 0;
+  double transition = 0;  // m: the layer outside the box over which the size grows linearly to
+                          // the body's mesh_size (0 in the scene: 3 x mesh_size)
 };
 
 // A drawn tensile strength (materials.NAME.fracture.strength; absent: tensile_strength for
@@ -50,6 +52,7 @@ struct FractureSpec {
   double a = 1.2, b = -1.0, c = 1.0;                    // softening constants (the seed's)
   std::string softening_form = "munjiza";               // "munjiza" | "as_printed"
   std::string energy = "exact";                         // "exact" | "y_geo"
+  double pre_peak_share = 0.5;                          // exact: the largest share of G before the peak
   StrengthSpec strength;
   SourcePos pos;
 };

@@ -44,13 +44,20 @@ double softening(double D, double a, double b, double c, SofteningForm form);
 double softening_integral(double a, double b, double c, SofteningForm form);
 
 // Peak and softening extents of one joint of reference length h0 and strengths f_t, f_s
-// (the joint's own, JointModel::f_t; the three-argument form takes its material's).
+// (the joint's own, JointModel::f_t; the three-argument form takes its material's), and its
+// penalty: where energy = "exact", the material's penalty raised where needed so that the
+// work before the peak, 2/3 f o_p = 4/3 h0 f^2 / p, is at most pre_peak_share G in either
+// mode; the softening then dissipates the rest, so the work to failure is G exactly.
 struct Extents {
   double o_p, s_p, o_t, s_t;
-  bool exact_ok;   // false: the penalty is too low for the exact energy in this joint
+  double penalty;  // the joint's penalty p, Pa (o_p = 2 h0 f_t / p)
 };
 Extents extents(const CrackLaws& laws, uint32_t material, double h0, double f_t, double f_s);
 Extents extents(const CrackLaws& laws, uint32_t material, double h0);
+
+// The penalty at which the pre-peak work of a joint of length h0 and strength f is the share
+// s of its fracture energy g: 4/3 h0 f^2 / (s g).
+double exact_penalty(double h0, double f, double g, double share);
 
 // The fracture penalty where a material gives none: 10 E (the seed's choice).
 inline double default_penalty(double young) { return 10.0 * young; }
