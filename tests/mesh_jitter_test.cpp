@@ -160,3 +160,68 @@ TEST(MeshJitter, BadSeedNamesTheLineAndTheKey) {
 
 }  // namespace
 }  // namespace shatter
+
+namespace shatter {
+namespace {
+
+// The Mode I plate pulled until the crack has crossed it: the fracture work per unit crack
+// length. W_b is the work done on the broken joints, L their length (the path, not its
+// projection); W_d the work left in joints damaged beside the path.
+struct CrackWork {
+  double length = 0, broken_work = 0, damaged_work = 0;
+  std::size_t broken = 0;
+};
+CrackWork crack_work(const std::string& scene) {
+  World w = testing::world_from(scene);
+  RunOptions o;
+  o.threads = 2;
+  run_simulation(w, o, nullptr);
+  const auto& J = w.model.joints;
+  const auto& S = w.state.joints;
+  CrackWork c;
+  for (uint32_t j = w.model.crack_begin; j < w.model.crack_end; ++j) {
+    if (S.broken[j]) {
+      c.length += J.h0[j];
+      c.broken_work += S.work[j];
+      ++c.broken;
+    } else if (S.dmax0[j] > 0 || S.dmax1[j] > 0 || S.dmax2[j] > 0) {
+      c.damaged_work += S.work[j] - S.stored[j];
+    }
+  }
+  return c;
+}
+
+// The Mode I plate pulled on to 45 us, when its cracks (branched: 120-157 mm of broken joints)
+// have crossed it, over mesh seeds 1-5 at 0.8 and 0.4 mm. Oracle for the work of the broken
+// joints per unit of their length: a joint is retired when two of its three points reach
+// D = 1, each such point having worked G over its Simpson share (the exact energy); its
+// opening is linear along it, so in Mode I the midpoint is never the last, and the one that
+// may lag is an end, share 1/6. So 5/6 G <= W_b / L <= G, widened by the 1 % of the exact-energy
+// test (DiscreteCrack.DissipatedEnergyPerUnitLength). Mesh independence: the two sizes' means
+// within 5 % of G (measured 1.1 %, 8.74 against 8.84 J/m^2: a small dependence remains, its
+// cause not measured). The work left in joints damaged beside the path, W_d / L, is printed.
+TEST(MeshJitter, FractureWorkPerCrackLength) {
+  constexpr double kG = 10.0;
+  double mean[2] = {0, 0};
+  int k = 0;
+  for (double h : {0.0008, 0.0004}) {
+    for (uint64_t seed = 1; seed <= 5; ++seed) {
+      std::string s = notched_plate(seed, 0.0, 4.5e-5);
+      s.replace(s.find("mesh_size = 0.0008"), 18, fmt::format("mesh_size = {}", h));
+      const CrackWork c = crack_work(s);
+      ASSERT_GT(c.length, 0.04) << "the crack should cross the plate's 40 mm beyond the notch";
+      const double wl = c.broken_work / c.length;
+      std::printf("h %.2g mm seed %llu: %zu broken, L %.4g mm, W_b/L %.4g, W_d/L %.4g J/m^2\n", h * 1e3,
+                  static_cast<unsigned long long>(seed), c.broken, c.length * 1e3, wl, c.damaged_work / c.length);
+      EXPECT_GE(wl, 5.0 / 6.0 * kG * 0.99) << "h " << h << " seed " << seed;
+      EXPECT_LE(wl, kG * 1.01) << "h " << h << " seed " << seed;
+      mean[k] += wl / 5;
+    }
+    ++k;
+  }
+  std::printf("mean W_b/L: %.4g J/m^2 at 0.8 mm, %.4g at 0.4 mm\n", mean[0], mean[1]);
+  EXPECT_NEAR(mean[0], mean[1], 0.05 * kG);
+}
+
+}  // namespace
+}  // namespace shatter

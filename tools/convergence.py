@@ -1,0 +1,153 @@
+#!/usr/bin/python3
+"""The beam's convergence study (issue 27): ANG-FTG and FTG-FTG at fine zones of 1, 0.5 and
+0.25 mm, two step safeties (0.8, the scenes' own, and 0.7), and five meshes at 0.5 mm (mesh_seed
+0, Gmsh's own, and 1-4: interior nodes moved at random, engine/setup/mesh_jitter.h).
+
+    /usr/bin/python3 tools/convergence.py run [--jobs 2] [--stage A1|B1|A2|B2|C] [--out results/convergence]
+    /usr/bin/python3 tools/convergence.py report [--out results/convergence] [--doc docs/results]
+
+`run` works in stages, each case through `lg-impact` on one thread, `--jobs` cases at once
+(stage_cases: every case first to 0.3 ms, then the 1 and 0.5 mm refinement and step cases and
+the mesh seeds on to 5 ms). A case continues from its checkpoint (every 50 us of simulated time) if
+one is there, so an interrupted study (SIGINT/SIGTERM: the runs checkpoint and stop) goes on
+where it stopped when run again; a case that has reached its stage's end is not rerun.
+`report` reads what has finished and writes convergence.md, convergence.csv and
+convergence.json: for each quantity the change per refinement, the observed order of
+convergence, the change with the step, and the spread over the mesh seeds.
+"""
+import argparse
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+MAKEUPS = ["ANG-FTG", "FTG-FTG"]
+SIZES = [0.001, 0.0005, 0.00025]
+SAFETIES = [0.8, 0.7]
+SEEDS = [0, 1, 2, 3, 4]
+EARLY, LATE = 3.0e-4, 5.0e-3
+BODIES_JITTERED = ["top", "pvb", "bottom"]
+
+
+def case_name(c):
+    return f"{c['makeup']}-h{round(c['fine'] * 1e6)}-s{c['safety']:g}-m{c['seed']}"
+
+
+def cases():
+    """Every case of the study, with the stage that takes it to 5 ms (None: 0.3 ms only)."""
+    out = []
+    for mk in MAKEUPS:
+        for h in SIZES:
+            for s in SAFETIES:
+                late = {0.001: "B1", 0.0005: "B2"}.get(h)
+                out.append(dict(makeup=mk, fine=h, safety=s, seed=0, late=late))
+        for k in SEEDS[1:]:
+            out.append(dict(makeup=mk, fine=0.0005, safety=0.8, seed=k, late="C"))
+    return out
+
+
+STAGES = ["A1", "B1", "A2", "B2", "C"]
+
+
+def stage_cases(stage):
+    """(case, end time) of one stage, cheapest first: A1 the 1 and 0.5 mm cases to 0.3 ms, B1 the
+    1 mm ones on to 5 ms, A2 the 0.25 mm ones to 0.3 ms, B2 the 0.5 mm refinement and step
+    cases on to 5 ms, C the mesh seeds on to 5 ms."""
+    if stage == "A1":
+        todo = [(c, EARLY) for c in cases() if c["fine"] >= 0.0005]
+    elif stage == "A2":
+        todo = [(c, EARLY) for c in cases() if c["fine"] < 0.0005]
+    else:
+        todo = [(c, LATE) for c in cases() if c["late"] == stage]
+    return sorted(todo, key=lambda ce: (-ce[0]["fine"], ce[0]["seed"], ce[0]["makeup"], -ce[0]["safety"]))
+
+
+def reached(out, c):
+    """The end time the case's summary says it reached (0: none)."""
+    p = out / case_name(c) / c["makeup"] / "summary.json"
+    if not p.exists():
+        return 0.0
+    return json.loads(p.read_text())["end_time"]
+
+
+def command(out, c, end):
+    d = out / case_name(c)
+    lg = str(ROOT / "build" / "lg-impact")
+    common = ["--end-time", repr(end), "--threads", "1", "--out-dir", str(d), "--no-pictures", "--quiet",
+              "--checkpoint-every", "5e-5"]
+    if (d / f"{c['makeup']}.checkpoint.h5").exists():
+        return [lg, c["makeup"], "--resume"] + common
+    sets = [f"time.safety={c['safety']!r}"] + [f"bodies.{b}.mesh_seed={c['seed']}" for b in BODIES_JITTERED]
+    return [lg, c["makeup"], "--fine", repr(c["fine"])] + common + ["--set"] + sets
+
+
+def log_time(out, c, end, wall, rc):
+    p = out / case_name(c) / "times.json"
+    rows = json.loads(p.read_text()) if p.exists() else []
+    rows.append(dict(end=end, wall_seconds=wall, rc=rc, threads=1, finished=time.strftime("%Y-%m-%dT%H:%M:%S")))
+    p.write_text(json.dumps(rows, indent=1) + "\n")
+
+
+def run_stage(out, stage, jobs):
+    todo = [(c, e) for c, e in stage_cases(stage) if reached(out, c) < e * (1 - 1e-9)]
+    running, t0, done = [], time.time(), 0
+    stop = {"now": False}
+
+    def on_signal(sig, _):
+        stop["now"] = True
+        for p, *_ in running:
+            p.send_signal(sig)
+    signal.signal(signal.SIGINT, on_signal)
+    signal.signal(signal.SIGTERM, on_signal)
+    total = len(todo)
+    while (todo and not stop["now"]) or running:
+        while todo and len(running) < jobs and not stop["now"]:
+            c, e = todo.pop(0)
+            (out / case_name(c)).mkdir(parents=True, exist_ok=True)
+            log = open(out / case_name(c) / "lg-impact.out", "a")
+            p = subprocess.Popen(command(out, c, e), stdout=log, stderr=subprocess.STDOUT, cwd=ROOT)
+            running.append((p, c, e, time.time(), log))
+        time.sleep(2)
+        for item in list(running):
+            p, c, e, start, log = item
+            if p.poll() is None:
+                continue
+            running.remove(item)
+            log.close()
+            log_time(out, c, e, time.time() - start, p.returncode)
+            done += 1
+            el = time.time() - t0
+            eta = el / done * (total - done)
+            print(f"stage {stage}: {case_name(c)} to {e * 1e3:g} ms rc {p.returncode} in {time.time() - start:.0f} s; "
+                  f"{done}/{total} done, {len(running)} running, elapsed {el / 60:.1f} min, ETA {eta / 60:.0f} min",
+                  flush=True)
+    return 130 if stop["now"] else 0
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("what", choices=["run", "report"])
+    ap.add_argument("--out", default=str(ROOT / "results" / "convergence"))
+    ap.add_argument("--doc", default=str(ROOT / "docs" / "results"))
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--stage", choices=STAGES + ["all"], default="all")
+    ap.add_argument("--before", default=str(ROOT / "results" / "lg-beam"), help="earlier lg-impact runs to compare the 1 mm runs with")
+    a = ap.parse_args()
+    out = Path(a.out)
+    if a.what == "run":
+        for st in (STAGES if a.stage == "all" else [a.stage]):
+            if run_stage(out, st, a.jobs):
+                return 130
+        return 0
+    sys.path.insert(0, str(ROOT / "tools"))
+    import convergence_report
+    return convergence_report.write(out, Path(a.doc), cases(), case_name, EARLY, LATE, Path(a.before))
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,336 @@
+"""The quantities of the beam's convergence study from its runs, and their report
+(tools/convergence.py report). Each quantity is measured at the study's early time (0.3 ms,
+every run) and, for the runs that reached it, at 5 ms."""
+import csv
+import json
+import math
+import tomllib
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+FINE_HALF = 0.05          # the scenes' fine zone, |x| < 50 mm (tools/lg_beam_scenes.py)
+FACE_TOL = 1e-7           # m: a node on a ply's face
+CLUSTER = 5e-4            # m: crossings closer than this are one crack
+
+
+def body_names(f):
+    scene = tomllib.loads(f["meta/scene"][()].decode())
+    return [b["name"] for b in scene["bodies"]]
+
+
+def load(h5):
+    """What the quantities need from one result."""
+    f = h5py.File(h5, "r")
+    r = dict(names=body_names(f), nodes=f["mesh/nodes"][:], joints=f["mesh/joints"][:],
+             law=f["mesh/joint_law"][:], node_body=f["mesh/node_body"][:], tri_body=f["mesh/triangle_body"][:],
+             t=f["series/time"][:], fy=f["series/probes/impact/force_y"][:],
+             bj=f["events/joint_breaks/joint"][:], bt=f["events/joint_breaks/time"][:],
+             bb=f["events/joint_breaks/body"][:], delam={}, frames=[])
+    for name in f["series/interfaces"]:
+        g = f["series/interfaces"][name]
+        r["delam"][name] = (g["broken_mode_I_length"][:], g["broken_mode_II_length"][:])
+    for k in f["frames"]:
+        r["frames"].append((float(f["frames"][k].attrs["time"]), f["frames"][k]["triangles/fragment"][:]))
+    f.close()
+    return r
+
+
+def faces(r, body):
+    """The lower and upper face heights of a ply (the extremes of its nodes)."""
+    y = r["nodes"][r["node_body"] == body, 1]
+    return y.min(), y.max()
+
+
+def crossings(r, body, y_face, until):
+    """x of the cracks that reach a face of a ply by `until` (joints broken with an end on the
+    face), clustered within CLUSTER."""
+    sel = (r["bb"] == body) & (r["bt"] <= until)
+    xs = []
+    for j in r["bj"][sel]:
+        for n in r["joints"][j, :2]:
+            if abs(r["nodes"][n, 1] - y_face) < FACE_TOL:
+                xs.append(r["nodes"][n, 0])
+    xs = sorted(xs)
+    out = []
+    for x in xs:
+        if not out or x - out[-1][-1] > CLUSTER:
+            out.append([x])
+        else:
+            out[-1].append(x)
+    return [float(np.mean(c)) for c in out]
+
+
+def span(xs):
+    inner = [x for x in xs if abs(x) < FINE_HALF]
+    return (max(inner) - min(inner)) * 1e3 if len(inner) >= 2 else None
+
+
+def broken_length(r, body, until):
+    sel = (r["bb"] == body) & (r["bt"] <= until)
+    J = r["joints"][r["bj"][sel]]
+    d = r["nodes"][J[:, 1]] - r["nodes"][J[:, 0]]
+    return float(np.hypot(d[:, 0], d[:, 1]).sum())
+
+
+def fragments(r, body, at):
+    """Fragments of a ply in the last frame at or before `at`."""
+    fr = [fr for (t, fr) in r["frames"] if t <= at * (1 + 1e-9)]
+    if not fr:
+        return None
+    ids = fr[-1][r["tri_body"] == body]
+    return int(len(np.unique(ids)))
+
+
+def at_time(t, series, when):
+    i = int(np.searchsorted(t, when * (1 + 1e-9), side="right")) - 1
+    return float(series[max(i, 0)])
+
+
+def quantities(h5, summary, when):
+    """The study's quantities of one run at time `when` (s)."""
+    r = load(h5)
+    s = json.loads(Path(summary).read_text())
+    top, bottom = r["names"].index("top"), r["names"].index("bottom")
+    t0 = s["contact"]["first"] or 0.0
+    q = {}
+    for name, b in (("top", top), ("bottom", bottom)):
+        tb = r["bt"][(r["bb"] == b) & (r["bt"] <= when)]
+        q[f"first_break_{name}_us"] = float((tb.min() - t0) * 1e6) if len(tb) else None
+        q[f"broken_length_{name}_m"] = broken_length(r, b, when)
+        q[f"fragments_{name}"] = fragments(r, b, when)
+        lo, hi = faces(r, b)
+        for face, y in (("upper", hi), ("lower", lo)):
+            xs = crossings(r, b, y, when)
+            q[f"crossings_{name}_{face}"] = len(xs)
+            q[f"crossings_{name}_{face}_mm"] = " ".join(f"{x * 1e3:.1f}" for x in xs)
+    lo, hi = faces(r, top)
+    q["D1_mm"] = span(crossings(r, top, hi, when))
+    q["D2_mm"] = span(crossings(r, top, lo, when))
+    m = r["t"] <= when * (1 + 1e-9)
+    f = np.abs(r["fy"][m])
+    q["peak_force_kN"] = float(f.max() * 1e-3) if len(f) else None
+    q["impulse_Ns"] = float(np.trapz(f, r["t"][m]))
+    for mode, k in (("I", 0), ("II", 1)):
+        q[f"delaminated_mode_{mode}_mm"] = sum(at_time(r["t"], v[k], when) for v in r["delam"].values()) * 1e3
+    if when > 1e-3:
+        sf = s.get("seed_force", {})
+        q["contact_ms"] = sf.get("duration", 0) * 1e3 if sf.get("duration") is not None else None
+        q["full_peak_kN"] = sf.get("full_peak", 0) * 1e-3 if sf.get("full_peak") is not None else None
+    return q
+
+
+NUMERIC = ["first_break_top_us", "first_break_bottom_us", "peak_force_kN", "impulse_Ns", "full_peak_kN",
+           "contact_ms", "D1_mm", "D2_mm", "broken_length_top_m", "broken_length_bottom_m",
+           "delaminated_mode_I_mm", "delaminated_mode_II_mm", "fragments_top", "fragments_bottom",
+           "crossings_top_upper", "crossings_top_lower", "crossings_bottom_upper", "crossings_bottom_lower"]
+LABEL = {"first_break_top_us": "first break, top ply (us after contact)",
+         "first_break_bottom_us": "first break, bottom ply (us after contact)",
+         "peak_force_kN": "peak impact force, raw (kN/m)", "impulse_Ns": "impulse (N s/m)",
+         "full_peak_kN": "full peak, 0.1 ms mean (kN/m)", "contact_ms": "contact until zero for good (ms)",
+         "D1_mm": "cone D1: crack span on the impacted face (mm)", "D2_mm": "cone D2: span on the top ply's lower face (mm)",
+         "broken_length_top_m": "broken-joint length, top ply (m)", "broken_length_bottom_m": "broken-joint length, bottom ply (m)",
+         "delaminated_mode_I_mm": "delaminated length, mode I (mm)", "delaminated_mode_II_mm": "delaminated length, mode II (mm)",
+         "fragments_top": "fragments, top ply", "fragments_bottom": "fragments, bottom ply",
+         "crossings_top_upper": "cracks reaching the impacted face", "crossings_top_lower": "cracks reaching the top ply's lower face",
+         "crossings_bottom_upper": "cracks reaching the bottom ply's upper face",
+         "crossings_bottom_lower": "cracks reaching the bottom ply's lower face"}
+
+
+def collect(out, all_cases, case_name, early, late):
+    """One row per case that has finished its early stage: the case, its quantities at the early
+    time and (where reached) at 5 ms, and its wall time."""
+    rows = []
+    for c in all_cases:
+        d = out / case_name(c)
+        h5, summ = d / f"{c['makeup']}.h5", d / c["makeup"] / "summary.json"
+        if not summ.exists():
+            continue
+        end = json.loads(summ.read_text())["end_time"]
+        if end < early * (1 - 1e-9):
+            continue
+        times = json.loads((d / "times.json").read_text()) if (d / "times.json").exists() else []
+        row = dict(case=case_name(c), **c, end=end, wall_s=sum(t["wall_seconds"] for t in times),
+                   early=quantities(h5, summ, early))
+        row["late"] = quantities(h5, summ, late) if end >= late * (1 - 1e-9) else None
+        rows.append(row)
+    return rows
+
+
+def pick(rows, makeup, fine, safety, seed, stage):
+    for r in rows:
+        if (r["makeup"], r["fine"], r["safety"], r["seed"]) == (makeup, fine, safety, seed) and r[stage]:
+            return r[stage]
+    return None
+
+
+class Missing:
+    """A run not (yet) done, unlike None: an event that did not occur."""
+
+
+MISSING = Missing()
+
+
+def fmt(v):
+    if v is MISSING:
+        return "-"
+    if v is None:
+        return "none"
+    if isinstance(v, int):
+        return str(v)
+    a = abs(v)
+    return f"{v:.3g}" if a >= 1e-3 or a == 0 else f"{v:.2e}"
+
+
+def verdict(series, seeds):
+    """How a quantity behaves: refinement values (coarse to fine), the mesh-seed values at 0.5 mm."""
+    vals = [v for v in seeds if v is not None]
+    nones = len(seeds) - len(vals)
+    known = [v for v in series if v is not None]
+    if nones and vals:
+        return f"scatters: occurs on {len(vals)} of {len(seeds)} meshes at 0.5 mm (a probability, not a value)", None
+    if len(known) < len(series):
+        return f"occurs at {len(known)} of the {len(series)} sizes run", None
+    if len(series) < 2:
+        return "one size run so far", None
+    last = known[-1] - known[-2]
+    sd = float(np.std(vals, ddof=1)) if len(vals) >= 3 else None
+    mean = float(np.mean(vals)) if vals else None
+    if sd and abs(last) <= 2 * sd:
+        need = math.ceil((1.96 * sd / (0.1 * abs(mean))) ** 2) if mean else None
+        return (f"last change within 2 sd of the mesh seeds: a distribution; runs for +-10 % of the mean at 95 %: "
+                f"{need}"), None
+    order = None
+    if len(known) == 3:
+        d1, d2 = known[1] - known[0], known[2] - known[1]
+        if d1 * d2 > 0 and d2 != 0:
+            order = math.log2(abs(d1 / d2))
+    rel = abs(last) / abs(known[-1]) if known[-1] else float("inf")
+    if order is not None and order > 0:
+        return f"converging, observed order {order:.2f}; last change {100 * rel:.0f} %", order
+    return f"not converged: last change {100 * rel:.0f} % of the finest value", order
+
+
+def table(rows, makeup, stage, sizes):
+    out = ["| quantity | " + " | ".join(f"{h * 1e3:g} mm" for h in sizes) + " | change per refinement | "
+           "safety 0.7 - 0.8 (at 0.5 mm) | 5 meshes at 0.5 mm: mean, sd (min-max) | verdict |",
+           "|---" * (len(sizes) + 5) + "|"]
+    result = {}
+    for key in NUMERIC:
+        if key in ("full_peak_kN", "contact_ms") and stage == "early":
+            continue
+        if key in ("peak_force_kN", "impulse_Ns") and stage == "late":
+            continue
+        runs = [pick(rows, makeup, h, 0.8, 0, stage) for h in sizes]
+        ser = [r.get(key) if r else MISSING for r in runs]
+        sd_runs = [pick(rows, makeup, 0.0005, 0.8, k, stage) for k in range(5)]
+        seeds = [s.get(key) for s in sd_runs if s is not None]
+        a, b = pick(rows, makeup, 0.0005, 0.7, 0, stage), pick(rows, makeup, 0.0005, 0.8, 0, stage)
+        num = lambda v: v is not None and v is not MISSING
+        step = (a[key] - b[key]) if a and b and num(a.get(key)) and num(b.get(key)) else MISSING
+        changes = [ser[i + 1] - ser[i] if num(ser[i]) and num(ser[i + 1]) else MISSING for i in range(len(ser) - 1)]
+        vals = [v for v in seeds if v is not None]
+        spread = (f"{fmt(float(np.mean(vals)))}, {fmt(float(np.std(vals, ddof=1)))} ({fmt(min(vals))}-{fmt(max(vals))}), "
+                  f"n = {len(seeds)}" if len(vals) >= 2 else f"{len(seeds)} runs")
+        done = [v for v in ser if v is not MISSING]
+        text, order = verdict(done, seeds) if len(seeds) >= 3 else verdict(done, [])
+        plain = lambda xs: [None if x is MISSING else x for x in xs]
+        result[key] = dict(values=plain(ser), changes=plain(changes), order=order, step=None if step is MISSING else step,
+                           seeds=seeds, verdict=text)
+        out.append(f"| {LABEL[key]} | " + " | ".join(fmt(v) for v in ser) + " | " +
+                   ", ".join(fmt(c) for c in changes) + f" | {fmt(step)} | {spread} | {text} |")
+    return out, result
+
+
+def order_of_breaks(q):
+    t, b = q.get("first_break_top_us"), q.get("first_break_bottom_us")
+    if t is None and b is None:
+        return "neither"
+    if b is None or (t is not None and t < b):
+        return "top first"
+    return "bottom first"
+
+
+def runs_table(rows):
+    out = ["| run | fine zone | safety | mesh seed | reached (ms) | wall (s, 1 thread) | cracking order at the end |",
+           "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        q = r["late"] or r["early"]
+        out.append(f"| {r['case']} | {r['fine'] * 1e3:g} mm | {r['safety']:g} | {r['seed']} | {r['end'] * 1e3:.3g} | "
+                   f"{r['wall_s']:.0f} | {order_of_breaks(q)} |")
+    return out
+
+
+def before_after(rows, before, makeup):
+    """The study's 1 mm run (seed 0, safety 0.8) against an earlier 1 mm run's summary."""
+    p = before / makeup / "summary.json"
+    new = next((r for r in rows if (r["makeup"], r["fine"], r["safety"], r["seed"]) == (makeup, 0.001, 0.8, 0)
+                and r["late"]), None)
+    if not p.exists() or not new:
+        return []
+    old = json.loads(p.read_text())
+    t0 = old["contact"]["first"]
+    fb = old["first_break"]
+    rel = {k: (fb[k] - t0) * 1e6 if fb.get(k) is not None else None for k in ("top", "bottom")}
+    frag = {f["body"]: f["count"] for f in old["fragments"]}
+    lines = ["| 1 mm, safety 0.8 | before (10 E everywhere, fine zone 25 mm) | now |", "|---|---|---|"]
+    q = new["late"]
+    pairs = [("first break, top ply (us after contact)", rel["top"], q["first_break_top_us"]),
+             ("first break, bottom ply (us after contact)", rel["bottom"], q["first_break_bottom_us"]),
+             ("contact until zero for good (ms)", old["seed_force"]["duration"] * 1e3, q.get("contact_ms")),
+             ("full peak (kN/m)", old["seed_force"]["full_peak"] * 1e-3, q.get("full_peak_kN")),
+             ("fragments, top ply", frag.get("top"), q["fragments_top"]),
+             ("fragments, bottom ply", frag.get("bottom"), q["fragments_bottom"]),
+             ("time step (s)", old["run"]["dt"], None)]
+    for name, a, b in pairs:
+        lines.append(f"| {name} | {fmt(a)} | {fmt(b) if b is not None or name != 'time step (s)' else '-'} |")
+    return lines
+
+
+def write(out, doc, all_cases, case_name, early, late, before=None):
+    rows = collect(out, all_cases, case_name, early, late)
+    doc.mkdir(parents=True, exist_ok=True)
+    flat = []
+    for r in rows:
+        for stage in ("early", "late"):
+            if r[stage]:
+                flat.append(dict(case=r["case"], stage=stage, wall_s=round(r["wall_s"], 1), **r[stage]))
+    if flat:
+        keys = list(dict.fromkeys(k for f in flat for k in f))
+        with open(doc / "convergence.csv", "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=keys)
+            w.writeheader()
+            w.writerows(flat)
+    md = ["# Convergence of the beam (issue 27)", "",
+          "Generated by `/usr/bin/python3 tools/convergence.py report` from the runs of "
+          "`/usr/bin/python3 tools/convergence.py run` (each through `lg-impact` on one thread, two at once, "
+          "on the shared 2-core machine). Every number below is read from those runs; per-run values in "
+          "`convergence.csv`, the analysis in `convergence.json`.", "",
+          f"{len(rows)} of {len(all_cases)} runs have reached 0.3 ms; "
+          f"{sum(1 for r in rows if r['late'])} of {sum(1 for c in all_cases if c['late'])} planned have reached 5 ms. "
+          "Runs not yet finished are continued by running the study again.", "",
+          "How to read: *change per refinement* is q(0.5 mm) - q(1 mm), then q(0.25 mm) - q(0.5 mm); the *observed "
+          "order* is log2 of their ratio where both have the same sign; the mesh seeds (0: Gmsh's mesh, 1-4: "
+          "interior nodes moved at random) give the spread at 0.5 mm, the error floor: a change below 2 sd of "
+          "it is not resolved by any one run, and the quantity is reported as a distribution with the number "
+          "of runs that gives its mean to +-10 % at 95 % (n = (1.96 sd / 0.1 mean)^2).", ""]
+    analysis = {}
+    for mk in sorted({r["makeup"] for r in rows}):
+        analysis[mk] = {}
+        for stage, when, sizes in (("early", early, [0.001, 0.0005, 0.00025]), ("late", late, [0.001, 0.0005])):
+            if not any(r["makeup"] == mk and r[stage] for r in rows):
+                continue
+            lines, res = table(rows, mk, stage, sizes)
+            analysis[mk][stage] = res
+            md += [f"## {mk}, at {when * 1e3:g} ms", ""] + lines + [""]
+        ba = before_after(rows, before, mk) if before else []
+        if ba:
+            md += [f"### {mk}: this round's 1 mm run against the earlier 1 mm run", "",
+                   "The exact fracture energy (raised joint penalties, README) and the wider fine zone change "
+                   "the beam's results; the earlier run is this round's `docs/results/" + mk + "` report's.", ""] + ba + [""]
+    md += ["## The runs", ""] + runs_table(rows) + [""]
+    (doc / "convergence.md").write_text("\n".join(md) + "\n")
+    (doc / "convergence.json").write_text(json.dumps(analysis, indent=1, default=str) + "\n")
+    print(f"wrote {doc / 'convergence.md'} ({len(rows)} runs)")
+    return 0
