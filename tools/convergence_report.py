@@ -329,8 +329,92 @@ def write(out, doc, all_cases, case_name, early, late, before=None):
             md += [f"### {mk}: this round's 1 mm run against the earlier 1 mm run", "",
                    "The exact fracture energy (raised joint penalties, README) and the wider fine zone change "
                    "the beam's results; the earlier run is this round's `docs/results/" + mk + "` report's.", ""] + ba + [""]
+    md += ["## What accuracy costs", "",
+           "Each configuration against the finest, smallest-step run of the study, with the spread over the five "
+           "meshes at 0.5 mm as the floor: an error below the floor is not resolved by one run. Wall seconds are "
+           "the study's, one thread each with a second run beside it on the shared 2-core machine.", ""]
+    for mk in sorted({r["makeup"] for r in rows}):
+        for stage, when in (("early", early), ("late", late)):
+            t = cost_table(rows, mk, stage)
+            if t:
+                md += [f"### {mk}, at {when * 1e3:g} ms", ""] + t + [""]
+            a = order_answer(rows, mk, stage)
+            if a:
+                md += [f"Cracking order of {mk} by {when * 1e3:g} ms over the meshes at 0.5 mm:", ""] + a + [""]
     md += ["## The runs", ""] + runs_table(rows) + [""]
     (doc / "convergence.md").write_text("\n".join(md) + "\n")
     (doc / "convergence.json").write_text(json.dumps(analysis, indent=1, default=str) + "\n")
     print(f"wrote {doc / 'convergence.md'} ({len(rows)} runs)")
     return 0
+
+
+def wilson(k, n, z=1.96):
+    """The 95 % Wilson interval of a proportion k / n."""
+    if n == 0:
+        return (0.0, 1.0)
+    p = k / n
+    d = 1 + z * z / n
+    c = (p + z * z / (2 * n)) / d
+    h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
+    return (max(0.0, c - h), min(1.0, c + h))
+
+
+COST_KEYS = ["first_break_top_us", "first_break_bottom_us", "contact_ms", "peak_force_kN", "impulse_Ns", "D1_mm",
+             "broken_length_top_m", "fragments_top"]
+
+
+def rel_error(v, ref):
+    if v is None or ref is None:
+        return "same (none)" if v is None and ref is None else "differs (none in one)"
+    if ref == 0:
+        return "0" if v == 0 else "ref 0"
+    return f"{100 * abs(v - ref) / abs(ref):.0f} %"
+
+
+def cost_table(rows, makeup, stage):
+    """Each configuration of the refinement and step series against the finest, smallest-step
+    run of the stage, beside the mesh-seed floor at 0.5 mm; wall seconds on one thread."""
+    cfg = sorted({(r["fine"], r["safety"]) for r in rows if r["makeup"] == makeup and r["seed"] == 0 and r[stage]},
+                 key=lambda c: (-c[0], -c[1]))
+    if len(cfg) < 2:
+        return []
+    ref_cfg = cfg[-1]
+    ref = pick(rows, makeup, ref_cfg[0], ref_cfg[1], 0, stage)
+    keys = [k for k in COST_KEYS if k in ref]
+    seeds = [pick(rows, makeup, 0.0005, 0.8, k, stage) for k in range(5)]
+    seeds = [s for s in seeds if s]
+    out = [f"Reference: {ref_cfg[0] * 1e3:g} mm at safety {ref_cfg[1]:g}, order {order_of_breaks(ref)}.", "",
+           "| fine zone, safety | wall (s, 1 thread) | cracking order | " + " | ".join(LABEL[k] for k in keys) + " |",
+           "|---" * (len(keys) + 3) + "|"]
+    for h, s in cfg[:-1]:
+        q = pick(rows, makeup, h, s, 0, stage)
+        r = next(r for r in rows if (r["makeup"], r["fine"], r["safety"], r["seed"]) == (makeup, h, s, 0))
+        out.append(f"| {h * 1e3:g} mm, {s:g} | {r['wall_s']:.0f} | {order_of_breaks(q)} | " +
+                   " | ".join(rel_error(q.get(k), ref.get(k)) for k in keys) + " |")
+    if len(seeds) >= 3:
+        cells = []
+        for k in keys:
+            v = [s.get(k) for s in seeds if s.get(k) is not None]
+            cells.append(f"{100 * np.std(v, ddof=1) / abs(np.mean(v)):.0f} %" if len(v) >= 3 and np.mean(v) else
+                         f"{len(v)} of {len(seeds)} occur")
+        orders = [order_of_breaks(s) for s in seeds]
+        out.append(f"| mesh-seed floor (sd / mean at 0.5 mm, {len(seeds)} meshes) | - | "
+                   + ", ".join(f"{o}: {orders.count(o)}" for o in sorted(set(orders))) + " | " + " | ".join(cells) + " |")
+    return out
+
+
+def order_answer(rows, makeup, stage):
+    """The cracking order over the meshes at 0.5 mm as a probability, and what a stated confidence needs."""
+    seeds = [pick(rows, makeup, 0.0005, 0.8, k, stage) for k in range(5)]
+    seeds = [s for s in seeds if s]
+    if len(seeds) < 2:
+        return []
+    orders = [order_of_breaks(s) for s in seeds]
+    lines = []
+    for o in sorted(set(orders)):
+        k, n = orders.count(o), len(orders)
+        lo, hi = wilson(k, n)
+        p = k / n
+        need = math.ceil(1.96 ** 2 * max(p * (1 - p), 0.05) / 0.1 ** 2)
+        lines.append(f"- {o}: {k} of {n} meshes, 95 % interval {lo:.2f}-{hi:.2f}; about {need} runs give it to +-0.10.")
+    return lines

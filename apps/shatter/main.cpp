@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -30,6 +31,27 @@
 using namespace shatter;
 
 namespace {
+
+// What subcycling by power-of-two levels could give (issue 32: measure before building): a
+// triangle whose limit is at least 2^k times the smallest steps every 2^k-th step (k <= 7), so
+// the triangle updates per smallest step fall to the sum of 2^-k over the triangles. Joints and
+// contact are left out; the figure is the bound on the triangle work alone.
+std::string subcycling_estimate(const std::vector<double>& sorted_limits) {
+  int count[8] = {0};
+  double work = 0;
+  for (double l : sorted_limits) {
+    const int k = std::min(7, static_cast<int>(std::floor(std::log2(l / sorted_limits[0]))));
+    ++count[k];
+    work += std::ldexp(1.0, -k);
+  }
+  std::string levels;
+  for (int k = 0; k < 8; ++k)
+    if (count[k]) levels += fmt::format("{}{}: {}", levels.empty() ? "" : ", ", 1 << k, count[k]);
+  return fmt::format("subcycling by power-of-two levels (the step multiples: triangles): {}; the triangle updates "
+                     "would be {:.3f} of today's ({:.2f}x fewer)",
+                     levels, work / static_cast<double>(sorted_limits.size()),
+                     static_cast<double>(sorted_limits.size()) / work);
+}
 
 // The one piece of process-wide state: what the signal handler sets. The engine never sees
 // it except through RunOptions::stop.
@@ -73,6 +95,7 @@ int cmd_check(const std::string& scene, const std::vector<std::string>& sets) {
       auto q = [&](double f) { return lim[static_cast<std::size_t>(f * static_cast<double>(lim.size() - 1))]; };
       std::printf("triangle limits: smallest %.4g s, 0.1 %% %.4g s, 1 %% %.4g s, 10 %% %.4g s, median %.4g s\n", lim[0],
                   q(0.001), q(0.01), q(0.1), q(0.5));
+      std::printf("%s\n", subcycling_estimate(lim).c_str());
     }
   }
   // Memory: every component column, and the heap the process holds once the world is built
