@@ -19,6 +19,7 @@ import argparse
 import json
 import math
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -75,11 +76,26 @@ def reached(out, c):
     return json.loads(p.read_text())["end_time"]
 
 
+def freeze(out):
+    """The study's own copy of lg-impact and the beam scenes, made at its first run, so that a
+    rebuild or a regenerated scene while it runs changes none of its cases (the revision is
+    recorded beside them)."""
+    f = out / "frozen"
+    if not (f / "lg-impact").exists():
+        f.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(ROOT / "build" / "lg-impact", f / "lg-impact")
+        shutil.copytree(ROOT / "scenes" / "lg-beam", f / "scenes", dirs_exist_ok=True)
+        rev = subprocess.run(["git", "-C", str(ROOT), "describe", "--always", "--dirty"], capture_output=True, text=True)
+        (f / "revision.txt").write_text(rev.stdout)
+    return f
+
+
 def command(out, c, end):
     d = out / case_name(c)
-    lg = str(ROOT / "build" / "lg-impact")
+    f = freeze(out)
+    lg = str(f / "lg-impact")
     common = ["--end-time", repr(end), "--threads", "1", "--out-dir", str(d), "--no-pictures", "--quiet",
-              "--checkpoint-every", "5e-5"]
+              "--checkpoint-every", "5e-5", "--scenes", str(f / "scenes")]
     if (d / f"{c['makeup']}.checkpoint.h5").exists():
         return [lg, c["makeup"], "--resume"] + common
     sets = [f"time.safety={c['safety']!r}"] + [f"bodies.{b}.mesh_seed={c['seed']}" for b in BODIES_JITTERED]
