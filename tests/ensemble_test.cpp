@@ -72,6 +72,20 @@ TEST(Ensemble, MembersEqualTheirSingleRunsAndTheSummaryListsThem) {
   const std::string js = slurp(dir + "/summary.json");
   EXPECT_NE(js.find("\"first_break_bar\": {\"n\": 3,"), std::string::npos) << js;
   EXPECT_NE(js.find("\"broke\": 3, \"fraction\": 1"), std::string::npos) << js;
+  // The pool's use of the machine: its members' CPU seconds (from wait4) lie between a third of
+  // their processes' wall seconds (a busy shared machine) and those plus 5 % (one thread each),
+  // and busy is them over elapsed x cores.
+  const std::string pool = slurp(dir + "/pool.json");
+  auto number = [&](const std::string& key) {
+    const std::size_t at = pool.find("\"" + key + "\": ");
+    return at == std::string::npos ? -1.0 : std::stod(pool.substr(at + key.size() + 4));
+  };
+  const double cpu = number("member_cpu_seconds"), elapsed = number("elapsed_seconds"), cores = number("cores");
+  const double wall_sum = number("member_wall_seconds");
+  EXPECT_EQ(number("members_run"), 3) << pool;
+  EXPECT_GT(cpu, wall_sum / 3) << pool;
+  EXPECT_LT(cpu, 1.05 * wall_sum) << pool;
+  EXPECT_NEAR(number("busy"), cpu / (elapsed * cores), 1e-3) << pool;
 }
 
 TEST(Ensemble, AnInterruptedEnsembleContinuesWithoutRerunningFinishedMembers) {

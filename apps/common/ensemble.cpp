@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -213,8 +214,23 @@ struct Pool {
   int done = 0, failed = 0, total = 0;
   int finished_here = 0;               // done in this invocation (the ETA's sample)
   double wall_done = 0;                // their member-seconds
+  double cpu = 0;                      // CPU seconds (user + system) of every member process reaped here
   std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
 };
+
+// How busy the pool kept the machine: its members' CPU seconds over the pool's wall time
+// times the cores (DIR/pool.json, one line per invocation; issue 32: at least 95 %).
+void write_pool_use(const EnsembleOptions& o, const Pool& p, int jobs) {
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - p.t0).count();
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  std::ofstream out(fs::path(o.out_dir) / "pool.json", std::ios::app);
+  out << fmt::format("{{\"jobs\": {}, \"cores\": {}, \"members_run\": {}, \"elapsed_seconds\": {:.3f}, "
+                     "\"member_wall_seconds\": {:.3f}, \"member_cpu_seconds\": {:.3f}, \"busy\": {:.4f}}}\n",
+                     jobs, cores, p.finished_here, elapsed, p.wall_done, p.cpu, elapsed > 0 ? p.cpu / (elapsed * cores) : 0.0);
+  if (!o.quiet)
+    std::fprintf(stderr, "pool: members used %.0f CPU seconds over %.0f s on %u cores: %.1f %% busy\n", p.cpu, elapsed,
+                 cores, elapsed > 0 ? 100 * p.cpu / (elapsed * cores) : 0.0);
+}
 
 pid_t spawn_member(const EnsembleOptions& o, int k) {
   std::vector<std::string> args = ensemble_arguments(o);
@@ -314,7 +330,9 @@ int run_pool(const EnsembleOptions& o, const std::vector<EnsembleMember>& member
       p.started[k] = std::chrono::steady_clock::now();
     }
     int ws = 0;
-    const pid_t pid = waitpid(-1, &ws, WNOHANG);
+    struct rusage ru {};
+    const pid_t pid = wait4(-1, &ws, WNOHANG, &ru);
+    if (pid > 0) p.cpu += ru.ru_utime.tv_sec + 1e-6 * ru.ru_utime.tv_usec + ru.ru_stime.tv_sec + 1e-6 * ru.ru_stime.tv_usec;
     if (pid > 0 && p.running.count(pid)) {
       reap(o, members, p, pid, ws, stopping);
       last -= std::chrono::hours(1);
@@ -327,6 +345,7 @@ int run_pool(const EnsembleOptions& o, const std::vector<EnsembleMember>& member
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   if (!o.quiet) print_progress(p, pending.size() - next, jobs, true);
+  write_pool_use(o, p, jobs);
   if (stopping) return 130;
   return p.failed ? 1 : 0;
 }
