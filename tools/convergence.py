@@ -5,6 +5,7 @@
 
     /usr/bin/python3 tools/convergence.py run [--jobs 2] [--stage A1|B1|A2|B2|C] [--out results/convergence]
     /usr/bin/python3 tools/convergence.py report [--out results/convergence] [--doc docs/results]
+    /usr/bin/python3 tools/convergence.py time   # each configuration on 2 threads to 0.3 ms, alone
 
 `run` works in stages, each case through `lg-impact` on one thread, `--jobs` cases at once
 (stage_cases: every case first to 0.3 ms, then the 1 and 0.5 mm refinement and step cases and
@@ -145,9 +146,38 @@ def run_stage(out, stage, jobs):
     return 130 if stop["now"] else 0
 
 
+def time_configs(out, threads=2):
+    """Each configuration of the refinement and step series (mesh seed 0) on `threads` threads to
+    0.3 ms, one after another, with nothing else of the study running (the runner must be
+    stopped): out/timing.json, the process's wall seconds and the stepping seconds of its summary."""
+    f = freeze(out)
+    rows = []
+    for mk in MAKEUPS:
+        for h in SIZES:
+            for s in SAFETIES:
+                d = out / "timing" / f"{mk}-h{round(h * 1e6)}-s{s:g}"
+                shutil.rmtree(d, ignore_errors=True)
+                cmd = [str(f / "lg-impact"), mk, "--fine", repr(h), "--end-time", repr(EARLY), "--threads", str(threads),
+                       "--out-dir", str(d), "--no-pictures", "--quiet", "--scenes", str(f / "scenes"),
+                       "--set", f"time.safety={s!r}"]
+                t0 = time.time()
+                rc = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode
+                wall = time.time() - t0
+                summ = json.loads((d / mk / "summary.json").read_text()) if rc == 0 else {}
+                rows.append(dict(makeup=mk, fine=h, safety=s, threads=threads, rc=rc, wall_seconds=wall,
+                                 stepping_seconds=summ.get("run", {}).get("wall_seconds"),
+                                 steps=summ.get("run", {}).get("steps"), triangles=summ.get("run", {}).get("triangles")))
+                print(f"timing {mk} {h * 1e3:g} mm safety {s:g}: {wall:.1f} s on {threads} threads (rc {rc})", flush=True)
+                shutil.rmtree(d, ignore_errors=True)
+    load = os.getloadavg()
+    (out / "timing.json").write_text(json.dumps(dict(rows=rows, loadavg_after=load,
+                                                     when=time.strftime("%Y-%m-%dT%H:%M:%S")), indent=1) + "\n")
+    return 0
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("what", choices=["run", "report"])
+    ap.add_argument("what", choices=["run", "report", "time"])
     ap.add_argument("--out", default=str(ROOT / "results" / "convergence"))
     ap.add_argument("--doc", default=str(ROOT / "docs" / "results"))
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
@@ -155,6 +185,8 @@ def main():
     ap.add_argument("--before", default=str(ROOT / "results" / "lg-beam"), help="earlier lg-impact runs to compare the 1 mm runs with")
     a = ap.parse_args()
     out = Path(a.out)
+    if a.what == "time":
+        return time_configs(out)
     if a.what == "run":
         for st in (STAGES if a.stage == "all" else [a.stage]):
             if run_stage(out, st, a.jobs):

@@ -152,6 +152,7 @@ def collect(out, all_cases, case_name, early, late):
             continue
         times = json.loads((d / "times.json").read_text()) if (d / "times.json").exists() else []
         row = dict(case=case_name(c), **c, end=end, wall_s=sum(t["wall_seconds"] for t in times),
+                   wall_early_s=sum(t["wall_seconds"] for t in times if t["end"] <= early * (1 + 1e-9)),
                    early=quantities(h5, summ, early))
         row["late"] = quantities(h5, summ, late) if end >= late * (1 - 1e-9) else None
         rows.append(row)
@@ -195,6 +196,8 @@ def verdict(series, seeds):
     if len(series) < 2:
         return "one size run so far", None
     last = known[-1] - known[-2]
+    if last == 0:
+        return "no change with refinement", None
     sd = float(np.std(vals, ddof=1)) if len(vals) >= 3 else None
     mean = float(np.mean(vals)) if vals else None
     if sd and abs(last) <= 2 * sd:
@@ -329,13 +332,15 @@ def write(out, doc, all_cases, case_name, early, late, before=None):
             md += [f"### {mk}: this round's 1 mm run against the earlier 1 mm run", "",
                    "The exact fracture energy (raised joint penalties, README) and the wider fine zone change "
                    "the beam's results; the earlier run is this round's `docs/results/" + mk + "` report's.", ""] + ba + [""]
+    tp = out / "timing.json"
+    timing = json.loads(tp.read_text())["rows"] if tp.exists() else []
     md += ["## What accuracy costs", "",
            "Each configuration against the finest, smallest-step run of the study, with the spread over the five "
            "meshes at 0.5 mm as the floor: an error below the floor is not resolved by one run. Wall seconds are "
            "the study's, one thread each with a second run beside it on the shared 2-core machine.", ""]
     for mk in sorted({r["makeup"] for r in rows}):
         for stage, when in (("early", early), ("late", late)):
-            t = cost_table(rows, mk, stage)
+            t = cost_table(rows, mk, stage, timing)
             if t:
                 md += [f"### {mk}, at {when * 1e3:g} ms", ""] + t + [""]
             a = order_answer(rows, mk, stage)
@@ -371,9 +376,24 @@ def rel_error(v, ref):
     return f"{100 * abs(v - ref) / abs(ref):.0f} %"
 
 
-def cost_table(rows, makeup, stage):
+def alone_seconds(timing, r, stage):
+    """Wall seconds on 2 threads with nothing else running: measured to 0.3 ms (tools/convergence.py
+    time); to 5 ms estimated as that times the study's own ratio of its 5 ms and 0.3 ms walls."""
+    t = next((t for t in timing if (t["makeup"], t["fine"], t["safety"]) == (r["makeup"], r["fine"], r["safety"])
+              and t["rc"] == 0), None)
+    if not t:
+        return "-"
+    if stage == "early":
+        return f"{t['wall_seconds']:.0f}"
+    if not r["wall_early_s"]:
+        return "-"
+    return f"~{t['wall_seconds'] * r['wall_s'] / r['wall_early_s']:.0f}"
+
+
+def cost_table(rows, makeup, stage, timing=()):
     """Each configuration of the refinement and step series against the finest, smallest-step
-    run of the stage, beside the mesh-seed floor at 0.5 mm; wall seconds on one thread."""
+    run of the stage, beside the mesh-seed floor at 0.5 mm; wall seconds on one thread in the
+    study and on two threads alone."""
     cfg = sorted({(r["fine"], r["safety"]) for r in rows if r["makeup"] == makeup and r["seed"] == 0 and r[stage]},
                  key=lambda c: (-c[0], -c[1]))
     if len(cfg) < 2:
@@ -384,12 +404,13 @@ def cost_table(rows, makeup, stage):
     seeds = [pick(rows, makeup, 0.0005, 0.8, k, stage) for k in range(5)]
     seeds = [s for s in seeds if s]
     out = [f"Reference: {ref_cfg[0] * 1e3:g} mm at safety {ref_cfg[1]:g}, order {order_of_breaks(ref)}.", "",
-           "| fine zone, safety | wall (s, 1 thread) | cracking order | " + " | ".join(LABEL[k] for k in keys) + " |",
-           "|---" * (len(keys) + 3) + "|"]
+           "| fine zone, safety | wall (s, 1 thread, study) | wall (s, 2 threads alone) | cracking order | "
+           + " | ".join(LABEL[k] for k in keys) + " |",
+           "|---" * (len(keys) + 4) + "|"]
     for h, s in cfg[:-1]:
         q = pick(rows, makeup, h, s, 0, stage)
         r = next(r for r in rows if (r["makeup"], r["fine"], r["safety"], r["seed"]) == (makeup, h, s, 0))
-        out.append(f"| {h * 1e3:g} mm, {s:g} | {r['wall_s']:.0f} | {order_of_breaks(q)} | " +
+        out.append(f"| {h * 1e3:g} mm, {s:g} | {r['wall_s']:.0f} | {alone_seconds(timing, r, stage)} | {order_of_breaks(q)} | " +
                    " | ".join(rel_error(q.get(k), ref.get(k)) for k in keys) + " |")
     if len(seeds) >= 3:
         cells = []
@@ -398,7 +419,7 @@ def cost_table(rows, makeup, stage):
             cells.append(f"{100 * np.std(v, ddof=1) / abs(np.mean(v)):.0f} %" if len(v) >= 3 and np.mean(v) else
                          f"{len(v)} of {len(seeds)} occur")
         orders = [order_of_breaks(s) for s in seeds]
-        out.append(f"| mesh-seed floor (sd / mean at 0.5 mm, {len(seeds)} meshes) | - | "
+        out.append(f"| mesh-seed floor (sd / mean at 0.5 mm, {len(seeds)} meshes) | - | - | "
                    + ", ".join(f"{o}: {orders.count(o)}" for o in sorted(set(orders))) + " | " + " | ".join(cells) + " |")
     return out
 
