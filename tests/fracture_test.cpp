@@ -200,6 +200,42 @@ TEST(Fracture, DeterministicWithFracture) {
   for (const auto& d : names) EXPECT_TRUE(read_raw(a, d) == read_raw(b, d)) << "dataset " << d << " differs";
 }
 
+// Drawn strengths (a Weibull surface draw on a 2 mm ANG plate): a joint whose draw needs more
+// than its material's strength would is raised at most to (h0 / tau)^2, tau the smallest
+// h0 / sqrt(p) over the joints at the material's own strength, so that the draws do not
+// shorten the step below what that strength needs. Oracle: the rule written here from the
+// formulas (4/3 h0 f^2 / (s G), s = 1/2), joint by joint; the warning counts the capped joints
+// whose pre-peak work 4/3 h0 f^2 / p still reaches G.
+TEST(Fracture, DrawnStrengthsRaiseThePenaltyOnlyToTheStepOfTheMaterialsOwn) {
+  const std::string drawn = "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n"
+                            "[materials.glass.fracture.strength]\nmodulus = 6.0\nscale = 5.0e7\nflaws = \"surface\"\n"
+                            "reference = 0.01\nseed = 1\n";
+  const World w = world_from(plate_scene(0.04, 0.01, 0.002, 1e-6, drawn));
+  const auto& J = w.model.joints;
+  auto need = [](double h, double ft, double fs) {
+    return std::max({700e9, 4.0 / 3.0 * h * ft * ft / 5.0, 4.0 / 3.0 * h * fs * fs / 5.0});
+  };
+  double tau = INFINITY;
+  for (std::size_t j = 0; j < J.size(); ++j) tau = std::min(tau, J.h0[j] / std::sqrt(need(J.h0[j], 45e6, 45e6)));
+  std::size_t capped = 0, inexact = 0;
+  for (std::size_t j = 0; j < J.size(); ++j) {
+    const double own = need(J.h0[j], 45e6, 45e6), n = need(J.h0[j], J.f_t[j], J.f_s[j]);
+    const double cap = (J.h0[j] / tau) * (J.h0[j] / tau);
+    const double expected = n <= own || n <= cap ? n : std::max(700e9, cap);
+    EXPECT_NEAR(J.penalty[j], expected, 1e-12 * expected) << "joint " << j << " f_t " << J.f_t[j];
+    if (J.penalty[j] < n * (1 - 1e-12)) ++capped;
+    if (4.0 / 3.0 * J.h0[j] * J.f_t[j] * J.f_t[j] / J.penalty[j] >= 10.0) ++inexact;
+  }
+  EXPECT_GT(capped, 0u) << "the case should cap some draws";
+  EXPECT_EQ(w.report.penalty[0].capped, capped);
+  EXPECT_EQ(w.report.penalty[0].inexact, inexact);
+  EXPECT_EQ(w.report.warnings.size(), inexact ? 1u : 0u);
+  const World own = world_from(plate_scene(0.04, 0.01, 0.002, 1e-6,
+                                           "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n"));
+  std::printf("%zu of %zu joints capped (%zu inexact); stable step %.4g s with the draws, %.4g s at the material's own "
+              "strength\n", capped, J.size(), inexact, w.model.dt_stable, own.model.dt_stable);
+}
+
 // The crack systems are scheduled only when a body cracks.
 TEST(Fracture, ScheduledOnlyWithACrackingBody) {
   auto names = [](const World& w) {

@@ -58,6 +58,8 @@ struct PrestressReport {
 // fracture energy stays exact (crack::extents).
 struct RaisedPenalty {
   std::size_t joints = 0, raised = 0;  // crack joints of the material, those raised
+  std::size_t capped = 0, inexact = 0; // raised less than their drawn strength needs; of those, not exact
+  double needed = 0, excess = 0;       // of the inexact: the largest penalty needed (Pa), work over G (J/m^2)
   double material_penalty = 0;         // the material's penalty, Pa
   double largest = 0;                  // the largest joint penalty, Pa
 };

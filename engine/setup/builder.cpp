@@ -581,19 +581,53 @@ void build_sensors(const SceneSpec& spec, const Build& B, Model& M) {
   build_sections(spec, M);
 }
 
+// The warning for crack joints whose capped penalty is too low for the exact fracture energy:
+// per material, how many, the largest penalty they would need and the largest excess
+// 2/3 f o_p = 4/3 h f^2 / p over G.
+void warn_inexact_joints(const Model& M, const std::vector<RaisedPenalty>& raised, std::vector<std::string>& warnings) {
+  for (uint32_t m = 0; m < M.materials.size(); ++m) {
+    const RaisedPenalty& r = raised[m];
+    if (!r.inexact) continue;
+    warnings.push_back(fmt::format(
+        "material \"{}\": {} joints draw strengths whose exact fracture energy needs a penalty (up to {:.4g} Pa) "
+        "beyond the cap that keeps the step that of the material's own strength; they keep softening that "
+        "dissipates G after the peak, so they dissipate up to {:.4g} J/m^2 more than G = {:.4g} J/m^2 if they break",
+        M.materials.name[m], r.inexact, r.needed, r.excess, M.crack.g1[m]));
+  }
+}
+
+// The step a joint's penalty allows goes as h0 / sqrt(p). Per material, the smallest of that
+// over its joints with the material's own strengths (raised for them): a joint whose drawn
+// strength needs more is raised at most to (h0 / that)^2, so the draws never shorten the step
+// below what the material's own strength needs.
+std::vector<double> step_scale(const Model& M) {
+  std::vector<double> tau(M.materials.size(), std::numeric_limits<double>::infinity());
+  for (uint32_t j = M.crack_begin; j < M.crack_end; ++j) {
+    const uint32_t m = M.joints.material[j];
+    const double p = crack::extents(M.crack, m, M.joints.h0[j]).penalty;
+    tau[m] = std::min(tau[m], M.joints.h0[j] / std::sqrt(p));
+  }
+  return tau;
+}
+
 // The peak and softening extents and the penalty of every crack joint from its own strengths
 // (after assign_strengths); an interface joint's law has no per-joint extents. Per material,
 // how many joints took a penalty above the material's to keep the fracture energy exact.
-void joint_extents(Model& M, std::vector<RaisedPenalty>& raised) {
+void joint_extents(Model& M, std::vector<RaisedPenalty>& raised, std::vector<std::string>& warnings) {
   auto& J = M.joints;
   const auto& C = M.crack;
   const std::size_t nj = J.size();
   for (auto* v : {&J.penalty, &J.o_p, &J.s_p, &J.o_t, &J.s_t}) v->assign(nj, 0.0);
   raised.assign(M.materials.size(), RaisedPenalty{});
   for (uint32_t m = 0; m < M.materials.size(); ++m) raised[m].material_penalty = C.penalty[m];
+  const std::vector<double> tau = step_scale(M);
   for (uint32_t j = M.crack_begin; j < M.crack_end; ++j) {
     const uint32_t m = J.material[j];
-    const crack::Extents e = crack::extents(C, m, J.h0[j], J.f_t[j], J.f_s[j]);
+    const double h0 = J.h0[j];
+    const double need = crack::extents(C, m, h0, J.f_t[j], J.f_s[j]).penalty;
+    const double cap = need > crack::extents(C, m, h0).penalty ? (h0 / tau[m]) * (h0 / tau[m])
+                                                                : std::numeric_limits<double>::infinity();
+    const crack::Extents e = crack::extents(C, m, h0, J.f_t[j], J.f_s[j], cap);
     J.penalty[j] = e.penalty;
     J.o_p[j] = e.o_p;
     J.s_p[j] = e.s_p;
@@ -602,8 +636,15 @@ void joint_extents(Model& M, std::vector<RaisedPenalty>& raised) {
     RaisedPenalty& r = raised[m];
     ++r.joints;
     if (e.penalty > C.penalty[m]) ++r.raised;
+    if (e.penalty < need) ++r.capped;
     r.largest = std::max(r.largest, e.penalty);
+    if (!e.exact_ok) {
+      ++r.inexact;
+      r.needed = std::max(r.needed, need);
+      r.excess = std::max(r.excess, 2.0 / 3.0 * std::max(J.f_t[j] * e.o_p, J.f_s[j] * e.s_p));
+    }
   }
+  warn_inexact_joints(M, raised, warnings);
 }
 
 // Joints: ids mapped to the new node and triangle numbering, the discrete crack joints first
@@ -872,9 +913,12 @@ std::string penalty_summary(const World& w) {
   for (uint32_t m = 0; m < P.size(); ++m) {
     if (!P[m].raised) continue;
     out += fmt::format("{}fracture penalty of material \"{}\": raised in {} of its {} joints, from {:.4g} Pa to at most "
-                       "{:.4g} Pa, so that the work before the peak is at most {:.3g} of G (energy = \"exact\")",
+                       "{:.4g} Pa, so that the work before the peak is at most {:.3g} of G (energy = \"exact\"){}",
                        out.empty() ? "" : "\n", w.model.materials.name[m], P[m].raised, P[m].joints,
-                       P[m].material_penalty, P[m].largest, w.model.crack.pre_peak_share[m]);
+                       P[m].material_penalty, P[m].largest, w.model.crack.pre_peak_share[m],
+                       P[m].capped ? fmt::format("; {} joints of drawn strength held at the step's cap ({} of them "
+                                                 "inexact)", P[m].capped, P[m].inexact)
+                                   : std::string());
   }
   if (w.report.dt_unraised > 0)
     out += fmt::format("\nstable step {:.6g} s; {:.6g} s with the materials' own penalties ({:.3f} times the steps)",
@@ -902,7 +946,7 @@ World build_world(const SceneSpec& spec, std::vector<RawMesh> meshes) {
   build_sensors(spec, B, M);
   build_joints(B, M);
   assign_strengths(spec, M, w.report.warnings);  // the materials' strengths, or drawn (engine/setup/strength.h)
-  joint_extents(M, w.report.penalty);
+  joint_extents(M, w.report.penalty, w.report.warnings);
   assign_prestress(spec, M);  // residual stress of tempered plies (none: nothing assigned)
   build_incidence(M);
   contact_laws(spec, M);
