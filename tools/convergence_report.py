@@ -343,6 +343,13 @@ def write(out, doc, all_cases, case_name, early, late, before=None):
             t = cost_table(rows, mk, stage, timing)
             if t:
                 md += [f"### {mk}, at {when * 1e3:g} ms", ""] + t + [""]
+                png = f"convergence-cost-{mk}-{stage}.png"
+                if cost_figure(rows, timing, mk, stage, doc / png):
+                    md += [f"![{png}]({png})", ""]
+            for key in ("contact_ms", "first_break_top_us", "first_break_bottom_us"):
+                line = answer(rows, timing, mk, stage, key)
+                if line:
+                    md += [f"- {mk} by {when * 1e3:g} ms, {line}."]
             a = order_answer(rows, mk, stage)
             if a:
                 md += [f"Cracking order of {mk} by {when * 1e3:g} ms over the meshes at 0.5 mm:", ""] + a + [""]
@@ -439,3 +446,69 @@ def order_answer(rows, makeup, stage):
         need = math.ceil(1.96 ** 2 * max(p * (1 - p), 0.05) / 0.1 ** 2)
         lines.append(f"- {o}: {k} of {n} meshes, 95 % interval {lo:.2f}-{hi:.2f}; about {need} runs give it to +-0.10.")
     return lines
+
+
+def cost_figure(rows, timing, makeup, stage, path):
+    """Error against wall time (2 threads alone, or the study's where not measured) of each
+    configuration for the key quantities, the mesh-seed spread drawn as the floor."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    cfg = sorted({(r["fine"], r["safety"]) for r in rows if r["makeup"] == makeup and r["seed"] == 0 and r[stage]},
+                 key=lambda c: (-c[0], -c[1]))
+    if len(cfg) < 2:
+        return False
+    ref = pick(rows, makeup, cfg[-1][0], cfg[-1][1], 0, stage)
+    seeds = [s for s in (pick(rows, makeup, 0.0005, 0.8, k, stage) for k in range(5)) if s]
+    keys = [k for k in ("first_break_top_us", "contact_ms", "impulse_Ns", "broken_length_top_m", "D1_mm")
+            if k in ref and ref[k]]
+    fig, axes = plt.subplots(1, len(keys), figsize=(3.2 * len(keys), 3.2), squeeze=False)
+    for ax, k in zip(axes[0], keys):
+        for h, s in cfg[:-1]:
+            r = next(r for r in rows if (r["makeup"], r["fine"], r["safety"], r["seed"]) == (makeup, h, s, 0))
+            q = r[stage].get(k)
+            t = alone_seconds(timing, r, stage)
+            sec = float(t.lstrip("~")) if t != "-" else r["wall_s"]
+            if q is None:
+                continue
+            ax.plot(sec, 100 * abs(q - ref[k]) / abs(ref[k]), "o", color="C0" if s == 0.8 else "C1")
+            ax.annotate(f"{h * 1e3:g} mm, {s:g}", (sec, 100 * abs(q - ref[k]) / abs(ref[k])), fontsize=7)
+        v = [x.get(k) for x in seeds if x.get(k) is not None]
+        if len(v) >= 3 and np.mean(v):
+            ax.axhspan(0, 100 * np.std(v, ddof=1) / abs(np.mean(v)), color="0.85", label="mesh-seed sd")
+            ax.legend(fontsize=7)
+        ax.set_xscale("log")
+        ax.set_title(LABEL[k], fontsize=8)
+        ax.set_xlabel("wall (s)")
+        ax.set_ylabel("error against the reference (%)")
+    fig.suptitle(f"{makeup} at {'0.3' if stage == 'early' else '5'} ms: reference {cfg[-1][0] * 1e3:g} mm, "
+                 f"safety {cfg[-1][1]:g}", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return True
+
+
+def answer(rows, timing, makeup, stage, key):
+    """The cheapest configuration whose error in `key` against the reference lies within 2 sd
+    of the mesh seeds, and the runs of it that give the mean to +-10 % at 95 %."""
+    cfg = sorted({(r["fine"], r["safety"]) for r in rows if r["makeup"] == makeup and r["seed"] == 0 and r[stage]},
+                 key=lambda c: (-c[0], -c[1]))
+    seeds = [s.get(key) for s in (pick(rows, makeup, 0.0005, 0.8, k, stage) for k in range(5)) if s]
+    seeds = [v for v in seeds if v is not None]
+    if len(cfg) < 2 or len(seeds) < 3:
+        return None
+    ref = pick(rows, makeup, cfg[-1][0], cfg[-1][1], 0, stage).get(key)
+    sd, mean = float(np.std(seeds, ddof=1)), float(np.mean(seeds))
+    if ref is None or not mean:
+        return None
+    for h, s in cfg:
+        r = next(r for r in rows if (r["makeup"], r["fine"], r["safety"], r["seed"]) == (makeup, h, s, 0))
+        q = r[stage].get(key)
+        if q is not None and abs(q - ref) <= 2 * sd:
+            n = max(1, math.ceil((1.96 * sd / (0.1 * abs(mean))) ** 2))
+            t = alone_seconds(timing, r, stage)
+            return (f"{LABEL[key]}: {h * 1e3:g} mm at safety {s:g} lies within 2 sd of the mesh seeds of the reference "
+                    f"({fmt(q)} against {fmt(ref)}, sd {fmt(sd)}); {n} runs give the mean to +-10 % at 95 %"
+                    + (f", {t} s each on 2 threads alone" if t != "-" else ""))
+    return f"{LABEL[key]}: no configuration short of the reference lies within 2 sd of the mesh seeds"
