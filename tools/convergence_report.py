@@ -444,7 +444,9 @@ def order_answer(rows, makeup, stage):
         lo, hi = wilson(k, n)
         p = k / n
         need = math.ceil(1.96 ** 2 * max(p * (1 - p), 0.05) / 0.1 ** 2)
-        lines.append(f"- {o}: {k} of {n} meshes, 95 % interval {lo:.2f}-{hi:.2f}; about {need} runs give it to +-0.10.")
+        lines.append(f"- {o}: {k} of {n} meshes, 95 % Wilson interval {lo:.2f}-{hi:.2f}; about {need} runs give the "
+                     "probability to +-0.10 at 95 % (n = 1.96^2 p (1 - p) / 0.1^2, with p (1 - p) at least 0.05 "
+                     "where every mesh agreed).")
     return lines
 
 
