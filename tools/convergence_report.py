@@ -11,6 +11,7 @@ import h5py
 import numpy as np
 
 FINE_HALF = 0.05          # the scenes' fine zone, |x| < 50 mm (tools/lg_beam_scenes.py)
+GRADED_HALF = 0.09        # and its transition to the coarse size, to |x| = 90 mm
 FACE_TOL = 1e-7           # m: a node on a ply's face
 CLUSTER = 5e-4            # m: crossings closer than this are one crack
 
@@ -67,11 +68,17 @@ def span(xs):
     return (max(inner) - min(inner)) * 1e3 if len(inner) >= 2 else None
 
 
-def broken_length(r, body, until):
+def broken_length(r, body, until, zone=None):
+    """Length of the ply's joints broken by `until`; zone (lo, hi): only those with |x| of the
+    midpoint in [lo, hi)."""
     sel = (r["bb"] == body) & (r["bt"] <= until)
     J = r["joints"][r["bj"][sel]]
     d = r["nodes"][J[:, 1]] - r["nodes"][J[:, 0]]
-    return float(np.hypot(d[:, 0], d[:, 1]).sum())
+    h = np.hypot(d[:, 0], d[:, 1])
+    if zone:
+        x = np.abs(0.5 * (r["nodes"][J[:, 0], 0] + r["nodes"][J[:, 1], 0]))
+        h = h[(x >= zone[0]) & (x < zone[1])]
+    return float(h.sum())
 
 
 def fragments(r, body, at):
@@ -105,6 +112,8 @@ def quantities(h5, summary, when):
             xs = crossings(r, b, y, when)
             q[f"crossings_{name}_{face}"] = len(xs)
             q[f"crossings_{name}_{face}_mm"] = " ".join(f"{x * 1e3:.1f}" for x in xs)
+    for zone, (a, b) in (("graded", (FINE_HALF, GRADED_HALF)), ("coarse", (GRADED_HALF, 1.0))):
+        q[f"broken_length_{zone}_m"] = sum(broken_length(r, b_, when, (a, b)) for b_ in (top, bottom))
     lo, hi = faces(r, top)
     q["D1_mm"] = span(crossings(r, top, hi, when))
     q["D2_mm"] = span(crossings(r, top, lo, when))
@@ -131,6 +140,8 @@ LABEL = {"first_break_top_us": "first break, top ply (us after contact)",
          "full_peak_kN": "full peak, 0.1 ms mean (kN/m)", "contact_ms": "contact until zero for good (ms)",
          "D1_mm": "cone D1: crack span on the impacted face (mm)", "D2_mm": "cone D2: span on the top ply's lower face (mm)",
          "broken_length_top_m": "broken-joint length, top ply (m)", "broken_length_bottom_m": "broken-joint length, bottom ply (m)",
+         "broken_length_graded_m": "broken length where the mesh grades, 50 < |x| < 90 mm (m)",
+         "broken_length_coarse_m": "broken length in the coarse mesh, |x| > 90 mm (m)",
          "delaminated_mode_I_mm": "delaminated length, mode I (mm)", "delaminated_mode_II_mm": "delaminated length, mode II (mm)",
          "fragments_top": "fragments, top ply", "fragments_bottom": "fragments, bottom ply",
          "crossings_top_upper": "cracks reaching the impacted face", "crossings_top_lower": "cracks reaching the top ply's lower face",
