@@ -115,6 +115,8 @@ def quantities(h5, summary, when):
     for zone, (a, b) in (("graded", (FINE_HALF, GRADED_HALF)), ("coarse", (GRADED_HALF, 1.0))):
         q[f"broken_length_{zone}_m"] = sum(broken_length(r, b_, when, (a, b)) for b_ in (top, bottom))
     lo, hi = faces(r, top)
+    for zone, (a, b) in (("graded", (FINE_HALF, GRADED_HALF)), ("coarse", (GRADED_HALF, 1.0))):
+        q[f"broken_length_{zone}_m"] = sum(broken_length(r, ply, when, (a, b)) for ply in (top, bottom))
     q["D1_mm"] = span(crossings(r, top, hi, when))
     q["D2_mm"] = span(crossings(r, top, lo, when))
     m = r["t"] <= when * (1 + 1e-9)
@@ -132,6 +134,7 @@ def quantities(h5, summary, when):
 
 NUMERIC = ["first_break_top_us", "first_break_bottom_us", "peak_force_kN", "impulse_Ns", "full_peak_kN",
            "contact_ms", "D1_mm", "D2_mm", "broken_length_top_m", "broken_length_bottom_m",
+           "broken_length_graded_m", "broken_length_coarse_m",
            "delaminated_mode_I_mm", "delaminated_mode_II_mm", "fragments_top", "fragments_bottom",
            "crossings_top_upper", "crossings_top_lower", "crossings_bottom_upper", "crossings_bottom_lower"]
 LABEL = {"first_break_top_us": "first break, top ply (us after contact)",
