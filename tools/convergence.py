@@ -5,7 +5,7 @@
 
     /usr/bin/python3 tools/convergence.py run [--jobs 2] [--stage A1|B1|A2|B2|C] [--out results/convergence]
     /usr/bin/python3 tools/convergence.py report [--out results/convergence] [--doc docs/results]
-    /usr/bin/python3 tools/convergence.py time   # each configuration on 2 threads to 0.3 ms, alone
+    /usr/bin/python3 tools/convergence.py time [--sizes 0.001,0.0005]   # on 2 threads to 0.3 ms, alone
 
 `run` works in stages, each case through `lg-impact` on one thread, `--jobs` cases at once
 (stage_cases: every case first to 0.3 ms, then the 1 and 0.5 mm refinement and step cases and
@@ -146,14 +146,16 @@ def run_stage(out, stage, jobs):
     return 130 if stop["now"] else 0
 
 
-def time_configs(out, threads=2):
+def time_configs(out, sizes, threads=2):
     """Each configuration of the refinement and step series (mesh seed 0) on `threads` threads to
     0.3 ms, one after another, with nothing else of the study running (the runner must be
     stopped): out/timing.json, the process's wall seconds and the stepping seconds of its summary."""
     f = freeze(out)
-    rows = []
+    tp = out / "timing.json"
+    rows = json.loads(tp.read_text())["rows"] if tp.exists() else []
+    rows = [r for r in rows if r["fine"] not in sizes]
     for mk in MAKEUPS:
-        for h in SIZES:
+        for h in sizes:
             for s in SAFETIES:
                 d = out / "timing" / f"{mk}-h{round(h * 1e6)}-s{s:g}"
                 shutil.rmtree(d, ignore_errors=True)
@@ -182,11 +184,12 @@ def main():
     ap.add_argument("--doc", default=str(ROOT / "docs" / "results"))
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--stage", choices=STAGES + ["all"], default="all")
+    ap.add_argument("--sizes", default=",".join(repr(h) for h in SIZES), help="time: the fine-zone sizes to time")
     ap.add_argument("--before", default=str(ROOT / "results" / "lg-beam"), help="earlier lg-impact runs to compare the 1 mm runs with")
     a = ap.parse_args()
     out = Path(a.out)
     if a.what == "time":
-        return time_configs(out)
+        return time_configs(out, [float(x) for x in a.sizes.split(",")])
     if a.what == "run":
         for st in (STAGES if a.stage == "all" else [a.stage]):
             if run_stage(out, st, a.jobs):
