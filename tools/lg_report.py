@@ -72,11 +72,14 @@ def remarks(s):
                 f"The P-front speed {w['between']} {vp:.0f} m/s, over 1.5 times the jointed-mesh P speed "
                 f"{C_JOINTED:.0f} m/s, is not a wave front: one of the two first-arrival picks caught {cause}.")
         elif vp is not None and abs(vp / C_JOINTED - 1) > 0.15:
+            und = {u["between"]: u["from_acceleration"] for u in (s.get("wave_speeds_undamped") or {}).get("speeds", [])}
+            shown = (f"the same beam without the glass's damping gives {und[w['between']]:.0f} m/s by the same pick "
+                     f"(summary.json wave_speeds_undamped)" if und.get(w["between"]) else
+                     "undamped runs give the P speed, see tests/lg_beam_test.cpp")
             out.append(
                 f"The P-front speed {w['between']} {vp:.0f} m/s differs from the jointed-mesh P speed "
                 f"{C_JOINTED:.0f} m/s by more than 15 %: with the seed's damping (beta = 1) the glass is a Kelvin-Voigt "
-                f"medium whose short waves outrun c_P, so the first-arrival pick catches a damped precursor "
-                f"(undamped runs give the P speed, see tests/lg_beam_test.cpp).")
+                f"medium whose short waves outrun c_P, so the first-arrival pick catches a damped precursor ({shown}).")
     unpicked = [p["name"] for p in s["points"] if p.get("arrival_acceleration") is None]
     fp = s.get("front_pick") or {}
     base = (fp.get("speeds_by_level") or [{}])[0].get("level")
@@ -239,9 +242,13 @@ def report(s, src, dst):
                  f"{ms(p['arrival_stress'])} | {'0.02' if p['name'] == 'RF1' else ('0.14-0.165' if p['name'] == 'RF3' else '')} | |")
     lo, hi = SEED["speed_sim"][top]
     elo, ehi = SEED["speed_exp"][top]
+    und = {u["between"]: u["from_acceleration"] for u in (s.get("wave_speeds_undamped") or {}).get("speeds", [])}
     for w in s["wave_speeds"]:
         L.append(f"| wave speed {w['between']} (m/s): P front / initial response | {fmt(w['from_acceleration'], 1, 5)} / "
                  f"{fmt(w['from_stress'], 1, 5)} | {lo}-{hi} | {elo}-{ehi} |")
+        if und.get(w["between"]):
+            L.append(f"| wave speed {w['between']} (m/s): P front without the glass's damping (2 mm, 0.12 ms) | "
+                     f"{fmt(und[w['between']], 1, 5)} | | |")
     L.append(f"| broken glass joints, torn PVB elements | {s['broken_joints']}, {s['dead_elements']} | | |")
     L.append(f"| energy balance error (max, of input {s['input_energy']:.4g} J/m) | "
              f"{s['balance_error_max'] * 100:.3g} % | | |")

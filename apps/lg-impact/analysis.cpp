@@ -397,7 +397,16 @@ std::string to_json(const BeamReport& r) {
         "    {{\"between\": \"{}\", \"from_acceleration\": {}, \"from_stress\": {}, \"from_first_response\": {}}}{}\n",
         r.speed_names[i], num(r.speed_acceleration[i]), num(r.speed_stress[i]), num(r.speed_response[i]),
         i + 1 < r.speed_names.size() ? "," : "");
-  s += fmt::format("  ],\n  \"front_pick\": {{\"level\": {}, \"motion_before_contact\": {}, \"speeds_by_level\": [",
+  s += "  ],\n";
+  if (!r.speed_undamped.empty()) {
+    s += fmt::format("  \"wave_speeds_undamped\": {{\"fine_size\": {}, \"end_time\": {}, \"speeds\": [",
+                     num(r.undamped_fine), num(r.undamped_end));
+    for (std::size_t i = 0; i < r.speed_undamped.size(); ++i)
+      s += fmt::format("{}{{\"between\": \"{}\", \"from_acceleration\": {}}}", i ? ", " : "", r.speed_names[i],
+                       num(r.speed_undamped[i]));
+    s += "]},\n";
+  }
+  s += fmt::format("  \"front_pick\": {{\"level\": {}, \"motion_before_contact\": {}, \"speeds_by_level\": [",
                    num(r.front_level), num(r.front_before));
   for (std::size_t k = 0; k < r.level.size(); ++k) {
     std::string v;

@@ -119,6 +119,10 @@ struct BeamReport {
   // The same from the lag between the first clear extrema of a_y (the seed's Fig. 10 reading);
   // the picks above measure the first arrival, the damped precursor ahead of that response.
   std::vector<double> speed_response;
+  // The P-front speeds of the same beam without damping (lg-impact --undamped-speeds: a short
+  // run at a coarse fine zone), from the same picks: what the damped precursor is ahead of.
+  std::vector<double> speed_undamped;
+  double undamped_fine = 0, undamped_end = 0;   // its fine-zone size and end time
   double front_level = kNaN, front_before = 0;  // FrontPick's level and motion before contact
   // The P-front speeds picked at each decade from accel_fraction to 1e-3 alone (NaN where that
   // level is under the motion before contact or gives no ordered picks): the damped front

@@ -1,7 +1,7 @@
 // lg-impact: the seed's laminated glass beam for one make-up or all of them.
 //   lg-impact [MAKEUP... | all] [--fine SIZE] [--end-time T] [--threads N] [--out-dir DIR]
 //             [--scenes DIR] [--set KEY=VALUE]... [--pictures T1,T2,...] [--no-pictures] [--quiet]
-//             [--checkpoint-every T] [--analyse-only] [--members N [--jobs J] [--first-seed S]]
+//             [--checkpoint-every T] [--analyse-only] [--undamped-speeds] [--members N [--jobs J] [--first-seed S]]
 // For each make-up it runs scenes/lg-beam/<MAKEUP>.toml with every refinement size set to
 // SIZE (the fine zone), and writes beside the result DIR/<MAKEUP>.h5 a folder DIR/<MAKEUP>/
 // with summary.json (impact force peak and contact duration, peak stress and acceleration
@@ -62,10 +62,37 @@ double wall_seconds_from_log(const std::string& log) {
   return wall;
 }
 
+// The same beam without the glass's damping (every cracking material's damping 0; the rubber
+// keeps its own), at a 2 mm fine zone to 0.12 ms on
+// the run's threads: the P-front speeds by the same picks (issue 29: the damped precursor named
+// beside the wave it runs ahead of). The result goes beside the main one, DIR/<MAKEUP>-undamped.h5.
+void undamped_speeds(const std::string& scene, const SceneSpec& spec, const std::string& out_dir,
+                     const std::string& makeup, int threads, const std::vector<lg::PointSpec>& points,
+                     lg::BeamReport& rep) {
+  constexpr double kFine = 0.002, kEnd = 1.2e-4;
+  SceneRun rq;
+  rq.scene = scene;
+  for (const auto& m : spec.materials)
+    if (m.damping > 0 && m.fracture.present) rq.sets.push_back(fmt::format("materials.{}.damping=0", m.name));
+  for (const auto& b : spec.bodies)
+    for (std::size_t i = 0; i < b.refine.size(); ++i) rq.sets.push_back(fmt::format("bodies.{}.refine.{}.size={}", b.name, i, kFine));
+  rq.out = (fs::path(out_dir) / (makeup + "-undamped.h5")).string();
+  rq.threads = threads;
+  rq.end_time = kEnd;
+  rq.quiet = true;
+  rq.stop = &g_stop;
+  const SceneRunResult res = run_scene(rq);
+  if (res.status != 0) return;
+  const lg::BeamReport u = lg::analyse(res.result, makeup, points);
+  rep.speed_undamped = u.speed_acceleration;
+  rep.undamped_fine = kFine;
+  rep.undamped_end = kEnd;
+}
+
 int run_makeup(const std::string& makeup, const std::string& scenes, const std::string& out_dir, double fine,
                double end_time, int threads, const std::vector<std::string>& user_sets, bool quiet,
                const std::string& pictures, const std::string& command_line, double checkpoint_every,
-               bool analyse_only, bool resume) {
+               bool analyse_only, bool resume, bool undamped) {
   const std::string scene = (fs::path(scenes) / (makeup + ".toml")).string();
   const SceneSpec spec = load_scene_file(scene, user_sets);
   std::vector<std::string> sets = user_sets;
@@ -135,6 +162,7 @@ int run_makeup(const std::string& makeup, const std::string& scenes, const std::
   rep.fine_size = fine_used;
   rep.triangles = res.triangles;
   rep.impactor_mass = mass;
+  if (undamped) undamped_speeds(scene, spec, out_dir, makeup, threads, points, rep);
   const fs::path dir = fs::path(out_dir) / makeup;
   fs::create_directories(dir);
   {
@@ -207,7 +235,7 @@ int main(int argc, char** argv) {
   int threads = 1;
   std::string out_dir = "results/lg-beam", scenes = std::string(SHATTER_SOURCE_DIR) + "/scenes/lg-beam";
   std::string pictures = "2.5e-4,1e-3,2.5e-3,5e-3";
-  bool quiet = false, no_pictures = false, analyse_only = false, resume = false;
+  bool quiet = false, no_pictures = false, analyse_only = false, resume = false, undamped = false;
   double checkpoint_every = -1;
   int members = 0, jobs = 0;
   uint64_t first_seed = 1;
@@ -226,6 +254,9 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", quiet, "no progress on stderr");
   app.add_option("--checkpoint-every", checkpoint_every, "checkpoint interval, s (DIR/<MAKEUP>.checkpoint.h5)");
   app.add_flag("--analyse-only", analyse_only, "do not run: analyse and draw the existing DIR/<MAKEUP>.h5");
+  app.add_flag("--undamped-speeds", undamped,
+               "also run the beam without the glass's damping at a 2 mm fine zone to 0.12 ms: its P-front speeds in summary.json "
+               "(wave_speeds_undamped), beside the damped precursor's");
   app.add_flag("--resume", resume,
                "continue each make-up from DIR/<MAKEUP>.checkpoint.h5 with the first run's scene, --fine and "
                "--set (stored in the checkpoint); --end-time may be later than the first run's, the thread count "
@@ -261,7 +292,7 @@ int main(int argc, char** argv) {
     for (const auto& m : makeups) {
       const int status = run_makeup(m, scenes, out_dir, fine, end_time, threads, sets, quiet,
                                     no_pictures ? "" : pictures, command_line, checkpoint_every,
-                                    analyse_only, resume);
+                                    analyse_only, resume, undamped);
       if (status != 0) return status;
     }
   } catch (const SceneError& e) {
