@@ -152,6 +152,22 @@ LABEL = {"first_break_top_us": "first break, top ply (us after contact)",
          "crossings_bottom_lower": "cracks reaching the bottom ply's lower face"}
 
 
+def cached_quantities(d, h5, summ, early, late, end):
+    """The early and late quantities of a case, kept in d/quantities.json with the reached end
+    time, so that a case a runner is continuing (its result open for writing) still reports
+    what it had reached (None: never read and now busy)."""
+    cache = d / "quantities.json"
+    old = json.loads(cache.read_text()) if cache.exists() else None
+    if old and old["end"] == end:
+        return dict(early=old["early"], late=old["late"])
+    try:
+        q = dict(early=quantities(h5, summ, early), late=quantities(h5, summ, late) if end >= late * (1 - 1e-9) else None)
+    except (BlockingIOError, OSError):
+        return dict(early=old["early"], late=old["late"]) if old else None
+    cache.write_text(json.dumps(dict(end=end, **q)) + "\n")
+    return q
+
+
 def collect(out, all_cases, case_name, early, late):
     """One row per case that has finished its early stage: the case, its quantities at the early
     time and (where reached) at 5 ms, and its wall time."""
@@ -166,9 +182,11 @@ def collect(out, all_cases, case_name, early, late):
             continue
         times = json.loads((d / "times.json").read_text()) if (d / "times.json").exists() else []
         row = dict(case=case_name(c), **c, end=end, wall_s=sum(t["wall_seconds"] for t in times),
-                   wall_early_s=sum(t["wall_seconds"] for t in times if t["end"] <= early * (1 + 1e-9)),
-                   early=quantities(h5, summ, early))
-        row["late"] = quantities(h5, summ, late) if end >= late * (1 - 1e-9) else None
+                   wall_early_s=sum(t["wall_seconds"] for t in times if t["end"] <= early * (1 + 1e-9)))
+        q = cached_quantities(d, h5, summ, early, late, end)
+        if q is None:
+            continue
+        row.update(q)
         rows.append(row)
     return rows
 
