@@ -214,3 +214,39 @@ TEST(LgBeam, ResumeContinuesAFinishedRunToALaterEnd) {
 }
 }  // namespace
 }  // namespace shatter
+
+namespace shatter {
+namespace {
+
+// The value after `"key": ` at or after `from` in a JSON text (NaN if absent).
+double json_after(const std::string& text, const std::string& key, std::size_t from = 0) {
+  const std::size_t at = text.find("\"" + key + "\": ", from);
+  return at == std::string::npos ? std::nan("") : std::atof(text.c_str() + at + key.size() + 4);
+}
+
+}  // namespace
+
+// lg-impact --undamped-speeds runs the beam again without the glass's damping (2 mm, 0.12 ms)
+// and writes its P-front speeds beside the damped ones. Oracles: the undamped RF1-RF2 speed
+// lies within 15 % of the jointed-mesh P speed c_P sqrt(0.84) (the bound of FirstPArrivalAtRf1:
+// the raised joints are stiffer, so it lies between that and c_P), and the damped pick runs
+// ahead of it (a Kelvin-Voigt medium's short waves outrun c_P).
+TEST(LgBeam, UndampedSpeedsBesideTheDampedPrecursor) {
+  const std::string dir = testing::temp_path("lg-undamped");
+  fs::remove_all(dir);
+  const std::string cmd = std::string(LG_IMPACT_BINARY) + " FTG-ANG --fine 0.004 --end-time 1.2e-4 --threads 2" +
+                          " --quiet --no-pictures --undamped-speeds --out-dir " + dir;
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const std::string js = read_text(dir + "/FTG-ANG/summary.json");
+  const std::size_t und = js.find("\"wave_speeds_undamped\"");
+  ASSERT_NE(und, std::string::npos) << js;
+  const double undamped = json_after(js, "from_acceleration", und);
+  const double damped = json_after(js, "from_acceleration", js.find("\"wave_speeds\""));
+  const double c_j = std::sqrt(70e9 / (2500.0 * (1 - 0.2 * 0.2))) * std::sqrt(0.84);
+  std::printf("RF1-RF2: damped pick %.0f m/s, undamped %.0f m/s, jointed-mesh P speed %.0f m/s\n", damped, undamped, c_j);
+  EXPECT_NEAR(undamped / c_j, 1.0, 0.15);
+  EXPECT_GT(damped, undamped);
+  EXPECT_EQ(json_after(js, "fine_size", und), 0.002);
+}
+
+}  // namespace shatter
