@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include <spdlog/fmt/fmt.h>
@@ -191,36 +192,50 @@ CrackWork crack_work(const std::string& scene) {
   return c;
 }
 
-// The Mode I plate pulled on to 45 us, when its cracks (branched: 120-157 mm of broken joints)
-// have crossed it, over mesh seeds 1-5 at 0.8 and 0.4 mm. Oracle for the work of the broken
-// joints per unit of their length: a joint is retired when two of its three points reach
-// D = 1, each such point having worked G over its Simpson share (the exact energy); its
-// opening is linear along it, so in Mode I the midpoint is never the last, and the one that
-// may lag is an end, share 1/6. So 5/6 G <= W_b / L <= G, widened by the 1 % of the exact-energy
-// test (DiscreteCrack.DissipatedEnergyPerUnitLength). Mesh independence: the two sizes' means
-// within 5 % of G (measured 1.1 %, 8.74 against 8.84 J/m^2: a small dependence remains, its
-// cause not measured). The work left in joints damaged beside the path, W_d / L, is printed.
-TEST(MeshJitter, FractureWorkPerCrackLength) {
+// The work of the broken joints per unit of their length over mesh seeds 1-5 at 0.8 and 0.4 mm,
+// each within [lo, hi] G; returns the two sizes' means.
+std::array<double, 2> work_per_length(double shear_v, double lo, double hi, const char* name) {
   constexpr double kG = 10.0;
-  double mean[2] = {0, 0};
+  std::array<double, 2> mean{0, 0};
   int k = 0;
   for (double h : {0.0008, 0.0004}) {
     for (uint64_t seed = 1; seed <= 5; ++seed) {
-      std::string s = notched_plate(seed, 0.0, 4.5e-5);
+      std::string s = notched_plate(seed, shear_v, 4.5e-5);
       s.replace(s.find("mesh_size = 0.0008"), 18, fmt::format("mesh_size = {}", h));
       const CrackWork c = crack_work(s);
-      ASSERT_GT(c.length, 0.04) << "the crack should cross the plate's 40 mm beyond the notch";
-      const double wl = c.broken_work / c.length;
-      std::printf("h %.2g mm seed %llu: %zu broken, L %.4g mm, W_b/L %.4g, W_d/L %.4g J/m^2\n", h * 1e3,
-                  static_cast<unsigned long long>(seed), c.broken, c.length * 1e3, wl, c.damaged_work / c.length);
-      EXPECT_GE(wl, 5.0 / 6.0 * kG * 0.99) << "h " << h << " seed " << seed;
-      EXPECT_LE(wl, kG * 1.01) << "h " << h << " seed " << seed;
+      EXPECT_GT(c.length, 0.04) << name << ": the crack should cross the plate's 40 mm beyond the notch";
+      const double wl = c.length > 0 ? c.broken_work / c.length : 0.0;
+      std::printf("%s, h %.2g mm, seed %llu: %zu broken, L %.4g mm, W_b/L %.4g, W_d/L %.4g J/m^2\n", name, h * 1e3,
+                  static_cast<unsigned long long>(seed), c.broken, c.length * 1e3, wl,
+                  c.length > 0 ? c.damaged_work / c.length : 0.0);
+      EXPECT_GE(wl, lo * kG * 0.99) << name << " h " << h << " seed " << seed;
+      EXPECT_LE(wl, hi * kG * 1.01) << name << " h " << h << " seed " << seed;
       mean[k] += wl / 5;
     }
     ++k;
   }
-  std::printf("mean W_b/L: %.4g J/m^2 at 0.8 mm, %.4g at 0.4 mm\n", mean[0], mean[1]);
-  EXPECT_NEAR(mean[0], mean[1], 0.05 * kG);
+  std::printf("%s: mean W_b/L %.4g J/m^2 at 0.8 mm, %.4g at 0.4 mm\n", name, mean[0], mean[1]);
+  return mean;
+}
+
+// The notched plate pulled on to 45 us, when its cracks (branched: 100-160 mm of broken
+// joints) have crossed it. Oracle for the work of the broken joints per unit of their length,
+// W_b / L: a joint is retired when two of its three points reach D = 1, each such point having
+// worked G over its Simpson share (the exact energy, G_I = G_II = G here), widened by the 1 % of
+// the exact-energy test (DiscreteCrack.DissipatedEnergyPerUnitLength).
+// - Mode I: the opening is linear along a joint, so the midpoint is never the last to fail; the
+//   one that may lag is an end, share 1/6: 5/6 G <= W_b / L <= G.
+// - Mixed mode (the faces also sheared): a point on a mixed path works up to sqrt(2) G (at 45
+//   degrees both tractions follow z(D) over an elliptic D), and with the two ends at different
+//   mixes the midpoint may be the last, share 2/3: 1/3 G <= W_b / L <= sqrt(2) G.
+// Mesh independence: in each loading the two sizes' means within 5 % of G (measured: Mode I
+// 8.74 against 8.84 J/m^2, mixed 8.79 against 8.83; a small dependence remains in Mode I, its
+// cause not measured). The work left in joints damaged beside the path, W_d / L, is printed.
+TEST(MeshJitter, FractureWorkPerCrackLength) {
+  const auto mode_i = work_per_length(0.0, 5.0 / 6.0, 1.0, "Mode I");
+  EXPECT_NEAR(mode_i[0], mode_i[1], 0.5);
+  const auto mixed = work_per_length(0.2, 1.0 / 3.0, std::sqrt(2.0), "mixed mode");
+  EXPECT_NEAR(mixed[0], mixed[1], 0.5);
 }
 
 }  // namespace
