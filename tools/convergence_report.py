@@ -101,7 +101,7 @@ def quantities(h5, summary, when):
     s = json.loads(Path(summary).read_text())
     top, bottom = r["names"].index("top"), r["names"].index("bottom")
     t0 = s["contact"]["first"] or 0.0
-    q = {}
+    q = {"dt_s": s["run"]["dt"]}
     for name, b in (("top", top), ("bottom", bottom)):
         tb = r["bt"][(r["bb"] == b) & (r["bt"] <= when)]
         q[f"first_break_{name}_us"] = float((tb.min() - t0) * 1e6) if len(tb) else None
@@ -297,29 +297,25 @@ def runs_table(rows):
     return out
 
 
-def before_after(rows, before, makeup):
-    """The study's 1 mm run (seed 0, safety 0.8) against an earlier 1 mm run's summary."""
-    p = before / makeup / "summary.json"
+def before_after(rows, before, makeup, late):
+    """The study's 1 mm run (seed 0, safety 0.8) against an earlier 1 mm run of the same make-up,
+    both measured here the same way."""
+    p, h5 = before / makeup / "summary.json", before / f"{makeup}.h5"
     new = next((r for r in rows if (r["makeup"], r["fine"], r["safety"], r["seed"]) == (makeup, 0.001, 0.8, 0)
                 and r["late"]), None)
-    if not p.exists() or not new:
+    if not p.exists() or not h5.exists() or not new:
         return []
-    old = json.loads(p.read_text())
-    t0 = old["contact"]["first"]
-    fb = old["first_break"]
-    rel = {k: (fb[k] - t0) * 1e6 if fb.get(k) is not None else None for k in ("top", "bottom")}
-    frag = {f["body"]: f["count"] for f in old["fragments"]}
-    lines = ["| 1 mm, safety 0.8 | before (10 E everywhere, fine zone 25 mm) | now |", "|---|---|---|"]
+    old_s = json.loads(p.read_text())
+    if abs(old_s["end_time"] - late) > 1e-6 or abs(old_s["run"]["fine_size"] - 0.001) > 1e-9:
+        return []
+    old = quantities(h5, p, late)
     q = new["late"]
-    pairs = [("first break, top ply (us after contact)", rel["top"], q["first_break_top_us"]),
-             ("first break, bottom ply (us after contact)", rel["bottom"], q["first_break_bottom_us"]),
-             ("contact until zero for good (ms)", old["seed_force"]["duration"] * 1e3, q.get("contact_ms")),
-             ("full peak (kN/m)", old["seed_force"]["full_peak"] * 1e-3, q.get("full_peak_kN")),
-             ("fragments, top ply", frag.get("top"), q["fragments_top"]),
-             ("fragments, bottom ply", frag.get("bottom"), q["fragments_bottom"]),
-             ("time step (s)", old["run"]["dt"], None)]
-    for name, a, b in pairs:
-        lines.append(f"| {name} | {fmt(a)} | {fmt(b) if b is not None or name != 'time step (s)' else '-'} |")
+    lines = ["| 1 mm, safety 0.8, to 5 ms | before (10 E everywhere, fine zone 25 mm) | now |", "|---|---|---|"]
+    for key in ("first_break_top_us", "first_break_bottom_us", "contact_ms", "full_peak_kN", "D1_mm", "D2_mm",
+                "broken_length_top_m", "broken_length_bottom_m", "delaminated_mode_I_mm", "delaminated_mode_II_mm",
+                "fragments_top", "fragments_bottom"):
+        lines.append(f"| {LABEL[key]} | {fmt(old.get(key))} | {fmt(q.get(key))} |")
+    lines.append(f"| time step (s) | {fmt(old_s['run']['dt'])} | {fmt(q.get('dt_s'))} |")
     return lines
 
 
@@ -359,11 +355,12 @@ def write(out, doc, all_cases, case_name, early, late, before=None):
             lines, res = table(rows, mk, stage, sizes)
             analysis[mk][stage] = res
             md += [f"## {mk}, at {when * 1e3:g} ms", ""] + lines + [""]
-        ba = before_after(rows, before, mk) if before else []
+        ba = before_after(rows, before, mk, late) if before else []
         if ba:
             md += [f"### {mk}: this round's 1 mm run against the earlier 1 mm run", "",
                    "The exact fracture energy (raised joint penalties, README) and the wider fine zone change "
-                   "the beam's results; the earlier run is this round's `docs/results/" + mk + "` report's.", ""] + ba + [""]
+                   "the beam's results; the earlier run is the one the committed `docs/results/" + mk + "` report "
+                   "was made from (results/lg-beam), both measured here alike.", ""] + ba + [""]
     tp = out / "timing.json"
     timing = json.loads(tp.read_text())["rows"] if tp.exists() else []
     md += ["## What accuracy costs", "",
