@@ -66,7 +66,8 @@ def stage_cases(stage):
         todo = [(c, EARLY) for c in cases() if c["fine"] < 0.0005]
     else:
         todo = [(c, LATE) for c in cases() if c["late"] == stage]
-    return sorted(todo, key=lambda ce: (-ce[0]["fine"], ce[0]["seed"], ce[0]["makeup"], -ce[0]["safety"]))
+    # The refinement series (safety 0.8, seed 0) of every make-up before the step and seed cases.
+    return sorted(todo, key=lambda ce: (-ce[0]["fine"], ce[0]["seed"], -ce[0]["safety"], ce[0]["makeup"]))
 
 
 def reached(out, c):
