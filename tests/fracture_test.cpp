@@ -232,6 +232,16 @@ TEST(Fracture, DrawnStrengthsRaiseThePenaltyOnlyToTheStepOfTheMaterialsOwn) {
   EXPECT_EQ(w.report.warnings.size(), inexact ? 1u : 0u);
   const World own = world_from(plate_scene(0.04, 0.01, 0.002, 1e-6,
                                            "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n"));
+  // After a run, the broken ones among the inexact are counted: mark one of them broken.
+  World ran = world_from(plate_scene(0.04, 0.01, 0.002, 1e-6, drawn));
+  EXPECT_TRUE(inexact_broken_summary(ran).empty());
+  for (std::size_t j = 0; j < J.size(); ++j)
+    if (4.0 / 3.0 * J.h0[j] * J.f_t[j] * J.f_t[j] / J.penalty[j] >= 10.0) {
+      ran.state.joints.broken[j] = 1;
+      break;
+    }
+  ASSERT_GT(inexact, 0u) << "the case should leave some draws inexact";
+  EXPECT_EQ(inexact_broken_summary(ran).rfind("1 broken joints", 0), 0u) << inexact_broken_summary(ran);
   std::printf("%zu of %zu joints capped (%zu inexact); stable step %.4g s with the draws, %.4g s at the material's own "
               "strength\n", capped, J.size(), inexact, w.model.dt_stable, own.model.dt_stable);
 }

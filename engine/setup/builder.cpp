@@ -907,6 +907,24 @@ void relax(const SceneSpec& spec, World& w) {
 
 World build_world(const SceneSpec& spec) { return build_world(spec, mesh_scene(spec)); }
 
+std::string inexact_broken_summary(const World& w) {
+  const auto& J = w.model.joints;
+  const auto& C = w.model.crack;
+  std::size_t n = 0;
+  double excess = 0;
+  for (uint32_t j = w.model.crack_begin; j < w.model.crack_end; ++j) {
+    const uint32_t m = J.material[j];
+    if (!w.state.joints.broken[j] || !C.energy_exact[m]) continue;
+    const double pre = 2.0 / 3.0 * std::max(J.f_t[j] * J.o_p[j], J.f_s[j] * J.s_p[j]);
+    if (pre < std::min(C.g1[m], C.g2[m])) continue;
+    ++n;
+    excess = std::max(excess, pre);
+  }
+  return n ? fmt::format("{} broken joints had a capped penalty too low for the exact energy (each dissipated up to "
+                         "{:.4g} J/m^2 more than G)", n, excess)
+           : std::string();
+}
+
 std::string penalty_summary(const World& w) {
   std::string out;
   const auto& P = w.report.penalty;

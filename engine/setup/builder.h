@@ -20,6 +20,9 @@ World build_world(const SceneSpec& spec, std::vector<RawMesh> meshes);
 // (empty: none raised).
 std::string penalty_summary(const World& w);
 
+// After a run: how many broken joints were among those penalty_summary calls inexact (empty: none).
+std::string inexact_broken_summary(const World& w);
+
 // Gmsh's meshes of the scene's bodies, as build_world(spec) takes them.
 std::vector<RawMesh> mesh_scene(const SceneSpec& spec);
 
