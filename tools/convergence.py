@@ -20,6 +20,7 @@ import argparse
 import json
 import math
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -111,9 +112,33 @@ def log_time(out, c, end, wall, rc):
     p.write_text(json.dumps(rows, indent=1) + "\n")
 
 
+def simulated_time(out, c):
+    """The simulated time a case's run log last reached (its checkpoints say it every 50 us)."""
+    log = out / case_name(c) / f"{c['makeup']}.log"
+    if not log.exists():
+        return 0.0
+    with open(log, "rb") as f:
+        f.seek(max(0, log.stat().st_size - 4000))
+        tail = f.read().decode(errors="replace")
+    hits = re.findall(r"\(t = ([0-9.eE+-]+) s\)", tail)
+    return float(hits[-1]) if hits else 0.0
+
+
+def progress_line(out, stage, running):
+    """Each running case's simulated time and, from its rate since it started here, its ETA."""
+    parts = []
+    for p, c, e, start, _, t_start in running:
+        t = simulated_time(out, c)
+        rate = (t - t_start) / max(time.time() - start, 1.0)
+        eta = f"ETA {(e - t) / rate / 60:.0f} min" if rate > 0 and t > t_start else "ETA after its first checkpoint"
+        parts.append(f"{case_name(c)} at {t * 1e3:.3f} of {e * 1e3:g} ms, {eta}")
+    return f"stage {stage}: " + "; ".join(parts)
+
+
 def run_stage(out, stage, jobs):
     todo = [(c, e) for c, e in stage_cases(stage) if reached(out, c) < e * (1 - 1e-9)]
     running, t0, done = [], time.time(), 0
+    last = time.time()
     stop = {"now": False}
 
     def on_signal(sig, _):
@@ -129,10 +154,13 @@ def run_stage(out, stage, jobs):
             (out / case_name(c)).mkdir(parents=True, exist_ok=True)
             log = open(out / case_name(c) / "lg-impact.out", "a")
             p = subprocess.Popen(command(out, c, e), stdout=log, stderr=subprocess.STDOUT, cwd=ROOT)
-            running.append((p, c, e, time.time(), log))
+            running.append((p, c, e, time.time(), log, simulated_time(out, c)))
         time.sleep(2)
+        if running and time.time() - last > 300:
+            print(progress_line(out, stage, running), flush=True)
+            last = time.time()
         for item in list(running):
-            p, c, e, start, log = item
+            p, c, e, start, log, _ = item
             if p.poll() is None:
                 continue
             running.remove(item)
