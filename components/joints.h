@@ -20,6 +20,7 @@ struct CrackLaws {
   std::vector<SofteningForm> form;       // softening function form (n_mat)
   std::vector<uint8_t> energy_exact;     // 1: o_t from G exactly; 0: Y-Geo's o_t = 3 G / f_t (n_mat)
   std::vector<double> pre_peak_share;    // energy exact: the largest share of G worked before the peak (n_mat)
+  std::vector<double> shear_friction;    // mu: a point in compression sigma < 0 has the shear strength f_s + mu |sigma| (n_mat)
   std::vector<double> iz;                // integral of z over D in [0, 1] (n_mat)
 };
 

@@ -285,6 +285,42 @@ TEST(DiscreteCrack, FtgStrengthWithTooLowAPenaltyKeepsTheExactEnergy) {
   }
 }
 
+// The Coulomb term (fracture.shear_friction = mu): a joint held in compression at sigma < 0
+// (opening o < 0, sigma = 2 o f_t / o_p) and then slid reaches the shear traction
+// f_s + mu |sigma| at the peak slip s_p (f_s + mu |sigma|) / f_s, and softens from there; its
+// initial shear stiffness is unchanged. Oracle: that closed form, to the slide's resolution
+// (2000 steps over 1.5 s_p: the largest sampled traction within 1e-6 of the peak, a parabola's
+// top). Without the term (mu = 0) the same path peaks at f_s.
+TEST(DiscreteCrack, CompressionRaisesTheShearStrengthByTheCoulombTerm) {
+  const double mu = 0.5;
+  for (double m : {0.0, mu}) {
+    OneJoint J(fmt::format("[materials.glass.fracture]\ntensile_strength = {}\nshear_strength = {}\n"
+                           "fracture_energy = {}\nshear_friction = {}\n", kFt, kFs, kG1, m));
+    const double op = J.w.model.joints.o_p[0], sp = J.w.model.joints.s_p[0];
+    const double o = -0.5 * op;              // sigma = -f_t = -45 MPa
+    const double sigma = 2 * o * kFt / op;
+    const double peak = kFs + m * std::abs(sigma), sp_c = sp * peak / kFs;
+    double best = 0, best_s = 0, first = 0;
+    for (int i = 1; i <= 2000; ++i) {
+      const double s = 1.5 * sp_c * i / 2000;
+      J.set_jump(o, s, 1e-9);
+      J.evaluate(1e-9);
+      double sg, ta;
+      J.traction(sg, ta);
+      if (i == 1) first = ta / s;
+      if (ta > best) best = ta, best_s = s;
+      if (i == 1) EXPECT_NEAR(sg, sigma, 1e-9 * kFt) << "mu " << m;
+    }
+    std::printf("mu %.2g: peak shear %.5g MPa at slip %.4g um (closed form %.5g MPa at %.4g um)\n", m, best * 1e-6,
+                best_s * 1e6, peak * 1e-6, sp_c * 1e6);
+    EXPECT_NEAR(best, peak, 1e-6 * peak) << "mu " << m;
+    EXPECT_NEAR(best_s, sp_c, 1.5 * sp_c / 2000) << "mu " << m;
+    // The initial stiffness: tau / s = (2 - r) f_s' / s_p' = (2 - r) f_s / s_p at r = 1.5 / 2000, the
+    // same with and without the term (f_s' / s_p' = f_s / s_p = p / (2 h0)).
+    EXPECT_NEAR(first, (2 - 1.5 / 2000) * kFs / sp, 1e-9 * first) << "mu " << m;
+  }
+}
+
 // The lane paths (2, 4 and 8 lanes, as far as the CPU has them: a width it lacks runs the
 // next narrower) against the one-joint path: the same results bit for bit. A jointed
 // plate with random jumps up to twice the peak opening (so that a good share of the joints

@@ -149,6 +149,7 @@ void fill_crack_laws(const SceneSpec& spec, CrackLaws& C) {
     C.form.push_back(form);
     C.energy_exact.push_back(f.energy == "exact");
     C.pre_peak_share.push_back(f.pre_peak_share);
+    C.shear_friction.push_back(f.shear_friction);
     C.iz.push_back(f.present ? crack::softening_integral(f.a, f.b, f.c, form) : 0.0);
   }
 }

@@ -323,6 +323,8 @@ void read_materials(const Reader& root, SceneSpec& s) {
       fs.softening_form = f.choice("softening_form", {"munjiza", "as_printed"}, "munjiza");
       fs.energy = f.choice("energy", {"exact", "y_geo"}, "exact");
       fs.pre_peak_share = f.number("pre_peak_share", fs.pre_peak_share);
+      fs.shear_friction = f.number("shear_friction", 0.0);
+      if (!(fs.shear_friction >= 0)) f.fail("shear_friction", "must not be negative, got " + Reader::num(fs.shear_friction));
       if (!(fs.pre_peak_share > 0 && fs.pre_peak_share < 1))
         f.fail("pre_peak_share", "must lie between 0 and 1 (the share of the fracture energy worked before the "
                                  "peak), got " + Reader::num(fs.pre_peak_share));

@@ -53,6 +53,7 @@ struct FractureSpec {
   std::string softening_form = "munjiza";               // "munjiza" | "as_printed"
   std::string energy = "exact";                         // "exact" | "y_geo"
   double pre_peak_share = 0.5;                          // exact: the largest share of G before the peak
+  double shear_friction = 0;                            // mu of the shear strength's pressure term
   StrengthSpec strength;
   SourcePos pos;
 };

@@ -20,7 +20,7 @@ const std::map<std::string, std::vector<std::string>>& table_keys() {
       {"materials.*:mooney_rivlin", {"model", "density", "mu1", "mu2", "k1", "idealisation", "damping", "failure_stress"}},
       {"materials.*.fracture",
        {"model", "tensile_strength", "shear_strength", "fracture_energy", "fracture_energy_shear", "penalty", "softening",
-        "softening_form", "energy", "pre_peak_share", "strength"}},
+        "softening_form", "energy", "pre_peak_share", "shear_friction", "strength"}},
       {"materials.*.fracture.strength", {"distribution", "modulus", "scale", "flaws", "reference", "seed"}},
       {"materials.*.fracture.softening", {"a", "b", "c"}},
       {"bodies[]", {"name", "material", "mesh_size", "mesh_seed", "velocity", "shape", "refine", "residual_stress"}},

@@ -159,9 +159,18 @@ inline void crack_one(const Columns& c, uint32_t j) {
     double tnx[3], tny[3];
     int failed = 0;
     const double oi = c.o0 ? c.o0[j] : 0.0, si = c.si0 ? c.si0[j] : 0.0;
+    const double mu = C.shear_friction[m];
     for (int q = 0; q < 3; ++q) {
       const double o = px[q] * nx + py[q] * ny + oi, s = px[q] * ux + py[q] * uy + si;
-      const double d = damage(L, o, s);
+      // The Coulomb term: in compression (sigma = 2 o f_t / o_p < 0) the shear strength is
+      // f_s + mu |sigma|, its peak slip s_p scaled with it (the initial stiffness p / h0 kept).
+      Law Lq = L;
+      if (mu > 0 && o < 0) {
+        const double fs = L.f_s - mu * 2.0 * o * L.f_t / L.o_p;
+        Lq.s_p = L.s_p * fs / L.f_s;
+        Lq.f_s = fs;
+      }
+      const double d = damage(Lq, o, s);
       double D = *dmax[q];
       if (d > D) {  // the history grows (written only then)
         D = d;
@@ -178,7 +187,7 @@ inline void crack_one(const Columns& c, uint32_t j) {
         z = e[1];
       }
       double sig, tau, psi = 0;
-      traction<kSample>(L, o, s, z, sig, tau, psi);
+      traction<kSample>(Lq, o, s, z, sig, tau, psi);
       tnx[q] = sig * nx + tau * ux;
       tny[q] = sig * ny + tau * uy;
       if (kSample) psi_total += joint::weight(q, h) * psi;
@@ -248,7 +257,10 @@ void discrete_crack(const Model& model, State& state, const StepInfo& step, Lane
   const double dt = step.dt;
   const bool sample = step.sample;
   const LaneKernels* kernels = lane_kernels(lanes);
-  const CrackKernel kernel = kernels ? kernels->crack : nullptr;
+  // The lane kernel has no Coulomb term: a scene that uses it runs every joint one at a time.
+  const bool coulomb = std::any_of(model.crack.shear_friction.begin(), model.crack.shear_friction.end(),
+                                   [](double mu) { return mu > 0; });
+  const CrackKernel kernel = kernels && !coulomb ? kernels->crack : nullptr;
   for_part(model.crack_begin, model.crack_end, kTriangleGrain, part, [&](uint32_t b, uint32_t e) {
     if (sample)
       crack_range<true>(model, state, dt, b, e, nullptr);

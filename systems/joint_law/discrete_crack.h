@@ -23,6 +23,10 @@
 // difference energy identity needs; `stored` is the energy the joint would give back on
 // unloading at its present damage, and dissipated fracture energy is work - stored.
 //
+// With the material's shear_friction mu > 0 (the Coulomb term) a point in compression,
+// sigma = 2 o f_t / o_p < 0, has the shear strength f_s + mu |sigma| and the peak slip
+// s_p (f_s + mu |sigma|) / f_s; such a scene runs every joint on the one-joint path.
+//
 // On plain steps W joints go through the lanes of a vector together (systems/lanes/: W = 8,
 // 4 or 2, the widest the CPU has) where they are intact, undamaged and before both peaks at
 // all three points (the same operations in the same order, so bitwise the same results);
