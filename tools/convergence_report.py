@@ -228,9 +228,10 @@ def verdict(series, seeds):
     if len(series) < 2:
         return "one size run so far", None
     last = known[-1] - known[-2]
-    if last == 0:
-        return "no change with refinement", None
     sd = float(np.std(vals, ddof=1)) if len(vals) >= 3 else None
+    if last == 0:
+        return ("no change with refinement" + (f" at mesh seed 0, but the meshes at 0.5 mm scatter (sd {fmt(sd)})"
+                                               if sd else ""), None)
     mean = float(np.mean(vals)) if vals else None
     if sd and abs(last) <= 2 * sd:
         need = math.ceil((1.96 * sd / (0.1 * abs(mean))) ** 2) if mean else None
@@ -340,7 +341,10 @@ def write(out, doc, all_cases, case_name, early, late, before=None):
           "`convergence.csv`, the analysis in `convergence.json`.", "",
           f"{len(rows)} of {len(all_cases)} runs have reached 0.3 ms; "
           f"{sum(1 for r in rows if r['late'])} of {sum(1 for c in all_cases if c['late'])} planned have reached 5 ms. "
-          "Runs not yet finished are continued by running the study again.", "",
+          "Runs not yet finished are continued by running the study again."
+          + (f" The runs use the study's own copy of `lg-impact` and the scenes, frozen at revision "
+             f"{(out / 'frozen' / 'revision.txt').read_text().strip()}." if (out / "frozen" / "revision.txt").exists()
+             else ""), "",
           "How to read: *change per refinement* is q(0.5 mm) - q(1 mm), then q(0.25 mm) - q(0.5 mm); the *observed "
           "order* is log2 of their ratio where both have the same sign; the mesh seeds (0: Gmsh's mesh, 1-4: "
           "interior nodes moved at random) give the spread at 0.5 mm, the error floor: a change below 2 sd of "
@@ -446,7 +450,8 @@ def cost_table(rows, makeup, stage, timing=()):
     for h, s in cfg[:-1]:
         q = pick(rows, makeup, h, s, 0, stage)
         r = next(r for r in rows if (r["makeup"], r["fine"], r["safety"], r["seed"]) == (makeup, h, s, 0))
-        out.append(f"| {h * 1e3:g} mm, {s:g} | {r['wall_s']:.0f} | {alone_seconds(timing, r, stage)} | {order_of_breaks(q)} | " +
+        wall = r["wall_early_s"] if stage == "early" else r["wall_s"]
+        out.append(f"| {h * 1e3:g} mm, {s:g} | {wall:.0f} | {alone_seconds(timing, r, stage)} | {order_of_breaks(q)} | " +
                    " | ".join(rel_error(q.get(k), ref.get(k)) for k in keys) + " |")
     if len(seeds) >= 3:
         cells = []
@@ -533,7 +538,7 @@ def answer(rows, timing, makeup, stage, key):
     sd, mean = float(np.std(seeds, ddof=1)), float(np.mean(seeds))
     if ref is None or not mean:
         return None
-    for h, s in cfg:
+    for h, s in cfg[:-1]:
         r = next(r for r in rows if (r["makeup"], r["fine"], r["safety"], r["seed"]) == (makeup, h, s, 0))
         q = r[stage].get(key)
         if q is not None and abs(q - ref) <= 2 * sd:
@@ -542,4 +547,5 @@ def answer(rows, timing, makeup, stage, key):
             return (f"{LABEL[key]}: {h * 1e3:g} mm at safety {s:g} lies within 2 sd of the mesh seeds of the reference "
                     f"({fmt(q)} against {fmt(ref)}, sd {fmt(sd)}); {n} runs give the mean to +-10 % at 95 %"
                     + (f", {t} s each on 2 threads alone" if t != "-" else ""))
-    return f"{LABEL[key]}: no configuration short of the reference lies within 2 sd of the mesh seeds"
+    return (f"{LABEL[key]}: no configuration short of the reference ({cfg[-1][0] * 1e3:g} mm at safety "
+            f"{cfg[-1][1]:g}) lies within 2 sd of the mesh seeds")
