@@ -37,8 +37,12 @@ EARLY, LATE = 3.0e-4, 5.0e-3
 BODIES_JITTERED = ["top", "pvb", "bottom"]
 
 
+PENALTIES = [2e10, 2e9]                 # the impactor-top pair's normal_penalty (scenes: 2e11 Pa)
+
+
 def case_name(c):
-    return f"{c['makeup']}-h{round(c['fine'] * 1e6)}-s{c['safety']:g}-m{c['seed']}"
+    pn = f"-pn{c['pn']:.0e}".replace("+", "") if c.get("pn") else ""
+    return f"{c['makeup']}-h{round(c['fine'] * 1e6)}-s{c['safety']:g}-m{c['seed']}{pn}"
 
 
 def cases():
@@ -51,20 +55,24 @@ def cases():
                 out.append(dict(makeup=mk, fine=h, safety=s, seed=0, late=late))
         for k in SEEDS[1:]:
             out.append(dict(makeup=mk, fine=0.0005, safety=0.8, seed=k, late="C"))
+        for pn in PENALTIES:  # the contact penalty, a numerical parameter, at 0.5 mm
+            out.append(dict(makeup=mk, fine=0.0005, safety=0.8, seed=0, late=None, pn=pn))
     return out
 
 
-STAGES = ["A1", "B1", "A2", "B2", "C"]
+STAGES = ["A1", "B1", "A2", "A3", "B2", "C"]
 
 
 def stage_cases(stage):
     """(case, end time) of one stage, cheapest first: A1 the 1 and 0.5 mm cases to 0.3 ms, B1 the
-    1 mm ones on to 5 ms, A2 the 0.25 mm ones to 0.3 ms, B2 the 0.5 mm refinement and step
-    cases on to 5 ms, C the mesh seeds on to 5 ms."""
+    1 mm ones on to 5 ms, A2 the 0.25 mm ones to 0.3 ms, A3 the contact penalty's cases at 0.5 mm
+    to 0.3 ms, B2 the 0.5 mm refinement and step cases on to 5 ms, C the mesh seeds on to 5 ms."""
     if stage == "A1":
-        todo = [(c, EARLY) for c in cases() if c["fine"] >= 0.0005]
+        todo = [(c, EARLY) for c in cases() if c["fine"] >= 0.0005 and not c.get("pn")]
     elif stage == "A2":
         todo = [(c, EARLY) for c in cases() if c["fine"] < 0.0005]
+    elif stage == "A3":
+        todo = [(c, EARLY) for c in cases() if c.get("pn")]
     else:
         todo = [(c, LATE) for c in cases() if c["late"] == stage]
     # The refinement series (safety 0.8, seed 0) of every make-up before the step and seed cases.
@@ -102,6 +110,8 @@ def command(out, c, end):
     if (d / f"{c['makeup']}.checkpoint.h5").exists():
         return [lg, c["makeup"], "--resume"] + common
     sets = [f"time.safety={c['safety']!r}"] + [f"bodies.{b}.mesh_seed={c['seed']}" for b in BODIES_JITTERED]
+    if c.get("pn"):
+        sets.append(f"contact.pairs.0.normal_penalty={c['pn']!r}")
     return [lg, c["makeup"], "--fine", repr(c["fine"])] + common + ["--set"] + sets
 
 

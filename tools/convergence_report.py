@@ -191,11 +191,25 @@ def collect(out, all_cases, case_name, early, late):
     return rows
 
 
-def pick(rows, makeup, fine, safety, seed, stage):
+def pick(rows, makeup, fine, safety, seed, stage, pn=None):
     for r in rows:
-        if (r["makeup"], r["fine"], r["safety"], r["seed"]) == (makeup, fine, safety, seed) and r[stage]:
+        if (r["makeup"], r["fine"], r["safety"], r["seed"], r.get("pn")) == (makeup, fine, safety, seed, pn) and r[stage]:
             return r[stage]
     return None
+
+
+def penalty_table(rows, makeup):
+    """The contact penalty of the impactor on the top ply (a numerical parameter) at 0.5 mm,
+    safety 0.8, mesh seed 0, to 0.3 ms: the scenes' 2e11 Pa and the study's softer ones."""
+    runs = [(2e11, pick(rows, makeup, 0.0005, 0.8, 0, "early"))]
+    runs += sorted(((r["pn"], r["early"]) for r in rows if r["makeup"] == makeup and r.get("pn")), reverse=True)
+    if len(runs) < 2 or runs[0][1] is None:
+        return []
+    keys = ["first_break_top_us", "peak_force_kN", "impulse_Ns", "D1_mm", "broken_length_top_m", "fragments_top"]
+    out = ["| impactor-top normal_penalty (Pa) | " + " | ".join(LABEL[k] for k in keys) + " |", "|---" * (len(keys) + 1) + "|"]
+    for pn, q in runs:
+        out.append(f"| {pn:.0e} | " + " | ".join(fmt(q.get(k)) for k in keys) + " |")
+    return out
 
 
 class Missing:
@@ -303,7 +317,7 @@ def before_after(rows, before, makeup, late):
     both measured here the same way."""
     p, h5 = before / makeup / "summary.json", before / f"{makeup}.h5"
     new = next((r for r in rows if (r["makeup"], r["fine"], r["safety"], r["seed"]) == (makeup, 0.001, 0.8, 0)
-                and r["late"]), None)
+                and not r.get("pn") and r["late"]), None)
     if not p.exists() or not h5.exists() or not new:
         return []
     old_s = json.loads(p.read_text())
@@ -359,6 +373,11 @@ def write(out, doc, all_cases, case_name, early, late, before=None):
             lines, res = table(rows, mk, stage, sizes)
             analysis[mk][stage] = res
             md += [f"## {mk}, at {when * 1e3:g} ms", ""] + lines + [""]
+        pt = penalty_table(rows, mk)
+        if pt:
+            md += [f"### {mk}: the contact penalty at 0.5 mm, to {early * 1e3:g} ms", "",
+                   "The impactor's contact penalty on the top ply is a numerical parameter; a converged answer does "
+                   "not depend on it.", ""] + pt + [""]
         ba = before_after(rows, before, mk, late) if before else []
         if ba:
             md += [f"### {mk}: this round's 1 mm run against the earlier 1 mm run", "",
@@ -434,7 +453,7 @@ def cost_table(rows, makeup, stage, timing=()):
     """Each configuration of the refinement and step series against the finest, smallest-step
     run of the stage, beside the mesh-seed floor at 0.5 mm; wall seconds on one thread in the
     study and on two threads alone."""
-    cfg = sorted({(r["fine"], r["safety"]) for r in rows if r["makeup"] == makeup and r["seed"] == 0 and r[stage]},
+    cfg = sorted({(r["fine"], r["safety"]) for r in rows if r["makeup"] == makeup and r["seed"] == 0 and not r.get("pn") and r[stage]},
                  key=lambda c: (-c[0], -c[1]))
     if len(cfg) < 2:
         return []
@@ -449,7 +468,8 @@ def cost_table(rows, makeup, stage, timing=()):
            "|---" * (len(keys) + 4) + "|"]
     for h, s in cfg[:-1]:
         q = pick(rows, makeup, h, s, 0, stage)
-        r = next(r for r in rows if (r["makeup"], r["fine"], r["safety"], r["seed"]) == (makeup, h, s, 0))
+        r = next(r for r in rows if (r["makeup"], r["fine"], r["safety"], r["seed"]) == (makeup, h, s, 0)
+                 and not r.get("pn"))
         wall = r["wall_early_s"] if stage == "early" else r["wall_s"]
         out.append(f"| {h * 1e3:g} mm, {s:g} | {wall:.0f} | {alone_seconds(timing, r, stage)} | {order_of_breaks(q)} | " +
                    " | ".join(rel_error(q.get(k), ref.get(k)) for k in keys) + " |")
@@ -490,7 +510,7 @@ def cost_figure(rows, timing, makeup, stage, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    cfg = sorted({(r["fine"], r["safety"]) for r in rows if r["makeup"] == makeup and r["seed"] == 0 and r[stage]},
+    cfg = sorted({(r["fine"], r["safety"]) for r in rows if r["makeup"] == makeup and r["seed"] == 0 and not r.get("pn") and r[stage]},
                  key=lambda c: (-c[0], -c[1]))
     if len(cfg) < 2:
         return False
@@ -501,7 +521,8 @@ def cost_figure(rows, timing, makeup, stage, path):
     fig, axes = plt.subplots(1, len(keys), figsize=(3.2 * len(keys), 3.2), squeeze=False)
     for ax, k in zip(axes[0], keys):
         for h, s in cfg[:-1]:
-            r = next(r for r in rows if (r["makeup"], r["fine"], r["safety"], r["seed"]) == (makeup, h, s, 0))
+            r = next(r for r in rows if (r["makeup"], r["fine"], r["safety"], r["seed"]) == (makeup, h, s, 0)
+                 and not r.get("pn"))
             q = r[stage].get(k)
             t = alone_seconds(timing, r, stage)
             sec = float(t.lstrip("~")) if t != "-" else r["wall_s"]
@@ -528,7 +549,7 @@ def cost_figure(rows, timing, makeup, stage, path):
 def answer(rows, timing, makeup, stage, key):
     """The cheapest configuration whose error in `key` against the reference lies within 2 sd
     of the mesh seeds, and the runs of it that give the mean to +-10 % at 95 %."""
-    cfg = sorted({(r["fine"], r["safety"]) for r in rows if r["makeup"] == makeup and r["seed"] == 0 and r[stage]},
+    cfg = sorted({(r["fine"], r["safety"]) for r in rows if r["makeup"] == makeup and r["seed"] == 0 and not r.get("pn") and r[stage]},
                  key=lambda c: (-c[0], -c[1]))
     seeds = [s.get(key) for s in (pick(rows, makeup, 0.0005, 0.8, k, stage) for k in range(5)) if s]
     seeds = [v for v in seeds if v is not None]
@@ -539,7 +560,8 @@ def answer(rows, timing, makeup, stage, key):
     if ref is None or not mean:
         return None
     for h, s in cfg[:-1]:
-        r = next(r for r in rows if (r["makeup"], r["fine"], r["safety"], r["seed"]) == (makeup, h, s, 0))
+        r = next(r for r in rows if (r["makeup"], r["fine"], r["safety"], r["seed"]) == (makeup, h, s, 0)
+                 and not r.get("pn"))
         q = r[stage].get(key)
         if q is not None and abs(q - ref) <= 2 * sd:
             n = max(1, math.ceil((1.96 * sd / (0.1 * abs(mean))) ** 2))
