@@ -198,6 +198,12 @@ def pick(rows, makeup, fine, safety, seed, stage, pn=None):
     return None
 
 
+def row_of(rows, makeup, fine, safety, seed=0):
+    """The study's row of one configuration at the scenes' contact penalty."""
+    return next(r for r in rows if (r["makeup"], r["fine"], r["safety"], r["seed"]) == (makeup, fine, safety, seed)
+                and not r.get("pn"))
+
+
 def penalty_table(rows, makeup):
     """The contact penalty of the impactor on the top ply (a numerical parameter) at 0.5 mm,
     safety 0.8, mesh seed 0, to 0.3 ms: the scenes' 2e11 Pa and the study's softer ones."""
@@ -468,8 +474,7 @@ def cost_table(rows, makeup, stage, timing=()):
            "|---" * (len(keys) + 4) + "|"]
     for h, s in cfg[:-1]:
         q = pick(rows, makeup, h, s, 0, stage)
-        r = next(r for r in rows if (r["makeup"], r["fine"], r["safety"], r["seed"]) == (makeup, h, s, 0)
-                 and not r.get("pn"))
+        r = row_of(rows, makeup, h, s)
         wall = r["wall_early_s"] if stage == "early" else r["wall_s"]
         out.append(f"| {h * 1e3:g} mm, {s:g} | {wall:.0f} | {alone_seconds(timing, r, stage)} | {order_of_breaks(q)} | " +
                    " | ".join(rel_error(q.get(k), ref.get(k)) for k in keys) + " |")
@@ -521,8 +526,7 @@ def cost_figure(rows, timing, makeup, stage, path):
     fig, axes = plt.subplots(1, len(keys), figsize=(3.2 * len(keys), 3.2), squeeze=False)
     for ax, k in zip(axes[0], keys):
         for h, s in cfg[:-1]:
-            r = next(r for r in rows if (r["makeup"], r["fine"], r["safety"], r["seed"]) == (makeup, h, s, 0)
-                 and not r.get("pn"))
+            r = row_of(rows, makeup, h, s)
             q = r[stage].get(k)
             t = alone_seconds(timing, r, stage)
             sec = float(t.lstrip("~")) if t != "-" else r["wall_s"]
@@ -560,8 +564,7 @@ def answer(rows, timing, makeup, stage, key):
     if ref is None or not mean:
         return None
     for h, s in cfg[:-1]:
-        r = next(r for r in rows if (r["makeup"], r["fine"], r["safety"], r["seed"]) == (makeup, h, s, 0)
-                 and not r.get("pn"))
+        r = row_of(rows, makeup, h, s)
         q = r[stage].get(key)
         if q is not None and abs(q - ref) <= 2 * sd:
             n = max(1, math.ceil((1.96 * sd / (0.1 * abs(mean))) ** 2))

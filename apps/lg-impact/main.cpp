@@ -62,6 +62,14 @@ double wall_seconds_from_log(const std::string& log) {
   return wall;
 }
 
+// The --set overrides that give every refinement of the scene the size `size` (the fine zone).
+std::vector<std::string> fine_zone_sets(const SceneSpec& spec, double size) {
+  std::vector<std::string> sets;
+  for (const auto& b : spec.bodies)
+    for (std::size_t i = 0; i < b.refine.size(); ++i) sets.push_back(fmt::format("bodies.{}.refine.{}.size={:.17g}", b.name, i, size));
+  return sets;
+}
+
 // The same beam without the glass's damping (every cracking material's damping 0; the rubber
 // keeps its own), at a 2 mm fine zone to 0.12 ms on
 // the run's threads: the P-front speeds by the same picks (issue 29: the damped precursor named
@@ -74,8 +82,7 @@ void undamped_speeds(const std::string& scene, const SceneSpec& spec, const std:
   rq.scene = scene;
   for (const auto& m : spec.materials)
     if (m.damping > 0 && m.fracture.present) rq.sets.push_back(fmt::format("materials.{}.damping=0", m.name));
-  for (const auto& b : spec.bodies)
-    for (std::size_t i = 0; i < b.refine.size(); ++i) rq.sets.push_back(fmt::format("bodies.{}.refine.{}.size={}", b.name, i, kFine));
+  for (const auto& set : fine_zone_sets(spec, kFine)) rq.sets.push_back(set);
   rq.out = (fs::path(out_dir) / (makeup + "-undamped.h5")).string();
   rq.threads = threads;
   rq.end_time = kEnd;
@@ -97,11 +104,12 @@ int run_makeup(const std::string& makeup, const std::string& scenes, const std::
   const SceneSpec spec = load_scene_file(scene, user_sets);
   std::vector<std::string> sets = user_sets;
   double fine_used = fine;
-  for (const auto& b : spec.bodies)
-    for (std::size_t i = 0; i < b.refine.size(); ++i) {
-      if (fine > 0) sets.push_back(fmt::format("bodies.{}.refine.{}.size={:.17g}", b.name, i, fine));
-      else fine_used = b.refine[i].size;
-    }
+  if (fine > 0) {
+    for (const auto& set : fine_zone_sets(spec, fine)) sets.push_back(set);
+  } else {
+    for (const auto& b : spec.bodies)
+      if (!b.refine.empty()) fine_used = b.refine.back().size;
+  }
   SceneRun rq;
   rq.scene = scene;
   rq.sets = sets;
@@ -204,8 +212,7 @@ int run_ensembles(const std::vector<std::string>& makeups, const std::string& sc
                        "no strength-distribution scene for " + m + " (tools/lg_beam_scenes.py writes <MAKEUP>-weibull.toml)");
     e.sets = user_sets;
     if (fine > 0)
-      for (const auto& b : load_scene_file(e.scene, user_sets).bodies)
-        for (std::size_t i = 0; i < b.refine.size(); ++i) e.sets.push_back(fmt::format("bodies.{}.refine.{}.size={:.17g}", b.name, i, fine));
+      for (const auto& set : fine_zone_sets(load_scene_file(e.scene, user_sets), fine)) e.sets.push_back(set);
     e.out_dir = (fs::path(out_dir) / (m + "-ensemble")).string();
     e.members = members;
     e.jobs = jobs;

@@ -854,14 +854,12 @@ void set_time_step(const SceneSpec& spec, Model& M, std::string& limiter, double
   const DtEstimate est = estimate_stable_dt(M);
   M.dt_stable = est.dt;
   dt_unraised = 0;
-  if (std::any_of(M.joints.penalty.begin(), M.joints.penalty.end(), [](double p) { return p > 0; })) {
-    std::vector<double> own(M.joints.penalty.size(), 0.0);
-    for (uint32_t j = M.crack_begin; j < M.crack_end; ++j) own[j] = M.crack.penalty[M.joints.material[j]];
-    if (own != M.joints.penalty) {
-      std::swap(own, M.joints.penalty);
-      dt_unraised = estimate_stable_dt(M).dt;
-      std::swap(own, M.joints.penalty);
-    }
+  std::vector<double> own(M.joints.penalty.size(), 0.0);
+  for (uint32_t j = M.crack_begin; j < M.crack_end; ++j) own[j] = M.crack.penalty[M.joints.material[j]];
+  if (own != M.joints.penalty) {
+    std::swap(own, M.joints.penalty);
+    dt_unraised = estimate_stable_dt(M).dt;
+    std::swap(own, M.joints.penalty);
   }
   limiter = "triangle " + std::to_string(est.triangle) + " of body \"" +
                  M.bodies.name[M.triangles.body[est.triangle]] + "\"";

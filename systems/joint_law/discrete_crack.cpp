@@ -164,12 +164,16 @@ inline void crack_one(const Columns& c, uint32_t j) {
       const double o = px[q] * nx + py[q] * ny + oi, s = px[q] * ux + py[q] * uy + si;
       // The Coulomb term: in compression (sigma = 2 o f_t / o_p < 0) the shear strength is
       // f_s + mu |sigma|, its peak slip s_p scaled with it (the initial stiffness p / h0 kept).
-      Law Lq = L;
+      Law pressed;
+      const Law* use = &L;
       if (mu > 0 && o < 0) {
         const double fs = L.f_s - mu * 2.0 * o * L.f_t / L.o_p;
-        Lq.s_p = L.s_p * fs / L.f_s;
-        Lq.f_s = fs;
+        pressed = L;
+        pressed.s_p = L.s_p * fs / L.f_s;
+        pressed.f_s = fs;
+        use = &pressed;
       }
+      const Law& Lq = *use;
       const double d = damage(Lq, o, s);
       double D = *dmax[q];
       if (d > D) {  // the history grows (written only then)
