@@ -52,6 +52,7 @@ add_custom_target(layers ALL
 add_library(shatter_core STATIC
   engine/core/errors.cpp
   engine/core/timestep.cpp
+  engine/core/assembled_step.cpp
   engine/core/memory_use.cpp
   engine/core/state_columns.cpp
 )
@@ -139,6 +140,7 @@ if(SHATTER_BUILD_TESTS)
     tests/vibration_test.cpp
     tests/wave_test.cpp
     tests/timestep_test.cpp
+    tests/assembled_step_test.cpp
     tests/clock_test.cpp
     tests/determinism_test.cpp
     tests/scene_test.cpp

@@ -15,6 +15,9 @@ struct TriangleModel {
   std::vector<double> h;                   // characteristic size sqrt(2 A0), m (n_tri)
   std::vector<double> s0xx;                // initial (residual) stress S0_xx, Pa (n_tri; empty = none)
   std::vector<double> mass_scale;          // inertia over the material's, >= 1 (engine/setup/mass_scaling.h; n_tri; empty = none)
+  // The stable step of the triangle's patch over its element bound, in the reference shape
+  // (engine/core/patch_step.h; n_tri; empty = the element bounds alone, time.step_bound = "element").
+  std::vector<double> step_gain;
   std::size_t size() const { return n0.size(); }
 };
 

@@ -32,6 +32,7 @@ void visit_model(const Model& m, V&& v) {
   v("triangles/h", T.h);
   v("triangles/s0xx", T.s0xx);
   v("triangles/mass_scale", T.mass_scale);
+  v("triangles/step_gain", T.step_gain);
   const auto& J = m.joints;
   v("joints/i0", J.i0);
   v("joints/i1", J.i1);

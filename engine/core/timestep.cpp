@@ -140,34 +140,42 @@ double triangle_dt_bound(const double X[3], const double Y[3], double density, d
   return 2.0 / w * (std::sqrt(1 + xi * xi) - xi);
 }
 
-// Row sums of the stiffness that joints and contact add per node. A contact penalty p_n
-// acting on a node that penetrates a target edge by d gives about 3 p_n d (the potential's
-// slope 3/h over an edge of length h), twice for the two roles: 6 p_n per contact-capable
-// node, with the largest penalty of the node's body.
-std::vector<double> stiffness_row_sums(const Model& model) {
+// Row sums of the stiffness that contact adds per node. A contact penalty p_n acting on a node
+// that penetrates a target edge by d gives about 3 p_n d (the potential's slope 3/h over an edge
+// of length h), twice for the two roles: 6 p_n per contact-capable node, with the largest
+// penalty of the node's body.
+std::vector<double> contact_row_sums(const Model& model) {
   std::vector<double> rows(model.nodes.size(), 0.0);
   const auto& C = model.contact;
-  if (C.any) {
-    std::vector<double> body_pn(model.bodies.size(), 0.0);
-    for (std::size_t k = 0; k < C.body_a.size(); ++k)
-      for (uint32_t b : {C.body_a[k], C.body_b[k]}) body_pn[b] = std::max(body_pn[b], C.normal_penalty[k]);
-    const auto& T = model.triangles;
-    std::vector<uint8_t> done(model.nodes.size(), 0);
-    for (uint32_t t = 0; t < T.size(); ++t) {
-      if (!C.capable[t]) continue;
-      for (uint32_t n : {T.n0[t], T.n1[t], T.n2[t]})
-        if (!done[n]) {
-          rows[n] += 6.0 * body_pn[T.body[t]];
-          done[n] = 1;
-        }
-    }
+  if (!C.any) return rows;
+  std::vector<double> body_pn(model.bodies.size(), 0.0);
+  for (std::size_t k = 0; k < C.body_a.size(); ++k)
+    for (uint32_t b : {C.body_a[k], C.body_b[k]}) body_pn[b] = std::max(body_pn[b], C.normal_penalty[k]);
+  const auto& T = model.triangles;
+  std::vector<uint8_t> done(model.nodes.size(), 0);
+  for (uint32_t t = 0; t < T.size(); ++t) {
+    if (!C.capable[t]) continue;
+    for (uint32_t n : {T.n0[t], T.n1[t], T.n2[t]})
+      if (!done[n]) {
+        rows[n] += 6.0 * body_pn[T.body[t]];
+        done[n] = 1;
+      }
   }
-  for (std::size_t j = 0; j < model.joints.size(); ++j) {
-    const uint32_t m = model.joints.material[j];
-    const auto& I = model.interfaces;
-    // Interface joints: stiffness per unit length K, so the row sum is K h0.
-    const double p = j < model.xn_begin ? model.joints.penalty[j]
-                                        : std::max({I.k_n[m], I.k_t[m], I.k_c[m]}) * model.joints.h0[j];
+  return rows;
+}
+
+double joint_row(const Model& model, uint32_t j) {
+  // Interface joints: stiffness per unit length K, so the row sum is K h0.
+  const auto& I = model.interfaces;
+  const uint32_t m = model.joints.material[j];
+  return j < model.xn_begin ? model.joints.penalty[j] : std::max({I.k_n[m], I.k_t[m], I.k_c[m]}) * model.joints.h0[j];
+}
+
+// The contact's rows plus the joints': each joint adds its row sum to its four nodes.
+std::vector<double> stiffness_row_sums(const Model& model) {
+  std::vector<double> rows = contact_row_sums(model);
+  for (uint32_t j = 0; j < model.joints.size(); ++j) {
+    const double p = joint_row(model, j);
     for (uint32_t n : {model.joints.i0[j], model.joints.i1[j], model.joints.j0[j], model.joints.j1[j]}) rows[n] += p;
   }
   return rows;
@@ -183,6 +191,9 @@ namespace {
 int check_triangle(const Model& model, const State& state, const std::vector<double>& rows, uint32_t t,
                    double threshold, DtEstimate& e) {
   const auto& T = model.triangles;
+  // The element bound of the current shape times the triangle's step gain (patch_step.h).
+  const double gain = T.step_gain.empty() ? 1.0 : T.step_gain[t];
+  threshold /= gain;
   const auto& M = model.materials;
   double X[3], Y[3];
   corners(T, t, state.nodes.x, state.nodes.y, X, Y);
@@ -210,7 +221,9 @@ int check_triangle(const Model& model, const State& state, const std::vector<dou
   // Not cleared by the bound: the element eigenvalue bound of the current shape.
   e = triangle_dt_reduced(X, Y, density, M.lambda[m], M.mu[m], ks, extra);
   e.triangle = t;
-  return e.dt < threshold ? 2 : 0;
+  const bool below = e.dt < threshold;
+  e.dt *= gain;
+  return below ? 2 : 0;
 }
 
 // The smaller of two limits, the lower id on a tie (so the reduction is order-free).
@@ -292,7 +305,8 @@ DtEstimate estimate_stable_dt(const Model& model) {
   DtEstimate best;
   best.dt = std::numeric_limits<double>::infinity();
   for (uint32_t t = 0; t < model.triangles.size(); ++t) {
-    const DtEstimate e = triangle_limit(model, rows, t);
+    DtEstimate e = triangle_limit(model, rows, t);
+    if (!model.triangles.step_gain.empty()) e.dt *= model.triangles.step_gain[t];
     if (e.dt < best.dt) best = e;
   }
   return best;

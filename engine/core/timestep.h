@@ -53,6 +53,8 @@ DtEstimate estimate_stable_dt(const Model& model);
 // The pieces of the estimate, for the mass scaling (engine/setup/mass_scaling.h): the joint and
 // contact stiffness row sums per node, and one triangle's limit with them.
 std::vector<double> stiffness_row_sums(const Model& model);
+std::vector<double> contact_row_sums(const Model& model);  // the contact's part alone
+double joint_row(const Model& model, uint32_t j);           // joint j's row sum (its larger penalty), Pa
 DtEstimate triangle_limit(const Model& model, const std::vector<double>& rows, uint32_t t);
 // Its two mass-dependent inputs: the joint and contact term (the largest row sum over node
 // mass among the triangle's nodes, 1/s^2), and the limit for a given density and term.

@@ -64,6 +64,14 @@ struct RaisedPenalty {
   double largest = 0;                  // the largest joint penalty, Pa
 };
 
+// The assembled mesh's stable step (engine/core/assembled_step.h; dt 0: not asked for).
+struct AssembledLimit {
+  double dt = 0;            // s
+  double undamped = 0;      // 2 / sqrt(lambda_max(M^-1 K)), s
+  int iterations = 0;       // power iterations in all
+  double uncertainty = 0;   // relative change of the eigenvalue over the last iterations
+};
+
 // What the setup did and found, for the log, `shatter check` and /meta. No system reads it.
 struct SetupReport {
   PrestressReport relax;           // steps 0: no residual stress field
@@ -72,6 +80,8 @@ struct SetupReport {
   std::string dt_limiter;          // which entity set the step estimate
   std::vector<RaisedPenalty> penalty;  // per material (engine/setup/builder.cpp joint_extents)
   double dt_unraised = 0;          // the stable step with the materials' own penalties (0: none raised), s
+  AssembledLimit assembled;        // time.step_bound = "assembled"
+  double dt_element = 0;           // the element bounds' estimate, s
 };
 
 // What a run was built from and where it writes: the run and io layers read it, no system does.

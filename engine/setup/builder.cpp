@@ -13,6 +13,7 @@
 #include <spdlog/fmt/fmt.h>
 
 #include "engine/setup/mass_scaling.h"
+#include "engine/core/assembled_step.h"
 #include "engine/setup/mesh_jitter.h"
 #include "engine/setup/mesher.h"
 #include "engine/setup/prestress.h"
@@ -847,18 +848,37 @@ void initial_state(const SceneSpec& spec, const Model& M, State& S) {
   S.kinetic0 = ke;
 }
 
+// The stable step estimate: the element bounds (timestep.h), or where the scene asks for it the
+// assembled mesh's limit (assembled_step.h), which sets one step gain on every triangle for the
+// run's check of the current shapes.
+DtEstimate step_estimate(const SceneSpec& spec, Model& M, AssembledLimit& assembled) {
+  M.triangles.step_gain.clear();
+  DtEstimate e = estimate_stable_dt(M);
+  assembled.dt = 0;
+  if (!spec.assembled_step) return e;
+  assembled = assembled_limit(M);
+  // The gain carries 1e-9 more, so that the check's own element limit (the closed form of
+  // timestep.h, equal to rounding) passes the reference shape at safety 1.
+  M.triangles.step_gain.assign(M.triangles.size(), assembled.dt / e.dt * (1 + 1e-9));
+  e.dt = assembled.dt;
+  return e;
+}
+
 // The time step: safety times the estimate, or the scene's own (refused above the estimate).
 // The stable step, and where a joint's penalty was raised the step its material's own penalty
 // would give (what the exact fracture energy costs).
-void set_time_step(const SceneSpec& spec, Model& M, std::string& limiter, double& dt_unraised) {
-  const DtEstimate est = estimate_stable_dt(M);
+void set_time_step(const SceneSpec& spec, Model& M, std::string& limiter, double& dt_unraised, AssembledLimit& assembled) {
+  const DtEstimate est = step_estimate(spec, M, assembled);
   M.dt_stable = est.dt;
   dt_unraised = 0;
   std::vector<double> own(M.joints.penalty.size(), 0.0);
   for (uint32_t j = M.crack_begin; j < M.crack_end; ++j) own[j] = M.crack.penalty[M.joints.material[j]];
   if (own != M.joints.penalty) {
     std::swap(own, M.joints.penalty);
-    dt_unraised = estimate_stable_dt(M).dt;
+    std::vector<double> gain = std::move(M.triangles.step_gain);
+    AssembledLimit unraised;
+    dt_unraised = step_estimate(spec, M, unraised).dt;
+    M.triangles.step_gain = std::move(gain);
     std::swap(own, M.joints.penalty);
   }
   limiter = "triangle " + std::to_string(est.triangle) + " of body \"" +
@@ -973,7 +993,7 @@ World build_world(const SceneSpec& spec, std::vector<RawMesh> meshes) {
   M.gravity_y = spec.gravity[1];
   apply_mass_scaling(spec, M, w.report.mass_scaling);
   initial_state(spec, M, w.state);
-  set_time_step(spec, M, w.report.dt_limiter, w.report.dt_unraised);
+  set_time_step(spec, M, w.report.dt_limiter, w.report.dt_unraised, w.report.assembled);
   relax(spec, w);
   return w;
 }

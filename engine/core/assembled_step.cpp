@@ -1,0 +1,128 @@
+#include "engine/core/assembled_step.h"
+
+#include <Eigen/Dense>
+#include <Eigen/Sparse>
+#include <cmath>
+#include <random>
+
+#include "engine/core/timestep.h"
+
+namespace shatter {
+
+namespace {
+
+using Sparse = Eigen::SparseMatrix<double, Eigen::RowMajor>;
+using Triplets = std::vector<Eigen::Triplet<double>>;
+
+// Element stiffness and damping (small strain, reference shape) of triangle t, added to K and C.
+void add_element(const Model& model, uint32_t t, Triplets& K, Triplets& C) {
+  const auto& T = model.triangles;
+  const auto& N = model.nodes;
+  const uint32_t n[3] = {T.n0[t], T.n1[t], T.n2[t]};
+  double X[3], Y[3];
+  for (int i = 0; i < 3; ++i) X[i] = N.x0[n[i]], Y[i] = N.y0[n[i]];
+  const double a2 = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
+  Eigen::Matrix<double, 3, 6> B = Eigen::Matrix<double, 3, 6>::Zero();
+  for (int i = 0; i < 3; ++i) {
+    const double bx = (Y[(i + 1) % 3] - Y[(i + 2) % 3]) / a2, by = (X[(i + 2) % 3] - X[(i + 1) % 3]) / a2;
+    B(0, 2 * i) = bx;
+    B(1, 2 * i + 1) = by;
+    B(2, 2 * i) = by;
+    B(2, 2 * i + 1) = bx;
+  }
+  const auto& M = model.materials;
+  const uint32_t m = T.material[t];
+  const double lam = M.lambda[m], mu = M.mu[m], ks = T.h[t] * M.viscous_per_h[m];
+  Eigen::Matrix3d D, V;
+  D << lam + 2 * mu, lam, 0, lam, lam + 2 * mu, 0, 0, 0, mu;
+  V << ks, 0, 0, 0, ks, 0, 0, 0, 0.5 * ks;
+  const Eigen::Matrix<double, 6, 6> k = 0.5 * a2 * B.transpose() * D * B, c = 0.5 * a2 * B.transpose() * V * B;
+  for (int r = 0; r < 6; ++r)
+    for (int q = 0; q < 6; ++q) {
+      const int gr = 2 * static_cast<int>(n[r / 2]) + r % 2, gq = 2 * static_cast<int>(n[q / 2]) + q % 2;
+      K.emplace_back(gr, gq, k(r, q));
+      if (ks > 0) C.emplace_back(gr, gq, c(r, q));
+    }
+}
+
+// Joint j: the relative displacement of its sides by the Simpson rule, rows p/3, p/6, -p/3,
+// -p/6 in each direction (p its larger penalty, joint_row).
+void add_joint(const Model& model, uint32_t j, Triplets& K) {
+  const auto& J = model.joints;
+  const uint32_t q[4] = {J.i0[j], J.i1[j], J.j0[j], J.j1[j]};
+  const double p = joint_row(model, j);
+  const double S[2][2] = {{1.0 / 3, 1.0 / 6}, {1.0 / 6, 1.0 / 3}};
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c)
+      for (int d = 0; d < 2; ++d)
+        K.emplace_back(2 * q[r] + d, 2 * q[c] + d, ((r < 2) == (c < 2) ? p : -p) * S[r % 2][c % 2]);
+}
+
+// The mass-normalised K and C of the whole model.
+void assemble(const Model& model, Sparse& A, Sparse& C) {
+  const int n = 2 * static_cast<int>(model.nodes.size());
+  Triplets k, c;
+  for (uint32_t t = 0; t < model.triangles.size(); ++t) add_element(model, t, k, c);
+  for (uint32_t j = 0; j < model.joints.size(); ++j) add_joint(model, j, k);
+  const std::vector<double> rows = contact_row_sums(model);
+  for (int i = 0; i < n; ++i)
+    if (rows[i / 2] > 0) k.emplace_back(i, i, rows[i / 2]);
+  Eigen::VectorXd s(n);
+  for (int i = 0; i < n; ++i) s(i) = std::sqrt(model.nodes.inv_mass[i / 2]);
+  A.resize(n, n);
+  C.resize(n, n);
+  A.setFromTriplets(k.begin(), k.end());
+  C.setFromTriplets(c.begin(), c.end());
+  A = s.asDiagonal() * A * s.asDiagonal();
+  C = s.asDiagonal() * C * s.asDiagonal();
+}
+
+// `its` power iterations on G = a A + c C from x (normalised in place); returns the Rayleigh
+// quotient and its relative change over the last tenth of the iterations.
+double power(const Sparse& A, const Sparse& C, double a, double c, int its, Eigen::VectorXd& x, double& change) {
+  double r = 0, r_mark = 0;
+  for (int i = 0; i < its; ++i) {
+    const Eigen::VectorXd y = a * (A * x) + c * (C * x);
+    r = x.dot(y);
+    x = y / y.norm();
+    if (i == its - 1 - its / 10) r_mark = r;
+  }
+  change = r > 0 ? std::abs(r - r_mark) / r : 0.0;
+  return r;
+}
+
+}  // namespace
+
+AssembledLimit assembled_limit(const Model& model) {
+  Sparse A, C;
+  assemble(model, A, C);
+  AssembledLimit out;
+  std::mt19937_64 gen(20261222);
+  Eigen::VectorXd x(A.rows());
+  for (Eigen::Index i = 0; i < x.size(); ++i) x(i) = static_cast<double>(gen() >> 11) * 0x1.0p-53 - 0.5;
+  x /= x.norm();
+  double change = 0;
+  const double la = power(A, C, 1.0, 0.0, 600, x, change);
+  out.undamped = 2.0 / std::sqrt(la);
+  out.iterations = 600;
+  double dt = out.undamped;
+  for (int outer = 0; outer < 8; ++outer) {
+    // The vector's own quadratic: dt^2/4 x^T A x + dt/2 x^T C x = 1.
+    const double a = x.dot(A * x), c = x.dot(C * x);
+    const double next = 2.0 * (std::sqrt(0.25 * c * c + a) - 0.5 * c) / a;
+    const bool done = std::abs(next - dt) <= 1e-6 * dt;
+    dt = next;
+    power(A, C, 0.25 * dt * dt, 0.5 * dt, 200, x, change);
+    out.iterations += 200;
+    if (done) break;
+  }
+  const double g = power(A, C, 0.25 * dt * dt, 0.5 * dt, 400, x, change);
+  out.iterations += 400;
+  out.uncertainty = change;
+  // At dt the eigenvalue is g (from below); at dt / g it is at most 1 (both terms shrink at least
+  // in proportion), then the margin for what the iteration has not yet found.
+  out.dt = dt / std::max(g, 1.0) / (1.0 + 10.0 * change);
+  return out;
+}
+
+}  // namespace shatter
