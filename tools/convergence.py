@@ -3,7 +3,7 @@
 0.25 mm, two step safeties (0.8, the scenes' own, and 0.7), and five meshes at 0.5 mm (mesh_seed
 0, Gmsh's own, and 1-4: interior nodes moved at random, engine/setup/mesh_jitter.h).
 
-    /usr/bin/python3 tools/convergence.py run [--jobs 2] [--stage A1|B1|A2|B2|C] [--out results/convergence]
+    /usr/bin/python3 tools/convergence.py run [--jobs 2] [--stage A1|B1|A2|A3|A4|B2|C] [--out results/convergence]
     /usr/bin/python3 tools/convergence.py report [--out results/convergence] [--doc docs/results]
     /usr/bin/python3 tools/convergence.py time [--sizes 0.001,0.0005]   # on 2 threads to 0.3 ms, alone
 
@@ -42,7 +42,8 @@ PENALTIES = [2e10, 2e9]                 # the impactor-top pair's normal_penalty
 
 def case_name(c):
     pn = f"-pn{c['pn']:.0e}".replace("+", "") if c.get("pn") else ""
-    return f"{c['makeup']}-h{round(c['fine'] * 1e6)}-s{c['safety']:g}-m{c['seed']}{pn}"
+    bound = f"-{c['bound']}" if c.get("bound") else ""
+    return f"{c['makeup']}-h{round(c['fine'] * 1e6)}-s{c['safety']:g}-m{c['seed']}{pn}{bound}"
 
 
 def cases():
@@ -57,22 +58,26 @@ def cases():
             out.append(dict(makeup=mk, fine=0.0005, safety=0.8, seed=k, late="C"))
         for pn in PENALTIES:  # the contact penalty, a numerical parameter, at 0.5 mm
             out.append(dict(makeup=mk, fine=0.0005, safety=0.8, seed=0, late=None, pn=pn))
+        # The stable step measured on the assembled mesh (time.step_bound, issue 32) at 0.5 mm.
+        out.append(dict(makeup=mk, fine=0.0005, safety=0.8, seed=0, late=None, bound="assembled"))
     return out
 
 
-STAGES = ["A1", "B1", "A2", "A3", "B2", "C"]
+STAGES = ["A1", "B1", "A2", "A3", "A4", "B2", "C"]
 
 
 def stage_cases(stage):
     """(case, end time) of one stage, cheapest first: A1 the 1 and 0.5 mm cases to 0.3 ms, B1 the
     1 mm ones on to 5 ms, A2 the 0.25 mm ones to 0.3 ms, A3 the contact penalty's cases at 0.5 mm
-    to 0.3 ms, B2 the 0.5 mm refinement and step cases on to 5 ms, C the mesh seeds on to 5 ms."""
+    to 0.3 ms, A4 the assembled step bound's at 0.5 mm to 0.3 ms, B2 the 0.5 mm refinement and step cases on to 5 ms, C the mesh seeds on to 5 ms."""
     if stage == "A1":
         todo = [(c, EARLY) for c in cases() if c["fine"] >= 0.0005 and not c.get("pn")]
     elif stage == "A2":
         todo = [(c, EARLY) for c in cases() if c["fine"] < 0.0005]
     elif stage == "A3":
         todo = [(c, EARLY) for c in cases() if c.get("pn")]
+    elif stage == "A4":
+        todo = [(c, EARLY) for c in cases() if c.get("bound")]
     else:
         todo = [(c, LATE) for c in cases() if c["late"] == stage]
     # The refinement series (safety 0.8, seed 0) of every make-up before the step and seed cases.
@@ -87,11 +92,12 @@ def reached(out, c):
     return json.loads(p.read_text())["end_time"]
 
 
-def freeze(out):
+def freeze(out, name="frozen"):
     """The study's own copy of lg-impact and the beam scenes, made at its first run, so that a
     rebuild or a regenerated scene while it runs changes none of its cases (the revision is
-    recorded beside them)."""
-    f = out / "frozen"
+    recorded beside them). The step bound's cases have their own copy (`frozen-step-bound`):
+    the study's first copy predates the key."""
+    f = out / name
     if not (f / "lg-impact").exists():
         f.mkdir(parents=True, exist_ok=True)
         shutil.copy2(ROOT / "build" / "lg-impact", f / "lg-impact")
@@ -103,7 +109,7 @@ def freeze(out):
 
 def command(out, c, end):
     d = out / case_name(c)
-    f = freeze(out)
+    f = freeze(out, "frozen-step-bound" if c.get("bound") else "frozen")
     lg = str(f / "lg-impact")
     common = ["--end-time", repr(end), "--threads", "1", "--out-dir", str(d), "--no-pictures", "--quiet",
               "--checkpoint-every", "5e-5", "--scenes", str(f / "scenes")]
@@ -112,6 +118,8 @@ def command(out, c, end):
     sets = [f"time.safety={c['safety']!r}"] + [f"bodies.{b}.mesh_seed={c['seed']}" for b in BODIES_JITTERED]
     if c.get("pn"):
         sets.append(f"contact.pairs.0.normal_penalty={c['pn']!r}")
+    if c.get("bound"):
+        sets.append(f"time.step_bound={c['bound']}")
     return [lg, c["makeup"], "--fine", repr(c["fine"])] + common + ["--set"] + sets
 
 

@@ -218,6 +218,34 @@ def penalty_table(rows, makeup):
     return out
 
 
+def step_bound_table(rows, variants, makeup, seeds=(0, 1, 2, 3, 4)):
+    """The stable step measured on the assembled mesh (time.step_bound = "assembled") against the
+    element bounds' (the study's seed-0 run), at 0.5 mm, safety 0.8, to 0.3 ms, beside the spread
+    over the five meshes: a change inside 2 sd of that spread is below what one run resolves."""
+    base = pick(rows, makeup, 0.0005, 0.8, 0, "early")
+    var = next((r for r in variants if r["makeup"] == makeup and r.get("bound") == "assembled" and r["early"]), None)
+    if base is None or var is None:
+        return []
+    q = var["early"]
+    keys = ["dt_s", "first_break_top_us", "first_break_bottom_us", "peak_force_kN", "impulse_Ns", "D1_mm", "D2_mm",
+            "broken_length_top_m", "fragments_top", "crossings_top_upper", "crossings_top_lower"]
+    out = ["| quantity | element bounds | assembled | change | mesh seeds: mean, sd | change / sd |",
+           "|---|---|---|---|---|---|"]
+    for k in keys:
+        a, b = base.get(k), q.get(k)
+        vals = [v.get(k) for v in (pick(rows, makeup, 0.0005, 0.8, m, "early") for m in seeds) if v]
+        spread, ratio = "-", "-"
+        if k != "dt_s" and vals and all(isinstance(v, (int, float)) for v in vals) and len(vals) > 1:
+            mean = sum(vals) / len(vals)
+            sd = math.sqrt(sum((v - mean) ** 2 for v in vals) / (len(vals) - 1))
+            spread = f"{fmt(mean)}, {fmt(sd)} ({len(vals)} runs)"
+            if isinstance(a, (int, float)) and isinstance(b, (int, float)) and sd > 0:
+                ratio = f"{(b - a) / sd:+.2f}"
+        change = f"{b - a:+.3g}" if isinstance(a, (int, float)) and isinstance(b, (int, float)) else "-"
+        out.append(f"| {LABEL.get(k, 'time step (s)')} | {fmt(a)} | {fmt(b)} | {change} | {spread} | {ratio} |")
+    return out
+
+
 class Missing:
     """A run not (yet) done, unlike None: an event that did not occur."""
 
@@ -342,9 +370,13 @@ def before_after(rows, before, makeup, late):
 
 def write(out, doc, all_cases, case_name, early, late, before=None):
     rows = collect(out, all_cases, case_name, early, late)
+    # The step bound's runs are set apart: every other table is made of the element bounds' runs.
+    variants = [r for r in rows if r.get("bound")]
+    every = rows
+    rows = [r for r in rows if not r.get("bound")]
     doc.mkdir(parents=True, exist_ok=True)
     flat = []
-    for r in rows:
+    for r in every:
         for stage in ("early", "late"):
             if r[stage]:
                 flat.append(dict(case=r["case"], stage=stage, wall_s=round(r["wall_s"], 1), **r[stage]))
@@ -359,7 +391,7 @@ def write(out, doc, all_cases, case_name, early, late, before=None):
           "`/usr/bin/python3 tools/convergence.py run` (each through `lg-impact` on one thread, two at once, "
           "on the shared 2-core machine). Every number below is read from those runs; per-run values in "
           "`convergence.csv`, the analysis in `convergence.json`.", "",
-          f"{len(rows)} of {len(all_cases)} runs have reached 0.3 ms; "
+          f"{len(every)} of {len(all_cases)} runs have reached 0.3 ms; "
           f"{sum(1 for r in rows if r['late'])} of {sum(1 for c in all_cases if c['late'])} planned have reached 5 ms. "
           "Runs not yet finished are continued by running the study again."
           + (f" The runs use the study's own copy of `lg-impact` and the scenes, frozen at revision "
@@ -379,6 +411,12 @@ def write(out, doc, all_cases, case_name, early, late, before=None):
             lines, res = table(rows, mk, stage, sizes)
             analysis[mk][stage] = res
             md += [f"## {mk}, at {when * 1e3:g} ms", ""] + lines + [""]
+        sb = step_bound_table(rows, variants, mk)
+        if sb:
+            md += [f"### {mk}: the stable step measured on the assembled mesh, at 0.5 mm to {early * 1e3:g} ms", "",
+                   "`time.step_bound = \"assembled\"` (engine/core/assembled_step.h) takes a longer step than the "
+                   "element bounds; the last column is the change in units of the spread over the five meshes.", ""]
+            md += sb + [""]
         pt = penalty_table(rows, mk)
         if pt:
             md += [f"### {mk}: the contact penalty at 0.5 mm, to {early * 1e3:g} ms", "",
@@ -411,7 +449,7 @@ def write(out, doc, all_cases, case_name, early, late, before=None):
             a = order_answer(rows, mk, stage)
             if a:
                 md += [f"Cracking order of {mk} by {when * 1e3:g} ms over the meshes at 0.5 mm:", ""] + a + [""]
-    md += ["## The runs", ""] + runs_table(rows) + [""]
+    md += ["## The runs", ""] + runs_table(every) + [""]
     (doc / "convergence.md").write_text("\n".join(md) + "\n")
     (doc / "convergence.json").write_text(json.dumps(analysis, indent=1, default=str) + "\n")
     print(f"wrote {doc / 'convergence.md'} ({len(rows)} runs)")

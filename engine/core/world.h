@@ -68,6 +68,7 @@ struct RaisedPenalty {
 struct AssembledLimit {
   double dt = 0;            // s
   double undamped = 0;      // 2 / sqrt(lambda_max(M^-1 K)), s
+  double element = 0;       // the element bounds' estimate (engine/core/timestep.h), s
   int iterations = 0;       // power iterations in all
   double uncertainty = 0;   // relative change of the eigenvalue over the last iterations
 };
@@ -81,7 +82,6 @@ struct SetupReport {
   std::vector<RaisedPenalty> penalty;  // per material (engine/setup/builder.cpp joint_extents)
   double dt_unraised = 0;          // the stable step with the materials' own penalties (0: none raised), s
   AssembledLimit assembled;        // time.step_bound = "assembled"
-  double dt_element = 0;           // the element bounds' estimate, s
 };
 
 // What a run was built from and where it writes: the run and io layers read it, no system does.

@@ -857,6 +857,7 @@ DtEstimate step_estimate(const SceneSpec& spec, Model& M, AssembledLimit& assemb
   assembled.dt = 0;
   if (!spec.assembled_step) return e;
   assembled = assembled_limit(M);
+  assembled.element = e.dt;
   // The gain carries 1e-9 more, so that the check's own element limit (the closed form of
   // timestep.h, equal to rounding) passes the reference shape at safety 1.
   M.triangles.step_gain.assign(M.triangles.size(), assembled.dt / e.dt * (1 + 1e-9));
@@ -942,6 +943,14 @@ std::string inexact_broken_summary(const World& w) {
   return n ? fmt::format("{} broken joints had a capped penalty too low for the exact energy (each dissipated up to "
                          "{:.4g} J/m^2 more than G)", n, excess)
            : std::string();
+}
+
+std::string step_bound_summary(const World& w) {
+  const AssembledLimit& a = w.report.assembled;
+  if (!(a.dt > 0)) return {};
+  return fmt::format("stable step of the assembled mesh {:.6g} s (measured: {} power iterations, last change {:.2g}); "
+                     "the element bounds give {:.6g} s ({:.3f} times the steps), undamped {:.6g} s",
+                     a.dt, a.iterations, a.uncertainty, a.element, a.dt / a.element, a.undamped);
 }
 
 std::string penalty_summary(const World& w) {

@@ -20,6 +20,9 @@ World build_world(const SceneSpec& spec, std::vector<RawMesh> meshes);
 // (empty: none raised).
 std::string penalty_summary(const World& w);
 
+// time.step_bound = "assembled": the measured step against the element bounds' (empty: not asked for).
+std::string step_bound_summary(const World& w);
+
 // After a run: how many broken joints were among those penalty_summary calls inexact (empty: none).
 std::string inexact_broken_summary(const World& w);
 
