@@ -6,8 +6,10 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <spdlog/fmt/fmt.h>
+#include <tbb/task_arena.h>
 
 #include "engine/setup/scene.h"
 #include "engine/core/timestep.h"
@@ -133,6 +135,17 @@ TEST(AssembledStep, JointedDampedPlateIsStableAtTheMeasuredLimitAndNotTenPerCent
   shake(above);
   above.model.dt = 1.1 * above.model.dt_stable;  // bypasses the scene check on purpose
   EXPECT_GT(growth(above, 20000), 1e3);
+}
+
+// The measurement is the same bits on 1 and 2 threads (its products are summed row by row in a
+// fixed order).
+TEST(AssembledStep, SameStepOnOneAndTwoThreads) {
+  double dt[2];
+  for (int k = 0; k < 2; ++k) {
+    tbb::task_arena arena(k + 1);
+    arena.execute([&] { dt[k] = world_from(jointed_plate("assembled")).model.dt_stable; });
+  }
+  EXPECT_EQ(std::memcmp(&dt[0], &dt[1], sizeof(double)), 0) << dt[0] << " " << dt[1];
 }
 
 // A step bound other than the two is refused, naming the key.

@@ -2,6 +2,8 @@
 
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <cmath>
 #include <random>
 
@@ -77,12 +79,26 @@ void assemble(const Model& model, Sparse& A, Sparse& C) {
   C = s.asDiagonal() * C * s.asDiagonal();
 }
 
+// y = a A x + c C x, row by row in parallel: each row's sum in its own order, so the same bits
+// on any thread count.
+void apply(const Sparse& A, const Sparse& C, double a, double c, const Eigen::VectorXd& x, Eigen::VectorXd& y) {
+  tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, A.outerSize(), 256), [&](const tbb::blocked_range<Eigen::Index>& r) {
+    for (Eigen::Index i = r.begin(); i < r.end(); ++i) {
+      double sa = 0, sc = 0;
+      for (Sparse::InnerIterator it(A, i); it; ++it) sa += it.value() * x(it.index());
+      for (Sparse::InnerIterator it(C, i); it; ++it) sc += it.value() * x(it.index());
+      y(i) = a * sa + c * sc;
+    }
+  });
+}
+
 // `its` power iterations on G = a A + c C from x (normalised in place); returns the Rayleigh
 // quotient and its relative change over the last tenth of the iterations.
 double power(const Sparse& A, const Sparse& C, double a, double c, int its, Eigen::VectorXd& x, double& change) {
   double r = 0, r_mark = 0;
+  Eigen::VectorXd y(x.size());
   for (int i = 0; i < its; ++i) {
-    const Eigen::VectorXd y = a * (A * x) + c * (C * x);
+    apply(A, C, a, c, x, y);
     r = x.dot(y);
     x = y / y.norm();
     if (i == its - 1 - its / 10) r_mark = r;
@@ -108,7 +124,11 @@ AssembledLimit assembled_limit(const Model& model) {
   double dt = out.undamped;
   for (int outer = 0; outer < 8; ++outer) {
     // The vector's own quadratic: dt^2/4 x^T A x + dt/2 x^T C x = 1.
-    const double a = x.dot(A * x), c = x.dot(C * x);
+    Eigen::VectorXd y(x.size());
+    apply(A, C, 1.0, 0.0, x, y);
+    const double a = x.dot(y);
+    apply(A, C, 0.0, 1.0, x, y);
+    const double c = x.dot(y);
     const double next = 2.0 * (std::sqrt(0.25 * c * c + a) - 0.5 * c) / a;
     const bool done = std::abs(next - dt) <= 1e-6 * dt;
     dt = next;

@@ -875,10 +875,11 @@ void set_time_step(const SceneSpec& spec, Model& M, std::string& limiter, double
   std::vector<double> own(M.joints.penalty.size(), 0.0);
   for (uint32_t j = M.crack_begin; j < M.crack_end; ++j) own[j] = M.crack.penalty[M.joints.material[j]];
   if (own != M.joints.penalty) {
+    // The element bounds with the materials' own penalties; with the assembled step, scaled by
+    // its gain over the element bounds (a second measurement would double the setup's cost).
     std::swap(own, M.joints.penalty);
     std::vector<double> gain = std::move(M.triangles.step_gain);
-    AssembledLimit unraised;
-    dt_unraised = step_estimate(spec, M, unraised).dt;
+    dt_unraised = estimate_stable_dt(M).dt * (assembled.dt > 0 ? assembled.dt / assembled.element : 1.0);
     M.triangles.step_gain = std::move(gain);
     std::swap(own, M.joints.penalty);
   }
