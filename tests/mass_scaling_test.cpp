@@ -126,7 +126,7 @@ TEST(MassScaling, StepAlreadyMetLeavesTheModelUnchanged) {
 // Kicked, clamped at the left edge (energy_growth: tests/builders.h). The point of it: at the
 // scaled step the scaled model runs stably, where the unscaled one,
 // at the same step, does not. The step is twice the unscaled estimate, beyond its real limit
-// (within 1.2-1.3x of the estimate on the beam, docs/performance.md).
+// (within 1.2-1.3x of the estimate on the beam, docs/performance-history.md).
 TEST(MassScaling, ScaledModelIsStableAtAStepTheUnscaledOneIsNot) {
   const std::string kick = "[[supports]]\nbody = \"plate\"\nmin = [0.0, 0.0]\nmax = [0.0, 0.02]\nfix = [\"x\", \"y\"]\n";
   auto scene = [&](const std::string& time_extra) {

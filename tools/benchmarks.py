@@ -8,7 +8,7 @@ revision, the command, and one table per benchmark family: wall time per iterati
 second and the benchmark's counters. The raw JSON goes beside the page (FILE with .json), so a
 later run can be compared against it. The benchmarks run one after another, so two rows compare
 only as well as the machine's load held still between them; ratios that matter are measured
-within one benchmark (lanes, threads) or with random interleaving (docs/performance.md).
+within one benchmark (lanes, threads) or with random interleaving (docs/performance-history.md).
 """
 import argparse
 import json
@@ -134,7 +134,7 @@ def main():
         "",
         "The benchmarks run one after another: two rows compare only as well as the load held still",
         "between them. Ratios measured within one benchmark (lane widths, threads) or with random",
-        "interleaving are in docs/performance.md.",
+        "interleaving are in docs/performance-history.md.",
         "",
         tables(data.get("benchmarks", [])),
     ]

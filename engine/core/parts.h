@@ -4,7 +4,7 @@
 // of P takes part p of every force system and of the node pass, so each thread keeps working
 // on the same entities and the same nodes from step to step, and their cache lines stay in
 // its core's caches. (On this project's 2-core machine a cache line passed between the cores
-// costs a round trip of about 500 ns, `BM_CacheLineRoundTrip`; `docs/performance.md`, "Fixed
+// costs a round trip of about 500 ns, `BM_CacheLineRoundTrip`; `docs/performance-history.md`, "Fixed
 // parts per thread".) Which thread
 // takes which entity never changes a result: each entity writes only its own slots.
 #include <tbb/blocked_range.h>

@@ -45,7 +45,7 @@ inline void store(double* p, typename Vec<W>::D v) {
 
 // {a[idx[0]], ..., a[idx[W - 1]]}: element loads, which the compiler inserts into the vector.
 // (The hardware gathers, vgatherdpd, measured slower on this project's machine: the elastic
-// kernel 1.28x, the 4-lane joint kernel 1.27x; docs/performance.md.)
+// kernel 1.28x, the 4-lane joint kernel 1.27x; docs/performance-history.md.)
 template <int W>
 inline typename Vec<W>::D gather(const double* a, const uint32_t* idx) {
   typename Vec<W>::D r;
