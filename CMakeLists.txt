@@ -141,6 +141,7 @@ if(SHATTER_BUILD_TESTS)
     tests/wave_test.cpp
     tests/timestep_test.cpp
     tests/assembled_step_test.cpp
+    tests/accuracy_floor_test.cpp
     tests/clock_test.cpp
     tests/determinism_test.cpp
     tests/scene_test.cpp

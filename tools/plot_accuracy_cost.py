@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""Error against wall time of the accuracy-cost sweep, with its Pareto front.
+"""Error against wall time of the accuracy-cost sweep, with its Pareto front and the error floor:
+the error is in floors (2 sd of each quantity over the mesh seeds), so below 1 it is not resolved.
 Usage: plot_accuracy_cost.py TABLE.csv OUT.png  (Debian's /usr/bin/python3)."""
 import csv
 import sys
@@ -23,10 +24,11 @@ def main(path, out):
         ax.scatter(t, max(e, 1e-6), color="C0")
         ax.annotate(n, (t, max(e, 1e-6)), fontsize=7)
     ax.plot([t for t, _ in front], [max(e, 1e-6) for _, e in front], color="C3", label="Pareto front")
+    ax.axhline(1.0, color="0.4", linestyle="--", label="error floor (2 sd over the meshes)")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("wall time (s)")
-    ax.set_ylabel("largest relative error against the reference")
+    ax.set_ylabel("largest error against the reference (floors)")
     ax.grid(alpha=0.3)
     ax.legend()
     fig.tight_layout()
