@@ -64,7 +64,9 @@ void add_joint(const Model& model, uint32_t j, Triplets& K) {
 void assemble(const Model& model, Sparse& A, Sparse& C) {
   const int n = 2 * static_cast<int>(model.nodes.size());
   Triplets k, c;
-  for (uint32_t t = 0; t < model.triangles.size(); ++t) add_element(model, t, k, c);
+  // The elastic and Mooney-Rivlin triangles: the range of a rigid model (from mr_end on, refused
+  // by the loader today) would carry no internal force.
+  for (uint32_t t = 0; t < model.mr_end; ++t) add_element(model, t, k, c);
   for (uint32_t j = 0; j < model.joints.size(); ++j) add_joint(model, j, k);
   const std::vector<double> rows = contact_row_sums(model);
   for (int i = 0; i < n; ++i)
