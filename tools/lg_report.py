@@ -204,7 +204,7 @@ def report(s, src, dst):
     c = s["contact"]
     L = [f"# {mk}: laminated glass beam, {top} on the impact side, {bottom} below", ""]
     L.append(f"Run: fine zone {fmt(r['fine_size'], 1e3)} mm, {r['triangles']} triangles, dt {r['dt']:.4g} s, "
-             f"{r['steps']} steps to {s['end_time'] * 1e3:.4g} ms, wall time {r['wall_seconds']:.0f} s on "
+             f"{r['steps']} steps to {s['end_time'] * 1e3:.4g} ms, stepping time {r['wall_seconds']:.0f} s on "
              f"{r['threads']} thread(s); impactor {r['impactor_mass_per_thickness']:.2f} kg per m of thickness at 5 m/s. "
              f"Result: `{s['result']}`.")
     msc = r.get("mass_scaling")
@@ -416,6 +416,14 @@ def main():
                      f"| {c(s0)} / {c(s1)} | {g(f0, 'top', 'count')} / {g(f1, 'top', 'count')} "
                      f"| {g(f0, 'bottom', 'count')} / {g(f1, 'bottom', 'count')} "
                      f"| {fmt(g(f0, 'top', 'median_mm'))} / {fmt(g(f1, 'top', 'median_mm'))} |")
+    # Reports under DOCS_DIR that this run did not write: from earlier runs (their headers say which).
+    made = {s["makeup"] for s, _, _ in rows}
+    stale = sorted(os.path.basename(os.path.dirname(p)) for p in glob.glob(os.path.join(a.out, "*", "report.md"))
+                   if os.path.basename(os.path.dirname(p)) not in made)
+    if stale:
+        L += ["", "Not in this table: the reports of " + ", ".join(f"[{m}]({m}/report.md)" for m in stale) +
+              ", made by earlier runs and binaries (each report's first lines give its run); they are not "
+              "regenerated from " + f"`{a.results}`" + "."]
     os.makedirs(a.out, exist_ok=True)
     with open(os.path.join(a.out, "summary.md"), "w") as f:
         f.write("\n".join(L) + "\n")

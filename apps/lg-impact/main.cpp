@@ -49,7 +49,9 @@ double impactor_mass(const SceneSpec& s) {
   return 0;
 }
 
-// The wall time of the last finished run, from its log ("done: N steps in S s"); 0 if none.
+// The stepping time of the last finished run, from its log ("done: N steps in S s"), with the
+// segments it was resumed from (a "done" line that says "resumed at" adds to the ones before
+// it; one that does not starts a new run); 0 if none.
 double wall_seconds_from_log(const std::string& log) {
   std::ifstream in(log);
   double wall = 0;
@@ -57,7 +59,9 @@ double wall_seconds_from_log(const std::string& log) {
     const auto p = line.find("] done: ");
     if (p == std::string::npos) continue;
     const auto q = line.find(" steps in ", p);
-    if (q != std::string::npos) wall = std::atof(line.c_str() + q + 10);
+    if (q == std::string::npos) continue;
+    const double s = std::atof(line.c_str() + q + 10);
+    wall = line.find("resumed at step", q) != std::string::npos ? wall + s : s;
   }
   return wall;
 }
