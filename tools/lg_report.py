@@ -73,13 +73,23 @@ def remarks(s):
                 f"{C_JOINTED:.0f} m/s, is not a wave front: one of the two first-arrival picks caught {cause}.")
         elif vp is not None and abs(vp / C_JOINTED - 1) > 0.15:
             und = {u["between"]: u["from_acceleration"] for u in (s.get("wave_speeds_undamped") or {}).get("speeds", [])}
-            shown = (f"the same beam without the glass's damping gives {und[w['between']]:.0f} m/s by the same pick "
-                     f"(summary.json wave_speeds_undamped)" if und.get(w["between"]) else
-                     "undamped runs give the P speed, see tests/lg_beam_test.cpp")
-            out.append(
-                f"The P-front speed {w['between']} {vp:.0f} m/s differs from the jointed-mesh P speed "
-                f"{C_JOINTED:.0f} m/s by more than 15 %: with the seed's damping (beta = 1) the glass is a Kelvin-Voigt "
-                f"medium whose short waves outrun c_P, so the first-arrival pick catches a damped precursor ({shown}).")
+            u = und.get(w["between"])
+            head = (f"The P-front speed {w['between']} {vp:.0f} m/s differs from the jointed-mesh P speed "
+                    f"{C_JOINTED:.0f} m/s by more than 15 %")
+            if u is not None and abs(u / C_JOINTED - 1) <= 0.15:
+                # The undamped beam's pick finds the P speed: the damping is what the damped pick shows.
+                out.append(
+                    f"{head}: with the seed's damping (beta = 1) the glass is a Kelvin-Voigt medium whose short waves "
+                    f"outrun c_P, so the first-arrival pick catches a damped precursor (the same beam without the "
+                    f"glass's damping gives {u:.0f} m/s by the same pick, summary.json wave_speeds_undamped).")
+            elif u is not None:
+                out.append(
+                    f"{head}. The same beam without the glass's damping gives {u:.0f} m/s by the same pick "
+                    f"(summary.json wave_speeds_undamped), not the P speed either, so this run does not show that "
+                    f"the damping is the cause; the cause is not known.")
+            else:
+                out.append(f"{head}; this run has no undamped companion (lg-impact --undamped-speeds), so the cause is "
+                           f"not shown by it.")
     unpicked = [p["name"] for p in s["points"] if p.get("arrival_acceleration") is None]
     fp = s.get("front_pick") or {}
     base = (fp.get("speeds_by_level") or [{}])[0].get("level")
