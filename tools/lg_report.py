@@ -30,7 +30,8 @@ SEED = {
     "crack": {"ANG": "cone crack, D1 about 10.5 mm, D2 about 16 mm", "HSG": "half cone",
               "FTG": "a triangle of two oblique cracks"},
 }
-C_JOINTED = 5400.6 * math.sqrt(0.84)  # plane-stress P speed in the jointed mesh (validation.md 1)
+C_PLANE_STRESS = 5400.6               # plane-stress P speed of glass, m/s (validation.md 1)
+C_JOINTED = C_PLANE_STRESS * math.sqrt(0.84)  # the same in the jointed mesh (validation.md 1)
 
 
 def ms(v):
@@ -76,8 +77,11 @@ def remarks(s):
             u = und.get(w["between"])
             head = (f"The P-front speed {w['between']} {vp:.0f} m/s differs from the jointed-mesh P speed "
                     f"{C_JOINTED:.0f} m/s by more than 15 %")
-            if u is not None and abs(u / C_JOINTED - 1) <= 0.15:
-                # The undamped beam's pick finds the P speed: the damping is what the damped pick shows.
+            # The undamped beam's pick finds the P speed where it lies within 15 % of the range from the
+            # jointed mesh's (10 E joints) to the continuum's plane-stress speed (raised joint penalties,
+            # README "Exact fracture energy", stiffen the mesh toward the latter): then the damping is
+            # what the damped pick shows.
+            if u is not None and 0.85 * C_JOINTED <= u <= 1.15 * C_PLANE_STRESS:
                 out.append(
                     f"{head}: with the seed's damping (beta = 1) the glass is a Kelvin-Voigt medium whose short waves "
                     f"outrun c_P, so the first-arrival pick catches a damped precursor (the same beam without the "
@@ -85,7 +89,8 @@ def remarks(s):
             elif u is not None:
                 out.append(
                     f"{head}. The same beam without the glass's damping gives {u:.0f} m/s by the same pick "
-                    f"(summary.json wave_speeds_undamped), not the P speed either, so this run does not show that "
+                    f"(summary.json wave_speeds_undamped), outside 15 % of the P speeds {C_JOINTED:.0f}-"
+                    f"{C_PLANE_STRESS:.0f} m/s (jointed mesh to continuum) too, so this run does not show that "
                     f"the damping is the cause; the cause is not known.")
             else:
                 out.append(f"{head}; this run has no undamped companion (lg-impact --undamped-speeds), so the cause is "
