@@ -176,7 +176,9 @@ def remarks(s):
                        f"simulation" + (f" and {SEED['contact_exp_ms'][mk.replace('-rs', '')]} ms measured"
                                         if mk.replace('-rs', '') in SEED['contact_exp_ms'] else "") + ".")
         elif top != "FTG" and not c["at_end"]:
-            out.append(f"Contact lasted {d1:.3g} ms; the seed gives no number for {mk.replace('-rs', '')} (only that its "
+            by_seed = (f"{dz * 1e3:.3g} ms by the seed's definition (until the force drops to zero for good), the "
+                       f"first episode {d1:.3g} ms" if dz is not None else f"{d1:.3g} ms (the first episode)")
+            out.append(f"Contact lasted {by_seed}; the seed gives no number for {mk.replace('-rs', '')} (only that its "
                        f"simulations overestimate the experiments' durations), so there is none to compare.")
     if s.get("balance_error_max") is not None and s["balance_error_max"] > 0.02:
         out.append(f"The energy balance error reached {s['balance_error_max'] * 100:.2g} % of the input energy "
