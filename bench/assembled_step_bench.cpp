@@ -4,21 +4,14 @@
 // (1.269x fewer at 0.5 mm); items are triangles. Counters: the measured step over the element
 // bounds', and the power iterations.
 #include <benchmark/benchmark.h>
-#include <spdlog/fmt/fmt.h>
 
 #include "engine/core/assembled_step.h"
-#include "engine/setup/builder.h"
-#include "engine/setup/scene.h"
+#include "bench/bench_world.h"
 
 using namespace shatter;
 
 static void BM_AssembledStep(benchmark::State& st) {
-  static const World base = [] {
-    std::vector<std::string> sets;
-    for (const char* body : {"top", "pvb", "bottom", "impactor"})
-      sets.push_back(fmt::format("bodies.{}.refine.0.size={}", body, 0.0005));
-    return build_world(load_scene_file(SHATTER_SOURCE_DIR "/scenes/lg-beam/ANG-FTG.toml", sets));
-  }();
+  const World& base = bench::beam_world_05mm();
   AssembledLimit a;
   for (auto _ : st) {
     a = assembled_limit(base.model);

@@ -3,21 +3,14 @@
 // (two 6x6 eigenvalue problems) in each round, the bisections of the ones below, the node
 // masses summed again. A set-up cost, once per run; items are triangles.
 #include <benchmark/benchmark.h>
-#include <spdlog/fmt/fmt.h>
 
-#include "engine/setup/builder.h"
+#include "bench/bench_world.h"
 #include "engine/setup/mass_scaling.h"
-#include "engine/setup/scene.h"
 
 using namespace shatter;
 
 static void BM_MassScaling(benchmark::State& st) {
-  static const World base = [] {
-    std::vector<std::string> sets;
-    for (const char* body : {"top", "pvb", "bottom", "impactor"})
-      sets.push_back(fmt::format("bodies.{}.refine.0.size={}", body, 0.0005));
-    return build_world(load_scene_file(SHATTER_SOURCE_DIR "/scenes/lg-beam/ANG-FTG.toml", sets));
-  }();
+  const World& base = bench::beam_world_05mm();
   uint32_t scaled = 0;
   for (auto _ : st) {
     st.PauseTiming();
