@@ -127,6 +127,41 @@ TEST(Ensemble, AnInterruptedEnsembleContinuesWithoutRerunningFinishedMembers) {
   EXPECT_NE(slurp(dir + "/refused.txt").find("set time.end=1e-5"), std::string::npos) << slurp(dir + "/refused.txt");
 }
 
+// Continued to a later end: a finished ensemble run with --checkpoint-every goes on from each
+// member's end-of-run checkpoint when the same command asks for a later --end-time; every
+// member then equals its single run to the later end bit for bit (the bar breaks between the
+// two ends, so the continued part is not a quiet one), and its wall seconds add both segments.
+// Without the checkpoints the later end is refused, naming --end-time.
+TEST(Ensemble, AFinishedEnsembleContinuesToALaterEnd) {
+  const std::string dir = testing::temp_path("ens_e"), bare = testing::temp_path("ens_e_bare");
+  fs::remove_all(dir);
+  fs::remove_all(bare);
+  const std::string args = kScene + " --members 2 --jobs 2 --quiet --out-dir " + dir;
+  ASSERT_EQ(run_cli("ensemble " + args + " --end-time 1e-5 --checkpoint-every 1e-5"), 0);
+  const std::string first = slurp(dir + "/summary.csv");
+  EXPECT_NE(first.find("\n2,2,done,"), std::string::npos) << first;
+  ASSERT_EQ(run_cli("ensemble " + args + " --end-time 3e-5 --checkpoint-every 1e-5"), 0);
+  const std::string single = testing::temp_path("ens_single_e.h5");
+  ASSERT_EQ(run_cli("run " + kScene + " --quiet --end-time 3e-5 --set materials.glass.fracture.strength.seed=2 -o " + single), 0);
+  expect_same_results(dir + "/member-0002.h5", single);
+  const std::string segments = slurp(dir + "/member-0002.segments");
+  ASSERT_EQ(segments.rfind("1.0000000000000001e-05 ", 0), 0u) << segments;
+  std::istringstream st(slurp(dir + "/member-0002.status"));
+  std::string word;
+  double wall = 0;
+  st >> word >> wall;
+  EXPECT_EQ(word, "done");
+  EXPECT_GT(wall, std::stod(segments.substr(segments.find(' ') + 1))) << "the wall seconds should add both segments";
+  const std::string csv = slurp(dir + "/summary.csv");
+  EXPECT_NE(csv.find("\n2,2,done,"), std::string::npos) << csv;
+  EXPECT_NE(csv, first) << "the summary should be that of the later end (the bar breaks after 1e-5 s)";
+  const std::string out = testing::temp_path("ens_e.txt");
+  ASSERT_EQ(run_cli("ensemble " + kScene + " --members 2 --quiet --end-time 1e-5 --out-dir " + bare), 0);
+  EXPECT_EQ(run_cli("ensemble " + kScene + " --members 2 --quiet --end-time 3e-5 --out-dir " + bare + " > " + out), 2);
+  EXPECT_NE(slurp(out).find("--end-time: member-0001.h5 ended at 1e-05 s without a checkpoint"), std::string::npos)
+      << slurp(out);
+}
+
 TEST(Ensemble, AFailedMemberIsReportedAndTheOthersFinish) {
   const std::string dir = testing::temp_path("ens_c");
   fs::remove_all(dir);

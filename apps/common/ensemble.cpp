@@ -76,8 +76,59 @@ std::string definition(const EnsembleOptions& o) {
   return d;
 }
 
-// The first run of DIR writes ensemble.txt; later ones must define the same members.
-void check_definition(const EnsembleOptions& o) {
+std::vector<std::string> text_lines(const std::string& t) {
+  std::vector<std::string> v;
+  std::istringstream in(t);
+  for (std::string l; std::getline(in, l);) v.push_back(l);
+  return v;
+}
+
+// The run's end: --end-time, or the scene's time.end.
+double effective_end(const EnsembleOptions& o, double end_time) {
+  return end_time > 0 ? end_time : load_scene_file(o.scene, o.sets).end_time;
+}
+
+// The earlier end when `theirs` and `mine` differ in their end_time line alone and mine is
+// later (an ensemble continued to a later end); a negative value otherwise.
+double earlier_end(const EnsembleOptions& o, const std::vector<std::string>& theirs, const std::vector<std::string>& mine) {
+  if (theirs.size() != mine.size()) return -1;
+  double before = -1;
+  for (std::size_t i = 0; i < mine.size(); ++i) {
+    if (theirs[i] == mine[i]) continue;
+    if (theirs[i].rfind("end_time ", 0) != 0 || mine[i].rfind("end_time ", 0) != 0) return -1;
+    before = effective_end(o, std::stod(theirs[i].substr(9)));
+  }
+  return before > 0 && effective_end(o, o.end_time) > before ? before : -1;
+}
+
+// An ensemble continued to a later end: every finished member goes on from the checkpoint
+// its run ended with (the continuation equals the uninterrupted run bit for bit: shatter run
+// --resume), so its status is moved to DIR/member-KKKK.segments (end and wall seconds of each
+// earlier segment; run_member adds their wall to the member's). The statuses go first, the
+// new definition after them: a stop between the two leaves members to rerun, never members
+// counted done at the earlier end under the later one.
+void continue_to_later_end(const EnsembleOptions& o, const std::vector<EnsembleMember>& members, double before) {
+  for (const auto& m : members)
+    if (member_status(m) == "done" && !fs::exists(default_checkpoint_path(m.result)))
+      throw SceneError(command_line_pos(), "--end-time",
+                       fmt::format("{} ended at {:g} s without a checkpoint to continue from; an ensemble continued "
+                                   "to a later end needs its first run to have had --checkpoint-every",
+                                   fs::path(m.result).filename().string(), before));
+  for (const auto& m : members) {
+    if (member_status(m) != "done") continue;
+    std::ifstream in(m.status);
+    std::string word;
+    double wall = 0;
+    in >> word >> wall;
+    std::ofstream(fs::path(m.status).replace_extension(".segments"), std::ios::app) << fmt::format("{:.17g} {:.3f}\n", before, wall);
+    fs::remove(m.status);
+  }
+  std::fprintf(stderr, "ensemble: continuing its members from %g s to %g s\n", before, effective_end(o, o.end_time));
+}
+
+// The first run of DIR writes ensemble.txt; later ones must define the same members, or the
+// same with a later end (continue_to_later_end).
+void check_definition(const EnsembleOptions& o, const std::vector<EnsembleMember>& members) {
   const fs::path p = fs::path(o.out_dir) / "ensemble.txt";
   const std::string mine = definition(o);
   if (!fs::exists(p)) {
@@ -89,19 +140,20 @@ void check_definition(const EnsembleOptions& o) {
   std::ostringstream theirs;
   theirs << in.rdbuf();
   if (theirs.str() == mine) return;
-  auto lines = [](const std::string& t) {
-    std::vector<std::string> v;
-    std::istringstream in(t);
-    for (std::string l; std::getline(in, l);) v.push_back(l);
-    return v;
-  };
-  const auto a = lines(theirs.str()), b = lines(mine);
+  const auto a = text_lines(theirs.str()), b = text_lines(mine);
+  if (const double before = earlier_end(o, a, b); before > 0) {
+    continue_to_later_end(o, members, before);
+    const std::string tmp = p.string() + ".tmp";
+    std::ofstream(tmp) << mine;
+    fs::rename(tmp, p);
+    return;
+  }
   std::size_t i = 0;
   while (i < a.size() && i < b.size() && a[i] == b[i]) ++i;
   const std::string la = i < a.size() ? a[i] : "(nothing)", lb = i < b.size() ? b[i] : "(nothing)";
   throw SceneError(SourcePos{p.string(), 0, 0}, "--out-dir",
                    fmt::format("this folder holds another ensemble (it has \"{}\" where this command has \"{}\"); "
-                               "continue it with its own options, or choose another --out-dir",
+                               "continue it with its own options (or a later --end-time), or choose another --out-dir",
                                la, lb));
 }
 
@@ -201,8 +253,10 @@ int run_member(const EnsembleOptions& o, const EnsembleMember& m) {
   } catch (const std::exception& e) {
     status = 1, why = e.what();
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (status == 130) return status;  // stopped: its checkpoint continues it
+  std::ifstream segments(fs::path(m.status).replace_extension(".segments"));
+  for (double end = 0, earlier = 0; segments >> end >> earlier;) wall += earlier;  // continued to a later end
   write_status(m.status, status == 0 ? fmt::format("done {:.3f}", wall) : fmt::format("failed {} {:.3f} {}", status, wall, why));
   if (status != 0) std::fprintf(stderr, "%s failed (exit %d): %s\n", fs::path(m.result).filename().c_str(), status, why.c_str());
   return status;
@@ -359,7 +413,7 @@ int run_ensemble(const EnsembleOptions& o) {
       throw SceneError(command_line_pos(), "--member", fmt::format("the ensemble has {} members", members.size()));
     return run_member(o, members[o.member - 1]);
   }
-  check_definition(o);
+  check_definition(o, members);
   if (o.gather) {
     write_ensemble_summary(o, members);
     return 0;

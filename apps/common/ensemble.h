@@ -11,7 +11,9 @@
 // "done WALL" or "failed EXIT WALL"; a member without one is run again (from its checkpoint
 // where a signal or --checkpoint-every left one), so an interrupted ensemble continues where
 // it stopped. DIR/ensemble.txt keeps the options that define the members; continuing with
-// others is refused, naming the first that differs.
+// others is refused, naming the first that differs, except a later --end-time: then every
+// finished member goes on from the checkpoint its run ended with (its first run needs
+// --checkpoint-every), equal bit for bit to its single run to the later end.
 #include <atomic>
 #include <cstdint>
 #include <string>
