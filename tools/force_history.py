@@ -228,6 +228,15 @@ def findings(results, base):
         f"at {min(x for _, x in sm) * 1e6:.0f}-{max(x for _, x in sm) * 1e6:.0f} us in every run. Why the seed's "
         "force peaks so much later is not known from these runs. Its impactor, its contact law and its "
         "measurement bandwidth are not given in the seed.")
+    out.append(
+        "- **The 2D cut: no correction follows from the seed's model.** The seed's simulation is a 2D section of "
+        "plane-stress triangles, as this one is (the seed, section 3: \"modelled with FEM/DEM using triangle plane "
+        "stress elements\"), and it compares its force with the experiments only normalised by each signal's "
+        "largest value (section 4, Fig. 12: \"The impact forces are normalized to their largest value\"). So its "
+        "model implies no correction of the force's magnitude or timing, and none is offered as a scene choice; "
+        "`docs/results/force-normalised.md` compares the shapes the same way. A point contact on the panel differs "
+        "from the 2D line contact whose spike the first point estimates; no 3D run was made, so how much of the "
+        "spike the experiment would show is not known.")
     return out
 
 
