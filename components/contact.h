@@ -48,6 +48,12 @@ struct ContactState {
   std::vector<uint8_t> quiet;
   std::vector<uint32_t> offsets, slots;       // node -> contact slots CSR (n_nodes + 1, 6 n_pairs)
   std::vector<double> ref_x, ref_y;           // node positions at the last search, m (n_nodes)
+  // 1 for a node of an alive contact-capable triangle, else 0 (n_nodes): the travel that
+  // triggers a search is measured over these alone, since a node left only by dead triangles
+  // (one torn away at hundreds of m/s) can never bring a pair into contact. Derived, not
+  // checkpointed: alive only falls, and every death asks for a search, which recomputes it;
+  // the broadphase fills it when empty (at the start, after a resume).
+  std::vector<double> watch;
   double retired_normal_work = 0;             // work of pairs that left the list, J/m
   double retired_friction_work = 0;
   uint64_t searches = 0;                      // broadphase runs so far

@@ -223,6 +223,15 @@ bool contact_active(const Model& model, const State& state, uint32_t a, uint32_t
 
 namespace {
 
+// ContactState::watch from the alive contact-capable triangles.
+std::vector<double> watched_nodes(const Model& model, const State& state) {
+  const auto& T = model.triangles;
+  std::vector<double> w(model.nodes.size(), 0.0);
+  for (uint32_t t = 0; t < T.size(); ++t)
+    if (model.contact.capable[t] && state.triangles.alive[t]) w[T.n0[t]] = w[T.n1[t]] = w[T.n2[t]] = 1.0;
+  return w;
+}
+
 void search(const Model& model, State& state) {
   const auto& T = model.triangles;
   const auto& C = model.contact;
@@ -312,6 +321,7 @@ void search(const Model& model, State& state) {
     for (int s = 0; s < 6; ++s) next.slots[fill[slot_node(k, s)]++] = static_cast<uint32_t>(6 * k + s);
   next.ref_x = state.nodes.x;
   next.ref_y = state.nodes.y;
+  next.watch = watched_nodes(model, state);
   next.retired_normal_work = S.retired_normal_work;
   next.retired_friction_work = S.retired_friction_work;
   next.searches = S.searches + 1;
@@ -326,9 +336,12 @@ void search(const Model& model, State& state) {
 void nbs_broadphase(const Model& model, State& state, const StepInfo&) {
   auto& S = state.contact;
   if (!S.refresh) {
-    // Largest travel since the last search (max is exact in any order: deterministic).
+    if (S.watch.size() != state.nodes.x.size()) S.watch = watched_nodes(model, state);
+    // Largest travel of a watched node since the last search (max is exact in any order:
+    // deterministic).
     const auto& x = state.nodes.x;
     const auto& y = state.nodes.y;
+    const auto& w = S.watch;
     const double travel2 = tbb::parallel_reduce(
         tbb::blocked_range<std::size_t>(0, x.size(), kNodeGrain), 0.0,
         [&](const tbb::blocked_range<std::size_t>& r, double m) {
@@ -336,7 +349,7 @@ void nbs_broadphase(const Model& model, State& state, const StepInfo&) {
           // bound. The largest of them is the same value.
           auto travel2 = [&](std::size_t i) {
             const double dx = x[i] - S.ref_x[i], dy = y[i] - S.ref_y[i];
-            return dx * dx + dy * dy;
+            return w[i] * (dx * dx + dy * dy);
           };
           double q[4] = {m, m, m, m};
           std::size_t i = r.begin();

@@ -5,8 +5,11 @@
 // Writes: the contact pair list and everything keyed to it (slots, friction slip, work),
 //         the contact incidence list, the reference positions of the last search.
 // Runs at the start of a step, and searches only when the largest travel of a node since
-// the last search exceeds half the buffer (or a joint broke, or at the start), so most
-// steps pay one max-reduction over the nodes. The search itself is serial and O(N) per size
+// the last search exceeds half the buffer (or a joint broke or a triangle died, or at the
+// start), so most steps pay one max-reduction over the nodes. Only the nodes of alive
+// contact-capable triangles count (ContactState::watch): the boxes are theirs alone. Before,
+// a node left by torn elements alone (ANG-FTG at 1 mm: one flying off at 915 m/s at 5 ms)
+// triggered a search every 38 steps of the late phase. The search itself is serial and O(N) per size
 // class:
 //   - the triangles are split into classes by extent (factors of 2 from the smallest); each
 //     class is searched in square cells of its own largest extent plus the buffer, against
