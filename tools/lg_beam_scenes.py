@@ -32,6 +32,21 @@ RS_MID_TENSION = {"ANG": 0.0, "HSG": 12.5e6, "FTG": 40.0e6}
 # 0.1 m. The same flaws for HSG and FTG (tempering does not change the flaws; EN 1863-1's
 # 70 MPa and EN 12150-1's 120 MPa characteristic values are the flaw strength plus the surface
 # compression). Interior joints keep 45 MPa, the cohesive strength cracks propagate with.
+# Shear strength under pressure in the -weibull scenes: fracture.shear_friction = 0.9 (the
+# Coulomb term, README "Shear strength under pressure"), the friction of clean glass on glass
+# (commonly tabulated as 0.9-1.0). Why: a drawn surface strength is also the joint's shear
+# strength (by the material's ratio, 1 here), and a slanted joint under a tempered face's
+# compression sigma carries the shear sigma sin(t) cos(t) at rest. Without the term it fails at
+# rest where f_s < sigma / 2, and the run is refused: at a 1 mm fine zone 4 of the first 16
+# FTG-ANG members were (drawn f_s 22-25 MPa on coarse joints of the FTG ply's faces, whose
+# triangles carry about 59 MPa of the 80 MPa surface compression). With mu the condition is
+# f_s < sigma / 2 (sqrt(1 + mu^2) - mu), 0.45 of that at mu = 0.9: about 13 MPa there, which
+# the weakest of some 2,100 drawn surface joints falls below in about 1 % of the members that
+# fell below 25 MPa ((13/25)^7, the Weibull tail). Only the -weibull scenes have it: the -rs
+# scenes keep mu = 0 (their joints all hold 45 MPa), so the ensembles' deterministic companion
+# is the -rs scene run with the same term (lg-impact ... -rs --set
+# materials.{ang,hsg,ftg}.fracture.shear_friction=0.9; tools/lg_ensembles.py says so).
+WEIBULL_SHEAR_FRICTION = 0.9
 WEIBULL_MODULUS = 7.0
 WEIBULL_REFERENCE = 0.1
 WEIBULL_SCALE = 45.0e6 / (-__import__("math").log(0.95)) ** (1.0 / WEIBULL_MODULUS)
@@ -120,7 +135,9 @@ def scene(makeup, residual=False, weibull=False):
     tip_y = Y_SURF + GAP_IMPACT
     weibull_note = ("# Strength as a distribution: the joints at every glass surface draw a Weibull flaw strength\n"
                     f"# (modulus {WEIBULL_MODULUS:g}, 45 MPa the 5 % fractile of {WEIBULL_REFERENCE:g} m of surface; see tools/lg_beam_scenes.py),\n"
-                    "# the tempering stress adds to it; run with lg-impact --members N (or shatter ensemble).\n"
+                    "# the tempering stress adds to it; shear_friction = 0.9 keeps weak slanted surface joints from\n"
+                    "# failing at rest under the tempering compression (see tools/lg_beam_scenes.py);\n"
+                    "# run with lg-impact --members N (or shatter ensemble).\n"
                     if weibull else "")
     rs_note = weibull_note + ("# With residual (tempering) stress: every ply has the glass's own strength, 45 MPa, and HSG\n"
                "# and FTG plies carry the field sigma_m (1 - 3 zeta^2) (HSG sigma_m 12.5 MPa, FTG 40 MPa; see\n"
@@ -134,7 +151,7 @@ damping = 1.0
 [materials.{g.lower()}.fracture]
 tensile_strength = {strength[g]!r}
 fracture_energy = 10.0
-""" + (f"""[materials.{g.lower()}.fracture.strength]
+""" + (f"shear_friction = {WEIBULL_SHEAR_FRICTION!r}\n" if weibull else "") + (f"""[materials.{g.lower()}.fracture.strength]
 distribution = "weibull"
 modulus = {WEIBULL_MODULUS!r}
 scale = {round(WEIBULL_SCALE, -3)!r}
