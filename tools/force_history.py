@@ -41,12 +41,12 @@ VARIANTS = [
 ]
 
 
-def run(makeup, name, sets, out_dir, end, threads):
+def run(makeup, name, sets, out_dir, end, threads, shatter):
     out = os.path.join(out_dir, f"{makeup}-{name}.h5")
     done = out + ".done"
     if os.path.exists(done):
         return out, float(open(done).read().split()[0])
-    cmd = [os.path.join(ROOT, "build", "shatter"), "run", os.path.join(ROOT, "scenes", "lg-beam", makeup + ".toml"),
+    cmd = [shatter, "run", os.path.join(ROOT, "scenes", "lg-beam", makeup + ".toml"),
            "-o", out, "--end-time", repr(end), "--threads", str(threads), "--quiet"]
     for s in sets:
         cmd += ["--set", s]
@@ -124,8 +124,18 @@ def fmt(v, scale=1.0, digits=3):
     return "n/a" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v * scale:.{digits}g}"
 
 
-def report(makeup, end, results, walls, made, doc_dir):
+def revision(path):
+    """The shatter revision a run's log names (its first line)."""
+    log = os.path.splitext(path)[0] + ".log"
+    if not os.path.exists(log):
+        return "unknown"
+    first = open(log).readline()
+    return first.split("shatter ", 2)[-1].split(",")[0].strip() if "shatter " in first else "unknown"
+
+
+def report(makeup, end, results, walls, made, doc_dir, paths, note):
     base = dict(results)["baseline"]
+    revs = sorted({revision(p) for p in paths})
     lines = [
         "# What sets the beam's early force (issue 29, item 1)",
         "",
@@ -133,7 +143,7 @@ def report(makeup, end, results, walls, made, doc_dir):
         f"at the scene's 0.5 mm fine zone to {end * 1e3:g} ms, once as generated and once per change below "
         "(each run changes one thing, by `--set`). Forces are per metre of thickness (2D), upward on the "
         "impactor positive. Times are from t = 0; the impactor's tip starts 50 um above the glass, "
-        "so contact begins near 10 us.",
+        "so contact begins near 10 us. The runs' binary: " + ", ".join(revs) + " (their logs)." + (" " + note if note else ""),
         "",
         "Measures: the contact force on the top ply (`impact` probe) and its peak; the same averaged over "
         "0.1 ms (centred, the window cut at the ends of the series); the impactor's contact force against every body (`impactor_total`); the section "
@@ -264,20 +274,23 @@ def main():
     ap.add_argument("--makeup", default="FTG-FTG")
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--only", default="")
+    ap.add_argument("--shatter", default=os.path.join(ROOT, "build", "shatter"), help="the binary to run")
+    ap.add_argument("--note", default="", help="a sentence for the header (the machine's state during the runs)")
     a = ap.parse_args()
     os.makedirs(a.out_dir, exist_ok=True)
     only = set(a.only.split(",")) if a.only else None
-    results, walls = [], {}
+    results, walls, paths = [], {}, []
     for name, sets, _ in VARIANTS:
         if only and name not in only:
             continue
-        path, wall = run(a.makeup, name, sets, a.out_dir, a.end, a.threads)
+        path, wall = run(a.makeup, name, sets, a.out_dir, a.end, a.threads, a.shatter)
+        paths.append(path)
         walls[name] = wall
         results.append((name, analyse(path)))
     if not any(n == "baseline" for n, _ in results):
         sys.exit("the baseline run is needed for the comparison")
     made = figures(results, os.path.join(a.doc_dir, "force-history"))
-    report(a.makeup, a.end, results, walls, made, a.doc_dir)
+    report(a.makeup, a.end, results, walls, made, a.doc_dir, paths, a.note)
     print(f"wrote {os.path.join(a.doc_dir, 'force-history.md')}")
 
 
