@@ -23,22 +23,12 @@ void add_element(const Model& model, uint32_t t, Triplets& K, Triplets& C) {
   const uint32_t n[3] = {T.n0[t], T.n1[t], T.n2[t]};
   double X[3], Y[3];
   for (int i = 0; i < 3; ++i) X[i] = N.x0[n[i]], Y[i] = N.y0[n[i]];
-  const double a2 = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
-  Eigen::Matrix<double, 3, 6> B = Eigen::Matrix<double, 3, 6>::Zero();
-  for (int i = 0; i < 3; ++i) {
-    const double bx = (Y[(i + 1) % 3] - Y[(i + 2) % 3]) / a2, by = (X[(i + 2) % 3] - X[(i + 1) % 3]) / a2;
-    B(0, 2 * i) = bx;
-    B(1, 2 * i + 1) = by;
-    B(2, 2 * i) = by;
-    B(2, 2 * i + 1) = bx;
-  }
   const auto& M = model.materials;
   const uint32_t m = T.material[t];
-  const double lam = M.lambda[m], mu = M.mu[m], ks = T.h[t] * M.viscous_per_h[m];
-  Eigen::Matrix3d D, V;
-  D << lam + 2 * mu, lam, 0, lam, lam + 2 * mu, 0, 0, 0, mu;
-  V << ks, 0, 0, 0, ks, 0, 0, 0, 0.5 * ks;
-  const Eigen::Matrix<double, 6, 6> k = 0.5 * a2 * B.transpose() * D * B, c = 0.5 * a2 * B.transpose() * V * B;
+  const double ks = T.h[t] * M.viscous_per_h[m];
+  const ElementMatrices e = element_matrices(X, Y, M.lambda[m], M.mu[m], ks);
+  const auto& k = e.k;
+  const auto& c = e.c;
   for (int r = 0; r < 6; ++r)
     for (int q = 0; q < 6; ++q) {
       const int gr = 2 * static_cast<int>(n[r / 2]) + r % 2, gq = 2 * static_cast<int>(n[q / 2]) + q % 2;

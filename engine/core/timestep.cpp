@@ -90,8 +90,7 @@ inline double strain_space_bound(double sxx, double syy, double sxy, double a, d
 
 }  // namespace
 
-DtEstimate triangle_dt(const double X[3], const double Y[3], double density, double lambda,
-                       double mu, double k_s, double extra_omega2) {
+ElementMatrices element_matrices(const double X[3], const double Y[3], double lambda, double mu, double k_s) {
   const Gradients g = gradients(X, Y);
   Eigen::Matrix<double, 3, 6> B = Eigen::Matrix<double, 3, 6>::Zero();
   for (int i = 0; i < 3; ++i) {
@@ -103,9 +102,18 @@ DtEstimate triangle_dt(const double X[3], const double Y[3], double density, dou
   const Eigen::Matrix3d C = elasticity(lambda, mu);
   Eigen::Matrix3d Cv;
   Cv << k_s, 0, 0, 0, k_s, 0, 0, 0, 0.5 * k_s;
-  const double area = g.area, m = density * area / 3.0;
-  const Eigen::Matrix<double, 6, 6> K = area * B.transpose() * C * B / m;
-  const Eigen::Matrix<double, 6, 6> D = area * B.transpose() * Cv * B / m;
+  ElementMatrices e;
+  e.area = g.area;
+  e.k = g.area * B.transpose() * C * B;
+  e.c = g.area * B.transpose() * Cv * B;
+  return e;
+}
+
+DtEstimate triangle_dt(const double X[3], const double Y[3], double density, double lambda,
+                       double mu, double k_s, double extra_omega2) {
+  const ElementMatrices e = element_matrices(X, Y, lambda, mu, k_s);
+  const double m = density * e.area / 3.0;
+  const Eigen::Matrix<double, 6, 6> K = e.k / m, D = e.c / m;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> ek(K, Eigen::EigenvaluesOnly);
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> ed(D, Eigen::EigenvaluesOnly);
   return damped_limit(ek.eigenvalues().maxCoeff(), ed.eigenvalues().maxCoeff(), extra_omega2);

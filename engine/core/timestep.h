@@ -14,6 +14,7 @@
 // lambda_max(M^-1 K_j) (Weyl), and the joint part is bounded by Gershgorin's row sums
 // (the sum of p over a node's joints, over its mass). Per triangle, omega^2 is its element
 // bound plus the largest joint bound among its nodes.
+#include <Eigen/Core>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -30,6 +31,16 @@ struct DtEstimate {
 };
 
 // Limit of one triangle with the given material parameters (reference geometry X, Y).
+// The small-strain matrices of a linear triangle with corners X, Y, in the order (x0, y0, x1,
+// y1, x2, y2): stiffness A B^T D B (D the plane elasticity of lambda, mu) and viscous damping
+// A B^T V B (V = k_s diag(1, 1, 1/2)); A its area. triangle_dt takes their eigenvalues over the
+// lumped mass; the assembled step (assembled_step.h) adds them into the mesh's matrices.
+struct ElementMatrices {
+  double area = 0;
+  Eigen::Matrix<double, 6, 6> k, c;
+};
+ElementMatrices element_matrices(const double X[3], const double Y[3], double lambda, double mu, double k_s);
+
 DtEstimate triangle_dt(const double X[3], const double Y[3], double density, double lambda,
                        double mu, double k_s, double extra_omega2 = 0.0);
 
