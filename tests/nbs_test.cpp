@@ -111,3 +111,39 @@ TEST(Nbs, TravelCheckSearchesWhenANodeHasMovedHalfTheBuffer) {
   }
   std::printf("travel check: %zu nodes, each found\n", n);
 }
+
+// A node whose triangles have all died cannot bring a pair into contact, so its travel asks
+// for no search (ContactState::watch): the beam's late phase had a node of torn elements
+// flying off at 915 m/s, which searched every 38 steps. A node of one alive triangle among
+// dead ones still counts, and a death itself asks for a search that renews the watch.
+TEST(Nbs, NodesLeftByDeadTrianglesAloneDoNotTriggerASearch) {
+  const std::string s = contact_header(1e-5) + disc_body("left", -0.0101, 0.0, 0.01, 0.0, 0.0, 0.001) +
+                        disc_body("right", 0.0101, 0.0, 0.01, 0.0, 0.0, 0.001) + "[contact]\npairs = \"all\"\n";
+  World w = world_from(s);
+  auto& S = w.state.contact;
+  const StepInfo info;
+  nbs_broadphase(w.model, w.state, info);
+  const auto& T = w.model.triangles;
+  // Kill every triangle around node v = the first corner of triangle 0.
+  const uint32_t v = T.n0[0];
+  uint32_t killed = 0;
+  for (uint32_t t = 0; t < T.size(); ++t)
+    if (T.n0[t] == v || T.n1[t] == v || T.n2[t] == v) w.state.triangles.alive[t] = 0, ++killed;
+  ASSERT_GT(killed, 0u);
+  S.refresh = true;  // as fracture_update asks at a death
+  nbs_broadphase(w.model, w.state, info);
+  const uint64_t after_death = S.searches;
+  w.state.nodes.x[v] += 1.0;  // a metre: far past the buffer
+  nbs_broadphase(w.model, w.state, info);
+  EXPECT_EQ(S.searches, after_death) << "a node of dead triangles alone triggered a search";
+  // A node that still has an alive triangle: the same move searches.
+  uint32_t u = v;
+  for (uint32_t t = 0; t < T.size(); ++t)
+    if (w.state.triangles.alive[t]) {
+      u = T.n0[t];
+      break;
+    }
+  w.state.nodes.x[u] += 0.51 * w.model.contact.buffer;
+  nbs_broadphase(w.model, w.state, info);
+  EXPECT_EQ(S.searches, after_death + 1) << "a node of an alive triangle moved past half the buffer without a search";
+}
