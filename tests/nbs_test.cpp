@@ -85,10 +85,16 @@ TEST(Nbs, EqualsBruteForceOnGradedSets) {
 // since the last search. Each node in turn is moved by 0.49 and then 0.51 of the buffer
 // (along x or y), all others where the last search left them: the first must not search,
 // the second must (the oracle: the rule itself, node by node, against the check's reduction).
+namespace {
+// Two discs 0.2 mm apart, in contact by the scene's pairs.
+World two_discs() {
+  return world_from(contact_header(1e-5) + disc_body("left", -0.0101, 0.0, 0.01, 0.0, 0.0, 0.001) +
+                    disc_body("right", 0.0101, 0.0, 0.01, 0.0, 0.0, 0.001) + "[contact]\npairs = \"all\"\n");
+}
+}  // namespace
+
 TEST(Nbs, TravelCheckSearchesWhenANodeHasMovedHalfTheBuffer) {
-  const std::string s = contact_header(1e-5) + disc_body("left", -0.0101, 0.0, 0.01, 0.0, 0.0, 0.001) +
-                        disc_body("right", 0.0101, 0.0, 0.01, 0.0, 0.0, 0.001) + "[contact]\npairs = \"all\"\n";
-  World w = world_from(s);
+  World w = two_discs();
   auto& S = w.state.contact;
   const StepInfo info;
   nbs_broadphase(w.model, w.state, info);  // the first search
@@ -117,9 +123,7 @@ TEST(Nbs, TravelCheckSearchesWhenANodeHasMovedHalfTheBuffer) {
 // flying off at 915 m/s, which searched every 38 steps. A node of one alive triangle among
 // dead ones still counts, and a death itself asks for a search that renews the watch.
 TEST(Nbs, NodesLeftByDeadTrianglesAloneDoNotTriggerASearch) {
-  const std::string s = contact_header(1e-5) + disc_body("left", -0.0101, 0.0, 0.01, 0.0, 0.0, 0.001) +
-                        disc_body("right", 0.0101, 0.0, 0.01, 0.0, 0.0, 0.001) + "[contact]\npairs = \"all\"\n";
-  World w = world_from(s);
+  World w = two_discs();
   auto& S = w.state.contact;
   const StepInfo info;
   nbs_broadphase(w.model, w.state, info);

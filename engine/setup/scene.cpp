@@ -732,7 +732,7 @@ std::string show(const toml::node* n) {
     return std::string(buf, r.ptr);
   }
   std::ostringstream os;
-  if (const auto* t = n->as_table()) os << "a table";
+  if (n->as_table()) os << "a table";
   else if (const auto* a = n->as_array()) os << *a;
   else n->visit([&](auto&& v) { os << v; });
   return os.str();
