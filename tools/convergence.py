@@ -3,7 +3,7 @@
 0.25 mm, two step safeties (0.8, the scenes' own, and 0.7), and five meshes at 0.5 mm (mesh_seed
 0, Gmsh's own, and 1-4: interior nodes moved at random, engine/setup/mesh_jitter.h).
 
-    /usr/bin/python3 tools/convergence.py run [--jobs 2] [--stage A1|B1|A2|A3|A4|B2|C] [--out results/convergence]
+    /usr/bin/python3 tools/convergence.py run [--jobs 2] [--stage A1|B1|A2|A3|A4|A5|B2|C] [--out results/convergence]
     /usr/bin/python3 tools/convergence.py report [--out results/convergence] [--doc docs/results]
     /usr/bin/python3 tools/convergence.py time [--sizes 0.001,0.0005]   # on 2 threads to 0.3 ms, alone
 
@@ -38,12 +38,19 @@ BODIES_JITTERED = ["top", "pvb", "bottom"]
 
 
 PENALTIES = [2e10, 2e9]                 # the impactor-top pair's normal_penalty (scenes: 2e11 Pa)
+# The Coulomb term (fracture.shear_friction, README "Shear strength under pressure") in every
+# glass, at every size to 0.3 ms: at mu = 0 the top ply's broken length and fragments grow
+# without bound under refinement (0.06, 0.145, 1.17 m of ANG-FTG at 1, 0.5, 0.25 mm), its
+# joints failing by slip under the contact's pressure; mu = 0.9 (clean glass on glass, as the
+# -weibull scenes) asks whether a pressure-dependent shear strength makes them converge.
+COULOMB = 0.9
 
 
 def case_name(c):
     pn = f"-pn{c['pn']:.0e}".replace("+", "") if c.get("pn") else ""
     bound = f"-{c['bound']}" if c.get("bound") else ""
-    return f"{c['makeup']}-h{round(c['fine'] * 1e6)}-s{c['safety']:g}-m{c['seed']}{pn}{bound}"
+    mu = f"-mu{c['mu']:g}" if c.get("mu") else ""
+    return f"{c['makeup']}-h{round(c['fine'] * 1e6)}-s{c['safety']:g}-m{c['seed']}{pn}{bound}{mu}"
 
 
 def cases():
@@ -60,20 +67,25 @@ def cases():
             out.append(dict(makeup=mk, fine=0.0005, safety=0.8, seed=0, late=None, pn=pn))
         # The stable step measured on the assembled mesh (time.step_bound, issue 32) at 0.5 mm.
         out.append(dict(makeup=mk, fine=0.0005, safety=0.8, seed=0, late=None, bound="assembled"))
+        for h in SIZES:  # the Coulomb term at every size
+            out.append(dict(makeup=mk, fine=h, safety=0.8, seed=0, late=None, mu=COULOMB))
     return out
 
 
-STAGES = ["A1", "B1", "A2", "A3", "A4", "B2", "C"]
+STAGES = ["A1", "B1", "A2", "A3", "A4", "A5", "B2", "C"]
 
 
 def stage_cases(stage):
     """(case, end time) of one stage, cheapest first: A1 the 1 and 0.5 mm cases to 0.3 ms, B1 the
     1 mm ones on to 5 ms, A2 the 0.25 mm ones to 0.3 ms, A3 the contact penalty's cases at 0.5 mm
-    to 0.3 ms, A4 the assembled step bound's at 0.5 mm to 0.3 ms, B2 the 0.5 mm refinement and step cases on to 5 ms, C the mesh seeds on to 5 ms."""
+    to 0.3 ms, A4 the assembled step bound's at 0.5 mm to 0.3 ms, A5 the Coulomb term's at every
+    size to 0.3 ms, B2 the 0.5 mm refinement and step cases on to 5 ms, C the mesh seeds on to 5 ms."""
     if stage == "A1":
-        todo = [(c, EARLY) for c in cases() if c["fine"] >= 0.0005 and not c.get("pn")]
+        todo = [(c, EARLY) for c in cases() if c["fine"] >= 0.0005 and not c.get("pn") and not c.get("mu")]
     elif stage == "A2":
-        todo = [(c, EARLY) for c in cases() if c["fine"] < 0.0005]
+        todo = [(c, EARLY) for c in cases() if c["fine"] < 0.0005 and not c.get("mu")]
+    elif stage == "A5":
+        todo = [(c, EARLY) for c in cases() if c.get("mu")]
     elif stage == "A3":
         todo = [(c, EARLY) for c in cases() if c.get("pn")]
     elif stage == "A4":
@@ -95,8 +107,8 @@ def reached(out, c):
 def freeze(out, name="frozen"):
     """The study's own copy of lg-impact and the beam scenes, made at its first run, so that a
     rebuild or a regenerated scene while it runs changes none of its cases (the revision is
-    recorded beside them). The step bound's cases have their own copy (`frozen-step-bound`):
-    the study's first copy predates the key."""
+    recorded beside them). The step bound's cases have their own copy (`frozen-step-bound`),
+    and the Coulomb term's theirs (`frozen-coulomb`): the study's first copy predates the keys."""
     f = out / name
     if not (f / "lg-impact").exists():
         f.mkdir(parents=True, exist_ok=True)
@@ -109,7 +121,7 @@ def freeze(out, name="frozen"):
 
 def command(out, c, end):
     d = out / case_name(c)
-    f = freeze(out, "frozen-step-bound" if c.get("bound") else "frozen")
+    f = freeze(out, "frozen-step-bound" if c.get("bound") else "frozen-coulomb" if c.get("mu") else "frozen")
     lg = str(f / "lg-impact")
     common = ["--end-time", repr(end), "--threads", "1", "--out-dir", str(d), "--no-pictures", "--quiet",
               "--checkpoint-every", "5e-5", "--scenes", str(f / "scenes")]
@@ -120,6 +132,8 @@ def command(out, c, end):
         sets.append(f"contact.pairs.0.normal_penalty={c['pn']!r}")
     if c.get("bound"):
         sets.append(f"time.step_bound={c['bound']}")
+    if c.get("mu"):
+        sets += [f"materials.{g}.fracture.shear_friction={c['mu']!r}" for g in ("ang", "hsg", "ftg")]
     return [lg, c["makeup"], "--fine", repr(c["fine"])] + common + ["--set"] + sets
 
 

@@ -246,6 +246,35 @@ def step_bound_table(rows, variants, makeup, seeds=(0, 1, 2, 3, 4)):
     return out
 
 
+def coulomb_table(rows, variants, makeup, sizes=(0.001, 0.0005, 0.00025)):
+    """The Coulomb term (fracture.shear_friction = mu in every glass) against the study's mu = 0,
+    seed 0, safety 0.8, to 0.3 ms, at every size: each quantity's three values with and without
+    it, and its last change (0.25 mm against 0.5 mm) as a share of the finest value."""
+    var = {r["fine"]: r["early"] for r in variants if r["makeup"] == makeup and r.get("mu") and r["early"]}
+    if not var:
+        return []
+    mu = next(r["mu"] for r in variants if r["makeup"] == makeup and r.get("mu"))
+    keys = ["first_break_top_us", "first_break_bottom_us", "peak_force_kN", "impulse_Ns", "D1_mm", "D2_mm",
+            "broken_length_top_m", "broken_length_bottom_m", "fragments_top", "crossings_top_upper",
+            "crossings_top_lower"]
+    mm = [f"{h * 1e3:g} mm" for h in sizes]
+
+    def last_change(vals):
+        a, b = vals[-2], vals[-1]
+        if not all(isinstance(v, (int, float)) for v in (a, b)):
+            return "-"
+        return "0 %" if a == b else (f"{abs(b - a) / abs(b) * 100:.0f} %" if b else "-")
+
+    out = ["| quantity | mu = 0: " + ", ".join(mm) + f" | mu = {mu:g}: " + ", ".join(mm) +
+           " | last change, mu = 0 | last change, mu = " + f"{mu:g} |", "|---|---|---|---|---|"]
+    for k in keys:
+        base = [(pick(rows, makeup, h, 0.8, 0, "early") or {}).get(k, MISSING) for h in sizes]
+        with_mu = [var[h].get(k) if h in var else MISSING for h in sizes]
+        out.append(f"| {LABEL[k]} | " + ", ".join(fmt(v) for v in base) + " | " + ", ".join(fmt(v) for v in with_mu) +
+                   f" | {last_change(base)} | {last_change(with_mu)} |")
+    return out
+
+
 class Missing:
     """A run not (yet) done, unlike None: an event that did not occur."""
 
@@ -371,9 +400,9 @@ def before_after(rows, before, makeup, late):
 def write(out, doc, all_cases, case_name, early, late, before=None):
     rows = collect(out, all_cases, case_name, early, late)
     # The step bound's runs are set apart: every other table is made of the element bounds' runs.
-    variants = [r for r in rows if r.get("bound")]
+    variants = [r for r in rows if r.get("bound") or r.get("mu")]
     every = rows
-    rows = [r for r in rows if not r.get("bound")]
+    rows = [r for r in rows if not r.get("bound") and not r.get("mu")]
     doc.mkdir(parents=True, exist_ok=True)
     flat = []
     for r in every:
@@ -417,6 +446,13 @@ def write(out, doc, all_cases, case_name, early, late, before=None):
                    "`time.step_bound = \"assembled\"` (engine/core/assembled_step.h) takes a longer step than the "
                    "element bounds; the last column is the change in units of the spread over the five meshes.", ""]
             md += sb + [""]
+        ct = coulomb_table(rows, variants, mk)
+        if ct:
+            md += [f"### {mk}: the Coulomb term at every size, to {early * 1e3:g} ms", "",
+                   "`fracture.shear_friction` (README, \"Shear strength under pressure\") gives a joint in compression "
+                   "the shear strength f_s + mu |sigma|. The question: does the top ply's crushing under the impactor, "
+                   "which grows under refinement without it, converge with it? (Runs of the study's stage A5, "
+                   "their own frozen binary `frozen-coulomb`.)", ""] + ct + [""]
         pt = penalty_table(rows, mk)
         if pt:
             md += [f"### {mk}: the contact penalty at 0.5 mm, to {early * 1e3:g} ms", "",
