@@ -327,8 +327,10 @@ TEST(DiscreteCrack, CompressionRaisesTheShearStrengthByTheCoulombTerm) {
 // is past a peak, and groups of every mix occur; the left third a tenth of that, so that
 // whole groups are before the peaks), random velocities and previous slot forces,
 // a few damaged and a few broken joints; then again with an initial opening and slip
-// (a residual stress). Exact equality is the oracle: the lanes do the same operations in the
-// same order, so any difference is a defect.
+// (a residual stress); each without and with the Coulomb term (shear_friction 0.9, which
+// leaves more joints in compression before the shear peak, so more of them in the lanes).
+// Exact equality is the oracle: the lanes do the same operations in the same order, so any
+// difference is a defect.
 TEST(DiscreteCrack, LanesGiveTheOneJointResultsBitwise) {
   World w = world_from(plate_scene(0.03, 0.01, 0.001, 1e-3,
                                    "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n", 1.0));
@@ -352,8 +354,12 @@ TEST(DiscreteCrack, LanesGiveTheOneJointResultsBitwise) {
   for (uint32_t j = 0; j < nj; j += 37) S.joints.dmax1[j] = 0.25;
   for (uint32_t j = 5; j < nj; j += 53) S.joints.broken[j] = 1;
   StepInfo info = StepInfo::fixed(w.model.dt);
-  for (bool prestress : {false, true}) {
-    if (prestress) {
+  uint32_t undamaged_without = 0, undamaged_with = 0;
+  for (int round = 0; round < 4; ++round) {
+    const bool prestress = round >= 2;
+    const double mu = round % 2 ? 0.9 : 0.0;
+    for (double& m : w.model.crack.shear_friction) m = mu;
+    if (prestress && w.model.joints.o0.empty()) {
       w.model.joints.o0.resize(nj);
       w.model.joints.s0.resize(nj);
       for (uint32_t j = 0; j < nj; ++j) {
@@ -370,7 +376,8 @@ TEST(DiscreteCrack, LanesGiveTheOneJointResultsBitwise) {
       const int width = lane_width(lanes);
       State many = S;
       discrete_crack(w.model, many, info, lanes);
-      const std::string what = "prestress " + std::to_string(prestress) + ", lanes " + std::to_string(width);
+      const std::string what =
+          "prestress " + std::to_string(prestress) + ", mu " + std::to_string(mu) + ", lanes " + std::to_string(width);
       EXPECT_TRUE(same(many.slots.fx, one.slots.fx)) << what;
       EXPECT_TRUE(same(many.slots.fy, one.slots.fy)) << what;
       EXPECT_TRUE(same(many.joints.work, one.joints.work)) << what;
@@ -389,7 +396,9 @@ TEST(DiscreteCrack, LanesGiveTheOneJointResultsBitwise) {
     }
     EXPECT_GT(undamaged, nj / 4) << "prestress " << prestress << " damaged " << damaged;
     EXPECT_GT(damaged, nj / 20) << "prestress " << prestress << " undamaged " << undamaged;
+    if (!prestress) (mu > 0 ? undamaged_with : undamaged_without) = undamaged;
   }
+  EXPECT_GT(undamaged_with, undamaged_without) << "the Coulomb term should keep some compressed joints before the peak";
 }
 
 // The softening factor z(D) kept per point with its D (JointState::softening) against z taken

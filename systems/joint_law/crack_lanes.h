@@ -45,14 +45,20 @@ uint32_t crack_pre_peak(const CrackColumns& c, uint32_t begin, uint32_t end, uin
     const D op = load<W>(c.o_p + j), sp = load<W>(c.s_p + j);
     const D ft = load<W>(c.f_t + j), fs = load<W>(c.f_s + j);
     const D oi = c.o0 ? load<W>(c.o0 + j) : zero, si = c.si0 ? load<W>(c.si0 + j) : zero;
+    const D mu = c.shear_friction ? gather<W>(c.shear_friction, c.material + j) : zero;
     M ok = zero == zero;
     D tnx[3], tny[3];
     for (int q = 0; q < 3; ++q) {
       const D o = F.px[q] * F.nx + F.py[q] * F.ny + oi, s = F.px[q] * F.ux + F.py[q] * F.uy + si;
       const D as = num::magnitude(s);
+      // The Coulomb term in compression, as crack_one takes it (the same operations in the same
+      // order, selected lane by lane): f_s + mu |sigma|, the peak slip scaled with it.
+      const M pressed = (mu > zero) & (o < zero);
+      const D fs_q = pressed ? fs - mu * 2.0 * o * ft / op : fs;
+      const D sp_q = pressed ? sp * fs_q / fs : sp;
       // damage() is 0 where neither peak is passed (a NaN falls back too).
-      ok &= (o <= op) & (as <= sp);
-      const D sig = crack::normal_before_peak(o, op, ft, one), tau = crack::shear_before_peak(s, as, sp, fs, one);
+      ok &= (o <= op) & (as <= sp_q);
+      const D sig = crack::normal_before_peak(o, op, ft, one), tau = crack::shear_before_peak(s, as, sp_q, fs_q, one);
       tnx[q] = sig * F.nx + tau * F.ux;
       tny[q] = sig * F.ny + tau * F.uy;
     }

@@ -207,7 +207,8 @@ inline void crack_one(const Columns& c, uint32_t j) {
 // The joints [begin, end): through the lane kernel where one is given (plain steps), the
 // joints it leaves one at a time.
 template <bool kSample>
-void crack_range(const Model& model, State& state, double dt, uint32_t begin, uint32_t end, CrackKernel kernel) {
+void crack_range(const Model& model, State& state, double dt, uint32_t begin, uint32_t end, CrackKernel kernel,
+                 bool coulomb) {
   const auto& J = model.joints;
   auto& JS = state.joints;
   const Columns c{J,
@@ -251,6 +252,8 @@ void crack_range(const Model& model, State& state, double dt, uint32_t begin, ui
                        .base = c.base,
                        .o0 = c.o0,
                        .si0 = c.si0,
+                       .material = J.material.data(),
+                       .shear_friction = coulomb ? model.crack.shear_friction.data() : nullptr,
                        .dt = dt};
   through_lanes(kernel, k, begin, end, [&](uint32_t j) { crack_one<kSample>(c, j); });
 }
@@ -261,15 +264,14 @@ void discrete_crack(const Model& model, State& state, const StepInfo& step, Lane
   const double dt = step.dt;
   const bool sample = step.sample;
   const LaneKernels* kernels = lane_kernels(lanes);
-  // The lane kernel has no Coulomb term: a scene that uses it runs every joint one at a time.
   const bool coulomb = std::any_of(model.crack.shear_friction.begin(), model.crack.shear_friction.end(),
                                    [](double mu) { return mu > 0; });
-  const CrackKernel kernel = kernels && !coulomb ? kernels->crack : nullptr;
+  const CrackKernel kernel = kernels ? kernels->crack : nullptr;
   for_part(model.crack_begin, model.crack_end, kTriangleGrain, part, [&](uint32_t b, uint32_t e) {
     if (sample)
-      crack_range<true>(model, state, dt, b, e, nullptr);
+      crack_range<true>(model, state, dt, b, e, nullptr, coulomb);
     else
-      crack_range<false>(model, state, dt, b, e, kernel);
+      crack_range<false>(model, state, dt, b, e, kernel, coulomb);
   });
 }
 

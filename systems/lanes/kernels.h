@@ -24,6 +24,10 @@ struct CrackColumns {
   double *sfx, *sfy;
   uint32_t base;            // slot of joint 0
   const double *o0, *si0;   // initial opening and slip (engine/setup/prestress.h), or null
+  // The Coulomb term (discrete_crack.h): the joints' materials and each material's
+  // shear_friction, or null where no material has one.
+  const uint32_t* material;
+  const double* shear_friction;
   double dt;
 };
 using CrackKernel = uint32_t (*)(const CrackColumns&, uint32_t begin, uint32_t end, uint32_t* rest);
