@@ -40,6 +40,22 @@ static void BM_DiscreteCrackLanes(benchmark::State& st) {
 }
 BENCHMARK(BM_DiscreteCrackLanes)->ArgName("lanes")->Arg(1)->Arg(2)->Arg(4)->Arg(8)->UseRealTime();
 
+// The Coulomb term (shear_friction 0.9 on the same plate, one thread): arg 1 the lanes (which
+// take it since this round), arg 0 every joint one at a time (the path it had before).
+static void BM_DiscreteCrackCoulomb(benchmark::State& st) {
+  static World w = [] {
+    World v = jointed_world();
+    for (double& m : v.model.crack.shear_friction) m = 0.9;
+    return v;
+  }();
+  tbb::task_arena arena(1);
+  const StepInfo info = bench::step_info(w, false);
+  const Lanes lanes = st.range(0) ? Lanes::widest : Lanes::one;
+  for (auto _ : st) arena.execute([&] { discrete_crack(w.model, w.state, info, lanes); });
+  st.SetItemsProcessed(st.iterations() * w.model.joints.size());
+}
+BENCHMARK(BM_DiscreteCrackCoulomb)->ArgName("lanes")->Arg(0)->Arg(1)->UseRealTime();
+
 static void BM_JointedWholeStep(benchmark::State& st) {
   World& w = jointed_world();
   const Schedule schedule(w.model, static_cast<std::size_t>(st.range(0)));
