@@ -109,6 +109,42 @@ TEST(Prestress, PlateAtRestStaysAtRest) {
   EXPECT_LT(ratio, std::sqrt(1e-9) * (1 + 1e-12));
 }
 
+// The Coulomb term at rest: slanted joints under a tempered face's compression carry a shear
+// traction |sxx| nx ux, up to about half the face's 80 MPa. With a shear strength of 25 MPa the
+// field is refused, naming the key; with shear_friction 0.9 the joints hold it on their
+// pressed law (f_s + mu |sigma|, held there by prestress.cpp as crack_one takes it), and the
+// plate relaxes to rest with no joint damaged (the bounds of PlateAtRestStaysAtRest).
+TEST(Prestress, TheCoulombTermHoldsTheTemperedFacesShearAtRest) {
+  auto text = [](double mu) {
+    std::string s = "[time]\nend = 1e-4\n" + testing::glass_material("glass", 0.1) +
+                    fmt::format("[materials.glass.fracture]\ntensile_strength = 45e6\nshear_strength = 25e6\n"
+                                "fracture_energy = 10.0\nshear_friction = {}\n", mu);
+    return s + fmt::format("[[bodies]]\nname = \"ply\"\nmaterial = \"glass\"\nmesh_size = 0.001\nshape = {}\n"
+                           "residual_stress = {{ mid_plane_tension = 40e6 }}\n", kStrip);
+  };
+  try {
+    build_world(load_scene_text(text(0.0), "test.toml"));
+    ADD_FAILURE() << "without the Coulomb term the field should be refused";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("bodies[0].residual_stress"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("exceeds the strength"), std::string::npos) << e.what();
+  }
+  World w = build_world(load_scene_text(text(0.9), "test.toml"));
+  double field = 0;
+  for (std::size_t k = 0; k < w.model.triangles.size(); ++k)
+    field += 0.5 * w.model.triangles.area0[k] * w.model.triangles.s0xx[k] * w.model.triangles.s0xx[k] / 70e9;
+  double ke_max = 0;
+  advance(w, 10000, 2, 100, [&](const World& ww, double) { ke_max = std::max(ke_max, ww.state.energy.kinetic); });
+  std::printf("mu 0.9: largest kinetic energy over 1e4 steps %.3g J/m against the field's %.4g J/m (%s)\n", ke_max,
+              field, relax_summary(w.report.relax).c_str());
+  EXPECT_LT(ke_max, 1e-9 * field);
+  EXPECT_EQ(w.state.events.broken, 0u);
+  double dmax = 0;
+  for (const auto* col : {&w.state.joints.dmax0, &w.state.joints.dmax1, &w.state.joints.dmax2})
+    for (double d : *col) dmax = std::max(dmax, d);
+  EXPECT_EQ(dmax, 0.0) << "a joint was damaged at rest";
+}
+
 // A laminate prestressed on one side (a tempered ply over an annealed one, a PVB interlayer
 // bonded to both by Xu-Needleman joints, free in space): the ply's free-edge zones shear the
 // interlayer and bend the laminate a little; relaxed, nothing moves at t = 0 and no joint is

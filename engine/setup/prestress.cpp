@@ -54,14 +54,24 @@ void assign_prestress(const SceneSpec& spec, Model& M) {
     // Traction on side A (outward normal n): sigma0 . n = sxx nx e_x; normal and shear parts.
     const double sig = sxx * F.nx * F.nx, tau = sxx * F.nx * F.ux;
     const uint32_t body = T.body[J.tri_a[j]];
-    if (sig >= J.f_t[j] || std::abs(tau) >= J.f_s[j])
+    // The opening the law's pre-peak branch holds the normal traction at; under compression
+    // with the Coulomb term (discrete_crack.h) the shear law is the pressed one, f_s + mu
+    // |sigma| with the peak slip scaled with it, taken from that opening as the joint takes it.
+    const double o0 = crack::held_opening(sig, J.f_t[j], J.o_p[j]);
+    const double mu = M.crack.shear_friction[J.material[j]];
+    double fs = J.f_s[j], sp = J.s_p[j];
+    if (mu > 0 && o0 < 0) {
+      fs = J.f_s[j] - mu * 2.0 * o0 * J.f_t[j] / J.o_p[j];
+      sp = J.s_p[j] * fs / J.f_s[j];
+    }
+    if (sig >= J.f_t[j] || std::abs(tau) >= fs)
       throw SceneError(spec.bodies[body].residual_pos, "bodies[" + std::to_string(body) + "].residual_stress",
                        fmt::format("the residual stress ({:.4g} Pa along the ply) exceeds the strength of joint {} "
-                                   "(f_t {:.4g} Pa, f_s {:.4g} Pa) at rest",
-                                   sxx, j, J.f_t[j], J.f_s[j]));
-    // The opening and slip the law's pre-peak branch holds these tractions at.
-    J.o0[j] = crack::held_opening(sig, J.f_t[j], J.o_p[j]);
-    J.s0[j] = crack::held_slip(tau, J.f_s[j], J.s_p[j]);
+                                   "(f_t {:.4g} Pa, f_s {:.4g} Pa{}) at rest",
+                                   sxx, j, J.f_t[j], J.f_s[j],
+                                   fs != J.f_s[j] ? fmt::format(", {:.4g} Pa under its compression", fs) : ""));
+    J.o0[j] = o0;
+    J.s0[j] = crack::held_slip(tau, fs, sp);
   }
 }
 
