@@ -129,8 +129,9 @@ def revision(path):
     log = os.path.splitext(path)[0] + ".log"
     if not os.path.exists(log):
         return "unknown"
-    first = open(log).readline()
-    return first.split("shatter ", 2)[-1].split(",")[0].strip() if "shatter " in first else "unknown"
+    import re
+    m = re.search(r"\(([0-9a-f]{7})[0-9a-f]*(-dirty)?, ", open(log).readline())
+    return m.group(1) + (m.group(2) or "") if m else "unknown"
 
 
 def report(makeup, end, results, walls, made, doc_dir, paths, note):
@@ -143,7 +144,7 @@ def report(makeup, end, results, walls, made, doc_dir, paths, note):
         f"at the scene's 0.5 mm fine zone to {end * 1e3:g} ms, once as generated and once per change below "
         "(each run changes one thing, by `--set`). Forces are per metre of thickness (2D), upward on the "
         "impactor positive. Times are from t = 0; the impactor's tip starts 50 um above the glass, "
-        "so contact begins near 10 us. The runs' binary: " + ", ".join(revs) + " (their logs)." + (" " + note if note else ""),
+        "so contact begins near 10 us. The runs' binaries: " + ", ".join(revs) + " (their logs)." + (" " + note if note else ""),
         "",
         "Measures: the contact force on the top ply (`impact` probe) and its peak; the same averaged over "
         "0.1 ms (centred, the window cut at the ends of the series); the impactor's contact force against every body (`impactor_total`); the section "
@@ -190,12 +191,19 @@ def findings(results, base):
     d = dict(results)
     pk = [r["contact_peak"] for _, r in results]
     pt = [r["contact_peak_t"] for _, r in results]
+    # 2D (line) Hertz contact of the head (R = 40 mm) on glass at the baseline's peak: half-width
+    # b = sqrt(4 F R / (pi E*)), approach delta = F / (pi E*) (2 ln(4 R / b) - 1), E* of glass and
+    # steel in plane stress, 1 / E* = 1 / 70 GPa + 1 / 200 GPa.
+    F, R, es = base["contact_peak"], 0.04, 1.0 / (1.0 / 70e9 + 1.0 / 200e9)
+    b = math.sqrt(4 * F * R / (math.pi * es))
+    delta = F / (math.pi * es) * (2 * math.log(4 * R / b) - 1)
     out.append(
         f"- **The raw contact peak is the local line contact, in every run.** It lies at {min(pk) / 1e3:.0f}-"
         f"{max(pk) / 1e3:.0f} kN/m, {min(pt) * 1e6:.1f}-{max(pt) * 1e6:.1f} us after t = 0 (contact begins near 10 us) "
         "in all runs of the table, whatever was changed. The estimate: a 2D (line) Hertz contact of a 40 mm head on "
-        "glass at 374 kN/m has a half-width b = sqrt(4 F R / (pi E*)) = 0.59 mm (E* = 54.7 GPa, glass and steel in "
-        "plane stress) and an approach of about 22 um, which 5 m/s closes in 4.4 us: the spike is the time the "
+        f"glass at the baseline's {F / 1e3:.0f} kN/m has a half-width b = sqrt(4 F R / (pi E*)) = {b * 1e3:.2f} mm "
+        f"(E* = {es / 1e9:.1f} GPa, glass and steel in plane stress) and an approach delta = F / (pi E*) (2 ln(4 R / b) "
+        f"- 1) = {delta * 1e6:.0f} um, which 5 m/s closes in {delta / 5 * 1e6:.1f} us: the spike is the time the "
         "contact takes to form, not a response of the beam (nothing returns from the clamps before 2 x 0.475 m / "
         "5400 m/s = 0.18 ms).")
     if "stiff-impactor" in d:
