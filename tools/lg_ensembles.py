@@ -82,6 +82,31 @@ def deterministic(dirname, makeup):
             "fragments_top": frag.get("top"), "fragments_bottom": frag.get("bottom")}
 
 
+def first_dt(log):
+    """The time step a run's log gives (its first "dt = ..." line), s."""
+    import re
+    if not os.path.exists(log):
+        return None
+    for line in open(log):
+        m = re.search(r"dt = ([0-9.e+-]+) s", line)
+        if m:
+            return float(m.group(1))
+    return None
+
+
+def step_sentence(src, d, mk):
+    """The members differ from the deterministic run in more than their strengths: a joint's
+    penalty is raised for its own strength (the exact fracture energy), and so the step."""
+    dm = first_dt(os.path.join(d, "member-0001.log"))
+    dd = first_dt(os.path.join(src, "deterministic", mk + "-rs.log"))
+    if not dm or not dd:
+        return ""
+    return (f"- the members step at {dm:.4g} s (member 1) against the deterministic run's {dd:.4g} s: a joint's "
+            "penalty is raised for its own strength (the exact fracture energy, README), so the drawn strengths "
+            "also stiffen the joints and shorten the step; the members differ from the deterministic run in that "
+            "as well as in their strengths.")
+
+
 def deterministic_command(dirname):
     """The lg-impact command of the deterministic runs, from their logs."""
     d = os.path.join(dirname, "deterministic")
@@ -239,6 +264,9 @@ def main():
                          f"{max(n for _, n, _ in inexact)} broken joints had a penalty held at the step's cap, too low "
                          f"for the exact fracture energy (each dissipated up to {max(e for _, _, e in inexact):.3g} J/m^2 "
                          "more than G; the members' logs).")
+        steps = step_sentence(src, d, mk)
+        if steps:
+            lines.append(steps)
         summary_rows.append((mk, b, len(failed)))
         lines += ["", f"![{mk} histograms](ensembles/{mk}.png)", ""]
     table = ["| make-up | members done | failed | bottom ply first | P(bottom first), 95 % Wilson | seed's specimens, bottom first |",
