@@ -276,6 +276,10 @@ def main():
         seed = f"{k} of {n} ({fmt(wilson(k, n)[0])}-{fmt(wilson(k, n)[1])})" if n else "not stated"
         table.append(f"| {mk} | {b['done']} of {b['members']} | {nf} | {b['bottom_first']} | {fmt(b['p_bottom_first'])} "
                      f"({fmt(b['p_bottom_first_ci95'][0])}-{fmt(b['p_bottom_first_ci95'][1])}) | {seed} |")
+    done = {mk for mk, _, _ in summary_rows}
+    missing = [mk for mk in ["ANG-FTG", "FTG-ANG", "HSG-FTG", "FTG-HSG", "HSG-HSG", "FTG-FTG"] if mk not in done]
+    if missing:
+        table += ["", f"Not yet run to the end (no `beam.json` in {src}): " + ", ".join(missing) + "."]
     lines[head:head] = table + [""]
     with open(os.path.join(out, "ensembles.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
