@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "engine/run/schedule.h"
+#include "systems/joint_law/crack_law.h"
 #include "systems/joint_law/discrete_crack.h"
 #include "systems/energy/energy.h"
 #include "systems/joint_law/joint_frame.h"
@@ -61,8 +62,8 @@ void assign_prestress(const SceneSpec& spec, Model& M) {
     const double mu = M.crack.shear_friction[J.material[j]];
     double fs = J.f_s[j], sp = J.s_p[j];
     if (mu > 0 && o0 < 0) {
-      fs = J.f_s[j] - mu * 2.0 * o0 * J.f_t[j] / J.o_p[j];
-      sp = J.s_p[j] * fs / J.f_s[j];
+      fs = crack::pressed_shear_strength(o0, J.o_p[j], J.f_t[j], J.f_s[j], mu);
+      sp = crack::pressed_peak_slip(J.s_p[j], fs, J.f_s[j]);
     }
     if (sig >= J.f_t[j] || std::abs(tau) >= fs)
       throw SceneError(spec.bodies[body].residual_pos, "bodies[" + std::to_string(body) + "].residual_stress",

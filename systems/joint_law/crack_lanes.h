@@ -54,8 +54,8 @@ uint32_t crack_pre_peak(const CrackColumns& c, uint32_t begin, uint32_t end, uin
       // The Coulomb term in compression, as crack_one takes it (the same operations in the same
       // order, selected lane by lane): f_s + mu |sigma|, the peak slip scaled with it.
       const M pressed = (mu > zero) & (o < zero);
-      const D fs_q = pressed ? fs - mu * 2.0 * o * ft / op : fs;
-      const D sp_q = pressed ? sp * fs_q / fs : sp;
+      const D fs_q = pressed ? crack::pressed_shear_strength(o, op, ft, fs, mu) : fs;
+      const D sp_q = pressed ? crack::pressed_peak_slip(sp, fs_q, fs) : sp;
       // damage() is 0 where neither peak is passed (a NaN falls back too).
       ok &= (o <= op) & (as <= sp_q);
       const D sig = crack::normal_before_peak(o, op, ft, one), tau = crack::shear_before_peak(s, as, sp_q, fs_q, one);

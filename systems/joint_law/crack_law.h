@@ -25,5 +25,17 @@ inline R shear_before_peak(R s, R as, R s_p, R f_s, R z) {
   return sg * (2.0 * r - r * r) * z * f_s;
 }
 
+// The Coulomb term (discrete_crack.h) at an opening o < 0 (sigma = 2 o f_t / o_p): the shear
+// strength f_s + mu |sigma| and the peak slip scaled with it (the initial stiffness kept). The
+// one place it is written: crack_one, the lanes and the prestress's held slip take it here.
+template <class R>
+inline R pressed_shear_strength(R o, R o_p, R f_t, R f_s, R mu) {
+  return f_s - mu * 2.0 * o * f_t / o_p;
+}
+template <class R>
+inline R pressed_peak_slip(R s_p, R f_s_pressed, R f_s) {
+  return s_p * f_s_pressed / f_s;
+}
+
 }  // namespace
 }  // namespace shatter::crack

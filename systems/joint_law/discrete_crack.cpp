@@ -167,9 +167,9 @@ inline void crack_one(const Columns& c, uint32_t j) {
       Law pressed;
       const Law* use = &L;
       if (mu > 0 && o < 0) {
-        const double fs = L.f_s - mu * 2.0 * o * L.f_t / L.o_p;
+        const double fs = crack::pressed_shear_strength(o, L.o_p, L.f_t, L.f_s, mu);
         pressed = L;
-        pressed.s_p = L.s_p * fs / L.f_s;
+        pressed.s_p = crack::pressed_peak_slip(L.s_p, fs, L.f_s);
         pressed.f_s = fs;
         use = &pressed;
       }
