@@ -3,9 +3,14 @@
 0.25 mm, two step safeties (0.8, the scenes' own, and 0.7), and five meshes at 0.5 mm (mesh_seed
 0, Gmsh's own, and 1-4: interior nodes moved at random, engine/setup/mesh_jitter.h).
 
-    /usr/bin/python3 tools/convergence.py run [--jobs 2] [--stage A1|B1|A2|A3|A4|A5|B2|C] [--out results/convergence]
-    /usr/bin/python3 tools/convergence.py report [--out results/convergence] [--doc docs/results]
-    /usr/bin/python3 tools/convergence.py time [--sizes 0.001,0.0005]   # on 2 threads to 0.3 ms, alone
+    /usr/bin/python3 tools/convergence.py run [--study v2] [--jobs 2] [--stage A1|B1|A2|B2|C]
+    /usr/bin/python3 tools/convergence.py report [--study v2] [--doc docs/results]
+    /usr/bin/python3 tools/convergence.py time [--study v2] [--sizes 0.001,0.0005]   # on 2 threads to 0.3 ms, alone
+
+--study v2 (the default) is the scenes as tools/lg_beam_scenes.py writes them, in
+results/convergence-v2, reported in docs/results/convergence.md; --study v1 the scenes before
+the fine zone grew to 150 mm and the Coulomb term came in (results/convergence, with the
+variant stages A3-A7, B1m, B2m, Cm), reported in docs/results/convergence-v1.md.
 
 `run` works in stages, each case through `lg-impact` on one thread, `--jobs` cases at once
 (stage_cases: every case first to 0.3 ms, then the 1 and 0.5 mm refinement and step cases and
@@ -53,8 +58,26 @@ def case_name(c):
     return f"{c['makeup']}-h{round(c['fine'] * 1e6)}-s{c['safety']:g}-m{c['seed']}{pn}{bound}{mu}"
 
 
-def cases():
-    """Every case of the study, with the stage that takes it to 5 ms (None: 0.3 ms only)."""
+# The study's versions, each with its own runs, frozen binary and scenes, and report:
+# v1 the scenes before the fine zone grew to |x| < 150 mm and the Coulomb term came into every
+# glass (fine zone |x| < 50 mm, mu = 0), with its variants (contact penalty, step bound, the
+# Coulomb term); v2 the scenes as tools/lg_beam_scenes.py writes them now, the core series only.
+STUDIES = {
+    "v1": dict(out="convergence", doc="convergence-v1", variants=True, before="lg-beam",
+               intro="Version 1 of the study: the scenes before the fine zone grew to |x| < 150 mm and the Coulomb "
+                     "term came into every glass (here the fine zone is |x| < 50 mm and mu = 0; the variant "
+                     "sections add mu = 0.9 by --set). Superseded by `convergence.md` (version 2); kept for the "
+                     "runs that chose the current scenes."),
+    "v2": dict(out="convergence-v2", doc="convergence", variants=False, before=None,
+               intro="Version 2 of the study: the scenes as `tools/lg_beam_scenes.py` writes them (fine zone "
+                     "|x| < 150 mm, fracture.shear_friction = 0.9 in every glass). Version 1 (fine zone 50 mm, "
+                     "mu = 0, with variants) is `convergence-v1.md`."),
+}
+
+
+def cases(variants=True):
+    """Every case of the study, with the stage that takes it to 5 ms (None: 0.3 ms only); without
+    variants only the core series (sizes and safeties, and the mesh seeds at 0.5 mm)."""
     out = []
     for mk in MAKEUPS:
         for h in SIZES:
@@ -63,35 +86,51 @@ def cases():
                 out.append(dict(makeup=mk, fine=h, safety=s, seed=0, late=late))
         for k in SEEDS[1:]:
             out.append(dict(makeup=mk, fine=0.0005, safety=0.8, seed=k, late="C"))
+        if not variants:
+            continue
         for pn in PENALTIES:  # the contact penalty, a numerical parameter, at 0.5 mm
             out.append(dict(makeup=mk, fine=0.0005, safety=0.8, seed=0, late=None, pn=pn))
         # The stable step measured on the assembled mesh (time.step_bound, issue 32) at 0.5 mm.
         out.append(dict(makeup=mk, fine=0.0005, safety=0.8, seed=0, late=None, bound="assembled"))
-        for h in SIZES:  # the Coulomb term at every size
-            out.append(dict(makeup=mk, fine=h, safety=0.8, seed=0, late=None, mu=COULOMB))
+        # The Coulomb term's own series, the same configurations as mu = 0's: every size and
+        # safety, and the mesh seeds at 0.5 mm, with the stage that takes each to 5 ms.
+        for h in SIZES:
+            for s in SAFETIES:
+                late = {0.001: "B1m", 0.0005: "B2m"}.get(h)
+                out.append(dict(makeup=mk, fine=h, safety=s, seed=0, late=late, mu=COULOMB))
+        for k in SEEDS[1:]:
+            out.append(dict(makeup=mk, fine=0.0005, safety=0.8, seed=k, late="Cm", mu=COULOMB))
     return out
 
 
-STAGES = ["A1", "B1", "A2", "A3", "A4", "A5", "B2", "C"]
+# A5: the Coulomb term at every size (safety 0.8, seed 0); A6: its step and mesh-seed cases at 1
+# and 0.5 mm; A7: its 0.25 mm case at safety 0.7; B1m, B2m, Cm: its cases on to 5 ms.
+STAGES = ["A1", "B1", "A2", "A3", "A4", "A5", "A6", "B1m", "B2", "C", "A7", "B2m", "Cm"]
 
 
-def stage_cases(stage):
+def stage_cases(stage, variants=True):
     """(case, end time) of one stage, cheapest first: A1 the 1 and 0.5 mm cases to 0.3 ms, B1 the
     1 mm ones on to 5 ms, A2 the 0.25 mm ones to 0.3 ms, A3 the contact penalty's cases at 0.5 mm
     to 0.3 ms, A4 the assembled step bound's at 0.5 mm to 0.3 ms, A5 the Coulomb term's at every
-    size to 0.3 ms, B2 the 0.5 mm refinement and step cases on to 5 ms, C the mesh seeds on to 5 ms."""
+    size to 0.3 ms, A6 its step and mesh-seed cases to 0.3 ms, A7 its 0.25 mm step case, B2 the
+    0.5 mm refinement and step cases on to 5 ms, C the mesh seeds on to 5 ms; B1m, B2m and Cm take
+    the Coulomb term's cases on to 5 ms as B1, B2 and C do the others."""
     if stage == "A1":
-        todo = [(c, EARLY) for c in cases() if c["fine"] >= 0.0005 and not c.get("pn") and not c.get("mu")]
+        todo = [(c, EARLY) for c in cases(variants) if c["fine"] >= 0.0005 and not c.get("pn") and not c.get("mu")]
     elif stage == "A2":
-        todo = [(c, EARLY) for c in cases() if c["fine"] < 0.0005 and not c.get("mu")]
+        todo = [(c, EARLY) for c in cases(variants) if c["fine"] < 0.0005 and not c.get("mu")]
     elif stage == "A5":
-        todo = [(c, EARLY) for c in cases() if c.get("mu")]
+        todo = [(c, EARLY) for c in cases(variants) if c.get("mu") and c["safety"] == 0.8 and c["seed"] == 0]
+    elif stage == "A6":
+        todo = [(c, EARLY) for c in cases(variants) if c.get("mu") and c["fine"] >= 0.0005 and (c["safety"], c["seed"]) != (0.8, 0)]
+    elif stage == "A7":
+        todo = [(c, EARLY) for c in cases(variants) if c.get("mu") and c["fine"] < 0.0005 and c["safety"] != 0.8]
     elif stage == "A3":
-        todo = [(c, EARLY) for c in cases() if c.get("pn")]
+        todo = [(c, EARLY) for c in cases(variants) if c.get("pn")]
     elif stage == "A4":
-        todo = [(c, EARLY) for c in cases() if c.get("bound")]
+        todo = [(c, EARLY) for c in cases(variants) if c.get("bound")]
     else:
-        todo = [(c, LATE) for c in cases() if c["late"] == stage]
+        todo = [(c, LATE) for c in cases(variants) if c["late"] == stage]
     # The refinement series (safety 0.8, seed 0) of every make-up before the step and seed cases.
     return sorted(todo, key=lambda ce: (-ce[0]["fine"], ce[0]["seed"], -ce[0]["safety"], ce[0]["makeup"]))
 
@@ -167,8 +206,8 @@ def progress_line(out, stage, running):
     return f"stage {stage}: " + "; ".join(parts)
 
 
-def run_stage(out, stage, jobs):
-    todo = [(c, e) for c, e in stage_cases(stage) if reached(out, c) < e * (1 - 1e-9)]
+def run_stage(out, stage, jobs, variants=True):
+    todo = [(c, e) for c, e in stage_cases(stage, variants) if reached(out, c) < e * (1 - 1e-9)]
     running, t0, done = [], time.time(), 0
     last = time.time()
     stop = {"now": False}
@@ -241,24 +280,27 @@ def time_configs(out, sizes, threads=2):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("what", choices=["run", "report", "time"])
-    ap.add_argument("--out", default=str(ROOT / "results" / "convergence"))
+    ap.add_argument("--study", choices=sorted(STUDIES), default="v2")
+    ap.add_argument("--out", default=None, help="the study's runs (default results/convergence-v2, v1: results/convergence)")
     ap.add_argument("--doc", default=str(ROOT / "docs" / "results"))
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--stage", choices=STAGES + ["all"], default="all")
     ap.add_argument("--sizes", default=",".join(repr(h) for h in SIZES), help="time: the fine-zone sizes to time")
-    ap.add_argument("--before", default=str(ROOT / "results" / "lg-beam"), help="earlier lg-impact runs to compare the 1 mm runs with")
     a = ap.parse_args()
-    out = Path(a.out)
+    study = STUDIES[a.study]
+    out = Path(a.out) if a.out else ROOT / "results" / study["out"]
     if a.what == "time":
         return time_configs(out, [float(x) for x in a.sizes.split(",")])
     if a.what == "run":
         for st in (STAGES if a.stage == "all" else [a.stage]):
-            if run_stage(out, st, a.jobs):
+            if run_stage(out, st, a.jobs, study["variants"]):
                 return 130
         return 0
     sys.path.insert(0, str(ROOT / "tools"))
     import convergence_report
-    return convergence_report.write(out, Path(a.doc), cases(), case_name, EARLY, LATE, Path(a.before))
+    before = ROOT / "results" / study["before"] if study["before"] else None
+    return convergence_report.write(out, Path(a.doc), cases(study["variants"]), case_name, EARLY, LATE, before,
+                                    name=study["doc"], intro=study["intro"], study=a.study)
 
 
 if __name__ == "__main__":

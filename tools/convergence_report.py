@@ -10,8 +10,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-FINE_HALF = 0.05          # the scenes' fine zone, |x| < 50 mm (tools/lg_beam_scenes.py)
-GRADED_HALF = 0.09        # and its transition to the coarse size, to |x| = 90 mm
+CONE_HALF = 0.05          # m: the cone measures D1, D2 count the face crossings within |x| < 50 mm
 FACE_TOL = 1e-7           # m: a node on a ply's face
 CLUSTER = 5e-4            # m: crossings closer than this are one crack
 
@@ -21,10 +20,19 @@ def body_names(f):
     return [b["name"] for b in scene["bodies"]]
 
 
+def zone_of(f):
+    """|x| where the run's fine zone ends and where its transition to the coarse size ends (the
+    top ply's first refine box of its own scene, as tools/lg_beam_scenes.py writes it)."""
+    scene = tomllib.loads(f["meta/scene"][()].decode())
+    box = next(b for b in scene["bodies"] if b["name"] == "top")["refine"][0]
+    half = max(abs(box["min"][0]), abs(box["max"][0]))
+    return half, half + box.get("transition", 3 * box["size"])
+
+
 def load(h5):
     """What the quantities need from one result."""
     f = h5py.File(h5, "r")
-    r = dict(names=body_names(f), nodes=f["mesh/nodes"][:], joints=f["mesh/joints"][:],
+    r = dict(names=body_names(f), zone=zone_of(f), nodes=f["mesh/nodes"][:], joints=f["mesh/joints"][:],
              law=f["mesh/joint_law"][:], node_body=f["mesh/node_body"][:], tri_body=f["mesh/triangle_body"][:],
              t=f["series/time"][:], fy=f["series/probes/impact/force_y"][:],
              bj=f["events/joint_breaks/joint"][:], bt=f["events/joint_breaks/time"][:],
@@ -64,7 +72,7 @@ def crossings(r, body, y_face, until):
 
 
 def span(xs):
-    inner = [x for x in xs if abs(x) < FINE_HALF]
+    inner = [x for x in xs if abs(x) < CONE_HALF]
     return (max(inner) - min(inner)) * 1e3 if len(inner) >= 2 else None
 
 
@@ -112,10 +120,9 @@ def quantities(h5, summary, when):
             xs = crossings(r, b, y, when)
             q[f"crossings_{name}_{face}"] = len(xs)
             q[f"crossings_{name}_{face}_mm"] = " ".join(f"{x * 1e3:.1f}" for x in xs)
-    for zone, (a, b) in (("graded", (FINE_HALF, GRADED_HALF)), ("coarse", (GRADED_HALF, 1.0))):
-        q[f"broken_length_{zone}_m"] = sum(broken_length(r, b_, when, (a, b)) for b_ in (top, bottom))
     lo, hi = faces(r, top)
-    for zone, (a, b) in (("graded", (FINE_HALF, GRADED_HALF)), ("coarse", (GRADED_HALF, 1.0))):
+    fine_half, graded_half = r["zone"]
+    for zone, (a, b) in (("graded", (fine_half, graded_half)), ("coarse", (graded_half, 1.0))):
         q[f"broken_length_{zone}_m"] = sum(broken_length(r, ply, when, (a, b)) for ply in (top, bottom))
     q["D1_mm"] = span(crossings(r, top, hi, when))
     q["D2_mm"] = span(crossings(r, top, lo, when))
@@ -143,8 +150,8 @@ LABEL = {"first_break_top_us": "first break, top ply (us after contact)",
          "full_peak_kN": "full peak, 0.1 ms mean (kN/m)", "contact_ms": "contact until zero for good (ms)",
          "D1_mm": "cone D1: crack span on the impacted face (mm)", "D2_mm": "cone D2: span on the top ply's lower face (mm)",
          "broken_length_top_m": "broken-joint length, top ply (m)", "broken_length_bottom_m": "broken-joint length, bottom ply (m)",
-         "broken_length_graded_m": "broken length where the mesh grades, 50 < |x| < 90 mm (m)",
-         "broken_length_coarse_m": "broken length in the coarse mesh, |x| > 90 mm (m)",
+         "broken_length_graded_m": "broken length where the mesh grades (m)",
+         "broken_length_coarse_m": "broken length in the coarse mesh (m)",
          "delaminated_mode_I_mm": "delaminated length, mode I (mm)", "delaminated_mode_II_mm": "delaminated length, mode II (mm)",
          "fragments_top": "fragments, top ply", "fragments_bottom": "fragments, bottom ply",
          "crossings_top_upper": "cracks reaching the impacted face", "crossings_top_lower": "cracks reaching the top ply's lower face",
@@ -250,7 +257,8 @@ def coulomb_table(rows, variants, makeup, sizes=(0.001, 0.0005, 0.00025)):
     """The Coulomb term (fracture.shear_friction = mu in every glass) against the study's mu = 0,
     seed 0, safety 0.8, to 0.3 ms, at every size: each quantity's three values with and without
     it, and its last change (0.25 mm against 0.5 mm) as a share of the finest value."""
-    var = {r["fine"]: r["early"] for r in variants if r["makeup"] == makeup and r.get("mu") and r["early"]}
+    var = {r["fine"]: r["early"] for r in variants if r["makeup"] == makeup and r.get("mu") and r["early"]
+           and (r["safety"], r["seed"]) == (0.8, 0)}
     if not var:
         return []
     mu = next(r["mu"] for r in variants if r["makeup"] == makeup and r.get("mu"))
@@ -397,12 +405,14 @@ def before_after(rows, before, makeup, late):
     return lines
 
 
-def write(out, doc, all_cases, case_name, early, late, before=None):
+def write(out, doc, all_cases, case_name, early, late, before=None, name="convergence", intro="", study="v2"):
     rows = collect(out, all_cases, case_name, early, late)
     # The step bound's runs are set apart: every other table is made of the element bounds' runs.
     variants = [r for r in rows if r.get("bound") or r.get("mu")]
     every = rows
     rows = [r for r in rows if not r.get("bound") and not r.get("mu")]
+    # The Coulomb term's own series (the same configurations), tabulated as the mu = 0 series is.
+    rows_mu = [r for r in variants if r.get("mu") and not r.get("bound")]
     doc.mkdir(parents=True, exist_ok=True)
     flat = []
     for r in every:
@@ -411,15 +421,15 @@ def write(out, doc, all_cases, case_name, early, late, before=None):
                 flat.append(dict(case=r["case"], stage=stage, wall_s=round(r["wall_s"], 1), **r[stage]))
     if flat:
         keys = list(dict.fromkeys(k for f in flat for k in f))
-        with open(doc / "convergence.csv", "w", newline="") as fh:
+        with open(doc / f"{name}.csv", "w", newline="") as fh:
             w = csv.DictWriter(fh, fieldnames=keys)
             w.writeheader()
             w.writerows(flat)
-    md = ["# Convergence of the beam (issue 27)", "",
-          "Generated by `/usr/bin/python3 tools/convergence.py report` from the runs of "
-          "`/usr/bin/python3 tools/convergence.py run` (each through `lg-impact` on one thread, two at once, "
-          "on the shared 2-core machine). Every number below is read from those runs; per-run values in "
-          "`convergence.csv`, the analysis in `convergence.json`.", "",
+    md = ["# Convergence of the beam (issue 27)" + (f", study {study}" if study != "v2" else ""), "", intro, "",
+          f"Generated by `/usr/bin/python3 tools/convergence.py report --study {study}` from the runs of "
+          f"`/usr/bin/python3 tools/convergence.py run --study {study}` (each through `lg-impact` on one thread, two at "
+          "once, on the shared 2-core machine). Every number below is read from those runs; per-run values in "
+          f"`{name}.csv`, the analysis in `{name}.json`.", "",
           f"{len(every)} of {len(all_cases)} runs have reached 0.3 ms; "
           f"{sum(1 for r in rows if r['late'])} of {sum(1 for c in all_cases if c['late'])} planned have reached 5 ms. "
           "Runs not yet finished are continued by running the study again."
@@ -464,32 +474,56 @@ def write(out, doc, all_cases, case_name, early, late, before=None):
                    "The exact fracture energy (raised joint penalties, README) and the wider fine zone change "
                    "the beam's results; the earlier run is the one the committed `docs/results/" + mk + "` report "
                    "was made from (results/lg-beam), both measured here alike.", ""] + ba + [""]
+    mus = sorted({r["mu"] for r in rows_mu})
+    for mu in mus:
+        md += [f"## The same study with the Coulomb term (fracture.shear_friction = {mu:g} in every glass)", "",
+               "The same configurations, each with the shear strength of a joint in compression raised to "
+               "f_s + mu |sigma| (README, \"Shear strength under pressure\"); their own frozen binary "
+               "`frozen-coulomb`. A configuration not yet run shows -.", ""]
+        for mk in sorted({r["makeup"] for r in rows_mu}):
+            for stage, when, sizes in (("early", early, [0.001, 0.0005, 0.00025]), ("late", late, [0.001, 0.0005])):
+                if any(r["makeup"] == mk and r[stage] for r in rows_mu):
+                    lines, res = table([r for r in rows_mu if r["mu"] == mu], mk, stage, sizes)
+                    analysis.setdefault(f"{mk} mu {mu:g}", {})[stage] = res
+                    md += [f"### {mk} with mu = {mu:g}, at {when * 1e3:g} ms", ""] + lines + [""]
     tp = out / "timing.json"
     timing = json.loads(tp.read_text())["rows"] if tp.exists() else []
     md += ["## What accuracy costs", "",
            "Each configuration against the finest, smallest-step run of the study, with the spread over the five "
            "meshes at 0.5 mm as the floor: an error below the floor is not resolved by one run. Wall seconds are "
-           "the study's, one thread each with a second run beside it on the shared 2-core machine.", ""]
+           "the study's, one thread each with a second run beside it on the shared 2-core machine; those on 2 "
+           "threads alone were measured with mu = 0 (the step does not depend on mu).", ""]
+    md += cost_sections(rows, timing, doc, early, late, "", name)
+    for mu in mus:
+        md += cost_sections([r for r in rows_mu if r["mu"] == mu], timing, doc, early, late, f" with mu = {mu:g}", name)
+    md += ["## The runs", ""] + runs_table(every) + [""]
+    (doc / f"{name}.md").write_text("\n".join(md) + "\n")
+    (doc / f"{name}.json").write_text(json.dumps(analysis, indent=1, default=str) + "\n")
+    print(f"wrote {doc / (name + '.md')} ({len(rows)} runs)")
+    return 0
+
+
+def cost_sections(rows, timing, doc, early, late, tag, name):
+    """What accuracy costs for one series (rows of one model): per make-up and stage the cost
+    table, its figure, the cheapest adequate configuration per key quantity and the cracking order."""
+    md = []
+    slug = tag.strip().replace(" = ", "").replace(" ", "-")
     for mk in sorted({r["makeup"] for r in rows}):
         for stage, when in (("early", early), ("late", late)):
             t = cost_table(rows, mk, stage, timing)
             if t:
-                md += [f"### {mk}, at {when * 1e3:g} ms", ""] + t + [""]
-                png = f"convergence-cost-{mk}-{stage}.png"
+                md += [f"### {mk}{tag}, at {when * 1e3:g} ms", ""] + t + [""]
+                png = f"{name}-cost-{mk}-{stage}{'-' + slug if slug else ''}.png"
                 if cost_figure(rows, timing, mk, stage, doc / png):
                     md += [f"![{png}]({png})", ""]
             for key in ("contact_ms", "first_break_top_us", "first_break_bottom_us"):
                 line = answer(rows, timing, mk, stage, key)
                 if line:
-                    md += [f"- {mk} by {when * 1e3:g} ms, {line}."]
+                    md += [f"- {mk}{tag} by {when * 1e3:g} ms, {line}."]
             a = order_answer(rows, mk, stage)
             if a:
-                md += [f"Cracking order of {mk} by {when * 1e3:g} ms over the meshes at 0.5 mm:", ""] + a + [""]
-    md += ["## The runs", ""] + runs_table(every) + [""]
-    (doc / "convergence.md").write_text("\n".join(md) + "\n")
-    (doc / "convergence.json").write_text(json.dumps(analysis, indent=1, default=str) + "\n")
-    print(f"wrote {doc / 'convergence.md'} ({len(rows)} runs)")
-    return 0
+                md += [f"Cracking order of {mk}{tag} by {when * 1e3:g} ms over the meshes at 0.5 mm:", ""] + a + [""]
+    return md
 
 
 def wilson(k, n, z=1.96):

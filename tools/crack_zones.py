@@ -2,31 +2,41 @@
 """Where the beam's cracks lie against its mesh zones (issue 27, item 1: the fine zone should
 cover every crack, none ending on a zone boundary).
 
-    /usr/bin/python3 tools/crack_zones.py [DIR] [--out docs/results/crack-zones.md]
+    /usr/bin/python3 tools/crack_zones.py [DIR] [--ensembles EDIR] [--out docs/results/crack-zones.md]
 
 DIR holds lg-impact results <MAKEUP>.h5 and <MAKEUP>-rs.h5 (default results/lg-beam-1mm). For
-each run and glass ply: the broken glass joints by zone (the fine zone |x| < FINE_HALF, the
-transition over TRANSITION beyond it, the coarse rest; tools/lg_beam_scenes.py), the largest
+each run and glass ply: the broken glass joints by zone (the fine zone and the transition beyond
+it as the run's own scene, /meta/scene, gives them; the coarse rest), the largest
 |x|, when the first break outside the fine zone came, and the same counts before 0.3 ms (the
-window of the ensembles and of the study's early stage).
+window of the ensembles and of the study's early stage). With --ensembles, the same for every
+member of the ensembles there (EDIR/<MAKEUP>-ensemble/member-KKKK.h5, lg-impact --members).
 """
 import os
 import sys
 
+import tomllib
+
 import h5py
 import numpy as np
-
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import lg_beam_scenes as g  # noqa: E402
 
 MAKEUPS = ["ANG-FTG", "FTG-ANG", "HSG-FTG", "FTG-HSG", "HSG-HSG", "FTG-FTG"]
 EARLY = 3e-4
 
 
-def zones(x):
+def zone_of(f):
+    """(half-width of the fine zone, width of its transition) of a result, from its own scene
+    (the top ply's first refine box, as tools/lg_beam_scenes.py writes it)."""
+    scene = tomllib.loads(f["meta/scene"][()].decode())
+    top = next(b for b in scene["bodies"] if b["name"] == "top")
+    box = top["refine"][0]
+    return max(abs(box["min"][0]), abs(box["max"][0])), box.get("transition", 3 * box["size"])
+
+
+def zones(x, zone):
+    half, width = zone
     a = np.abs(x)
-    fine = a < g.FINE_HALF
-    trans = (a >= g.FINE_HALF) & (a < g.FINE_HALF + g.TRANSITION)
+    fine = a < half
+    trans = (a >= half) & (a < half + width)
     return int(fine.sum()), int(trans.sum()), int((~fine & ~trans).sum())
 
 
@@ -35,37 +45,69 @@ def run_rows(path, name):
         names = f["/mesh"].attrs["body_names"]
         names = (names.decode() if isinstance(names, bytes) else names).split(",")
         t, x, b = (f["/events/joint_breaks/" + k][:] for k in ("time", "x", "body"))
+        zone = zone_of(f)
         rows, firsts = [], []
     for ply in ("top", "bottom"):
         sel = b == names.index(ply)
         tx, xx = t[sel], x[sel]
-        f_, tr, co = zones(xx)
-        ef, etr, eco = zones(xx[tx < EARLY])
-        outside = np.abs(xx) >= g.FINE_HALF
+        f_, tr, co = zones(xx, zone)
+        ef, etr, eco = zones(xx[tx < EARLY], zone)
+        outside = np.abs(xx) >= zone[0]
         first_out = f"{tx[outside].min() * 1e3:.3f}" if outside.any() else "-"
         if outside.any():
             firsts.append(float(tx[outside].min()))
         far = f"{np.abs(xx).max() * 1e3:.0f}" if len(xx) else "-"
-        rows.append(f"| {name} | {ply} | {len(xx)} | {f_} / {tr} / {co} | {far} | {first_out} | {ef} / {etr} / {eco} |")
+        rows.append(f"| {name} | {zone[0] * 1e3:g} + {zone[1] * 1e3:g} | {ply} | {len(xx)} | {f_} / {tr} / {co} | {far} | "
+                    f"{first_out} | {ef} / {etr} / {eco} |")
     return rows, firsts
+
+
+def ensemble_rows(edir):
+    """Per make-up ensemble: how many members break a glass joint outside the fine zone, how far
+    and how early."""
+    import glob
+    rows = []
+    for mk in MAKEUPS:
+        paths = sorted(glob.glob(os.path.join(edir, mk + "-ensemble", "member-[0-9][0-9][0-9][0-9].h5")))
+        far, first, out, zone = [], [], 0, None
+        for p in paths:
+            try:
+                with h5py.File(p, "r") as f:
+                    t, x = f["/events/joint_breaks/time"][:], f["/events/joint_breaks/x"][:]
+                    zone = zone_of(f)
+                    end = float(f["series/time"][-1])
+            except (OSError, KeyError):  # a member still running (its result open for writing)
+                continue
+            a = np.abs(x)
+            far.append(a.max() if len(a) else 0.0)
+            if (a >= zone[0]).any():
+                out += 1
+                first.append(t[a >= zone[0]].min())
+        if far:
+            rows.append(f"| {mk} | {zone[0] * 1e3:g} + {zone[1] * 1e3:g} | {len(far)} | {end * 1e3:.3g} | {out} | "
+                        f"{max(far) * 1e3:.0f} | {np.median(far) * 1e3:.0f} | "
+                        + (f"{min(first) * 1e3:.3f}" if first else "-") + " |")
+    return rows
 
 
 def main():
     import argparse
     ap = argparse.ArgumentParser()
     ap.add_argument("dir", nargs="?", default="results/lg-beam-1mm")
+    ap.add_argument("--ensembles", default=None)
     ap.add_argument("--out", default="docs/results/crack-zones.md")
     a = ap.parse_args()
     src, out = a.dir, a.out
+    cmd = src + (f" --ensembles {a.ensembles}" if a.ensembles else "")
     lines = ["# Where the beam's cracks lie against its mesh zones", "",
-             f"Generated by `/usr/bin/python3 tools/crack_zones.py {src}` from the lg-impact results there (the "
-             "reports' runs, `docs/results/summary.md`). Zones of the scenes (tools/lg_beam_scenes.py): the fine zone "
-             f"|x| < {g.FINE_HALF * 1e3:g} mm over the full depth, a transition over {g.TRANSITION * 1e3:g} mm beyond it "
-             f"where the size grows to the coarse glass size ({g.COARSE_GLASS * 1e3:g} mm), the coarse rest. A break "
-             "is a glass joint's failure at its midpoint's x. Issue 27 asks that the fine zone cover every crack.", "",
-             "| run | ply | breaks to the end | fine / transition / coarse | largest abs(x), mm | first break outside the fine zone, ms | "
-             f"before {EARLY * 1e3:g} ms: fine / transition / coarse |",
-             "|---|---|---|---|---|---|---|"]
+             f"Generated by `/usr/bin/python3 tools/crack_zones.py {cmd}` from the lg-impact results there (the "
+             "reports' runs, `docs/results/summary.md`). Zones as each run's own scene gave them (column 2: the fine "
+             "zone's half-width over the full depth + the transition beyond it where the size grows to the coarse "
+             "glass size, mm), the coarse rest. A break is a glass joint's failure at its midpoint's x. Issue 27 asks "
+             "that the fine zone cover every crack.", "",
+             "| run | zone, mm | ply | breaks to the end | fine / transition / coarse | largest abs(x), mm | "
+             f"first break outside the fine zone, ms | before {EARLY * 1e3:g} ms: fine / transition / coarse |",
+             "|---|---|---|---|---|---|---|---|"]
     missing, outside, runs = [], [], 0
     for mk in MAKEUPS:
         for suffix in ("", "-rs"):
@@ -84,6 +126,12 @@ def main():
                   f"such break comes at {t * 1e3:.3f} ms ({name}). So the requirement is not met by these scenes."]
     if missing:
         lines += ["", "Not found in " + src + ": " + ", ".join(missing) + "."]
+    if a.ensembles:
+        er = ensemble_rows(a.ensembles)
+        lines += ["", f"## The ensembles in {a.ensembles}", "",
+                  "| make-up | zone, mm | members | to (ms) | members with a break outside the fine zone | "
+                  "farthest break, mm | median of the members' farthest, mm | earliest break outside, ms |",
+                  "|---|---|---|---|---|---|---|---|"] + er
     os.makedirs(os.path.dirname(out) or ".", exist_ok=True)
     with open(out, "w") as f:
         f.write("\n".join(lines) + "\n")

@@ -32,21 +32,24 @@ RS_MID_TENSION = {"ANG": 0.0, "HSG": 12.5e6, "FTG": 40.0e6}
 # 0.1 m. The same flaws for HSG and FTG (tempering does not change the flaws; EN 1863-1's
 # 70 MPa and EN 12150-1's 120 MPa characteristic values are the flaw strength plus the surface
 # compression). Interior joints keep 45 MPa, the cohesive strength cracks propagate with.
-# Shear strength under pressure in the -weibull scenes: fracture.shear_friction = 0.9 (the
-# Coulomb term, README "Shear strength under pressure"), the friction of clean glass on glass
-# (commonly tabulated as 0.9-1.0). Why: a drawn surface strength is also the joint's shear
-# strength (by the material's ratio, 1 here), and a slanted joint under a tempered face's
-# compression sigma carries the shear sigma sin(t) cos(t) at rest. Without the term it fails at
-# rest where f_s < sigma / 2, and the run is refused: at a 1 mm fine zone 4 of the first 16
-# FTG-ANG members were (drawn f_s 22-25 MPa on coarse joints of the FTG ply's faces, whose
-# triangles carry about 59 MPa of the 80 MPa surface compression). With mu the condition is
-# f_s < sigma / 2 (sqrt(1 + mu^2) - mu), 0.45 of that at mu = 0.9: about 13 MPa there, which
-# the weakest of some 2,100 drawn surface joints falls below in about 1 % of the members that
-# fell below 25 MPa ((13/25)^7, the Weibull tail). Only the -weibull scenes have it: the -rs
-# scenes keep mu = 0 (their joints all hold 45 MPa), so the ensembles' deterministic companion
-# is the -rs scene run with the same term (lg-impact ... -rs --set
-# materials.{ang,hsg,ftg}.fracture.shear_friction=0.9; tools/lg_ensembles.py says so).
-WEIBULL_SHEAR_FRICTION = 0.9
+# Shear strength under pressure, in every glass of every scene: fracture.shear_friction = 0.9
+# (the Coulomb term, README "Shear strength under pressure"), the friction of clean glass on glass
+# (commonly tabulated as 0.9-1.0). Two reasons, each from runs:
+# - Convergence (docs/results/convergence-v1.md, stage A5: ANG-FTG at 1, 0.5 and 0.25 mm to
+#   0.3 ms). Without it the top ply's joints under the contact fail by slip under the contact's
+#   pressure and the crushing grows without bound under refinement: peak force 206, 289, 850 kN/m,
+#   broken length 0.06, 0.145, 1.17 m, 19, 30, 121 fragments. With it: 360, 359, 370 kN/m,
+#   0.032, 0.080, 0.157 m, 1, 7, 4 fragments.
+# - Weak drawn joints at rest (the -weibull scenes). A drawn surface strength is also the joint's
+#   shear strength (by the material's ratio, 1 here), and a slanted joint under a tempered
+#   face's compression sigma carries the shear sigma sin(t) cos(t) at rest. Without the term it
+#   fails at rest where f_s < sigma / 2, and the run is refused: at a 1 mm fine zone 4 of the
+#   first 16 FTG-ANG members were (drawn f_s 22-25 MPa on coarse joints of the FTG ply's faces,
+#   whose triangles carry about 59 MPa of the 80 MPa surface compression). With mu the condition
+#   is f_s < sigma / 2 (sqrt(1 + mu^2) - mu), 0.45 of that at mu = 0.9: about 13 MPa there,
+#   which the weakest of some 2,100 drawn surface joints falls below in about 1 % of the members
+#   that fell below 25 MPa ((13/25)^7, the Weibull tail).
+SHEAR_FRICTION = 0.9
 WEIBULL_MODULUS = 7.0
 WEIBULL_REFERENCE = 0.1
 WEIBULL_SCALE = 45.0e6 / (-__import__("math").log(0.95)) ** (1.0 / WEIBULL_MODULUS)
@@ -63,9 +66,12 @@ GRIP = 0.025                            # length of each end held in its channel
 T_RUBBER = 0.003                        # rubber strip thickness, above and below the laminate
 T_FLANGE = 0.005                        # steel channel flange and web thickness
 GAP_END = 0.002                         # gap between the laminate's end and the channel web
-FINE_HALF = 0.05                        # fine zone: |x| < 50 mm, the full depth (issue 27: at 0.5 mm the
-                                        # ANG-FTG top ply's fragments reach x = -25 mm and a through-crack
-                                        # x = +30 mm, both on the former 25 mm zone's edge)
+FINE_HALF = 0.15                        # fine zone: |x| < 150 mm, the full depth (issue 27). With the
+                                        # former 50 mm zone every one of the 60 1 mm ensemble members of
+                                        # FTG-ANG, FTG-FTG and HSG-FTG broke joints beyond it by 0.3 ms
+                                        # (the farthest at 128 mm), and the -rs runs to 5 ms reached
+                                        # 67-121 mm (docs/results/crack-zones.md). The Table 1 scenes'
+                                        # late cracks near the clamps (to 419 mm) lie in the coarse mesh.
 TRANSITION = 0.04                       # beyond it the size grows linearly to the coarse size over 40 mm
 FINE = 0.0005                           # production fine-zone size (issue: 0.5 mm)
 COARSE_GLASS = 0.003
@@ -135,7 +141,7 @@ def scene(makeup, residual=False, weibull=False):
     tip_y = Y_SURF + GAP_IMPACT
     weibull_note = ("# Strength as a distribution: the joints at every glass surface draw a Weibull flaw strength\n"
                     f"# (modulus {WEIBULL_MODULUS:g}, 45 MPa the 5 % fractile of {WEIBULL_REFERENCE:g} m of surface; see tools/lg_beam_scenes.py),\n"
-                    "# the tempering stress adds to it; shear_friction = 0.9 keeps weak slanted surface joints from\n"
+                    "# the tempering stress adds to it; the Coulomb term keeps weak slanted surface joints from\n"
                     "# failing at rest under the tempering compression (see tools/lg_beam_scenes.py);\n"
                     "# run with lg-impact --members N (or shatter ensemble).\n"
                     if weibull else "")
@@ -151,7 +157,8 @@ damping = 1.0
 [materials.{g.lower()}.fracture]
 tensile_strength = {strength[g]!r}
 fracture_energy = 10.0
-""" + (f"shear_friction = {WEIBULL_SHEAR_FRICTION!r}\n" if weibull else "") + (f"""[materials.{g.lower()}.fracture.strength]
+shear_friction = {SHEAR_FRICTION!r}
+""" + (f"""[materials.{g.lower()}.fracture.strength]
 distribution = "weibull"
 modulus = {WEIBULL_MODULUS!r}
 scale = {round(WEIBULL_SCALE, -3)!r}
@@ -174,6 +181,8 @@ seed = 1
 # Fine zone: |x| < {FINE_HALF * 1e3:g} mm over the full depth and the impactor's head, {FINE * 1e3:g} mm
 # (lg-impact --fine SIZE changes every refine size at once). Penalties: contact E, tangential
 # 10 E, fracture 10 E; damping k_s = 2 h sqrt(E rho) (beta = 1) in glass, as in the seed.
+# Glass joints in compression: shear strength f_s + 0.9 |sigma| (shear_friction; see
+# tools/lg_beam_scenes.py for the runs that chose it).
 # Reference points on the bottom face at 76, 250 and 460 mm from the impact line.
 # Probes: the impactor's contact force on the top ply (impact) and against every body
 # (impactor_total); its section force at the top of its head (load_cell), raw and through a
