@@ -77,7 +77,8 @@ STUDIES = {
 
 def cases(variants=True):
     """Every case of the study, with the stage that takes it to 5 ms (None: 0.3 ms only); without
-    variants only the core series (sizes and safeties, and the mesh seeds at 0.5 mm)."""
+    variants only the core series (sizes and safeties, and the mesh seeds at 0.5 mm) and the
+    assembled step bound's cases."""
     out = []
     for mk in MAKEUPS:
         for h in SIZES:
@@ -86,12 +87,12 @@ def cases(variants=True):
                 out.append(dict(makeup=mk, fine=h, safety=s, seed=0, late=late))
         for k in SEEDS[1:]:
             out.append(dict(makeup=mk, fine=0.0005, safety=0.8, seed=k, late="C"))
+        # The stable step measured on the assembled mesh (time.step_bound, issue 32) at 0.5 mm.
+        out.append(dict(makeup=mk, fine=0.0005, safety=0.8, seed=0, late=None, bound="assembled"))
         if not variants:
             continue
         for pn in PENALTIES:  # the contact penalty, a numerical parameter, at 0.5 mm
             out.append(dict(makeup=mk, fine=0.0005, safety=0.8, seed=0, late=None, pn=pn))
-        # The stable step measured on the assembled mesh (time.step_bound, issue 32) at 0.5 mm.
-        out.append(dict(makeup=mk, fine=0.0005, safety=0.8, seed=0, late=None, bound="assembled"))
         # The Coulomb term's own series, the same configurations as mu = 0's: every size and
         # safety, and the mesh seeds at 0.5 mm, with the stage that takes each to 5 ms.
         for h in SIZES:
@@ -160,7 +161,9 @@ def freeze(out, name="frozen"):
 
 def command(out, c, end):
     d = out / case_name(c)
-    f = freeze(out, "frozen-step-bound" if c.get("bound") else "frozen-coulomb" if c.get("mu") else "frozen")
+    # v1's variants have their own copies (made after its first); a study without them uses its one copy.
+    own = "frozen-step-bound" if c.get("bound") else "frozen-coulomb" if c.get("mu") else "frozen"
+    f = freeze(out, own if (out / own).exists() else "frozen")
     lg = str(f / "lg-impact")
     common = ["--end-time", repr(end), "--threads", "1", "--out-dir", str(d), "--no-pictures", "--quiet",
               "--checkpoint-every", "5e-5", "--scenes", str(f / "scenes")]

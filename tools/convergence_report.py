@@ -283,6 +283,44 @@ def coulomb_table(rows, variants, makeup, sizes=(0.001, 0.0005, 0.00025)):
     return out
 
 
+def shared_nodes(a, b, half=0.01):
+    """Nodes within |x| < half of result a, and how many of them lie at the same place in b."""
+    with h5py.File(a, "r") as fa, h5py.File(b, "r") as fb:
+        na, nb = fa["mesh/nodes"][:], fb["mesh/nodes"][:]
+    pa = {tuple(p) for p in np.round(na[np.abs(na[:, 0]) < half], 12)}
+    pb = {tuple(p) for p in np.round(nb[np.abs(nb[:, 0]) < half], 12)}
+    return len(pa), len(pa & pb)
+
+
+def scene_change_table(rows, out, before_out, makeup, sizes=(0.001, 0.0005, 0.00025)):
+    """Study v2 (the scenes now) against v1's Coulomb-term cases (the same configuration, safety
+    0.8, mesh seed 0, but the former 50 mm fine zone), to 0.3 ms, at each size both have run:
+    each quantity's two values, and the change in units of v2's mesh-seed sd at 0.5 mm."""
+    keys = ["first_break_top_us", "first_break_bottom_us", "peak_force_kN", "impulse_Ns", "D1_mm", "D2_mm",
+            "broken_length_top_m", "broken_length_bottom_m", "broken_length_coarse_m", "fragments_top",
+            "crossings_top_upper", "crossings_top_lower"]
+    pairs, same = [], []
+    for h in sizes:
+        new = pick(rows, makeup, h, 0.8, 0, "early")
+        old = Path(before_out) / f"{makeup}-h{round(h * 1e6)}-s0.8-m0-mu0.9"
+        if new and (old / "quantities.json").exists():
+            pairs.append((h, json.loads((old / "quantities.json").read_text())["early"], new))
+            here = out / next(r["case"] for r in rows if r["early"] is new) / f"{makeup}.h5"
+            same.append(shared_nodes(old / f"{makeup}.h5", here))
+    if not pairs:
+        return []
+    seeds = [x for x in (pick(rows, makeup, 0.0005, 0.8, k, "early") for k in range(5)) if x]
+    table = ["| quantity | " + " | ".join(f"{h * 1e3:g} mm: 50 mm zone, 150 mm zone" for h, _, _ in pairs) +
+             " | mesh-seed sd at 0.5 mm (zone 150 mm) |", "|---" * (len(pairs) + 2) + "|"]
+    for k in keys:
+        vals = [x.get(k) for x in seeds if isinstance(x.get(k), (int, float))]
+        sd = fmt(float(np.std(vals, ddof=1))) + f" ({len(vals)} meshes)" if len(vals) >= 3 else "-"
+        table.append(f"| {LABEL[k]} | " + " | ".join(f"{fmt(a.get(k))}, {fmt(b.get(k))}" for _, a, b in pairs) + f" | {sd} |")
+    table += ["", "Nodes within |x| < 10 mm of the 50 mm zone's mesh that lie at the same place in the 150 mm zone's: "
+              + ", ".join(f"{k} of {n} at {h * 1e3:g} mm" for (h, _, _), (n, k) in zip(pairs, same)) + "."]
+    return table
+
+
 class Missing:
     """A run not (yet) done, unlike None: an event that did not occur."""
 
@@ -468,6 +506,15 @@ def write(out, doc, all_cases, case_name, early, late, before=None, name="conver
             md += [f"### {mk}: the contact penalty at 0.5 mm, to {early * 1e3:g} ms", "",
                    "The impactor's contact penalty on the top ply is a numerical parameter; a converged answer does "
                    "not depend on it.", ""] + pt + [""]
+        sc = scene_change_table(rows, out, out.parent / "convergence", mk) if study == "v2" else []
+        if sc:
+            md += [f"### {mk}: what the scenes' change did, to {early * 1e3:g} ms", "",
+                   "The same configuration in study v1 with the Coulomb term (its stage A5, `--set` mu = 0.9, "
+                   "the former fine zone |x| < 50 mm) and here (the scenes' |x| < 150 mm): the zone is the only "
+                   "difference in the scene. Gmsh meshes the centre anew when the zone changes (the count below the "
+                   "table), so the change is a change of mesh as well as of zone; the mesh seeds' sd (last column) "
+                   "is the yardstick.",
+                   ""] + sc + [""]
         ba = before_after(rows, before, mk, late) if before else []
         if ba:
             md += [f"### {mk}: this round's 1 mm run against the earlier 1 mm run", "",

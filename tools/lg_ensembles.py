@@ -36,6 +36,9 @@ QUANTITIES = [("first_break_top_ms", "first break, top ply (ms)"), ("first_break
               ("fragments_top", "fragments, top ply"), ("fragments_bottom", "fragments, bottom ply")]
 
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+
 def read_rows(path):
     with open(path) as f:
         return [r for r in csv.DictReader(f)]
@@ -227,7 +230,9 @@ def main():
         ens = open(os.path.join(d, "ensemble.txt")).read().replace(root, "").strip().splitlines()
         end_ms = next((float(x.split()[1]) * 1e3 for x in ens if x.startswith("end_time ") and float(x.split()[1]) > 0), None)
         cut = sum(1 for x in values(rows, "contact_ms") if end_ms and x >= 0.95 * end_ms)
-        lines += [f"## {mk}", "", "Ensemble definition (`ensemble.txt`):", "", "    " + "\n    ".join(ens), "",
+        import lg_report
+        drift = lg_report.scene_drift_of(os.path.join(d, "member-0001.h5"), "Its members' scene")
+        lines += [f"## {mk}", ""] + drift + ["Ensemble definition (`ensemble.txt`):", "", "    " + "\n    ".join(ens), "",
                   f"Members done: {b['done']} of {b['members']}. Bottom ply first in {b['bottom_first']}, top ply first "
                   f"in {b['top_first']}: P(bottom first) = {fmt(b['p_bottom_first'])} "
                   f"(95 % Wilson interval {fmt(b['p_bottom_first_ci95'][0])}-{fmt(b['p_bottom_first_ci95'][1])}).",

@@ -207,6 +207,37 @@ def relaxation_lines(s):
     return out
 
 
+def scene_drift(s):
+    """A banner where the run's own scene (/meta/scene of its result) has another fine zone or
+    Coulomb term than tools/lg_beam_scenes.py writes now (none where they agree or the result
+    is not at hand)."""
+    path = s["result"] if os.path.isabs(s["result"]) else os.path.join(os.path.dirname(__file__), "..", s["result"])
+    return scene_drift_of(path)
+
+
+def scene_drift_of(path, what="This run's scene"):
+    """scene_drift for the result file at `path`."""
+    import sys
+    import tomllib
+    import h5py
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import lg_beam_scenes as g
+    if not os.path.exists(path):
+        return []
+    with h5py.File(path, "r") as f:
+        scene = tomllib.loads(f["meta/scene"][()].decode())
+    box = next(b for b in scene["bodies"] if b["name"] == "top")["refine"][0]
+    half = max(abs(box["min"][0]), abs(box["max"][0]))
+    mu = max(m.get("fracture", {}).get("shear_friction", 0.0) for m in scene["materials"].values())
+    if abs(half - g.FINE_HALF) < 1e-9 and abs(mu - g.SHEAR_FRICTION) < 1e-12:
+        return []
+    return [f"> **Made with an earlier scene.** {what} has the fine zone |x| < {half * 1e3:g} mm and "
+            f"fracture.shear_friction = {mu:g} in its glass; tools/lg_beam_scenes.py now writes |x| < "
+            f"{g.FINE_HALF * 1e3:g} mm and {g.SHEAR_FRICTION:g} (README, \"The scenes' changes of 2026-12-22\"). "
+            "The figures below are of that scene; what the change does at 0.3 ms is in "
+            "`docs/results/convergence.md`.", ""]
+
+
 def report(s, src, dst):
     mk = s["makeup"]
     top, bottom = mk.split("-")[:2]
@@ -219,7 +250,7 @@ def report(s, src, dst):
     order, notes = remarks(s)
     r = s["run"]
     c = s["contact"]
-    L = [f"# {mk}: laminated glass beam, {top} on the impact side, {bottom} below", ""]
+    L = [f"# {mk}: laminated glass beam, {top} on the impact side, {bottom} below", ""] + scene_drift(s)
     L.append(f"Run: fine zone {fmt(r['fine_size'], 1e3)} mm, {r['triangles']} triangles, dt {r['dt']:.4g} s, "
              f"{r['steps']} steps to {s['end_time'] * 1e3:.4g} ms, stepping time {r['wall_seconds']:.0f} s on "
              f"{r['threads']} thread(s); impactor {r['impactor_mass_per_thickness']:.2f} kg per m of thickness at 5 m/s. "
@@ -347,6 +378,11 @@ def main():
                  f"| {lo}-{hi} | {elo}-{ehi} | {nfrag.get('top', 'n/a')} / {nfrag.get('bottom', 'n/a')} "
                  f"| {s['run']['wall_seconds']:.0f} |")
     L.append("")
+    drift = [s_["makeup"] for s_, _, _ in rows if scene_drift(s_)]
+    if drift:
+        L.append(f"Made with an earlier scene ({len(drift)} of {len(rows)}: {', '.join(drift)}): their fine zone or "
+                 "Coulomb term is not what tools/lg_beam_scenes.py writes now; each report says which.")
+        L.append("")
     L.append("Contact: first contact until the impactor's force is zero for good; + still in contact at the end.")
     L.append("")
     L.append("Each report's sentences give their own figures and name the run or page that shows a cause; "
