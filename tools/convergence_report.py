@@ -10,6 +10,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+QUANTITIES_VERSION = 2     # bump when quantities() changes: the cached ones are read again
 CONE_HALF = 0.05          # m: the cone measures D1, D2 count the face crossings within |x| < 50 mm
 FACE_TOL = 1e-7           # m: a node on a ply's face
 CLUSTER = 5e-4            # m: crossings closer than this are one crack
@@ -33,6 +34,7 @@ def load(h5):
     """What the quantities need from one result."""
     f = h5py.File(h5, "r")
     r = dict(names=body_names(f), zone=zone_of(f), nodes=f["mesh/nodes"][:], joints=f["mesh/joints"][:],
+             triangles=f["mesh/triangles"][:],
              law=f["mesh/joint_law"][:], node_body=f["mesh/node_body"][:], tri_body=f["mesh/triangle_body"][:],
              t=f["series/time"][:], fy=f["series/probes/impact/force_y"][:],
              bj=f["events/joint_breaks/joint"][:], bt=f["events/joint_breaks/time"][:],
@@ -89,6 +91,23 @@ def broken_length(r, body, until, zone=None):
     return float(h.sum())
 
 
+def damaged_area(r, body, until):
+    """Area of the ply's triangles that have lost a joint by `until`, m^2. A crack adds about
+    its length times the size (a share that vanishes under refinement); a crushed zone, where
+    every joint is broken, adds its own area, whatever the size: so a converging damaged area
+    with a broken length that doubles at each halving says the damage is a zone of that area."""
+    sel = (r["bb"] == body) & (r["bt"] <= until)
+    tri_of = np.full(len(r["nodes"]), -1, dtype=np.int64)
+    T = r["triangles"]
+    for k in range(3):
+        tri_of[T[:, k]] = np.arange(len(T))
+    hit = np.unique(tri_of[r["joints"][r["bj"][sel]].ravel()])
+    hit = hit[hit >= 0]
+    P = r["nodes"][T[hit]]
+    a = 0.5 * np.abs((P[:, 1, 0] - P[:, 0, 0]) * (P[:, 2, 1] - P[:, 0, 1]) - (P[:, 2, 0] - P[:, 0, 0]) * (P[:, 1, 1] - P[:, 0, 1]))
+    return float(a.sum())
+
+
 def fragments(r, body, at):
     """Fragments of a ply in the last frame at or before `at`."""
     fr = [fr for (t, fr) in r["frames"] if t <= at * (1 + 1e-9)]
@@ -114,6 +133,7 @@ def quantities(h5, summary, when):
         tb = r["bt"][(r["bb"] == b) & (r["bt"] <= when)]
         q[f"first_break_{name}_us"] = float((tb.min() - t0) * 1e6) if len(tb) else None
         q[f"broken_length_{name}_m"] = broken_length(r, b, when)
+        q[f"damaged_area_{name}_mm2"] = damaged_area(r, b, when) * 1e6
         q[f"fragments_{name}"] = fragments(r, b, when)
         lo, hi = faces(r, b)
         for face, y in (("upper", hi), ("lower", lo)):
@@ -141,6 +161,7 @@ def quantities(h5, summary, when):
 
 NUMERIC = ["first_break_top_us", "first_break_bottom_us", "peak_force_kN", "impulse_Ns", "full_peak_kN",
            "contact_ms", "D1_mm", "D2_mm", "broken_length_top_m", "broken_length_bottom_m",
+           "damaged_area_top_mm2", "damaged_area_bottom_mm2",
            "broken_length_graded_m", "broken_length_coarse_m",
            "delaminated_mode_I_mm", "delaminated_mode_II_mm", "fragments_top", "fragments_bottom",
            "crossings_top_upper", "crossings_top_lower", "crossings_bottom_upper", "crossings_bottom_lower"]
@@ -150,6 +171,8 @@ LABEL = {"first_break_top_us": "first break, top ply (us after contact)",
          "full_peak_kN": "full peak, 0.1 ms mean (kN/m)", "contact_ms": "contact until zero for good (ms)",
          "D1_mm": "cone D1: crack span on the impacted face (mm)", "D2_mm": "cone D2: span on the top ply's lower face (mm)",
          "broken_length_top_m": "broken-joint length, top ply (m)", "broken_length_bottom_m": "broken-joint length, bottom ply (m)",
+         "damaged_area_top_mm2": "damaged area, top ply (mm^2; triangles that lost a joint)",
+         "damaged_area_bottom_mm2": "damaged area, bottom ply (mm^2)",
          "broken_length_graded_m": "broken length where the mesh grades (m)",
          "broken_length_coarse_m": "broken length in the coarse mesh (m)",
          "delaminated_mode_I_mm": "delaminated length, mode I (mm)", "delaminated_mode_II_mm": "delaminated length, mode II (mm)",
@@ -161,17 +184,18 @@ LABEL = {"first_break_top_us": "first break, top ply (us after contact)",
 
 def cached_quantities(d, h5, summ, early, late, end):
     """The early and late quantities of a case, kept in d/quantities.json with the reached end
-    time, so that a case a runner is continuing (its result open for writing) still reports
-    what it had reached (None: never read and now busy)."""
+    time and QUANTITIES_VERSION, so that a case a runner is continuing (its result open for
+    writing) still reports what it had reached (None: never read and now busy). A cache of
+    another version or end is read again where the result can be opened, else used as it is."""
     cache = d / "quantities.json"
     old = json.loads(cache.read_text()) if cache.exists() else None
-    if old and old["end"] == end:
+    if old and old["end"] == end and old.get("version") == QUANTITIES_VERSION:
         return dict(early=old["early"], late=old["late"])
     try:
         q = dict(early=quantities(h5, summ, early), late=quantities(h5, summ, late) if end >= late * (1 - 1e-9) else None)
     except (BlockingIOError, OSError):
         return dict(early=old["early"], late=old["late"]) if old else None
-    cache.write_text(json.dumps(dict(end=end, **q)) + "\n")
+    cache.write_text(json.dumps(dict(end=end, version=QUANTITIES_VERSION, **q)) + "\n")
     return q
 
 
@@ -263,7 +287,7 @@ def coulomb_table(rows, variants, makeup, sizes=(0.001, 0.0005, 0.00025)):
         return []
     mu = next(r["mu"] for r in variants if r["makeup"] == makeup and r.get("mu"))
     keys = ["first_break_top_us", "first_break_bottom_us", "peak_force_kN", "impulse_Ns", "D1_mm", "D2_mm",
-            "broken_length_top_m", "broken_length_bottom_m", "fragments_top", "crossings_top_upper",
+            "broken_length_top_m", "broken_length_bottom_m", "damaged_area_top_mm2", "fragments_top", "crossings_top_upper",
             "crossings_top_lower"]
     mm = [f"{h * 1e3:g} mm" for h in sizes]
 
@@ -297,7 +321,7 @@ def scene_change_table(rows, out, before_out, makeup, sizes=(0.001, 0.0005, 0.00
     0.8, mesh seed 0, but the former 50 mm fine zone), to 0.3 ms, at each size both have run:
     each quantity's two values, and the change in units of v2's mesh-seed sd at 0.5 mm."""
     keys = ["first_break_top_us", "first_break_bottom_us", "peak_force_kN", "impulse_Ns", "D1_mm", "D2_mm",
-            "broken_length_top_m", "broken_length_bottom_m", "broken_length_coarse_m", "fragments_top",
+            "broken_length_top_m", "broken_length_bottom_m", "damaged_area_top_mm2", "broken_length_coarse_m", "fragments_top",
             "crossings_top_upper", "crossings_top_lower"]
     pairs, same = [], []
     for h in sizes:
