@@ -10,7 +10,8 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-QUANTITIES_VERSION = 2     # bump when quantities() changes: the cached ones are read again
+QUANTITIES_VERSION = 3     # bump when quantities() changes: the cached ones are read again
+CONTACT_DEPTH = 0.002     # m: a top-ply break this close to the impacted face is under the head
 CONE_HALF = 0.05          # m: the cone measures D1, D2 count the face crossings within |x| < 50 mm
 FACE_TOL = 1e-7           # m: a node on a ply's face
 CLUSTER = 5e-4            # m: crossings closer than this are one crack
@@ -38,7 +39,7 @@ def load(h5):
              law=f["mesh/joint_law"][:], node_body=f["mesh/node_body"][:], tri_body=f["mesh/triangle_body"][:],
              t=f["series/time"][:], fy=f["series/probes/impact/force_y"][:],
              bj=f["events/joint_breaks/joint"][:], bt=f["events/joint_breaks/time"][:],
-             bb=f["events/joint_breaks/body"][:], delam={}, frames=[])
+             bb=f["events/joint_breaks/body"][:], by=f["events/joint_breaks/y"][:], delam={}, frames=[])
     for name in f["series/interfaces"]:
         g = f["series/interfaces"][name]
         r["delam"][name] = (g["broken_mode_I_length"][:], g["broken_mode_II_length"][:])
@@ -142,6 +143,13 @@ def quantities(h5, summary, when):
             q[f"crossings_{name}_{face}_mm"] = " ".join(f"{x * 1e3:.1f}" for x in xs)
     lo, hi = faces(r, top)
     fine_half, graded_half = r["zone"]
+    # The top ply's first break split by where it lies: within CONTACT_DEPTH of the impacted face
+    # (damage under the head) or in the ply's lower half (a crack through the ply, or one from its
+    # lower face). One number for both is bimodal over meshes (the FTG ply's 1-10 us or 60-110 us).
+    sel = (r["bb"] == top) & (r["bt"] <= when)
+    for key, m in (("contact", r["by"] > hi - CONTACT_DEPTH), ("lower", r["by"] < 0.5 * (lo + hi))):
+        tb = r["bt"][sel & m]
+        q[f"first_break_top_{key}_us"] = float((tb.min() - t0) * 1e6) if len(tb) else None
     for zone, (a, b) in (("graded", (fine_half, graded_half)), ("coarse", (graded_half, 1.0))):
         q[f"broken_length_{zone}_m"] = sum(broken_length(r, ply, when, (a, b)) for ply in (top, bottom))
     q["D1_mm"] = span(crossings(r, top, hi, when))
@@ -159,13 +167,15 @@ def quantities(h5, summary, when):
     return q
 
 
-NUMERIC = ["first_break_top_us", "first_break_bottom_us", "peak_force_kN", "impulse_Ns", "full_peak_kN",
+NUMERIC = ["first_break_top_us", "first_break_top_contact_us", "first_break_top_lower_us", "first_break_bottom_us", "peak_force_kN", "impulse_Ns", "full_peak_kN",
            "contact_ms", "D1_mm", "D2_mm", "broken_length_top_m", "broken_length_bottom_m",
            "damaged_area_top_mm2", "damaged_area_bottom_mm2",
            "broken_length_graded_m", "broken_length_coarse_m",
            "delaminated_mode_I_mm", "delaminated_mode_II_mm", "fragments_top", "fragments_bottom",
            "crossings_top_upper", "crossings_top_lower", "crossings_bottom_upper", "crossings_bottom_lower"]
 LABEL = {"first_break_top_us": "first break, top ply (us after contact)",
+         "first_break_top_contact_us": "first break within 2 mm of the impacted face (us after contact)",
+         "first_break_top_lower_us": "first break in the top ply's lower half (us after contact)",
          "first_break_bottom_us": "first break, bottom ply (us after contact)",
          "peak_force_kN": "peak impact force, raw (kN/m)", "impulse_Ns": "impulse (N s/m)",
          "full_peak_kN": "full peak, 0.1 ms mean (kN/m)", "contact_ms": "contact until zero for good (ms)",
@@ -286,7 +296,8 @@ def coulomb_table(rows, variants, makeup, sizes=(0.001, 0.0005, 0.00025)):
     if not var:
         return []
     mu = next(r["mu"] for r in variants if r["makeup"] == makeup and r.get("mu"))
-    keys = ["first_break_top_us", "first_break_bottom_us", "peak_force_kN", "impulse_Ns", "D1_mm", "D2_mm",
+    keys = ["first_break_top_us", "first_break_top_contact_us", "first_break_top_lower_us", "first_break_bottom_us",
+            "peak_force_kN", "impulse_Ns", "D1_mm", "D2_mm",
             "broken_length_top_m", "broken_length_bottom_m", "damaged_area_top_mm2", "fragments_top", "crossings_top_upper",
             "crossings_top_lower"]
     mm = [f"{h * 1e3:g} mm" for h in sizes]
@@ -320,7 +331,8 @@ def scene_change_table(rows, out, before_out, makeup, sizes=(0.001, 0.0005, 0.00
     """Study v2 (the scenes now) against v1's Coulomb-term cases (the same configuration, safety
     0.8, mesh seed 0, but the former 50 mm fine zone), to 0.3 ms, at each size both have run:
     each quantity's two values, and the change in units of v2's mesh-seed sd at 0.5 mm."""
-    keys = ["first_break_top_us", "first_break_bottom_us", "peak_force_kN", "impulse_Ns", "D1_mm", "D2_mm",
+    keys = ["first_break_top_us", "first_break_top_contact_us", "first_break_top_lower_us", "first_break_bottom_us",
+            "peak_force_kN", "impulse_Ns", "D1_mm", "D2_mm",
             "broken_length_top_m", "broken_length_bottom_m", "damaged_area_top_mm2", "broken_length_coarse_m", "fragments_top",
             "crossings_top_upper", "crossings_top_lower"]
     pairs, same = [], []
