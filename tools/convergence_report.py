@@ -402,6 +402,9 @@ def verdict(series, seeds):
         if d1 * d2 > 0 and d2 != 0:
             order = math.log2(abs(d1 / d2))
     rel = abs(last) / abs(known[-1]) if known[-1] else float("inf")
+    if len(known) == 2:
+        return (f"one refinement so far: its change is {100 * rel:.0f} % of the finer value"
+                + (", beyond 2 sd of the meshes" if sd else " (no mesh spread yet)")), None
     if order is not None and order > 0:
         return f"converging, observed order {order:.2f}; last change {100 * rel:.0f} %", order
     return f"not converged: last change {100 * rel:.0f} % of the finest value", order
