@@ -578,7 +578,8 @@ def write(out, doc, all_cases, case_name, early, late, before=None, name="conver
            "Each configuration against the finest, smallest-step run of the study, with the spread over the five "
            "meshes at 0.5 mm as the floor: an error below the floor is not resolved by one run. Wall seconds are "
            "the study's, one thread each with a second run beside it on the shared 2-core machine; those on 2 "
-           "threads alone were measured with mu = 0 (the step does not depend on mu).", ""]
+           "threads alone (`tools/convergence.py time`) ran the study's own scenes"
+           + (" with mu = 0; the Coulomb term's tables reuse them (the step does not depend on mu)." if mus else "."), ""]
     md += cost_sections(rows, timing, doc, early, late, "", name)
     for mu in mus:
         md += cost_sections([r for r in rows_mu if r["mu"] == mu], timing, doc, early, late, f" with mu = {mu:g}", name)
@@ -602,7 +603,7 @@ def cost_sections(rows, timing, doc, early, late, tag, name):
                 png = f"{name}-cost-{mk}-{stage}{'-' + slug if slug else ''}.png"
                 if cost_figure(rows, timing, mk, stage, doc / png):
                     md += [f"![{png}]({png})", ""]
-            for key in ("contact_ms", "first_break_top_us", "first_break_bottom_us"):
+            for key in ("contact_ms", "first_break_top_us", "first_break_top_lower_us", "first_break_bottom_us"):
                 line = answer(rows, timing, mk, stage, key)
                 if line:
                     md += [f"- {mk}{tag} by {when * 1e3:g} ms, {line}."]
@@ -623,7 +624,7 @@ def wilson(k, n, z=1.96):
     return (max(0.0, c - h), min(1.0, c + h))
 
 
-COST_KEYS = ["first_break_top_us", "first_break_bottom_us", "contact_ms", "peak_force_kN", "impulse_Ns", "D1_mm",
+COST_KEYS = ["first_break_top_us", "first_break_top_lower_us", "first_break_bottom_us", "contact_ms", "peak_force_kN", "impulse_Ns", "D1_mm",
              "broken_length_top_m", "fragments_top"]
 
 
