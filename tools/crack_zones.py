@@ -21,6 +21,7 @@ import numpy as np
 
 MAKEUPS = ["ANG-FTG", "FTG-ANG", "HSG-FTG", "FTG-HSG", "HSG-HSG", "FTG-FTG"]
 EARLY = 3e-4
+FAR = 0.1  # m: breaks this far from the impact line, where the ensembles' farthest cracks run
 
 
 def zone_of(f):
@@ -69,16 +70,18 @@ def ensemble_rows(edir):
     rows = []
     for mk in MAKEUPS:
         paths = sorted(glob.glob(os.path.join(edir, mk + "-ensemble", "member-[0-9][0-9][0-9][0-9].h5")))
-        far, first, out, zone = [], [], 0, None
+        far, first, out, zone, ys = [], [], 0, None, []
         for p in paths:
             try:
                 with h5py.File(p, "r") as f:
                     t, x = f["/events/joint_breaks/time"][:], f["/events/joint_breaks/x"][:]
+                    y = f["/events/joint_breaks/y"][:]
                     zone = zone_of(f)
                     end = float(f["series/time"][-1])
             except (OSError, KeyError):  # a member still running (its result open for writing)
                 continue
             a = np.abs(x)
+            ys += list(y[a > FAR])
             far.append(a.max() if len(a) else 0.0)
             if (a >= zone[0]).any():
                 out += 1
@@ -86,7 +89,8 @@ def ensemble_rows(edir):
         if far:
             rows.append(f"| {mk} | {zone[0] * 1e3:g} + {zone[1] * 1e3:g} | {len(far)} | {end * 1e3:.3g} | {out} | "
                         f"{max(far) * 1e3:.0f} | {np.median(far) * 1e3:.0f} | "
-                        + (f"{min(first) * 1e3:.3f}" if first else "-") + " |")
+                        + (f"{min(first) * 1e3:.3f}" if first else "-") + " | "
+                        + (f"{len(ys)}, y {min(ys) * 1e3:.1f}-{max(ys) * 1e3:.1f}" if ys else "0") + " |")
     return rows
 
 
@@ -131,8 +135,9 @@ def main():
         er = ensemble_rows(edir)
         lines += ["", f"## The ensembles in {edir}", "",
                   "| make-up | zone, mm | members | to (ms) | members with a break outside the fine zone | "
-                  "farthest break, mm | median of the members' farthest, mm | earliest break outside, ms |",
-                  "|---|---|---|---|---|---|---|---|"] + er
+                  "farthest break, mm | median of the members' farthest, mm | earliest break outside, ms | "
+                  f"breaks beyond |x| = {FAR * 1e3:g} mm, all members: count, y range (mm) |",
+                  "|---|---|---|---|---|---|---|---|---|"] + er
     os.makedirs(os.path.dirname(out) or ".", exist_ok=True)
     with open(out, "w") as f:
         f.write("\n".join(lines) + "\n")
