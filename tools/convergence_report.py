@@ -10,6 +10,8 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+from lg_beam_scenes import fine_zone  # tools/ is on the path (tools/convergence.py puts it there)
+
 QUANTITIES_VERSION = 3     # bump when quantities() changes: the cached ones are read again
 CONTACT_DEPTH = 0.002     # m: a top-ply break this close to the impacted face is under the head
 CONE_HALF = 0.05          # m: the cone measures D1, D2 count the face crossings within |x| < 50 mm
@@ -25,10 +27,8 @@ def body_names(f):
 def zone_of(f):
     """|x| where the run's fine zone ends and where its transition to the coarse size ends (the
     top ply's first refine box of its own scene, as tools/lg_beam_scenes.py writes it)."""
-    scene = tomllib.loads(f["meta/scene"][()].decode())
-    box = next(b for b in scene["bodies"] if b["name"] == "top")["refine"][0]
-    half = max(abs(box["min"][0]), abs(box["max"][0]))
-    return half, half + box.get("transition", 3 * box["size"])
+    half, width = fine_zone(tomllib.loads(f["meta/scene"][()].decode()))
+    return half, half + width
 
 
 def load(h5):
@@ -341,7 +341,7 @@ def scene_change_table(rows, out, before_out, makeup, sizes=(0.001, 0.0005, 0.00
         old = Path(before_out) / f"{makeup}-h{round(h * 1e6)}-s0.8-m0-mu0.9"
         if new and (old / "quantities.json").exists():
             pairs.append((h, json.loads((old / "quantities.json").read_text())["early"], new))
-            here = out / next(r["case"] for r in rows if r["early"] is new) / f"{makeup}.h5"
+            here = out / row_of(rows, makeup, h, 0.8)["case"] / f"{makeup}.h5"
             same.append(shared_nodes(old / f"{makeup}.h5", here))
     if not pairs:
         return []

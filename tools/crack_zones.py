@@ -11,13 +11,16 @@ it as the run's own scene, /meta/scene, gives them; the coarse rest), the larges
 window of the ensembles and of the study's early stage). With --ensembles, the same for every
 member of the ensembles there (EDIR/<MAKEUP>-ensemble/member-KKKK.h5, lg-impact --members).
 """
+import glob
 import os
 import sys
-
 import tomllib
 
 import h5py
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from lg_beam_scenes import fine_zone  # noqa: E402
 
 MAKEUPS = ["ANG-FTG", "FTG-ANG", "HSG-FTG", "FTG-HSG", "HSG-HSG", "FTG-FTG"]
 EARLY = 3e-4
@@ -27,10 +30,7 @@ FAR = 0.1  # m: breaks this far from the impact line, where the ensembles' farth
 def zone_of(f):
     """(half-width of the fine zone, width of its transition) of a result, from its own scene
     (the top ply's first refine box, as tools/lg_beam_scenes.py writes it)."""
-    scene = tomllib.loads(f["meta/scene"][()].decode())
-    top = next(b for b in scene["bodies"] if b["name"] == "top")
-    box = top["refine"][0]
-    return max(abs(box["min"][0]), abs(box["max"][0])), box.get("transition", 3 * box["size"])
+    return fine_zone(tomllib.loads(f["meta/scene"][()].decode()))
 
 
 def zones(x, zone):
@@ -66,7 +66,6 @@ def run_rows(path, name):
 def ensemble_rows(edir):
     """Per make-up ensemble: how many members break a glass joint outside the fine zone, how far
     and how early."""
-    import glob
     rows = []
     for mk in MAKEUPS:
         paths = sorted(glob.glob(os.path.join(edir, mk + "-ensemble", "member-[0-9][0-9][0-9][0-9].h5")))

@@ -90,6 +90,14 @@ GAP_IMPACT = 5.0e-5                     # initial clearance above the glass (t =
 LOAD_CELL_CUTOFF = 2.0e4
 
 
+def fine_zone(scene):
+    """(half-width, transition width) of the fine zone of a parsed scene (tomllib) as this
+    generator writes it: the top ply's first refine box, m. The tools that read a run's own
+    /meta/scene (crack_zones, convergence_report, lg_report) take the zone from here."""
+    box = next(b for b in scene["bodies"] if b["name"] == "top")["refine"][0]
+    return max(abs(box["min"][0]), abs(box["max"][0])), box.get("transition", 3 * box["size"])
+
+
 def impactor_mass_per_thickness(rho=7850.0):
     import math
     shoulder = IMPACTOR_H - IMPACTOR_R

@@ -13,6 +13,7 @@ import csv
 import json
 import math
 import os
+import shutil
 import sys
 
 import matplotlib
@@ -38,6 +39,7 @@ QUANTITIES = [("first_break_top_ms", "first break, top ply (ms)"), ("first_break
 
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import lg_report  # noqa: E402  (scene_drift_of: the banner of a run made with an earlier scene)
 
 
 def read_rows(path):
@@ -231,7 +233,6 @@ def main():
         rows = read_rows(os.path.join(d, "beam.csv"))
         det = deterministic(src, mk)
         png = os.path.join(out, name, mk + ".png")
-        import shutil
         for f in ("beam.csv", "pool.json"):  # the members' table and the pool's use, beside the page
             if os.path.exists(os.path.join(d, f)):
                 shutil.copy(os.path.join(d, f), os.path.join(out, name, f"{mk}-{f}"))
@@ -240,7 +241,6 @@ def main():
         ens = open(os.path.join(d, "ensemble.txt")).read().replace(root, "").strip().splitlines()
         end_ms = next((float(x.split()[1]) * 1e3 for x in ens if x.startswith("end_time ") and float(x.split()[1]) > 0), None)
         cut = sum(1 for x in values(rows, "contact_ms") if end_ms and x >= 0.95 * end_ms)
-        import lg_report
         drift = lg_report.scene_drift_of(os.path.join(d, "member-0001.h5"), "Its members' scene")
         lines += [f"## {mk}", ""] + drift + ["Ensemble definition (`ensemble.txt`):", "", "    " + "\n    ".join(ens), "",
                   f"Members done: {b['done']} of {b['members']}. Bottom ply first in {b['bottom_first']}, top ply first "

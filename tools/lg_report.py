@@ -17,6 +17,11 @@ import json
 import math
 import os
 import shutil
+import sys
+import tomllib
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import lg_beam_scenes as g  # noqa: E402
 
 SEED = {
     "speed_sim": {"ANG": (1680, 2100), "HSG": (1680, 2100), "FTG": (1700, 2125)},
@@ -217,17 +222,12 @@ def scene_drift(s):
 
 def scene_drift_of(path, what="This run's scene"):
     """scene_drift for the result file at `path`."""
-    import sys
-    import tomllib
     import h5py
-    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-    import lg_beam_scenes as g
     if not os.path.exists(path):
         return []
     with h5py.File(path, "r") as f:
         scene = tomllib.loads(f["meta/scene"][()].decode())
-    box = next(b for b in scene["bodies"] if b["name"] == "top")["refine"][0]
-    half = max(abs(box["min"][0]), abs(box["max"][0]))
+    half = g.fine_zone(scene)[0]
     mu = max(m.get("fracture", {}).get("shear_friction", 0.0) for m in scene["materials"].values())
     if abs(half - g.FINE_HALF) < 1e-9 and abs(mu - g.SHEAR_FRICTION) < 1e-12:
         return []
@@ -238,7 +238,7 @@ def scene_drift_of(path, what="This run's scene"):
             "`docs/results/convergence.md`.", ""]
 
 
-def report(s, src, dst):
+def report(s, src, dst, drift):
     mk = s["makeup"]
     top, bottom = mk.split("-")[:2]
     os.makedirs(dst, exist_ok=True)
@@ -250,7 +250,7 @@ def report(s, src, dst):
     order, notes = remarks(s)
     r = s["run"]
     c = s["contact"]
-    L = [f"# {mk}: laminated glass beam, {top} on the impact side, {bottom} below", ""] + scene_drift(s)
+    L = [f"# {mk}: laminated glass beam, {top} on the impact side, {bottom} below", ""] + drift
     L.append(f"Run: fine zone {fmt(r['fine_size'], 1e3)} mm, {r['triangles']} triangles, dt {r['dt']:.4g} s, "
              f"{r['steps']} steps to {s['end_time'] * 1e3:.4g} ms, stepping time {r['wall_seconds']:.0f} s on "
              f"{r['threads']} thread(s); impactor {r['impactor_mass_per_thickness']:.2f} kg per m of thickness at 5 m/s. "
@@ -347,8 +347,9 @@ def main():
         with open(js) as f:
             s = json.load(f)
         src = os.path.dirname(js)
-        order, notes = report(s, src, os.path.join(a.out, s["makeup"]))
-        rows.append((s, order, notes))
+        drift = scene_drift(s)
+        order, notes = report(s, src, os.path.join(a.out, s["makeup"]), drift)
+        rows.append((s, order, notes, drift))
     if not rows:
         raise SystemExit(f"lg_report: no <MAKEUP>/summary.json under {a.results}")
     L = ["# Laminated glass beam: all make-ups beside the seed", "",
@@ -361,7 +362,7 @@ def main():
          "| contact (ms) | P front speeds (m/s) | seed-reading speeds (m/s) | seed sim speeds | seed exp speeds "
          "| fragments top / bottom | wall (s) |",
          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    for s, order, notes in rows:
+    for s, order, notes, _ in rows:
         top = s["makeup"].split("-")[0]
         nfrag = {p["body"]: p["count"] for p in s.get("fragments", [])}
         c = s["contact"]
@@ -378,7 +379,7 @@ def main():
                  f"| {lo}-{hi} | {elo}-{ehi} | {nfrag.get('top', 'n/a')} / {nfrag.get('bottom', 'n/a')} "
                  f"| {s['run']['wall_seconds']:.0f} |")
     L.append("")
-    drift = [s_["makeup"] for s_, _, _ in rows if scene_drift(s_)]
+    drift = [s_["makeup"] for s_, _, _, d in rows if d]
     if drift:
         L.append(f"Made with an earlier scene ({len(drift)} of {len(rows)}: {', '.join(drift)}): their fine zone or "
                  "Coulomb term is not what tools/lg_beam_scenes.py writes now; each report says which.")
@@ -392,11 +393,11 @@ def main():
     L.append("Disagreements particular to each make-up:")
     L.append("")
     common = ("Initial-response speed", "The P-front speed", "First arrival at RF1", "The force first drops to zero")
-    for s, order, notes in rows:
+    for s, order, notes, _ in rows:
         own = [n for n in notes if not n.startswith(common)]
         L.append(f"- **{s['makeup']}**: " + (" ".join(own) if own else "none beyond the common ones."))
     # Every run known: (make-up, fine size) -> (summary, order); the reported ones and --also.
-    runs = {(s["makeup"], s["run"]["fine_size"]): (s, order) for s, order, _ in rows}
+    runs = {(s["makeup"], s["run"]["fine_size"]): (s, order) for s, order, _, _ in rows}
     if a.also:
         for js in sorted(glob.glob(os.path.join(a.also, "*", "summary.json"))):
             with open(js) as f:
@@ -470,7 +471,7 @@ def main():
                      f"| {g(f0, 'bottom', 'count')} / {g(f1, 'bottom', 'count')} "
                      f"| {fmt(g(f0, 'top', 'median_mm'))} / {fmt(g(f1, 'top', 'median_mm'))} |")
     # Reports under DOCS_DIR that this run did not write: from earlier runs (their headers say which).
-    made = {s["makeup"] for s, _, _ in rows}
+    made = {s["makeup"] for s, _, _, _ in rows}
     stale = sorted(os.path.basename(os.path.dirname(p)) for p in glob.glob(os.path.join(a.out, "*", "report.md"))
                    if os.path.basename(os.path.dirname(p)) not in made)
     if stale:
