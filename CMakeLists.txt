@@ -184,6 +184,11 @@ if(SHATTER_BUILD_TESTS)
            COMMAND ${CMAKE_SOURCE_DIR}/tools/paraview-check.sh ${CMAKE_BINARY_DIR}/paraview-check)
   set_tests_properties(ParaView.OpensTheBeamResultAndRenders PROPERTIES
                        ENVIRONMENT "SHATTER_BINARY=$<TARGET_FILE:shatter>" TIMEOUT 300)
+  # The accuracy page's decisions (tools/accuracy_page.py) against hand values.
+  add_test(NAME Tools.AccuracyPageAgainstHandValues
+           COMMAND /usr/bin/python3 -m unittest -v tests/tools/accuracy_page_test.py
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(Tools.AccuracyPageAgainstHandValues PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/tools")
   # A real one-node Slurm cluster (munged, slurmctld, slurmd) running `shatter ensemble --slurm`.
   add_test(NAME Slurm.EnsembleThroughAJobArrayAndAGatherJob
            COMMAND ${CMAKE_SOURCE_DIR}/tools/slurm-check.sh ${CMAKE_BINARY_DIR}/slurm-check)

@@ -587,7 +587,24 @@ def write(out, doc, all_cases, case_name, early, late, before=None, name="conver
     (doc / f"{name}.md").write_text("\n".join(md) + "\n")
     (doc / f"{name}.json").write_text(json.dumps(analysis, indent=1, default=str) + "\n")
     print(f"wrote {doc / (name + '.md')} ({len(rows)} runs)")
+    if study == "v2":
+        import accuracy_page
+        rev = out / "frozen" / "revision.txt"
+        accuracy_page.write_page(rows, timing, doc, early, late, rev.read_text().strip() if rev.exists() else "-",
+                                 refinement_note(rows))
     return 0
+
+
+def refinement_note(rows):
+    """Whether the study's reference can be called converged: how many sizes it has run."""
+    sizes = sorted({r["fine"] for r in rows if r["seed"] == 0 and r["early"]}, reverse=True)
+    text = ", ".join(f"{h * 1e3:g}" for h in sizes)
+    if len(sizes) < 3:
+        return (f"The reference is not shown converged: the study has run {len(sizes)} sizes ({text} mm), one "
+                "refinement, so its change per refinement has no observed order yet (the 0.25 mm runs are its "
+                "stage A2); an error below the floor says only that the cheaper configuration agrees with it.")
+    return (f"The study has run {len(sizes)} sizes ({text} mm); each quantity's verdict (converging with an observed "
+            "order, or a distribution) is in `convergence.md`.")
 
 
 def cost_sections(rows, timing, doc, early, late, tag, name):

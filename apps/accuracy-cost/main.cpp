@@ -233,7 +233,7 @@ void write_effects(std::ofstream& md, const std::vector<Outcome>& eff) {
 int main(int argc, char** argv) {
   CLI::App app{"accuracy-cost: accuracy against time on the laminated glass beam"};
   std::string makeup = "ANG-FTG", sizes = "2e-3,1e-3,5e-4,2.5e-4", safeties = "0.9,0.5,0.25";
-  std::string out_dir = "results/accuracy-cost", doc = "docs/results/accuracy-cost.md";
+  std::string out_dir = "results/accuracy-cost", doc = "results/accuracy-cost/accuracy-cost.md";
   double end_time = 5e-4;
   int threads = 1, mesh_seeds = 5;
   bool no_effects = false;

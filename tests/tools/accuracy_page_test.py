@@ -1,0 +1,66 @@
+"""tools/accuracy_page.py's decisions against hand values, on a made-up study of four
+configurations (1 and 0.5 mm, safeties 0.8 and 0.7) and five meshes at 0.5 mm, safety 0.8."""
+import math
+import unittest
+
+import accuracy_page as ap
+
+
+def row(fine, safety, seed, top, bottom=None):
+    q = dict(first_break_top_us=top, first_break_bottom_us=bottom, first_break_top_lower_us=top, peak_force_kN=300.0)
+    return dict(makeup="X", fine=fine, safety=safety, seed=seed, early=q, late=None, wall_s=100.0, wall_early_s=100.0)
+
+
+ROWS = [row(0.001, 0.8, 0, 16.0, 5.0),        # the coarsest: the bottom ply first
+        row(0.001, 0.7, 0, 15.5),
+        row(0.0005, 0.8, 0, 10.0),
+        row(0.0005, 0.7, 0, 12.5)]             # the reference
+ROWS += [row(0.0005, 0.8, k, 10.0 + k) for k in (1, 2, 3)] + [row(0.0005, 0.8, 4, 14.0, 1.0)]
+TIMING = [dict(makeup="X", fine=0.001, safety=0.7, rc=0, wall_seconds=60.0)]
+
+
+class AccuracyPage(unittest.TestCase):
+    def questions(self):
+        return {q["question"]: q for q in ap.question_rows(ROWS, TIMING, "X", "early")}
+
+    def test_configurations_cheapest_first_reference_last(self):
+        self.assertEqual(ap.configurations(ROWS, "X", "early"),
+                         [(0.001, 0.8), (0.001, 0.7), (0.0005, 0.8), (0.0005, 0.7)])
+
+    def test_order_cheapest_with_the_references_order_and_runs(self):
+        q = self.questions()["which ply breaks first"]
+        self.assertEqual(q["reference"], "top first")
+        self.assertEqual(q["cheapest"], (0.001, 0.7))   # 1 mm at 0.8 breaks the bottom ply first
+        # 4 of 5 meshes top first: p (1 - p) = 0.16, n = 1.96^2 0.16 / 0.1^2 = 61.5 -> 62
+        self.assertEqual(q["runs"], 62)
+        self.assertEqual(q["seconds"], 60.0)
+
+    def test_value_within_two_sd(self):
+        q = self.questions()["first break, top ply (us after contact)"]
+        # meshes 10..14: sd = sqrt(2.5) = 1.581, 2 sd = 3.162; 1 mm at 0.8 is 3.5 off the reference
+        # 12.5 (outside), 1 mm at 0.7 is 3.0 off (inside)
+        self.assertEqual(q["cheapest"], (0.001, 0.7))
+        self.assertEqual(q["runs"], math.ceil((1.96 * math.sqrt(2.5) / 1.2) ** 2))   # 6.67 -> 7
+        self.assertEqual(q["runs"], 7)
+
+    def test_none_at_the_reference_has_no_answer(self):
+        q = self.questions()["first break, bottom ply (us after contact)"]
+        self.assertIsNone(q["cheapest"])
+        self.assertIn("none at the reference", q["note"])
+
+    def test_contact_asks_for_the_long_runs(self):
+        q = self.questions()["contact duration: until the force is zero for good (ms)"]
+        self.assertIsNone(q["cheapest"])
+        self.assertIn("5 ms", q["note"])
+
+    def test_one_configuration_gives_no_table(self):
+        self.assertEqual(ap.question_rows(ROWS[3:4], TIMING, "X", "early"), [])
+
+    def test_unmeasured_time_is_none(self):
+        q = self.questions()["peak impact force, raw (kN/m)"]
+        self.assertEqual(q["cheapest"], (0.001, 0.8))   # every mesh 300: sd 0, the coarsest agrees
+        self.assertIsNone(q["seconds"])
+
+
+if __name__ == "__main__":
+    unittest.main()
