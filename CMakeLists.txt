@@ -184,11 +184,17 @@ if(SHATTER_BUILD_TESTS)
            COMMAND ${CMAKE_SOURCE_DIR}/tools/paraview-check.sh ${CMAKE_BINARY_DIR}/paraview-check)
   set_tests_properties(ParaView.OpensTheBeamResultAndRenders PROPERTIES
                        ENVIRONMENT "SHATTER_BINARY=$<TARGET_FILE:shatter>" TIMEOUT 300)
-  # The accuracy page's decisions (tools/accuracy_page.py) against hand values.
-  add_test(NAME Tools.AccuracyPageAgainstHandValues
-           COMMAND /usr/bin/python3 -m unittest -v tests/tools/accuracy_page_test.py
-           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-  set_tests_properties(Tools.AccuracyPageAgainstHandValues PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/tools")
+  # The report tools' decisions against hand values: the accuracy page (tools/accuracy_page.py)
+  # and the crack along the top ply's face (tools/crack_zones.py).
+  foreach(tool_test AccuracyPage:accuracy_page CrackZonesBand:crack_zones)
+    string(REPLACE ":" ";" parts ${tool_test})
+    list(GET parts 0 name)
+    list(GET parts 1 file)
+    add_test(NAME Tools.${name}AgainstHandValues
+             COMMAND /usr/bin/python3 -m unittest -v tests/tools/${file}_test.py
+             WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+    set_tests_properties(Tools.${name}AgainstHandValues PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/tools")
+  endforeach()
   # A real one-node Slurm cluster (munged, slurmctld, slurmd) running `shatter ensemble --slurm`.
   add_test(NAME Slurm.EnsembleThroughAJobArrayAndAGatherJob
            COMMAND ${CMAKE_SOURCE_DIR}/tools/slurm-check.sh ${CMAKE_BINARY_DIR}/slurm-check)

@@ -25,6 +25,49 @@ from lg_beam_scenes import fine_zone  # noqa: E402
 MAKEUPS = ["ANG-FTG", "FTG-ANG", "HSG-FTG", "FTG-HSG", "HSG-HSG", "FTG-FTG"]
 EARLY = 3e-4
 FAR = 0.1  # m: breaks this far from the impact line, where the ensembles' farthest cracks run
+HORIZONTAL = np.deg2rad(20.0)   # a joint within 20 degrees of the x axis is horizontal
+CONE = 0.02                     # m: |x| beyond this is away from the impact's cone
+BAND_MIN = 0.01                 # m of broken horizontal joints beyond CONE in the top ply: a band
+
+
+def top_ply_breaks(path):
+    """The top ply's broken joints of one result: midpoints, lengths, times, whether horizontal; the
+    ply's lower face (its shape's lower y, from the result's own scene) and the fine zone."""
+    with h5py.File(path, "r") as f:
+        scene = tomllib.loads(f["meta/scene"][()].decode())
+        names = [b["name"] for b in scene["bodies"]]
+        top = names.index("top")
+        face = float(scene["bodies"][top]["shape"]["min"][1])
+        nodes, J = f["mesh/nodes"][:], f["mesh/joints"][:]
+        bj, bb = f["events/joint_breaks/joint"][:], f["events/joint_breaks/body"][:]
+        bt = f["events/joint_breaks/time"][:]
+        tri_body = f["mesh/triangle_body"][:]
+        end = float(f["series/time"][-1])
+    j = bj[bb == top]
+    t = bt[bb == top]
+    a, b = nodes[J[j, 0]], nodes[J[j, 1]]
+    d = b - a
+    mid = 0.5 * (a + b)
+    ang = np.abs(np.arctan2(d[:, 1], d[:, 0]))
+    horiz = np.minimum(ang, np.pi - ang) < HORIZONTAL
+    return dict(mid=mid, length=np.hypot(d[:, 0], d[:, 1]), horizontal=horiz, time=t, face=face, zone=fine_zone(scene)[0],
+                width=fine_zone(scene)[1],
+                triangles=int((tri_body == top).sum()), all_triangles=len(tri_body), end=end)
+
+
+def band(m, until=None):
+    """The broken horizontal joints of the top ply away from the cone (by `until`, s, if given):
+    length (m), farthest |x|, height above the ply's lower face (median, m), and the time of the
+    farthest one."""
+    sel = m["horizontal"] & (np.abs(m["mid"][:, 0]) > CONE)
+    if until is not None:
+        sel &= m["time"] <= until * (1 + 1e-9)
+    if not sel.any():
+        return dict(length=0.0, far=None, height=None, t_far=None)
+    x = np.abs(m["mid"][sel, 0])
+    k = int(np.argmax(x))
+    return dict(length=float(m["length"][sel].sum()), far=float(x[k]),
+                height=float(np.median(m["mid"][sel, 1]) - m["face"]), t_far=float(m["time"][sel][k]))
 
 
 def zone_of(f):
@@ -58,8 +101,11 @@ def run_rows(path, name):
         if outside.any():
             firsts.append(float(tx[outside].min()))
         far = f"{np.abs(xx).max() * 1e3:.0f}" if len(xx) else "-"
+        bd = band(top_ply_breaks(path)) if ply == "top" else None
+        band_text = "-" if bd is None else (f"{bd['length'] * 1e3:.0f} mm to {bd['far'] * 1e3:.0f}" if bd["length"] >= BAND_MIN
+                                            else "none")
         rows.append(f"| {name} | {zone[0] * 1e3:g} + {zone[1] * 1e3:g} | {ply} | {len(xx)} | {f_} / {tr} / {co} | {far} | "
-                    f"{first_out} | {ef} / {etr} / {eco} |")
+                    f"{first_out} | {ef} / {etr} / {eco} | {band_text} |")
     return rows, firsts
 
 
@@ -69,7 +115,7 @@ def ensemble_rows(edir):
     rows = []
     for mk in MAKEUPS:
         paths = sorted(glob.glob(os.path.join(edir, mk + "-ensemble", "member-[0-9][0-9][0-9][0-9].h5")))
-        far, first, out, zone, ys = [], [], 0, None, []
+        far, first, out, zone, ys, bands = [], [], 0, None, [], []
         for p in paths:
             try:
                 with h5py.File(p, "r") as f:
@@ -80,6 +126,9 @@ def ensemble_rows(edir):
             except (OSError, KeyError):  # a member still running (its result open for writing)
                 continue
             a = np.abs(x)
+            b = band(top_ply_breaks(p))
+            if b["length"] >= BAND_MIN:
+                bands.append(b["far"])
             ys += list(y[a > FAR])
             far.append(a.max() if len(a) else 0.0)
             if (a >= zone[0]).any():
@@ -89,7 +138,9 @@ def ensemble_rows(edir):
             rows.append(f"| {mk} | {zone[0] * 1e3:g} + {zone[1] * 1e3:g} | {len(far)} | {end * 1e3:.3g} | {out} | "
                         f"{max(far) * 1e3:.0f} | {np.median(far) * 1e3:.0f} | "
                         + (f"{min(first) * 1e3:.3f}" if first else "-") + " | "
-                        + (f"{len(ys)}, y {min(ys) * 1e3:.1f}-{max(ys) * 1e3:.1f}" if ys else "0") + " |")
+                        + (f"{len(ys)}, y {min(ys) * 1e3:.1f}-{max(ys) * 1e3:.1f}" if ys else "0") + " | "
+                        + f"{len(bands)} | " + (f"{np.median(bands) * 1e3:.0f} ({min(bands) * 1e3:.0f}-{max(bands) * 1e3:.0f})"
+                                                if bands else "-") + " |")
     return rows
 
 
@@ -107,10 +158,13 @@ def main():
              "reports' runs, `docs/results/summary.md`). Zones as each run's own scene gave them (column 2: the fine "
              "zone's half-width over the full depth + the transition beyond it where the size grows to the coarse "
              "glass size, mm), the coarse rest. A break is a glass joint's failure at its midpoint's x. Issue 27 asks "
-             "that the fine zone cover every crack.", "",
+             "that the fine zone cover every crack. A *band* is at least 10 mm of broken horizontal joints (within 20 "
+             "degrees of the x axis) in the top ply beyond |x| = 20 mm: a crack along the ply's lower face, about one "
+             "element above it (`docs/results/zone-edge.md`).", "",
              "| run | zone, mm | ply | breaks to the end | fine / transition / coarse | largest abs(x), mm | "
-             f"first break outside the fine zone, ms | before {EARLY * 1e3:g} ms: fine / transition / coarse |",
-             "|---|---|---|---|---|---|---|---|"]
+             f"first break outside the fine zone, ms | before {EARLY * 1e3:g} ms: fine / transition / coarse | "
+             "the top ply's band: length, to |x| (mm) |",
+             "|---|---|---|---|---|---|---|---|---|"]
     missing, outside, runs = [], [], 0
     for mk in MAKEUPS:
         for suffix in ("", "-rs"):
@@ -135,8 +189,9 @@ def main():
         lines += ["", f"## The ensembles in {edir}", "",
                   "| make-up | zone, mm | members | to (ms) | members with a break outside the fine zone | "
                   "farthest break, mm | median of the members' farthest, mm | earliest break outside, ms | "
-                  f"breaks beyond |x| = {FAR * 1e3:g} mm, all members: count, y range (mm) |",
-                  "|---|---|---|---|---|---|---|---|---|"] + er
+                  f"breaks beyond |x| = {FAR * 1e3:g} mm, all members: count, y range (mm) | members with a band in the "
+                  "top ply | where the bands end: median |x| (range), mm |",
+                  "|---|---|---|---|---|---|---|---|---|---|---|"] + er
     os.makedirs(os.path.dirname(out) or ".", exist_ok=True)
     with open(out, "w") as f:
         f.write("\n".join(lines) + "\n")

@@ -88,6 +88,34 @@ def deterministic(dirname, makeup):
             "fragments_top": frag.get("top"), "fragments_bottom": frag.get("bottom")}
 
 
+def band_line(src, d, mk, rows):
+    """How many members break the top ply along its lower face (a band, tools/crack_zones.py),
+    where the bands end, and the same for the deterministic run."""
+    import crack_zones
+    ends, lengths, n = [], [], 0
+    for r in rows:
+        p = os.path.join(d, f"member-{int(r['member']):04d}.h5")
+        if r["status"] != "done" or not os.path.exists(p):
+            continue
+        n += 1
+        b = crack_zones.band(crack_zones.top_ply_breaks(p))
+        if b["length"] >= crack_zones.BAND_MIN:
+            ends.append(b["far"] * 1e3)
+            lengths.append(b["length"] * 1e3)
+    if not n:
+        return None
+    det = os.path.join(src, "deterministic", mk + "-rs.h5")
+    dtext = ""
+    if os.path.exists(det):
+        b = crack_zones.band(crack_zones.top_ply_breaks(det))
+        dtext = (f"; the deterministic run: {b['length'] * 1e3:.0f} mm to |x| = {b['far'] * 1e3:.0f} mm"
+                 if b["length"] >= crack_zones.BAND_MIN else "; the deterministic run: none")
+    return (f"- the top ply breaks along its lower face (a band: at least {crack_zones.BAND_MIN * 1e3:g} mm of broken "
+            f"horizontal joints beyond |x| = {crack_zones.CONE * 1e3:g} mm) in {len(ends)} of {n} members"
+            + (f", {min(lengths):.0f}-{max(lengths):.0f} mm long, ending at |x| = {min(ends):.0f}-{max(ends):.0f} mm"
+               if ends else "") + dtext + ". Where it ends follows the fine zone's edge (`zone-edge.md`).")
+
+
 def first_dt(log):
     """The time step a run's log gives (its first "dt = ..." line), s."""
     import re
@@ -271,6 +299,9 @@ def main():
             lines.append(f"- {ply} ply: the first broken joint draws its strength in {o['drawn']} of {o['n']} members"
                          + (f" (its drawn tensile strength {min(st):.3g}-{max(st):.3g} MPa, to which a tempering stress adds where the ply has one)"
                             if st else "") + f"; in the other {o['n'] - o['drawn']} it is a joint that keeps tensile_strength.")
+        bl = band_line(src, d, mk, rows)
+        if bl:
+            lines.append(bl)
         failed, inexact = member_notes(d, rows)
         for k, why in failed:
             lines.append(f"- member {k} failed: `{why[:400]}`")
