@@ -6,6 +6,7 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -122,6 +123,12 @@ TEST(Ensemble, AnInterruptedEnsembleContinuesWithoutRerunningFinishedMembers) {
                     "--set materials.glass.fracture.strength.seed=2 -o " + single), 0);
   expect_same_results(dir + "/member-0002.h5", single);  // stopped and continued = uninterrupted
   EXPECT_NE(slurp(dir + "/summary.csv").find("\n3,3,done,"), std::string::npos);
+  // Run again with every member finished: nothing runs, and the pool's record of the two runs
+  // that ran members (one line each) gains no line of an empty pool.
+  const std::string pool = slurp(dir + "/pool.json");
+  EXPECT_EQ(std::count(pool.begin(), pool.end(), '\n'), 2) << pool;
+  ASSERT_EQ(run_cli("ensemble " + args), 0);
+  EXPECT_EQ(slurp(dir + "/pool.json"), pool);
   // Other options for the same folder are refused, naming the first that differs.
   EXPECT_EQ(run_cli("ensemble " + args + " --set time.end=1e-5 > " + dir + "/refused.txt"), 2);
   EXPECT_NE(slurp(dir + "/refused.txt").find("set time.end=1e-5"), std::string::npos) << slurp(dir + "/refused.txt");

@@ -113,7 +113,7 @@ def band_line(src, d, mk, rows):
     return (f"- the top ply breaks along its lower face (a band: at least {crack_zones.BAND_MIN * 1e3:g} mm of broken "
             f"horizontal joints beyond |x| = {crack_zones.CONE * 1e3:g} mm) in {len(ends)} of {n} members"
             + (f", {min(lengths):.0f}-{max(lengths):.0f} mm long, ending at |x| = {min(ends):.0f}-{max(ends):.0f} mm"
-               if ends else "") + dtext + ". Where it ends follows the fine zone's edge (`zone-edge.md`).")
+               if ends else "") + dtext + ". Whether, when and how far it runs changes with the mesh (`zone-edge.md`).")
 
 
 def first_dt(log):

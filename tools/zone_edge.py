@@ -88,6 +88,11 @@ def interface_at_end(path):
         return float(g["damaged_length"][-1]), float(g["broken_length"][-1])
 
 
+def band_end(b):
+    """Where a band ends, mm ("-" where the broken horizontal joints are fewer than a band)."""
+    return fmt_mm(b["far"]) if b["length"] >= BAND_MIN else "-"
+
+
 def fmt_mm(v):
     return "-" if v is None else f"{v * 1e3:.0f}"
 
@@ -122,11 +127,14 @@ def report(doc):
             continue
         with_band = [(k, b) for k, _, b in ms if b["length"] >= BAND_MIN]
         m0 = ms[0][1]
+        later = [m for _, m, _ in ms if m["end"] > EARLY * 1.01]
+        by_end = (f" ({later[0]['end'] * 1e3:.2g} ms: {sum(1 for m in later if band(m)['length'] >= BAND_MIN)} of "
+                  f"{len(later)})" if later else "")
         md.append(f"| {name}: {text} | {len(ms)} | {m0['all_triangles']} | {fmt_mm(m0['zone'])} + {fmt_mm(m0['width'])} | "
-                  f"{len(with_band)} of {len(ms)} | "
+                  f"{len(with_band)} of {len(ms)}{by_end} | "
                   + (f"{np.median([b['length'] for _, b in with_band]) * 1e3:.0f}" if with_band else "-") + " | "
-                  + ", ".join(f"{k}: {fmt_mm(b['far'])}" + (f" ({m['end'] * 1e3:.2g} ms: {fmt_mm(band(m)['far'])})"
-                                                             if m["end"] > EARLY * 1.01 else "") for k, m, b in ms) + " | "
+                  + ", ".join(f"{k}: {band_end(b)}" + (f" ({m['end'] * 1e3:.2g} ms: {band_end(band(m))})"
+                                                          if m["end"] > EARLY * 1.01 else "") for k, m, b in ms) + " | "
                   + (f"{np.median([b['height'] for _, b in with_band]) * 1e3:.2f}" if with_band else "-") + " |")
     md += [""]
     for name, ms in members.items():
@@ -147,22 +155,36 @@ def findings(members):
     out = ["## What it shows", ""]
     base = members.get("ensemble", [])
     for name, ms in members.items():
-        ends = [b["far"] - m["zone"] for _, m, b in ms if b["length"] >= BAND_MIN]
+        final = [(m, band(m)) for _, m, _ in ms]
+        ends = [b["far"] for m, b in final if b["length"] >= BAND_MIN]
         if ends:
-            out.append(f"- {name}: the bands end {min(ends) * 1e3:+.0f} to {max(ends) * 1e3:+.0f} mm from the fine "
-                       f"zone's edge (|x| = {fmt_mm(ms[0][1]['zone'])} mm; the transition to the coarse size spans "
+            stops = ", ".join(sorted({f"{m['end'] * 1e3:.2g}" for m, _ in final}))
+            out.append(f"- {name}: by each run's end ({stops} ms) "
+                       f"the bands end at |x| = {fmt_mm(min(ends))}-{fmt_mm(max(ends))} mm, against the fine zone's edge "
+                       f"at {fmt_mm(ms[0][1]['zone'])} mm (the transition to the coarse size spans "
                        f"{fmt_mm(ms[0][1]['width'])} mm beyond it).")
         if name == "ensemble" or not ms or not base:
             continue
         seeds = {k for k, _, _ in ms}
         b0 = [k for k, _, b in base if k in seeds and b["length"] >= BAND_MIN]
         b1 = [k for k, _, b in ms if b["length"] >= BAND_MIN]
-        beyond = [k for k, m, b in ms if b["far"] is not None and b["far"] > 0.15]
+        beyond = [k for k, m, _ in ms if (b := band(m))["length"] >= BAND_MIN and b["far"] > 0.15]
         out.append(f"- {name}: of the strength seeds run on both ({len(seeds)}), the ensemble's mesh has a band in "
                    f"{len(b0)} ({', '.join(map(str, b0)) or 'none'}), this mesh in {len(b1)} "
                    f"({', '.join(map(str, b1)) or 'none'})"
-                   + (f"; a band beyond the ensemble's zone (|x| = 150 mm) in {len(beyond)}." if ms[0][1]["zone"] > 0.15
+                   + (f" by 0.3 ms; by its end, a band beyond the ensemble's zone edge (|x| = 150 mm) in {len(beyond)}"
+                      f" ({', '.join(map(str, beyond)) or 'none'})." if ms[0][1]["zone"] > 0.15
                       else "."))
+    for mk in ("FTG-ANG-rs", "FTG-FTG-rs"):  # the deterministic runs of the 50 mm zone, to 5 ms
+        p = ROOT / "results" / "lg-beam-1mm" / f"{mk}.h5"
+        if p.exists():
+            m = member(p)
+            b = band(m)
+            if b["length"] >= BAND_MIN:
+                out.append(f"- {mk} with the 50 mm zone (`results/lg-beam-1mm`, to {m['end'] * 1e3:.2g} ms): a band "
+                           f"{b['length'] * 1e3:.0f} mm long (both sides of the impact) ending at |x| = "
+                           f"{fmt_mm(b['far'])} mm, its farthest joint broken at {b['t_far'] * 1e3:.3f} ms: there the "
+                           "arrest lasts to the end.")
     banded = [(m, b) for ms in members.values() for _, m, b in ms if b["length"] >= BAND_MIN]
     if banded:
         iface = [interface_at_end(m["path"]) for m, _ in banded]

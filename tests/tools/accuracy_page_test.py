@@ -56,6 +56,16 @@ class AccuracyPage(unittest.TestCase):
     def test_one_configuration_gives_no_table(self):
         self.assertEqual(ap.question_rows(ROWS[3:4], TIMING, "X", "early"), [])
 
+    def test_late_stage_without_meshes_says_so(self):
+        # Two 1 mm runs to 5 ms and no mesh seeds there: every question but the order and the
+        # values says too few meshes; the peak force is not asked late.
+        late = [dict(r, late=dict(r["early"], contact_ms=2.0)) if r["fine"] == 0.001 else r for r in ROWS]
+        qs = {q["question"]: q for q in ap.question_rows(late, TIMING, "X", "late")}
+        self.assertNotIn("peak impact force, raw (kN/m)", qs)
+        self.assertIsNone(qs["contact duration: until the force is zero for good (ms)"]["cheapest"])
+        self.assertIn("too few meshes", qs["contact duration: until the force is zero for good (ms)"]["note"])
+        self.assertIn("too few meshes", qs["which ply breaks first"]["note"])
+
     def test_unmeasured_time_is_none(self):
         q = self.questions()["peak impact force, raw (kN/m)"]
         self.assertEqual(q["cheapest"], (0.001, 0.8))   # every mesh 300: sd 0, the coarsest agrees
