@@ -77,9 +77,12 @@ def value_row(rows, timing, makeup, stage, cfg, key):
         return dict(reference=ref, floor=f"{len(vals)} meshes run", cheapest=None, note="too few meshes for a floor")
     sd, mean = float(np.std(vals, ddof=1)), float(np.mean(vals))
     within = [c for c in cfg if (q := cr.pick(rows, makeup, *c, 0, stage).get(key)) is not None and abs(q - ref) <= 2 * sd]
+    note = "the mean to +-10 % at 95 %" if mean else "the mean is zero"
+    if mean and sd > abs(mean):
+        note += (f"; the meshes scatter by more than the mean (sd / mean = {sd / abs(mean):.2g}, values "
+                 f"{cr.fmt(min(vals))}-{cr.fmt(max(vals))}), so the answer is their distribution, not a value")
     return dict(reference=ref, floor=f"sd {cr.fmt(sd)} (mean {cr.fmt(mean)})", cheapest=within[0],
-                runs=mean_runs(sd, mean) if mean else 1,
-                note="the mean to +-10 % at 95 %" if mean else "the mean is zero")
+                runs=mean_runs(sd, mean) if mean else 1, note=note)
 
 
 def question_rows(rows, timing, makeup, stage):

@@ -43,6 +43,14 @@ class AccuracyPage(unittest.TestCase):
         self.assertEqual(q["runs"], math.ceil((1.96 * math.sqrt(2.5) / 1.2) ** 2))   # 6.67 -> 7
         self.assertEqual(q["runs"], 7)
 
+    def test_a_scatter_wider_than_the_mean_says_distribution(self):
+        # Meshes at 1, 1, 1, 1 and 30 us: mean 6.8, sd 12.97 > mean.
+        rows = [dict(r, early=dict(r["early"], first_break_top_us=v)) for r, v in
+                zip(ROWS, [16.0, 15.5, 1.0, 1.0, 1.0, 1.0, 1.0, 30.0])]
+        q = {q["question"]: q for q in ap.question_rows(rows, TIMING, "X", "early")}["first break, top ply (us after contact)"]
+        self.assertIn("distribution", q["note"])
+        self.assertNotIn("distribution", self.questions()["first break, top ply (us after contact)"]["note"])
+
     def test_none_at_the_reference_has_no_answer(self):
         q = self.questions()["first break, bottom ply (us after contact)"]
         self.assertIsNone(q["cheapest"])
