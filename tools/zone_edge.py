@@ -4,7 +4,8 @@ The v2 ensembles' members (fine zone |x| < 150 mm) break the top ply along a hor
 above its lower face, out to 138-148 mm (docs/results/crack-zones.md). This compares FTG-ANG
 members 1-6 as the ensemble ran them with the same members (the same strength seeds) on two other
 meshes: the fine zone widened to |x| < 250 mm (Gmsh meshes the centre anew), and the 150 mm zone
-with its interior nodes moved at random (mesh_seed 1 on the glass and the PVB).
+with its interior nodes moved at random (mesh_seed 1 on the glass and the PVB); and on the
+ensemble's mesh without the top ply's tempering stress.
 
     /usr/bin/python3 tools/zone_edge.py run      # the runs (results/zone-edge, about 5 min each)
     /usr/bin/python3 tools/zone_edge.py report   # docs/results/zone-edge.md and its figures
@@ -35,6 +36,9 @@ CASES = [("ensemble", "as the ensemble ran them: zone |x| < 150 mm, Gmsh's mesh 
           + ["--end-time", "6e-4", "--checkpoint-every", "1e-4"]),
          ("mesh seed 1", "zone |x| < 150 mm, interior nodes moved at random (mesh_seed 1)", OUT / "m1-ens" / "FTG-ANG-ensemble",
           [a for b in PLIES for a in ("--set", f"bodies.{b}.mesh_seed=1")]),
+         ("no tempering stress", "zone |x| < 150 mm, Gmsh's mesh, the top ply's tempering stress off (mid-plane tension "
+          "1 Pa instead of 40 MPa)", OUT / "rs0-ens" / "FTG-ANG-ensemble",
+          ["--set", "bodies.top.residual_stress.mid_plane_tension=1"]),
          ("zone 50 mm", "the scenes before 2026-12-22: zone |x| < 50 mm (the v1 ensembles, results/lg-ensembles-1mm, "
           "the Coulomb term by --set)", ROOT / "results" / "lg-ensembles-1mm" / "FTG-ANG-ensemble", None)]
 
