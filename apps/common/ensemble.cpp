@@ -273,10 +273,11 @@ struct Pool {
 };
 
 // How busy the pool kept the machine: its members' CPU seconds over the pool's wall time
-// times the cores (DIR/pool.json, one line per invocation that ran a member; issue 32: at least
-// 95 %). An invocation that found every member finished ran no pool and writes no line.
+// times the cores (DIR/pool.json, one line per invocation that started a member, finished or
+// stopped; issue 32: at least 95 %). An invocation that found every member finished ran no pool
+// and writes no line.
 void write_pool_use(const EnsembleOptions& o, const Pool& p, int jobs) {
-  if (p.finished_here == 0) return;
+  if (p.started.empty()) return;
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - p.t0).count();
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   std::ofstream out(fs::path(o.out_dir) / "pool.json", std::ios::app);
