@@ -27,12 +27,7 @@ QUESTIONS = [("order", "which ply breaks first"),
              ("peak_force_kN", "peak impact force, raw (kN/m)")]
 
 
-def configurations(rows, makeup, stage):
-    """The refinement and step series of a make-up that reached `stage`, cheapest first (coarse
-    mesh, then large step); the last one is the reference."""
-    cfg = {(r["fine"], r["safety"]) for r in rows
-           if r["makeup"] == makeup and r["seed"] == 0 and not r.get("pn") and r[stage]}
-    return sorted(cfg, key=lambda c: (-c[0], -c[1]))
+configurations = cr.configurations
 
 
 def seconds_alone(timing, rows, makeup, cfg, stage):
@@ -52,7 +47,7 @@ def mean_runs(sd, mean):
     return max(1, math.ceil((Z95 * sd / (MEAN_SHARE * abs(mean))) ** 2))
 
 
-def order_row(rows, timing, makeup, stage, cfg):
+def order_row(rows, makeup, stage, cfg):
     ref = cr.order_of_breaks(cr.pick(rows, makeup, *cfg[-1], 0, stage))
     orders = [cr.order_of_breaks(s) for s in (cr.pick(rows, makeup, SEED_FINE, SEED_SAFETY, k, stage) for k in SEEDS) if s]
     if len(orders) < 3:
@@ -65,7 +60,7 @@ def order_row(rows, timing, makeup, stage, cfg):
                 note="the probability to +-0.10 at 95 %; the meshes' spread is measured at 0.5 mm only")
 
 
-def value_row(rows, timing, makeup, stage, cfg, key):
+def value_row(rows, makeup, stage, cfg, key):
     ref = cr.pick(rows, makeup, *cfg[-1], 0, stage).get(key)
     seeds = [s.get(key) for s in (cr.pick(rows, makeup, SEED_FINE, SEED_SAFETY, k, stage) for k in SEEDS) if s]
     vals = [v for v in seeds if v is not None]
@@ -100,7 +95,7 @@ def question_rows(rows, timing, makeup, stage):
             continue
         if key == "peak_force_kN" and stage == "late":
             continue
-        r = order_row(rows, timing, makeup, stage, cfg) if key == "order" else value_row(rows, timing, makeup, stage, cfg, key)
+        r = order_row(rows, makeup, stage, cfg) if key == "order" else value_row(rows, makeup, stage, cfg, key)
         r["question"] = label
         if r["cheapest"]:
             r["seconds"] = seconds_alone(timing, rows, makeup, r["cheapest"], stage)

@@ -667,12 +667,18 @@ def alone_seconds(timing, r, stage):
     return f"~{t['wall_seconds'] * r['wall_s'] / r['wall_early_s']:.0f}"
 
 
+def configurations(rows, makeup, stage):
+    """The refinement and step series of a make-up that reached `stage` (mesh seed 0, the scenes'
+    contact penalty), cheapest first (coarse mesh, then large step): the last is the reference."""
+    cfg = {(r["fine"], r["safety"]) for r in rows if r["makeup"] == makeup and r["seed"] == 0 and not r.get("pn") and r[stage]}
+    return sorted(cfg, key=lambda c: (-c[0], -c[1]))
+
+
 def cost_table(rows, makeup, stage, timing=()):
     """Each configuration of the refinement and step series against the finest, smallest-step
     run of the stage, beside the mesh-seed floor at 0.5 mm; wall seconds on one thread in the
     study and on two threads alone."""
-    cfg = sorted({(r["fine"], r["safety"]) for r in rows if r["makeup"] == makeup and r["seed"] == 0 and not r.get("pn") and r[stage]},
-                 key=lambda c: (-c[0], -c[1]))
+    cfg = configurations(rows, makeup, stage)
     if len(cfg) < 2:
         return []
     ref_cfg = cfg[-1]
@@ -727,8 +733,7 @@ def cost_figure(rows, timing, makeup, stage, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    cfg = sorted({(r["fine"], r["safety"]) for r in rows if r["makeup"] == makeup and r["seed"] == 0 and not r.get("pn") and r[stage]},
-                 key=lambda c: (-c[0], -c[1]))
+    cfg = configurations(rows, makeup, stage)
     if len(cfg) < 2:
         return False
     ref = pick(rows, makeup, cfg[-1][0], cfg[-1][1], 0, stage)
@@ -765,8 +770,7 @@ def cost_figure(rows, timing, makeup, stage, path):
 def answer(rows, timing, makeup, stage, key):
     """The cheapest configuration whose error in `key` against the reference lies within 2 sd
     of the mesh seeds, and the runs of it that give the mean to +-10 % at 95 %."""
-    cfg = sorted({(r["fine"], r["safety"]) for r in rows if r["makeup"] == makeup and r["seed"] == 0 and not r.get("pn") and r[stage]},
-                 key=lambda c: (-c[0], -c[1]))
+    cfg = configurations(rows, makeup, stage)
     seeds = [s.get(key) for s in (pick(rows, makeup, 0.0005, 0.8, k, stage) for k in range(5)) if s]
     seeds = [v for v in seeds if v is not None]
     if len(cfg) < 2 or len(seeds) < 3:

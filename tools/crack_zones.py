@@ -31,8 +31,9 @@ BAND_MIN = 0.01                 # m of broken horizontal joints beyond CONE in t
 
 
 def top_ply_breaks(path):
-    """The top ply's broken joints of one result: midpoints, lengths, times, whether horizontal; the
-    ply's lower face (its shape's lower y, from the result's own scene) and the fine zone."""
+    """The top ply's broken joints of one result: their ends, midpoints, lengths, times, whether
+    horizontal; the ply's lower face (its shape's lower y, from the result's own scene), the fine
+    zone, the mesh's triangles and the result's end time."""
     with h5py.File(path, "r") as f:
         scene = tomllib.loads(f["meta/scene"][()].decode())
         names = [b["name"] for b in scene["bodies"]]
@@ -41,7 +42,7 @@ def top_ply_breaks(path):
         nodes, J = f["mesh/nodes"][:], f["mesh/joints"][:]
         bj, bb = f["events/joint_breaks/joint"][:], f["events/joint_breaks/body"][:]
         bt = f["events/joint_breaks/time"][:]
-        tri_body = f["mesh/triangle_body"][:]
+        triangles = f["mesh/triangle_body"].shape[0]
         end = float(f["series/time"][-1])
     j = bj[bb == top]
     t = bt[bb == top]
@@ -50,9 +51,9 @@ def top_ply_breaks(path):
     mid = 0.5 * (a + b)
     ang = np.abs(np.arctan2(d[:, 1], d[:, 0]))
     horiz = np.minimum(ang, np.pi - ang) < HORIZONTAL
-    return dict(mid=mid, length=np.hypot(d[:, 0], d[:, 1]), horizontal=horiz, time=t, face=face, zone=fine_zone(scene)[0],
-                width=fine_zone(scene)[1],
-                triangles=int((tri_body == top).sum()), all_triangles=len(tri_body), end=end)
+    zone, width = fine_zone(scene)
+    return dict(ends=np.stack([a, b], axis=1), mid=mid, length=np.hypot(d[:, 0], d[:, 1]), horizontal=horiz, time=t,
+                face=face, zone=zone, width=width, all_triangles=triangles, end=end)
 
 
 def band(m, until=None):
@@ -123,10 +124,10 @@ def ensemble_rows(edir):
                     y = f["/events/joint_breaks/y"][:]
                     zone = zone_of(f)
                     end = float(f["series/time"][-1])
+                b = band(top_ply_breaks(p))
             except (OSError, KeyError):  # a member still running (its result open for writing)
                 continue
             a = np.abs(x)
-            b = band(top_ply_breaks(p))
             if b["length"] >= BAND_MIN:
                 bands.append(b["far"])
             ys += list(y[a > FAR])

@@ -39,6 +39,7 @@ QUANTITIES = [("first_break_top_ms", "first break, top ply (ms)"), ("first_break
 
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import crack_zones  # noqa: E402  (band: the top ply's crack along its lower face)
 import lg_report  # noqa: E402  (scene_drift_of: the banner of a run made with an earlier scene)
 
 
@@ -91,7 +92,6 @@ def deterministic(dirname, makeup):
 def band_line(src, d, mk, rows):
     """How many members break the top ply along its lower face (a band, tools/crack_zones.py),
     where the bands end, and the same for the deterministic run."""
-    import crack_zones
     ends, lengths, n = [], [], 0
     for r in rows:
         p = os.path.join(d, f"member-{int(r['member']):04d}.h5")

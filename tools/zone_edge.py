@@ -50,9 +50,9 @@ def run():
         cmd = [str(BIN / "lg-impact"), "FTG-ANG", "--scenes", str(BIN / "scenes"), "--members", str(MEMBERS),
                "--first-seed", "1", "--fine", "0.001", "--jobs", "1", *sets,
                "--out-dir", str(d.parent)]
-        print(" ".join(cmd), flush=True)
         if "--end-time" not in sets:
             cmd[-2:-2] = ["--end-time", "3e-4"]
+        print(" ".join(cmd), flush=True)
         if subprocess.call(cmd) != 0:
             return 1
     return 0
@@ -64,13 +64,7 @@ def figure(m, path, title):
     import matplotlib.pyplot as plt
     from matplotlib.collections import LineCollection
     fig, ax = plt.subplots(figsize=(12, 2.6))
-    with h5py.File(m["path"], "r") as f:
-        nodes, J = f["mesh/nodes"][:], f["mesh/joints"][:]
-        bj, bb = f["events/joint_breaks/joint"][:], f["events/joint_breaks/body"][:]
-        bt = f["events/joint_breaks/time"][:]
-    sel = bb == 0
-    lines = np.stack([nodes[J[bj[sel], 0]], nodes[J[bj[sel], 1]]], axis=1) * 1e3
-    lc = LineCollection(lines, lw=1.4, array=bt[sel] * 1e3, cmap="viridis")
+    lc = LineCollection(m["ends"] * 1e3, lw=1.4, array=m["time"] * 1e3, cmap="viridis")
     ax.add_collection(lc)
     fig.colorbar(lc, ax=ax, label="break time (ms)")
     ax.axvline(m["zone"] * 1e3, color="C3", lw=0.8, ls="--", label="fine zone's edge")
