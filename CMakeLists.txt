@@ -185,8 +185,9 @@ if(SHATTER_BUILD_TESTS)
   set_tests_properties(ParaView.OpensTheBeamResultAndRenders PROPERTIES
                        ENVIRONMENT "SHATTER_BINARY=$<TARGET_FILE:shatter>" TIMEOUT 300)
   # The report tools' decisions against hand values: the accuracy page (tools/accuracy_page.py)
-  # and the crack along the top ply's face (tools/crack_zones.py).
-  foreach(tool_test AccuracyPage:accuracy_page CrackZonesBand:crack_zones)
+  # the crack along the top ply's face (tools/crack_zones.py) and the ensembles page's kept sections
+  # (tools/lg_ensembles.py).
+  foreach(tool_test AccuracyPage:accuracy_page CrackZonesBand:crack_zones EnsemblesPageKeepsSections:lg_ensembles)
     string(REPLACE ":" ";" parts ${tool_test})
     list(GET parts 0 name)
     list(GET parts 1 file)

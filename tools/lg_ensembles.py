@@ -13,6 +13,7 @@ import csv
 import json
 import math
 import os
+import re
 import shutil
 import sys
 
@@ -141,17 +142,24 @@ def step_sentence(src, d, mk):
             "as well as in their strengths.")
 
 
-def deterministic_command(dirname):
-    """The lg-impact command of the deterministic runs, from their logs."""
+def deterministic_commands(dirname, record):
+    """The lg-impact commands of the deterministic runs, from their logs in DIR/deterministic, and
+    those an earlier generation recorded in `record` (kept with its sections), in first-seen order;
+    the record is rewritten with them all."""
+    root = os.path.abspath(os.path.join(os.path.dirname(__file__), "..")) + "/"
+    cmds = open(record).read().splitlines() if os.path.exists(record) else []
     d = os.path.join(dirname, "deterministic")
     for name in sorted(os.listdir(d)) if os.path.isdir(d) else []:
         if name.endswith("-rs.log"):
             for line in open(os.path.join(d, name)):
                 if "command: " in line:
-                    cmd = line.split("command: ", 1)[1].strip()
-                    root = os.path.abspath(os.path.join(os.path.dirname(__file__), "..")) + "/"
-                    return "`" + cmd.replace(root, "") + "`"
-    return "command not found in DIR/deterministic"
+                    cmd = line.split("command: ", 1)[1].strip().replace(root, "")
+                    if cmd not in cmds:
+                        cmds.append(cmd)
+                    break
+    with open(record, "w") as f:
+        f.write("".join(c + "\n" for c in cmds))
+    return "; ".join(f"`{c}`" for c in cmds) if cmds else "command not found in DIR/deterministic"
 
 
 def first_break_joints(d, rows):
@@ -229,6 +237,111 @@ def experiment_sentence(mk, b):
             f"{fmt(mlo)}-{fmt(mhi)} and it {verdict}.")
 
 
+def summary_of_rows(rows):
+    """The page's row from a members' table: members, done, failed, top and bottom first, and
+    P(bottom first) over the done members with its Wilson interval (as lg-impact's beam.json)."""
+    done = [r for r in rows if r["status"] == "done"]
+    bottom = sum(r["first_ply"] == "bottom" for r in done)
+    top = sum(r["first_ply"] == "top" for r in done)
+    lo, hi = wilson(bottom, len(done)) if done else (None, None)
+    b = dict(members=len(rows), done=len(done), top_first=top, bottom_first=bottom,
+             p_bottom_first=bottom / len(done) if done else None, p_bottom_first_ci95=[lo, hi])
+    return b, sum(r["status"].startswith("failed") for r in rows)
+
+
+def section(src, mk, out, name):
+    """A make-up's section of the page from its runs in src, and its row (beam.json, failed)."""
+    d = os.path.join(src, mk + "-ensemble")
+    b = json.load(open(os.path.join(d, "beam.json")))
+    rows = read_rows(os.path.join(d, "beam.csv"))
+    det = deterministic(src, mk)
+    png = os.path.join(out, name, mk + ".png")
+    for f in ("beam.csv", "pool.json"):  # the members' table and the pool's use, beside the page
+        if os.path.exists(os.path.join(d, f)):
+            shutil.copy(os.path.join(d, f), os.path.join(out, name, f"{mk}-{f}"))
+    histograms(mk, rows, det, png)
+    root = os.path.abspath(os.path.join(os.path.dirname(__file__), "..")) + "/"
+    ens = open(os.path.join(d, "ensemble.txt")).read().replace(root, "").strip().splitlines()
+    end_ms = next((float(x.split()[1]) * 1e3 for x in ens if x.startswith("end_time ") and float(x.split()[1]) > 0), None)
+    cut = sum(1 for x in values(rows, "contact_ms") if end_ms and x >= 0.95 * end_ms)
+    drift = lg_report.scene_drift_of(os.path.join(d, "member-0001.h5"), "Its members' scene")
+    lines = [f"## {mk}", ""] + drift + ["Ensemble definition (`ensemble.txt`):", "", "    " + "\n    ".join(ens), "",
+             f"Members done: {b['done']} of {b['members']}. Bottom ply first in {b['bottom_first']}, top ply first "
+             f"in {b['top_first']}: P(bottom first) = {fmt(b['p_bottom_first'])} "
+             f"(95 % Wilson interval {fmt(b['p_bottom_first_ci95'][0])}-{fmt(b['p_bottom_first_ci95'][1])}).",
+             f"Seed's experiments: {SEED.get(mk, 'none')}." + experiment_sentence(mk, b),
+             (f"The runs end at {end_ms:.3g} ms; in {cut} members the contact lasts to within 5 % of the end, so "
+              "their contact figures are cut by it." if end_ms else ""), "",
+             "| quantity | n | mean | sd | 95 % interval of the mean | quartiles | deterministic | members below / equal / above it |",
+             "|---|---|---|---|---|---|---|---|"]
+    lines += quantity_rows(b["quantities"], rows, det)
+    for ply, o in first_break_joints(d, rows).items():
+        st = o["strengths"]
+        lines.append(f"- {ply} ply: the first broken joint draws its strength in {o['drawn']} of {o['n']} members"
+                     + (f" (its drawn tensile strength {min(st):.3g}-{max(st):.3g} MPa, to which a tempering stress adds where the ply has one)"
+                        if st else "") + f"; in the other {o['n'] - o['drawn']} it is a joint that keeps tensile_strength.")
+    bl = band_line(src, d, mk, rows)
+    if bl:
+        lines.append(bl)
+    failed, inexact = member_notes(d, rows)
+    for k, why in failed:
+        lines.append(f"- member {k} failed: `{why[:400]}`")
+    if inexact:
+        lines.append(f"- in {len(inexact)} of {b['done']} members, {min(n for _, n, _ in inexact)}-"
+                     f"{max(n for _, n, _ in inexact)} broken joints had a penalty held at the step's cap, too low "
+                     f"for the exact fracture energy (each dissipated up to {max(e for _, _, e in inexact):.3g} J/m^2 "
+                     "more than G; the members' logs).")
+    steps = step_sentence(src, d, mk)
+    if steps:
+        lines.append(steps)
+    lines += ["", f"![{mk} histograms]({name}/{mk}.png)", ""]
+    return lines, (b, len(failed))
+
+
+def quantity_rows(q, rows, det):
+    """The section's table: each quantity's distribution beside the deterministic run."""
+    lines = []
+    for key, label in QUANTITIES:
+        s = q.get(key, {"n": 0})
+        dv = det.get(key) if det else None
+        if s["n"] == 0:
+            lines.append(f"| {label} | 0 | - | - | - | - | {fmt(dv)} | - |")
+            continue
+        cmp = "-"
+        if dv is not None:
+            v = values(rows, key)
+            # "equal": within 1 % of the deterministic value (or 0.5 for counts).
+            tol = 0.5 if key.startswith("fragments") else 0.01 * abs(dv)
+            cmp = f"{sum(x < dv - tol for x in v)} / {sum(abs(x - dv) <= tol for x in v)} / {sum(x > dv + tol for x in v)}"
+        lines.append(f"| {label} | {s['n']} | {fmt(s['mean'])} | {fmt(s['sd'])} | {fmt(s['ci95'][0])}-{fmt(s['ci95'][1])} | "
+                     f"{fmt(s['quartiles'][0])}, {fmt(s['quartiles'][1])}, {fmt(s['quartiles'][2])} | {fmt(dv)} | {cmp} |")
+    return lines
+
+
+def kept_section(out, name, mk):
+    """A make-up whose runs are not in src keeps the section an earlier generation wrote
+    (OUT/NAME/<MK>.md) and takes its row from the members' table kept beside it; None if neither."""
+    sec, csv_path = os.path.join(out, name, mk + ".md"), os.path.join(out, name, f"{mk}-beam.csv")
+    if not (os.path.exists(sec) and os.path.exists(csv_path)):
+        return None
+    return open(sec).read().rstrip("\n").split("\n") + [""], summary_of_rows(read_rows(csv_path))
+
+
+def split_page(page, name):
+    """The sections (## MAKEUP to the next) of a page written before sections had files of their
+    own, by make-up, so that a page of this tool is never lost when its runs are."""
+    if not os.path.exists(page):
+        return {}
+    text = open(page).read()
+    parts = re.split(r"(?m)^(?=## )", text)[1:]
+    out = {}
+    for p in parts:
+        mk = p.split("\n", 1)[0][3:].strip()
+        if mk in SEED:
+            out[mk] = p.rstrip("\n") + "\n"
+    return out
+
+
 def main():
     args = [a for a in sys.argv[1:]]
     out = "docs/results"
@@ -243,78 +356,34 @@ def main():
         del args[i:i + 2]
     src = args[0] if args else "results/lg-ensembles"
     os.makedirs(os.path.join(out, name), exist_ok=True)
+    for mk, text in split_page(os.path.join(out, name + ".md"), name).items():
+        if not os.path.exists(os.path.join(out, name, mk + ".md")):
+            with open(os.path.join(out, name, mk + ".md"), "w") as f:
+                f.write(text)
+    commands = deterministic_commands(src, os.path.join(out, name, "deterministic-commands.txt"))
     lines = ["# The beam as a probability (lg-impact --members)", "",
              f"Generated by `tools/lg_ensembles.py {src}" + (f" --name {name}" if name != "ensembles" else "") + "` from the ensembles' `beam.csv` and `beam.json`; "
              "the deterministic column is the same scene without drawn strengths (`<MAKEUP>-rs`, same fine zone and "
              "end time, `DIR/deterministic/`, with the same Coulomb term as the members (the scenes have it since "
-             "2026-12-22; before, it was given by `--set`): " + deterministic_command(src) + "). Times are from t = 0 (the impactor's tip 0.05 mm above "
+             "2026-12-22; before, it was given by `--set`): " + commands + "). Times are from t = 0 (the impactor's tip 0.05 mm above "
              "the glass, contact at about 0.01 ms). A failed member is one the model refused or that stopped with "
              "an error; it counts in neither ply's share.", ""]
-    found = sorted(d[:-len("-ensemble")] for d in os.listdir(src) if d.endswith("-ensemble"))
-    summary_rows = []
+    found = {d[:-len("-ensemble")] for d in os.listdir(src) if d.endswith("-ensemble")} if os.path.isdir(src) else set()
+    summary_rows, kept = [], []
     head = len(lines)
-    for mk in found:
-        d = os.path.join(src, mk + "-ensemble")
-        if not os.path.exists(os.path.join(d, "beam.json")):
-            continue
-        b = json.load(open(os.path.join(d, "beam.json")))
-        rows = read_rows(os.path.join(d, "beam.csv"))
-        det = deterministic(src, mk)
-        png = os.path.join(out, name, mk + ".png")
-        for f in ("beam.csv", "pool.json"):  # the members' table and the pool's use, beside the page
-            if os.path.exists(os.path.join(d, f)):
-                shutil.copy(os.path.join(d, f), os.path.join(out, name, f"{mk}-{f}"))
-        histograms(mk, rows, det, png)
-        root = os.path.abspath(os.path.join(os.path.dirname(__file__), "..")) + "/"
-        ens = open(os.path.join(d, "ensemble.txt")).read().replace(root, "").strip().splitlines()
-        end_ms = next((float(x.split()[1]) * 1e3 for x in ens if x.startswith("end_time ") and float(x.split()[1]) > 0), None)
-        cut = sum(1 for x in values(rows, "contact_ms") if end_ms and x >= 0.95 * end_ms)
-        drift = lg_report.scene_drift_of(os.path.join(d, "member-0001.h5"), "Its members' scene")
-        lines += [f"## {mk}", ""] + drift + ["Ensemble definition (`ensemble.txt`):", "", "    " + "\n    ".join(ens), "",
-                  f"Members done: {b['done']} of {b['members']}. Bottom ply first in {b['bottom_first']}, top ply first "
-                  f"in {b['top_first']}: P(bottom first) = {fmt(b['p_bottom_first'])} "
-                  f"(95 % Wilson interval {fmt(b['p_bottom_first_ci95'][0])}-{fmt(b['p_bottom_first_ci95'][1])}).",
-                  f"Seed's experiments: {SEED.get(mk, 'none')}." + experiment_sentence(mk, b),
-                  (f"The runs end at {end_ms:.3g} ms; in {cut} members the contact lasts to within 5 % of the end, so "
-                   "their contact figures are cut by it." if end_ms else ""), "",
-                  "| quantity | n | mean | sd | 95 % interval of the mean | quartiles | deterministic | members below / equal / above it |",
-                  "|---|---|---|---|---|---|---|---|"]
-        q = b["quantities"]
-        for key, label in QUANTITIES:
-            s = q.get(key, {"n": 0})
-            dv = det.get(key) if det else None
-            if s["n"] == 0:
-                lines.append(f"| {label} | 0 | - | - | - | - | {fmt(dv)} | - |")
+    for mk in sorted(set(SEED)):
+        if mk in found and os.path.exists(os.path.join(src, mk + "-ensemble", "beam.json")):
+            sec, row = section(src, mk, out, name)
+            with open(os.path.join(out, name, mk + ".md"), "w") as f:
+                f.write("\n".join(sec).rstrip("\n") + "\n")
+        else:
+            k = kept_section(out, name, mk)
+            if k is None:
                 continue
-            cmp = "-"
-            if dv is not None:
-                v = values(rows, key)
-                # "equal": within 1 % of the deterministic value (or 0.5 for counts).
-                tol = 0.5 if key.startswith("fragments") else 0.01 * abs(dv)
-                cmp = f"{sum(x < dv - tol for x in v)} / {sum(abs(x - dv) <= tol for x in v)} / {sum(x > dv + tol for x in v)}"
-            lines.append(f"| {label} | {s['n']} | {fmt(s['mean'])} | {fmt(s['sd'])} | {fmt(s['ci95'][0])}-{fmt(s['ci95'][1])} | "
-                         f"{fmt(s['quartiles'][0])}, {fmt(s['quartiles'][1])}, {fmt(s['quartiles'][2])} | {fmt(dv)} | {cmp} |")
-        for ply, o in first_break_joints(d, rows).items():
-            st = o["strengths"]
-            lines.append(f"- {ply} ply: the first broken joint draws its strength in {o['drawn']} of {o['n']} members"
-                         + (f" (its drawn tensile strength {min(st):.3g}-{max(st):.3g} MPa, to which a tempering stress adds where the ply has one)"
-                            if st else "") + f"; in the other {o['n'] - o['drawn']} it is a joint that keeps tensile_strength.")
-        bl = band_line(src, d, mk, rows)
-        if bl:
-            lines.append(bl)
-        failed, inexact = member_notes(d, rows)
-        for k, why in failed:
-            lines.append(f"- member {k} failed: `{why[:400]}`")
-        if inexact:
-            lines.append(f"- in {len(inexact)} of {b['done']} members, {min(n for _, n, _ in inexact)}-"
-                         f"{max(n for _, n, _ in inexact)} broken joints had a penalty held at the step's cap, too low "
-                         f"for the exact fracture energy (each dissipated up to {max(e for _, _, e in inexact):.3g} J/m^2 "
-                         "more than G; the members' logs).")
-        steps = step_sentence(src, d, mk)
-        if steps:
-            lines.append(steps)
-        summary_rows.append((mk, b, len(failed)))
-        lines += ["", f"![{mk} histograms]({name}/{mk}.png)", ""]
+            sec, row = k
+            kept.append(mk)
+        lines += sec
+        summary_rows.append((mk,) + row)
     table = ["| make-up | members done | failed | bottom ply first | P(bottom first), 95 % Wilson | seed's specimens, bottom first |",
              "|---|---|---|---|---|---|"]
     for mk, b, nf in summary_rows:
@@ -322,6 +391,9 @@ def main():
         seed = f"{k} of {n} ({fmt(wilson(k, n)[0])}-{fmt(wilson(k, n)[1])})" if n else "not stated"
         table.append(f"| {mk} | {b['done']} of {b['members']} | {nf} | {b['bottom_first']} | {fmt(b['p_bottom_first'])} "
                      f"({fmt(b['p_bottom_first_ci95'][0])}-{fmt(b['p_bottom_first_ci95'][1])}) | {seed} |")
+    if kept:
+        table += ["", f"Kept from an earlier generation (their runs are not in {src} here; each section is "
+                  f"`{name}/<MAKEUP>.md`, its row from `{name}/<MAKEUP>-beam.csv`): " + ", ".join(kept) + "."]
     done = {mk for mk, _, _ in summary_rows}
     missing = [mk for mk in ["ANG-FTG", "FTG-ANG", "HSG-FTG", "FTG-HSG", "HSG-HSG", "FTG-FTG"] if mk not in done]
     if missing:
@@ -329,7 +401,7 @@ def main():
     lines[head:head] = table + [""]
     with open(os.path.join(out, name + ".md"), "w") as f:
         f.write("\n".join(lines) + "\n")
-    print(f"wrote {os.path.join(out, name + '.md')} ({len(found)} make-ups)")
+    print(f"wrote {os.path.join(out, name + '.md')} ({len(summary_rows)} make-ups, {len(kept)} kept)")
 
 
 if __name__ == "__main__":

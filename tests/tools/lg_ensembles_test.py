@@ -1,0 +1,81 @@
+"""tools/lg_ensembles.py keeps a make-up's section when its runs are gone: a page written before
+sections had files of their own is split by make-up, each section comes back verbatim, and its
+row is recomputed from the members' table kept beside it (hand values below)."""
+import io
+import contextlib
+import os
+import sys
+import tempfile
+import unittest
+
+import lg_ensembles as le
+
+HEADER = "member,seed,status,first_ply,first_break_top_ms,first_break_bottom_ms,first_episode_ms,contact_ms," \
+         "peak_force_kN_per_m,peak_time_ms,fragments_top,fragments_bottom\n"
+
+
+def table(plies):
+    """A members' table: one row per member, 'failed' for a failed one, else the first ply."""
+    out = HEADER
+    for k, p in enumerate(plies, 1):
+        status, ply = ("failed: refused", "") if p == "failed" else ("done", p)
+        out += f"{k},{k},{status},{ply},0.01,0.1,0.2,0.2,300,0.015,1,1\n"
+    return out
+
+
+OLD_PAGE = ("# The beam as a probability (lg-impact --members)\n\nintro\n\n| table |\n\n"
+            "## FTG-ANG\n\nsection of FTG-ANG\n\n![FTG-ANG histograms](ens/FTG-ANG.png)\n\n"
+            "## FTG-FTG\n\nsection of FTG-FTG\n")
+
+
+class KeptSections(unittest.TestCase):
+    def test_wilson_hand_values(self):
+        # 3 of 10: centre (0.3 + 1.92/10) / 1.384, half-width 1.96 sqrt(0.021 + 0.00960) / 1.384 = 0.2477
+        lo, hi = le.wilson(3, 10)
+        self.assertAlmostEqual(lo, 0.1078, places=4)
+        self.assertAlmostEqual(hi, 0.6032, places=4)
+
+    def test_row_from_the_members_table(self):
+        rows = [dict(status=s, first_ply=p) for s, p in
+                [("done", "bottom")] * 3 + [("done", "top")] * 7 + [("failed: refused", "")]]
+        b, failed = le.summary_of_rows(rows)
+        self.assertEqual((b["members"], b["done"], b["bottom_first"], b["top_first"], failed), (11, 10, 3, 7, 1))
+        self.assertAlmostEqual(b["p_bottom_first"], 0.3)  # over the done members, as beam.json
+        self.assertAlmostEqual(b["p_bottom_first_ci95"][1], 0.6032, places=4)
+
+    def test_a_page_without_its_runs_keeps_its_sections(self):
+        with tempfile.TemporaryDirectory() as t:
+            out = os.path.join(t, "docs")
+            os.makedirs(os.path.join(out, "ens"))
+            with open(os.path.join(out, "ens.md"), "w") as f:
+                f.write(OLD_PAGE)
+            with open(os.path.join(out, "ens", "FTG-ANG-beam.csv"), "w") as f:
+                f.write(table(["bottom"] * 3 + ["top"] * 7 + ["failed"]))
+            with open(os.path.join(out, "ens", "FTG-FTG-beam.csv"), "w") as f:
+                f.write(table(["top"] * 20))
+            argv = sys.argv
+            sys.argv = ["lg_ensembles.py", os.path.join(t, "no-runs-here"), "--out", out, "--name", "ens"]
+            try:
+                with contextlib.redirect_stdout(io.StringIO()):
+                    le.main()
+            finally:
+                sys.argv = argv
+            page = open(os.path.join(out, "ens.md")).read()
+            self.assertIn("## FTG-ANG\n\nsection of FTG-ANG\n\n![FTG-ANG histograms](ens/FTG-ANG.png)\n", page)
+            self.assertIn("## FTG-FTG\n\nsection of FTG-FTG\n", page)
+            self.assertIn("| FTG-ANG | 10 of 11 | 1 | 3 | 0.3 (0.108-0.603) | 3 of 3 (0.439-1) |", page)
+            self.assertIn("| FTG-FTG | 20 of 20 | 0 | 0 | 0 (0-0.161) | 1 of 2 (0.0945-0.905) |", page)
+            self.assertIn("Kept from an earlier generation", page)
+            self.assertIn("Not yet run to the end (no `beam.json` in", page)
+            # A second generation reads the section files it wrote and gives the same page.
+            sys.argv = ["lg_ensembles.py", os.path.join(t, "no-runs-here"), "--out", out, "--name", "ens"]
+            try:
+                with contextlib.redirect_stdout(io.StringIO()):
+                    le.main()
+            finally:
+                sys.argv = argv
+            self.assertEqual(open(os.path.join(out, "ens.md")).read(), page)
+
+
+if __name__ == "__main__":
+    unittest.main()
