@@ -52,10 +52,14 @@ uint32_t crack_pre_peak(const CrackColumns& c, uint32_t begin, uint32_t end, uin
       const D o = F.px[q] * F.nx + F.py[q] * F.ny + oi, s = F.px[q] * F.ux + F.py[q] * F.uy + si;
       const D as = num::magnitude(s);
       // The Coulomb term in compression, as crack_one takes it (the same operations in the same
-      // order, selected lane by lane): f_s + mu |sigma|, the peak slip scaled with it.
-      const M pressed = (mu > zero) & (o < zero);
-      const D fs_q = pressed ? crack::pressed_shear_strength(o, op, ft, fs, mu) : fs;
-      const D sp_q = pressed ? crack::pressed_peak_slip(sp, fs_q, fs) : sp;
+      // order, selected lane by lane): f_s + mu |sigma|, the peak slip scaled with it. A scene
+      // without the term selects f_s and s_p in every lane, so its two divisions are skipped.
+      D fs_q = fs, sp_q = sp;
+      if (c.shear_friction) {
+        const M pressed = (mu > zero) & (o < zero);
+        fs_q = pressed ? crack::pressed_shear_strength(o, op, ft, fs, mu) : fs;
+        sp_q = pressed ? crack::pressed_peak_slip(sp, fs_q, fs) : sp;
+      }
       // damage() is 0 where neither peak is passed (a NaN falls back too).
       ok &= (o <= op) & (as <= sp_q);
       const D sig = crack::normal_before_peak(o, op, ft, one), tau = crack::shear_before_peak(s, as, sp_q, fs_q, one);
