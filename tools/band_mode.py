@@ -1,0 +1,340 @@
+#!/usr/bin/python3
+"""What the band along the top ply's lower face follows (issue 27: meshes that do not choose the
+crack path): the mesh's rows of horizontal joints, how the band's joints are loaded before they
+break, and how fast it runs.
+
+    /usr/bin/python3 tools/band_mode.py run                     # the runs below (one thread each)
+    /usr/bin/python3 tools/band_mode.py report [--doc docs/results/band-mode.md]
+
+`run` takes FTG-ANG-weibull, strength seed 1 (a member with a band in the v2 ensemble, ending at
+141 mm), at fine zones of 1 and 0.5 mm to 0.3 ms with frames every 5 and 10 us, and meshes the
+beam at both sizes, with and without mesh_seed = 1, to 1 ns. `report` writes the page:
+- the mesh: the top ply's horizontal joints (within 20 degrees of x) between |x| = 20 and 120
+  mm, as metres of joint per metre of beam in bins of the height above the ply's lower face. A
+  continuous straight row of horizontal edges at one height is about 1; a mesh without
+  preferred directions spreads the same total evenly over the heights;
+- per run, the band (crack_zones.band: the broken horizontal joints beyond |x| = 20 mm), its
+  height above the face, and the height of the mesh's rows;
+- the band joints' loading at the last frame before each breaks: the jumps x_B - x_A at the
+  joint's midpoint in its current frame (opening o along the normal, slip s along the face, as
+  systems/joint_law/joint_frame.h takes them), and how many are opened (o > |s|), slid (|s| >= o,
+  o > 0) or slid while pressed (o <= 0). With f_s = f_t (the scenes' glasses) a joint's opening
+  and slip peaks are equal (o_p = 2 h0 f_t / p, s_p = 2 h0 f_s / p), so |s| / o compares the
+  two modes' demands directly (the Coulomb term raises s_p under compression);
+- the band's front: its farthest broken joint on each side against time, and the mean speed
+  over the front's growth (a straight-line fit), beside glass's wave speeds (plane stress, E =
+  70 GPa, nu = 0.2, rho = 2500 kg/m^3).
+"""
+import argparse
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import crack_zones  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
+OUT = ROOT / "results" / "band-mode"
+BIN = ROOT / "build"
+BODIES = ("top", "pvb", "bottom", "impactor")
+RUNS = {"1 mm": ("s1", 0.001, 5e-6), "0.5 mm": ("s1-h500", 0.0005, 1e-5)}
+MESHES = {"1 mm, Gmsh's mesh": (0.001, 0), "1 mm, mesh_seed 1": (0.001, 1),
+          "0.5 mm, Gmsh's mesh": (0.0005, 0), "0.5 mm, mesh_seed 1": (0.0005, 1)}
+BIN_WIDTH = 0.25e-3           # m of height per bin
+ROW_X = (0.02, 0.12)          # m: |x| range of the row count (away from the cone, inside the zone)
+E, NU, RHO = 70e9, 0.2, 2500.0
+
+
+def wave_speeds():
+    """Glass's P, S and Rayleigh speeds in plane stress (m/s); Rayleigh by Viktorov's fit."""
+    cp = np.sqrt(E / (RHO * (1 - NU * NU)))
+    cs = np.sqrt(E / (2 * (1 + NU) * RHO))
+    return cp, cs, cs * (0.862 + 1.14 * NU) / (1 + NU)
+
+
+def sizes(h):
+    return [f"bodies.{b}.refine.0.size={h!r}" for b in BODIES]
+
+
+def run():
+    lg, sh = BIN / "lg-impact", BIN / "shatter"
+    OUT.mkdir(parents=True, exist_ok=True)
+    for name, (h, seed) in MESHES.items():
+        p = OUT / f"mesh-h{round(h * 1e6)}-m{seed}.h5"
+        if not p.exists():
+            sets = sizes(h) + [f"bodies.{b}.mesh_seed={seed}" for b in ("top", "bottom")]
+            cmd = [str(sh), "run", str(ROOT / "scenes/lg-beam/FTG-ANG.toml"), "-o", str(p), "--end-time", "1e-9", "--quiet"]
+            subprocess.run(cmd + sum((["--set", s] for s in sets), []), check=True)
+    for label, (d, h, frames) in RUNS.items():
+        cmd = [str(lg), "FTG-ANG", "--members", "1", "--first-seed", "1", "--fine", repr(h), "--end-time", "3e-4",
+               "--checkpoint-every", "5e-5", "--jobs", "1", "--set", f"output.frames_every={frames!r}",
+               "--out-dir", str(OUT / d)]
+        print(" ".join(cmd), flush=True)
+        subprocess.run(cmd, check=True)
+
+
+def top_joints(f):
+    """The top ply's body index, its lower face's y, and the top ply's glass joints (the discrete
+    crack law, mesh/joint_law 0; its glass/PVB interface joints have law 1)."""
+    names = f["/mesh"].attrs["body_names"]
+    names = (names.decode() if isinstance(names, bytes) else names).split(",")
+    top = names.index("top")
+    nodes, J = f["mesh/nodes"][:], f["mesh/joints"][:]
+    nb = f["mesh/node_body"][:]
+    face = nodes[nb == top, 1].min()
+    return top, face, np.nonzero((nb[J[:, 0]] == top) & (f["mesh/joint_law"][:] == 0))[0]
+
+
+def horizontal_joints(path):
+    """The top ply's horizontal glass joints between |x| = ROW_X: their heights above the lower
+    face (m) and lengths (m), and the ply's thickness."""
+    with h5py.File(path, "r") as f:
+        top, face, sel = top_joints(f)
+        nodes, J = f["mesh/nodes"][:], f["mesh/joints"][sel]
+        thick = nodes[f["mesh/node_body"][:] == top, 1].max() - face
+    a, b = nodes[J[:, 0]], nodes[J[:, 1]]
+    mid, d = 0.5 * (a + b), b - a
+    ang = np.abs(np.arctan2(d[:, 1], d[:, 0]))
+    ax = np.abs(mid[:, 0])
+    keep = (np.minimum(ang, np.pi - ang) < crack_zones.HORIZONTAL) & (ax > ROW_X[0]) & (ax < ROW_X[1])
+    return mid[keep, 1] - face, np.hypot(d[keep, 0], d[keep, 1]), thick
+
+
+def per_metre(heights, lengths, lo, hi):
+    """Metres of those joints per metre of beam with their height in [lo, hi)."""
+    return float(lengths[(heights >= lo) & (heights < hi)].sum()) / (2 * (ROW_X[1] - ROW_X[0]))
+
+
+def mesh_rows(path):
+    """Metres of horizontal joint per metre of beam in each BIN_WIDTH of height above the top
+    ply's lower face, between |x| = ROW_X."""
+    hts, lens, thick = horizontal_joints(path)
+    edges = np.arange(0.0, thick + BIN_WIDTH, BIN_WIDTH)
+    return edges, np.array([per_metre(hts, lens, lo, hi) for lo, hi in zip(edges[:-1], edges[1:])])
+
+
+def at_height(path, h, half=BIN_WIDTH):
+    """The mesh's horizontal joints within +-half of height h, per metre of beam, and the mean
+    of the same window over the ply's middle (3-5 mm above the face)."""
+    hts, lens, _ = horizontal_joints(path)
+    middle = [per_metre(hts, lens, c - half, c + half) for c in np.arange(3e-3 + half, 5e-3, 2 * half)]
+    return per_metre(hts, lens, h - half, h + half), float(np.mean(middle))
+
+
+def frame_times(f):
+    keys = sorted(f["frames"].keys())
+    return keys, np.array([float(f["frames"][k].attrs["time"]) for k in keys])
+
+
+def jumps(pos, nd):
+    """Opening and slip at a joint's midpoint from its four nodes' positions (joint_frame.h)."""
+    X, Y = pos[nd, 0], pos[nd, 1]
+    tx, ty = (X[1] - X[0]) + (X[3] - X[2]), (Y[1] - Y[0]) + (Y[3] - Y[2])
+    ln = np.hypot(tx, ty)
+    ux, uy = tx / ln, ty / ln
+    px, py = 0.5 * ((X[2] - X[0]) + (X[3] - X[1])), 0.5 * ((Y[2] - Y[0]) + (Y[3] - Y[1]))
+    return px * uy - py * ux, px * ux + py * uy
+
+
+def band_loading(path):
+    """Each band joint's opening and slip (m) and its damage at the last frame before it broke,
+    and its break time and midpoint x."""
+    with h5py.File(path, "r") as f:
+        top, _, glass = top_joints(f)
+        nodes, J = f["mesh/nodes"][:], f["mesh/joints"][:]
+        bj, bb, bt = (f["events/joint_breaks/" + k][:] for k in ("joint", "body", "time"))
+        keep = np.isin(bj, glass)
+        bj, bb, bt = bj[keep], bb[keep], bt[keep]
+        keys, times = frame_times(f)
+        rows = []
+        for j, t in zip(bj[bb == top], bt[bb == top]):
+            a, b = nodes[J[j, 0]], nodes[J[j, 1]]
+            d = b - a
+            ang = abs(np.arctan2(d[1], d[0]))
+            mx = 0.5 * (a[0] + b[0])
+            if min(ang, np.pi - ang) >= crack_zones.HORIZONTAL or abs(mx) <= crack_zones.CONE:
+                continue
+            k = np.searchsorted(times, t) - 1   # the last frame before the break
+            if k < 0:
+                continue
+            g = f["frames"][keys[k]]
+            o, s = jumps(g["nodes/position"][:], J[j])
+            rows.append(dict(t=t, x=mx, o=o, s=s, damage=float(g["joints/damage"][j]), lag=t - times[k],
+                             drawn=float(f["mesh/joint_flaw_share"][j]) > 0, f_t=float(f["mesh/joint_tensile_strength"][j])))
+    return rows
+
+
+def modes(rows):
+    """(opened, slid, slid while pressed) among the band joints."""
+    op = sum(r["o"] > abs(r["s"]) for r in rows)
+    pressed = sum(r["o"] <= 0 for r in rows)
+    return op, len(rows) - op - pressed, pressed
+
+
+def face_breaks(path):
+    """Broken glass joints of the top ply beyond the cone with a node on its lower face (the
+    slanted edges of the boundary layer's triangles), and all its broken glass joints there."""
+    with h5py.File(path, "r") as f:
+        top, face, glass = top_joints(f)
+        nodes, J = f["mesh/nodes"][:], f["mesh/joints"][:]
+        bj, bb = f["events/joint_breaks/joint"][:], f["events/joint_breaks/body"][:]
+    j = bj[(bb == top) & np.isin(bj, glass)]
+    far = np.abs(0.5 * (nodes[J[j, 0], 0] + nodes[J[j, 1], 0])) > crack_zones.CONE
+    on = np.isclose(nodes[J[j, 0], 1], face, atol=1e-9) | np.isclose(nodes[J[j, 1], 1], face, atol=1e-9)
+    return int((far & on).sum()), int(far.sum())
+
+
+def stress_profile(path, t, x0, x1, bands=((0, 1e-3), (1e-3, 2e-3), (3e-3, 5e-3))):
+    """Mean triangle stresses (sxx, syy, sxy; Pa) of the top ply between x0 and x1 at the frame
+    nearest t, in bands of height above its lower face; and that frame's time."""
+    with h5py.File(path, "r") as f:
+        top, face, _ = top_joints(f)
+        T, tb = f["mesh/triangles"][:], f["mesh/triangle_body"][:]
+        keys, times = frame_times(f)
+        k = int(np.argmin(np.abs(times - t)))
+        g = f["frames"][keys[k]]
+        c = g["nodes/position"][:][T].mean(axis=1)
+        S = g["triangles/stress"][:]
+    sel = (tb == top) & (c[:, 0] > x0) & (c[:, 0] < x1)
+    h = c[:, 1] - face
+    return [S[sel & (h >= lo) & (h < hi)].mean(axis=0) for lo, hi in bands], float(times[k])
+
+
+def profile_lines(path, rows, side, t=0.1e-3):
+    """The ply's stresses 5-20 mm ahead of the band's front and 5-20 mm behind it at t."""
+    xf = front_at(rows, side, t)
+    if xf <= crack_zones.CONE:
+        return []
+    out = []
+    for what, lo, hi in (("ahead of", xf + 5e-3, xf + 20e-3), ("behind", xf - 20e-3, xf - 5e-3)):
+        a, b = sorted((side * lo, side * hi))
+        prof, tf = stress_profile(path, t, a, b)
+        cells = "; ".join(f"{name} {v[0] / 1e6:.1f}, {v[1] / 1e6:.1f}, {v[2] / 1e6:.1f}"
+                          for name, v in zip(("0-1 mm", "1-2 mm", "3-5 mm"), prof))
+        out.append(f"- {what} the {'+' if side > 0 else '-'}x front (at |x| = {xf * 1e3:.0f} mm) at {tf * 1e3:.3g} ms, "
+                   f"|x| = {lo * 1e3:.0f}-{hi * 1e3:.0f} mm, the ply's mean sxx, syy, sxy (MPa) by height above the face: {cells}.")
+    return out
+
+
+def front_at(rows, side, t):
+    """The band's farthest |x| on one side by time t (m; 0 before it starts)."""
+    xs = [abs(q["x"]) for q in rows if np.sign(q["x"]) == side and q["t"] <= t]
+    return max(xs) if xs else 0.0
+
+
+def front(rows):
+    """Per side (+1, -1): the band's front (the running farthest |x|) against time, and the mean
+    speed of a straight-line fit of |x| against t over the joints that advanced it (m/s)."""
+    out = {}
+    for side in (1, -1):
+        r = sorted((q for q in rows if np.sign(q["x"]) == side), key=lambda q: q["t"])
+        far, pts = 0.0, []
+        for q in r:
+            if abs(q["x"]) > far:
+                far = abs(q["x"])
+                pts.append((q["t"], far))
+        if len(pts) >= 3:
+            t, x = np.array(pts).T
+            out[side] = dict(speed=float(np.polyfit(t, x, 1)[0]), start=(t[0], x[0]), end=(t[-1], x[-1]), n=len(pts))
+    return out
+
+
+def row_table(meshes):
+    """The rows of each mesh by height: a markdown table, first 3 mm and the ply's middle."""
+    cols = [(lab, mesh_rows(p)) for lab, p in meshes]
+    edges = cols[0][1][0]
+    head = "| height above the lower face (mm) | " + " | ".join(lab for lab, _ in cols) + " |"
+    lines = [head, "|---" * (len(cols) + 1) + "|"]
+    for i in range(min(12, len(edges) - 1)):
+        vals = " | ".join(f"{c[1][i]:.2f}" for _, c in cols)
+        lines.append(f"| {edges[i] * 1e3:.2f}-{edges[i + 1] * 1e3:.2f} | {vals} |")
+    mid = [(lab, float(np.mean(c[1][(c[0][:-1] >= 3e-3) & (c[0][:-1] < 5e-3)]))) for lab, c in cols]
+    lines.append("| mean of the bins 3-5 mm | " + " | ".join(f"{v:.2f}" for _, v in mid) + " |")
+    return lines, dict(cols)
+
+
+def run_section(label, d):
+    path = next(Path(d).glob("FTG-ANG-ensemble/member-0001.h5"), None)
+    if path is None:
+        return [f"### {label}", "", f"not run ({d}/FTG-ANG-ensemble/member-0001.h5 missing)", ""], None
+    m = crack_zones.top_ply_breaks(str(path))
+    b = crack_zones.band(m)
+    rows = band_loading(str(path))
+    op, slid, pressed = modes(rows)
+    ratio = [abs(r["s"]) / r["o"] for r in rows if r["o"] > 0]
+    cp, cs, cr = wave_speeds()
+    lines = [f"### {label}", "", f"`{path.relative_to(ROOT)}`: {m['all_triangles']} triangles, to {m['end'] * 1e3:.3g} ms.", ""]
+    if b["far"] is None:
+        return lines + ["No broken horizontal joint beyond |x| = 20 mm.", ""], dict(height=None)
+    here, middle = at_height(str(path), b["height"])
+    lines += [f"- band: {b['length'] * 1e3:.0f} mm of broken horizontal joints beyond |x| = 20 mm, the farthest at "
+              f"|x| = {b['far'] * 1e3:.0f} mm ({b['t_far'] * 1e3:.3g} ms), median height above the face "
+              f"{b['height'] * 1e3:.2f} mm. Within +-0.25 mm of that height this mesh has {here:.2f} m of horizontal joint "
+              f"per m of beam, against {middle:.2f} in the same window's mean over the ply's middle (3-5 mm).",
+              f"- loading at the last frame before each break ({len(rows)} band joints, the frame "
+              f"{np.median([r['lag'] for r in rows]) * 1e6:.1f} us before the break in the median): opened (o > |s|) "
+              f"{op}, slid with o > 0 {slid}, slid while pressed (o <= 0) {pressed}; |s| / o where o > 0: median "
+              + (f"{np.median(ratio):.2f} (quartiles {np.percentile(ratio, 25):.2f}, {np.percentile(ratio, 75):.2f})" if ratio else "-")
+              + f"; damage already grown in {sum(r['damage'] > 0 for r in rows)}."]
+    drawn = [r for r in rows if r["drawn"]]
+    on_face, far = face_breaks(str(path))
+    lines.append(f"- strengths: {len(drawn)} of the {len(rows)} band joints draw theirs (a share of the surface)"
+                 + (f", {min(r['f_t'] for r in drawn) / 1e6:.0f}-{max(r['f_t'] for r in drawn) / 1e6:.0f} MPa" if drawn else "")
+                 + f"; the rest keep {np.median([r['f_t'] for r in rows if not r['drawn']] or [np.nan]) / 1e6:.0f} MPa. "
+                 f"Of the ply's {far} broken glass joints beyond |x| = 20 mm, {on_face} have a node on the lower face.")
+    ts = [0.05e-3, 0.1e-3, 0.15e-3, 0.2e-3, 0.25e-3, 0.3e-3]
+    lines.append("- the front's |x| (mm) at " + ", ".join(f"{t * 1e3:g}" for t in ts) + " ms: +x side "
+                 + ", ".join(f"{front_at(rows, 1, t) * 1e3:.0f}" for t in ts) + "; -x side "
+                 + ", ".join(f"{front_at(rows, -1, t) * 1e3:.0f}" for t in ts) + ".")
+    fronts = front(rows)
+    if fronts:
+        lines += profile_lines(str(path), rows, max(fronts, key=lambda k: fronts[k]["end"][1]))
+    for side, fr in sorted(fronts.items()):
+        lines.append(f"- front on the {'+' if side > 0 else '-'}x side: from |x| = {fr['start'][1] * 1e3:.0f} mm at "
+                     f"{fr['start'][0] * 1e3:.3g} ms to {fr['end'][1] * 1e3:.0f} mm at {fr['end'][0] * 1e3:.3g} ms "
+                     f"({fr['n']} advances), mean speed {fr['speed']:.0f} m/s = {fr['speed'] / cr:.2f} c_R "
+                     f"(c_R {cr:.0f}, c_S {cs:.0f}, c_P {cp:.0f} m/s).")
+    return lines + [""], dict(height=b["height"], here=here, middle=middle, modes=(op, slid, pressed))
+
+
+def report(doc):
+    meshes = [(lab, OUT / f"mesh-h{round(h * 1e6)}-m{s}.h5") for lab, (h, s) in MESHES.items()]
+    meshes = [(lab, p) for lab, p in meshes if p.exists()]
+    lines = ["# The band along the top ply's lower face: the mesh's rows", "",
+             "Generated by `/usr/bin/python3 tools/band_mode.py report` from the runs of `tools/band_mode.py run` "
+             "(what each column means: the tool's docstring).", "",
+             "## The mesh's rows of horizontal joints", "",
+             "Metres of horizontal joint (within 20 degrees of x) per metre of beam, in 0.25 mm bins of height above "
+             "the top ply's lower face, between |x| = 20 and 120 mm (FTG-ANG, the scenes' 150 mm fine zone, "
+             "Frontal-Delaunay, `engine/setup/mesher.cpp`):", ""]
+    table, cols = row_table(meshes) if meshes else (["no meshes"], {})
+    lines += table + [""]
+    found = {}
+    lines += ["## The band in FTG-ANG-weibull, strength seed 1, to 0.3 ms", ""]
+    for label, (d, _, _) in RUNS.items():
+        sec, res = run_section(label, OUT / d)
+        lines += sec
+        found[label] = res
+    Path(doc).write_text("\n".join(lines) + "\n")
+    print(f"wrote {doc}")
+    return found
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("what", choices=["run", "report"])
+    ap.add_argument("--doc", default=str(ROOT / "docs" / "results" / "band-mode.md"))
+    a = ap.parse_args()
+    if a.what == "run":
+        run()
+        return 0
+    report(a.doc)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
