@@ -109,6 +109,7 @@ add_library(shatter_setup STATIC
   engine/setup/prestress.cpp
   engine/setup/strength.cpp
   engine/setup/mesh_jitter.cpp
+  engine/setup/mesh_delaunay.cpp
   engine/setup/static_equilibrium.cpp
   engine/setup/continuation.cpp
 )
@@ -170,6 +171,7 @@ if(SHATTER_BUILD_TESTS)
     tests/strength_test.cpp
     tests/ensemble_test.cpp
     tests/mesh_jitter_test.cpp
+    tests/mesh_delaunay_test.cpp
     tests/sensors_test.cpp
     tests/energy_test.cpp
     tests/golden_test.cpp

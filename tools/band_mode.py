@@ -38,12 +38,19 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import crack_zones  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
+DOC_DIR = ROOT / "docs" / "results"
 OUT = ROOT / "results" / "band-mode"
 BIN = ROOT / "build"
 BODIES = ("top", "pvb", "bottom", "impactor")
 RUNS = {"1 mm": ("s1", 0.001, 5e-6), "0.5 mm": ("s1-h500", 0.0005, 1e-5)}
-MESHES = {"1 mm, Gmsh's mesh": (0.001, 0), "1 mm, mesh_seed 1": (0.001, 1),
-          "0.5 mm, Gmsh's mesh": (0.0005, 0), "0.5 mm, mesh_seed 1": (0.0005, 1)}
+MESHES = {"1 mm, Gmsh's mesh": (0.001, 0, "moves"), "1 mm, mesh_seed 1": (0.001, 1, "moves"),
+          "1 mm, mesh_seed 1, delaunay": (0.001, 1, "delaunay"),
+          "0.5 mm, Gmsh's mesh": (0.0005, 0, "moves"), "0.5 mm, mesh_seed 1": (0.0005, 1, "moves"),
+          "0.5 mm, mesh_seed 1, delaunay": (0.0005, 1, "delaunay")}
+JITTERED = ("top", "pvb", "bottom")
+# FTG-ANG-weibull's strength seeds 1-6 at 1 mm on the new triangulation (mesh_jitter = "delaunay"),
+# against the same seeds on Gmsh's mesh in docs/results/zone-edge.md.
+DELAUNAY = ("delaunay", 6)
 BIN_WIDTH = 0.25e-3           # m of height per bin
 ROW_X = (0.02, 0.12)          # m: |x| range of the row count (away from the cone, inside the zone)
 E, NU, RHO = 70e9, 0.2, 2500.0
@@ -61,20 +68,39 @@ def sizes(h):
 
 
 def run():
-    lg, sh = BIN / "lg-impact", BIN / "shatter"
-    OUT.mkdir(parents=True, exist_ok=True)
-    for name, (h, seed) in MESHES.items():
-        p = OUT / f"mesh-h{round(h * 1e6)}-m{seed}.h5"
-        if not p.exists():
-            sets = sizes(h) + [f"bodies.{b}.mesh_seed={seed}" for b in ("top", "bottom")]
-            cmd = [str(sh), "run", str(ROOT / "scenes/lg-beam/FTG-ANG.toml"), "-o", str(p), "--end-time", "1e-9", "--quiet"]
-            subprocess.run(cmd + sum((["--set", s] for s in sets), []), check=True)
+    """The meshes, then the runs (lg-impact keeps a finished member, so a rerun only continues)."""
+    run_meshes()
+    lg = BIN / "lg-impact"
     for label, (d, h, frames) in RUNS.items():
         cmd = [str(lg), "FTG-ANG", "--members", "1", "--first-seed", "1", "--fine", repr(h), "--end-time", "3e-4",
                "--checkpoint-every", "5e-5", "--jobs", "1", "--set", f"output.frames_every={frames!r}",
                "--out-dir", str(OUT / d)]
         print(" ".join(cmd), flush=True)
         subprocess.run(cmd, check=True)
+    d, n = DELAUNAY
+    cmd = [str(lg), "FTG-ANG", "--members", str(n), "--first-seed", "1", "--fine", "0.001", "--end-time", "3e-4",
+           "--checkpoint-every", "1e-4", "--jobs", "1", "--out-dir", str(OUT / d)]
+    for b in JITTERED:
+        cmd += ["--set", f"bodies.{b}.mesh_seed=1", "--set", f"bodies.{b}.mesh_jitter=delaunay"]
+    print(" ".join(cmd), flush=True)
+    subprocess.run(cmd, check=True)
+
+
+def run_meshes():
+    """Each mesh of MESHES, built by a run to 1 ns."""
+    OUT.mkdir(parents=True, exist_ok=True)
+    sh = BIN / "shatter"
+    for name, (h, seed, kind) in MESHES.items():
+        p = OUT / mesh_file(h, seed, kind)
+        if not p.exists():
+            sets = sizes(h) + [f"bodies.{b}.mesh_seed={seed}" for b in JITTERED] + \
+                [f"bodies.{b}.mesh_jitter={kind}" for b in JITTERED]
+            cmd = [str(sh), "run", str(ROOT / "scenes/lg-beam/FTG-ANG.toml"), "-o", str(p), "--end-time", "1e-9", "--quiet"]
+            subprocess.run(cmd + sum((["--set", s] for s in sets), []), check=True)
+
+
+def mesh_file(h, seed, kind):
+    return f"mesh-h{round(h * 1e6)}-m{seed}" + ("-delaunay" if kind == "delaunay" else "") + ".h5"
 
 
 def top_joints(f):
@@ -117,9 +143,11 @@ def mesh_rows(path):
     return edges, np.array([per_metre(hts, lens, lo, hi) for lo, hi in zip(edges[:-1], edges[1:])])
 
 
-def at_height(path, h, half=BIN_WIDTH):
-    """The mesh's horizontal joints within +-half of height h, per metre of beam, and the mean
-    of the same window over the ply's middle (3-5 mm above the face)."""
+def at_height(path, h):
+    """The mesh's horizontal joints within +-0.3 h of height h (a first row lies at about 0.87
+    of the element size), per metre of beam, and the mean of the same window over the ply's
+    middle (3-5 mm above the face)."""
+    half = 0.3 * h
     hts, lens, _ = horizontal_joints(path)
     middle = [per_metre(hts, lens, c - half, c + half) for c in np.arange(3e-3 + half, 5e-3, 2 * half)]
     return per_metre(hts, lens, h - half, h + half), float(np.mean(middle))
@@ -257,6 +285,40 @@ def row_table(meshes):
     return lines, dict(cols)
 
 
+def figure(path, png, title, x=(0.06, 0.09), height=3e-3):
+    """The top ply's glass joints near its lower face in a window of x (the mesh as built), the
+    broken ones red, the horizontal intact ones darker: where the band runs against the rows."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.collections import LineCollection
+    with h5py.File(path, "r") as f:
+        top, face, glass = top_joints(f)
+        nodes, J = f["mesh/nodes"][:], f["mesh/joints"][:]
+        bj, bb = f["events/joint_breaks/joint"][:], f["events/joint_breaks/body"][:]
+    broken = np.isin(glass, bj[bb == top])
+    a, b = nodes[J[glass, 0]], nodes[J[glass, 1]]
+    mid = 0.5 * (a + b)
+    win = (mid[:, 0] > x[0]) & (mid[:, 0] < x[1]) & (mid[:, 1] - face < height)
+    d = b - a
+    ang = np.abs(np.arctan2(d[:, 1], d[:, 0]))
+    horiz = np.minimum(ang, np.pi - ang) < crack_zones.HORIZONTAL
+    seg = np.stack([a, b], axis=1) - np.array([0.0, face])
+    fig, ax = plt.subplots(figsize=(10, 2.6))
+    for sel, colour, width in ((win & ~horiz & ~broken, "0.75", 0.5), (win & horiz & ~broken, "0.35", 0.8),
+                               (win & broken, "red", 1.8)):
+        ax.add_collection(LineCollection(seg[sel] * 1e3, colors=colour, linewidths=width))
+    ax.set_xlim(x[0] * 1e3, x[1] * 1e3)
+    ax.set_ylim(0, height * 1e3)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("height above the lower face (mm)")
+    ax.set_title(f"{title}: top ply's glass joints (dark: horizontal, red: broken by the run's end)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
+
+
 def run_section(label, d):
     path = next(Path(d).glob("FTG-ANG-ensemble/member-0001.h5"), None)
     if path is None:
@@ -267,13 +329,16 @@ def run_section(label, d):
     op, slid, pressed = modes(rows)
     ratio = [abs(r["s"]) / r["o"] for r in rows if r["o"] > 0]
     cp, cs, cr = wave_speeds()
-    lines = [f"### {label}", "", f"`{path.relative_to(ROOT)}`: {m['all_triangles']} triangles, to {m['end'] * 1e3:.3g} ms.", ""]
+    png = f"band-mode-{label.replace(' ', '')}.png"
+    figure(str(path), str(DOC_DIR / png), f"FTG-ANG-weibull seed 1, {label}")
+    lines = [f"### {label}", "", f"`{path.relative_to(ROOT)}`: {m['all_triangles']} triangles, to {m['end'] * 1e3:.3g} ms.", "",
+             f"![{label}]({png})", ""]
     if b["far"] is None:
         return lines + ["No broken horizontal joint beyond |x| = 20 mm.", ""], dict(height=None)
     here, middle = at_height(str(path), b["height"])
     lines += [f"- band: {b['length'] * 1e3:.0f} mm of broken horizontal joints beyond |x| = 20 mm, the farthest at "
               f"|x| = {b['far'] * 1e3:.0f} mm ({b['t_far'] * 1e3:.3g} ms), median height above the face "
-              f"{b['height'] * 1e3:.2f} mm. Within +-0.25 mm of that height this mesh has {here:.2f} m of horizontal joint "
+              f"{b['height'] * 1e3:.2f} mm. Within +-{0.3 * b['height'] * 1e3:.2f} mm of that height this mesh has {here:.2f} m of horizontal joint "
               f"per m of beam, against {middle:.2f} in the same window's mean over the ply's middle (3-5 mm).",
               f"- loading at the last frame before each break ({len(rows)} band joints, the frame "
               f"{np.median([r['lag'] for r in rows]) * 1e6:.1f} us before the break in the median): opened (o > |s|) "
@@ -301,8 +366,44 @@ def run_section(label, d):
     return lines + [""], dict(height=b["height"], here=here, middle=middle, modes=(op, slid, pressed))
 
 
+def members_section(d, n):
+    """FTG-ANG-weibull's strength seeds 1..n on the new triangulation: each member's band."""
+    lines = ["## The same strengths on a mesh without rows", "",
+             f"FTG-ANG-weibull, strength seeds 1-{n}, 1 mm, to 0.3 ms, with `mesh_seed = 1` and `mesh_jitter = "
+             "\"delaunay\"` in the top ply, the PVB and the bottom ply (`results/band-mode/" + d + "`). On Gmsh's mesh "
+             "(`zone-edge.md`, the ensemble's row) seeds 1, 2, 3 and 6 have a band, ending at |x| = 141, 138, 138 and "
+             "138 mm; seed 1 here above, on that mesh, ends at the same 141 mm.", "",
+             "| strength seed | triangles | band length (mm) | farthest band joint (mm) | its height above the face, median (mm) | front speed, +x / -x (m/s) |",
+             "|---|---|---|---|---|---|"]
+    found = 0
+    for k in range(1, n + 1):
+        path = OUT / d / "FTG-ANG-ensemble" / f"member-{k:04d}.h5"
+        status = path.with_suffix(".status")
+        if not status.exists() or not status.read_text().startswith("done"):
+            lines.append(f"| {k} | - | {'not run' if not path.exists() else 'not finished'} | - | - | - |")
+            continue
+        m = crack_zones.top_ply_breaks(str(path))
+        found += 1
+        b = crack_zones.band(m)
+        fr = front(band_rows(str(path)))
+        speeds = " / ".join(f"{fr[s]['speed']:.0f}" if s in fr else "-" for s in (1, -1))
+        if b["far"] is None or b["length"] < crack_zones.BAND_MIN:
+            lines.append(f"| {k} | {m['all_triangles']} | {b['length'] * 1e3:.0f} | - | - | - |")
+        else:
+            lines.append(f"| {k} | {m['all_triangles']} | {b['length'] * 1e3:.0f} | {b['far'] * 1e3:.0f} | "
+                         f"{b['height'] * 1e3:.2f} | {speeds} |")
+    return lines + [""], found
+
+
+def band_rows(path):
+    """The band joints' break times and midpoints from the events alone (no frames needed)."""
+    m = crack_zones.top_ply_breaks(path)
+    sel = m["horizontal"] & (np.abs(m["mid"][:, 0]) > crack_zones.CONE)
+    return [dict(t=t, x=x) for t, x in zip(m["time"][sel], m["mid"][sel, 0])]
+
+
 def report(doc):
-    meshes = [(lab, OUT / f"mesh-h{round(h * 1e6)}-m{s}.h5") for lab, (h, s) in MESHES.items()]
+    meshes = [(lab, OUT / mesh_file(h, s, k)) for lab, (h, s, k) in MESHES.items()]
     meshes = [(lab, p) for lab, p in meshes if p.exists()]
     lines = ["# The band along the top ply's lower face: the mesh's rows", "",
              "Generated by `/usr/bin/python3 tools/band_mode.py report` from the runs of `tools/band_mode.py run` "
@@ -313,12 +414,19 @@ def report(doc):
              "Frontal-Delaunay, `engine/setup/mesher.cpp`):", ""]
     table, cols = row_table(meshes) if meshes else (["no meshes"], {})
     lines += table + [""]
+    for lab, p in meshes:
+        if "mesh_seed" in lab and lab.startswith("1 mm"):
+            png = "band-mode-mesh-" + lab.replace(" ", "").replace(",", "-").replace("mesh_seed", "seed").replace(".", "") + ".png"
+            figure(str(p), str(DOC_DIR / png), lab)
+            lines += [f"![{lab}]({png})", ""]
     found = {}
     lines += ["## The band in FTG-ANG-weibull, strength seed 1, to 0.3 ms", ""]
     for label, (d, _, _) in RUNS.items():
         sec, res = run_section(label, OUT / d)
         lines += sec
         found[label] = res
+    sec, _ = members_section(*DELAUNAY)
+    lines += sec
     Path(doc).write_text("\n".join(lines) + "\n")
     print(f"wrote {doc}")
     return found
@@ -326,11 +434,11 @@ def report(doc):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("what", choices=["run", "report"])
+    ap.add_argument("what", choices=["run", "meshes", "report"])
     ap.add_argument("--doc", default=str(ROOT / "docs" / "results" / "band-mode.md"))
     a = ap.parse_args()
-    if a.what == "run":
-        run()
+    if a.what in ("run", "meshes"):
+        run() if a.what == "run" else run_meshes()
         return 0
     report(a.doc)
     return 0

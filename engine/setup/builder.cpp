@@ -14,6 +14,7 @@
 
 #include "engine/setup/mass_scaling.h"
 #include "engine/core/assembled_step.h"
+#include "engine/setup/mesh_delaunay.h"
 #include "engine/setup/mesh_jitter.h"
 #include "engine/setup/mesher.h"
 #include "engine/setup/prestress.h"
@@ -342,7 +343,10 @@ void take_meshes(const SceneSpec& spec, std::vector<RawMesh> meshes, Build& B) {
   for (uint32_t b = 0; b < B.meshes.size(); ++b) {
     RawMesh& m = B.meshes[b];
     orient_counter_clockwise(m);
-    if (spec.bodies[b].mesh_seed) jitter_mesh(m, spec.bodies[b].mesh_seed, b);  // engine/setup/mesh_jitter.h
+    if (spec.bodies[b].mesh_seed && spec.bodies[b].mesh_delaunay)
+      delaunay_jitter(m, spec.bodies[b].mesh_seed, b);  // engine/setup/mesh_delaunay.h
+    else if (spec.bodies[b].mesh_seed)
+      jitter_mesh(m, spec.bodies[b].mesh_seed, b);  // engine/setup/mesh_jitter.h
     Box box;
     for (std::size_t i = 0; i < m.x.size(); ++i) box.add(m.x[i], m.y[i]);
     B.boxes.push_back(box);

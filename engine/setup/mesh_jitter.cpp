@@ -23,21 +23,28 @@ double quality_of(const RawMesh& m, uint32_t t) {
   return triangle_quality(m.x[n[0]], m.y[n[0]], m.x[n[1]], m.y[n[1]], m.x[n[2]], m.y[n[2]]);
 }
 
-// Nodes on an edge that only one triangle has.
-std::vector<uint8_t> boundary_nodes(const RawMesh& m) {
-  std::map<std::pair<uint32_t, uint32_t>, int> count;
+}  // namespace
+
+std::vector<std::pair<uint32_t, uint32_t>> boundary_edges(const RawMesh& m) {
+  std::map<std::pair<uint32_t, uint32_t>, std::pair<int, std::pair<uint32_t, uint32_t>>> count;
   for (std::size_t t = 0; t < m.triangles(); ++t)
     for (int e = 0; e < 3; ++e) {
       const uint32_t a = m.tri[3 * t + e], b = m.tri[3 * t + (e + 1) % 3];
-      ++count[{std::min(a, b), std::max(a, b)}];
+      auto& c = count[{std::min(a, b), std::max(a, b)}];
+      ++c.first;
+      c.second = {a, b};
     }
-  std::vector<uint8_t> on(m.x.size(), 0);
+  std::vector<std::pair<uint32_t, uint32_t>> out;
   for (const auto& [edge, c] : count)
-    if (c == 1) on[edge.first] = on[edge.second] = 1;
-  return on;
+    if (c.first == 1) out.push_back(c.second);
+  return out;
 }
 
-}  // namespace
+std::vector<uint8_t> boundary_nodes(const RawMesh& m) {
+  std::vector<uint8_t> on(m.x.size(), 0);
+  for (const auto& [a, b] : boundary_edges(m)) on[a] = on[b] = 1;
+  return on;
+}
 
 JitterReport jitter_mesh(RawMesh& m, uint64_t seed, uint64_t body) {
   JitterReport r;

@@ -8,6 +8,8 @@
 // between bodies meshed together, refinement and areas are kept. Deterministic per seed; the
 // nodes are visited in order, so a node sees its neighbours' moves.
 #include <cstdint>
+#include <utility>
+#include <vector>
 
 #include "engine/setup/mesher.h"
 
@@ -19,6 +21,11 @@ struct JitterReport {
 };
 
 JitterReport jitter_mesh(RawMesh& mesh, uint64_t seed, uint64_t body);
+
+// The edges that only one triangle has, in that triangle's order (a, b), sorted by their nodes;
+// and the nodes on them.
+std::vector<std::pair<uint32_t, uint32_t>> boundary_edges(const RawMesh& mesh);
+std::vector<uint8_t> boundary_nodes(const RawMesh& mesh);
 
 // q = 4 sqrt(3) A / (a^2 + b^2 + c^2), signed by orientation (negative: inverted).
 double triangle_quality(double x0, double y0, double x1, double y1, double x2, double y2);

@@ -360,6 +360,7 @@ void read_bodies(const Reader& root, SceneSpec& s, const std::string& scene_dir)
     }
     bs.mesh_size = b.positive("mesh_size");
     bs.mesh_seed = b.whole("mesh_seed", 0.0, " (0: the mesh as Gmsh makes it)");
+    bs.mesh_delaunay = b.choice("mesh_jitter", {"moves", "delaunay"}, "moves") == "delaunay";
     if (b.has("velocity")) bs.velocity = b.vec2("velocity");
     s.velocity_pos.push_back(b.has("velocity") ? b.where(*b.get("velocity")) : b.here());
 

@@ -75,6 +75,7 @@ struct BodySpec {
   uint32_t material = 0;             // resolved material id
   double mesh_size = 0;
   uint64_t mesh_seed = 0;            // 0: Gmsh's mesh; N: its interior nodes moved by seed N (engine/setup/mesh_jitter.h)
+  bool mesh_delaunay = false;        // mesh_jitter = "delaunay": moved by half their spacing and triangulated anew (mesh_delaunay.h)
   Vec2 velocity{0.0, 0.0};
   ShapeSpec shape;
   std::vector<RefineSpec> refine;

@@ -1,0 +1,360 @@
+#include "engine/setup/mesh_delaunay.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "engine/setup/draw.h"
+#include "engine/setup/mesh_jitter.h"
+
+namespace shatter {
+
+namespace {
+
+double orient(double ax, double ay, double bx, double by, double cx, double cy) {
+  return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
+}
+
+// > 0 where d lies inside the circle through the counter-clockwise a, b, c.
+double in_circle(double ax, double ay, double bx, double by, double cx, double cy, double dx, double dy) {
+  const double adx = ax - dx, ady = ay - dy, bdx = bx - dx, bdy = by - dy, cdx = cx - dx, cdy = cy - dy;
+  const double a2 = adx * adx + ady * ady, b2 = bdx * bdx + bdy * bdy, c2 = cdx * cdx + cdy * cdy;
+  return adx * (bdy * c2 - b2 * cdy) - ady * (bdx * c2 - b2 * cdx) + a2 * (bdx * cdy - bdy * cdx);
+}
+
+// Bowyer-Watson on a super triangle: nb[k] is the triangle across the edge opposite v[k].
+class Triangulation {
+ public:
+  Triangulation(std::vector<double> x, std::vector<double> y) : X(std::move(x)), Y(std::move(y)) {
+    const auto [x0, x1] = std::minmax_element(X.begin(), X.end());
+    const auto [y0, y1] = std::minmax_element(Y.begin(), Y.end());
+    const double cx = 0.5 * (*x0 + *x1), cy = 0.5 * (*y0 + *y1), L = std::max(*x1 - *x0, *y1 - *y0) + 1e-300;
+    super_ = static_cast<uint32_t>(X.size());
+    X.insert(X.end(), {cx - 20 * L, cx + 20 * L, cx});
+    Y.insert(Y.end(), {cy - 10 * L, cy - 10 * L, cy + 20 * L});
+    T.push_back({{super_, super_ + 1, super_ + 2}, {-1, -1, -1}});
+    mark.push_back(0);
+  }
+
+  void insert(uint32_t p) {
+    ++stamp_;
+    const int32_t t0 = locate(p);
+    std::vector<int32_t> cavity{t0}, stack{t0};
+    mark[t0] = stamp_;
+    struct Edge { uint32_t a, b; int32_t outer; };
+    std::vector<Edge> rim;
+    while (!stack.empty()) {
+      const int32_t t = stack.back();
+      stack.pop_back();
+      for (int k = 0; k < 3; ++k) {
+        const int32_t n = T[t].nb[k];
+        if (n >= 0 && mark[n] != stamp_) {
+          const auto& v = T[n].v;
+          if (in_circle(X[v[0]], Y[v[0]], X[v[1]], Y[v[1]], X[v[2]], Y[v[2]], X[p], Y[p]) > 0) {
+            mark[n] = stamp_;
+            cavity.push_back(n);
+            stack.push_back(n);
+            continue;
+          }
+        }
+        if (n < 0 || mark[n] != stamp_) rim.push_back({T[t].v[(k + 1) % 3], T[t].v[(k + 2) % 3], n});
+      }
+    }
+    fill(p, cavity, rim);
+  }
+
+  // The triangles without a super vertex.
+  std::vector<uint32_t> triangles() const {
+    std::vector<uint32_t> out;
+    for (std::size_t t = 0; t < T.size(); ++t) {
+      if (!alive_at(t)) continue;
+      const auto& v = T[t].v;
+      if (v[0] >= super_ || v[1] >= super_ || v[2] >= super_) continue;
+      out.insert(out.end(), {v[0], v[1], v[2]});
+    }
+    return out;
+  }
+
+ private:
+  struct Tri {
+    std::array<uint32_t, 3> v;
+    std::array<int32_t, 3> nb;
+  };
+  std::vector<double> X, Y;
+  std::vector<Tri> T;
+  std::vector<uint64_t> mark;     // the insertion that last visited a triangle
+  std::vector<uint8_t> dead_;     // removed triangles (their slots reused)
+  std::vector<int32_t> free_;
+  uint64_t stamp_ = 0;
+  uint32_t super_ = 0;
+  int32_t last_ = 0;
+
+  bool alive_at(std::size_t t) const { return t >= dead_.size() || !dead_[t]; }
+
+  // The triangle holding p: a walk from the last one made, a scan if the walk does not end.
+  int32_t locate(uint32_t p) {
+    int32_t t = last_;
+    for (std::size_t step = 0; step < T.size() + 3; ++step) {
+      int k = 0;
+      for (; k < 3; ++k) {
+        const auto& v = T[t].v;
+        const uint32_t a = v[(k + 1) % 3], b = v[(k + 2) % 3];
+        if (orient(X[a], Y[a], X[b], Y[b], X[p], Y[p]) < 0 && T[t].nb[k] >= 0) break;
+      }
+      if (k == 3) return t;
+      t = T[t].nb[k];
+    }
+    for (std::size_t s = 0; s < T.size(); ++s) {
+      if (!alive_at(s)) continue;
+      const auto& v = T[s].v;
+      bool in = true;
+      for (int k = 0; k < 3; ++k)
+        in = in && orient(X[v[(k + 1) % 3]], Y[v[(k + 1) % 3]], X[v[(k + 2) % 3]], Y[v[(k + 2) % 3]], X[p], Y[p]) >= 0;
+      if (in) return static_cast<int32_t>(s);
+    }
+    throw std::runtime_error("delaunay: a point outside every triangle");
+  }
+
+  // The cavity's triangles removed, a fan of new ones from p to its rim.
+  template <class Edge>
+  void fill(uint32_t p, const std::vector<int32_t>& cavity, const std::vector<Edge>& rim) {
+    if (dead_.size() < T.size()) dead_.resize(T.size(), 0);
+    for (int32_t t : cavity) {
+      dead_[t] = 1;
+      free_.push_back(t);
+    }
+    std::vector<int32_t> made(rim.size());
+    for (std::size_t i = 0; i < rim.size(); ++i) {
+      int32_t t;
+      if (!free_.empty()) {
+        t = free_.back();
+        free_.pop_back();
+        dead_[t] = 0;
+      } else {
+        t = static_cast<int32_t>(T.size());
+        T.push_back({});
+        mark.push_back(0);
+        dead_.push_back(0);
+      }
+      T[t] = {{rim[i].a, rim[i].b, p}, {-1, -1, rim[i].outer}};
+      made[i] = t;
+      if (rim[i].outer >= 0)
+        for (int k = 0; k < 3; ++k) {
+          const auto& v = T[rim[i].outer].v;
+          if (v[(k + 1) % 3] == rim[i].b && v[(k + 2) % 3] == rim[i].a) T[rim[i].outer].nb[k] = t;
+        }
+    }
+    // Across (b, p) lies the new triangle starting at b; across (p, a) the one ending at a.
+    for (std::size_t i = 0; i < rim.size(); ++i)
+      for (std::size_t j = 0; j < rim.size(); ++j) {
+        if (rim[j].a == rim[i].b) T[made[i]].nb[0] = made[j];
+        if (rim[j].b == rim[i].a) T[made[i]].nb[1] = made[j];
+      }
+    last_ = made.front();
+  }
+};
+
+// Points in a fixed, spatially coherent order: columns of width w, up and down in turn.
+std::vector<uint32_t> insertion_order(const std::vector<double>& x, const std::vector<double>& y, double w) {
+  std::vector<uint32_t> order(x.size());
+  std::iota(order.begin(), order.end(), 0u);
+  const double x0 = *std::min_element(x.begin(), x.end());
+  auto col = [&](uint32_t i) { return static_cast<int64_t>(std::floor((x[i] - x0) / w)); };
+  std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+    const int64_t ca = col(a), cb = col(b);
+    if (ca != cb) return ca < cb;
+    return (ca % 2 == 0) ? y[a] < y[b] : y[a] > y[b];
+  });
+  return order;
+}
+
+}  // namespace
+
+std::vector<uint32_t> delaunay(const std::vector<double>& x, const std::vector<double>& y) {
+  if (x.size() < 3) return {};
+  const auto [x0, x1] = std::minmax_element(x.begin(), x.end());
+  const auto [y0, y1] = std::minmax_element(y.begin(), y.end());
+  const double area = std::max((*x1 - *x0) * (*y1 - *y0), 1e-300);
+  Triangulation tr(x, y);
+  for (uint32_t i : insertion_order(x, y, 8.0 * std::sqrt(area / static_cast<double>(x.size())))) tr.insert(i);
+  return tr.triangles();
+}
+
+namespace {
+
+// Points (or triangles, by their boxes) in square cells of side c.
+struct Grid {
+  double c;
+  std::unordered_map<int64_t, std::vector<uint32_t>> cells;
+  int64_t cell(double x) const { return static_cast<int64_t>(std::floor(x / c)); }
+  static int64_t key(int64_t i, int64_t j) { return (i << 32) ^ (j & 0xffffffffLL); }
+  void add(uint32_t id, double x, double y) { cells[key(cell(x), cell(y))].push_back(id); }
+  void remove(uint32_t id, double x, double y) {
+    auto& v = cells[key(cell(x), cell(y))];
+    v.erase(std::find(v.begin(), v.end(), id));
+  }
+  template <class F>
+  void near(double x, double y, double r, F&& f) const {
+    for (int64_t i = cell(x - r); i <= cell(x + r); ++i)
+      for (int64_t j = cell(y - r); j <= cell(y + r); ++j) {
+        const auto it = cells.find(key(i, j));
+        if (it != cells.end())
+          for (uint32_t id : it->second) f(id);
+      }
+  }
+};
+
+// The body as its original triangles: whether a point lies in one of them.
+struct Domain {
+  const std::vector<double>& x;
+  const std::vector<double>& y;
+  const std::vector<uint32_t>& tri;
+  Grid grid;
+  Domain(const std::vector<double>& x_, const std::vector<double>& y_, const std::vector<uint32_t>& t, double c)
+      : x(x_), y(y_), tri(t), grid{c, {}} {
+    for (uint32_t k = 0; 3 * k < tri.size(); ++k) {
+      double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+      for (int v = 0; v < 3; ++v) {
+        lo[0] = std::min(lo[0], x[tri[3 * k + v]]), hi[0] = std::max(hi[0], x[tri[3 * k + v]]);
+        lo[1] = std::min(lo[1], y[tri[3 * k + v]]), hi[1] = std::max(hi[1], y[tri[3 * k + v]]);
+      }
+      for (int64_t i = grid.cell(lo[0]); i <= grid.cell(hi[0]); ++i)
+        for (int64_t j = grid.cell(lo[1]); j <= grid.cell(hi[1]); ++j) grid.cells[Grid::key(i, j)].push_back(k);
+    }
+  }
+  bool contains(double px, double py) const {
+    bool in = false;
+    grid.near(px, py, 0.0, [&](uint32_t k) {
+      const uint32_t* n = &tri[3 * k];
+      bool left = true, right = true;  // either orientation of the body's triangles
+      for (int e = 0; e < 3; ++e) {
+        const double o = orient(x[n[e]], y[n[e]], x[n[(e + 1) % 3]], y[n[(e + 1) % 3]], px, py);
+        left = left && o >= 0;
+        right = right && o <= 0;
+      }
+      in = in || left || right;
+    });
+    return in;
+  }
+};
+
+// Each node's mean edge length in the mesh.
+std::vector<double> spacing(const RawMesh& m) {
+  std::vector<double> sum(m.x.size(), 0.0), count(m.x.size(), 0.0);
+  for (std::size_t t = 0; t < m.triangles(); ++t)
+    for (int e = 0; e < 3; ++e) {
+      const uint32_t a = m.tri[3 * t + e], b = m.tri[3 * t + (e + 1) % 3];
+      const double l = std::hypot(m.x[b] - m.x[a], m.y[b] - m.y[a]);
+      sum[a] += l, sum[b] += l, count[a] += 1, count[b] += 1;
+    }
+  for (std::size_t i = 0; i < sum.size(); ++i) sum[i] = count[i] > 0 ? sum[i] / count[i] : 0.0;
+  return sum;
+}
+
+double area_of(const std::vector<double>& x, const std::vector<double>& y, const std::vector<uint32_t>& tri) {
+  double a = 0;  // unsigned: the body's triangles may turn either way
+  for (std::size_t k = 0; k < tri.size(); k += 3)
+    a += 0.5 * std::abs(orient(x[tri[k]], y[tri[k]], x[tri[k + 1]], y[tri[k + 1]], x[tri[k + 2]], y[tri[k + 2]]));
+  return a;
+}
+
+// The moves (the header's rules), in node order; returns how many were kept back.
+std::size_t move_nodes(RawMesh& m, const std::vector<double>& s, const std::vector<uint8_t>& boundary,
+                       const std::vector<std::pair<uint32_t, uint32_t>>& bedges, const Domain& domain, uint64_t seed,
+                       uint64_t body) {
+  const double c = *std::min_element(s.begin(), s.end(), [](double a, double b) { return a > 0 && (b <= 0 || a < b); });
+  Grid nodes{c, {}}, edges{c, {}};
+  for (uint32_t i = 0; i < m.x.size(); ++i) nodes.add(i, m.x[i], m.y[i]);
+  double reach = 0;  // the largest boundary half-edge
+  for (uint32_t e = 0; e < bedges.size(); ++e) {
+    const auto [a, b] = bedges[e];
+    edges.add(e, 0.5 * (m.x[a] + m.x[b]), 0.5 * (m.y[a] + m.y[b]));
+    reach = std::max(reach, 0.5 * std::hypot(m.x[b] - m.x[a], m.y[b] - m.y[a]));
+  }
+  const uint64_t stream = 0x64656c61ULL ^ (body << 32);  // "dela" and the body
+  std::size_t kept = 0;
+  for (uint32_t n = 0; n < m.x.size(); ++n) {
+    if (boundary[n] || s[n] <= 0) continue;
+    const double phi = 2.0 * M_PI * uniform_draw(seed, stream, 2 * uint64_t(n));
+    const double rad = 0.5 * s[n] * std::sqrt(uniform_draw(seed, stream, 2 * uint64_t(n) + 1));
+    const double px = m.x[n] + rad * std::cos(phi), py = m.y[n] + rad * std::sin(phi);
+    bool ok = domain.contains(px, py);
+    if (ok)
+      nodes.near(px, py, 0.5 * s[n], [&](uint32_t k) {
+        if (k != n && std::hypot(m.x[k] - px, m.y[k] - py) < 0.5 * std::min(s[n], s[k] > 0 ? s[k] : s[n])) ok = false;
+      });
+    if (ok)
+      edges.near(px, py, 1.05 * reach, [&](uint32_t e) {
+        const auto [a, b] = bedges[e];
+        const double mx = 0.5 * (m.x[a] + m.x[b]), my = 0.5 * (m.y[a] + m.y[b]);
+        const double r = 0.5 * std::hypot(m.x[b] - m.x[a], m.y[b] - m.y[a]);
+        if (std::hypot(px - mx, py - my) < 1.05 * r) ok = false;
+      });
+    if (!ok) {
+      ++kept;
+      continue;
+    }
+    nodes.remove(n, m.x[n], m.y[n]);
+    m.x[n] = px;
+    m.y[n] = py;
+    nodes.add(n, px, py);
+  }
+  return kept;
+}
+
+// The triangulation's triangles whose centroids lie in the body; refused if a boundary edge,
+// a node or the area was lost.
+std::vector<uint32_t> inside_triangles(const RawMesh& m, const Domain& domain, double area,
+                                       const std::vector<std::pair<uint32_t, uint32_t>>& bedges) {
+  std::vector<uint32_t> all = delaunay(m.x, m.y), out;
+  for (std::size_t k = 0; k < all.size(); k += 3) {
+    const double cx = (m.x[all[k]] + m.x[all[k + 1]] + m.x[all[k + 2]]) / 3.0;
+    const double cy = (m.y[all[k]] + m.y[all[k + 1]] + m.y[all[k + 2]]) / 3.0;
+    if (domain.contains(cx, cy)) out.insert(out.end(), {all[k], all[k + 1], all[k + 2]});
+  }
+  auto undirected = [](std::vector<std::pair<uint32_t, uint32_t>> e) {
+    for (auto& [a, b] : e)
+      if (a > b) std::swap(a, b);
+    std::sort(e.begin(), e.end());
+    return e;
+  };
+  const auto after = undirected(boundary_edges(RawMesh{m.x, m.y, out}));
+  std::vector<uint8_t> used(m.x.size(), 0);
+  for (uint32_t v : out) used[v] = 1;
+  const double a = area_of(m.x, m.y, out);
+  if (after != undirected(bedges) || std::find(used.begin(), used.end(), 0) != used.end() || std::abs(a - area) > 1e-9 * area)
+    throw std::runtime_error("mesh_jitter = \"delaunay\": the new triangulation lost " +
+                             std::string(after != undirected(bedges) ? "the outline" : std::abs(a - area) > 1e-9 * area ? "area" : "a node"));
+  return out;
+}
+
+}  // namespace
+
+DelaunayReport delaunay_jitter(RawMesh& m, uint64_t seed, uint64_t body) {
+  DelaunayReport r;
+  const std::vector<double> s = spacing(m);
+  const std::vector<uint8_t> boundary = boundary_nodes(m);
+  const auto bedges = boundary_edges(m);
+  const std::vector<double> x0 = m.x, y0 = m.y;
+  const std::vector<uint32_t> t0 = m.tri;
+  const double min_s = *std::min_element(s.begin(), s.end(), [](double a, double b) { return a > 0 && (b <= 0 || a < b); });
+  const Domain domain(x0, y0, t0, 2.0 * min_s);
+  const double area = area_of(x0, y0, t0);
+  std::size_t interior = 0;
+  for (uint32_t n = 0; n < m.x.size(); ++n) interior += !boundary[n] && s[n] > 0;
+  r.kept = move_nodes(m, s, boundary, bedges, domain, seed, body);
+  r.moved = interior - r.kept;
+  m.tri = inside_triangles(m, domain, area, bedges);
+  r.min_quality = 1;
+  for (std::size_t k = 0; k < m.tri.size(); k += 3)
+    r.min_quality = std::min(r.min_quality, triangle_quality(m.x[m.tri[k]], m.y[m.tri[k]], m.x[m.tri[k + 1]],
+                                                             m.y[m.tri[k + 1]], m.x[m.tri[k + 2]], m.y[m.tri[k + 2]]));
+  return r;
+}
+
+}  // namespace shatter

@@ -1,0 +1,35 @@
+#pragma once
+// Meshes without rows: a body's `mesh_seed = N` with `mesh_jitter = "delaunay"` moves every
+// interior node of its Gmsh mesh by a random vector, uniform in a disc of half the node's mean
+// edge length (drawn from N, the body and the node), and triangulates the nodes anew (Delaunay,
+// Bowyer-Watson). Frontal-Delaunay meshes a thin ply in layers: rows of horizontal edges at
+// every element height, along which a crack runs without turning (docs/results/band-mode.md);
+// `mesh_jitter = "moves"` (the default, engine/setup/mesh_jitter.h) moves nodes by 0.3 of the
+// shortest edge and keeps the connectivity, so the rows stay, wavy.
+//
+// A move is kept only if the node stays inside the body, at least 0.5 of its spacing from
+// every node (moved or not yet) and outside the circle on every boundary edge as diameter (so
+// that every boundary edge is a Delaunay edge and the outline, the interfaces to bodies
+// meshed together and the area are kept); else the node stays. Boundary nodes never move.
+// Deterministic per seed: nodes are visited in order and the triangulation inserts them in a
+// fixed order. The result is refused (std::runtime_error) if a boundary edge or the area was
+// lost, which the rules above prevent.
+#include <cstdint>
+#include <vector>
+
+#include "engine/setup/mesher.h"
+
+namespace shatter {
+
+struct DelaunayReport {
+  std::size_t moved = 0, kept = 0;   // interior nodes moved, and left where a move failed the checks
+  double min_quality = 1;            // smallest triangle quality after (engine/setup/mesh_jitter.h)
+};
+
+DelaunayReport delaunay_jitter(RawMesh& mesh, uint64_t seed, uint64_t body);
+
+// The Delaunay triangulation of the points (counter-clockwise triangles covering their convex
+// hull), for the tests and for delaunay_jitter, which keeps those inside the body.
+std::vector<uint32_t> delaunay(const std::vector<double>& x, const std::vector<double>& y);
+
+}  // namespace shatter
