@@ -319,6 +319,29 @@ def figure(path, png, title, x=(0.06, 0.09), height=3e-3):
     plt.close(fig)
 
 
+def breaks_figure(runs, png):
+    """The top ply's broken glass joints by 0.3 ms, one panel per run (label, result), the ply's
+    whole thickness over |x| < 170 mm."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.collections import LineCollection
+    fig, axes = plt.subplots(len(runs), 1, figsize=(11, 1.25 * len(runs) + 0.5), sharex=True, squeeze=False)
+    for ax, (label, path) in zip(axes[:, 0], runs):
+        m = crack_zones.top_ply_breaks(str(path))
+        seg = (m["ends"] - np.array([0.0, m["face"]])) * 1e3
+        ax.add_collection(LineCollection(seg, colors="red", linewidths=1.2))
+        ax.set_xlim(-170, 170)
+        ax.set_ylim(0, 8)
+        ax.set_aspect(4.0)  # heights drawn four times their scale
+        ax.set_ylabel("mm", fontsize=8)
+        ax.set_title(label, fontsize=9)
+    axes[-1, 0].set_xlabel("x (mm); height above the top ply's lower face (mm), drawn at 4 times the scale of x")
+    fig.tight_layout()
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
+
+
 def run_section(label, d):
     path = next(Path(d).glob("FTG-ANG-ensemble/member-0001.h5"), None)
     if path is None:
@@ -373,26 +396,40 @@ def members_section(d, n):
              "\"delaunay\"` in the top ply, the PVB and the bottom ply (`results/band-mode/" + d + "`). On Gmsh's mesh "
              "(`zone-edge.md`, the ensemble's row) seeds 1, 2, 3 and 6 have a band, ending at |x| = 141, 138, 138 and "
              "138 mm; seed 1 here above, on that mesh, ends at the same 141 mm.", "",
-             "| strength seed | triangles | band length (mm) | farthest band joint (mm) | its height above the face, median (mm) | front speed, +x / -x (m/s) |",
-             "|---|---|---|---|---|---|"]
+             "| strength seed | triangles | band length (mm) | of which within 1.5 mm of the lower face (mm) | farthest band joint (mm) | its height above the face, median (mm) | front speed, +x / -x (m/s) |",
+             "|---|---|---|---|---|---|---|"]
     found = 0
     for k in range(1, n + 1):
         path = OUT / d / "FTG-ANG-ensemble" / f"member-{k:04d}.h5"
         status = path.with_suffix(".status")
         if not status.exists() or not status.read_text().startswith("done"):
-            lines.append(f"| {k} | - | {'not run' if not path.exists() else 'not finished'} | - | - | - |")
+            lines.append(f"| {k} | - | {'not run' if not path.exists() else 'not finished'} | - | - | - | - |")
             continue
         m = crack_zones.top_ply_breaks(str(path))
         found += 1
         b = crack_zones.band(m)
         fr = front(band_rows(str(path)))
+        near = face_band(m)
         speeds = " / ".join(f"{fr[s]['speed']:.0f}" if s in fr else "-" for s in (1, -1))
         if b["far"] is None or b["length"] < crack_zones.BAND_MIN:
-            lines.append(f"| {k} | {m['all_triangles']} | {b['length'] * 1e3:.0f} | - | - | - |")
+            lines.append(f"| {k} | {m['all_triangles']} | {b['length'] * 1e3:.0f} | {near * 1e3:.0f} | - | - | - |")
         else:
-            lines.append(f"| {k} | {m['all_triangles']} | {b['length'] * 1e3:.0f} | {b['far'] * 1e3:.0f} | "
+            lines.append(f"| {k} | {m['all_triangles']} | {b['length'] * 1e3:.0f} | {near * 1e3:.0f} | {b['far'] * 1e3:.0f} | "
                          f"{b['height'] * 1e3:.2f} | {speeds} |")
+    done = [(f"strength seed {k}, mesh_jitter = \"delaunay\"", OUT / d / "FTG-ANG-ensemble" / f"member-{k:04d}.h5")
+            for k in range(1, n + 1) if (OUT / d / "FTG-ANG-ensemble" / f"member-{k:04d}.status").exists()
+            and (OUT / d / "FTG-ANG-ensemble" / f"member-{k:04d}.status").read_text().startswith("done")]
+    gmsh = OUT / RUNS["1 mm"][0] / "FTG-ANG-ensemble" / "member-0001.h5"
+    if done and gmsh.exists():
+        breaks_figure([("strength seed 1, Gmsh's mesh", gmsh)] + done[:3], DOC_DIR / "band-mode-breaks.png")
+        lines += ["The top ply's broken glass joints by 0.3 ms:", "", "![breaks](band-mode-breaks.png)", ""]
     return lines + [""], found
+
+
+def face_band(m, within=1.5e-3):
+    """Metres of the band's joints (crack_zones.band's) within `within` of the ply's lower face."""
+    sel = m["horizontal"] & (np.abs(m["mid"][:, 0]) > crack_zones.CONE) & (m["mid"][:, 1] - m["face"] < within)
+    return float(m["length"][sel].sum())
 
 
 def band_rows(path):
