@@ -396,26 +396,40 @@ def members_section(d, n):
              "\"delaunay\"` in the top ply, the PVB and the bottom ply (`results/band-mode/" + d + "`). On Gmsh's mesh "
              "(`zone-edge.md`, the ensemble's row) seeds 1, 2, 3 and 6 have a band, ending at |x| = 141, 138, 138 and "
              "138 mm; seed 1 here above, on that mesh, ends at the same 141 mm.", "",
-             "| strength seed | triangles | band length (mm) | of which within 1.5 mm of the lower face (mm) | farthest band joint (mm) | its height above the face, median (mm) | front speed, +x / -x (m/s) |",
-             "|---|---|---|---|---|---|---|"]
+             "The first breaks on Gmsh's mesh are the v2 ensemble's members 1-6 (`ensembles/FTG-ANG-beam.csv`; "
+             "strength seed 1's run above gives the same to the table's digits).", "",
+             "| strength seed | triangles | band length (mm) | of which within 1.5 mm of the lower face (mm) | farthest band joint (mm) | its height above the face, median (mm) | front speed, +x / -x (m/s) | first break top / bottom (ms) | on Gmsh's mesh |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    gmsh_rows = {}
+    csv_path = DOC_DIR / "ensembles" / "FTG-ANG-beam.csv"
+    if csv_path.exists():
+        import csv
+        gmsh_rows = {int(r["seed"]): r for r in csv.DictReader(open(csv_path))}
     found = 0
     for k in range(1, n + 1):
         path = OUT / d / "FTG-ANG-ensemble" / f"member-{k:04d}.h5"
         status = path.with_suffix(".status")
         if not status.exists() or not status.read_text().startswith("done"):
-            lines.append(f"| {k} | - | {'not run' if not path.exists() else 'not finished'} | - | - | - | - |")
+            lines.append(f"| {k} | - | {'not finished' if path.with_suffix('.out').exists() else 'not run'} | - | - | - | - | - | - |")
             continue
         m = crack_zones.top_ply_breaks(str(path))
+        with h5py.File(path, "r") as f:
+            fb = f["events/first_break_time"][:]
+            names = f["/mesh"].attrs["body_names"]
+            names = (names.decode() if isinstance(names, bytes) else names).split(",")
+        first = f"{fb[names.index('top')] * 1e3:.4g} / {fb[names.index('bottom')] * 1e3:.4g}"
+        g = gmsh_rows.get(k)
+        before = f"{float(g['first_break_top_ms']):.4g} / {float(g['first_break_bottom_ms']):.4g}" if g else "-"
         found += 1
         b = crack_zones.band(m)
         fr = front(band_rows(str(path)))
         near = face_band(m)
         speeds = " / ".join(f"{fr[s]['speed']:.0f}" if s in fr else "-" for s in (1, -1))
         if b["far"] is None or b["length"] < crack_zones.BAND_MIN:
-            lines.append(f"| {k} | {m['all_triangles']} | {b['length'] * 1e3:.0f} | {near * 1e3:.0f} | - | - | - |")
+            lines.append(f"| {k} | {m['all_triangles']} | {b['length'] * 1e3:.0f} | {near * 1e3:.0f} | - | - | - | {first} | {before} |")
         else:
             lines.append(f"| {k} | {m['all_triangles']} | {b['length'] * 1e3:.0f} | {near * 1e3:.0f} | {b['far'] * 1e3:.0f} | "
-                         f"{b['height'] * 1e3:.2f} | {speeds} |")
+                         f"{b['height'] * 1e3:.2f} | {speeds} | {first} | {before} |")
     done = [(f"strength seed {k}, mesh_jitter = \"delaunay\"", OUT / d / "FTG-ANG-ensemble" / f"member-{k:04d}.h5")
             for k in range(1, n + 1) if (OUT / d / "FTG-ANG-ensemble" / f"member-{k:04d}.status").exists()
             and (OUT / d / "FTG-ANG-ensemble" / f"member-{k:04d}.status").read_text().startswith("done")]
