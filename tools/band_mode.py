@@ -236,16 +236,18 @@ def profile_lines(path, rows, side, t=0.1e-3):
     """The ply's stresses 5-20 mm ahead of the band's front and 5-20 mm behind it at t."""
     xf = front_at(rows, side, t)
     if xf <= crack_zones.CONE:
-        return []
-    out = []
+        return [], None
+    out, ahead = [], None
     for what, lo, hi in (("ahead of", xf + 5e-3, xf + 20e-3), ("behind", xf - 20e-3, xf - 5e-3)):
         a, b = sorted((side * lo, side * hi))
         prof, tf = stress_profile(path, t, a, b)
+        if what == "ahead of":
+            ahead = float(prof[0][2])
         cells = "; ".join(f"{name} {v[0] / 1e6:.1f}, {v[1] / 1e6:.1f}, {v[2] / 1e6:.1f}"
                           for name, v in zip(("0-1 mm", "1-2 mm", "3-5 mm"), prof))
         out.append(f"- {what} the {'+' if side > 0 else '-'}x front (at |x| = {xf * 1e3:.0f} mm) at {tf * 1e3:.3g} ms, "
                    f"|x| = {lo * 1e3:.0f}-{hi * 1e3:.0f} mm, the ply's mean sxx, syy, sxy (MPa) by height above the face: {cells}.")
-    return out
+    return out, ahead
 
 
 def front_at(rows, side, t):
@@ -379,14 +381,17 @@ def run_section(label, d):
                  + ", ".join(f"{front_at(rows, 1, t) * 1e3:.0f}" for t in ts) + "; -x side "
                  + ", ".join(f"{front_at(rows, -1, t) * 1e3:.0f}" for t in ts) + ".")
     fronts = front(rows)
+    ahead = None
     if fronts:
-        lines += profile_lines(str(path), rows, max(fronts, key=lambda k: fronts[k]["end"][1]))
+        prof, ahead = profile_lines(str(path), rows, max(fronts, key=lambda k: fronts[k]["end"][1]))
+        lines += prof
     for side, fr in sorted(fronts.items()):
         lines.append(f"- front on the {'+' if side > 0 else '-'}x side: from |x| = {fr['start'][1] * 1e3:.0f} mm at "
                      f"{fr['start'][0] * 1e3:.3g} ms to {fr['end'][1] * 1e3:.0f} mm at {fr['end'][0] * 1e3:.3g} ms "
                      f"({fr['n']} advances), mean speed {fr['speed']:.0f} m/s = {fr['speed'] / cr:.2f} c_R "
                      f"(c_R {cr:.0f}, c_S {cs:.0f}, c_P {cp:.0f} m/s).")
-    return lines + [""], dict(height=b["height"], here=here, middle=middle, modes=(op, slid, pressed))
+    return lines + [""], dict(height=b["height"], here=here, middle=middle, modes=(op, slid, pressed), n=len(rows),
+                              face=face_band(m), far=b["far"], ahead_sxy=ahead)
 
 
 def members_section(d, n):
@@ -405,7 +410,7 @@ def members_section(d, n):
     if csv_path.exists():
         import csv
         gmsh_rows = {int(r["seed"]): r for r in csv.DictReader(open(csv_path))}
-    found = 0
+    found = []
     for k in range(1, n + 1):
         path = OUT / d / "FTG-ANG-ensemble" / f"member-{k:04d}.h5"
         status = path.with_suffix(".status")
@@ -420,7 +425,7 @@ def members_section(d, n):
         first = f"{fb[names.index('top')] * 1e3:.4g} / {fb[names.index('bottom')] * 1e3:.4g}"
         g = gmsh_rows.get(k)
         before = f"{float(g['first_break_top_ms']):.4g} / {float(g['first_break_bottom_ms']):.4g}" if g else "-"
-        found += 1
+        found.append((k, face_band(m)))
         b = crack_zones.band(m)
         fr = front(band_rows(str(path)))
         near = face_band(m)
@@ -453,6 +458,34 @@ def band_rows(path):
     return [dict(t=t, x=x) for t, x in zip(m["time"][sel], m["mid"][sel, 0])]
 
 
+def findings(runs, members):
+    """What the runs show, from their figures (only what is there)."""
+    out = ["## What it shows", ""]
+    one, half = runs.get("1 mm"), runs.get("0.5 mm")
+    for label, r in (("1 mm", one), ("0.5 mm", half)):
+        if r and r.get("height") is not None:
+            out.append(f"- At {label} the band lies {r['height'] * 1e3:.2f} mm above the face, where the mesh holds "
+                       f"{r['here']:.2f} m of horizontal joint per m of beam against {r['middle']:.2f} in the same window "
+                       "over the ply's middle.")
+    if one and half and one.get("height") and half.get("height"):
+        out.append(f"- Halving the element halves the band's height ({one['height'] * 1e3:.2f} to {half['height'] * 1e3:.2f} mm): "
+                   "it runs in the mesh's first row of edges above the face (the row table: at 0.5-1.0 mm in the 1 mm "
+                   "mesh, at 0.25-0.5 mm in the 0.5 mm mesh), wherever that row is.")
+    for label, r in (("1 mm", one), ("0.5 mm", half)):
+        if r and r.get("modes"):
+            op, slid, pressed = r["modes"]
+            out.append(f"- At {label}, {slid + pressed} of its {r['n']} joints had slid at least as far as they had opened "
+                       f"at the last frame before they broke ({pressed} of them pressed shut)"
+                       + (f"; 5-20 mm ahead of its front the intact ply's mean shear stress within 1 mm of the face was "
+                          f"{abs(r['ahead_sxy']) / 1e6:.1f} MPa, against the row's 45 MPa strength." if r.get("ahead_sxy") is not None else "."))
+    if members and one and one.get("face") is not None:
+        out.append(f"- On the mesh without rows (`mesh_jitter = \"delaunay\"`) the broken horizontal joints within 1.5 mm of "
+                   "the face measure " + ", ".join(f"{v * 1e3:.0f}" for _, v in members) + " mm in strength seeds "
+                   + ", ".join(str(k) for k, _ in members) + f", against {one['face'] * 1e3:.0f} mm for seed 1 on Gmsh's mesh "
+                   "(the figure above shows what breaks instead).")
+    return out + [""]
+
+
 def report(doc):
     meshes = [(lab, OUT / mesh_file(h, s, k)) for lab, (h, s, k) in MESHES.items()]
     meshes = [(lab, p) for lab, p in meshes if p.exists()]
@@ -476,8 +509,8 @@ def report(doc):
         sec, res = run_section(label, OUT / d)
         lines += sec
         found[label] = res
-    sec, _ = members_section(*DELAUNAY)
-    lines += sec
+    sec, members = members_section(*DELAUNAY)
+    lines += sec + findings(found, members)
     Path(doc).write_text("\n".join(lines) + "\n")
     print(f"wrote {doc}")
     return found
