@@ -403,8 +403,8 @@ def members_section(d, n):
              "138 mm; seed 1 here above, on that mesh, ends at the same 141 mm.", "",
              "The first breaks on Gmsh's mesh are the v2 ensemble's members 1-6 (`ensembles/FTG-ANG-beam.csv`; "
              "strength seed 1's run above gives the same to the table's digits).", "",
-             "| strength seed | triangles | band length (mm) | of which within 1.5 mm of the lower face (mm) | farthest band joint (mm) | its height above the face, median (mm) | front speed, +x / -x (m/s) | first break top / bottom (ms) | on Gmsh's mesh |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "| strength seed | triangles | band length (mm) | of which within 1.5 mm of the lower face (mm) | farthest band joint (mm) | its height above the face, median (mm) | first break top / bottom (ms) | on Gmsh's mesh |",
+             "|---|---|---|---|---|---|---|---|"]
     gmsh_rows = {}
     csv_path = DOC_DIR / "ensembles" / "FTG-ANG-beam.csv"
     if csv_path.exists():
@@ -415,7 +415,7 @@ def members_section(d, n):
         path = OUT / d / "FTG-ANG-ensemble" / f"member-{k:04d}.h5"
         status = path.with_suffix(".status")
         if not status.exists() or not status.read_text().startswith("done"):
-            lines.append(f"| {k} | - | {'not finished' if path.with_suffix('.out').exists() else 'not run'} | - | - | - | - | - | - |")
+            lines.append(f"| {k} | - | {'not finished' if path.with_suffix('.out').exists() else 'not run'} | - | - | - | - | - |")
             continue
         m = crack_zones.top_ply_breaks(str(path))
         with h5py.File(path, "r") as f:
@@ -427,14 +427,12 @@ def members_section(d, n):
         before = f"{float(g['first_break_top_ms']):.4g} / {float(g['first_break_bottom_ms']):.4g}" if g else "-"
         found.append((k, face_band(m)))
         b = crack_zones.band(m)
-        fr = front(band_rows(str(path)))
         near = face_band(m)
-        speeds = " / ".join(f"{fr[s]['speed']:.0f}" if s in fr else "-" for s in (1, -1))
         if b["far"] is None or b["length"] < crack_zones.BAND_MIN:
-            lines.append(f"| {k} | {m['all_triangles']} | {b['length'] * 1e3:.0f} | {near * 1e3:.0f} | - | - | - | {first} | {before} |")
+            lines.append(f"| {k} | {m['all_triangles']} | {b['length'] * 1e3:.0f} | {near * 1e3:.0f} | - | - | {first} | {before} |")
         else:
             lines.append(f"| {k} | {m['all_triangles']} | {b['length'] * 1e3:.0f} | {near * 1e3:.0f} | {b['far'] * 1e3:.0f} | "
-                         f"{b['height'] * 1e3:.2f} | {speeds} | {first} | {before} |")
+                         f"{b['height'] * 1e3:.2f} | {first} | {before} |")
     done = [(f"strength seed {k}, mesh_jitter = \"delaunay\"", OUT / d / "FTG-ANG-ensemble" / f"member-{k:04d}.h5")
             for k in range(1, n + 1) if (OUT / d / "FTG-ANG-ensemble" / f"member-{k:04d}.status").exists()
             and (OUT / d / "FTG-ANG-ensemble" / f"member-{k:04d}.status").read_text().startswith("done")]
@@ -449,13 +447,6 @@ def face_band(m, within=1.5e-3):
     """Metres of the band's joints (crack_zones.band's) within `within` of the ply's lower face."""
     sel = m["horizontal"] & (np.abs(m["mid"][:, 0]) > crack_zones.CONE) & (m["mid"][:, 1] - m["face"] < within)
     return float(m["length"][sel].sum())
-
-
-def band_rows(path):
-    """The band joints' break times and midpoints from the events alone (no frames needed)."""
-    m = crack_zones.top_ply_breaks(path)
-    sel = m["horizontal"] & (np.abs(m["mid"][:, 0]) > crack_zones.CONE)
-    return [dict(t=t, x=x) for t, x in zip(m["time"][sel], m["mid"][sel, 0])]
 
 
 def findings(runs, members):

@@ -191,8 +191,8 @@ def findings(members):
                    f"{max(d for d, _ in iface) * 1e3:.0f} mm and broken over {min(b for _, b in iface) * 1e3:.0f}-"
                    f"{max(b for _, b in iface) * 1e3:.0f} mm by the end, against bands of "
                    f"{min(b['length'] for _, b in banded) * 1e3:.0f}-{max(b['length'] for _, b in banded) * 1e3:.0f} mm. "
-                   "What loads the glass joints there, and why the crack stays about one element above the face, is "
-                   "not known from these runs.")
+                   "Why the crack stays about one element above the face (it runs in the mesh's first row of "
+                   "horizontal edges) and how its joints are loaded: `band-mode.md`.")
     out += ["", "A different mesh also draws the strengths anew where its joints differ (the zone of 250 mm meshes "
             "the centre anew; mesh_seed moves nodes, which changes each joint's share of the surface), so each "
             "comparison changes both the mesh and, in part, the strengths: what the table can show is whether the "
