@@ -11,6 +11,7 @@
 #include <spdlog/fmt/fmt.h>
 
 #include "engine/run/schedule.h"
+#include "engine/setup/mesher.h"
 #include "engine/setup/scene.h"
 #include "engine/core/state_columns.h"
 
@@ -52,6 +53,12 @@ std::string contact_header(double end, const std::string& extra_material) {
 }
 
 World world_from(const std::string& scene_text) { return build_world(load_scene_text(scene_text, "test.toml")); }
+
+RawMesh gmsh_plate(double w, double h, double size) {
+  const SceneSpec s = load_scene_text(plate_scene(w, h, size, 1e-6), "plate.toml");
+  GmshSession g;
+  return mesh_body(g, s.bodies[0]);
+}
 
 RawMesh grid_mesh(double x0, double y0, double w, double h, int nx, int ny) {
   RawMesh m;

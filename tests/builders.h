@@ -24,6 +24,8 @@ World world_from(const std::string& scene_text);
 // into two triangles along alternating diagonals. With world_from_tables, a world whose mesh
 // is given as tables (build_world(spec, meshes)): no Gmsh, one mesh per body in scene order.
 RawMesh grid_mesh(double x0, double y0, double w, double h, int nx, int ny);
+// Gmsh's mesh of plate_scene's plate (w by h, element size `size`), as the builder receives it.
+RawMesh gmsh_plate(double w, double h, double size);
 World world_from_tables(const std::string& scene_text, std::vector<RawMesh> meshes);
 
 // A glass disc as a 48-gon [[bodies]] table (material "glass"), with its velocity.

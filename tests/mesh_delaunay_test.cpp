@@ -18,12 +18,6 @@
 namespace shatter {
 namespace {
 
-RawMesh gmsh_strip(double w, double h, double size) {
-  const SceneSpec s = load_scene_text(testing::plate_scene(w, h, size, 1e-6), "strip.toml");
-  GmshSession g;
-  return mesh_body(g, s.bodies[0]);
-}
-
 double signed_area(const std::vector<double>& x, const std::vector<double>& y, const uint32_t* n) {
   return 0.5 * ((x[n[1]] - x[n[0]]) * (y[n[2]] - y[n[0]]) - (x[n[2]] - x[n[0]]) * (y[n[1]] - y[n[0]]));
 }
@@ -86,7 +80,7 @@ double first_row(const RawMesh& m, double w, double h) {
 // quality floor 0.3 is below the 0.4-0.5 measured for seeds 1-5.
 TEST(MeshDelaunay, JitterKeepsTheOutlineAndTakesAwayTheRows) {
   const double W = 0.1, H = 0.008, h = 0.001;
-  const RawMesh base = gmsh_strip(W, H, h);
+  const RawMesh base = testing::gmsh_plate(W, H, h);
   RawMesh a = base, b = base, c = base, moves = base;
   const DelaunayReport r = delaunay_jitter(a, 1, 0);
   delaunay_jitter(b, 1, 0);

@@ -18,12 +18,6 @@
 namespace shatter {
 namespace {
 
-RawMesh gmsh_plate(double w, double h, double size) {
-  const SceneSpec s = load_scene_text(testing::plate_scene(w, h, size, 1e-6), "plate.toml");
-  GmshSession g;
-  return mesh_body(g, s.bodies[0]);
-}
-
 double area(const RawMesh& m) {
   double a = 0;
   for (std::size_t t = 0; t < m.triangles(); ++t) {
@@ -39,7 +33,7 @@ double area(const RawMesh& m) {
 // nodes and another seed other nodes.
 TEST(MeshJitter, KeepsTheOutlineTheAreaAndTheQualityBound) {
   const double W = 0.05, H = 0.02;
-  const RawMesh base = gmsh_plate(W, H, 0.002);
+  const RawMesh base = testing::gmsh_plate(W, H, 0.002);
   RawMesh a = base, b = base, c = base;
   const JitterReport ra = jitter_mesh(a, 3, 0);
   jitter_mesh(b, 3, 0);

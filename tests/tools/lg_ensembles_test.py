@@ -28,6 +28,17 @@ OLD_PAGE = ("# The beam as a probability (lg-impact --members)\n\nintro\n\n| tab
             "## FTG-FTG\n\nsection of FTG-FTG\n")
 
 
+def generate(src, out):
+    """The page OUT/ens.md from the runs in src, as the command line would."""
+    argv = sys.argv
+    sys.argv = ["lg_ensembles.py", src, "--out", out, "--name", "ens"]
+    try:
+        with contextlib.redirect_stdout(io.StringIO()):
+            le.main()
+    finally:
+        sys.argv = argv
+
+
 class KeptSections(unittest.TestCase):
     def test_wilson_hand_values(self):
         # 3 of 10: centre (0.3 + 1.92/10) / 1.384, half-width 1.96 sqrt(0.021 + 0.00960) / 1.384 = 0.2477
@@ -53,13 +64,7 @@ class KeptSections(unittest.TestCase):
                 f.write(table(["bottom"] * 3 + ["top"] * 7 + ["failed"]))
             with open(os.path.join(out, "ens", "FTG-FTG-beam.csv"), "w") as f:
                 f.write(table(["top"] * 20))
-            argv = sys.argv
-            sys.argv = ["lg_ensembles.py", os.path.join(t, "no-runs-here"), "--out", out, "--name", "ens"]
-            try:
-                with contextlib.redirect_stdout(io.StringIO()):
-                    le.main()
-            finally:
-                sys.argv = argv
+            generate(os.path.join(t, "no-runs-here"), out)
             page = open(os.path.join(out, "ens.md")).read()
             self.assertIn("## FTG-ANG\n\nsection of FTG-ANG\n\n![FTG-ANG histograms](ens/FTG-ANG.png)\n", page)
             self.assertIn("## FTG-FTG\n\nsection of FTG-FTG\n", page)
@@ -68,12 +73,7 @@ class KeptSections(unittest.TestCase):
             self.assertIn("Kept from an earlier generation", page)
             self.assertIn("Not yet run to the end (no `beam.json` in", page)
             # A second generation reads the section files it wrote and gives the same page.
-            sys.argv = ["lg_ensembles.py", os.path.join(t, "no-runs-here"), "--out", out, "--name", "ens"]
-            try:
-                with contextlib.redirect_stdout(io.StringIO()):
-                    le.main()
-            finally:
-                sys.argv = argv
+            generate(os.path.join(t, "no-runs-here"), out)
             self.assertEqual(open(os.path.join(out, "ens.md")).read(), page)
 
 
