@@ -414,6 +414,11 @@ def members_section(d, n):
     for k in range(1, n + 1):
         path = OUT / d / "FTG-ANG-ensemble" / f"member-{k:04d}.h5"
         status = path.with_suffix(".status")
+        if status.exists() and status.read_text().startswith("failed"):
+            why = status.read_text().split(": ", 1)[-1].strip()
+            lines.append(f"| {k} | - | failed: {why[:300]} | - | - | - | - | - |")
+            found.append((k, None))
+            continue
         if not status.exists() or not status.read_text().startswith("done"):
             lines.append(f"| {k} | - | {'not finished' if path.with_suffix('.out').exists() else 'not run'} | - | - | - | - | - |")
             continue
@@ -469,11 +474,17 @@ def findings(runs, members):
                        f"at the last frame before they broke ({pressed} of them pressed shut)"
                        + (f"; 5-20 mm ahead of its front the intact ply's mean shear stress within 1 mm of the face was "
                           f"{abs(r['ahead_sxy']) / 1e6:.1f} MPa, against the row's 45 MPa strength." if r.get("ahead_sxy") is not None else "."))
-    if members and one and one.get("face") is not None:
+    ran = [(k, v) for k, v in members if v is not None]
+    if ran and one and one.get("face") is not None:
         out.append(f"- On the mesh without rows (`mesh_jitter = \"delaunay\"`) the broken horizontal joints within 1.5 mm of "
-                   "the face measure " + ", ".join(f"{v * 1e3:.0f}" for _, v in members) + " mm in strength seeds "
-                   + ", ".join(str(k) for k, _ in members) + f", against {one['face'] * 1e3:.0f} mm for seed 1 on Gmsh's mesh "
+                   "the face measure " + ", ".join(f"{v * 1e3:.0f}" for _, v in ran) + " mm in strength seeds "
+                   + ", ".join(str(k) for k, _ in ran) + f", against {one['face'] * 1e3:.0f} mm for seed 1 on Gmsh's mesh "
                    "(the figure above shows what breaks instead).")
+    refused = [k for k, v in members if v is None]
+    if refused:
+        out.append("- Refused on the mesh without rows: strength seed " + ", ".join(map(str, refused)) + " (the table's "
+                   "reason: the tempering stress alone damages a joint at rest, where Gmsh's mesh of the same seed ran). "
+                   "Why that joint is damaged on this mesh and not on Gmsh's is not known from this run.")
     return out + [""]
 
 
