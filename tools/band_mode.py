@@ -403,8 +403,8 @@ def members_section(d, n):
              "138 mm; seed 1 here above, on that mesh, ends at the same 141 mm.", "",
              "The first breaks on Gmsh's mesh are the v2 ensemble's members 1-6 (`ensembles/FTG-ANG-beam.csv`; "
              "strength seed 1's run above gives the same to the table's digits).", "",
-             "| strength seed | triangles | band length (mm) | of which within 1.5 mm of the lower face (mm) | farthest band joint (mm) | its height above the face, median (mm) | first break top / bottom (ms) | on Gmsh's mesh |",
-             "|---|---|---|---|---|---|---|---|"]
+             "| strength seed | triangles | band length (mm) | of which within 1.5 mm of the lower face (mm) | farthest band joint (mm) | its height above the face, median (mm) | top-ply joints broken beyond the fine zone (|x| > zone), farthest (mm) | first break top / bottom (ms) | on Gmsh's mesh |",
+             "|---|---|---|---|---|---|---|---|---|"]
     gmsh_rows = {}
     csv_path = DOC_DIR / "ensembles" / "FTG-ANG-beam.csv"
     if csv_path.exists():
@@ -416,11 +416,11 @@ def members_section(d, n):
         status = path.with_suffix(".status")
         if status.exists() and status.read_text().startswith("failed"):
             why = status.read_text().split(": ", 1)[-1].strip()
-            lines.append(f"| {k} | - | failed: {why[:300]} | - | - | - | - | - |")
-            found.append((k, None))
+            lines.append(f"| {k} | - | failed: {why[:300]} | - | - | - | - | - | - |")
+            found.append((k, None, None))
             continue
         if not status.exists() or not status.read_text().startswith("done"):
-            lines.append(f"| {k} | - | {'not finished' if path.with_suffix('.out').exists() else 'not run'} | - | - | - | - | - |")
+            lines.append(f"| {k} | - | {'not finished' if path.with_suffix('.out').exists() else 'not run'} | - | - | - | - | - | - |")
             continue
         m = crack_zones.top_ply_breaks(str(path))
         with h5py.File(path, "r") as f:
@@ -430,14 +430,17 @@ def members_section(d, n):
         first = f"{fb[names.index('top')] * 1e3:.4g} / {fb[names.index('bottom')] * 1e3:.4g}"
         g = gmsh_rows.get(k)
         before = f"{float(g['first_break_top_ms']):.4g} / {float(g['first_break_bottom_ms']):.4g}" if g else "-"
-        found.append((k, face_band(m)))
         b = crack_zones.band(m)
         near = face_band(m)
+        out_x = np.abs(m["mid"][:, 0])
+        beyond = out_x > m["zone"]
+        outside = f"{int(beyond.sum())}" + (f", {out_x[beyond].max() * 1e3:.0f}" if beyond.any() else "")
+        found.append((k, face_band(m), (int(beyond.sum()), float(out_x[beyond].max()) if beyond.any() else None, m["zone"], m["width"])))
         if b["far"] is None or b["length"] < crack_zones.BAND_MIN:
-            lines.append(f"| {k} | {m['all_triangles']} | {b['length'] * 1e3:.0f} | {near * 1e3:.0f} | - | - | {first} | {before} |")
+            lines.append(f"| {k} | {m['all_triangles']} | {b['length'] * 1e3:.0f} | {near * 1e3:.0f} | - | - | {outside} | {first} | {before} |")
         else:
             lines.append(f"| {k} | {m['all_triangles']} | {b['length'] * 1e3:.0f} | {near * 1e3:.0f} | {b['far'] * 1e3:.0f} | "
-                         f"{b['height'] * 1e3:.2f} | {first} | {before} |")
+                         f"{b['height'] * 1e3:.2f} | {outside} | {first} | {before} |")
     done = [(f"strength seed {k}, mesh_jitter = \"delaunay\"", OUT / d / "FTG-ANG-ensemble" / f"member-{k:04d}.h5")
             for k in range(1, n + 1) if (OUT / d / "FTG-ANG-ensemble" / f"member-{k:04d}.status").exists()
             and (OUT / d / "FTG-ANG-ensemble" / f"member-{k:04d}.status").read_text().startswith("done")]
@@ -474,13 +477,20 @@ def findings(runs, members):
                        f"at the last frame before they broke ({pressed} of them pressed shut)"
                        + (f"; 5-20 mm ahead of its front the intact ply's mean shear stress within 1 mm of the face was "
                           f"{abs(r['ahead_sxy']) / 1e6:.1f} MPa, against the row's 45 MPa strength." if r.get("ahead_sxy") is not None else "."))
-    ran = [(k, v) for k, v in members if v is not None]
+    ran = [(k, v) for k, v, _ in members if v is not None]
     if ran and one and one.get("face") is not None:
         out.append(f"- On the mesh without rows (`mesh_jitter = \"delaunay\"`) the broken horizontal joints within 1.5 mm of "
                    "the face measure " + ", ".join(f"{v * 1e3:.0f}" for _, v in ran) + " mm in strength seeds "
                    + ", ".join(str(k) for k, _ in ran) + f", against {one['face'] * 1e3:.0f} mm for seed 1 on Gmsh's mesh "
                    "(the figure above shows what breaks instead).")
-    refused = [k for k, v in members if v is None]
+    past = [(k, o) for k, v, o in members if o is not None and o[0] > 0]
+    if past:
+        zone, width = past[0][1][2], past[0][1][3]
+        out.append(f"- On that mesh the top ply breaks beyond the fine zone (|x| > {zone * 1e3:.0f} mm, its transition to "
+                   f"the coarse size {width * 1e3:.0f} mm wide) in strength seeds " + ", ".join(str(k) for k, _ in past)
+                   + ", out to " + ", ".join(f"{o[1] * 1e3:.0f}" for _, o in past) + " mm: there the zone does not "
+                   "cover every crack.")
+    refused = [k for k, v, _ in members if v is None]
     if refused:
         out.append("- Refused on the mesh without rows: strength seed " + ", ".join(map(str, refused)) + " (the table's "
                    "reason: the tempering stress alone damages a joint at rest, where Gmsh's mesh of the same seed ran). "
