@@ -114,7 +114,7 @@ def band_line(src, d, mk, rows):
     return (f"- the top ply breaks along its lower face (a band: at least {crack_zones.BAND_MIN * 1e3:g} mm of broken "
             f"horizontal joints beyond |x| = {crack_zones.CONE * 1e3:g} mm) in {len(ends)} of {n} members"
             + (f", {min(lengths):.0f}-{max(lengths):.0f} mm long, ending at |x| = {min(ends):.0f}-{max(ends):.0f} mm"
-               if ends else "") + dtext + ". Whether, when and how far it runs changes with the mesh (`zone-edge.md`).")
+               if ends else "") + dtext + ". Whether, when and how far it runs changes with the mesh (`zone-edge.md`); it runs in the mesh's first row of edges above the face (`band-mode.md`).")
 
 
 def first_dt(log):
