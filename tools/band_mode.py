@@ -394,6 +394,25 @@ def run_section(label, d):
                               face=face_band(m), far=b["far"], ahead_sxy=ahead)
 
 
+def same_as_member_one():
+    """Whether strength seed 1's run here gives the v2 ensemble member 1's first breaks (the
+    committed table's 6 digits): the binary and scenes of these runs against the ensemble's."""
+    import csv
+    path = OUT / RUNS["1 mm"][0] / "FTG-ANG-ensemble" / "member-0001.h5"
+    table = DOC_DIR / "ensembles" / "FTG-ANG-beam.csv"
+    if not (path.exists() and table.exists()):
+        return ""
+    row = next(r for r in csv.DictReader(open(table)) if r["member"] == "1")
+    with h5py.File(path, "r") as f:
+        fb = f["events/first_break_time"][:]
+        names = f["/mesh"].attrs["body_names"]
+        names = (names.decode() if isinstance(names, bytes) else names).split(",")
+    mine = [float(f"{fb[names.index(b)] * 1e3:.6g}") for b in ("top", "bottom")]
+    theirs = [float(row["first_break_top_ms"]), float(row["first_break_bottom_ms"])]
+    return ("; strength seed 1's run above gives the same first breaks to the table's 6 digits" if mine == theirs
+            else f"; strength seed 1's run above differs: {mine} ms against {theirs}")
+
+
 def members_section(d, n):
     """FTG-ANG-weibull's strength seeds 1..n on the new triangulation: each member's band."""
     lines = ["## The same strengths on a mesh without rows", "",
@@ -401,8 +420,8 @@ def members_section(d, n):
              "\"delaunay\"` in the top ply, the PVB and the bottom ply (`results/band-mode/" + d + "`). On Gmsh's mesh "
              "(`zone-edge.md`, the ensemble's row) seeds 1, 2, 3 and 6 have a band, ending at |x| = 141, 138, 138 and "
              "138 mm; seed 1 here above, on that mesh, ends at the same 141 mm.", "",
-             "The first breaks on Gmsh's mesh are the v2 ensemble's members 1-6 (`ensembles/FTG-ANG-beam.csv`; "
-             "strength seed 1's run above gives the same to the table's digits).", "",
+             "The first breaks on Gmsh's mesh are the v2 ensemble's members 1-6 (`ensembles/FTG-ANG-beam.csv`)"
+             + same_as_member_one() + ".", "",
              "| strength seed | triangles | band length (mm) | of which within 1.5 mm of the lower face (mm) | farthest band joint (mm) | its height above the face, median (mm) | top-ply joints broken beyond the fine zone (|x| > zone), farthest (mm) | first break top / bottom (ms) | on Gmsh's mesh |",
              "|---|---|---|---|---|---|---|---|---|"]
     gmsh_rows = {}
