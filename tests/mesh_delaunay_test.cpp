@@ -42,9 +42,10 @@ TEST(MeshDelaunay, TriangulationIsDelaunayWithEulersCount) {
     const double ux = ((ax * ax + ay * ay) * (by - cy) + (bx * bx + by * by) * (cy - ay) + (cx * cx + cy * cy) * (ay - by)) / d;
     const double uy = ((ax * ax + ay * ay) * (cx - bx) + (bx * bx + by * by) * (ax - cx) + (cx * cx + cy * cy) * (bx - ax)) / d;
     const double r2 = (ax - ux) * (ax - ux) + (ay - uy) * (ay - uy);
-    for (uint32_t p = 0; p < x.size(); ++p)
-      if (p != t[k] && p != t[k + 1] && p != t[k + 2])
-        ASSERT_GE((x[p] - ux) * (x[p] - ux) + (y[p] - uy) * (y[p] - uy), r2 * (1 - 1e-9)) << "triangle " << k / 3;
+    for (uint32_t p = 0; p < x.size(); ++p) {
+      if (p == t[k] || p == t[k + 1] || p == t[k + 2]) continue;
+      ASSERT_GE((x[p] - ux) * (x[p] - ux) + (y[p] - uy) * (y[p] - uy), r2 * (1 - 1e-9)) << "triangle " << k / 3;
+    }
   }
 }
 
