@@ -525,8 +525,9 @@ def report(doc):
              "(what each column means: the tool's docstring).", "",
              "## The mesh's rows of horizontal joints", "",
              "Metres of horizontal joint (within 20 degrees of x) per metre of beam, in 0.25 mm bins of height above "
-             "the top ply's lower face, between |x| = 20 and 120 mm (FTG-ANG, the scenes' 150 mm fine zone, "
-             "Frontal-Delaunay, `engine/setup/mesher.cpp`):", ""]
+             "the top ply's lower face, between |x| = 20 and 120 mm (FTG-ANG, the scenes' 150 mm fine zone; Gmsh's "
+             "Frontal-Delaunay mesh, `engine/setup/mesher.cpp`, then as each column says: mesh_seed's moves, or "
+             "the moves of `mesh_jitter = \"delaunay\"` and the new triangulation):", ""]
     table, cols = row_table(meshes) if meshes else (["no meshes"], {})
     lines += table + [""]
     for lab, p in meshes:
