@@ -51,6 +51,14 @@ JITTERED = ("top", "pvb", "bottom")
 # FTG-ANG-weibull's strength seeds 1-6 at 1 mm on the new triangulation (mesh_jitter = "delaunay"),
 # against the same seeds on Gmsh's mesh in docs/results/zone-edge.md.
 DELAUNAY = ("delaunay", 6)
+# FTG-FTG's strength seeds 1-3 the same way, against its v2 ensemble on Gmsh's mesh.
+DELAUNAY_FTG_FTG = ("delaunay", 3)
+INTRO = {
+    "FTG-ANG": ("On Gmsh's mesh (`zone-edge.md`, the ensemble's row) seeds 1, 2, 3 and 6 have a band, ending at "
+                "|x| = 141, 138, 138 and 138 mm; seed 1 here above, on that mesh, ends at the same 141 mm."),
+    "FTG-FTG": ("On Gmsh's mesh the v2 ensemble has a band in 12 of its 20 members, 120-129 mm long "
+                "(`ensembles/FTG-FTG.md`; which members, its table does not say)."),
+}
 BIN_WIDTH = 0.25e-3           # m of height per bin
 ROW_X = (0.02, 0.12)          # m: |x| range of the row count (away from the cone, inside the zone)
 E, NU, RHO = 70e9, 0.2, 2500.0
@@ -82,6 +90,14 @@ def run():
            "--checkpoint-every", "1e-4", "--jobs", "1", "--out-dir", str(OUT / d)]
     for b in JITTERED:
         cmd += ["--set", f"bodies.{b}.mesh_seed=1", "--set", f"bodies.{b}.mesh_jitter=delaunay"]
+    print(" ".join(cmd), flush=True)
+    subprocess.run(cmd, check=True)
+    cmd = [str(lg), "FTG-FTG", "--members", str(DELAUNAY_FTG_FTG[1])] + cmd[4:]
+    print(" ".join(cmd), flush=True)
+    subprocess.run(cmd, check=True)
+    # The same FTG-FTG seeds on Gmsh's mesh, for the comparison seed by seed.
+    cmd = [str(lg), "FTG-FTG", "--members", str(DELAUNAY_FTG_FTG[1]), "--first-seed", "1", "--fine", "0.001",
+           "--end-time", "3e-4", "--checkpoint-every", "1e-4", "--jobs", "1", "--out-dir", str(OUT / "gmsh")]
     print(" ".join(cmd), flush=True)
     subprocess.run(cmd, check=True)
 
@@ -413,33 +429,44 @@ def same_as_member_one():
             else f"; strength seed 1's run above differs: {mine} ms against {theirs}")
 
 
-def members_section(d, n):
-    """FTG-ANG-weibull's strength seeds 1..n on the new triangulation: each member's band."""
-    lines = ["## The same strengths on a mesh without rows", "",
-             f"FTG-ANG-weibull, strength seeds 1-{n}, 1 mm, to 0.3 ms, with `mesh_seed = 1` and `mesh_jitter = "
-             "\"delaunay\"` in the top ply, the PVB and the bottom ply (`results/band-mode/" + d + "`). On Gmsh's mesh "
-             "(`zone-edge.md`, the ensemble's row) seeds 1, 2, 3 and 6 have a band, ending at |x| = 141, 138, 138 and "
-             "138 mm; seed 1 here above, on that mesh, ends at the same 141 mm.", "",
-             "The first breaks on Gmsh's mesh are the v2 ensemble's members 1-6 (`ensembles/FTG-ANG-beam.csv`)"
-             + same_as_member_one() + ".", "",
-             "| strength seed | triangles | band length (mm) | of which within 1.5 mm of the lower face (mm) | farthest band joint (mm) | its height above the face, median (mm) | top-ply joints broken beyond the fine zone (|x| > zone), farthest (mm) | first break top / bottom (ms) | on Gmsh's mesh |",
-             "|---|---|---|---|---|---|---|---|---|"]
+def gmsh_face(mk, k):
+    """The face band (m, face_band) of strength seed k on Gmsh's mesh, where it was run here
+    (OUT/gmsh, or strength seed 1's run of RUNS for FTG-ANG); None where it was not."""
+    path = OUT / "gmsh" / f"{mk}-ensemble" / f"member-{k:04d}.h5"
+    if mk == "FTG-ANG" and k == 1:
+        path = OUT / RUNS["1 mm"][0] / "FTG-ANG-ensemble" / "member-0001.h5"
+    status = path.with_suffix(".status")
+    if not (status.exists() and status.read_text().startswith("done")):
+        return None
+    return face_band(crack_zones.top_ply_breaks(str(path)))
+
+
+def members_section(d, n, mk="FTG-ANG"):
+    """A make-up's strength seeds 1..n on the new triangulation: each member's band."""
+    lines = [f"## {mk}: the same strengths on a mesh without rows", "",
+             f"{mk}-weibull, strength seeds 1-{n}, 1 mm, to 0.3 ms, with `mesh_seed = 1` and `mesh_jitter = "
+             "\"delaunay\"` in the top ply, the PVB and the bottom ply (`results/band-mode/" + d + f"/{mk}-ensemble`). "
+             + INTRO[mk], "",
+             f"The first breaks on Gmsh's mesh are the v2 ensemble's members 1-{n} (`ensembles/{mk}-beam.csv`)"
+             + (same_as_member_one() if mk == "FTG-ANG" else "") + ".", "",
+             "| strength seed | triangles | band length (mm) | of which within 1.5 mm of the lower face (mm) | farthest band joint (mm) | its height above the face, median (mm) | top-ply joints broken beyond the fine zone (|x| > zone), farthest (mm) | first break top / bottom (ms) | on Gmsh's mesh | on Gmsh's mesh, within 1.5 mm of the face (mm) |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     gmsh_rows = {}
-    csv_path = DOC_DIR / "ensembles" / "FTG-ANG-beam.csv"
+    csv_path = DOC_DIR / "ensembles" / f"{mk}-beam.csv"
     if csv_path.exists():
         import csv
         gmsh_rows = {int(r["seed"]): r for r in csv.DictReader(open(csv_path))}
     found = []
     for k in range(1, n + 1):
-        path = OUT / d / "FTG-ANG-ensemble" / f"member-{k:04d}.h5"
+        path = OUT / d / f"{mk}-ensemble" / f"member-{k:04d}.h5"
         status = path.with_suffix(".status")
         if status.exists() and status.read_text().startswith("failed"):
             why = status.read_text().split(": ", 1)[-1].strip()
-            lines.append(f"| {k} | - | failed: {why[:300]} | - | - | - | - | - | - |")
-            found.append((k, None, None))
+            lines.append(f"| {k} | - | failed: {why[:300]} | - | - | - | - | - | - | - |")
+            found.append((k, None, None, None))
             continue
         if not status.exists() or not status.read_text().startswith("done"):
-            lines.append(f"| {k} | - | {'not finished' if path.with_suffix('.out').exists() else 'not run'} | - | - | - | - | - | - |")
+            lines.append(f"| {k} | - | {'not finished' if path.with_suffix('.out').exists() else 'not run'} | - | - | - | - | - | - | - |")
             continue
         m = crack_zones.top_ply_breaks(str(path))
         with h5py.File(path, "r") as f:
@@ -448,23 +475,25 @@ def members_section(d, n):
             names = (names.decode() if isinstance(names, bytes) else names).split(",")
         first = f"{fb[names.index('top')] * 1e3:.4g} / {fb[names.index('bottom')] * 1e3:.4g}"
         g = gmsh_rows.get(k)
+        gface = gmsh_face(mk, k)
+        gtext = f"{gface * 1e3:.0f}" if gface is not None else "-"
         before = f"{float(g['first_break_top_ms']):.4g} / {float(g['first_break_bottom_ms']):.4g}" if g else "-"
         b = crack_zones.band(m)
         near = face_band(m)
         out_x = np.abs(m["mid"][:, 0])
         beyond = out_x > m["zone"]
         outside = f"{int(beyond.sum())}" + (f", {out_x[beyond].max() * 1e3:.0f}" if beyond.any() else "")
-        found.append((k, face_band(m), (int(beyond.sum()), float(out_x[beyond].max()) if beyond.any() else None, m["zone"], m["width"])))
+        found.append((k, face_band(m), gface, (int(beyond.sum()), float(out_x[beyond].max()) if beyond.any() else None, m["zone"], m["width"])))
         if b["far"] is None or b["length"] < crack_zones.BAND_MIN:
-            lines.append(f"| {k} | {m['all_triangles']} | {b['length'] * 1e3:.0f} | {near * 1e3:.0f} | - | - | {outside} | {first} | {before} |")
+            lines.append(f"| {k} | {m['all_triangles']} | {b['length'] * 1e3:.0f} | {near * 1e3:.0f} | - | - | {outside} | {first} | {before} | {gtext} |")
         else:
             lines.append(f"| {k} | {m['all_triangles']} | {b['length'] * 1e3:.0f} | {near * 1e3:.0f} | {b['far'] * 1e3:.0f} | "
-                         f"{b['height'] * 1e3:.2f} | {outside} | {first} | {before} |")
-    done = [(f"strength seed {k}, mesh_jitter = \"delaunay\"", OUT / d / "FTG-ANG-ensemble" / f"member-{k:04d}.h5")
-            for k in range(1, n + 1) if (OUT / d / "FTG-ANG-ensemble" / f"member-{k:04d}.status").exists()
-            and (OUT / d / "FTG-ANG-ensemble" / f"member-{k:04d}.status").read_text().startswith("done")]
+                         f"{b['height'] * 1e3:.2f} | {outside} | {first} | {before} | {gtext} |")
+    ens = OUT / d / f"{mk}-ensemble"
+    done = [(f"strength seed {k}, mesh_jitter = \"delaunay\"", ens / f"member-{k:04d}.h5") for k in range(1, n + 1)
+            if (ens / f"member-{k:04d}.status").exists() and (ens / f"member-{k:04d}.status").read_text().startswith("done")]
     gmsh = OUT / RUNS["1 mm"][0] / "FTG-ANG-ensemble" / "member-0001.h5"
-    if done and gmsh.exists():
+    if mk == "FTG-ANG" and done and gmsh.exists():
         breaks_figure([("strength seed 1, Gmsh's mesh", gmsh)] + done[:3], DOC_DIR / "band-mode-breaks.png")
         lines += ["The top ply's broken glass joints by 0.3 ms:", "", "![breaks](band-mode-breaks.png)", ""]
     return lines + [""], found
@@ -476,7 +505,7 @@ def face_band(m, within=1.5e-3):
     return float(m["length"][sel].sum())
 
 
-def findings(runs, members):
+def findings(runs, members, ftg_ftg=()):
     """What the runs show, from their figures (only what is there)."""
     out = ["## What it shows", ""]
     one, half = runs.get("1 mm"), runs.get("0.5 mm")
@@ -496,20 +525,26 @@ def findings(runs, members):
                        f"at the last frame before they broke ({pressed} of them pressed shut)"
                        + (f"; 5-20 mm ahead of its front the intact ply's mean shear stress within 1 mm of the face was "
                           f"{abs(r['ahead_sxy']) / 1e6:.1f} MPa, against the row's 45 MPa strength." if r.get("ahead_sxy") is not None else "."))
-    ran = [(k, v) for k, v, _ in members if v is not None]
+    ran = [(k, v) for k, v, _, _ in members if v is not None]
     if ran and one and one.get("face") is not None:
         out.append(f"- On the mesh without rows (`mesh_jitter = \"delaunay\"`) the broken horizontal joints within 1.5 mm of "
                    "the face measure " + ", ".join(f"{v * 1e3:.0f}" for _, v in ran) + " mm in strength seeds "
                    + ", ".join(str(k) for k, _ in ran) + f", against {one['face'] * 1e3:.0f} mm for seed 1 on Gmsh's mesh "
                    "(the figure above shows what breaks instead).")
-    past = [(k, o) for k, v, o in members if o is not None and o[0] > 0]
+    past = [(k, o) for k, v, _, o in members if o is not None and o[0] > 0]
     if past:
         zone, width = past[0][1][2], past[0][1][3]
         out.append(f"- On that mesh the top ply breaks beyond the fine zone (|x| > {zone * 1e3:.0f} mm, its transition to "
                    f"the coarse size {width * 1e3:.0f} mm wide) in strength seeds " + ", ".join(str(k) for k, _ in past)
                    + ", out to " + ", ".join(f"{o[1] * 1e3:.0f}" for _, o in past) + " mm: there the zone does not "
                    "cover every crack.")
-    refused = [k for k, v, _ in members if v is None]
+    ran2 = [(k, v, g) for k, v, g, _ in ftg_ftg if v is not None]
+    if ran2:
+        out.append("- FTG-FTG on the mesh without rows: " + ", ".join(f"{v * 1e3:.0f}" for _, v, _ in ran2)
+                   + " mm of horizontal joints within 1.5 mm of the face in strength seeds " + ", ".join(str(k) for k, _, _ in ran2)
+                   + "; on Gmsh's mesh the same seeds: " + ", ".join(f"{g * 1e3:.0f}" if g is not None else "not run" for _, _, g in ran2)
+                   + " mm (its v2 ensemble: bands of 120-129 mm in 12 of 20 members).")
+    refused = [k for k, v, _, _ in members if v is None]
     if refused:
         out.append("- Refused on the mesh without rows: strength seed " + ", ".join(map(str, refused)) + " (the table's "
                    "reason: the tempering stress alone damages a joint at rest, where Gmsh's mesh of the same seed ran). "
@@ -542,7 +577,8 @@ def report(doc):
         lines += sec
         found[label] = res
     sec, members = members_section(*DELAUNAY)
-    lines += sec + findings(found, members)
+    sec2, members2 = members_section(*DELAUNAY_FTG_FTG, mk="FTG-FTG")
+    lines += sec + sec2 + findings(found, members, members2)
     Path(doc).write_text("\n".join(lines) + "\n")
     print(f"wrote {doc}")
     return found
