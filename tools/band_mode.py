@@ -289,8 +289,33 @@ def front(rows):
     return out
 
 
+def worst_triangle(path):
+    """The top ply's smallest triangle quality (mesh_jitter.h's q) and smallest altitude (m):
+    the altitude sets the stable step."""
+    with h5py.File(path, "r") as f:
+        names = f["/mesh"].attrs["body_names"]
+        names = (names.decode() if isinstance(names, bytes) else names).split(",")
+        X, T = f["mesh/nodes"][:], f["mesh/triangles"][:][f["mesh/triangle_body"][:] == names.index("top")]
+    a, b, c = X[T[:, 0]], X[T[:, 1]], X[T[:, 2]]
+    area2 = np.abs((b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (c[:, 0] - a[:, 0]) * (b[:, 1] - a[:, 1]))
+    sides = np.stack([np.hypot(*(b - a).T), np.hypot(*(c - b).T), np.hypot(*(a - c).T)])
+    q = 2 * np.sqrt(3) * area2 / (sides ** 2).sum(axis=0)
+    return float(q.min()), float((area2 / sides.max(axis=0)).min())
+
+
+def step_of(log):
+    """The step a run took (its log's "dt = ... s"), or None."""
+    if not Path(log).exists():
+        return None
+    for line in open(log):
+        if "dt = " in line:
+            return float(line.split("dt = ")[1].split()[0])
+    return None
+
+
 def row_table(meshes):
     """The rows of each mesh by height: a markdown table, first 3 mm and the ply's middle."""
+    meshes = list(meshes)
     cols = [(lab, mesh_rows(p)) for lab, p in meshes]
     edges = cols[0][1][0]
     head = "| height above the lower face (mm) | " + " | ".join(lab for lab, _ in cols) + " |"
@@ -300,6 +325,9 @@ def row_table(meshes):
         lines.append(f"| {edges[i] * 1e3:.2f}-{edges[i + 1] * 1e3:.2f} | {vals} |")
     mid = [(lab, float(np.mean(c[1][(c[0][:-1] >= 3e-3) & (c[0][:-1] < 5e-3)]))) for lab, c in cols]
     lines.append("| mean of the bins 3-5 mm | " + " | ".join(f"{v:.2f}" for _, v in mid) + " |")
+    worst = [worst_triangle(p) for _, p in meshes]
+    lines.append("| the top ply's smallest triangle quality | " + " | ".join(f"{q:.2f}" for q, _ in worst) + " |")
+    lines.append("| its smallest altitude (mm), which sets the step | " + " | ".join(f"{h * 1e3:.3f}" for _, h in worst) + " |")
     return lines, dict(cols)
 
 
@@ -490,6 +518,13 @@ def members_section(d, n, mk="FTG-ANG"):
             lines.append(f"| {k} | {m['all_triangles']} | {b['length'] * 1e3:.0f} | {near * 1e3:.0f} | {b['far'] * 1e3:.0f} | "
                          f"{b['height'] * 1e3:.2f} | {outside} | {first} | {before} | {gtext} |")
     ens = OUT / d / f"{mk}-ensemble"
+    ref = OUT / "gmsh" / f"{mk}-ensemble" / "member-0001.log"
+    if mk == "FTG-ANG":
+        ref = OUT / RUNS["1 mm"][0] / "FTG-ANG-ensemble" / "member-0001.log"
+    dt_new, dt_ref = step_of(ens / "member-0001.log"), step_of(ref)
+    if dt_new and dt_ref:
+        lines += ["", f"Strength seed 1 steps at {dt_new:.4g} s on this mesh against {dt_ref:.4g} s on Gmsh's mesh "
+                  f"({dt_ref / dt_new:.2f} times the steps; the row table's smallest altitudes)."]
     done = [(f"strength seed {k}, mesh_jitter = \"delaunay\"", ens / f"member-{k:04d}.h5") for k in range(1, n + 1)
             if (ens / f"member-{k:04d}.status").exists() and (ens / f"member-{k:04d}.status").read_text().startswith("done")]
     gmsh = OUT / RUNS["1 mm"][0] / "FTG-ANG-ensemble" / "member-0001.h5"
@@ -544,6 +579,12 @@ def findings(runs, members, ftg_ftg=()):
                    + " mm of horizontal joints within 1.5 mm of the face in strength seeds " + ", ".join(str(k) for k, _, _ in ran2)
                    + "; on Gmsh's mesh the same seeds: " + ", ".join(f"{g * 1e3:.0f}" if g is not None else "not run" for _, _, g in ran2)
                    + " mm (its v2 ensemble: bands of 120-129 mm in 12 of 20 members).")
+    dt_new = step_of(OUT / DELAUNAY[0] / "FTG-ANG-ensemble" / "member-0001.log")
+    dt_ref = step_of(OUT / RUNS["1 mm"][0] / "FTG-ANG-ensemble" / "member-0001.log")
+    if dt_new and dt_ref:
+        out.append(f"- What it costs: the new triangulation's worst triangle sets a step of {dt_new:.4g} s against "
+                   f"{dt_ref:.4g} s on Gmsh's mesh, {dt_ref / dt_new:.2f} times the steps (the row table's smallest "
+                   "altitudes); the moves bound each node's triangles' quality, the new triangulation does not.")
     refused = [k for k, v, _, _ in members if v is None]
     if refused:
         out.append("- Refused on the mesh without rows: strength seed " + ", ".join(map(str, refused)) + " (the table's "
@@ -563,7 +604,7 @@ def report(doc):
              "the top ply's lower face, between |x| = 20 and 120 mm (FTG-ANG, the scenes' 150 mm fine zone; Gmsh's "
              "Frontal-Delaunay mesh, `engine/setup/mesher.cpp`, then as each column says: mesh_seed's moves, or "
              "the moves of `mesh_jitter = \"delaunay\"` and the new triangulation):", ""]
-    table, cols = row_table(meshes) if meshes else (["no meshes"], {})
+    table, cols = row_table(meshes, ) if meshes else (["no meshes"], {})
     lines += table + [""]
     for lab, p in meshes:
         if "mesh_seed" in lab and lab.startswith("1 mm"):
