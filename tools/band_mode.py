@@ -119,12 +119,36 @@ def mesh_file(h, seed, kind):
     return f"mesh-h{round(h * 1e6)}-m{seed}" + ("-delaunay" if kind == "delaunay" else "") + ".h5"
 
 
+def body_names(f):
+    names = f["/mesh"].attrs["body_names"]
+    return (names.decode() if isinstance(names, bytes) else names).split(",")
+
+
+def finished(path):
+    """Whether an ensemble member's result is complete (its .status says done)."""
+    status = Path(path).with_suffix(".status")
+    return status.exists() and status.read_text().startswith("done")
+
+
+def first_breaks(path):
+    """The first break time (s) of the top and the bottom ply of a result."""
+    with h5py.File(path, "r") as f:
+        fb, names = f["events/first_break_time"][:], body_names(f)
+    return fb[names.index("top")], fb[names.index("bottom")]
+
+
+def gmsh_member(mk, k):
+    """Strength seed k of a make-up on Gmsh's mesh as run here: OUT/gmsh, or for FTG-ANG's seed 1
+    the 1 mm run of RUNS."""
+    if mk == "FTG-ANG" and k == 1:
+        return OUT / RUNS["1 mm"][0] / "FTG-ANG-ensemble" / "member-0001.h5"
+    return OUT / "gmsh" / f"{mk}-ensemble" / f"member-{k:04d}.h5"
+
+
 def top_joints(f):
     """The top ply's body index, its lower face's y, and the top ply's glass joints (the discrete
     crack law, mesh/joint_law 0; its glass/PVB interface joints have law 1)."""
-    names = f["/mesh"].attrs["body_names"]
-    names = (names.decode() if isinstance(names, bytes) else names).split(",")
-    top = names.index("top")
+    top = body_names(f).index("top")
     nodes, J = f["mesh/nodes"][:], f["mesh/joints"][:]
     nb = f["mesh/node_body"][:]
     face = nodes[nb == top, 1].min()
@@ -293,9 +317,7 @@ def worst_triangle(path):
     """The top ply's smallest triangle quality (mesh_jitter.h's q) and smallest altitude (m):
     the altitude sets the stable step."""
     with h5py.File(path, "r") as f:
-        names = f["/mesh"].attrs["body_names"]
-        names = (names.decode() if isinstance(names, bytes) else names).split(",")
-        X, T = f["mesh/nodes"][:], f["mesh/triangles"][:][f["mesh/triangle_body"][:] == names.index("top")]
+        X, T = f["mesh/nodes"][:], f["mesh/triangles"][:][f["mesh/triangle_body"][:] == body_names(f).index("top")]
     a, b, c = X[T[:, 0]], X[T[:, 1]], X[T[:, 2]]
     area2 = np.abs((b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (c[:, 0] - a[:, 0]) * (b[:, 1] - a[:, 1]))
     sides = np.stack([np.hypot(*(b - a).T), np.hypot(*(c - b).T), np.hypot(*(a - c).T)])
@@ -442,16 +464,12 @@ def same_as_member_one():
     """Whether strength seed 1's run here gives the v2 ensemble member 1's first breaks (the
     committed table's 6 digits): the binary and scenes of these runs against the ensemble's."""
     import csv
-    path = OUT / RUNS["1 mm"][0] / "FTG-ANG-ensemble" / "member-0001.h5"
+    path = gmsh_member("FTG-ANG", 1)
     table = DOC_DIR / "ensembles" / "FTG-ANG-beam.csv"
     if not (path.exists() and table.exists()):
         return ""
     row = next(r for r in csv.DictReader(open(table)) if r["member"] == "1")
-    with h5py.File(path, "r") as f:
-        fb = f["events/first_break_time"][:]
-        names = f["/mesh"].attrs["body_names"]
-        names = (names.decode() if isinstance(names, bytes) else names).split(",")
-    mine = [float(f"{fb[names.index(b)] * 1e3:.6g}") for b in ("top", "bottom")]
+    mine = [float(f"{t * 1e3:.6g}") for t in first_breaks(path)]
     theirs = [float(row["first_break_top_ms"]), float(row["first_break_bottom_ms"])]
     return ("; strength seed 1's run above gives the same first breaks to the table's 6 digits" if mine == theirs
             else f"; strength seed 1's run above differs: {mine} ms against {theirs}")
@@ -460,11 +478,8 @@ def same_as_member_one():
 def gmsh_face(mk, k):
     """The face band (m, face_band) of strength seed k on Gmsh's mesh, where it was run here
     (OUT/gmsh, or strength seed 1's run of RUNS for FTG-ANG); None where it was not."""
-    path = OUT / "gmsh" / f"{mk}-ensemble" / f"member-{k:04d}.h5"
-    if mk == "FTG-ANG" and k == 1:
-        path = OUT / RUNS["1 mm"][0] / "FTG-ANG-ensemble" / "member-0001.h5"
-    status = path.with_suffix(".status")
-    if not (status.exists() and status.read_text().startswith("done")):
+    path = gmsh_member(mk, k)
+    if not finished(path):
         return None
     return face_band(crack_zones.top_ply_breaks(str(path)))
 
@@ -493,15 +508,11 @@ def members_section(d, n, mk="FTG-ANG"):
             lines.append(f"| {k} | - | failed: {why[:300]} | - | - | - | - | - | - | - |")
             found.append((k, None, None, None))
             continue
-        if not status.exists() or not status.read_text().startswith("done"):
+        if not finished(path):
             lines.append(f"| {k} | - | {'not finished' if path.with_suffix('.out').exists() else 'not run'} | - | - | - | - | - | - | - |")
             continue
         m = crack_zones.top_ply_breaks(str(path))
-        with h5py.File(path, "r") as f:
-            fb = f["events/first_break_time"][:]
-            names = f["/mesh"].attrs["body_names"]
-            names = (names.decode() if isinstance(names, bytes) else names).split(",")
-        first = f"{fb[names.index('top')] * 1e3:.4g} / {fb[names.index('bottom')] * 1e3:.4g}"
+        first = " / ".join(f"{t * 1e3:.4g}" for t in first_breaks(path))
         g = gmsh_rows.get(k)
         gface = gmsh_face(mk, k)
         gtext = f"{gface * 1e3:.0f}" if gface is not None else "-"
@@ -510,24 +521,22 @@ def members_section(d, n, mk="FTG-ANG"):
         near = face_band(m)
         out_x = np.abs(m["mid"][:, 0])
         beyond = out_x > m["zone"]
-        outside = f"{int(beyond.sum())}" + (f", {out_x[beyond].max() * 1e3:.0f}" if beyond.any() else "")
-        found.append((k, face_band(m), gface, (int(beyond.sum()), float(out_x[beyond].max()) if beyond.any() else None, m["zone"], m["width"])))
+        farthest = float(out_x[beyond].max()) if beyond.any() else None
+        outside = f"{int(beyond.sum())}" + (f", {farthest * 1e3:.0f}" if farthest else "")
+        found.append((k, near, gface, (int(beyond.sum()), farthest, m["zone"], m["width"])))
         if b["far"] is None or b["length"] < crack_zones.BAND_MIN:
             lines.append(f"| {k} | {m['all_triangles']} | {b['length'] * 1e3:.0f} | {near * 1e3:.0f} | - | - | {outside} | {first} | {before} | {gtext} |")
         else:
             lines.append(f"| {k} | {m['all_triangles']} | {b['length'] * 1e3:.0f} | {near * 1e3:.0f} | {b['far'] * 1e3:.0f} | "
                          f"{b['height'] * 1e3:.2f} | {outside} | {first} | {before} | {gtext} |")
     ens = OUT / d / f"{mk}-ensemble"
-    ref = OUT / "gmsh" / f"{mk}-ensemble" / "member-0001.log"
-    if mk == "FTG-ANG":
-        ref = OUT / RUNS["1 mm"][0] / "FTG-ANG-ensemble" / "member-0001.log"
-    dt_new, dt_ref = step_of(ens / "member-0001.log"), step_of(ref)
+    dt_new, dt_ref = step_of(ens / "member-0001.log"), step_of(gmsh_member(mk, 1).with_suffix(".log"))
     if dt_new and dt_ref:
         lines += ["", f"Strength seed 1 steps at {dt_new:.4g} s on this mesh against {dt_ref:.4g} s on Gmsh's mesh "
                   f"({dt_ref / dt_new:.2f} times the steps; the row table's smallest altitudes)."]
     done = [(f"strength seed {k}, mesh_jitter = \"delaunay\"", ens / f"member-{k:04d}.h5") for k in range(1, n + 1)
-            if (ens / f"member-{k:04d}.status").exists() and (ens / f"member-{k:04d}.status").read_text().startswith("done")]
-    gmsh = OUT / RUNS["1 mm"][0] / "FTG-ANG-ensemble" / "member-0001.h5"
+            if finished(ens / f"member-{k:04d}.h5")]
+    gmsh = gmsh_member("FTG-ANG", 1)
     if mk == "FTG-ANG" and done and gmsh.exists():
         breaks_figure([("strength seed 1, Gmsh's mesh", gmsh)] + done[:3], DOC_DIR / "band-mode-breaks.png")
         lines += ["The top ply's broken glass joints by 0.3 ms:", "", "![breaks](band-mode-breaks.png)", ""]
@@ -580,7 +589,7 @@ def findings(runs, members, ftg_ftg=()):
                    + "; on Gmsh's mesh the same seeds: " + ", ".join(f"{g * 1e3:.0f}" if g is not None else "not run" for _, _, g in ran2)
                    + " mm (its v2 ensemble: bands of 120-129 mm in 12 of 20 members).")
     dt_new = step_of(OUT / DELAUNAY[0] / "FTG-ANG-ensemble" / "member-0001.log")
-    dt_ref = step_of(OUT / RUNS["1 mm"][0] / "FTG-ANG-ensemble" / "member-0001.log")
+    dt_ref = step_of(gmsh_member("FTG-ANG", 1).with_suffix(".log"))
     if dt_new and dt_ref:
         out.append(f"- What it costs: the new triangulation's worst triangle sets a step of {dt_new:.4g} s against "
                    f"{dt_ref:.4g} s on Gmsh's mesh, {dt_ref / dt_new:.2f} times the steps (the row table's smallest "
