@@ -44,28 +44,28 @@ class Triangulation {
   void insert(uint32_t p) {
     ++stamp_;
     const int32_t t0 = locate(p);
-    std::vector<int32_t> cavity{t0}, stack{t0};
+    cavity_.assign(1, t0);
+    stack_.assign(1, t0);
+    rim_.clear();
     mark[t0] = stamp_;
-    struct Edge { uint32_t a, b; int32_t outer; };
-    std::vector<Edge> rim;
-    while (!stack.empty()) {
-      const int32_t t = stack.back();
-      stack.pop_back();
+    while (!stack_.empty()) {
+      const int32_t t = stack_.back();
+      stack_.pop_back();
       for (int k = 0; k < 3; ++k) {
         const int32_t n = T[t].nb[k];
         if (n >= 0 && mark[n] != stamp_) {
           const auto& v = T[n].v;
           if (in_circle(X[v[0]], Y[v[0]], X[v[1]], Y[v[1]], X[v[2]], Y[v[2]], X[p], Y[p]) > 0) {
             mark[n] = stamp_;
-            cavity.push_back(n);
-            stack.push_back(n);
+            cavity_.push_back(n);
+            stack_.push_back(n);
             continue;
           }
         }
-        if (n < 0 || mark[n] != stamp_) rim.push_back({T[t].v[(k + 1) % 3], T[t].v[(k + 2) % 3], n});
+        if (n < 0 || mark[n] != stamp_) rim_.push_back({T[t].v[(k + 1) % 3], T[t].v[(k + 2) % 3], n});
       }
     }
-    fill(p, cavity, rim);
+    fill(p);
   }
 
   // The triangles without a super vertex.
@@ -85,6 +85,12 @@ class Triangulation {
     std::array<uint32_t, 3> v;
     std::array<int32_t, 3> nb;
   };
+  struct Edge {
+    uint32_t a, b;
+    int32_t outer;  // the triangle beyond the rim, -1 for none
+  };
+  std::vector<int32_t> cavity_, stack_, made_;  // one insertion's work, kept to save allocations
+  std::vector<Edge> rim_;
   std::vector<double> X, Y;
   std::vector<Tri> T;
   std::vector<uint64_t> mark;     // the insertion that last visited a triangle
@@ -121,15 +127,14 @@ class Triangulation {
   }
 
   // The cavity's triangles removed, a fan of new ones from p to its rim.
-  template <class Edge>
-  void fill(uint32_t p, const std::vector<int32_t>& cavity, const std::vector<Edge>& rim) {
+  void fill(uint32_t p) {
     if (dead_.size() < T.size()) dead_.resize(T.size(), 0);
-    for (int32_t t : cavity) {
+    for (int32_t t : cavity_) {
       dead_[t] = 1;
       free_.push_back(t);
     }
-    std::vector<int32_t> made(rim.size());
-    for (std::size_t i = 0; i < rim.size(); ++i) {
+    made_.assign(rim_.size(), -1);
+    for (std::size_t i = 0; i < rim_.size(); ++i) {
       int32_t t;
       if (!free_.empty()) {
         t = free_.back();
@@ -141,21 +146,21 @@ class Triangulation {
         mark.push_back(0);
         dead_.push_back(0);
       }
-      T[t] = {{rim[i].a, rim[i].b, p}, {-1, -1, rim[i].outer}};
-      made[i] = t;
-      if (rim[i].outer >= 0)
+      T[t] = {{rim_[i].a, rim_[i].b, p}, {-1, -1, rim_[i].outer}};
+      made_[i] = t;
+      if (rim_[i].outer >= 0)
         for (int k = 0; k < 3; ++k) {
-          const auto& v = T[rim[i].outer].v;
-          if (v[(k + 1) % 3] == rim[i].b && v[(k + 2) % 3] == rim[i].a) T[rim[i].outer].nb[k] = t;
+          const auto& v = T[rim_[i].outer].v;
+          if (v[(k + 1) % 3] == rim_[i].b && v[(k + 2) % 3] == rim_[i].a) T[rim_[i].outer].nb[k] = t;
         }
     }
     // Across (b, p) lies the new triangle starting at b; across (p, a) the one ending at a.
-    for (std::size_t i = 0; i < rim.size(); ++i)
-      for (std::size_t j = 0; j < rim.size(); ++j) {
-        if (rim[j].a == rim[i].b) T[made[i]].nb[0] = made[j];
-        if (rim[j].b == rim[i].a) T[made[i]].nb[1] = made[j];
+    for (std::size_t i = 0; i < rim_.size(); ++i)
+      for (std::size_t j = 0; j < rim_.size(); ++j) {
+        if (rim_[j].a == rim_[i].b) T[made_[i]].nb[0] = made_[j];
+        if (rim_[j].b == rim_[i].a) T[made_[i]].nb[1] = made_[j];
       }
-    last_ = made.front();
+    last_ = made_.front();
   }
 };
 
@@ -243,6 +248,19 @@ struct Domain {
   }
 };
 
+// The smallest positive value (the smallest spacing of nodes that have triangles).
+double smallest_positive(const std::vector<double>& s) {
+  return *std::min_element(s.begin(), s.end(), [](double a, double b) { return a > 0 && (b <= 0 || a < b); });
+}
+
+// The edges as (smaller node, larger node), sorted.
+std::vector<std::pair<uint32_t, uint32_t>> undirected(std::vector<std::pair<uint32_t, uint32_t>> e) {
+  for (auto& [a, b] : e)
+    if (a > b) std::swap(a, b);
+  std::sort(e.begin(), e.end());
+  return e;
+}
+
 // Each node's mean edge length in the mesh.
 std::vector<double> spacing(const RawMesh& m) {
   std::vector<double> sum(m.x.size(), 0.0), count(m.x.size(), 0.0);
@@ -267,7 +285,7 @@ double area_of(const std::vector<double>& x, const std::vector<double>& y, const
 std::size_t move_nodes(RawMesh& m, const std::vector<double>& s, const std::vector<uint8_t>& boundary,
                        const std::vector<std::pair<uint32_t, uint32_t>>& bedges, const Domain& domain, uint64_t seed,
                        uint64_t body) {
-  const double c = *std::min_element(s.begin(), s.end(), [](double a, double b) { return a > 0 && (b <= 0 || a < b); });
+  const double c = smallest_positive(s);
   Grid nodes{c, {}}, edges{c, {}};
   for (uint32_t i = 0; i < m.x.size(); ++i) nodes.add(i, m.x[i], m.y[i]);
   double reach = 0;  // the largest boundary half-edge
@@ -317,19 +335,14 @@ std::vector<uint32_t> inside_triangles(const RawMesh& m, const Domain& domain, d
     const double cy = (m.y[all[k]] + m.y[all[k + 1]] + m.y[all[k + 2]]) / 3.0;
     if (domain.contains(cx, cy)) out.insert(out.end(), {all[k], all[k + 1], all[k + 2]});
   }
-  auto undirected = [](std::vector<std::pair<uint32_t, uint32_t>> e) {
-    for (auto& [a, b] : e)
-      if (a > b) std::swap(a, b);
-    std::sort(e.begin(), e.end());
-    return e;
-  };
-  const auto after = undirected(boundary_edges(RawMesh{m.x, m.y, out}));
+  const bool outline = undirected(boundary_edges(RawMesh{m.x, m.y, out})) == undirected(bedges);
   std::vector<uint8_t> used(m.x.size(), 0);
   for (uint32_t v : out) used[v] = 1;
-  const double a = area_of(m.x, m.y, out);
-  if (after != undirected(bedges) || std::find(used.begin(), used.end(), 0) != used.end() || std::abs(a - area) > 1e-9 * area)
-    throw std::runtime_error("mesh_jitter = \"delaunay\": the new triangulation lost " +
-                             std::string(after != undirected(bedges) ? "the outline" : std::abs(a - area) > 1e-9 * area ? "area" : "a node"));
+  const bool nodes = std::find(used.begin(), used.end(), 0) == used.end();
+  const bool kept_area = std::abs(area_of(m.x, m.y, out) - area) <= 1e-9 * area;
+  if (!outline || !nodes || !kept_area)
+    throw std::runtime_error(std::string("mesh_jitter = \"delaunay\": the new triangulation lost ") +
+                             (!outline ? "the outline" : !kept_area ? "area" : "a node"));
   return out;
 }
 
@@ -342,8 +355,7 @@ DelaunayReport delaunay_jitter(RawMesh& m, uint64_t seed, uint64_t body) {
   const auto bedges = boundary_edges(m);
   const std::vector<double> x0 = m.x, y0 = m.y;
   const std::vector<uint32_t> t0 = m.tri;
-  const double min_s = *std::min_element(s.begin(), s.end(), [](double a, double b) { return a > 0 && (b <= 0 || a < b); });
-  const Domain domain(x0, y0, t0, 2.0 * min_s);
+  const Domain domain(x0, y0, t0, 2.0 * smallest_positive(s));
   const double area = area_of(x0, y0, t0);
   std::size_t interior = 0;
   for (uint32_t n = 0; n < m.x.size(); ++n) interior += !boundary[n] && s[n] > 0;
