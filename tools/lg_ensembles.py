@@ -40,6 +40,7 @@ QUANTITIES = [("first_break_top_ms", "first break, top ply (ms)"), ("first_break
 
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..")) + "/"  # stripped from the paths a page shows
 import crack_zones  # noqa: E402  (band: the top ply's crack along its lower face)
 import lg_report  # noqa: E402  (scene_drift_of: the banner of a run made with an earlier scene)
 
@@ -146,14 +147,13 @@ def deterministic_commands(dirname, record):
     """The lg-impact commands of the deterministic runs, from their logs in DIR/deterministic, and
     those an earlier generation recorded in `record` (kept with its sections), in first-seen order;
     the record is rewritten with them all."""
-    root = os.path.abspath(os.path.join(os.path.dirname(__file__), "..")) + "/"
     cmds = open(record).read().splitlines() if os.path.exists(record) else []
     d = os.path.join(dirname, "deterministic")
     for name in sorted(os.listdir(d)) if os.path.isdir(d) else []:
         if name.endswith("-rs.log"):
             for line in open(os.path.join(d, name)):
                 if "command: " in line:
-                    cmd = line.split("command: ", 1)[1].strip().replace(root, "")
+                    cmd = line.split("command: ", 1)[1].strip().replace(ROOT, "")
                     if cmd not in cmds:
                         cmds.append(cmd)
                     break
@@ -260,8 +260,7 @@ def section(src, mk, out, name):
         if os.path.exists(os.path.join(d, f)):
             shutil.copy(os.path.join(d, f), os.path.join(out, name, f"{mk}-{f}"))
     histograms(mk, rows, det, png)
-    root = os.path.abspath(os.path.join(os.path.dirname(__file__), "..")) + "/"
-    ens = open(os.path.join(d, "ensemble.txt")).read().replace(root, "").strip().splitlines()
+    ens = open(os.path.join(d, "ensemble.txt")).read().replace(ROOT, "").strip().splitlines()
     end_ms = next((float(x.split()[1]) * 1e3 for x in ens if x.startswith("end_time ") and float(x.split()[1]) > 0), None)
     cut = sum(1 for x in values(rows, "contact_ms") if end_ms and x >= 0.95 * end_ms)
     drift = lg_report.scene_drift_of(os.path.join(d, "member-0001.h5"), "Its members' scene")
@@ -327,7 +326,7 @@ def kept_section(out, name, mk):
     return open(sec).read().rstrip("\n").split("\n") + [""], summary_of_rows(read_rows(csv_path))
 
 
-def split_page(page, name):
+def split_page(page):
     """The sections (## MAKEUP to the next) of a page written before sections had files of their
     own, by make-up, so that a page of this tool is never lost when its runs are."""
     if not os.path.exists(page):
@@ -356,7 +355,7 @@ def main():
         del args[i:i + 2]
     src = args[0] if args else "results/lg-ensembles"
     os.makedirs(os.path.join(out, name), exist_ok=True)
-    for mk, text in split_page(os.path.join(out, name + ".md"), name).items():
+    for mk, text in split_page(os.path.join(out, name + ".md")).items():
         if not os.path.exists(os.path.join(out, name, mk + ".md")):
             with open(os.path.join(out, name, mk + ".md"), "w") as f:
                 f.write(text)
