@@ -78,14 +78,15 @@ double first_row(const RawMesh& m, double w, double h) {
 // Frontal-Delaunay's first row above the lower face holds at least 0.85 m of horizontal edge
 // per m (measured: 0.96; a straight row is 1), and so does the moved mesh of mesh_jitter =
 // "moves" (0.87); the new triangulation holds at most 0.75 (measured 0.6 on the beam's ply). The
-// quality floor 0.3 is below the 0.4-0.5 measured for seeds 1-5.
+// quality floor 0.3 is below the 0.4-0.5 measured for seeds 1-5. All without the altitude floor
+// (0), which the next test takes.
 TEST(MeshDelaunay, JitterKeepsTheOutlineAndTakesAwayTheRows) {
   const double W = 0.1, H = 0.008, h = 0.001;
   const RawMesh base = testing::gmsh_plate(W, H, h);
   RawMesh a = base, b = base, c = base, moves = base;
-  const DelaunayReport r = delaunay_jitter(a, 1, 0);
-  delaunay_jitter(b, 1, 0);
-  delaunay_jitter(c, 2, 0);
+  const DelaunayReport r = delaunay_jitter(a, 1, 0, 0.0);
+  delaunay_jitter(b, 1, 0, 0.0);
+  delaunay_jitter(c, 2, 0, 0.0);
   jitter_mesh(moves, 1, 0);
   EXPECT_EQ(a.x, b.x);
   EXPECT_EQ(a.tri, b.tri);
@@ -111,6 +112,43 @@ TEST(MeshDelaunay, JitterKeepsTheOutlineAndTakesAwayTheRows) {
   EXPECT_GE(first_row(base, W, h), 0.85);
   EXPECT_GE(first_row(moves, W, h), 0.85);
   EXPECT_LE(first_row(a, W, h), 0.75);
+}
+
+// The altitude floor (mesh_altitude_floor, default 0.8) on the same strip, seeds 1-5: every
+// triangle keeps at least 0.8 of the Gmsh mesh's smallest altitude (0.492 mm here) and a quality
+// of min(0.5, its lowest); without the floor the smallest altitude falls to 0.20-0.24 mm
+// (measured), so the floor binds. The shorter retries keep at least 75 % of the interior nodes
+// moved (measured 0.80-0.83) and put back at most 2 % (measured 7-11 of 898). The rows stay
+// away on average: the first row's mean over the seeds is at most 0.85 m/m (measured 0.75,
+// the seeds' sd 0.07, so the mean's about 0.03; Frontal-Delaunay's row holds 0.96).
+TEST(MeshDelaunay, AltitudeFloorBoundsTheStepAndKeepsTheMoves) {
+  const double W = 0.1, H = 0.008, h = 0.001;
+  const RawMesh base = testing::gmsh_plate(W, H, h);
+  const std::vector<uint8_t> edge = boundary_nodes(base);
+  const std::size_t interior = static_cast<std::size_t>(std::count(edge.begin(), edge.end(), 0));
+  double h0 = INFINITY, q0 = 1;
+  for (std::size_t t = 0; t < base.triangles(); ++t) {
+    const uint32_t* v = &base.tri[3 * t];
+    double longest = 0;
+    for (int e = 0; e < 3; ++e)
+      longest = std::max(longest, std::hypot(base.x[v[(e + 1) % 3]] - base.x[v[e]], base.y[v[(e + 1) % 3]] - base.y[v[e]]));
+    h0 = std::min(h0, 2.0 * std::abs(signed_area(base.x, base.y, v)) / longest);
+    q0 = std::min(q0, std::abs(triangle_quality(base.x[v[0]], base.y[v[0]], base.x[v[1]], base.y[v[1]], base.x[v[2]], base.y[v[2]])));
+  }
+  double rows = 0;
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    RawMesh free = base, floored = base;
+    const DelaunayReport r0 = delaunay_jitter(free, seed, 0, 0.0);
+    const DelaunayReport r = delaunay_jitter(floored, seed, 0);
+    EXPECT_LT(r0.min_altitude, 0.6 * h0) << "seed " << seed;
+    EXPECT_GE(r.min_altitude, 0.8 * h0) << "seed " << seed;
+    EXPECT_GE(r.min_quality, std::min(0.5, q0)) << "seed " << seed;
+    EXPECT_GE(r.moved, static_cast<std::size_t>(0.75 * static_cast<double>(interior))) << "seed " << seed;
+    EXPECT_LE(r.put_back, interior / 50) << "seed " << seed;
+    EXPECT_EQ(r.moved + r.kept + r.put_back, interior);
+    rows += first_row(floored, W, h) / 5.0;
+  }
+  EXPECT_LE(rows, 0.85);
 }
 
 }  // namespace

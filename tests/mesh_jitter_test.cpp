@@ -153,6 +153,25 @@ TEST(MeshJitter, BadSeedNamesTheLineAndTheKey) {
   }
 }
 
+// mesh_altitude_floor: a fraction in [0, 1], and only with mesh_jitter = "delaunay".
+TEST(MeshJitter, BadAltitudeFloorNamesTheKey) {
+  const std::string scene = testing::plate_scene(0.01, 0.01, 0.002, 1e-6);
+  auto message = [&](std::vector<std::string> sets) {
+    try {
+      load_scene_text(scene, "p.toml", sets);
+    } catch (const SceneError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  const std::string jitter = "bodies.plate.mesh_jitter=delaunay";
+  EXPECT_NE(message({jitter, "bodies.plate.mesh_altitude_floor=1.5"}).find("bodies[0].mesh_altitude_floor: must lie in [0, 1]"),
+            std::string::npos);
+  EXPECT_NE(message({"bodies.plate.mesh_altitude_floor=0.5"}).find("applies only with mesh_jitter = \"delaunay\""),
+            std::string::npos);
+  EXPECT_EQ(message({jitter, "bodies.plate.mesh_altitude_floor=0.5"}), "accepted");
+}
+
 }  // namespace
 }  // namespace shatter
 

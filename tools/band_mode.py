@@ -3,7 +3,7 @@
 crack path): the mesh's rows of horizontal joints, how the band's joints are loaded before they
 break, and how fast it runs.
 
-    /usr/bin/python3 tools/band_mode.py run                     # the runs below (one thread each)
+    /usr/bin/python3 tools/band_mode.py run [--only floor]      # the runs below (one thread each)
     /usr/bin/python3 tools/band_mode.py report [--doc docs/results/band-mode.md]
 
 `run` takes FTG-ANG-weibull, strength seed 1 (a member with a band in the v2 ensemble, ending at
@@ -45,14 +45,25 @@ BODIES = ("top", "pvb", "bottom", "impactor")
 RUNS = {"1 mm": ("s1", 0.001, 5e-6), "0.5 mm": ("s1-h500", 0.0005, 1e-5)}
 MESHES = {"1 mm, Gmsh's mesh": (0.001, 0, "moves"), "1 mm, mesh_seed 1": (0.001, 1, "moves"),
           "1 mm, mesh_seed 1, delaunay": (0.001, 1, "delaunay"),
+          "1 mm, mesh_seed 1, delaunay, floor 0.8": (0.001, 1, "floor"),
           "0.5 mm, Gmsh's mesh": (0.0005, 0, "moves"), "0.5 mm, mesh_seed 1": (0.0005, 1, "moves"),
-          "0.5 mm, mesh_seed 1, delaunay": (0.0005, 1, "delaunay")}
+          "0.5 mm, mesh_seed 1, delaunay": (0.0005, 1, "delaunay"),
+          "0.5 mm, mesh_seed 1, delaunay, floor 0.8": (0.0005, 1, "floor")}
 JITTERED = ("top", "pvb", "bottom")
-# FTG-ANG-weibull's strength seeds 1-6 at 1 mm on the new triangulation (mesh_jitter = "delaunay"),
-# against the same seeds on Gmsh's mesh in docs/results/zone-edge.md.
-DELAUNAY = ("delaunay", 6)
-# FTG-FTG's strength seeds 1-3 the same way, against its v2 ensemble on Gmsh's mesh.
-DELAUNAY_FTG_FTG = ("delaunay", 3)
+# The jitter kinds: mesh_seed's moves; the new triangulation without the altitude floor (0, as
+# it was first run); the same with the default floor 0.8 (engine/setup/mesh_delaunay.h).
+KINDS = {"moves": ["mesh_jitter=moves"], "delaunay": ["mesh_jitter=delaunay", "mesh_altitude_floor=0"],
+         "floor": ["mesh_jitter=delaunay", "mesh_altitude_floor=0.8"]}
+KIND_TEXT = {"delaunay": "`mesh_jitter = \"delaunay\"` with `mesh_altitude_floor = 0`",
+             "floor": "`mesh_jitter = \"delaunay\"` with the default `mesh_altitude_floor = 0.8`"}
+# FTG-ANG-weibull's strength seeds 1-6 at 1 mm on the new triangulation, without and with the
+# altitude floor, against the same seeds on Gmsh's mesh in docs/results/zone-edge.md: (folder,
+# seeds, kind).
+DELAUNAY = ("delaunay", 6, "delaunay")
+FLOOR = ("floor", 6, "floor")
+# FTG-FTG's strength seeds 1-3 the same ways, against its v2 ensemble on Gmsh's mesh.
+DELAUNAY_FTG_FTG = ("delaunay", 3, "delaunay")
+FLOOR_FTG_FTG = ("floor", 3, "floor")
 INTRO = {
     "FTG-ANG": ("On Gmsh's mesh (`zone-edge.md`, the ensemble's row) seeds 1, 2, 3 and 6 have a band, ending at "
                 "|x| = 141, 138, 138 and 138 mm; seed 1 here above, on that mesh, ends at the same 141 mm."),
@@ -75,31 +86,34 @@ def sizes(h):
     return [f"bodies.{b}.refine.0.size={h!r}" for b in BODIES]
 
 
-def run():
-    """The meshes, then the runs (lg-impact keeps a finished member, so a rerun only continues)."""
-    run_meshes()
-    lg = BIN / "lg-impact"
-    for label, (d, h, frames) in RUNS.items():
-        cmd = [str(lg), "FTG-ANG", "--members", "1", "--first-seed", "1", "--fine", repr(h), "--end-time", "3e-4",
-               "--checkpoint-every", "5e-5", "--jobs", "1", "--set", f"output.frames_every={frames!r}",
-               "--out-dir", str(OUT / d)]
-        print(" ".join(cmd), flush=True)
-        subprocess.run(cmd, check=True)
-    d, n = DELAUNAY
-    cmd = [str(lg), "FTG-ANG", "--members", str(n), "--first-seed", "1", "--fine", "0.001", "--end-time", "3e-4",
+def members_cmd(mk, n, d, kind):
+    """lg-impact's command for make-up mk's strength seeds 1..n at 1 mm on a mesh of `kind`."""
+    cmd = [str(BIN / "lg-impact"), mk, "--members", str(n), "--first-seed", "1", "--fine", "0.001", "--end-time", "3e-4",
            "--checkpoint-every", "1e-4", "--jobs", "1", "--out-dir", str(OUT / d)]
     for b in JITTERED:
-        cmd += ["--set", f"bodies.{b}.mesh_seed=1", "--set", f"bodies.{b}.mesh_jitter=delaunay"]
-    print(" ".join(cmd), flush=True)
-    subprocess.run(cmd, check=True)
-    cmd = [str(lg), "FTG-FTG", "--members", str(DELAUNAY_FTG_FTG[1])] + cmd[4:]
-    print(" ".join(cmd), flush=True)
-    subprocess.run(cmd, check=True)
-    # The same FTG-FTG seeds on Gmsh's mesh, for the comparison seed by seed.
-    cmd = [str(lg), "FTG-FTG", "--members", str(DELAUNAY_FTG_FTG[1]), "--first-seed", "1", "--fine", "0.001",
-           "--end-time", "3e-4", "--checkpoint-every", "1e-4", "--jobs", "1", "--out-dir", str(OUT / "gmsh")]
-    print(" ".join(cmd), flush=True)
-    subprocess.run(cmd, check=True)
+        cmd += ["--set", f"bodies.{b}.mesh_seed=1"] + sum((["--set", f"bodies.{b}.{kv}"] for kv in KINDS[kind]), [])
+    return cmd
+
+
+def run(only=None):
+    """The meshes, then the runs (lg-impact keeps a finished member, so a rerun only continues);
+    `only = "floor"` runs only the meshes and members with the altitude floor."""
+    run_meshes()
+    lg = BIN / "lg-impact"
+    cmds = []
+    if only != "floor":
+        for label, (d, h, frames) in RUNS.items():
+            cmds.append([str(lg), "FTG-ANG", "--members", "1", "--first-seed", "1", "--fine", repr(h), "--end-time", "3e-4",
+                         "--checkpoint-every", "5e-5", "--jobs", "1", "--set", f"output.frames_every={frames!r}",
+                         "--out-dir", str(OUT / d)])
+        cmds += [members_cmd("FTG-ANG", *DELAUNAY), members_cmd("FTG-FTG", *DELAUNAY_FTG_FTG)]
+        # The same FTG-FTG seeds on Gmsh's mesh, for the comparison seed by seed.
+        cmds.append([str(lg), "FTG-FTG", "--members", str(DELAUNAY_FTG_FTG[1]), "--first-seed", "1", "--fine", "0.001",
+                     "--end-time", "3e-4", "--checkpoint-every", "1e-4", "--jobs", "1", "--out-dir", str(OUT / "gmsh")])
+    cmds += [members_cmd("FTG-ANG", *FLOOR), members_cmd("FTG-FTG", *FLOOR_FTG_FTG)]
+    for cmd in cmds:
+        print(" ".join(cmd), flush=True)
+        subprocess.run(cmd, check=True)
 
 
 def run_meshes():
@@ -110,13 +124,13 @@ def run_meshes():
         p = OUT / mesh_file(h, seed, kind)
         if not p.exists():
             sets = sizes(h) + [f"bodies.{b}.mesh_seed={seed}" for b in JITTERED] + \
-                [f"bodies.{b}.mesh_jitter={kind}" for b in JITTERED]
+                [f"bodies.{b}.{kv}" for b in JITTERED for kv in KINDS[kind]]
             cmd = [str(sh), "run", str(ROOT / "scenes/lg-beam/FTG-ANG.toml"), "-o", str(p), "--end-time", "1e-9", "--quiet"]
             subprocess.run(cmd + sum((["--set", s] for s in sets), []), check=True)
 
 
 def mesh_file(h, seed, kind):
-    return f"mesh-h{round(h * 1e6)}-m{seed}" + ("-delaunay" if kind == "delaunay" else "") + ".h5"
+    return f"mesh-h{round(h * 1e6)}-m{seed}" + {"moves": "", "delaunay": "-delaunay", "floor": "-floor"}[kind] + ".h5"
 
 
 def body_names(f):
@@ -484,11 +498,12 @@ def gmsh_face(mk, k):
     return face_band(crack_zones.top_ply_breaks(str(path)))
 
 
-def members_section(d, n, mk="FTG-ANG"):
-    """A make-up's strength seeds 1..n on the new triangulation: each member's band."""
-    lines = [f"## {mk}: the same strengths on a mesh without rows", "",
-             f"{mk}-weibull, strength seeds 1-{n}, 1 mm, to 0.3 ms, with `mesh_seed = 1` and `mesh_jitter = "
-             "\"delaunay\"` in the top ply, the PVB and the bottom ply (`results/band-mode/" + d + f"/{mk}-ensemble`). "
+def members_section(d, n, kind, mk="FTG-ANG"):
+    """A make-up's strength seeds 1..n on the new triangulation (of `kind`): each member's band."""
+    title = "a mesh without rows" + (", its altitude floored" if kind == "floor" else "")
+    lines = [f"## {mk}: the same strengths on {title}", "",
+             f"{mk}-weibull, strength seeds 1-{n}, 1 mm, to 0.3 ms, with `mesh_seed = 1` and " + KIND_TEXT[kind]
+             + " in the top ply, the PVB and the bottom ply (`results/band-mode/" + d + f"/{mk}-ensemble`). "
              + INTRO[mk], "",
              f"The first breaks on Gmsh's mesh are the v2 ensemble's members 1-{n} (`ensembles/{mk}-beam.csv`)"
              + (same_as_member_one() if mk == "FTG-ANG" else "") + ".", "",
@@ -534,12 +549,14 @@ def members_section(d, n, mk="FTG-ANG"):
     if dt_new and dt_ref:
         lines += ["", f"Strength seed 1 steps at {dt_new:.4g} s on this mesh against {dt_ref:.4g} s on Gmsh's mesh "
                   f"({dt_ref / dt_new:.2f} times the steps; the row table's smallest altitudes)."]
-    done = [(f"strength seed {k}, mesh_jitter = \"delaunay\"", ens / f"member-{k:04d}.h5") for k in range(1, n + 1)
+    tag = "mesh_jitter = \"delaunay\"" + (", floor 0.8" if kind == "floor" else "")
+    done = [(f"strength seed {k}, {tag}", ens / f"member-{k:04d}.h5") for k in range(1, n + 1)
             if finished(ens / f"member-{k:04d}.h5")]
     gmsh = gmsh_member("FTG-ANG", 1)
     if mk == "FTG-ANG" and done and gmsh.exists():
-        breaks_figure([("strength seed 1, Gmsh's mesh", gmsh)] + done[:3], DOC_DIR / "band-mode-breaks.png")
-        lines += ["The top ply's broken glass joints by 0.3 ms:", "", "![breaks](band-mode-breaks.png)", ""]
+        png = "band-mode-breaks" + ("-floor" if kind == "floor" else "") + ".png"
+        breaks_figure([("strength seed 1, Gmsh's mesh", gmsh)] + done[:3], DOC_DIR / png)
+        lines += ["The top ply's broken glass joints by 0.3 ms:", "", f"![breaks]({png})", ""]
     return lines + [""], found
 
 
@@ -549,7 +566,7 @@ def face_band(m, within=1.5e-3):
     return float(m["length"][sel].sum())
 
 
-def findings(runs, members, ftg_ftg=()):
+def findings(runs, members, ftg_ftg=(), floor=None):
     """What the runs show, from their figures (only what is there)."""
     out = ["## What it shows", ""]
     one, half = runs.get("1 mm"), runs.get("0.5 mm")
@@ -569,9 +586,19 @@ def findings(runs, members, ftg_ftg=()):
                        f"at the last frame before they broke ({pressed} of them pressed shut)"
                        + (f"; 5-20 mm ahead of its front the intact ply's mean shear stress within 1 mm of the face was "
                           f"{abs(r['ahead_sxy']) / 1e6:.1f} MPa, against the row's 45 MPa strength." if r.get("ahead_sxy") is not None else "."))
+    out += mesh_findings(one, members, ftg_ftg, DELAUNAY)
+    out += mesh_findings(one, *floor, FLOOR) if floor else []
+    return out + [""]
+
+
+def mesh_findings(one, members, ftg_ftg, spec):
+    """What the members on one kind of new triangulation show (spec: DELAUNAY or FLOOR)."""
+    d, _, kind = spec
+    name = "the mesh without rows (" + KIND_TEXT[kind] + ")"
+    out = []
     ran = [(k, v) for k, v, _, _ in members if v is not None]
     if ran and one and one.get("face") is not None:
-        out.append(f"- On the mesh without rows (`mesh_jitter = \"delaunay\"`) the broken horizontal joints within 1.5 mm of "
+        out.append(f"- On {name} the broken horizontal joints within 1.5 mm of "
                    "the face measure " + ", ".join(f"{v * 1e3:.0f}" for _, v in ran) + " mm in strength seeds "
                    + ", ".join(str(k) for k, _ in ran) + f", against {one['face'] * 1e3:.0f} mm for seed 1 on Gmsh's mesh "
                    "(the figure above shows what breaks instead).")
@@ -584,22 +611,23 @@ def findings(runs, members, ftg_ftg=()):
                    "cover every crack.")
     ran2 = [(k, v, g) for k, v, g, _ in ftg_ftg if v is not None]
     if ran2:
-        out.append("- FTG-FTG on the mesh without rows: " + ", ".join(f"{v * 1e3:.0f}" for _, v, _ in ran2)
+        out.append(f"- FTG-FTG on {name}: " + ", ".join(f"{v * 1e3:.0f}" for _, v, _ in ran2)
                    + " mm of horizontal joints within 1.5 mm of the face in strength seeds " + ", ".join(str(k) for k, _, _ in ran2)
                    + "; on Gmsh's mesh the same seeds: " + ", ".join(f"{g * 1e3:.0f}" if g is not None else "not run" for _, _, g in ran2)
                    + " mm (its v2 ensemble: bands of 120-129 mm in 12 of 20 members).")
-    dt_new = step_of(OUT / DELAUNAY[0] / "FTG-ANG-ensemble" / "member-0001.log")
+    dt_new = step_of(OUT / d / "FTG-ANG-ensemble" / "member-0001.log")
     dt_ref = step_of(gmsh_member("FTG-ANG", 1).with_suffix(".log"))
     if dt_new and dt_ref:
-        out.append(f"- What it costs: the new triangulation's worst triangle sets a step of {dt_new:.4g} s against "
+        out.append(f"- What it costs: its worst triangle sets a step of {dt_new:.4g} s against "
                    f"{dt_ref:.4g} s on Gmsh's mesh, {dt_ref / dt_new:.2f} times the steps (the row table's smallest "
-                   "altitudes); the moves bound each node's triangles' quality, the new triangulation does not.")
+                   "altitudes)" + ("; the moves bound each node's triangles' quality, the new triangulation without "
+                                   "the floor does not." if kind == "delaunay" else "."))
     refused = [k for k, v, _, _ in members if v is None]
     if refused:
-        out.append("- Refused on the mesh without rows: strength seed " + ", ".join(map(str, refused)) + " (the table's "
+        out.append(f"- Refused on {name}: strength seed " + ", ".join(map(str, refused)) + " (the table's "
                    "reason: the tempering stress alone damages a joint at rest, where Gmsh's mesh of the same seed ran). "
                    "Why that joint is damaged on this mesh and not on Gmsh's is not known from this run.")
-    return out + [""]
+    return out
 
 
 def report(doc):
@@ -628,7 +656,9 @@ def report(doc):
         found[label] = res
     sec, members = members_section(*DELAUNAY)
     sec2, members2 = members_section(*DELAUNAY_FTG_FTG, mk="FTG-FTG")
-    lines += sec + sec2 + findings(found, members, members2)
+    sec3, members3 = members_section(*FLOOR)
+    sec4, members4 = members_section(*FLOOR_FTG_FTG, mk="FTG-FTG")
+    lines += sec + sec2 + sec3 + sec4 + findings(found, members, members2, (members3, members4))
     Path(doc).write_text("\n".join(lines) + "\n")
     print(f"wrote {doc}")
     return found
@@ -637,10 +667,11 @@ def report(doc):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("what", choices=["run", "meshes", "report"])
+    ap.add_argument("--only", choices=["floor"], help="run only the meshes and members with the altitude floor")
     ap.add_argument("--doc", default=str(ROOT / "docs" / "results" / "band-mode.md"))
     a = ap.parse_args()
     if a.what in ("run", "meshes"):
-        run() if a.what == "run" else run_meshes()
+        run(a.only) if a.what == "run" else run_meshes()
         return 0
     report(a.doc)
     return 0

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -281,49 +282,65 @@ double area_of(const std::vector<double>& x, const std::vector<double>& y, const
   return a;
 }
 
-// The moves (the header's rules), in node order; returns how many were kept back.
-std::size_t move_nodes(RawMesh& m, const std::vector<double>& s, const std::vector<uint8_t>& boundary,
-                       const std::vector<std::pair<uint32_t, uint32_t>>& bedges, const Domain& domain, uint64_t seed,
-                       uint64_t body) {
-  const double c = smallest_positive(s);
-  Grid nodes{c, {}}, edges{c, {}};
-  for (uint32_t i = 0; i < m.x.size(); ++i) nodes.add(i, m.x[i], m.y[i]);
-  double reach = 0;  // the largest boundary half-edge
-  for (uint32_t e = 0; e < bedges.size(); ++e) {
-    const auto [a, b] = bedges[e];
-    edges.add(e, 0.5 * (m.x[a] + m.x[b]), 0.5 * (m.y[a] + m.y[b]));
-    reach = std::max(reach, 0.5 * std::hypot(m.x[b] - m.x[a], m.y[b] - m.y[a]));
+// The moves (the header's rules): candidates drawn per node and per try, kept if they pass.
+class Mover {
+ public:
+  Mover(RawMesh& m, const std::vector<double>& s, const std::vector<std::pair<uint32_t, uint32_t>>& bedges,
+        const Domain& domain, uint64_t seed, uint64_t body)
+      : m_(m), s_(s), bedges_(bedges), domain_(domain), seed_(seed), stream_(0x64656c61ULL ^ (body << 32)),
+        nodes_{smallest_positive(s), {}}, edges_{smallest_positive(s), {}} {
+    for (uint32_t i = 0; i < m.x.size(); ++i) nodes_.add(i, m.x[i], m.y[i]);
+    for (uint32_t e = 0; e < bedges.size(); ++e) {
+      const auto [a, b] = bedges[e];
+      edges_.add(e, 0.5 * (m.x[a] + m.x[b]), 0.5 * (m.y[a] + m.y[b]));
+      reach_ = std::max(reach_, 0.5 * std::hypot(m.x[b] - m.x[a], m.y[b] - m.y[a]));
+    }
   }
-  const uint64_t stream = 0x64656c61ULL ^ (body << 32);  // "dela" and the body
-  std::size_t kept = 0;
-  for (uint32_t n = 0; n < m.x.size(); ++n) {
-    if (boundary[n] || s[n] <= 0) continue;
-    const double phi = 2.0 * M_PI * uniform_draw(seed, stream, 2 * uint64_t(n));
-    const double rad = 0.5 * s[n] * std::sqrt(uniform_draw(seed, stream, 2 * uint64_t(n) + 1));
-    const double px = m.x[n] + rad * std::cos(phi), py = m.y[n] + rad * std::sin(phi);
-    bool ok = domain.contains(px, py);
+
+  // Try `attempt` (0, 1, ...) of node n: uniform in a disc of radius s/2 halved per attempt;
+  // the node moves there if the point passes the checks. Returns whether it moved.
+  bool attempt(uint32_t n, uint32_t attempt) {
+    const uint64_t i = 2 * (uint64_t(attempt) * m_.x.size() + n);
+    const double phi = 2.0 * M_PI * uniform_draw(seed_, stream_, i);
+    const double rad = 0.5 * s_[n] * std::ldexp(1.0, -static_cast<int>(attempt)) * std::sqrt(uniform_draw(seed_, stream_, i + 1));
+    const double px = m_.x[n] + rad * std::cos(phi), py = m_.y[n] + rad * std::sin(phi);
+    if (!fits(n, px, py)) return false;
+    place(n, px, py);
+    return true;
+  }
+
+  void place(uint32_t n, double px, double py) {
+    nodes_.remove(n, m_.x[n], m_.y[n]);
+    m_.x[n] = px;
+    m_.y[n] = py;
+    nodes_.add(n, px, py);
+  }
+
+ private:
+  bool fits(uint32_t n, double px, double py) const {
+    bool ok = domain_.contains(px, py);
     if (ok)
-      nodes.near(px, py, 0.5 * s[n], [&](uint32_t k) {
-        if (k != n && std::hypot(m.x[k] - px, m.y[k] - py) < 0.5 * std::min(s[n], s[k] > 0 ? s[k] : s[n])) ok = false;
+      nodes_.near(px, py, 0.5 * s_[n], [&](uint32_t k) {
+        if (k != n && std::hypot(m_.x[k] - px, m_.y[k] - py) < 0.5 * std::min(s_[n], s_[k] > 0 ? s_[k] : s_[n])) ok = false;
       });
     if (ok)
-      edges.near(px, py, 1.05 * reach, [&](uint32_t e) {
-        const auto [a, b] = bedges[e];
-        const double mx = 0.5 * (m.x[a] + m.x[b]), my = 0.5 * (m.y[a] + m.y[b]);
-        const double r = 0.5 * std::hypot(m.x[b] - m.x[a], m.y[b] - m.y[a]);
+      edges_.near(px, py, 1.05 * reach_, [&](uint32_t e) {
+        const auto [a, b] = bedges_[e];
+        const double mx = 0.5 * (m_.x[a] + m_.x[b]), my = 0.5 * (m_.y[a] + m_.y[b]);
+        const double r = 0.5 * std::hypot(m_.x[b] - m_.x[a], m_.y[b] - m_.y[a]);
         if (std::hypot(px - mx, py - my) < 1.05 * r) ok = false;
       });
-    if (!ok) {
-      ++kept;
-      continue;
-    }
-    nodes.remove(n, m.x[n], m.y[n]);
-    m.x[n] = px;
-    m.y[n] = py;
-    nodes.add(n, px, py);
+    return ok;
   }
-  return kept;
-}
+
+  RawMesh& m_;
+  const std::vector<double>& s_;
+  const std::vector<std::pair<uint32_t, uint32_t>>& bedges_;
+  const Domain& domain_;
+  uint64_t seed_, stream_;
+  Grid nodes_, edges_;
+  double reach_ = 0;  // the largest boundary half-edge
+};
 
 // The triangulation's triangles whose centroids lie in the body; refused if a boundary edge,
 // a node or the area was lost.
@@ -346,9 +363,85 @@ std::vector<uint32_t> inside_triangles(const RawMesh& m, const Domain& domain, d
   return out;
 }
 
+// A triangle's smallest altitude: twice its area over its longest edge.
+double smallest_altitude(const RawMesh& m, const uint32_t* v) {
+  double longest = 0;
+  for (int e = 0; e < 3; ++e)
+    longest = std::max(longest, std::hypot(m.x[v[(e + 1) % 3]] - m.x[v[e]], m.y[v[(e + 1) % 3]] - m.y[v[e]]));
+  const double twice_area = std::abs(orient(m.x[v[0]], m.y[v[0]], m.x[v[1]], m.y[v[1]], m.x[v[2]], m.y[v[2]]));
+  return longest > 0 ? twice_area / longest : 0.0;
+}
+
+// The node of triangle v that moved farthest from (x0, y0), or none (-1) if none moved.
+int64_t farthest_moved(const RawMesh& m, const uint32_t* v, const std::vector<double>& x0, const std::vector<double>& y0) {
+  int64_t far = -1;
+  double d_far = 0;
+  for (int k = 0; k < 3; ++k) {
+    const double d = std::hypot(m.x[v[k]] - x0[v[k]], m.y[v[k]] - y0[v[k]]);
+    if (d > d_far) d_far = d, far = v[k];
+  }
+  return far;
+}
+
+// What every new triangle must keep (the header's floor): its smallest altitude and quality.
+struct Floor {
+  double altitude = 0, quality = 0;
+  bool passes(const RawMesh& m, const uint32_t* v) const {
+    return smallest_altitude(m, v) >= altitude &&
+           triangle_quality(m.x[v[0]], m.y[v[0]], m.x[v[1]], m.y[v[1]], m.x[v[2]], m.y[v[2]]) >= quality;
+  }
+};
+
+constexpr uint8_t kRetries = 3;  // shorter draws tried before a node goes back (halving the radius each)
+
+// The floor (the header): triangulates, and while some triangle falls below it, tries its
+// farthest-moved node again from where Gmsh had it at half the radius (kRetries times), else
+// puts it back, and triangulates again. Each pass retires at least one try, so it ends.
+// Returns how many nodes were put back.
+std::size_t keep_floor(RawMesh& m, Mover& mover, const std::vector<double>& x0, const std::vector<double>& y0,
+                       const Floor& floor, const Domain& domain, double area,
+                       const std::vector<std::pair<uint32_t, uint32_t>>& bedges) {
+  std::size_t back = 0;
+  std::vector<uint8_t> tries(m.x.size(), 0);
+  std::vector<uint32_t> undo;
+  for (;;) {
+    m.tri = inside_triangles(m, domain, area, bedges);
+    undo.clear();
+    for (std::size_t k = 0; k < m.tri.size(); k += 3) {
+      if (floor.passes(m, &m.tri[k])) continue;
+      const int64_t n = farthest_moved(m, &m.tri[k], x0, y0);
+      if (n >= 0) undo.push_back(static_cast<uint32_t>(n));
+    }
+    if (undo.empty()) return back;
+    std::sort(undo.begin(), undo.end());
+    undo.erase(std::unique(undo.begin(), undo.end()), undo.end());
+    for (uint32_t n : undo) {
+      mover.place(n, x0[n], y0[n]);
+      if (++tries[n] <= kRetries && mover.attempt(n, tries[n])) continue;
+      tries[n] = kRetries;
+      ++back;
+    }
+  }
+}
+
+// The floor a body's Gmsh mesh sets: `share` of its smallest altitude, and a quality of
+// min(0.5, its lowest); nothing for share 0.
+Floor floor_of(const RawMesh& m, double share) {
+  Floor f;
+  if (share <= 0) return f;
+  f.altitude = INFINITY, f.quality = 0.5;
+  for (std::size_t k = 0; k < m.tri.size(); k += 3) {
+    const uint32_t* v = &m.tri[k];
+    f.altitude = std::min(f.altitude, smallest_altitude(m, v));
+    f.quality = std::min(f.quality, std::abs(triangle_quality(m.x[v[0]], m.y[v[0]], m.x[v[1]], m.y[v[1]], m.x[v[2]], m.y[v[2]])));
+  }
+  f.altitude *= share;
+  return f;
+}
+
 }  // namespace
 
-DelaunayReport delaunay_jitter(RawMesh& m, uint64_t seed, uint64_t body) {
+DelaunayReport delaunay_jitter(RawMesh& m, uint64_t seed, uint64_t body, double share) {
   DelaunayReport r;
   const std::vector<double> s = spacing(m);
   const std::vector<uint8_t> boundary = boundary_nodes(m);
@@ -357,15 +450,21 @@ DelaunayReport delaunay_jitter(RawMesh& m, uint64_t seed, uint64_t body) {
   const std::vector<uint32_t> t0 = m.tri;
   const Domain domain(x0, y0, t0, 2.0 * smallest_positive(s));
   const double area = area_of(x0, y0, t0);
+  const Floor floor = floor_of(m, share);
+  Mover mover(m, s, bedges, domain, seed, body);
   std::size_t interior = 0;
-  for (uint32_t n = 0; n < m.x.size(); ++n) interior += !boundary[n] && s[n] > 0;
-  r.kept = move_nodes(m, s, boundary, bedges, domain, seed, body);
-  r.moved = interior - r.kept;
-  m.tri = inside_triangles(m, domain, area, bedges);
+  for (uint32_t n = 0; n < m.x.size(); ++n)
+    if (!boundary[n] && s[n] > 0) ++interior, mover.attempt(n, 0);
+  r.put_back = keep_floor(m, mover, x0, y0, floor, domain, area, bedges);
+  for (uint32_t n = 0; n < m.x.size(); ++n) r.moved += m.x[n] != x0[n] || m.y[n] != y0[n];
+  r.kept = interior - r.moved - r.put_back;
   r.min_quality = 1;
-  for (std::size_t k = 0; k < m.tri.size(); k += 3)
-    r.min_quality = std::min(r.min_quality, triangle_quality(m.x[m.tri[k]], m.y[m.tri[k]], m.x[m.tri[k + 1]],
-                                                             m.y[m.tri[k + 1]], m.x[m.tri[k + 2]], m.y[m.tri[k + 2]]));
+  r.min_altitude = INFINITY;
+  for (std::size_t k = 0; k < m.tri.size(); k += 3) {
+    const uint32_t* v = &m.tri[k];
+    r.min_quality = std::min(r.min_quality, triangle_quality(m.x[v[0]], m.y[v[0]], m.x[v[1]], m.y[v[1]], m.x[v[2]], m.y[v[2]]));
+    r.min_altitude = std::min(r.min_altitude, smallest_altitude(m, v));
+  }
   return r;
 }
 

@@ -14,6 +14,13 @@
 // Deterministic per seed: nodes are visited in order and the triangulation inserts them in a
 // fixed order. The result is refused (std::runtime_error) if a boundary edge or the area was
 // lost, which the rules above prevent.
+//
+// The altitude floor bounds the stable step: after the triangulation, every triangle whose
+// smallest altitude is below `floor` times the smallest altitude the Gmsh mesh had at its three
+// nodes gets its farthest-moved node put back where Gmsh had it, and the nodes are triangulated
+// again, until no triangle is below (each pass puts at least one node back, so it ends). The
+// element's stable step goes with its smallest altitude, so the body's step is then at least
+// about `floor` times Gmsh's (body key `mesh_altitude_floor`, default 0.8; 0 keeps every move).
 #include <cstdint>
 #include <vector>
 
@@ -23,10 +30,12 @@ namespace shatter {
 
 struct DelaunayReport {
   std::size_t moved = 0, kept = 0;   // interior nodes moved, and left where a move failed the checks
+  std::size_t put_back = 0;          // nodes moved and then put back by the altitude floor
   double min_quality = 1;            // smallest triangle quality after (engine/setup/mesh_jitter.h)
+  double min_altitude = 0;           // smallest triangle altitude after (m)
 };
 
-DelaunayReport delaunay_jitter(RawMesh& mesh, uint64_t seed, uint64_t body);
+DelaunayReport delaunay_jitter(RawMesh& mesh, uint64_t seed, uint64_t body, double floor = 0.8);
 
 // The Delaunay triangulation of the points (counter-clockwise triangles covering their convex
 // hull), for the tests and for delaunay_jitter, which keeps those inside the body.

@@ -361,6 +361,12 @@ void read_bodies(const Reader& root, SceneSpec& s, const std::string& scene_dir)
     bs.mesh_size = b.positive("mesh_size");
     bs.mesh_seed = b.whole("mesh_seed", 0.0, " (0: the mesh as Gmsh makes it)");
     bs.mesh_delaunay = b.choice("mesh_jitter", {"moves", "delaunay"}, "moves") == "delaunay";
+    bs.mesh_altitude_floor = b.number("mesh_altitude_floor", 0.8);
+    if (!(bs.mesh_altitude_floor >= 0 && bs.mesh_altitude_floor <= 1))
+      b.fail("mesh_altitude_floor", "must lie in [0, 1] (a fraction of the Gmsh mesh's smallest altitude), got " +
+                                        Reader::num(bs.mesh_altitude_floor));
+    if (b.has("mesh_altitude_floor") && !bs.mesh_delaunay)
+      b.fail("mesh_altitude_floor", "applies only with mesh_jitter = \"delaunay\"");
     if (b.has("velocity")) bs.velocity = b.vec2("velocity");
     s.velocity_pos.push_back(b.has("velocity") ? b.where(*b.get("velocity")) : b.here());
 
