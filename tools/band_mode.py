@@ -86,7 +86,7 @@ def sizes(h):
     return [f"bodies.{b}.refine.0.size={h!r}" for b in BODIES]
 
 
-def members_cmd(mk, n, d, kind):
+def members_cmd(mk, d, n, kind):
     """lg-impact's command for make-up mk's strength seeds 1..n at 1 mm on a mesh of `kind`."""
     cmd = [str(BIN / "lg-impact"), mk, "--members", str(n), "--first-seed", "1", "--fine", "0.001", "--end-time", "3e-4",
            "--checkpoint-every", "1e-4", "--jobs", "1", "--out-dir", str(OUT / d)]
