@@ -79,14 +79,15 @@ double first_row(const RawMesh& m, double w, double h) {
 // per m (measured: 0.96; a straight row is 1), and so does the moved mesh of mesh_jitter =
 // "moves" (0.87); the new triangulation holds at most 0.75 (measured 0.6 on the beam's ply). The
 // quality floor 0.3 is below the 0.4-0.5 measured for seeds 1-5. All without the altitude floor
-// (0), which the next test takes.
+// and with every node free to move (0, 0), as the option was first built; the next tests take
+// the defaults.
 TEST(MeshDelaunay, JitterKeepsTheOutlineAndTakesAwayTheRows) {
   const double W = 0.1, H = 0.008, h = 0.001;
   const RawMesh base = testing::gmsh_plate(W, H, h);
   RawMesh a = base, b = base, c = base, moves = base;
-  const DelaunayReport r = delaunay_jitter(a, 1, 0, 0.0);
-  delaunay_jitter(b, 1, 0, 0.0);
-  delaunay_jitter(c, 2, 0, 0.0);
+  const DelaunayReport r = delaunay_jitter(a, 1, 0, 0.0, 0.0);
+  delaunay_jitter(b, 1, 0, 0.0, 0.0);
+  delaunay_jitter(c, 2, 0, 0.0, 0.0);
   jitter_mesh(moves, 1, 0);
   EXPECT_EQ(a.x, b.x);
   EXPECT_EQ(a.tri, b.tri);
@@ -149,6 +150,47 @@ TEST(MeshDelaunay, AltitudeFloorBoundsTheStepAndKeepsTheMoves) {
     rows += first_row(floored, W, h) / 5.0;
   }
   EXPECT_LE(rows, 0.85);
+}
+
+// mesh_jitter_within (default 2): on a strip graded from 3 mm to a 1 mm box, the interior nodes
+// whose mean edge length exceeds twice the smallest keep Gmsh's place exactly, the rest move as
+// before (at least 75 % of them; measured 298 of 370 for seed 3), and with 0 the coarse nodes
+// move too (measured 47 of the 58).
+TEST(MeshDelaunay, OnlyTheFineNodesMoveWithin) {
+  const std::string refine = "[[bodies.refine]]\nmin = [0.03, 0.0]\nmax = [0.07, 0.008]\nsize = 0.001\ntransition = 0.01\n";
+  const SceneSpec spec = load_scene_text(testing::plate_scene(0.1, 0.008, 0.003, 1e-6, refine), "graded.toml");
+  GmshSession g;
+  const RawMesh base = mesh_body(g, spec.bodies[0]);
+  const std::vector<uint8_t> edge = boundary_nodes(base);
+  std::vector<double> sum(base.x.size(), 0), count(base.x.size(), 0);
+  for (std::size_t t = 0; t < base.triangles(); ++t)
+    for (int e = 0; e < 3; ++e) {
+      const uint32_t a = base.tri[3 * t + e], b = base.tri[3 * t + (e + 1) % 3];
+      const double l = std::hypot(base.x[b] - base.x[a], base.y[b] - base.y[a]);
+      sum[a] += l, sum[b] += l, count[a] += 1, count[b] += 1;
+    }
+  double finest = INFINITY;
+  for (std::size_t i = 0; i < sum.size(); ++i) finest = std::min(finest, sum[i] / count[i]);
+  RawMesh fine = base, every = base;
+  const DelaunayReport r = delaunay_jitter(fine, 3, 0);
+  const DelaunayReport all = delaunay_jitter(every, 3, 0, 0.8, 0.0);
+  std::size_t coarse = 0, fine_nodes = 0, coarse_moved = 0;
+  for (std::size_t i = 0; i < base.x.size(); ++i) {
+    if (edge[i]) continue;
+    if (sum[i] / count[i] > 2 * finest) {
+      ++coarse;
+      EXPECT_EQ(fine.x[i], base.x[i]);
+      EXPECT_EQ(fine.y[i], base.y[i]);
+      coarse_moved += every.x[i] != base.x[i] || every.y[i] != base.y[i];
+    } else {
+      ++fine_nodes;
+    }
+  }
+  EXPECT_GT(coarse, 20u);
+  EXPECT_EQ(r.coarse, coarse);
+  EXPECT_EQ(all.coarse, 0u);
+  EXPECT_GT(coarse_moved, coarse / 2);
+  EXPECT_GE(r.moved, static_cast<std::size_t>(0.75 * static_cast<double>(fine_nodes)));
 }
 
 }  // namespace

@@ -50,12 +50,16 @@ MESHES = {"1 mm, Gmsh's mesh": (0.001, 0, "moves"), "1 mm, mesh_seed 1": (0.001,
           "0.5 mm, mesh_seed 1, delaunay": (0.0005, 1, "delaunay"),
           "0.5 mm, mesh_seed 1, delaunay, floor 0.8": (0.0005, 1, "floor")}
 JITTERED = ("top", "pvb", "bottom")
-# The jitter kinds: mesh_seed's moves; the new triangulation without the altitude floor (0, as
-# it was first run); the same with the default floor 0.8 (engine/setup/mesh_delaunay.h).
-KINDS = {"moves": ["mesh_jitter=moves"], "delaunay": ["mesh_jitter=delaunay", "mesh_altitude_floor=0"],
-         "floor": ["mesh_jitter=delaunay", "mesh_altitude_floor=0.8"]}
-KIND_TEXT = {"delaunay": "`mesh_jitter = \"delaunay\"` with `mesh_altitude_floor = 0`",
-             "floor": "`mesh_jitter = \"delaunay\"` with the default `mesh_altitude_floor = 0.8`"}
+# The jitter kinds: mesh_seed's moves; the new triangulation as it was first run (no altitude
+# floor, every interior node moved); the same with the defaults: the floor 0.8 and only the fine
+# part's nodes moved (engine/setup/mesh_delaunay.h).
+KINDS = {"moves": ["mesh_jitter=moves"],
+         "delaunay": ["mesh_jitter=delaunay", "mesh_altitude_floor=0", "mesh_jitter_within=0"],
+         "floor": ["mesh_jitter=delaunay", "mesh_altitude_floor=0.8", "mesh_jitter_within=2"]}
+KIND_TEXT = {"delaunay": "`mesh_jitter = \"delaunay\"` with `mesh_altitude_floor = 0` and `mesh_jitter_within = 0` "
+                         "(every interior node free to move)",
+             "floor": "`mesh_jitter = \"delaunay\"` with the defaults `mesh_altitude_floor = 0.8` and "
+                      "`mesh_jitter_within = 2` (only nodes spaced up to twice the smallest move)"}
 # FTG-ANG-weibull's strength seeds 1-6 at 1 mm on the new triangulation, without and with the
 # altitude floor, against the same seeds on Gmsh's mesh in docs/results/zone-edge.md: (folder,
 # seeds, kind).

@@ -344,7 +344,7 @@ void take_meshes(const SceneSpec& spec, std::vector<RawMesh> meshes, Build& B) {
     RawMesh& m = B.meshes[b];
     orient_counter_clockwise(m);
     if (spec.bodies[b].mesh_seed && spec.bodies[b].mesh_delaunay)
-      delaunay_jitter(m, spec.bodies[b].mesh_seed, b, spec.bodies[b].mesh_altitude_floor);  // engine/setup/mesh_delaunay.h
+      delaunay_jitter(m, spec.bodies[b].mesh_seed, b, spec.bodies[b].mesh_altitude_floor, spec.bodies[b].mesh_jitter_within);  // engine/setup/mesh_delaunay.h
     else if (spec.bodies[b].mesh_seed)
       jitter_mesh(m, spec.bodies[b].mesh_seed, b);  // engine/setup/mesh_jitter.h
     Box box;

@@ -441,7 +441,7 @@ Floor floor_of(const RawMesh& m, double share) {
 
 }  // namespace
 
-DelaunayReport delaunay_jitter(RawMesh& m, uint64_t seed, uint64_t body, double share) {
+DelaunayReport delaunay_jitter(RawMesh& m, uint64_t seed, uint64_t body, double share, double within) {
   DelaunayReport r;
   const std::vector<double> s = spacing(m);
   const std::vector<uint8_t> boundary = boundary_nodes(m);
@@ -452,12 +452,17 @@ DelaunayReport delaunay_jitter(RawMesh& m, uint64_t seed, uint64_t body, double 
   const double area = area_of(x0, y0, t0);
   const Floor floor = floor_of(m, share);
   Mover mover(m, s, bedges, domain, seed, body);
+  const double finest = smallest_positive(s), widest = within > 0 ? within * finest : INFINITY;
   std::size_t interior = 0;
-  for (uint32_t n = 0; n < m.x.size(); ++n)
-    if (!boundary[n] && s[n] > 0) ++interior, mover.attempt(n, 0);
+  for (uint32_t n = 0; n < m.x.size(); ++n) {
+    if (boundary[n] || s[n] <= 0) continue;
+    ++interior;
+    if (s[n] <= widest) mover.attempt(n, 0);
+    else ++r.coarse;
+  }
   r.put_back = keep_floor(m, mover, x0, y0, floor, domain, area, bedges);
   for (uint32_t n = 0; n < m.x.size(); ++n) r.moved += m.x[n] != x0[n] || m.y[n] != y0[n];
-  r.kept = interior - r.moved - r.put_back;
+  r.kept = interior - r.moved - r.put_back - r.coarse;
   r.min_quality = 1;
   r.min_altitude = INFINITY;
   for (std::size_t k = 0; k < m.tri.size(); k += 3) {

@@ -21,6 +21,17 @@
 // again, until no triangle is below (each pass puts at least one node back, so it ends). The
 // element's stable step goes with its smallest altitude, so the body's step is then at least
 // about `floor` times Gmsh's (body key `mesh_altitude_floor`, default 0.8; 0 keeps every move).
+// The damped element's limit falls faster than its altitude (engine/core/timestep.h: the
+// viscous ratio grows with the frequency), and the joints' penalties add to it, so the step
+// falls by more than the floor: the beam at 1 mm steps 1.51 times as often with the floor 0.8
+// (docs/results/band-mode.md), 2.85 times without it.
+//
+// Only the nodes where cracks are resolved move: an interior node whose mean edge length is
+// more than `within` times the body's smallest keeps Gmsh's place (body key
+// `mesh_jitter_within`, default 2; 0 moves every node). In the beam's coarse part (3 mm, three
+// elements through the tempered ply) a randomised triangulation let the tempering stress alone
+// damage a core joint at rest in one of six strength seeds, with and without the floor, where
+// Gmsh's regular mesh held in 120 members (docs/results/band-mode.md).
 #include <cstdint>
 #include <vector>
 
@@ -31,11 +42,12 @@ namespace shatter {
 struct DelaunayReport {
   std::size_t moved = 0, kept = 0;   // interior nodes moved, and left where a move failed the checks
   std::size_t put_back = 0;          // nodes moved and then put back by the altitude floor
+  std::size_t coarse = 0;            // interior nodes left in place for their spacing (`within`)
   double min_quality = 1;            // smallest triangle quality after (engine/setup/mesh_jitter.h)
   double min_altitude = 0;           // smallest triangle altitude after (m)
 };
 
-DelaunayReport delaunay_jitter(RawMesh& mesh, uint64_t seed, uint64_t body, double floor = 0.8);
+DelaunayReport delaunay_jitter(RawMesh& mesh, uint64_t seed, uint64_t body, double floor = 0.8, double within = 2.0);
 
 // The Delaunay triangulation of the points (counter-clockwise triangles covering their convex
 // hull), for the tests and for delaunay_jitter, which keeps those inside the body.

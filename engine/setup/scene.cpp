@@ -365,8 +365,12 @@ void read_bodies(const Reader& root, SceneSpec& s, const std::string& scene_dir)
     if (!(bs.mesh_altitude_floor >= 0 && bs.mesh_altitude_floor <= 1))
       b.fail("mesh_altitude_floor", "must lie in [0, 1] (a fraction of the Gmsh mesh's smallest altitude), got " +
                                         Reader::num(bs.mesh_altitude_floor));
-    if (b.has("mesh_altitude_floor") && !bs.mesh_delaunay)
-      b.fail("mesh_altitude_floor", "applies only with mesh_jitter = \"delaunay\"");
+    bs.mesh_jitter_within = b.number("mesh_jitter_within", 2.0);
+    if (!(bs.mesh_jitter_within == 0 || bs.mesh_jitter_within >= 1))
+      b.fail("mesh_jitter_within", "must be 0 (every node moves) or at least 1 (a multiple of the body's smallest node spacing), got " +
+                                       Reader::num(bs.mesh_jitter_within));
+    for (const char* key : {"mesh_altitude_floor", "mesh_jitter_within"})
+      if (b.has(key) && !bs.mesh_delaunay) b.fail(key, "applies only with mesh_jitter = \"delaunay\"");
     if (b.has("velocity")) bs.velocity = b.vec2("velocity");
     s.velocity_pos.push_back(b.has("velocity") ? b.where(*b.get("velocity")) : b.here());
 

@@ -76,7 +76,8 @@ struct BodySpec {
   double mesh_size = 0;
   uint64_t mesh_seed = 0;            // 0: Gmsh's mesh; N: its interior nodes moved by seed N (engine/setup/mesh_jitter.h)
   bool mesh_delaunay = false;        // mesh_jitter = "delaunay": moved by half their spacing and triangulated anew (mesh_delaunay.h)
-  double mesh_altitude_floor = 0.8;  // with mesh_delaunay: no triangle's altitude below this share of Gmsh's at its nodes
+  double mesh_altitude_floor = 0.8;  // with mesh_delaunay: no triangle's altitude below this share of Gmsh's smallest
+  double mesh_jitter_within = 2.0;   // with mesh_delaunay: only nodes spaced up to this multiple of the smallest move
   Vec2 velocity{0.0, 0.0};
   ShapeSpec shape;
   std::vector<RefineSpec> refine;

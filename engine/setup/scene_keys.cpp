@@ -23,7 +23,7 @@ const std::map<std::string, std::vector<std::string>>& table_keys() {
         "softening_form", "energy", "pre_peak_share", "shear_friction", "strength"}},
       {"materials.*.fracture.strength", {"distribution", "modulus", "scale", "flaws", "reference", "seed"}},
       {"materials.*.fracture.softening", {"a", "b", "c"}},
-      {"bodies[]", {"name", "material", "mesh_size", "mesh_seed", "mesh_jitter", "mesh_altitude_floor", "velocity", "shape", "refine", "residual_stress"}},
+      {"bodies[]", {"name", "material", "mesh_size", "mesh_seed", "mesh_jitter", "mesh_altitude_floor", "mesh_jitter_within", "velocity", "shape", "refine", "residual_stress"}},
       {"bodies[].shape:rectangle", {"type", "min", "max"}},
       {"bodies[].shape:impactor", {"type", "tip", "width", "height", "radius"}},
       {"bodies[].shape:polygon", {"type", "points"}},
