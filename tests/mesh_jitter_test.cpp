@@ -62,17 +62,17 @@ TEST(MeshJitter, KeepsTheOutlineTheAreaAndTheQualityBound) {
 
 // The 50 x 25 mm glass plate with a V notch at mid-height of the two crack tests, at 0.8 mm with
 // the given mesh seed, its long faces moved apart at 0.2 m/s and along at +-vx (0: Mode I).
-std::string notched_plate(uint64_t seed, double vx, double end) {
+std::string notched_plate(uint64_t seed, double vx, double end, const char* jitter = "moves") {
   return fmt::format(
       "[time]\nend = {}\n[output]\nseries_every = 1e-6\n"
       "[materials.glass]\ndensity = 2500.0\nyoung = 70.0e9\npoisson = 0.2\n"
       "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n"
-      "[[bodies]]\nname = \"plate\"\nmaterial = \"glass\"\nmesh_size = 0.0008\nmesh_seed = {}\n"
+      "[[bodies]]\nname = \"plate\"\nmaterial = \"glass\"\nmesh_size = 0.0008\nmesh_seed = {}\nmesh_jitter = \"{}\"\n"
       "shape = {{ type = \"polygon\", points = [[0.0, 0.0], [0.05, 0.0], [0.05, 0.025], [0.0, 0.025], "
       "[0.0, 0.0135], [0.01, 0.0125], [0.0, 0.0115]] }}\n"
       "[[supports]]\nbody = \"plate\"\nmin = [0.0, 0.0]\nmax = [0.05, 0.0]\nvelocity = [{}, -0.2]\n"
       "[[supports]]\nbody = \"plate\"\nmin = [0.0, 0.025]\nmax = [0.05, 0.025]\nvelocity = [{}, 0.2]\n",
-      end, seed, vx == 0 ? 0.0 : -vx, vx);
+      end, seed, jitter, vx == 0 ? 0.0 : -vx, vx);
 }
 
 // Runs the scene and fits a line through its first `count` breaks in x in (x_from, x_to): the
@@ -102,16 +102,20 @@ double crack_direction(const std::string& scene, double x_from, double x_to, int
 // along the notch's bisector (0 degrees). Tolerance: a line fitted through breaks scattered
 // by about one element (0.8 mm) over the first 10 mm is good to atan(0.8 / 10) = 4.6 deg;
 // each seed within twice that, their mean within it.
+// Both jitters: mesh_seed's moves and mesh_jitter = "delaunay" (its defaults).
 TEST(MeshJitter, ModeICrackRunsAlongTheNotchOverFiveSeeds) {
-  double sum = 0;
-  for (uint64_t seed = 1; seed <= 5; ++seed) {
-    const double angle = crack_direction(notched_plate(seed, 0.0, 2.2e-5), 0.0105, 0.025, 20);
-    ASSERT_GT(angle, -999) << "seed " << seed << ": the crack did not run 20 joints past the notch";
-    std::printf("mesh seed %llu: first 20 breaks past the tip run at %.2f deg\n", static_cast<unsigned long long>(seed), angle);
-    EXPECT_LT(std::abs(angle), 9.2) << "seed " << seed;
-    sum += angle;
+  for (const char* jitter : {"moves", "delaunay"}) {
+    double sum = 0;
+    for (uint64_t seed = 1; seed <= 5; ++seed) {
+      const double angle = crack_direction(notched_plate(seed, 0.0, 2.2e-5, jitter), 0.0105, 0.025, 20);
+      ASSERT_GT(angle, -999) << jitter << " seed " << seed << ": the crack did not run 20 joints past the notch";
+      std::printf("%s, mesh seed %llu: first 20 breaks past the tip run at %.2f deg\n", jitter,
+                  static_cast<unsigned long long>(seed), angle);
+      EXPECT_LT(std::abs(angle), 9.2) << jitter << " seed " << seed;
+      sum += angle;
+    }
+    EXPECT_LT(std::abs(sum / 5), 4.6) << jitter;
   }
-  EXPECT_LT(std::abs(sum / 5), 4.6);
 }
 
 // The same plate under mixed-mode loading: its long faces also sheared (the top moved +x, the
@@ -130,18 +134,20 @@ TEST(MeshJitter, MixedModeCrackKinksBetweenTheTipAndTheFarFieldDirections) {
   const double far = -(90 - std::atan(lambda1 / 0.4) * 180 / M_PI);
   EXPECT_NEAR(kink, -35.4, 0.05);
   EXPECT_NEAR(far, -19.3, 0.05);
-  double sum = 0;
-  for (uint64_t seed = 1; seed <= 5; ++seed) {
-    const double angle = crack_direction(notched_plate(seed, 0.2, 2.6e-5), 0.0105, 1.0, 20);
-    ASSERT_GT(angle, -999) << "seed " << seed << ": the crack did not run 20 joints past the notch";
-    std::printf("mesh seed %llu: first 20 breaks past the tip run at %.2f deg (band %.1f to %.1f)\n",
-                static_cast<unsigned long long>(seed), angle, kink, far);
-    EXPECT_GT(angle, kink - 9.2) << "seed " << seed;
-    EXPECT_LT(angle, far + 9.2) << "seed " << seed;
-    sum += angle;
+  for (const char* jitter : {"moves", "delaunay"}) {
+    double sum = 0;
+    for (uint64_t seed = 1; seed <= 5; ++seed) {
+      const double angle = crack_direction(notched_plate(seed, 0.2, 2.6e-5, jitter), 0.0105, 1.0, 20);
+      ASSERT_GT(angle, -999) << jitter << " seed " << seed << ": the crack did not run 20 joints past the notch";
+      std::printf("%s, mesh seed %llu: first 20 breaks past the tip run at %.2f deg (band %.1f to %.1f)\n", jitter,
+                  static_cast<unsigned long long>(seed), angle, kink, far);
+      EXPECT_GT(angle, kink - 9.2) << jitter << " seed " << seed;
+      EXPECT_LT(angle, far + 9.2) << jitter << " seed " << seed;
+      sum += angle;
+    }
+    EXPECT_GT(sum / 5, kink - 4.6) << jitter;
+    EXPECT_LT(sum / 5, far + 4.6) << jitter;
   }
-  EXPECT_GT(sum / 5, kink - 4.6);
-  EXPECT_LT(sum / 5, far + 4.6);
 }
 
 TEST(MeshJitter, BadSeedNamesTheLineAndTheKey) {
@@ -207,18 +213,18 @@ CrackWork crack_work(const std::string& scene) {
 
 // The work of the broken joints per unit of their length over mesh seeds 1-5 at 0.8 and 0.4 mm,
 // each within [lo, hi] G; returns the two sizes' means.
-std::array<double, 2> work_per_length(double shear_v, double lo, double hi, const char* name) {
+std::array<double, 2> work_per_length(double shear_v, double lo, double hi, const char* name, const char* jitter = "moves") {
   constexpr double kG = 10.0;
   std::array<double, 2> mean{0, 0};
   int k = 0;
   for (double h : {0.0008, 0.0004}) {
     for (uint64_t seed = 1; seed <= 5; ++seed) {
-      std::string s = notched_plate(seed, shear_v, 4.5e-5);
+      std::string s = notched_plate(seed, shear_v, 4.5e-5, jitter);
       s.replace(s.find("mesh_size = 0.0008"), 18, fmt::format("mesh_size = {}", h));
       const CrackWork c = crack_work(s);
       EXPECT_GT(c.length, 0.04) << name << ": the crack should cross the plate's 40 mm beyond the notch";
       const double wl = c.length > 0 ? c.broken_work / c.length : 0.0;
-      std::printf("%s, h %.2g mm, seed %llu: %zu broken, L %.4g mm, W_b/L %.4g, W_d/L %.4g J/m^2\n", name, h * 1e3,
+      std::printf("%s (%s), h %.2g mm, seed %llu: %zu broken, L %.4g mm, W_b/L %.4g, W_d/L %.4g J/m^2\n", name, jitter, h * 1e3,
                   static_cast<unsigned long long>(seed), c.broken, c.length * 1e3, wl,
                   c.length > 0 ? c.damaged_work / c.length : 0.0);
       EXPECT_GE(wl, lo * kG * 0.99) << name << " h " << h << " seed " << seed;
@@ -248,6 +254,15 @@ TEST(MeshJitter, FractureWorkPerCrackLength) {
   const auto mode_i = work_per_length(0.0, 5.0 / 6.0, 1.0, "Mode I");
   EXPECT_NEAR(mode_i[0], mode_i[1], 0.5);
   const auto mixed = work_per_length(0.2, 1.0 / 3.0, std::sqrt(2.0), "mixed mode");
+  EXPECT_NEAR(mixed[0], mixed[1], 0.5);
+}
+
+// The same oracles on the new triangulation (mesh_jitter = "delaunay", its defaults; measured:
+// Mode I 8.81 against 8.89 J/m^2, mixed 8.77 against 8.89, every seed within its band).
+TEST(MeshJitter, FractureWorkPerCrackLengthOnTheNewTriangulation) {
+  const auto mode_i = work_per_length(0.0, 5.0 / 6.0, 1.0, "Mode I", "delaunay");
+  EXPECT_NEAR(mode_i[0], mode_i[1], 0.5);
+  const auto mixed = work_per_length(0.2, 1.0 / 3.0, std::sqrt(2.0), "mixed mode", "delaunay");
   EXPECT_NEAR(mixed[0], mixed[1], 0.5);
 }
 
