@@ -525,7 +525,7 @@ def members_section(d, n, kind, mk="FTG-ANG"):
         if status.exists() and status.read_text().startswith("failed"):
             why = status.read_text().split(": ", 1)[-1].strip()
             lines.append(f"| {k} | - | failed: {why[:300]} | - | - | - | - | - | - | - |")
-            found.append((k, None, None, None))
+            found.append((k, None, None, None, None))
             continue
         if not finished(path):
             lines.append(f"| {k} | - | {'not finished' if path.with_suffix('.out').exists() else 'not run'} | - | - | - | - | - | - | - |")
@@ -542,7 +542,8 @@ def members_section(d, n, kind, mk="FTG-ANG"):
         beyond = out_x > m["zone"]
         farthest = float(out_x[beyond].max()) if beyond.any() else None
         outside = f"{int(beyond.sum())}" + (f", {farthest * 1e3:.0f}" if farthest else "")
-        found.append((k, near, gface, (int(beyond.sum()), farthest, m["zone"], m["width"])))
+        found.append((k, near, gface, (int(beyond.sum()), farthest, m["zone"], m["width"]),
+                      b if b["far"] is not None and b["length"] >= crack_zones.BAND_MIN else None))
         if b["far"] is None or b["length"] < crack_zones.BAND_MIN:
             lines.append(f"| {k} | {m['all_triangles']} | {b['length'] * 1e3:.0f} | {near * 1e3:.0f} | - | - | {outside} | {first} | {before} | {gtext} |")
         else:
@@ -600,20 +601,28 @@ def mesh_findings(one, members, ftg_ftg, spec):
     d, _, kind = spec
     name = "the mesh without rows (" + KIND_TEXT[kind] + ")"
     out = []
-    ran = [(k, v) for k, v, _, _ in members if v is not None]
+    ran = [(k, v) for k, v, _, _, _ in members if v is not None]
     if ran and one and one.get("face") is not None:
         out.append(f"- On {name} the broken horizontal joints within 1.5 mm of "
                    "the face measure " + ", ".join(f"{v * 1e3:.0f}" for _, v in ran) + " mm in strength seeds "
                    + ", ".join(str(k) for k, _ in ran) + f", against {one['face'] * 1e3:.0f} mm for seed 1 on Gmsh's mesh "
                    "(the figure above shows what breaks instead).")
-    past = [(k, o) for k, v, _, o in members if o is not None and o[0] > 0]
+    past = [(k, o) for k, v, _, o, _ in members if o is not None and o[0] > 0]
     if past:
         zone, width = past[0][1][2], past[0][1][3]
         out.append(f"- On that mesh the top ply breaks beyond the fine zone (|x| > {zone * 1e3:.0f} mm, its transition to "
                    f"the coarse size {width * 1e3:.0f} mm wide) in strength seeds " + ", ".join(str(k) for k, _ in past)
                    + ", out to " + ", ".join(f"{o[1] * 1e3:.0f}" for _, o in past) + " mm: there the zone does not "
                    "cover every crack.")
-    ran2 = [(k, v, g) for k, v, g, _ in ftg_ftg if v is not None]
+    upper = [(mk, k, b) for mk, rows in (("FTG-ANG", members), ("FTG-FTG", ftg_ftg)) for k, _, _, _, b in rows
+             if b is not None and b["height"] > 4e-3]
+    if upper:
+        out.append(f"- On that mesh the bands (at least {crack_zones.BAND_MIN * 1e3:.0f} mm of horizontal breaks beyond |x| = 20 mm) "
+                   "lie in the ply's upper half, near the impacted face, in " + ", ".join(f"{mk} seed {k}" for mk, k, _ in upper)
+                   + ": " + ", ".join(f"{b['length'] * 1e3:.0f} mm at a median {b['height'] * 1e3:.2f} mm above the lower face, "
+                                      f"out to {b['far'] * 1e3:.0f} mm" for _, _, b in upper)
+                   + ". Whether that follows the mesh as the lower face's band did is not measured.")
+    ran2 = [(k, v, g) for k, v, g, _, _ in ftg_ftg if v is not None]
     if ran2:
         out.append(f"- FTG-FTG on {name}: " + ", ".join(f"{v * 1e3:.0f}" for _, v, _ in ran2)
                    + " mm of horizontal joints within 1.5 mm of the face in strength seeds " + ", ".join(str(k) for k, _, _ in ran2)
@@ -626,7 +635,7 @@ def mesh_findings(one, members, ftg_ftg, spec):
                    f"{dt_ref:.4g} s on Gmsh's mesh, {dt_ref / dt_new:.2f} times the steps (the row table's smallest "
                    "altitudes)" + ("; the moves bound each node's triangles' quality, the new triangulation without "
                                    "the floor does not." if kind == "delaunay" else "."))
-    refused = [k for k, v, _, _ in members if v is None]
+    refused = [k for k, v, _, _, _ in members if v is None]
     if refused:
         out.append(f"- Refused on {name}: strength seed " + ", ".join(map(str, refused)) + " (the table's "
                    "reason: the tempering stress alone damages a joint at rest, where Gmsh's mesh of the same seed ran). "

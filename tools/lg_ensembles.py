@@ -40,6 +40,7 @@ QUANTITIES = [("first_break_top_ms", "first break, top ply (ms)"), ("first_break
 
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+PLY_HALF_MM = 4.0  # half the beam's 8 mm glass ply (tools/lg_beam_scenes.py), mm
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..")) + "/"  # stripped from the paths a page shows
 import crack_zones  # noqa: E402  (band: the top ply's crack along its lower face)
 import lg_report  # noqa: E402  (scene_drift_of: the banner of a run made with an earlier scene)
@@ -92,9 +93,10 @@ def deterministic(dirname, makeup):
 
 
 def band_line(src, d, mk, rows):
-    """How many members break the top ply along its lower face (a band, tools/crack_zones.py),
-    where the bands end, and the same for the deterministic run."""
-    ends, lengths, n = [], [], 0
+    """How many members break the top ply along a horizontal band (tools/crack_zones.py), where
+    the bands end and at what height (the lower or the upper half of the ply), and the same for
+    the deterministic run."""
+    ends, lengths, heights, n = [], [], [], 0
     for r in rows:
         p = os.path.join(d, f"member-{int(r['member']):04d}.h5")
         if r["status"] != "done" or not os.path.exists(p):
@@ -104,6 +106,7 @@ def band_line(src, d, mk, rows):
         if b["length"] >= crack_zones.BAND_MIN:
             ends.append(b["far"] * 1e3)
             lengths.append(b["length"] * 1e3)
+            heights.append(b["height"] * 1e3)
     if not n:
         return None
     det = os.path.join(src, "deterministic", mk + "-rs.h5")
@@ -112,10 +115,15 @@ def band_line(src, d, mk, rows):
         b = crack_zones.band(crack_zones.top_ply_breaks(det))
         dtext = (f"; the deterministic run: {b['length'] * 1e3:.0f} mm to |x| = {b['far'] * 1e3:.0f} mm"
                  if b["length"] >= crack_zones.BAND_MIN else "; the deterministic run: none")
-    return (f"- the top ply breaks along its lower face (a band: at least {crack_zones.BAND_MIN * 1e3:g} mm of broken "
+    low = [h for h in heights if h < PLY_HALF_MM]
+    high = [h for h in heights if h >= PLY_HALF_MM]
+    where = "; ".join(f"{len(hs)} in the ply's {half} half (median height {min(hs):.2f}-{max(hs):.2f} mm above its lower face)"
+                      for hs, half in ((low, "lower"), (high, "upper, impacted")) if hs)
+    return (f"- the top ply breaks along a horizontal band (at least {crack_zones.BAND_MIN * 1e3:g} mm of broken "
             f"horizontal joints beyond |x| = {crack_zones.CONE * 1e3:g} mm) in {len(ends)} of {n} members"
-            + (f", {min(lengths):.0f}-{max(lengths):.0f} mm long, ending at |x| = {min(ends):.0f}-{max(ends):.0f} mm"
-               if ends else "") + dtext + ". Whether, when and how far it runs changes with the mesh (`zone-edge.md`); it runs in the mesh's first row of edges above the face (`band-mode.md`).")
+            + (f", {min(lengths):.0f}-{max(lengths):.0f} mm long, ending at |x| = {min(ends):.0f}-{max(ends):.0f} mm: {where}"
+               if ends else "") + dtext + ". Whether, when and how far it runs changes with the mesh (`zone-edge.md`); on "
+            "Gmsh's mesh it runs in the first row of edges above the lower face (`band-mode.md`).")
 
 
 def first_dt(log):
