@@ -68,6 +68,8 @@ FLOOR = ("floor", 6, "floor")
 # FTG-FTG's strength seeds 1-3 the same ways, against its v2 ensemble on Gmsh's mesh.
 DELAUNAY_FTG_FTG = ("delaunay", 3, "delaunay")
 FLOOR_FTG_FTG = ("floor", 3, "floor")
+# FTG-ANG's strength seeds 1-2 on the floored mesh at 0.5 mm: whether its bands follow the mesh.
+FLOOR_H500 = ("floor-h500", 2, "floor", 0.0005)
 INTRO = {
     "FTG-ANG": ("On Gmsh's mesh (`zone-edge.md`, the ensemble's row) seeds 1, 2, 3 and 6 have a band, ending at "
                 "|x| = 141, 138, 138 and 138 mm; seed 1 here above, on that mesh, ends at the same 141 mm."),
@@ -90,9 +92,10 @@ def sizes(h):
     return [f"bodies.{b}.refine.0.size={h!r}" for b in BODIES]
 
 
-def members_cmd(mk, d, n, kind):
-    """lg-impact's command for make-up mk's strength seeds 1..n at 1 mm on a mesh of `kind`."""
-    cmd = [str(BIN / "lg-impact"), mk, "--members", str(n), "--first-seed", "1", "--fine", "0.001", "--end-time", "3e-4",
+def members_cmd(mk, d, n, kind, fine=0.001):
+    """lg-impact's command for make-up mk's strength seeds 1..n at a fine zone `fine` (m) on a
+    mesh of `kind`."""
+    cmd = [str(BIN / "lg-impact"), mk, "--members", str(n), "--first-seed", "1", "--fine", repr(fine), "--end-time", "3e-4",
            "--checkpoint-every", "1e-4", "--jobs", "1", "--out-dir", str(OUT / d)]
     for b in JITTERED:
         cmd += ["--set", f"bodies.{b}.mesh_seed=1"] + sum((["--set", f"bodies.{b}.{kv}"] for kv in KINDS[kind]), [])
@@ -114,7 +117,7 @@ def run(only=None):
         # The same FTG-FTG seeds on Gmsh's mesh, for the comparison seed by seed.
         cmds.append([str(lg), "FTG-FTG", "--members", str(DELAUNAY_FTG_FTG[1]), "--first-seed", "1", "--fine", "0.001",
                      "--end-time", "3e-4", "--checkpoint-every", "1e-4", "--jobs", "1", "--out-dir", str(OUT / "gmsh")])
-    cmds += [members_cmd("FTG-ANG", *FLOOR), members_cmd("FTG-FTG", *FLOOR_FTG_FTG)]
+    cmds += [members_cmd("FTG-ANG", *FLOOR), members_cmd("FTG-FTG", *FLOOR_FTG_FTG), members_cmd("FTG-ANG", *FLOOR_H500)]
     for cmd in cmds:
         print(" ".join(cmd), flush=True)
         subprocess.run(cmd, check=True)
@@ -593,7 +596,29 @@ def findings(runs, members, ftg_ftg=(), floor=None):
                           f"{abs(r['ahead_sxy']) / 1e6:.1f} MPa, against the row's 45 MPa strength." if r.get("ahead_sxy") is not None else "."))
     out += mesh_findings(one, members, ftg_ftg, DELAUNAY)
     out += mesh_findings(one, *floor, FLOOR) if floor else []
+    out += half_mm_findings(one, half)
     return out + [""]
+
+
+def half_mm_findings(one, half):
+    """FLOOR_H500's members beside the same seeds at 1 mm on that mesh and seed 1 at 0.5 mm on
+    Gmsh's (RUNS)."""
+    d, n, kind, fine = FLOOR_H500
+    rows = []
+    for k in range(1, n + 1):
+        p, p1 = (OUT / dd / "FTG-ANG-ensemble" / f"member-{k:04d}.h5" for dd in (d, FLOOR[0]))
+        if not (finished(p) and finished(p1)):
+            return []
+        m, m1 = crack_zones.top_ply_breaks(str(p)), crack_zones.top_ply_breaks(str(p1))
+        b, b1 = crack_zones.band(m), crack_zones.band(m1)
+        t = first_breaks(p)
+        rows.append(f"seed {k}: {b['length'] * 1e3:.0f} mm of horizontal breaks beyond |x| = 20 mm (at 1 mm: "
+                    f"{b1['length'] * 1e3:.0f} mm" + (f", median {b1['height'] * 1e3:.2f} mm above the face" if b1["height"] else "")
+                    + f"), {face_band(m) * 1e3:.0f} mm within 1.5 mm of the lower face, first breaks {t[0] * 1e3:.4g} / {t[1] * 1e3:.4g} ms")
+    dt, dt_ref = step_of(OUT / d / "FTG-ANG-ensemble" / "member-0001.log"), step_of(OUT / RUNS["0.5 mm"][0] / "FTG-ANG-ensemble" / "member-0001.log")
+    gm = f"; seed 1 on Gmsh's 0.5 mm mesh: a {half['face'] * 1e3:.0f} mm band {half['height'] * 1e3:.2f} mm above the face" if half and half.get("face") else ""
+    return [f"- At {fine * 1e3:g} mm on the mesh with the defaults (`results/band-mode/{d}`): " + "; ".join(rows) + gm
+            + (f". Its step {dt:.4g} s against {dt_ref:.4g} s on Gmsh's 0.5 mm mesh ({dt_ref / dt:.2f} times the steps)." if dt and dt_ref else ".")]
 
 
 def mesh_findings(one, members, ftg_ftg, spec):
