@@ -147,6 +147,10 @@ TEST(MeshDelaunay, AltitudeFloorBoundsTheStepAndKeepsTheMoves) {
     EXPECT_GE(r.moved, static_cast<std::size_t>(0.75 * static_cast<double>(interior))) << "seed " << seed;
     EXPECT_LE(r.put_back, interior / 50) << "seed " << seed;
     EXPECT_EQ(r.moved + r.kept + r.put_back, interior);
+    RawMesh again = base;
+    delaunay_jitter(again, seed, 0);  // the retries draw from the seed too: the same mesh again
+    EXPECT_EQ(again.x, floored.x);
+    EXPECT_EQ(again.tri, floored.tri);
     rows += first_row(floored, W, h) / 5.0;
   }
   EXPECT_LE(rows, 0.85);
