@@ -60,14 +60,14 @@ KIND_TEXT = {"delaunay": "`mesh_jitter = \"delaunay\"` with `mesh_altitude_floor
                          "(every interior node free to move)",
              "floor": "`mesh_jitter = \"delaunay\"` with the defaults `mesh_altitude_floor = 0.8` and "
                       "`mesh_jitter_within = 2` (only nodes spaced up to twice the smallest move)"}
-# FTG-ANG-weibull's strength seeds 1-6 at 1 mm on the new triangulation, without and with the
-# altitude floor, against the same seeds on Gmsh's mesh in docs/results/zone-edge.md: (folder,
+# FTG-ANG-weibull's strength seeds at 1 mm on the new triangulation (1-6 as first built, 1-20 with
+# its defaults), against the same seeds on Gmsh's mesh in docs/results/zone-edge.md: (folder,
 # seeds, kind).
 DELAUNAY = ("delaunay", 6, "delaunay")
-FLOOR = ("floor", 6, "floor")
-# FTG-FTG's strength seeds 1-3 the same ways, against its v2 ensemble on Gmsh's mesh.
+FLOOR = ("floor", 20, "floor")  # its 20 members are also docs/results/ensembles-delaunay.md's
+# FTG-FTG's strength seeds the same ways (1-3, 1-20), against its v2 ensemble on Gmsh's mesh.
 DELAUNAY_FTG_FTG = ("delaunay", 3, "delaunay")
-FLOOR_FTG_FTG = ("floor", 3, "floor")
+FLOOR_FTG_FTG = ("floor", 20, "floor")
 # FTG-ANG's strength seeds 1-2 on the floored mesh at 0.5 mm: whether its bands follow the mesh.
 FLOOR_H500 = ("floor-h500", 2, "floor", 0.0005)
 INTRO = {
