@@ -285,10 +285,11 @@ double area_of(const std::vector<double>& x, const std::vector<double>& y, const
 // The moves (the header's rules): candidates drawn per node and per try, kept if they pass.
 class Mover {
  public:
+  // cell: the grids' cell size, the smallest spacing.
   Mover(RawMesh& m, const std::vector<double>& s, const std::vector<std::pair<uint32_t, uint32_t>>& bedges,
-        const Domain& domain, uint64_t seed, uint64_t body)
+        const Domain& domain, uint64_t seed, uint64_t body, double cell)
       : m_(m), s_(s), bedges_(bedges), domain_(domain), seed_(seed), stream_(0x64656c61ULL ^ (body << 32)),
-        nodes_{smallest_positive(s), {}}, edges_{smallest_positive(s), {}} {
+        nodes_{cell, {}}, edges_{cell, {}} {
     for (uint32_t i = 0; i < m.x.size(); ++i) nodes_.add(i, m.x[i], m.y[i]);
     for (uint32_t e = 0; e < bedges.size(); ++e) {
       const auto [a, b] = bedges[e];
@@ -383,12 +384,15 @@ int64_t farthest_moved(const RawMesh& m, const uint32_t* v, const std::vector<do
   return far;
 }
 
+double quality_of(const RawMesh& m, const uint32_t* v) {
+  return triangle_quality(m.x[v[0]], m.y[v[0]], m.x[v[1]], m.y[v[1]], m.x[v[2]], m.y[v[2]]);
+}
+
 // What every new triangle must keep (the header's floor): its smallest altitude and quality.
 struct Floor {
   double altitude = 0, quality = 0;
   bool passes(const RawMesh& m, const uint32_t* v) const {
-    return smallest_altitude(m, v) >= altitude &&
-           triangle_quality(m.x[v[0]], m.y[v[0]], m.x[v[1]], m.y[v[1]], m.x[v[2]], m.y[v[2]]) >= quality;
+    return smallest_altitude(m, v) >= altitude && quality_of(m, v) >= quality;
   }
 };
 
@@ -418,8 +422,7 @@ std::size_t keep_floor(RawMesh& m, Mover& mover, const std::vector<double>& x0, 
     for (uint32_t n : undo) {
       mover.place(n, x0[n], y0[n]);
       if (++tries[n] <= kRetries && mover.attempt(n, tries[n])) continue;
-      tries[n] = kRetries;
-      ++back;
+      ++back;  // back where Gmsh had it, it is never the farthest moved again
     }
   }
 }
@@ -433,7 +436,7 @@ Floor floor_of(const RawMesh& m, double share) {
   for (std::size_t k = 0; k < m.tri.size(); k += 3) {
     const uint32_t* v = &m.tri[k];
     f.altitude = std::min(f.altitude, smallest_altitude(m, v));
-    f.quality = std::min(f.quality, std::abs(triangle_quality(m.x[v[0]], m.y[v[0]], m.x[v[1]], m.y[v[1]], m.x[v[2]], m.y[v[2]])));
+    f.quality = std::min(f.quality, std::abs(quality_of(m, v)));
   }
   f.altitude *= share;
   return f;
@@ -448,11 +451,11 @@ DelaunayReport delaunay_jitter(RawMesh& m, uint64_t seed, uint64_t body, double 
   const auto bedges = boundary_edges(m);
   const std::vector<double> x0 = m.x, y0 = m.y;
   const std::vector<uint32_t> t0 = m.tri;
-  const Domain domain(x0, y0, t0, 2.0 * smallest_positive(s));
+  const double finest = smallest_positive(s), widest = within > 0 ? within * finest : INFINITY;
+  const Domain domain(x0, y0, t0, 2.0 * finest);
   const double area = area_of(x0, y0, t0);
   const Floor floor = floor_of(m, share);
-  Mover mover(m, s, bedges, domain, seed, body);
-  const double finest = smallest_positive(s), widest = within > 0 ? within * finest : INFINITY;
+  Mover mover(m, s, bedges, domain, seed, body, finest);
   std::size_t interior = 0;
   for (uint32_t n = 0; n < m.x.size(); ++n) {
     if (boundary[n] || s[n] <= 0) continue;
@@ -467,7 +470,7 @@ DelaunayReport delaunay_jitter(RawMesh& m, uint64_t seed, uint64_t body, double 
   r.min_altitude = INFINITY;
   for (std::size_t k = 0; k < m.tri.size(); k += 3) {
     const uint32_t* v = &m.tri[k];
-    r.min_quality = std::min(r.min_quality, triangle_quality(m.x[v[0]], m.y[v[0]], m.x[v[1]], m.y[v[1]], m.x[v[2]], m.y[v[2]]));
+    r.min_quality = std::min(r.min_quality, quality_of(m, v));
     r.min_altitude = std::min(r.min_altitude, smallest_altitude(m, v));
   }
   return r;
