@@ -68,6 +68,13 @@ STUDIES = {
                      "term came into every glass (here the fine zone is |x| < 50 mm and mu = 0; the variant "
                      "sections add mu = 0.9 by --set). Superseded by `convergence.md` (version 2); kept for the "
                      "runs that chose the current scenes."),
+    "v3": dict(out="convergence-v3", doc="convergence-v3", variants=False, before=None, seeds=[1, 2, 3, 4, 5],
+               jitter=["mesh_jitter=delaunay"],
+               intro="Version 3 of the study: the scenes as `tools/lg_beam_scenes.py` writes them, each glass ply and "
+                     "the PVB on a new triangulation (`mesh_jitter = \"delaunay\"` with its defaults: the altitude "
+                     "floor 0.8, only the fine part's nodes moved; `engine/setup/mesh_delaunay.h`), mesh seeds 1-5; "
+                     "the refinement and step series on mesh seed 1. Gmsh's own mesh (versions 1 and 2) lays rows of "
+                     "edges along the faces that the cracks follow (`band-mode.md`)."),
     "v2": dict(out="convergence-v2", doc="convergence", variants=False, before=None,
                intro="Version 2 of the study: the scenes as `tools/lg_beam_scenes.py` writes them (fine zone "
                      "|x| < 150 mm, fracture.shear_friction = 0.9 in every glass). Version 1 (fine zone 50 mm, "
@@ -75,20 +82,22 @@ STUDIES = {
 }
 
 
-def cases(variants=True):
+def cases(variants=True, seeds=SEEDS, jitter=()):
     """Every case of the study, with the stage that takes it to 5 ms (None: 0.3 ms only); without
     variants only the core series (sizes and safeties, and the mesh seeds at 0.5 mm) and the
-    assembled step bound's cases."""
+    assembled step bound's cases. The refinement and step series run on the first of `seeds`;
+    `jitter` are the body keys (besides mesh_seed) every case sets on the jittered bodies."""
     out = []
+    base = seeds[0]
     for mk in MAKEUPS:
         for h in SIZES:
             for s in SAFETIES:
                 late = {0.001: "B1", 0.0005: "B2"}.get(h)
-                out.append(dict(makeup=mk, fine=h, safety=s, seed=0, late=late))
-        for k in SEEDS[1:]:
+                out.append(dict(makeup=mk, fine=h, safety=s, seed=base, late=late))
+        for k in seeds[1:]:
             out.append(dict(makeup=mk, fine=0.0005, safety=0.8, seed=k, late="C"))
         # The stable step measured on the assembled mesh (time.step_bound, issue 32) at 0.5 mm.
-        out.append(dict(makeup=mk, fine=0.0005, safety=0.8, seed=0, late=None, bound="assembled"))
+        out.append(dict(makeup=mk, fine=0.0005, safety=0.8, seed=base, late=None, bound="assembled"))
         if not variants:
             continue
         for pn in PENALTIES:  # the contact penalty, a numerical parameter, at 0.5 mm
@@ -101,6 +110,8 @@ def cases(variants=True):
                 out.append(dict(makeup=mk, fine=h, safety=s, seed=0, late=late, mu=COULOMB))
         for k in SEEDS[1:]:
             out.append(dict(makeup=mk, fine=0.0005, safety=0.8, seed=k, late="Cm", mu=COULOMB))
+    for c in out:
+        c["jitter"] = list(jitter)
     return out
 
 
@@ -109,29 +120,30 @@ def cases(variants=True):
 STAGES = ["A1", "B1", "A2", "A3", "A4", "A5", "A6", "B1m", "B2", "C", "A7", "B2m", "Cm"]
 
 
-def stage_cases(stage, variants=True):
+def stage_cases(stage, variants=True, seeds=SEEDS, jitter=()):
     """(case, end time) of one stage, cheapest first: A1 the 1 and 0.5 mm cases to 0.3 ms, B1 the
     1 mm ones on to 5 ms, A2 the 0.25 mm ones to 0.3 ms, A3 the contact penalty's cases at 0.5 mm
     to 0.3 ms, A4 the assembled step bound's at 0.5 mm to 0.3 ms, A5 the Coulomb term's at every
     size to 0.3 ms, A6 its step and mesh-seed cases to 0.3 ms, A7 its 0.25 mm step case, B2 the
     0.5 mm refinement and step cases on to 5 ms, C the mesh seeds on to 5 ms; B1m, B2m and Cm take
     the Coulomb term's cases on to 5 ms as B1, B2 and C do the others."""
+    every = cases(variants, seeds, jitter)
     if stage == "A1":
-        todo = [(c, EARLY) for c in cases(variants) if c["fine"] >= 0.0005 and not c.get("pn") and not c.get("mu")]
+        todo = [(c, EARLY) for c in every if c["fine"] >= 0.0005 and not c.get("pn") and not c.get("mu")]
     elif stage == "A2":
-        todo = [(c, EARLY) for c in cases(variants) if c["fine"] < 0.0005 and not c.get("mu")]
+        todo = [(c, EARLY) for c in every if c["fine"] < 0.0005 and not c.get("mu")]
     elif stage == "A5":
-        todo = [(c, EARLY) for c in cases(variants) if c.get("mu") and c["safety"] == 0.8 and c["seed"] == 0]
+        todo = [(c, EARLY) for c in every if c.get("mu") and c["safety"] == 0.8 and c["seed"] == 0]
     elif stage == "A6":
-        todo = [(c, EARLY) for c in cases(variants) if c.get("mu") and c["fine"] >= 0.0005 and (c["safety"], c["seed"]) != (0.8, 0)]
+        todo = [(c, EARLY) for c in every if c.get("mu") and c["fine"] >= 0.0005 and (c["safety"], c["seed"]) != (0.8, 0)]
     elif stage == "A7":
-        todo = [(c, EARLY) for c in cases(variants) if c.get("mu") and c["fine"] < 0.0005 and c["safety"] != 0.8]
+        todo = [(c, EARLY) for c in every if c.get("mu") and c["fine"] < 0.0005 and c["safety"] != 0.8]
     elif stage == "A3":
-        todo = [(c, EARLY) for c in cases(variants) if c.get("pn")]
+        todo = [(c, EARLY) for c in every if c.get("pn")]
     elif stage == "A4":
-        todo = [(c, EARLY) for c in cases(variants) if c.get("bound")]
+        todo = [(c, EARLY) for c in every if c.get("bound")]
     else:
-        todo = [(c, LATE) for c in cases(variants) if c["late"] == stage]
+        todo = [(c, LATE) for c in every if c["late"] == stage]
     # The refinement series (safety 0.8, seed 0) of every make-up before the step and seed cases.
     return sorted(todo, key=lambda ce: (-ce[0]["fine"], ce[0]["seed"], -ce[0]["safety"], ce[0]["makeup"]))
 
@@ -170,6 +182,7 @@ def command(out, c, end):
     if (d / f"{c['makeup']}.checkpoint.h5").exists():
         return [lg, c["makeup"], "--resume"] + common
     sets = [f"time.safety={c['safety']!r}"] + [f"bodies.{b}.mesh_seed={c['seed']}" for b in BODIES_JITTERED]
+    sets += [f"bodies.{b}.{kv}" for b in BODIES_JITTERED for kv in c.get("jitter", [])]
     if c.get("pn"):
         sets.append(f"contact.pairs.0.normal_penalty={c['pn']!r}")
     if c.get("bound"):
@@ -209,8 +222,8 @@ def progress_line(out, stage, running):
     return f"stage {stage}: " + "; ".join(parts)
 
 
-def run_stage(out, stage, jobs, variants=True):
-    todo = [(c, e) for c, e in stage_cases(stage, variants) if reached(out, c) < e * (1 - 1e-9)]
+def run_stage(out, stage, jobs, variants=True, seeds=SEEDS, jitter=()):
+    todo = [(c, e) for c, e in stage_cases(stage, variants, seeds, jitter) if reached(out, c) < e * (1 - 1e-9)]
     running, t0, done = [], time.time(), 0
     last = time.time()
     stop = {"now": False}
@@ -296,13 +309,14 @@ def main():
         return time_configs(out, [float(x) for x in a.sizes.split(",")])
     if a.what == "run":
         for st in (STAGES if a.stage == "all" else [a.stage]):
-            if run_stage(out, st, a.jobs, study["variants"]):
+            if run_stage(out, st, a.jobs, study["variants"], study.get("seeds", SEEDS), study.get("jitter", ())):
                 return 130
         return 0
     sys.path.insert(0, str(ROOT / "tools"))
     import convergence_report
     before = ROOT / "results" / study["before"] if study["before"] else None
-    return convergence_report.write(out, Path(a.doc), cases(study["variants"]), case_name, EARLY, LATE, before,
+    every = cases(study["variants"], study.get("seeds", SEEDS), study.get("jitter", ()))
+    return convergence_report.write(out, Path(a.doc), every, case_name, EARLY, LATE, before,
                                     name=study["doc"], intro=study["intro"], study=a.study)
 
 
