@@ -70,6 +70,7 @@ add_library(shatter_systems STATIC
   systems/contact_force/potential.cpp
   systems/internal_force/elastic.cpp
   systems/internal_force/mooney_rivlin.cpp
+  systems/internal_force/viscous_midpoint.cpp
   systems/gather/gather.cpp
   systems/integrator/central_difference.cpp
   systems/supports/supports.cpp
@@ -142,6 +143,7 @@ if(SHATTER_BUILD_TESTS)
     tests/wave_test.cpp
     tests/timestep_test.cpp
     tests/assembled_step_test.cpp
+    tests/viscous_midpoint_test.cpp
     tests/accuracy_floor_test.cpp
     tests/clock_test.cpp
     tests/determinism_test.cpp

@@ -21,6 +21,11 @@ struct Materials {
   std::vector<double> mu;                  // shear modulus, Pa (n_mat)
   std::vector<double> damping;             // beta of k_s = 2 h beta sqrt(E rho), - (n_mat)
   std::vector<double> viscous_per_h;       // 2 beta sqrt(E rho): k_s = h * this, Pa s/m (n_mat)
+  // time.viscous = "midpoint": 1 where the viscous_midpoint system takes the material's damping
+  // at the central velocity (its triangles own their nodes); the force phase and the step
+  // estimate then take viscous_lagged_per_h = 0 for it, else viscous_per_h (n_mat).
+  std::vector<uint8_t> viscous_midpoint;
+  std::vector<double> viscous_lagged_per_h;  // Pa s/m (n_mat)
   std::vector<double> failure_stress;      // tearing stress (max principal Cauchy), Pa, 0 = none (n_mat)
   std::vector<double> mu1, mu2, k1;        // Mooney-Rivlin constants, Pa (n_mat; 0 for elastic)
   // Mooney-Rivlin: squared in-plane principal stretches in [elliptic_cmin, elliptic_cmax]

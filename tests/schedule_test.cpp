@@ -102,12 +102,13 @@ TEST(Schedule, FullBeamRunsEverySystem) {
   const SceneSpec spec =
       load_scene_file(std::string(SHATTER_SOURCE_DIR) + "/scenes/lg-beam/ANG-FTG.toml",
                       {"bodies.top.refine.0.size=0.004", "bodies.pvb.refine.0.size=0.004",
-                       "bodies.bottom.refine.0.size=0.004", "bodies.impactor.refine.0.size=0.004"});
+                       "bodies.bottom.refine.0.size=0.004", "bodies.impactor.refine.0.size=0.004",
+                       "time.viscous=midpoint"});
   const World w = build_world(spec);
   std::set<std::string> all;
   for (const System& s : system_catalogue()) all.insert(s.name);
   EXPECT_EQ(scheduled(w), all);
-  EXPECT_EQ(all.size(), 12u);
+  EXPECT_EQ(all.size(), 13u);
 }
 
 // The gather and the integrator run as one pass over node blocks; the oracle is the step
@@ -231,15 +232,21 @@ bool declared(const System& s, const std::string& column) { return listed(s.writ
 
 // A glass plate (cracking, tearing at 60 MPa) under a Mooney-Rivlin layer (plane stress,
 // tearing at 0.5 MPa) bonded by an interface, both held on the left and pulled to the right,
-// the layer also up; contact among all, a sensor and a probe: every system of the catalogue.
+// the layer also up; a second, damped glass (no tearing stress) pulled at one end, whose
+// damping the midpoint system takes; contact among all, a sensor and a probe: every system of
+// the catalogue.
 std::string every_system_scene() {
-  return std::string("[time]\nend = 1e-4\n") +
+  return std::string("[time]\nend = 1e-4\nviscous = \"midpoint\"\n") +
          "[materials.glass]\ndensity = 2500.0\nyoung = 70.0e9\npoisson = 0.2\ndamping = 0.1\nfailure_stress = 60e6\n"
          "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n"
+         "[materials.glass2]\ndensity = 2500.0\nyoung = 70.0e9\npoisson = 0.2\ndamping = 1.0\n"
+         "[materials.glass2.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n"
          "[materials.pvb]\nmodel = \"mooney_rivlin\"\ndensity = 1100.0\nfailure_stress = 0.5e6\ndamping = 0.1\n"
          "idealisation = \"plane_stress\"\n"
          "[[bodies]]\nname = \"plate\"\nmaterial = \"glass\"\nmesh_size = 0.002\n"
          "shape = { type = \"rectangle\", min = [0.0, 0.0], max = [0.02, 0.01] }\n"
+         "[[bodies]]\nname = \"pulled\"\nmaterial = \"glass2\"\nmesh_size = 0.002\n"
+         "shape = { type = \"rectangle\", min = [0.03, 0.0], max = [0.036, 0.004] }\n"
          "[[bodies]]\nname = \"pvb\"\nmaterial = \"pvb\"\nmesh_size = 0.002\n"
          "shape = { type = \"rectangle\", min = [0.0, 0.01], max = [0.02, 0.012] }\n"
          "[[interfaces]]\nbetween = [\"plate\", \"pvb\"]\nnormal_strength = 1e6\nshear_strength = 1e6\ng1c = 10.0\ng2c = 10.0\n"
@@ -247,6 +254,7 @@ std::string every_system_scene() {
          "[[supports]]\nbody = \"plate\"\nmin = [0.02, 0.0]\nmax = [0.02, 0.01]\nvelocity = [30.0, 0.0]\n"
          "[[supports]]\nbody = \"pvb\"\nmin = [0.0, 0.01]\nmax = [0.0, 0.012]\nfix = [\"x\", \"y\"]\n"
          "[[supports]]\nbody = \"pvb\"\nmin = [0.02, 0.01]\nmax = [0.02, 0.012]\nvelocity = [30.0, 5.0]\n"
+         "[[supports]]\nbody = \"pulled\"\nmin = [0.036, 0.0]\nmax = [0.036, 0.004]\nvelocity = [5.0, 0.0]\n"
          "[[sensors]]\nname = \"s\"\npoint = [0.01, 0.005]\nquantities = [\"stress\", \"velocity\"]\n"
          "[contact]\npairs = \"all\"\nfriction = 0.2\n"
          "[[probes]]\nname = \"p\"\nbetween = [\"plate\", \"pvb\"]\n";
@@ -280,7 +288,8 @@ TEST(Schedule, SystemsWriteOnlyWhatTheyDeclare) {
   // The run reached what the systems write only in its later part.
   for (const char* k : {"elastic:triangles/tearing", "mooney_rivlin:triangles/stretch3", "mooney_rivlin:triangles/tearing",
                         "xu_needleman:interface/0/kn", "fracture_update:triangles/alive", "fracture_update:events/dead",
-                        "supports:supports/external_work", "sensors:sensor_values", "energy:energy/kinetic"})
+                        "supports:supports/external_work", "sensors:sensor_values", "energy:energy/kinetic",
+                        "viscous_midpoint:triangles/damping_dissipated"})
     EXPECT_TRUE(seen.count(k)) << k << " never changed: the scene no longer reaches it";
   std::printf("%zu system-column pairs seen changing, each declared\n", seen.size());
   EXPECT_GT(w.state.events.dead, 0u);

@@ -54,6 +54,7 @@ COULOMB = 0.9
 def case_name(c):
     pn = f"-pn{c['pn']:.0e}".replace("+", "") if c.get("pn") else ""
     bound = f"-{c['bound']}" if c.get("bound") else ""
+    bound += f"-{c['viscous']}" if c.get("viscous") else ""
     mu = f"-mu{c['mu']:g}" if c.get("mu") else ""
     return f"{c['makeup']}-h{round(c['fine'] * 1e6)}-s{c['safety']:g}-m{c['seed']}{pn}{bound}{mu}"
 
@@ -69,7 +70,7 @@ STUDIES = {
                      "sections add mu = 0.9 by --set). Superseded by `convergence.md` (version 2); kept for the "
                      "runs that chose the current scenes."),
     "v3": dict(out="convergence-v3", doc="convergence-v3", variants=False, before=None, seeds=[1, 2, 3, 4, 5],
-               jitter=["mesh_jitter=delaunay"],
+               jitter=["mesh_jitter=delaunay"], midpoint=True,
                intro="Version 3 of the study: the scenes as `tools/lg_beam_scenes.py` writes them, each glass ply and "
                      "the PVB on a new triangulation (`mesh_jitter = \"delaunay\"` with its defaults: the altitude "
                      "floor 0.8, only the fine part's nodes moved; `engine/setup/mesh_delaunay.h`), mesh seeds 1-5; "
@@ -82,7 +83,7 @@ STUDIES = {
 }
 
 
-def cases(variants=True, seeds=SEEDS, jitter=()):
+def cases(variants=True, seeds=SEEDS, jitter=(), midpoint=False):
     """Every case of the study, with the stage that takes it to 5 ms (None: 0.3 ms only); without
     variants only the core series (sizes and safeties, and the mesh seeds at 0.5 mm) and the
     assembled step bound's cases. The refinement and step series run on the first of `seeds`;
@@ -98,6 +99,11 @@ def cases(variants=True, seeds=SEEDS, jitter=()):
             out.append(dict(makeup=mk, fine=0.0005, safety=0.8, seed=k, late="C"))
         # The stable step measured on the assembled mesh (time.step_bound, issue 32) at 0.5 mm.
         out.append(dict(makeup=mk, fine=0.0005, safety=0.8, seed=base, late=None, bound="assembled"))
+        # The viscous damping at the central velocity (time.viscous = "midpoint", issue 32) at 1
+        # and 0.5 mm.
+        if midpoint:
+            for h in (0.001, 0.0005):
+                out.append(dict(makeup=mk, fine=h, safety=0.8, seed=base, late=None, viscous="midpoint"))
         if not variants:
             continue
         for pn in PENALTIES:  # the contact penalty, a numerical parameter, at 0.5 mm
@@ -117,19 +123,22 @@ def cases(variants=True, seeds=SEEDS, jitter=()):
 
 # A5: the Coulomb term at every size (safety 0.8, seed 0); A6: its step and mesh-seed cases at 1
 # and 0.5 mm; A7: its 0.25 mm case at safety 0.7; B1m, B2m, Cm: its cases on to 5 ms.
-STAGES = ["A1", "B1", "A2", "A3", "A4", "A5", "A6", "B1m", "B2", "C", "A7", "B2m", "Cm"]
+STAGES = ["A1", "B1", "A2", "A3", "A4", "A5", "A6", "B1m", "B2", "C", "A7", "B2m", "Cm", "A8"]
 
 
-def stage_cases(stage, variants=True, seeds=SEEDS, jitter=()):
+def stage_cases(stage, variants=True, seeds=SEEDS, jitter=(), midpoint=False):
     """(case, end time) of one stage, cheapest first: A1 the 1 and 0.5 mm cases to 0.3 ms, B1 the
     1 mm ones on to 5 ms, A2 the 0.25 mm ones to 0.3 ms, A3 the contact penalty's cases at 0.5 mm
     to 0.3 ms, A4 the assembled step bound's at 0.5 mm to 0.3 ms, A5 the Coulomb term's at every
     size to 0.3 ms, A6 its step and mesh-seed cases to 0.3 ms, A7 its 0.25 mm step case, B2 the
     0.5 mm refinement and step cases on to 5 ms, C the mesh seeds on to 5 ms; B1m, B2m and Cm take
     the Coulomb term's cases on to 5 ms as B1, B2 and C do the others."""
-    every = cases(variants, seeds, jitter)
+    every = cases(variants, seeds, jitter, midpoint)
     if stage == "A1":
-        todo = [(c, EARLY) for c in every if c["fine"] >= 0.0005 and not c.get("pn") and not c.get("mu")]
+        todo = [(c, EARLY) for c in every if c["fine"] >= 0.0005 and not c.get("pn") and not c.get("mu")
+                and not c.get("viscous")]
+    elif stage == "A8":
+        todo = [(c, EARLY) for c in every if c.get("viscous")]
     elif stage == "A2":
         todo = [(c, EARLY) for c in every if c["fine"] < 0.0005 and not c.get("mu")]
     elif stage == "A5":
@@ -174,7 +183,8 @@ def freeze(out, name="frozen"):
 def command(out, c, end):
     d = out / case_name(c)
     # v1's variants have their own copies (made after its first); a study without them uses its one copy.
-    own = "frozen-step-bound" if c.get("bound") else "frozen-coulomb" if c.get("mu") else "frozen"
+    own = ("frozen-step-bound" if c.get("bound") else "frozen-coulomb" if c.get("mu")
+           else "frozen-midpoint" if c.get("viscous") else "frozen")
     f = freeze(out, own if (out / own).exists() else "frozen")
     lg = str(f / "lg-impact")
     common = ["--end-time", repr(end), "--threads", "1", "--out-dir", str(d), "--no-pictures", "--quiet",
@@ -187,6 +197,8 @@ def command(out, c, end):
         sets.append(f"contact.pairs.0.normal_penalty={c['pn']!r}")
     if c.get("bound"):
         sets.append(f"time.step_bound={c['bound']}")
+    if c.get("viscous"):
+        sets.append(f"time.viscous={c['viscous']}")
     if c.get("mu"):
         sets += [f"materials.{g}.fracture.shear_friction={c['mu']!r}" for g in ("ang", "hsg", "ftg")]
     return [lg, c["makeup"], "--fine", repr(c["fine"])] + common + ["--set"] + sets
@@ -222,8 +234,8 @@ def progress_line(out, stage, running):
     return f"stage {stage}: " + "; ".join(parts)
 
 
-def run_stage(out, stage, jobs, variants=True, seeds=SEEDS, jitter=()):
-    todo = [(c, e) for c, e in stage_cases(stage, variants, seeds, jitter) if reached(out, c) < e * (1 - 1e-9)]
+def run_stage(out, stage, jobs, variants=True, seeds=SEEDS, jitter=(), midpoint=False):
+    todo = [(c, e) for c, e in stage_cases(stage, variants, seeds, jitter, midpoint) if reached(out, c) < e * (1 - 1e-9)]
     running, t0, done = [], time.time(), 0
     last = time.time()
     stop = {"now": False}
@@ -309,13 +321,14 @@ def main():
         return time_configs(out, [float(x) for x in a.sizes.split(",")])
     if a.what == "run":
         for st in (STAGES if a.stage == "all" else [a.stage]):
-            if run_stage(out, st, a.jobs, study["variants"], study.get("seeds", SEEDS), study.get("jitter", ())):
+            if run_stage(out, st, a.jobs, study["variants"], study.get("seeds", SEEDS), study.get("jitter", ()),
+                         study.get("midpoint", False)):
                 return 130
         return 0
     sys.path.insert(0, str(ROOT / "tools"))
     import convergence_report
     before = ROOT / "results" / study["before"] if study["before"] else None
-    every = cases(study["variants"], study.get("seeds", SEEDS), study.get("jitter", ()))
+    every = cases(study["variants"], study.get("seeds", SEEDS), study.get("jitter", ()), study.get("midpoint", False))
     return convergence_report.write(out, Path(a.doc), every, case_name, EARLY, LATE, before,
                                     name=study["doc"], intro=study["intro"], study=a.study)
 

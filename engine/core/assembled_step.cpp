@@ -25,7 +25,7 @@ void add_element(const Model& model, uint32_t t, Triplets& K, Triplets& C) {
   for (int i = 0; i < 3; ++i) X[i] = N.x0[n[i]], Y[i] = N.y0[n[i]];
   const auto& M = model.materials;
   const uint32_t m = T.material[t];
-  const double ks = T.h[t] * M.viscous_per_h[m];
+  const double ks = T.h[t] * M.viscous_lagged_per_h[m];
   const ElementMatrices e = element_matrices(X, Y, M.lambda[m], M.mu[m], ks);
   const auto& k = e.k;
   const auto& c = e.c;

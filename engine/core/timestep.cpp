@@ -209,7 +209,7 @@ int check_triangle(const Model& model, const State& state, const std::vector<dou
   if (!(a2 > 0)) return 1;
   const uint32_t m = T.material[t];
   const double rhoA0 = inertial_density(model, t) * T.area0[t];
-  const double ks = T.h[t] * M.viscous_per_h[m];  // the elastic law's own (prepare_elastic)
+  const double ks = T.h[t] * M.viscous_lagged_per_h[m];  // the elastic law's own (prepare_elastic)
   const double extra = rows.empty() ? 0.0 : joint_term(model, rows, t);
   // First the trace bound, the cheapest (tr(M^-1 K) = 3 A (lambda + 3 mu) sum |grad N|^2 /
   // (rho A0), the same for C): it clears the triangles far above the threshold, most of a
@@ -298,7 +298,7 @@ DtEstimate triangle_limit_at(const Model& model, uint32_t t, double density, dou
   corners(T, t, model.nodes.x0, model.nodes.y0, X, Y);
   const uint32_t m = T.material[t];
   // The damping is the material's (k_s from its own density); a mass scale adds inertia only.
-  const double ks = T.h[t] * M.viscous_per_h[m];
+  const double ks = T.h[t] * M.viscous_lagged_per_h[m];
   DtEstimate e = triangle_dt(X, Y, density, M.lambda[m], M.mu[m], ks, extra);
   e.triangle = t;
   return e;

@@ -20,6 +20,7 @@
 #include "systems/integrator/central_difference.h"
 #include "systems/internal_force/elastic.h"
 #include "systems/internal_force/mooney_rivlin.h"
+#include "systems/internal_force/viscous_midpoint.h"
 #include "systems/lanes/kernels.h"
 #include "systems/sensors/sensors.h"
 #include "systems/supports/supports.h"
@@ -32,6 +33,7 @@ const char* phase_name(Phase p) {
     case Phase::broadphase: return "broadphase";
     case Phase::force: return "force";
     case Phase::gather: return "gather";
+    case Phase::viscous: return "viscous";
     case Phase::integrate: return "integrate";
     case Phase::constrain: return "constrain";
     case Phase::update: return "update";
@@ -77,8 +79,8 @@ const std::vector<System>& system_catalogue() {
        [](const Model& m, State& s, const StepInfo& i, Lanes l, Part p) { discrete_crack(m, s, i, l, p); },
        [](const Model& m) { return Run{m.crack_begin, m.crack_end}; },
        [](const Model& m, uint32_t j) { return m.joints.i0[j]; }},
-      {"potential_contact", Phase::force, {"nodes/x", "nodes/y", "nodes/vx", "nodes/vy", "contact/a", "contact/b",
-                                            "contact/law", "contact/slip"},
+      {"potential_contact", Phase::force, {"nodes/x", "nodes/y", "nodes/vx", "nodes/vy", "triangles/alive", "contact/a",
+                                            "contact/b", "contact/law", "contact/slip"},
        {"contact/fx", "contact/fy", "contact/ffx", "contact/ffy", "contact/slip", "contact/normal_work",
         "contact/friction_work", "contact/spring_energy", "contact/touching"},
        [](const Model& m) { return m.contact.any; },
@@ -98,6 +100,14 @@ const std::vector<System>& system_catalogue() {
        [](const Model& m) { return m.nodes.size() > 0; },
        [](const Model& m, State& s, const StepInfo&, Lanes) { gather_forces(m, s); },
        [](const Model& m, State& s, const StepInfo&, Lanes, std::size_t b, std::size_t e) { gather_nodes(m, s, b, e); }},
+      {"viscous_midpoint", Phase::viscous,
+       {"nodes/x", "nodes/y", "nodes/vx", "nodes/vy", "nodes/fx", "nodes/fy", "triangles/alive"},
+       {"nodes/fx", "nodes/fy", "triangles/damping_dissipated", "triangles/sxx", "triangles/syy", "triangles/sxy"},
+       [](const Model& m) {
+         const auto& v = m.materials.viscous_midpoint;
+         return std::find(v.begin(), v.end(), uint8_t{1}) != v.end();
+       },
+       [](const Model& m, State& s, const StepInfo& i, Lanes l) { viscous_midpoint(m, s, i, l); }},
       {"central_difference", Phase::integrate, {"nodes/fx", "nodes/fy"},
        {"nodes/x", "nodes/y", "nodes/vx", "nodes/vy", "sample/"},
        [](const Model& m) { return m.nodes.size() > 0; },

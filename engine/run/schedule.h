@@ -11,6 +11,8 @@
 //              order, the same part every step, so its entities and their nodes stay in
 //              its core's caches; the node pass is split the same way)
 //   gather     waits for every force system; sums slots into nodes
+//   viscous    time.viscous = "midpoint": the damping at the central velocity, per triangle
+//              that owns its nodes, added to their forces (viscous_midpoint.h)
 //   integrate  waits for the gather; free nodes to v^{n+1/2}, x^{n+1} (the gather and the
 //              integrator run as one pass over node blocks: node k's force is all it needs)
 //   constrain  after integrate (disjoint nodes); constrained nodes
@@ -25,7 +27,7 @@
 
 namespace shatter {
 
-enum class Phase { broadphase, force, gather, integrate, constrain, update, sample };
+enum class Phase { broadphase, force, gather, viscous, integrate, constrain, update, sample };
 
 struct System {
   const char* name;

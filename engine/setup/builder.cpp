@@ -238,6 +238,8 @@ void fill_materials(const SceneSpec& spec, Materials& M) {
     M.mu.push_back(k.mu);
     M.damping.push_back(ms.damping);
     M.viscous_per_h.push_back(k.viscous_per_h);
+    M.viscous_lagged_per_h.push_back(k.viscous_per_h);
+    M.viscous_midpoint.push_back(0);
     M.failure_stress.push_back(ms.failure_stress);
     M.tri_begin.push_back(0);
     M.tri_end.push_back(0);
@@ -830,6 +832,32 @@ void apply_mass_scaling(const SceneSpec& spec, Model& M, MassScalingReport& r) {
                                  r.largest_scale));
 }
 
+// time.viscous = "midpoint": the elastic materials with damping whose every triangle owns its
+// three nodes (no node of theirs belongs to another triangle: jointed bodies) and has no tearing
+// stress go to the viscous_midpoint system; the others keep the lagged form, with a warning.
+void choose_viscous(const SceneSpec& spec, Model& M, std::vector<std::string>& warnings) {
+  if (!spec.viscous_midpoint) return;
+  auto& Mat = M.materials;
+  const auto& T = M.triangles;
+  std::vector<uint32_t> uses(M.nodes.size(), 0);
+  for (uint32_t t = 0; t < T.size(); ++t)
+    for (const uint32_t k : {T.n0[t], T.n1[t], T.n2[t]}) ++uses[k];
+  for (uint32_t m = 0; m < Mat.size(); ++m) {
+    if (Mat.model[m] != MaterialModel::elastic || !(Mat.viscous_per_h[m] > 0) || Mat.tri_end[m] == Mat.tri_begin[m])
+      continue;
+    bool owned = Mat.failure_stress[m] == 0;
+    for (uint32_t t = Mat.tri_begin[m]; owned && t < Mat.tri_end[m]; ++t)
+      owned = uses[T.n0[t]] == 1 && uses[T.n1[t]] == 1 && uses[T.n2[t]] == 1;
+    if (!owned) {
+      warnings.push_back("time.viscous = \"midpoint\": material \"" + Mat.name[m] +
+                         "\" keeps the lagged damping (its triangles share nodes or it tears)");
+      continue;
+    }
+    Mat.viscous_midpoint[m] = 1;
+    Mat.viscous_lagged_per_h[m] = 0.0;
+  }
+}
+
 // The initial state: every column sized and set to its initial value by the column table
 // (engine/core/state_columns.h), then the nodes at their reference positions with their
 // bodies' velocities, the contact's reference positions, the derived softening cache and the
@@ -1006,6 +1034,7 @@ World build_world(const SceneSpec& spec, std::vector<RawMesh> meshes) {
   M.gravity_x = spec.gravity[0];
   M.gravity_y = spec.gravity[1];
   apply_mass_scaling(spec, M, w.report.mass_scaling);
+  choose_viscous(spec, M, w.report.warnings);
   initial_state(spec, M, w.state);
   set_time_step(spec, M, w.report.dt_limiter, w.report.dt_unraised, w.report.assembled);
   relax(spec, w);

@@ -115,7 +115,7 @@ RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps,
   std::vector<const System*> run;
   for (const System* s : schedule.systems())
     if (s->phase == Phase::broadphase || s->phase == Phase::force || s->phase == Phase::gather ||
-        s->phase == Phase::integrate)
+        s->phase == Phase::viscous || s->phase == Phase::integrate)
       run.push_back(s);
   StepInfo info = StepInfo::fixed(M.dt);
   auto kinetic = [&] {

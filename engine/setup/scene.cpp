@@ -196,6 +196,7 @@ void read_time(const Reader& root, SceneSpec& s) {
   s.safety = t.number("safety", 0.5);
   if (!(s.safety > 0 && s.safety <= 1)) t.fail("safety", "must lie in (0, 1], got " + Reader::num(s.safety));
   s.assembled_step = t.choice("step_bound", {"element", "assembled"}, "element") == "assembled";
+  s.viscous_midpoint = t.choice("viscous", {"lagged", "midpoint"}, "lagged") == "midpoint";
   if (const toml::node* n = t.get("dt")) {
     s.dt_pos = t.where(*n);
     if (n->is_string()) {

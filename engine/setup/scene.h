@@ -152,6 +152,7 @@ struct SceneSpec {
   bool dt_auto = true;
   double dt = 0;
   double safety = 0.5;
+  bool viscous_midpoint = false;     // time.viscous: "lagged" (elastic.h) or "midpoint" (viscous_midpoint.h)
   bool assembled_step = false;       // time.step_bound: "element" (engine/core/timestep.h) or "assembled" (assembled_step.h)
   SourcePos dt_pos;
   double mass_scaling_step = 0;      // time.mass_scaling.stable_step, s (0: no mass scaling)

@@ -52,7 +52,7 @@ inline void elastic_one(const Model& model, State& state, double dt, bool sample
     sxy = (P.p00 * e.f10 + P.p01 * e.f11) / J;
   }
 
-  const double ks = T.h[t] * M.viscous_per_h[m];
+  const double ks = T.h[t] * M.viscous_lagged_per_h[m];
   if (ks > 0) {
     const auto v = elastic_law::viscous(e, ks, vx[b] - vx[a], vx[c] - vx[a], vy[b] - vy[a], vy[c] - vy[a], dt);
     h00 -= v.g00;
@@ -110,7 +110,7 @@ void elastic_force(const Model& model, State& state, const StepInfo& step, uint3
                          .h = T.h.data(),
                          .lambda = M.lambda.data(),
                          .mu = M.mu.data(),
-                         .viscous_per_h = M.viscous_per_h.data(),
+                         .viscous_per_h = M.viscous_lagged_per_h.data(),
                          .failure_stress = M.failure_stress.data(),
                          .alive = TS.alive.data(),
                          .damping_dissipated = TS.damping_dissipated.data(),

@@ -289,7 +289,7 @@ void mooney_rivlin(const Model& model, State& state, const StepInfo& step, Part 
       const double j00 = d11 / detd, j01 = -d01 / detd, j10 = -d10 / detd, j11 = d00 / detd;  // Ds^-1
       const double A = 0.5 * detd * l3;  // current area times thickness stretch
       double sxx = s[0], syy = s[1], sxy = s[2];
-      const double ks = T.h[t] * M.viscous_per_h[m];
+      const double ks = T.h[t] * M.viscous_lagged_per_h[m];
       if (ks > 0) {
         const double w00 = vx[b] - vx[a], w01 = vx[c] - vx[a];
         const double w10 = vy[b] - vy[a], w11 = vy[c] - vy[a];

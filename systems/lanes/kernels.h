@@ -36,7 +36,7 @@ using CrackKernel = uint32_t (*)(const CrackColumns&, uint32_t begin, uint32_t e
 struct ElasticColumns {
   const uint32_t *n0, *n1, *n2, *material;
   const double *dm00, *dm01, *dm10, *dm11, *area0, *h;  // per triangle
-  const double *lambda, *mu, *viscous_per_h, *failure_stress;  // per material
+  const double *lambda, *mu, *viscous_per_h, *failure_stress;  // per material (viscous: the lagged part)
   const uint8_t* alive;
   double* damping_dissipated;
   const double *x, *y, *vx, *vy;
@@ -60,11 +60,28 @@ struct IntegrateColumns {
 };
 using IntegrateKernel = uint32_t (*)(const IntegrateColumns&, uint32_t begin, uint32_t end, uint32_t* rest);
 
+// viscous_midpoint's triangles on a plain step (a lane whose triangle is torn or of a lagged
+// material does nothing).
+struct MidpointColumns {
+  const uint32_t *n0, *n1, *n2, *material;
+  const double* h;                 // per triangle
+  const double* viscous_per_h;     // per material
+  const uint8_t* midpoint;         // per material
+  const uint8_t* alive;
+  const double* mass;              // per node
+  double* damping_dissipated;
+  const double *x, *y, *vx, *vy;
+  double *fx, *fy;
+  double dt, dt_v;
+};
+using MidpointKernel = uint32_t (*)(const MidpointColumns&, uint32_t begin, uint32_t end, uint32_t* rest);
+
 // The kernels of one width (systems/lanes/kernels_w*.cpp).
 struct LaneKernels {
   CrackKernel crack;
   ElasticKernel elastic;
   IntegrateKernel integrate;
+  MidpointKernel midpoint;
 };
 
 // The kernels of a width (2, 4 or 8 as lane_width gives); null for 1.
