@@ -48,11 +48,12 @@ World& plate_of(double triangles) {
   });
 }
 
-World& beam_of(double fine) {
-  return cached(1e9 + fine, [&] {
+World& beam_of(double fine, bool midpoint = false) {
+  return cached(1e9 + fine + (midpoint ? 0.5 : 0.0), [&] {
     std::vector<std::string> sets;
     for (const char* body : {"top", "pvb", "bottom", "impactor"})
       sets.push_back(fmt::format("bodies.{}.refine.0.size={}", body, fine));
+    if (midpoint) sets.push_back("time.viscous=midpoint");
     World w = build_world(load_scene_file(SHATTER_SOURCE_DIR "/scenes/lg-beam/ANG-FTG.toml", sets));
     testing::advance(w, static_cast<uint64_t>(std::ceil(60e-6 / w.model.dt)), 2, 0);
     return w;
@@ -88,6 +89,21 @@ static void BM_BeamStep(benchmark::State& st) {
 BENCHMARK(BM_BeamStep)
     ->ArgNames({"fine_1e-4m", "threads", "sample"})
     ->Args({40, 1, 0})->Args({40, 2, 0})->Args({20, 1, 0})->Args({20, 2, 0})->Args({20, 1, 1})->Args({20, 2, 1})
+    ->UseRealTime()->Unit(benchmark::kMicrosecond);
+
+// The viscous term's two forms (time.viscous: 0 lagged, 1 midpoint) on the beam at 2 mm after
+// 60 us, on 1 and 2 threads: a midpoint step costs its pass after the gather, and takes the
+// undamped step; `wall_per_sim` (wall seconds per simulated second: the step's time over its
+// dt) is what a run costs.
+static void BM_BeamViscous(benchmark::State& st) {
+  World& w = beam_of(20 * 1e-4, st.range(0) != 0);
+  step_throughput(st, w, static_cast<int>(st.range(1)));
+  st.counters["wall_per_sim"] =
+      benchmark::Counter(w.model.dt, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_BeamViscous)
+    ->ArgNames({"midpoint", "threads"})
+    ->Args({0, 1})->Args({1, 1})->Args({0, 2})->Args({1, 2})
     ->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 // The production fine zone (0.5 mm, 20,058 triangles) after 60 us, on 1 and 2 threads, with

@@ -71,6 +71,7 @@ STUDIES = {
                      "runs that chose the current scenes."),
     "v3": dict(out="convergence-v3", doc="convergence-v3", variants=False, before=None, seeds=[1, 2, 3, 4, 5],
                jitter=["mesh_jitter=delaunay"], midpoint=True,
+               meshes="the mesh seeds (1-5, each a new triangulation; the tables' mesh 0 is seed 1)",
                intro="Version 3 of the study: the scenes as `tools/lg_beam_scenes.py` writes them, each glass ply and "
                      "the PVB on a new triangulation (`mesh_jitter = \"delaunay\"` with its defaults: the altitude "
                      "floor 0.8, only the fine part's nodes moved; `engine/setup/mesh_delaunay.h`), mesh seeds 1-5; "
@@ -329,8 +330,10 @@ def main():
     import convergence_report
     before = ROOT / "results" / study["before"] if study["before"] else None
     every = cases(study["variants"], study.get("seeds", SEEDS), study.get("jitter", ()), study.get("midpoint", False))
+    meshes = study.get("meshes", convergence_report.MESHES_V2)
     return convergence_report.write(out, Path(a.doc), every, case_name, EARLY, LATE, before,
-                                    name=study["doc"], intro=study["intro"], study=a.study)
+                                    name=study["doc"], intro=study["intro"], study=a.study,
+                                    seeds=study.get("seeds", SEEDS), meshes=meshes)
 
 
 if __name__ == "__main__":

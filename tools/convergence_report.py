@@ -259,18 +259,22 @@ def penalty_table(rows, makeup):
     return out
 
 
-def step_bound_table(rows, variants, makeup, seeds=(0, 1, 2, 3, 4)):
-    """The stable step measured on the assembled mesh (time.step_bound = "assembled") against the
-    element bounds' (the study's seed-0 run), at 0.5 mm, safety 0.8, to 0.3 ms, beside the spread
-    over the five meshes: a change inside 2 sd of that spread is below what one run resolves."""
-    base = pick(rows, makeup, 0.0005, 0.8, 0, "early")
-    var = next((r for r in variants if r["makeup"] == makeup and r.get("bound") == "assembled" and r["early"]), None)
+def step_bound_table(rows, variants, makeup, seeds=(0, 1, 2, 3, 4), fine=0.0005, field="bound", value="assembled",
+                     names=("element bounds", "assembled")):
+    """A variant of the study's base run (mesh index 0, safety 0.8) at one size to 0.3 ms against
+    that run, beside the spread over the five meshes at 0.5 mm: a change inside 2 sd of that spread
+    is below what one run resolves. By default the stable step measured on the assembled mesh
+    (time.step_bound = "assembled") against the element bounds at 0.5 mm; `field`, `value` and
+    `names` choose another variant (time.viscous = "midpoint")."""
+    base = pick(rows, makeup, fine, 0.8, 0, "early")
+    var = next((r for r in variants if r["makeup"] == makeup and r.get(field) == value and r["fine"] == fine
+                and r["early"]), None)
     if base is None or var is None:
         return []
     q = var["early"]
     keys = ["dt_s", "first_break_top_us", "first_break_bottom_us", "peak_force_kN", "impulse_Ns", "D1_mm", "D2_mm",
             "broken_length_top_m", "fragments_top", "crossings_top_upper", "crossings_top_lower"]
-    out = ["| quantity | element bounds | assembled | change | mesh seeds: mean, sd | change / sd |",
+    out = [f"| quantity | {names[0]} | {names[1]} | change | mesh seeds at 0.5 mm: mean, sd | change / sd |",
            "|---|---|---|---|---|---|"]
     for k in keys:
         a, b = base.get(k), q.get(k)
@@ -455,7 +459,7 @@ def runs_table(rows):
            "|---|---|---|---|---|---|---|"]
     for r in rows:
         q = r["late"] or r["early"]
-        out.append(f"| {r['case']} | {r['fine'] * 1e3:g} mm | {r['safety']:g} | {r['seed']} | {r['end'] * 1e3:.3g} | "
+        out.append(f"| {r['case']} | {r['fine'] * 1e3:g} mm | {r['safety']:g} | {r.get('mesh_seed', r['seed'])} | {r['end'] * 1e3:.3g} | "
                    f"{r['wall_s']:.0f} | {order_of_breaks(q)} |")
     return out
 
@@ -482,12 +486,22 @@ def before_after(rows, before, makeup, late):
     return lines
 
 
-def write(out, doc, all_cases, case_name, early, late, before=None, name="convergence", intro="", study="v2"):
+MESHES_V2 = "the mesh seeds (0: Gmsh's mesh, 1-4: interior nodes moved at random)"
+
+
+def write(out, doc, all_cases, case_name, early, late, before=None, name="convergence", intro="", study="v2",
+          seeds=(0, 1, 2, 3, 4), meshes=MESHES_V2):
+    """The report. `seeds` are the study's mesh seeds, its base mesh first: the tables index them
+    0-4 in that order (row["seed"]; row["mesh_seed"] keeps the seed itself)."""
     rows = collect(out, all_cases, case_name, early, late)
-    # The step bound's runs are set apart: every other table is made of the element bounds' runs.
-    variants = [r for r in rows if r.get("bound") or r.get("mu")]
+    for r in rows:
+        r["mesh_seed"] = r["seed"]
+        r["seed"] = list(seeds).index(r["seed"])
+    # The step bound's and the damping form's runs are set apart: every other table is made of
+    # the element bounds' runs with the lagged damping.
+    variants = [r for r in rows if r.get("bound") or r.get("mu") or r.get("viscous")]
     every = rows
-    rows = [r for r in rows if not r.get("bound") and not r.get("mu")]
+    rows = [r for r in rows if not r.get("bound") and not r.get("mu") and not r.get("viscous")]
     # The Coulomb term's own series (the same configurations), tabulated as the mu = 0 series is.
     rows_mu = [r for r in variants if r.get("mu") and not r.get("bound")]
     doc.mkdir(parents=True, exist_ok=True)
@@ -514,8 +528,8 @@ def write(out, doc, all_cases, case_name, early, late, before=None, name="conver
              f"{(out / 'frozen' / 'revision.txt').read_text().strip()}." if (out / "frozen" / "revision.txt").exists()
              else ""), "",
           "How to read: *change per refinement* is q(0.5 mm) - q(1 mm), then q(0.25 mm) - q(0.5 mm); the *observed "
-          "order* is log2 of their ratio where both have the same sign; the mesh seeds (0: Gmsh's mesh, 1-4: "
-          "interior nodes moved at random) give the spread at 0.5 mm, the error floor: a change below 2 sd of "
+          f"order* is log2 of their ratio where both have the same sign; {meshes} give the spread at 0.5 mm, "
+          "the error floor: a change below 2 sd of "
           "it is not resolved by any one run, and the quantity is reported as a distribution with the number "
           "of runs that gives its mean to +-10 % at 95 % (n = (1.96 sd / 0.1 mean)^2).", ""]
     analysis = {}
@@ -533,6 +547,14 @@ def write(out, doc, all_cases, case_name, early, late, before=None, name="conver
                    "`time.step_bound = \"assembled\"` (engine/core/assembled_step.h) takes a longer step than the "
                    "element bounds; the last column is the change in units of the spread over the five meshes.", ""]
             md += sb + [""]
+        for h in (0.001, 0.0005):
+            vt = step_bound_table(rows, variants, mk, fine=h, field="viscous", value="midpoint",
+                                  names=("lagged", "midpoint"))
+            if vt:
+                md += [f"### {mk}: the viscous term at the central velocity, at {h * 1e3:g} mm to {early * 1e3:g} ms",
+                       "", "`time.viscous = \"midpoint\"` (systems/internal_force/viscous_midpoint.h) takes the "
+                       "glass damping at the central velocity and the undamped step; the last column is the change "
+                       "in units of the spread over the five meshes at 0.5 mm.", ""] + vt + [""]
         ct = coulomb_table(rows, variants, mk)
         if ct:
             md += [f"### {mk}: the Coulomb term at every size, to {early * 1e3:g} ms", "",
