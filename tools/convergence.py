@@ -101,10 +101,11 @@ def cases(variants=True, seeds=SEEDS, jitter=(), midpoint=False):
         # The stable step measured on the assembled mesh (time.step_bound, issue 32) at 0.5 mm.
         out.append(dict(makeup=mk, fine=0.0005, safety=0.8, seed=base, late=None, bound="assembled"))
         # The viscous damping at the central velocity (time.viscous = "midpoint", issue 32) at 1
-        # and 0.5 mm.
+        # and 0.5 mm; the 1 mm case on to 5 ms (stage B8) beside the lagged one (B1).
         if midpoint:
             for h in (0.001, 0.0005):
-                out.append(dict(makeup=mk, fine=h, safety=0.8, seed=base, late=None, viscous="midpoint"))
+                out.append(dict(makeup=mk, fine=h, safety=0.8, seed=base, late="B8" if h == 0.001 else None,
+                                viscous="midpoint"))
         if not variants:
             continue
         for pn in PENALTIES:  # the contact penalty, a numerical parameter, at 0.5 mm
@@ -124,7 +125,7 @@ def cases(variants=True, seeds=SEEDS, jitter=(), midpoint=False):
 
 # A5: the Coulomb term at every size (safety 0.8, seed 0); A6: its step and mesh-seed cases at 1
 # and 0.5 mm; A7: its 0.25 mm case at safety 0.7; B1m, B2m, Cm: its cases on to 5 ms.
-STAGES = ["A1", "B1", "A2", "A3", "A4", "A5", "A6", "B1m", "B2", "C", "A7", "B2m", "Cm", "A8"]
+STAGES = ["A1", "B1", "A2", "A3", "A4", "A5", "A6", "B1m", "B2", "C", "A7", "B2m", "Cm", "A8", "B8"]
 
 
 def stage_cases(stage, variants=True, seeds=SEEDS, jitter=(), midpoint=False):
