@@ -13,7 +13,11 @@
 #include <tbb/task_arena.h>
 
 #include "engine/core/timestep.h"
+#include "engine/io/checkpoint.h"
+#include "engine/run/clock.h"
 #include "engine/run/schedule.h"
+#include "engine/run/simulation.h"
+#include "engine/setup/continuation.h"
 #include "engine/setup/scene.h"
 #include "systems/internal_force/viscous_midpoint.h"
 #include "tests/builders.h"
@@ -224,6 +228,38 @@ TEST(ViscousMidpoint, SameBitsInTheLanesOneAtATimeAndOnTwoThreads) {
   double work = 0;  // the midpoint system ran: it is the only damping of the plate
   for (const double d : widest.state.triangles.damping_dissipated) work += d;
   EXPECT_GT(work, 0.0);
+}
+
+// A run with the midpoint form stopped half-way and resumed (on another thread count) ends in the
+// uninterrupted run's state, every column bitwise: the form keeps no state of its own. The plate
+// pulled at one end, so that it deforms and its damping works.
+TEST(ViscousMidpoint, ResumeIsBitwiseTheUninterruptedRun) {
+  std::string s = jointed_plate("midpoint", "element");
+  s.replace(s.find("end = 1\n"), 8, "end = 4e-6\n");
+  s += "[[supports]]\nbody = \"plate\"\nmin = [0.0, 0.0]\nmax = [0.0, 0.02]\nfix = [\"x\", \"y\"]\n"
+       "[[supports]]\nbody = \"plate\"\nmin = [0.04, 0.0]\nmax = [0.04, 0.02]\nvelocity = [1.0, 0.0]\n";
+  const std::string a = temp_path("midpoint_a.h5"), b = temp_path("midpoint_b.h5"), cp = temp_path("midpoint_b.checkpoint.h5");
+  World full = world_from(s);
+  RunOptions oa;
+  oa.threads = 2;
+  oa.output = a;
+  run_simulation(full, oa, nullptr);
+  World first = world_from(s);
+  RunOptions ob;
+  ob.threads = 1;
+  ob.output = b;
+  ob.checkpoint = cp;
+  ob.stop_after_step = StepClock(first).last_step() / 2;
+  ASSERT_TRUE(run_simulation(first, ob, nullptr).stopped);
+  World second = world_from(s);
+  const CheckpointInfo info = resume_checkpoint(cp, second);
+  RunOptions oc;
+  oc.threads = 2;
+  oc.output = b;
+  oc.resume = &info;
+  run_simulation(second, oc, nullptr);
+  EXPECT_TRUE(differing_columns(full.state, second.state).empty());
+  EXPECT_GT(full.state.energy.dissipated_damping, 0.0);
 }
 
 // A material whose triangles share nodes (a plate without joints) keeps the lagged form, with a

@@ -1033,8 +1033,8 @@ World build_world(const SceneSpec& spec, std::vector<RawMesh> meshes) {
   check_swept_paths(spec, B, M);
   M.gravity_x = spec.gravity[0];
   M.gravity_y = spec.gravity[1];
+  choose_viscous(spec, M, w.report.warnings);  // before the mass scaling, whose limits it changes
   apply_mass_scaling(spec, M, w.report.mass_scaling);
-  choose_viscous(spec, M, w.report.warnings);
   initial_state(spec, M, w.state);
   set_time_step(spec, M, w.report.dt_limiter, w.report.dt_unraised, w.report.assembled);
   relax(spec, w);
