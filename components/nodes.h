@@ -12,6 +12,10 @@ struct NodeModel {
   std::vector<double> inv_mass;    // 1 / mass, m/kg (n_nodes)
   std::vector<uint32_t> body;      // owning body id (n_nodes)
   std::vector<uint8_t> constrained;  // 1 = integrated by the supports system (n_nodes)
+  // 1 = a node of a triangle whose damping the viscous_midpoint system takes at the central
+  // velocity: that system integrates it, the integrator's node pass leaves it (n_nodes; empty
+  // where no material has time.viscous = "midpoint").
+  std::vector<uint8_t> midpoint;
   std::size_t size() const { return x0.size(); }
 };
 

@@ -100,14 +100,6 @@ const std::vector<System>& system_catalogue() {
        [](const Model& m) { return m.nodes.size() > 0; },
        [](const Model& m, State& s, const StepInfo&, Lanes) { gather_forces(m, s); },
        [](const Model& m, State& s, const StepInfo&, Lanes, std::size_t b, std::size_t e) { gather_nodes(m, s, b, e); }},
-      {"viscous_midpoint", Phase::viscous,
-       {"nodes/x", "nodes/y", "nodes/vx", "nodes/vy", "nodes/fx", "nodes/fy", "triangles/alive"},
-       {"nodes/fx", "nodes/fy", "triangles/damping_dissipated", "triangles/sxx", "triangles/syy", "triangles/sxy"},
-       [](const Model& m) {
-         const auto& v = m.materials.viscous_midpoint;
-         return std::find(v.begin(), v.end(), uint8_t{1}) != v.end();
-       },
-       [](const Model& m, State& s, const StepInfo& i, Lanes l) { viscous_midpoint(m, s, i, l); }},
       {"central_difference", Phase::integrate, {"nodes/fx", "nodes/fy"},
        {"nodes/x", "nodes/y", "nodes/vx", "nodes/vy", "sample/"},
        [](const Model& m) { return m.nodes.size() > 0; },
@@ -115,6 +107,15 @@ const std::vector<System>& system_catalogue() {
        [](const Model& m, State& s, const StepInfo& i, Lanes l, std::size_t b, std::size_t e) {
          central_difference_nodes(m, s, i, l, b, e);
        }},
+      {"viscous_midpoint", Phase::viscous,
+       {"nodes/x", "nodes/y", "nodes/vx", "nodes/vy", "nodes/fx", "nodes/fy", "triangles/alive"},
+       {"nodes/fx", "nodes/fy", "nodes/x", "nodes/y", "nodes/vx", "nodes/vy", "sample/", "triangles/damping_dissipated",
+        "triangles/sxx", "triangles/syy", "triangles/sxy"},
+       [](const Model& m) {
+         const auto& v = m.materials.viscous_midpoint;
+         return std::find(v.begin(), v.end(), uint8_t{1}) != v.end();
+       },
+       [](const Model& m, State& s, const StepInfo& i, Lanes l) { viscous_midpoint(m, s, i, l); }},
       {"supports", Phase::constrain, {"nodes/fx", "nodes/fy", "supports/external_work"},
        {"nodes/x", "nodes/y", "nodes/vx", "nodes/vy", "sample/", "supports/external_work", "supports/work_at_sample"},
        [](const Model& m) { return m.supports.size() > 0; },

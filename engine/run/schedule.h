@@ -11,10 +11,11 @@
 //              order, the same part every step, so its entities and their nodes stay in
 //              its core's caches; the node pass is split the same way)
 //   gather     waits for every force system; sums slots into nodes
-//   viscous    time.viscous = "midpoint": the damping at the central velocity, per triangle
-//              that owns its nodes, added to their forces (viscous_midpoint.h)
 //   integrate  waits for the gather; free nodes to v^{n+1/2}, x^{n+1} (the gather and the
 //              integrator run as one pass over node blocks: node k's force is all it needs)
+//   viscous    time.viscous = "midpoint": the damping at the central velocity, per triangle
+//              that owns its nodes, added to their forces, and those nodes integrated (the
+//              integrator's pass leaves them; viscous_midpoint.h)
 //   constrain  after integrate (disjoint nodes); constrained nodes
 //   update     after the state is advanced: topology changes (joints retired), serial
 //   sample     sample steps only, after the state is complete: energy totals, sensors
@@ -27,7 +28,7 @@
 
 namespace shatter {
 
-enum class Phase { broadphase, force, gather, viscous, integrate, constrain, update, sample };
+enum class Phase { broadphase, force, gather, integrate, viscous, constrain, update, sample };
 
 struct System {
   const char* name;

@@ -855,6 +855,9 @@ void choose_viscous(const SceneSpec& spec, Model& M, std::vector<std::string>& w
     }
     Mat.viscous_midpoint[m] = 1;
     Mat.viscous_lagged_per_h[m] = 0.0;
+    M.nodes.midpoint.resize(M.nodes.size(), 0);
+    for (uint32_t t = Mat.tri_begin[m]; t < Mat.tri_end[m]; ++t)
+      for (const uint32_t k : {T.n0[t], T.n1[t], T.n2[t]}) M.nodes.midpoint[k] = 1;
   }
 }
 

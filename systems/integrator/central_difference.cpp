@@ -10,8 +10,10 @@ namespace shatter {
 
 namespace {
 
+}  // namespace
+
 // Node k: v^{n+1/2}, x^{n+1} (and on sample steps what the samples read).
-inline void integrate_one(const Model& model, State& state, const StepInfo& step, std::size_t k) {
+void integrate_node(const Model& model, State& state, const StepInfo& step, std::size_t k) {
   const auto& N = model.nodes;
   auto& S = state.nodes;
   auto& P = state.sample;
@@ -37,13 +39,15 @@ inline void integrate_one(const Model& model, State& state, const StepInfo& step
   S.y[k] = u.y;
 }
 
-}  // namespace
-
 void central_difference_nodes(const Model& model, State& state, const StepInfo& step, Lanes lanes, std::size_t begin,
                               std::size_t end) {
   const LaneKernels* kernels = step.sample ? nullptr : lane_kernels(lanes);
+  const uint8_t* skip = model.nodes.midpoint.empty() ? nullptr : model.nodes.midpoint.data();
+  auto one = [&](std::size_t k) {
+    if (!skip || !skip[k]) integrate_node(model, state, step, k);
+  };
   if (!kernels) {
-    for (std::size_t k = begin; k != end; ++k) integrate_one(model, state, step, k);
+    for (std::size_t k = begin; k != end; ++k) one(k);
     return;
   }
   auto& S = state.nodes;
@@ -51,6 +55,7 @@ void central_difference_nodes(const Model& model, State& state, const StepInfo& 
                            .fy = S.fy.data(),
                            .inv_mass = model.nodes.inv_mass.data(),
                            .constrained = model.nodes.constrained.data(),
+                           .skip = skip,
                            .x = S.x.data(),
                            .y = S.y.data(),
                            .vx = S.vx.data(),
@@ -60,7 +65,7 @@ void central_difference_nodes(const Model& model, State& state, const StepInfo& 
                            .dt = step.dt,
                            .dt_v = step.velocity_dt()};
   through_lanes(kernels->integrate, c, static_cast<uint32_t>(begin), static_cast<uint32_t>(end),
-                [&](uint32_t k) { integrate_one(model, state, step, k); });
+                [&](uint32_t k) { one(k); });
 }
 
 void central_difference(const Model& model, State& state, const StepInfo& step, Lanes lanes) {

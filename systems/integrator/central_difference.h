@@ -6,7 +6,7 @@
 // t^{n+1/2} - t^{n-1/2} = (dt^{n-1} + dt^n) / 2 (StepInfo::velocity_dt), the position dt^n.
 //
 // Reads:  nodes.fx/fy, nodes.inv_mass, nodes.constrained. Writes: nodes.x/y/vx/vy of the
-//         unconstrained nodes; on sample steps the NodeSample columns (x^n, mean velocity,
+//         unconstrained nodes but those the viscous_midpoint system integrates (NodeModel::midpoint); on sample steps the NodeSample columns (x^n, mean velocity,
 //         acceleration, kinetic energy m v^{n-1/2}.v^{n+1/2}/2, which is the energy the
 //         scheme conserves for linear undamped motion).
 // Parallel shape: parallel_for over nodes, each node independent. Constrained nodes are
@@ -21,6 +21,10 @@
 namespace shatter {
 
 void central_difference(const Model& model, State& state, const StepInfo& step, Lanes lanes = Lanes::widest);
+
+// One node's update, whatever its flags but `constrained` (what the viscous_midpoint system
+// calls for the nodes it integrates itself; the node pass leaves those, NodeModel::midpoint).
+void integrate_node(const Model& model, State& state, const StepInfo& step, std::size_t k);
 
 // The nodes [begin, end) only (what the schedule's fused node pass calls per block).
 void central_difference_nodes(const Model& model, State& state, const StepInfo& step, Lanes lanes, std::size_t begin,

@@ -3,6 +3,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "systems/integrator/central_difference.h"
 #include "systems/internal_force/viscous_midpoint_law.h"
 #include "systems/lanes/kernels.h"
 
@@ -15,6 +16,13 @@ StrainRate midpoint_strain_rate(double d00, double d01, double d10, double d11, 
 }
 
 namespace {
+
+// What the lane kernel's node update needs (MidpointColumns::integrate).
+struct Env {
+  const Model* model;
+  State* state;
+  const StepInfo* step;
+};
 
 // One triangle: its damping force at the central velocity added to its nodes, the work, and on
 // sample steps the viscous stress.
@@ -44,6 +52,7 @@ void midpoint_one(const Model& model, State& state, const StepInfo& step, uint32
     TS.syy[t] += ks * m.dyy;
     TS.sxy[t] += ks * m.dxy;
   }
+  for (const uint32_t k : {a, b, c}) integrate_node(model, state, step, k);
 }
 
 }  // namespace
@@ -52,6 +61,7 @@ void viscous_midpoint(const Model& model, State& state, const StepInfo& step, La
   const auto& T = model.triangles;
   const auto& mid = model.materials.viscous_midpoint;
   const LaneKernels* kernels = step.sample ? nullptr : lane_kernels(lanes);
+  const Env env{&model, &state, &step};
   const MidpointColumns k{.n0 = T.n0.data(),
                           .n1 = T.n1.data(),
                           .n2 = T.n2.data(),
@@ -69,11 +79,21 @@ void viscous_midpoint(const Model& model, State& state, const StepInfo& step, La
                           .fx = state.nodes.fx.data(),
                           .fy = state.nodes.fy.data(),
                           .dt = step.dt,
-                          .dt_v = step.velocity_dt()};
+                          .dt_v = step.velocity_dt(),
+                          .integrate = [](const void* env, uint32_t k) {
+                            const auto* e = static_cast<const Env*>(env);
+                            integrate_node(*e->model, *e->state, *e->step, k);
+                          },
+                          .env = &env};
   tbb::parallel_for(tbb::blocked_range<uint32_t>(model.elastic_begin, model.elastic_end, kTriangleGrain),
                     [&](const tbb::blocked_range<uint32_t>& r) {
     auto one = [&](uint32_t t) {
-      if (mid[T.material[t]] && state.triangles.alive[t]) midpoint_one(model, state, step, t);
+      if (!mid[T.material[t]]) return;
+      if (state.triangles.alive[t]) {
+        midpoint_one(model, state, step, t);
+        return;
+      }
+      for (const uint32_t k : {T.n0[t], T.n1[t], T.n2[t]}) integrate_node(model, state, step, k);  // torn: no force
     };
     if (!kernels) {
       for (uint32_t t = r.begin(); t != r.end(); ++t) one(t);

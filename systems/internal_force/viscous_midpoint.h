@@ -14,17 +14,21 @@
 // its null space), so with equal node masses m (the lumped thirds of the one triangle)
 //   D(v^n) = (I + c B B^T)^-1 D(r),   c = h A k_s / (2 m),
 // a 3 x 3 solve in strain-rate space, and the force is the viscous force of that strain rate.
-// Added to the node forces, the integrator's own update gives v^{n+1/2} = 2 v^n - v^{n-1/2}.
-// The work it dissipates over the step is dt A k_s D(v^n) : D(v^n), the change of kinetic
-// energy it causes at constant dt.
+// Added to the node forces, the integrator's own update (central_difference.h integrate_node,
+// which this system then calls for the three nodes: the integrator's node pass leaves them,
+// NodeModel::midpoint, so that their columns are read once, here) gives
+// v^{n+1/2} = 2 v^n - v^{n-1/2}. The work it dissipates over the step is dt A k_s D(v^n) : D(v^n),
+// the change of kinetic energy it causes at constant dt.
 //
 // Reads:  nodes.x/y (x^n), nodes.vx/vy (v^{n-1/2}), nodes.fx/fy (after the gather),
-//         nodes.mass, triangles.alive. Writes: nodes.fx/fy of its triangles' nodes,
+//         nodes.mass, triangles.alive. Writes: nodes.fx/fy of its triangles' nodes, then their
+//         x/y/vx/vy (and on sample steps the NodeSample columns) as the integrator does,
 //         triangles.damping_dissipated; on sample steps it adds the viscous stress to
 //         triangles.sxx/syy/sxy (which the elastic system wrote without it).
 // Parallel shape: parallel_for over the elastic triangles; a triangle writes only its own
 // nodes (no other triangle has them), so the result does not depend on the thread count.
-// A constrained node is taken as free in the solve; the supports then set it.
+// A constrained node is taken as free in the solve; the supports then set it. The nodes of a
+// torn triangle are integrated with the forces they have (the triangle puts none on them).
 #include "engine/core/step.h"
 #include "engine/core/world.h"
 

@@ -1,9 +1,10 @@
 #pragma once
 // viscous_midpoint's W-lane kernel (systems/lanes/kernels.h): triangles first .. first + W - 1
 // together on a plain step, the law from the same template on the number type as the
-// one-triangle code (viscous_midpoint_law.h). A lane whose triangle is torn or of a lagged
-// material does nothing, as the one-triangle loop skips it; the forces are added to the nodes
-// lane by lane (a triangle's nodes are its own, so no two lanes meet). Included only by
+// one-triangle code (viscous_midpoint_law.h). A lane of a lagged material does nothing, a torn
+// one is left to the one-triangle code (which integrates its nodes); the forces are added to the
+// nodes lane by lane (a triangle's nodes are its own, so no two lanes meet), and the nodes
+// integrated. Included only by
 // systems/lanes/kernels_w*.cpp.
 #include "systems/internal_force/viscous_midpoint_law.h"
 #include "systems/lanes/kernels.h"
@@ -17,10 +18,14 @@ uint32_t midpoint_plain(const MidpointColumns& c, uint32_t begin, uint32_t end, 
   using D = typename lanes::Vec<W>::D;
   using lanes::gather;
   using lanes::load;
-  uint32_t t = begin;
+  uint32_t t = begin, left = 0;
   for (; t + W <= end; t += W) {
     unsigned on = 0;
-    for (int l = 0; l < W; ++l) on |= static_cast<unsigned>(c.alive[t + l] != 0 && c.midpoint[c.material[t + l]] != 0) << l;
+    for (int l = 0; l < W; ++l) {
+      const bool mid = c.midpoint[c.material[t + l]] != 0;
+      on |= static_cast<unsigned>(mid && c.alive[t + l] != 0) << l;
+      if (mid && !c.alive[t + l]) rest[left++] = t + l;  // torn: its nodes still to integrate
+    }
     if (on == 0) continue;
     const uint32_t *na = c.n0 + t, *nb = c.n1 + t, *nc = c.n2 + t;
     const D ks = load<W>(c.h + t) * gather<W>(c.viscous_per_h, c.material + t);
@@ -44,9 +49,11 @@ uint32_t midpoint_plain(const MidpointColumns& c, uint32_t begin, uint32_t end, 
       c.fx[a] += m.g00[l] + m.g01[l];
       c.fy[a] += m.g10[l] + m.g11[l];
       c.damping_dissipated[t + l] += dis[l];
+      c.integrate(c.env, a);
+      c.integrate(c.env, b);
+      c.integrate(c.env, k);
     }
   }
-  uint32_t left = 0;
   for (; t != end; ++t) rest[left++] = t;
   return left;
 }

@@ -54,14 +54,15 @@ int lane_width(Lanes lanes);
 struct IntegrateColumns {
   const double *fx, *fy, *inv_mass;
   const uint8_t* constrained;
+  const uint8_t* skip;      // nodes another system integrates (NodeModel::midpoint), or null
   double *x, *y, *vx, *vy;
   double gx, gy, dt;
   double dt_v;  // the velocity update's step (StepInfo::velocity_dt)
 };
 using IntegrateKernel = uint32_t (*)(const IntegrateColumns&, uint32_t begin, uint32_t end, uint32_t* rest);
 
-// viscous_midpoint's triangles on a plain step (a lane whose triangle is torn or of a lagged
-// material does nothing).
+// viscous_midpoint's triangles on a plain step (a lane of a lagged material does nothing; a
+// torn one goes to `rest`).
 struct MidpointColumns {
   const uint32_t *n0, *n1, *n2, *material;
   const double* h;                 // per triangle
@@ -73,6 +74,10 @@ struct MidpointColumns {
   const double *x, *y, *vx, *vy;
   double *fx, *fy;
   double dt, dt_v;
+  // The integrator's update of node k (central_difference.h integrate_node), called for each
+  // lane's three nodes once their forces are whole; env is what it needs.
+  void (*integrate)(const void* env, uint32_t k);
+  const void* env;
 };
 using MidpointKernel = uint32_t (*)(const MidpointColumns&, uint32_t begin, uint32_t end, uint32_t* rest);
 
