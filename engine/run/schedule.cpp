@@ -115,7 +115,11 @@ const std::vector<System>& system_catalogue() {
          const auto& v = m.materials.viscous_midpoint;
          return std::find(v.begin(), v.end(), uint8_t{1}) != v.end();
        },
-       [](const Model& m, State& s, const StepInfo& i, Lanes l) { viscous_midpoint(m, s, i, l); }},
+       [](const Model& m, State& s, const StepInfo& i, Lanes l) { viscous_midpoint(m, s, i, l); },
+       nullptr,
+       [](const Model& m, State& s, const StepInfo& i, Lanes l, Part p) { viscous_midpoint(m, s, i, l, p); },
+       [](const Model& m) { return Run{m.elastic_begin, m.elastic_end}; },
+       [](const Model& m, uint32_t t) { return m.triangles.n0[t]; }},
       {"supports", Phase::constrain, {"nodes/fx", "nodes/fy", "supports/external_work"},
        {"nodes/x", "nodes/y", "nodes/vx", "nodes/vy", "sample/", "supports/external_work", "supports/work_at_sample"},
        [](const Model& m) { return m.supports.size() > 0; },
@@ -151,32 +155,37 @@ Schedule::Schedule(const Model& model, std::size_t parts, Lanes lanes) : lanes_(
   // Node part p is [n p / P, n (p + 1) / P); an entity belongs to the part of its first node.
   parts_ = parts ? parts : static_cast<std::size_t>(tbb::this_task_arena::max_concurrency());
   const std::size_t n = model.nodes.size();
-  for (const System* s : force_) {
-    std::vector<std::vector<Run>> own(parts_);
-    if (s->entities) {
-      const Run range = s->entities(model);
-      for (uint32_t e = range.begin; e != range.end; ++e) {
-        const std::size_t k = s->first_node(model, e);
-        std::size_t p = 0;
-        while (p + 1 < parts_ && part_bound(std::size_t{0}, n, p + 1, parts_) <= k) ++p;
-        std::vector<Run>& r = own[p];
-        if (!r.empty() && r.back().end == e)
-          ++r.back().end;
-        else
-          r.push_back({e, e + 1});
-      }
-    }
-    runs_.push_back(std::move(own));
-  }
+  for (const System* s : force_) runs_.push_back(owned_runs(model, *s, n));
   for (const System* s : active_) {
     if (s->phase == Phase::force || s->phase == Phase::broadphase) continue;
     const bool fuse = s->nodes && !passes_.empty() && passes_.back().back()->nodes &&
                       (s->phase == Phase::sample) == (passes_.back().back()->phase == Phase::sample);
-    if (fuse)
+    if (fuse) {
       passes_.back().push_back(s);
-    else
-      passes_.push_back({s});
+      continue;
+    }
+    passes_.push_back({s});
+    // A pass of one system over entities fixed to nodes (viscous_midpoint) takes the force
+    // phase's parts too.
+    pass_runs_.push_back(s->part && s->entities ? owned_runs(model, *s, n) : std::vector<std::vector<Run>>{});
   }
+}
+
+std::vector<std::vector<Run>> Schedule::owned_runs(const Model& model, const System& s, std::size_t n) const {
+  std::vector<std::vector<Run>> own(parts_);
+  if (!s.entities) return own;
+  const Run range = s.entities(model);
+  for (uint32_t e = range.begin; e != range.end; ++e) {
+    const std::size_t k = s.first_node(model, e);
+    std::size_t p = 0;
+    while (p + 1 < parts_ && part_bound(std::size_t{0}, n, p + 1, parts_) <= k) ++p;
+    std::vector<Run>& r = own[p];
+    if (!r.empty() && r.back().end == e)
+      ++r.back().end;
+    else
+      r.push_back({e, e + 1});
+  }
+  return own;
 }
 
 void Schedule::step(const Model& model, State& state, const StepInfo& info) const {
@@ -210,8 +219,17 @@ void Schedule::step(const Model& model, State& state, const StepInfo& info) cons
         s->part(model, state, info, lanes_, part);
       }
     });
-  for (const auto& pass : passes_) {
+  for (std::size_t i = 0; i < passes_.size(); ++i) {
+    const auto& pass = passes_[i];
     if (pass[0]->phase == Phase::sample && !info.sample) continue;
+    if (pass.size() == 1 && !pass_runs_[i].empty()) {
+      each_part([&](std::size_t p) {
+        Part part{p, parts};
+        if (owned) part.runs = &pass_runs_[i][p];
+        pass[0]->part(model, state, info, lanes_, part);
+      });
+      continue;
+    }
     if (pass.size() == 1) {
       pass[0]->run(model, state, info, lanes_);
       continue;

@@ -85,6 +85,9 @@ class Schedule {
   // The phases after the force phase, in order: one system, or consecutive node-local
   // systems fused into one pass.
   std::vector<std::vector<const System*>> passes_;
+  std::vector<std::vector<std::vector<Run>>> pass_runs_;  // [pass][part]: a one-system pass's owned runs (or none)
+  // The entities of system s whose first node lies in each node part (empty parts without entities).
+  std::vector<std::vector<Run>> owned_runs(const Model& model, const System& s, std::size_t n) const;
 };
 
 }  // namespace shatter

@@ -1,7 +1,6 @@
 #include "systems/internal_force/viscous_midpoint.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+#include "engine/core/parts.h"
 
 #include "systems/integrator/central_difference.h"
 #include "systems/internal_force/viscous_midpoint_law.h"
@@ -57,7 +56,7 @@ void midpoint_one(const Model& model, State& state, const StepInfo& step, uint32
 
 }  // namespace
 
-void viscous_midpoint(const Model& model, State& state, const StepInfo& step, Lanes lanes) {
+void viscous_midpoint(const Model& model, State& state, const StepInfo& step, Lanes lanes, Part part) {
   const auto& T = model.triangles;
   const auto& mid = model.materials.viscous_midpoint;
   const LaneKernels* kernels = step.sample ? nullptr : lane_kernels(lanes);
@@ -85,8 +84,7 @@ void viscous_midpoint(const Model& model, State& state, const StepInfo& step, La
                             integrate_node(*e->model, *e->state, *e->step, k);
                           },
                           .env = &env};
-  tbb::parallel_for(tbb::blocked_range<uint32_t>(model.elastic_begin, model.elastic_end, kTriangleGrain),
-                    [&](const tbb::blocked_range<uint32_t>& r) {
+  for_part(model.elastic_begin, model.elastic_end, kTriangleGrain, part, [&](uint32_t rb, uint32_t re) {
     auto one = [&](uint32_t t) {
       if (!mid[T.material[t]]) return;
       if (state.triangles.alive[t]) {
@@ -96,10 +94,10 @@ void viscous_midpoint(const Model& model, State& state, const StepInfo& step, La
       for (const uint32_t k : {T.n0[t], T.n1[t], T.n2[t]}) integrate_node(model, state, step, k);  // torn: no force
     };
     if (!kernels) {
-      for (uint32_t t = r.begin(); t != r.end(); ++t) one(t);
+      for (uint32_t t = rb; t != re; ++t) one(t);
       return;
     }
-    through_lanes(kernels->midpoint, k, r.begin(), r.end(), one);
+    through_lanes(kernels->midpoint, k, rb, re, one);
   });
 }
 

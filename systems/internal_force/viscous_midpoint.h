@@ -25,7 +25,8 @@
 //         x/y/vx/vy (and on sample steps the NodeSample columns) as the integrator does,
 //         triangles.damping_dissipated; on sample steps it adds the viscous stress to
 //         triangles.sxx/syy/sxy (which the elastic system wrote without it).
-// Parallel shape: parallel_for over the elastic triangles; a triangle writes only its own
+// Parallel shape: the elastic triangles in parts (the schedule gives each thread the triangles
+// of its node part, engine/core/parts.h), or as a parallel_for; a triangle writes only its own
 // nodes (no other triangle has them), so the result does not depend on the thread count.
 // A constrained node is taken as free in the solve; the supports then set it. The nodes of a
 // torn triangle are integrated with the forces they have (the triangle puts none on them).
@@ -36,7 +37,10 @@ namespace shatter {
 
 // On plain steps W triangles at a time in the lanes of a vector (systems/lanes/: the same
 // operations, bitwise the same forces).
-void viscous_midpoint(const Model& model, State& state, const StepInfo& step, Lanes lanes = Lanes::widest);
+// `part` as the force systems take theirs (engine/core/parts.h; the schedule gives it the force
+// phase's parts, so a thread treats the triangles whose nodes its node part holds).
+void viscous_midpoint(const Model& model, State& state, const StepInfo& step, Lanes lanes = Lanes::widest,
+                      Part part = {});
 
 // The central velocity's strain rate of one triangle (the law of viscous_midpoint_law.h, for
 // tests): the predicted velocities' differences w (r_b - r_a, r_c - r_a; rows x, y) solved
