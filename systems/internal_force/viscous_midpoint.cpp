@@ -16,13 +16,6 @@ StrainRate midpoint_strain_rate(double d00, double d01, double d10, double d11, 
 
 namespace {
 
-// What the lane kernel's node update needs (MidpointColumns::integrate).
-struct Env {
-  const Model* model;
-  State* state;
-  const StepInfo* step;
-};
-
 // One triangle: its damping force at the central velocity added to its nodes, the work, and on
 // sample steps the viscous stress.
 void midpoint_one(const Model& model, State& state, const StepInfo& step, uint32_t t) {
@@ -60,7 +53,6 @@ void viscous_midpoint(const Model& model, State& state, const StepInfo& step, La
   const auto& T = model.triangles;
   const auto& mid = model.materials.viscous_midpoint;
   const LaneKernels* kernels = step.sample ? nullptr : lane_kernels(lanes);
-  const Env env{&model, &state, &step};
   const MidpointColumns k{.n0 = T.n0.data(),
                           .n1 = T.n1.data(),
                           .n2 = T.n2.data(),
@@ -79,11 +71,10 @@ void viscous_midpoint(const Model& model, State& state, const StepInfo& step, La
                           .fy = state.nodes.fy.data(),
                           .dt = step.dt,
                           .dt_v = step.velocity_dt(),
-                          .integrate = [](const void* env, uint32_t k) {
-                            const auto* e = static_cast<const Env*>(env);
-                            integrate_node(*e->model, *e->state, *e->step, k);
-                          },
-                          .env = &env};
+                          .inv_mass = model.nodes.inv_mass.data(),
+                          .constrained = model.nodes.constrained.data(),
+                          .gx = model.gravity_x,
+                          .gy = model.gravity_y};
   for_part(model.elastic_begin, model.elastic_end, kTriangleGrain, part, [&](uint32_t rb, uint32_t re) {
     auto one = [&](uint32_t t) {
       if (!mid[T.material[t]]) return;

@@ -71,13 +71,14 @@ struct MidpointColumns {
   const uint8_t* alive;
   const double* mass;              // per node
   double* damping_dissipated;
-  const double *x, *y, *vx, *vy;
+  double *x, *y, *vx, *vy;  // x^n, v^{n-1/2}, then x^{n+1}, v^{n+1/2}
   double *fx, *fy;
   double dt, dt_v;
-  // The integrator's update of node k (central_difference.h integrate_node), called for each
-  // lane's three nodes once their forces are whole; env is what it needs.
-  void (*integrate)(const void* env, uint32_t k);
-  const void* env;
+  // The integrator's update of the three nodes (central_difference_law.h), once their forces
+  // are whole: the nodes' inverse masses and flags, and gravity.
+  const double* inv_mass;
+  const uint8_t* constrained;
+  double gx, gy;
 };
 using MidpointKernel = uint32_t (*)(const MidpointColumns&, uint32_t begin, uint32_t end, uint32_t* rest);
 
