@@ -554,7 +554,10 @@ def write(out, doc, all_cases, case_name, early, late, before=None, name="conver
                 md += [f"### {mk}: the viscous term at the central velocity, at {h * 1e3:g} mm to {early * 1e3:g} ms",
                        "", "`time.viscous = \"midpoint\"` (systems/internal_force/viscous_midpoint.h) takes the "
                        "glass damping at the central velocity and the undamped step; the last column is the change "
-                       "in units of the spread over the five meshes at 0.5 mm.", ""] + vt + [""]
+                       "in units of the spread over the five meshes at 0.5 mm. These cases ran with their own frozen "
+                       "binary (`frozen-midpoint`, revision "
+                       + ((out / "frozen-midpoint" / "revision.txt").read_text().strip()
+                          if (out / "frozen-midpoint" / "revision.txt").exists() else "-") + ").", ""] + vt + [""]
         ct = coulomb_table(rows, variants, mk)
         if ct:
             md += [f"### {mk}: the Coulomb term at every size, to {early * 1e3:g} ms", "",
