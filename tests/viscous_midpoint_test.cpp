@@ -18,6 +18,7 @@
 #include "engine/run/schedule.h"
 #include "engine/run/simulation.h"
 #include "engine/setup/continuation.h"
+#include "engine/setup/builder.h"
 #include "engine/setup/scene.h"
 #include "systems/internal_force/viscous_midpoint.h"
 #include "tests/builders.h"
@@ -159,6 +160,8 @@ TEST(ViscousMidpoint, JointedDampedPlateIsStableAtTheUndampedLimit) {
   World w = world_from(jointed_plate("midpoint"));
   EXPECT_NEAR(w.model.dt_stable, lagged.report.assembled.undamped, 1e-3 * w.model.dt_stable);  // the power iterations' 1e-4
   EXPECT_GT(w.model.dt_stable, 1.2 * lagged.model.dt_stable);
+  EXPECT_NE(viscous_summary(w).find("\"glass\""), std::string::npos) << viscous_summary(w);
+  EXPECT_EQ(viscous_summary(lagged), "");
   std::printf("lagged %.4g s, midpoint %.4g s (the assembled mesh undamped %.4g s)\n", lagged.model.dt_stable,
               w.model.dt_stable, lagged.report.assembled.undamped);
   EXPECT_EQ(check_current_step(w.model, w.state), "");

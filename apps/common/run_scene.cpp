@@ -64,6 +64,7 @@ SceneRunResult run_scene(const SceneRun& rq) {
   for (const auto& warning : w.report.warnings) log.warn("{}", warning);
   if (const std::string s = penalty_summary(w); !s.empty()) log.info("{}", s);
   if (const std::string s = step_bound_summary(w); !s.empty()) log.info("{}", s);
+  if (const std::string s = viscous_summary(w); !s.empty()) log.info("{}", s);
   if (const std::string s = strength_summary(w.model); !s.empty()) log.info("{}", s);
   if (w.report.relax.steps) log.info("{}", relax_summary(w.report.relax));
   if (w.report.mass_scaling.stable_step > 0) log.info("{}", mass_scaling_summary(w.report.mass_scaling, w.model.bodies));

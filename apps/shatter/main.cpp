@@ -78,6 +78,7 @@ int cmd_check(const std::string& scene, const std::vector<std::string>& sets) {
   for (const auto& warning : w.report.warnings) std::printf("warning: %s\n", warning.c_str());
   if (const std::string s = penalty_summary(w); !s.empty()) std::printf("%s\n", s.c_str());
   if (const std::string s = step_bound_summary(w); !s.empty()) std::printf("%s\n", s.c_str());
+  if (const std::string s = viscous_summary(w); !s.empty()) std::printf("%s\n", s.c_str());
   if (const std::string s = strength_summary(m); !s.empty()) std::printf("%s\n", s.c_str());
   if (w.report.relax.steps) std::printf("%s\n", relax_summary(w.report.relax).c_str());
   if (w.report.mass_scaling.stable_step > 0)

@@ -981,6 +981,20 @@ std::string inexact_broken_summary(const World& w) {
            : std::string();
 }
 
+std::string viscous_summary(const World& w) {
+  const Materials& Mat = w.model.materials;
+  std::string names;
+  uint32_t triangles = 0;
+  for (uint32_t m = 0; m < Mat.size(); ++m) {
+    if (!Mat.viscous_midpoint[m]) continue;
+    names += (names.empty() ? "\"" : ", \"") + Mat.name[m] + "\"";
+    triangles += Mat.tri_end[m] - Mat.tri_begin[m];
+  }
+  if (names.empty()) return {};
+  return fmt::format("viscous damping at the central velocity (time.viscous = \"midpoint\"): {} ({} triangles)", names,
+                     triangles);
+}
+
 std::string step_bound_summary(const World& w) {
   const AssembledLimit& a = w.report.assembled;
   if (!(a.dt > 0)) return {};

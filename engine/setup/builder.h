@@ -22,6 +22,8 @@ std::string penalty_summary(const World& w);
 
 // time.step_bound = "assembled": the measured step against the element bounds' (empty: not asked for).
 std::string step_bound_summary(const World& w);
+// The materials whose damping the viscous_midpoint system takes (empty: none).
+std::string viscous_summary(const World& w);
 
 // After a run: how many broken joints were among those penalty_summary calls inexact (empty: none).
 std::string inexact_broken_summary(const World& w);
