@@ -46,41 +46,6 @@ double step_radius(const Eigen::MatrixXd& K, const Eigen::MatrixXd& C, const Eig
   return G.eigenvalues().cwiseAbs().maxCoeff();
 }
 
-// A 40 x 20 mm glass plate, 3 mm mesh refined to 0.8 mm over its left quarter, jointed (joints
-// that never break: 10 GPa, Y-Geo's softening so the penalty is the material's), damped
-// (beta = 1), with the given step bound.
-std::string jointed_plate(const std::string& bound) {
-  std::string s = plate_scene(0.04, 0.02, 0.003, 1.0,
-                              "[[bodies.refine]]\nmin = [0.0, 0.0]\nmax = [0.01, 0.02]\nsize = 0.0008\n", 1.0);
-  s.insert(s.find("\n[[bodies]]"),
-           "[materials.glass.fracture]\ntensile_strength = 1e10\nfracture_energy = 10.0\nenergy = \"y_geo\"\n");
-  s.insert(s.find("end = 1") + 8, "safety = 1.0\nstep_bound = \"" + bound + "\"\n");
-  return s;
-}
-
-// The largest of |kinetic| + strain + joint energy over its value after the first step, over
-// `steps` steps (sampled every 100). The kinetic energy is taken in absolute value: from the
-// half-step velocities, an alternating mode that grows makes it negative.
-double growth(World& w, uint64_t steps) {
-  double first = -1, worst = 0;
-  advance(w, steps, 1, 100, [&](const World& wd, double) {
-    const auto& E = wd.state.energy;
-    const double e = std::abs(E.kinetic) + E.strain + E.joint_stored;
-    if (first < 0) first = e;
-    worst = std::isfinite(e) ? std::max(worst, e / first) : INFINITY;
-  });
-  return worst;
-}
-
-// Velocities with every mode in them (1 mm/s, a fixed seed).
-void shake(World& w) {
-  std::mt19937_64 g(7);
-  for (std::size_t i = 0; i < w.state.nodes.vx.size(); ++i) {
-    w.state.nodes.vx[i] = 1e-3 * (static_cast<double>(g() >> 11) * 0x1.0p-53 - 0.5);
-    w.state.nodes.vy[i] = 1e-3 * (static_cast<double>(g() >> 11) * 0x1.0p-53 - 0.5);
-  }
-}
-
 }  // namespace
 
 // For one mode (m, k, c) the condition gives the damped limit 2/omega (sqrt(1 + xi^2) - xi),
@@ -121,8 +86,8 @@ TEST(AssembledStep, EnergyConditionIsTheDampedLimitAndHoldsOnRandomSystems) {
 // diverge: the measurement is within 10 % of the mesh's limit. At the start the run's check
 // of the current shapes passes at the measured step.
 TEST(AssembledStep, JointedDampedPlateIsStableAtTheMeasuredLimitAndNotTenPerCentAbove) {
-  const World element = world_from(jointed_plate("element"));
-  World w = world_from(jointed_plate("assembled"));
+  const World element = world_from(jointed_damped_plate("element"));
+  World w = world_from(jointed_damped_plate("assembled"));
   EXPECT_GT(w.model.dt_stable, 1.1 * element.model.dt_stable);  // 1.122 measured
   EXPECT_EQ(w.report.assembled.dt, w.model.dt_stable);
   EXPECT_LT(w.report.assembled.uncertainty, 1e-4);
@@ -130,11 +95,11 @@ TEST(AssembledStep, JointedDampedPlateIsStableAtTheMeasuredLimitAndNotTenPerCent
   std::printf("element estimate %.4g s, assembled %.4g s (undamped %.4g s, %d iterations)\n",
               element.model.dt_stable, w.model.dt_stable, w.report.assembled.undamped, w.report.assembled.iterations);
   shake(w);
-  EXPECT_LT(growth(w, 20000), 1.0 + 1e-9);
-  World above = world_from(jointed_plate("assembled"));
+  EXPECT_LT(abs_energy_growth(w, 20000), 1.0 + 1e-9);
+  World above = world_from(jointed_damped_plate("assembled"));
   shake(above);
   above.model.dt = 1.1 * above.model.dt_stable;  // bypasses the scene check on purpose
-  EXPECT_GT(growth(above, 20000), 1e3);
+  EXPECT_GT(abs_energy_growth(above, 20000), 1e3);
 }
 
 // The measurement is the same bits on 1 and 2 threads (its products are summed row by row in a
@@ -143,7 +108,7 @@ TEST(AssembledStep, SameStepOnOneAndTwoThreads) {
   double dt[2];
   for (int k = 0; k < 2; ++k) {
     tbb::task_arena arena(k + 1);
-    arena.execute([&] { dt[k] = world_from(jointed_plate("assembled")).model.dt_stable; });
+    arena.execute([&] { dt[k] = world_from(jointed_damped_plate("assembled")).model.dt_stable; });
   }
   EXPECT_EQ(std::memcmp(&dt[0], &dt[1], sizeof(double)), 0) << dt[0] << " " << dt[1];
 }
@@ -151,7 +116,7 @@ TEST(AssembledStep, SameStepOnOneAndTwoThreads) {
 // A step bound other than the two is refused, naming the key.
 TEST(AssembledStep, UnknownStepBoundIsRefusedNamingTheKey) {
   try {
-    world_from(jointed_plate("patch"));
+    world_from(jointed_damped_plate("patch"));
     FAIL() << "an unknown step bound was accepted";
   } catch (const SceneError& e) {
     EXPECT_EQ(e.key, "time.step_bound");

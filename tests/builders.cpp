@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <cstring>
 #include <filesystem>
 
@@ -135,6 +136,34 @@ std::vector<std::string> differing_columns(State& a, State& b) {
     if (ca[i].second != cb[i].second) out.push_back(ca[i].first);
   if (ca.size() != cb.size()) out.push_back("(the number of columns)");
   return out;
+}
+
+std::string jointed_damped_plate(const std::string& bound, const std::string& viscous) {
+  std::string s = plate_scene(0.04, 0.02, 0.003, 1.0,
+                              "[[bodies.refine]]\nmin = [0.0, 0.0]\nmax = [0.01, 0.02]\nsize = 0.0008\n", 1.0);
+  s.insert(s.find("\n[[bodies]]"),
+           "[materials.glass.fracture]\ntensile_strength = 1e10\nfracture_energy = 10.0\nenergy = \"y_geo\"\n");
+  s.insert(s.find("end = 1") + 8, "safety = 1.0\nstep_bound = \"" + bound + "\"\nviscous = \"" + viscous + "\"\n");
+  return s;
+}
+
+void shake(World& w) {
+  std::mt19937_64 g(7);
+  for (std::size_t i = 0; i < w.state.nodes.vx.size(); ++i) {
+    w.state.nodes.vx[i] = 1e-3 * (static_cast<double>(g() >> 11) * 0x1.0p-53 - 0.5);
+    w.state.nodes.vy[i] = 1e-3 * (static_cast<double>(g() >> 11) * 0x1.0p-53 - 0.5);
+  }
+}
+
+double abs_energy_growth(World& w, uint64_t steps) {
+  double first = -1, worst = 0;
+  advance(w, steps, 1, 100, [&](const World& wd, double) {
+    const auto& E = wd.state.energy;
+    const double e = std::abs(E.kinetic) + E.strain + E.joint_stored;
+    if (first < 0) first = e;
+    worst = std::isfinite(e) ? std::max(worst, e / first) : INFINITY;
+  });
+  return worst;
 }
 
 }  // namespace shatter::testing

@@ -52,4 +52,18 @@ double energy_growth(World& world, uint64_t steps, uint64_t sample_every);
 std::vector<std::pair<std::string, std::vector<unsigned char>>> state_bytes(State& s);
 std::vector<std::string> differing_columns(State& a, State& b);
 
+// A 40 x 20 mm glass plate, 3 mm mesh refined to 0.8 mm over its left quarter, jointed (joints
+// that never break: 10 GPa, Y-Geo's softening so the penalty is the material's), damped
+// (beta = 1), safety 1, with the given step bound and form of the viscous term (the assembled
+// step's and the midpoint damping's stability tests).
+std::string jointed_damped_plate(const std::string& bound, const std::string& viscous = "lagged");
+
+// Velocities with every mode in them (1 mm/s, a fixed seed).
+void shake(World& w);
+
+// The largest |kinetic| + strain + joint energy over its value after the first step, over
+// `steps` steps (sampled every 100). The kinetic energy is taken in absolute value: from the
+// half-step velocities, an alternating mode that grows makes it negative.
+double abs_energy_growth(World& w, uint64_t steps);
+
 }  // namespace shatter::testing

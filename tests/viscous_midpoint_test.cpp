@@ -28,40 +28,6 @@ using namespace shatter::testing;
 
 namespace {
 
-// The 40 x 20 mm glass plate of tests/assembled_step_test.cpp (3 mm, 0.8 mm over its left
-// quarter; joints that never break, 10 GPa, Y-Geo's softening; beta = 1), with the given
-// damping form and step bound.
-std::string jointed_plate(const std::string& viscous, const std::string& bound = "assembled") {
-  std::string s = plate_scene(0.04, 0.02, 0.003, 1.0,
-                              "[[bodies.refine]]\nmin = [0.0, 0.0]\nmax = [0.01, 0.02]\nsize = 0.0008\n", 1.0);
-  s.insert(s.find("\n[[bodies]]"),
-           "[materials.glass.fracture]\ntensile_strength = 1e10\nfracture_energy = 10.0\nenergy = \"y_geo\"\n");
-  s.insert(s.find("end = 1") + 8, "safety = 1.0\nstep_bound = \"" + bound + "\"\nviscous = \"" + viscous + "\"\n");
-  return s;
-}
-
-// Velocities with every mode in them (1 mm/s, a fixed seed).
-void shake(World& w) {
-  std::mt19937_64 g(7);
-  for (std::size_t i = 0; i < w.state.nodes.vx.size(); ++i) {
-    w.state.nodes.vx[i] = 1e-3 * (static_cast<double>(g() >> 11) * 0x1.0p-53 - 0.5);
-    w.state.nodes.vy[i] = 1e-3 * (static_cast<double>(g() >> 11) * 0x1.0p-53 - 0.5);
-  }
-}
-
-// The largest |kinetic| + strain + joint energy over its value after the first step (sampled
-// every 100 steps), as tests/assembled_step_test.cpp takes it.
-double growth(World& w, uint64_t steps) {
-  double first = -1, worst = 0;
-  advance(w, steps, 1, 100, [&](const World& wd, double) {
-    const auto& E = wd.state.energy;
-    const double e = std::abs(E.kinetic) + E.strain + E.joint_stored;
-    if (first < 0) first = e;
-    worst = std::isfinite(e) ? std::max(worst, e / first) : INFINITY;
-  });
-  return worst;
-}
-
 // Spectral radius of one step of central differences with the damping at the central velocity,
 // v+ = v - dt M^-1 (K x + C (v + v+) / 2), x+ = x + dt v+ (x: x^n, v: v^{n-1/2}); `lagged`
 // takes C v instead (the force phase's form).
@@ -156,8 +122,8 @@ TEST(ViscousMidpoint, SchemeIsStableAtTheUndampedLimitForAnyDamping) {
 // times it diverge, and the lagged form at the same step diverges too (its own limit is the
 // damped one, measured 1.5 times shorter here).
 TEST(ViscousMidpoint, JointedDampedPlateIsStableAtTheUndampedLimit) {
-  const World lagged = world_from(jointed_plate("lagged"));
-  World w = world_from(jointed_plate("midpoint"));
+  const World lagged = world_from(jointed_damped_plate("assembled", "lagged"));
+  World w = world_from(jointed_damped_plate("assembled", "midpoint"));
   EXPECT_NEAR(w.model.dt_stable, lagged.report.assembled.undamped, 1e-3 * w.model.dt_stable);  // the power iterations' 1e-4
   EXPECT_GT(w.model.dt_stable, 1.2 * lagged.model.dt_stable);
   EXPECT_NE(viscous_summary(w).find("\"glass\""), std::string::npos) << viscous_summary(w);
@@ -166,15 +132,15 @@ TEST(ViscousMidpoint, JointedDampedPlateIsStableAtTheUndampedLimit) {
               w.model.dt_stable, lagged.report.assembled.undamped);
   EXPECT_EQ(check_current_step(w.model, w.state), "");
   shake(w);
-  EXPECT_LT(growth(w, 20000), 1.0 + 1e-9);
-  World above = world_from(jointed_plate("midpoint"));
+  EXPECT_LT(abs_energy_growth(w, 20000), 1.0 + 1e-9);
+  World above = world_from(jointed_damped_plate("assembled", "midpoint"));
   shake(above);
   above.model.dt = 1.1 * above.model.dt_stable;  // bypasses the scene check on purpose
-  EXPECT_GT(growth(above, 20000), 1e3);
-  World old = world_from(jointed_plate("lagged"));
+  EXPECT_GT(abs_energy_growth(above, 20000), 1e3);
+  World old = world_from(jointed_damped_plate("assembled", "lagged"));
   shake(old);
   old.model.dt = w.model.dt_stable;
-  EXPECT_GT(growth(old, 20000), 1e3);
+  EXPECT_GT(abs_energy_growth(old, 20000), 1e3);
 }
 
 // The energy balance holds with the midpoint form's damping work: the plate set moving in a
@@ -185,7 +151,7 @@ TEST(ViscousMidpoint, JointedDampedPlateIsStableAtTheUndampedLimit) {
 // 0.23 %, printed beside it): a work not counted, or off by a constant factor, misses by more.
 TEST(ViscousMidpoint, DampingWorkClosesTheEnergyBalance) {
   for (const char* form : {"midpoint", "lagged"}) {
-    World w = world_from(jointed_plate(form, "element"));
+    World w = world_from(jointed_damped_plate("element", form));
     const auto& N = w.model.nodes;
     for (std::size_t i = 0; i < N.size(); ++i) {
       w.state.nodes.vx[i] = 1e-3 * (N.y0[i] / 0.02 - 0.5);
@@ -212,7 +178,7 @@ TEST(ViscousMidpoint, DampingWorkClosesTheEnergyBalance) {
 // 500 steps of the shaken plate, every State column compared.
 TEST(ViscousMidpoint, SameBitsInTheLanesOneAtATimeAndOnTwoThreads) {
   auto run = [](Lanes lanes, int threads) {
-    World w = world_from(jointed_plate("midpoint"));
+    World w = world_from(jointed_damped_plate("assembled", "midpoint"));
     shake(w);
     const Schedule schedule(w.model, static_cast<std::size_t>(threads), lanes);
     tbb::task_arena arena(threads);
@@ -237,7 +203,7 @@ TEST(ViscousMidpoint, SameBitsInTheLanesOneAtATimeAndOnTwoThreads) {
 // uninterrupted run's state, every column bitwise: the form keeps no state of its own. The plate
 // pulled at one end, so that it deforms and its damping works.
 TEST(ViscousMidpoint, ResumeIsBitwiseTheUninterruptedRun) {
-  std::string s = jointed_plate("midpoint", "element");
+  std::string s = jointed_damped_plate("element", "midpoint");
   s.replace(s.find("end = 1\n"), 8, "end = 4e-6\n");
   s += "[[supports]]\nbody = \"plate\"\nmin = [0.0, 0.0]\nmax = [0.0, 0.02]\nfix = [\"x\", \"y\"]\n"
        "[[supports]]\nbody = \"plate\"\nmin = [0.04, 0.0]\nmax = [0.04, 0.02]\nvelocity = [1.0, 0.0]\n";
