@@ -259,26 +259,33 @@ def penalty_table(rows, makeup):
     return out
 
 
+LATE_KEYS = ["dt_s", "first_break_top_us", "first_break_bottom_us", "full_peak_kN", "contact_ms", "D1_mm", "D2_mm",
+             "broken_length_top_m", "broken_length_bottom_m", "delaminated_mode_I_mm", "delaminated_mode_II_mm",
+             "fragments_top", "fragments_bottom", "crossings_top_upper", "crossings_top_lower",
+             "crossings_bottom_upper", "crossings_bottom_lower"]
+
+
 def step_bound_table(rows, variants, makeup, seeds=(0, 1, 2, 3, 4), fine=0.0005, field="bound", value="assembled",
-                     names=("element bounds", "assembled")):
+                     names=("element bounds", "assembled"), stage="early"):
     """A variant of the study's base run (mesh index 0, safety 0.8) at one size to 0.3 ms against
     that run, beside the spread over the five meshes at 0.5 mm: a change inside 2 sd of that spread
     is below what one run resolves. By default the stable step measured on the assembled mesh
     (time.step_bound = "assembled") against the element bounds at 0.5 mm; `field`, `value` and
     `names` choose another variant (time.viscous = "midpoint")."""
-    base = pick(rows, makeup, fine, 0.8, 0, "early")
+    base = pick(rows, makeup, fine, 0.8, 0, stage)
     var = next((r for r in variants if r["makeup"] == makeup and r.get(field) == value and r["fine"] == fine
-                and r["early"]), None)
+                and r[stage]), None)
     if base is None or var is None:
         return []
-    q = var["early"]
-    keys = ["dt_s", "first_break_top_us", "first_break_bottom_us", "peak_force_kN", "impulse_Ns", "D1_mm", "D2_mm",
-            "broken_length_top_m", "fragments_top", "crossings_top_upper", "crossings_top_lower"]
+    q = var[stage]
+    keys = LATE_KEYS if stage == "late" else [
+        "dt_s", "first_break_top_us", "first_break_bottom_us", "peak_force_kN", "impulse_Ns", "D1_mm", "D2_mm",
+        "broken_length_top_m", "fragments_top", "crossings_top_upper", "crossings_top_lower"]
     out = [f"| quantity | {names[0]} | {names[1]} | change | mesh seeds at 0.5 mm: mean, sd | change / sd |",
            "|---|---|---|---|---|---|"]
     for k in keys:
         a, b = base.get(k), q.get(k)
-        vals = [v.get(k) for v in (pick(rows, makeup, 0.0005, 0.8, m, "early") for m in seeds) if v]
+        vals = [v.get(k) for v in (pick(rows, makeup, 0.0005, 0.8, m, stage) for m in seeds) if v]
         spread, ratio = "-", "-"
         if k != "dt_s" and vals and all(isinstance(v, (int, float)) for v in vals) and len(vals) > 1:
             mean = sum(vals) / len(vals)
@@ -547,14 +554,14 @@ def write(out, doc, all_cases, case_name, early, late, before=None, name="conver
                    "`time.step_bound = \"assembled\"` (engine/core/assembled_step.h) takes a longer step than the "
                    "element bounds; the last column is the change in units of the spread over the five meshes.", ""]
             md += sb + [""]
-        for h in (0.001, 0.0005):
+        for h, stage, when in ((0.001, "early", early), (0.0005, "early", early), (0.001, "late", late)):
             vt = step_bound_table(rows, variants, mk, fine=h, field="viscous", value="midpoint",
-                                  names=("lagged", "midpoint"))
+                                  names=("lagged", "midpoint"), stage=stage)
             if vt:
-                md += [f"### {mk}: the viscous term at the central velocity, at {h * 1e3:g} mm to {early * 1e3:g} ms",
+                md += [f"### {mk}: the viscous term at the central velocity, at {h * 1e3:g} mm to {when * 1e3:g} ms",
                        "", "`time.viscous = \"midpoint\"` (systems/internal_force/viscous_midpoint.h) takes the "
                        "glass damping at the central velocity and the undamped step; the last column is the change "
-                       "in units of the spread over the five meshes at 0.5 mm. These cases ran with their own frozen "
+                       f"in units of the spread over the five meshes at 0.5 mm (to {when * 1e3:g} ms). These cases ran with their own frozen "
                        "binary (`frozen-midpoint`, revision "
                        + ((out / "frozen-midpoint" / "revision.txt").read_text().strip()
                           if (out / "frozen-midpoint" / "revision.txt").exists() else "-") + ").", ""] + vt + [""]
