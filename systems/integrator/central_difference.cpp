@@ -8,10 +8,6 @@
 
 namespace shatter {
 
-namespace {
-
-}  // namespace
-
 // Node k: v^{n+1/2}, x^{n+1} (and on sample steps what the samples read).
 void integrate_node(const Model& model, State& state, const StepInfo& step, std::size_t k) {
   const auto& N = model.nodes;

@@ -5,9 +5,10 @@
 // in its variable-step form where dt changes (engine/run/clock.h): the velocity update takes
 // t^{n+1/2} - t^{n-1/2} = (dt^{n-1} + dt^n) / 2 (StepInfo::velocity_dt), the position dt^n.
 //
-// Reads:  nodes.fx/fy, nodes.inv_mass, nodes.constrained. Writes: nodes.x/y/vx/vy of the
-//         unconstrained nodes but those the viscous_midpoint system integrates (NodeModel::midpoint); on sample steps the NodeSample columns (x^n, mean velocity,
-//         acceleration, kinetic energy m v^{n-1/2}.v^{n+1/2}/2, which is the energy the
+// Reads:  nodes.fx/fy, nodes.inv_mass, nodes.constrained, nodes.midpoint. Writes:
+//         nodes.x/y/vx/vy of the unconstrained nodes but those the viscous_midpoint system
+//         integrates (NodeModel::midpoint); on sample steps the NodeSample columns (x^n, mean
+//         velocity, acceleration, kinetic energy m v^{n-1/2}.v^{n+1/2}/2, which is the energy the
 //         scheme conserves for linear undamped motion).
 // Parallel shape: parallel_for over nodes, each node independent. Constrained nodes are
 // left to the supports system. On plain steps W nodes at a time in the lanes of a vector

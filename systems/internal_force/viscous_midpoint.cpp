@@ -1,7 +1,6 @@
 #include "systems/internal_force/viscous_midpoint.h"
 
 #include "engine/core/parts.h"
-
 #include "systems/integrator/central_difference.h"
 #include "systems/internal_force/viscous_midpoint_law.h"
 #include "systems/lanes/kernels.h"

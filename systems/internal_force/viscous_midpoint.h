@@ -9,7 +9,7 @@
 // v^n = (v^{n-1/2} + v^{n+1/2}) / 2, i.e. central differences with the damping evaluated at
 // the step, whose stable step is the undamped 2/omega_max for any C >= 0. Since the triangle
 // owns its nodes, (M + h/2 C) v^n = M r with r = v^{n-1/2} + h/2 f / m (f: every other force of
-// the step, after the gather; h the velocity update's step) is the triangle's own 6 x 6
+// the step, after the node pass's gather; h the velocity update's step) is the triangle's own 6 x 6
 // system. C = A k_s B^T B has rank 3 (B: v -> (D_xx, D_yy, sqrt 2 D_xy); rigid motions are
 // its null space), so with equal node masses m (the lumped thirds of the one triangle)
 //   D(v^n) = (I + c B B^T)^-1 D(r),   c = h A k_s / (2 m),
