@@ -102,10 +102,13 @@ def cases(variants=True, seeds=SEEDS, jitter=(), midpoint=False):
         out.append(dict(makeup=mk, fine=0.0005, safety=0.8, seed=base, late=None, bound="assembled"))
         # The viscous damping at the central velocity (time.viscous = "midpoint", issue 32) at 1
         # and 0.5 mm; the 1 mm case on to 5 ms (stage B8) beside the lagged one (B1).
+        # Its own mesh seeds at 0.5 mm (stage A8 too): the spread its changes are judged against.
         if midpoint:
             for h in (0.001, 0.0005):
                 out.append(dict(makeup=mk, fine=h, safety=0.8, seed=base, late="B8" if h == 0.001 else None,
                                 viscous="midpoint"))
+            for k in seeds[1:]:
+                out.append(dict(makeup=mk, fine=0.0005, safety=0.8, seed=k, late=None, viscous="midpoint"))
         if not variants:
             continue
         for pn in PENALTIES:  # the contact penalty, a numerical parameter, at 0.5 mm

@@ -281,20 +281,28 @@ def step_bound_table(rows, variants, makeup, seeds=(0, 1, 2, 3, 4), fine=0.0005,
     keys = LATE_KEYS if stage == "late" else [
         "dt_s", "first_break_top_us", "first_break_bottom_us", "peak_force_kN", "impulse_Ns", "D1_mm", "D2_mm",
         "broken_length_top_m", "fragments_top", "crossings_top_upper", "crossings_top_lower"]
-    out = [f"| quantity | {names[0]} | {names[1]} | change | mesh seeds at 0.5 mm: mean, sd | change / sd |",
-           "|---|---|---|---|---|---|"]
+    out = [f"| quantity | {names[0]} | {names[1]} | change | {names[0]}, meshes at 0.5 mm: mean, sd | "
+           f"{names[1]}, meshes at 0.5 mm: mean, sd | change / pooled sd |", "|---|---|---|---|---|---|---|"]
     for k in keys:
         a, b = base.get(k), q.get(k)
-        vals = [v.get(k) for v in (pick(rows, makeup, 0.0005, 0.8, m, stage) for m in seeds) if v]
-        spread, ratio = "-", "-"
-        if k != "dt_s" and vals and all(isinstance(v, (int, float)) for v in vals) and len(vals) > 1:
+        # The spread over each form's own meshes at 0.5 mm; the change is measured in their pooled sd.
+        own = [r for r in variants if r.get(field) == value]
+        cells, sds = [], []
+        for series in (rows, own):
+            vals = [v.get(k) for v in (pick(series, makeup, 0.0005, 0.8, m, stage) for m in seeds) if v]
+            if k == "dt_s" or len(vals) < 2 or not all(isinstance(v, (int, float)) for v in vals):
+                cells.append("-")
+                continue
             mean = sum(vals) / len(vals)
             sd = math.sqrt(sum((v - mean) ** 2 for v in vals) / (len(vals) - 1))
-            spread = f"{fmt(mean)}, {fmt(sd)} ({len(vals)} runs)"
-            if isinstance(a, (int, float)) and isinstance(b, (int, float)) and sd > 0:
-                ratio = f"{(b - a) / sd:+.2f}"
+            cells.append(f"{fmt(mean)}, {fmt(sd)} ({len(vals)} runs)")
+            sds.append(sd)
+        ratio = "-"
+        pooled = math.sqrt(sum(x * x for x in sds) / len(sds)) if sds else 0.0
+        if isinstance(a, (int, float)) and isinstance(b, (int, float)) and pooled > 0:
+            ratio = f"{(b - a) / pooled:+.2f}"
         change = f"{b - a:+.3g}" if isinstance(a, (int, float)) and isinstance(b, (int, float)) else "-"
-        out.append(f"| {LABEL.get(k, 'time step (s)')} | {fmt(a)} | {fmt(b)} | {change} | {spread} | {ratio} |")
+        out.append(f"| {LABEL.get(k, 'time step (s)')} | {fmt(a)} | {fmt(b)} | {change} | {cells[0]} | {cells[1]} | {ratio} |")
     return out
 
 
@@ -552,7 +560,8 @@ def write(out, doc, all_cases, case_name, early, late, before=None, name="conver
         if sb:
             md += [f"### {mk}: the stable step measured on the assembled mesh, at 0.5 mm to {early * 1e3:g} ms", "",
                    "`time.step_bound = \"assembled\"` (engine/core/assembled_step.h) takes a longer step than the "
-                   "element bounds; the last column is the change in units of the spread over the five meshes.", ""]
+                   "element bounds; the last column is the change in units of the sd over the meshes at 0.5 mm (pooled "
+                   "over both forms where each has its own meshes).", ""]
             md += sb + [""]
         for h, stage, when in ((0.001, "early", early), (0.0005, "early", early), (0.001, "late", late)):
             vt = step_bound_table(rows, variants, mk, fine=h, field="viscous", value="midpoint",
@@ -561,7 +570,8 @@ def write(out, doc, all_cases, case_name, early, late, before=None, name="conver
                 md += [f"### {mk}: the viscous term at the central velocity, at {h * 1e3:g} mm to {when * 1e3:g} ms",
                        "", "`time.viscous = \"midpoint\"` (systems/internal_force/viscous_midpoint.h) takes the "
                        "glass damping at the central velocity and the undamped step; the last column is the change "
-                       f"in units of the spread over the five meshes at 0.5 mm (to {when * 1e3:g} ms). These cases ran with their own frozen "
+                       f"in units of the sd over the meshes at 0.5 mm (to {when * 1e3:g} ms), pooled over both forms' "
+                       "own meshes where each has them. These cases ran with their own frozen "
                        "binary (`frozen-midpoint`, revision "
                        + ((out / "frozen-midpoint" / "revision.txt").read_text().strip()
                           if (out / "frozen-midpoint" / "revision.txt").exists() else "-") + ").", ""] + vt + [""]
@@ -592,6 +602,19 @@ def write(out, doc, all_cases, case_name, early, late, before=None, name="conver
                    "The exact fracture energy (raised joint penalties, README) and the wider fine zone change "
                    "the beam's results; the earlier run is the one the committed `docs/results/" + mk + "` report "
                    "was made from (results/lg-beam), both measured here alike.", ""] + ba + [""]
+    # The viscous term at the central velocity as its own series: its refinement pair and its own
+    # meshes at 0.5 mm, tabulated as the lagged series is.
+    rows_mid = [r for r in variants if r.get("viscous") == "midpoint" and not r.get("bound") and not r.get("mu")]
+    if any(r["early"] for r in rows_mid):
+        md += ["## The same study with the viscous term at the central velocity (time.viscous = \"midpoint\")", "",
+               "Its refinement pair (1 and 0.5 mm, safety 0.8, the base mesh) and its own meshes at 0.5 mm, read as "
+               "the lagged series is; its own frozen binary `frozen-midpoint`. A configuration not run shows -.", ""]
+        for mk in sorted({r["makeup"] for r in rows_mid}):
+            for stage, when, sizes in (("early", early, [0.001, 0.0005]), ("late", late, [0.001, 0.0005])):
+                if any(r["makeup"] == mk and r[stage] for r in rows_mid):
+                    lines, res = table(rows_mid, mk, stage, sizes)
+                    analysis.setdefault(f"{mk} midpoint", {})[stage] = res
+                    md += [f"### {mk} with the midpoint form, at {when * 1e3:g} ms", ""] + lines + [""]
     mus = sorted({r["mu"] for r in rows_mu})
     for mu in mus:
         md += [f"## The same study with the Coulomb term (fracture.shear_friction = {mu:g} in every glass)", "",
@@ -619,11 +642,12 @@ def write(out, doc, all_cases, case_name, early, late, before=None, name="conver
     (doc / f"{name}.md").write_text("\n".join(md) + "\n")
     (doc / f"{name}.json").write_text(json.dumps(analysis, indent=1, default=str) + "\n")
     print(f"wrote {doc / (name + '.md')} ({len(rows)} runs)")
-    if study == "v2":
+    if study in ("v2", "v3"):
         import accuracy_page
         rev = out / "frozen" / "revision.txt"
         accuracy_page.write_page(rows, timing, doc, early, late, rev.read_text().strip() if rev.exists() else "-",
-                                 refinement_note(rows))
+                                 refinement_note(rows), study=study,
+                                 **({} if study == "v2" else dict(meshes=meshes)))
     return 0
 
 
