@@ -112,6 +112,43 @@ TEST(Checkpoint, ResumeOfAnotherSceneIsRefused) {
   }
 }
 
+// The state is the mesh's as this build numbers it: a checkpoint whose nodes lie elsewhere or are
+// numbered otherwise (equal counts) is refused; one written before the fingerprint was recorded
+// (2026-12-24) is read as before, on the counts.
+TEST(Checkpoint, ResumeOfAnotherNumberingIsRefused) {
+  const std::string b = tmp("shatter_cp_n.h5"), cp = tmp("shatter_cp_n.checkpoint.h5");
+  World w = world_from(scene());
+  RunOptions o;
+  o.output = b;
+  o.checkpoint = cp;
+  o.stop_after_step = 10;
+  run_simulation(w, o, nullptr);
+  auto refusal = [&](World& x) {
+    try {
+      resume_checkpoint(cp, x);
+    } catch (const SceneError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  World same = world_from(scene());
+  EXPECT_EQ(refusal(same), "accepted");
+  World moved = world_from(scene());
+  auto& x0 = moved.model.nodes.x0;
+  std::swap(x0.front(), x0.back());  // two nodes' numbers exchanged (in x; the first and last lie apart)
+  ASSERT_NE(x0.front(), x0.back());
+  EXPECT_NE(refusal(moved).find("nodes' places or numbering"), std::string::npos) << refusal(moved);
+  {
+    H5File f = H5File::open_rw(cp);
+    ASSERT_GE(H5Adelete_by_name(f.id(), "/state", "mesh_fnv1a", H5P_DEFAULT), 0);
+  }
+  World old = world_from(scene());
+  EXPECT_EQ(refusal(old), "accepted");
+  World old_moved = world_from(scene());
+  std::swap(old_moved.model.nodes.x0.front(), old_moved.model.nodes.x0.back());
+  EXPECT_EQ(refusal(old_moved), "accepted");  // what the counts cannot see
+}
+
 // Continuing a finished run to a later end: the first run's end-of-run checkpoint, resumed
 // with only time.end changed, gives the series, events and frames of the run made to the
 // later end at once, bit for bit. The first end is no sample or frame of the cadence, so the

@@ -124,7 +124,9 @@ TEST(ViscousMidpoint, SchemeIsStableAtTheUndampedLimitForAnyDamping) {
 TEST(ViscousMidpoint, JointedDampedPlateIsStableAtTheUndampedLimit) {
   const World lagged = world_from(jointed_damped_plate("assembled", "lagged"));
   World w = world_from(jointed_damped_plate("assembled", "midpoint"));
-  EXPECT_NEAR(w.model.dt_stable, lagged.report.assembled.undamped, 1e-3 * w.model.dt_stable);  // the power iterations' 1e-4
+  // The undamped limit less the estimate's margin (1e-3, engine/core/assembled_step.cpp) and the
+  // iterations' own spread over start vectors (3.4e-4 over ten): within 2e-3.
+  EXPECT_NEAR(w.model.dt_stable, lagged.report.assembled.undamped, 2e-3 * w.model.dt_stable);
   EXPECT_GT(w.model.dt_stable, 1.2 * lagged.model.dt_stable);
   EXPECT_NE(viscous_summary(w).find("\"glass\""), std::string::npos) << viscous_summary(w);
   EXPECT_EQ(viscous_summary(lagged), "");

@@ -101,6 +101,13 @@ double power(const Sparse& A, const Sparse& C, double a, double c, int its, Eige
 
 }  // namespace
 
+// The step's relative margin for the part of the iteration's error its last change does not
+// show. On the midpoint test's jointed plate (tests/viscous_midpoint_test.cpp, where the step is
+// the undamped limit), without this margin, six start vectors (the generator's seeds 1-5 and
+// this one) ended between 4.8e-5 below and 3.1e-4 above the step that 20,000 iterations give, and
+// two of them gave a step at which the plate diverged; with 1e-3 ten (seeds 1-9 and this) hold.
+constexpr double kUnseen = 1e-3;
+
 AssembledLimit assembled_limit(const Model& model) {
   Sparse A, C;
   assemble(model, A, C);
@@ -132,8 +139,9 @@ AssembledLimit assembled_limit(const Model& model) {
   out.iterations += 400;
   out.uncertainty = change;
   // At dt the eigenvalue is g (from below); at dt / g it is at most 1 (both terms shrink at least
-  // in proportion), then the margin for what the iteration has not yet found.
-  out.dt = dt / std::max(g, 1.0) / (1.0 + 10.0 * change);
+  // in proportion), then the margin for what the iteration has not yet found: ten times its last
+  // change, and kUnseen for what the change does not show.
+  out.dt = dt / std::max(g, 1.0) / (1.0 + 10.0 * change + kUnseen);
   return out;
 }
 

@@ -2,6 +2,7 @@
 
 #include <hdf5.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <stdexcept>
 #include <type_traits>
@@ -89,6 +90,26 @@ struct Reader {
   }
 };
 
+// The mesh the state belongs to, as this build numbers it: FNV-1a 64 of the bytes of the nodes'
+// reference positions and the triangles' node ids, in hex. Equal counts are not enough: another
+// mesher's version, or a build that numbers the same nodes in another order, gives the same
+// counts, and the state would be read onto the wrong nodes.
+std::string mesh_fingerprint(const Model& m) {
+  uint64_t h = 1469598103934665603ULL;
+  auto add = [&h](const auto& column) {
+    const auto* p = reinterpret_cast<const unsigned char*>(column.data());
+    for (std::size_t k = 0; k < column.size() * sizeof(column[0]); ++k) h = (h ^ p[k]) * 1099511628211ULL;
+  };
+  add(m.nodes.x0);
+  add(m.nodes.y0);
+  add(m.triangles.n0);
+  add(m.triangles.n1);
+  add(m.triangles.n2);
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
+  return text;
+}
+
 }  // namespace
 
 void write_checkpoint(const std::string& path, const World& w, const CheckpointInfo& info) {
@@ -109,6 +130,7 @@ void write_checkpoint(const std::string& path, const World& w, const CheckpointI
     f.attr("/state", "triangles", static_cast<int64_t>(model.triangles.size()));
     f.attr("/state", "joints", static_cast<int64_t>(model.joints.size()));
     f.attr("/state", "dt", model.dt);
+    f.attr("/state", "mesh_fnv1a", mesh_fingerprint(model));
     State& s = const_cast<State&>(w.state);  // the visitor only reads here
     visit_state(s, Writer{f.id()});
     f.flush();
@@ -156,6 +178,11 @@ CheckpointInfo read_checkpoint(const std::string& path, const Model& model, Stat
   if (static_cast<std::size_t>(nodes) != model.nodes.size() || static_cast<std::size_t>(tris) != model.triangles.size() ||
       static_cast<std::size_t>(joints) != model.joints.size() || dt != model.dt)
     throw SceneError(where, "--resume", "the checkpoint's mesh or time step differs from this build of the scene");
+  // A checkpoint from before 2026-12-24 has no fingerprint; those builds number nodes as this one.
+  const bool fingerprinted = H5Aexists_by_name(f.id(), "/state", "mesh_fnv1a", H5P_DEFAULT) > 0;
+  if (fingerprinted && f.read_attr_string("/state", "mesh_fnv1a") != mesh_fingerprint(model))
+    throw SceneError(where, "--resume", "the checkpoint's mesh (its nodes' places or numbering) differs from this "
+                                        "build of the scene");
   visit_state(state, Reader{f.id()});
   state.contact.quiet.assign(state.contact.a.size(), 0);  // derived: each pair evaluates once
   CheckpointInfo info;
