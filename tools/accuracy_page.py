@@ -128,8 +128,30 @@ def question_table(rows, timing, makeup, stage):
     return out
 
 
+def series_sections(rows, timing, doc, early, late, mk, tag, png_stem):
+    """One make-up's questions, error table and figure at each end time, for one series."""
+    md = []
+    for stage, when in (("early", early), ("late", late)):
+        qt = question_table(rows, timing, mk, stage)
+        if not qt:
+            if stage == "late":
+                how = ("(`/usr/bin/python3 tools/convergence.py run --stage B1`, then B2 and C)" if not tag else
+                       "(this series takes one configuration there, the 1 mm case of stage B8)")
+                md += [f"## {mk}{tag}, to {when * 1e3:g} ms", "",
+                       "No two configurations of this series have reached 5 ms yet, so the contact duration has "
+                       f"no answer here {how}.", ""]
+            continue
+        md += [f"## {mk}{tag}, to {when * 1e3:g} ms", "", "### Which mesh, which step, how many minutes", ""] + qt + [""]
+        t = cr.cost_table(rows, mk, stage, timing)
+        md += ["### Each configuration's error against the reference", ""] + t + [""]
+        png = f"{png_stem}-{stage}.png"
+        if cr.cost_figure(rows, timing, mk, stage, doc / png):
+            md += [f"![{png}]({png})", ""]
+    return md
+
+
 def write_page(rows, timing, doc, early, late, revision, refinement_note, study="v2",
-               meshes="mesh_seed 0-4 on the glass and the PVB"):
+               meshes="mesh_seed 0-4 on the glass and the PVB", extra=()):
     """docs/results/accuracy-cost.md (study v2; accuracy-cost-<study>.md for a later study) and its
     figures from the study's rows."""
     page = "accuracy-cost" if study == "v2" else f"accuracy-cost-{study}"
@@ -149,21 +171,11 @@ def write_page(rows, timing, doc, early, late, revision, refinement_note, study=
           "The quick sweep a user runs on their own make-up is the app `accuracy-cost` (README, \"What accuracy "
           "costs\"); the page it wrote with the scenes before 2026-12-22 (2 and 1 mm, no Coulomb term) is "
           "`accuracy-cost-v0.md`.", ""]
-    makeups = sorted({r["makeup"] for r in rows})
-    for mk in makeups:
-        for stage, when in (("early", early), ("late", late)):
-            qt = question_table(rows, timing, mk, stage)
-            if not qt:
-                if stage == "late":
-                    md += [f"## {mk}, to {when * 1e3:g} ms", "",
-                           "No two configurations of the study have reached 5 ms yet, so the contact duration has "
-                           "no answer here (`/usr/bin/python3 tools/convergence.py run --stage B1`, then B2 and C).", ""]
-                continue
-            md += [f"## {mk}, to {when * 1e3:g} ms", "", "### Which mesh, which step, how many minutes", ""] + qt + [""]
-            t = cr.cost_table(rows, mk, stage, timing)
-            md += ["### Each configuration's error against the reference", ""] + t + [""]
-            png = f"{page}-{mk}-{stage}.png"
-            if cr.cost_figure(rows, timing, mk, stage, doc / png):
-                md += [f"![{png}]({png})", ""]
+    # The study's series: its main one, then each (tag, rows) of `extra` (another model's series,
+    # tabulated alike, its minutes its own measurements).
+    for tag, series in [("", rows)] + list(extra):
+        slug = tag.strip().replace(" ", "-")
+        for mk in sorted({r["makeup"] for r in series}):
+            md += series_sections(series, timing, doc, early, late, mk, tag, f"{page}-{mk}" + (f"-{slug}" if slug else ""))
     (doc / f"{page}.md").write_text("\n".join(md) + "\n")
     print(f"wrote {doc / (page + '.md')}")

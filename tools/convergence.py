@@ -100,13 +100,15 @@ def cases(variants=True, seeds=SEEDS, jitter=(), midpoint=False):
             out.append(dict(makeup=mk, fine=0.0005, safety=0.8, seed=k, late="C"))
         # The stable step measured on the assembled mesh (time.step_bound, issue 32) at 0.5 mm.
         out.append(dict(makeup=mk, fine=0.0005, safety=0.8, seed=base, late=None, bound="assembled"))
-        # The viscous damping at the central velocity (time.viscous = "midpoint", issue 32) at 1
-        # and 0.5 mm; the 1 mm case on to 5 ms (stage B8) beside the lagged one (B1).
-        # Its own mesh seeds at 0.5 mm (stage A8 too): the spread its changes are judged against.
+        # The viscous damping at the central velocity (time.viscous = "midpoint", issue 32) as a
+        # series of its own: every size and safety (stage A8 at 1 and 0.5 mm, A9 at 0.25 mm), its
+        # own mesh seeds at 0.5 mm (A8), and the 1 mm case on to 5 ms (stage B8) beside the lagged
+        # one (B1).
         if midpoint:
-            for h in (0.001, 0.0005):
-                out.append(dict(makeup=mk, fine=h, safety=0.8, seed=base, late="B8" if h == 0.001 else None,
-                                viscous="midpoint"))
+            for h in SIZES:
+                for s in SAFETIES:
+                    out.append(dict(makeup=mk, fine=h, safety=s, seed=base,
+                                    late="B8" if (h, s) == (0.001, 0.8) else None, viscous="midpoint"))
             for k in seeds[1:]:
                 out.append(dict(makeup=mk, fine=0.0005, safety=0.8, seed=k, late=None, viscous="midpoint"))
         if not variants:
@@ -128,7 +130,7 @@ def cases(variants=True, seeds=SEEDS, jitter=(), midpoint=False):
 
 # A5: the Coulomb term at every size (safety 0.8, seed 0); A6: its step and mesh-seed cases at 1
 # and 0.5 mm; A7: its 0.25 mm case at safety 0.7; B1m, B2m, Cm: its cases on to 5 ms.
-STAGES = ["A1", "B1", "A2", "A3", "A4", "A5", "A6", "B1m", "B2", "C", "A7", "B2m", "Cm", "A8", "B8"]
+STAGES = ["A1", "B1", "A2", "A3", "A4", "A5", "A6", "B1m", "B2", "C", "A7", "B2m", "Cm", "A8", "B8", "A9"]
 
 
 def stage_cases(stage, variants=True, seeds=SEEDS, jitter=(), midpoint=False):
@@ -143,9 +145,11 @@ def stage_cases(stage, variants=True, seeds=SEEDS, jitter=(), midpoint=False):
         todo = [(c, EARLY) for c in every if c["fine"] >= 0.0005 and not c.get("pn") and not c.get("mu")
                 and not c.get("viscous")]
     elif stage == "A8":
-        todo = [(c, EARLY) for c in every if c.get("viscous")]
+        todo = [(c, EARLY) for c in every if c.get("viscous") and c["fine"] >= 0.0005]
+    elif stage == "A9":
+        todo = [(c, EARLY) for c in every if c.get("viscous") and c["fine"] < 0.0005]
     elif stage == "A2":
-        todo = [(c, EARLY) for c in every if c["fine"] < 0.0005 and not c.get("mu")]
+        todo = [(c, EARLY) for c in every if c["fine"] < 0.0005 and not c.get("mu") and not c.get("viscous")]
     elif stage == "A5":
         todo = [(c, EARLY) for c in every if c.get("mu") and c["safety"] == 0.8 and c["seed"] == 0]
     elif stage == "A6":
@@ -185,14 +189,16 @@ def freeze(out, name="frozen"):
     return f
 
 
-def command(out, c, end):
-    d = out / case_name(c)
+def command(out, c, end, threads=1, d=None):
+    """The case's lg-impact command to `end` (its own folder unless `d`; continued from its
+    checkpoint where one is there)."""
+    d = d or out / case_name(c)
     # v1's variants have their own copies (made after its first); a study without them uses its one copy.
     own = ("frozen-step-bound" if c.get("bound") else "frozen-coulomb" if c.get("mu")
            else "frozen-midpoint" if c.get("viscous") else "frozen")
     f = freeze(out, own if (out / own).exists() else "frozen")
     lg = str(f / "lg-impact")
-    common = ["--end-time", repr(end), "--threads", "1", "--out-dir", str(d), "--no-pictures", "--quiet",
+    common = ["--end-time", repr(end), "--threads", str(threads), "--out-dir", str(d), "--no-pictures", "--quiet",
               "--checkpoint-every", "5e-5", "--scenes", str(f / "scenes")]
     if (d / f"{c['makeup']}.checkpoint.h5").exists():
         return [lg, c["makeup"], "--resume"] + common
@@ -279,30 +285,32 @@ def run_stage(out, stage, jobs, variants=True, seeds=SEEDS, jitter=(), midpoint=
     return 130 if stop["now"] else 0
 
 
-def time_configs(out, sizes, threads=2):
-    """Each configuration of the refinement and step series (mesh seed 0) on `threads` threads to
-    0.3 ms, one after another, with nothing else of the study running (the runner must be
-    stopped): out/timing.json, the process's wall seconds and the stepping seconds of its summary."""
-    f = freeze(out)
+def time_configs(out, sizes, threads=2, seed=0, jitter=(), viscous=None):
+    """Each configuration of the refinement and step series (the study's base mesh `seed`, its
+    `jitter` keys, the lagged damping or `viscous`) on `threads` threads to 0.3 ms, one after
+    another, with nothing else of the study running (the runner must be stopped): out/timing.json,
+    the process's wall seconds and the stepping seconds of its summary."""
     tp = out / "timing.json"
     rows = json.loads(tp.read_text())["rows"] if tp.exists() else []
-    rows = [r for r in rows if r["fine"] not in sizes]
+    rows = [r for r in rows if r["fine"] not in sizes or r.get("viscous") != viscous]
     for mk in MAKEUPS:
         for h in sizes:
             for s in SAFETIES:
-                d = out / "timing" / f"{mk}-h{round(h * 1e6)}-s{s:g}"
+                c = dict(makeup=mk, fine=h, safety=s, seed=seed, jitter=list(jitter), **({"viscous": viscous} if viscous else {}))
+                d = out / "timing" / case_name(c)
                 shutil.rmtree(d, ignore_errors=True)
-                cmd = [str(f / "lg-impact"), mk, "--fine", repr(h), "--end-time", repr(EARLY), "--threads", str(threads),
-                       "--out-dir", str(d), "--no-pictures", "--quiet", "--scenes", str(f / "scenes"),
-                       "--set", f"time.safety={s!r}"]
+                cmd = command(out, c, EARLY, threads=threads, d=d)
+                cmd.remove("--checkpoint-every")
+                cmd.remove("5e-5")
                 t0 = time.time()
                 rc = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode
                 wall = time.time() - t0
                 summ = json.loads((d / mk / "summary.json").read_text()) if rc == 0 else {}
                 rows.append(dict(makeup=mk, fine=h, safety=s, threads=threads, rc=rc, wall_seconds=wall,
                                  stepping_seconds=summ.get("run", {}).get("wall_seconds"),
-                                 steps=summ.get("run", {}).get("steps"), triangles=summ.get("run", {}).get("triangles")))
-                print(f"timing {mk} {h * 1e3:g} mm safety {s:g}: {wall:.1f} s on {threads} threads (rc {rc})", flush=True)
+                                 steps=summ.get("run", {}).get("steps"), triangles=summ.get("run", {}).get("triangles"),
+                                 **({"viscous": viscous} if viscous else {})))
+                print(f"timing {case_name(c)}: {wall:.1f} s on {threads} threads (rc {rc})", flush=True)
                 shutil.rmtree(d, ignore_errors=True)
     load = os.getloadavg()
     (out / "timing.json").write_text(json.dumps(dict(rows=rows, loadavg_after=load,
@@ -319,11 +327,14 @@ def main():
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--stage", choices=STAGES + ["all"], default="all")
     ap.add_argument("--sizes", default=",".join(repr(h) for h in SIZES), help="time: the fine-zone sizes to time")
+    ap.add_argument("--viscous", default=None, choices=["midpoint"], help="time: the midpoint series' configurations")
     a = ap.parse_args()
     study = STUDIES[a.study]
     out = Path(a.out) if a.out else ROOT / "results" / study["out"]
     if a.what == "time":
-        return time_configs(out, [float(x) for x in a.sizes.split(",")])
+        seeds = study.get("seeds", SEEDS)
+        return time_configs(out, [float(x) for x in a.sizes.split(",")], seed=seeds[0], jitter=study.get("jitter", ()),
+                            viscous=a.viscous)
     if a.what == "run":
         for st in (STAGES if a.stage == "all" else [a.stage]):
             if run_stage(out, st, a.jobs, study["variants"], study.get("seeds", SEEDS), study.get("jitter", ()),

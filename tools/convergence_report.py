@@ -509,6 +509,9 @@ def write(out, doc, all_cases, case_name, early, late, before=None, name="conver
     """The report. `seeds` are the study's mesh seeds, its base mesh first: the tables index them
     0-4 in that order (row["seed"]; row["mesh_seed"] keeps the seed itself)."""
     rows = collect(out, all_cases, case_name, early, late)
+    if not rows:  # the runs stay on the machine that ran them: keep the committed report
+        print(f"no runs in {out}; {doc / (name + '.md')} is left as it is")
+        return 1
     for r in rows:
         r["mesh_seed"] = r["seed"]
         r["seed"] = list(seeds).index(r["seed"])
@@ -610,7 +613,7 @@ def write(out, doc, all_cases, case_name, early, late, before=None, name="conver
                "Its refinement pair (1 and 0.5 mm, safety 0.8, the base mesh) and its own meshes at 0.5 mm, read as "
                "the lagged series is; its own frozen binary `frozen-midpoint`. A configuration not run shows -.", ""]
         for mk in sorted({r["makeup"] for r in rows_mid}):
-            for stage, when, sizes in (("early", early, [0.001, 0.0005]), ("late", late, [0.001, 0.0005])):
+            for stage, when, sizes in (("early", early, [0.001, 0.0005, 0.00025]), ("late", late, [0.001, 0.0005])):
                 if any(r["makeup"] == mk and r[stage] for r in rows_mid):
                     lines, res = table(rows_mid, mk, stage, sizes)
                     analysis.setdefault(f"{mk} midpoint", {})[stage] = res
@@ -636,6 +639,7 @@ def write(out, doc, all_cases, case_name, early, late, before=None, name="conver
            "threads alone (`tools/convergence.py time`) ran the study's own scenes"
            + (" with mu = 0; the Coulomb term's tables reuse them (the step does not depend on mu)." if mus else "."), ""]
     md += cost_sections(rows, timing, doc, early, late, "", name)
+    md += cost_sections(rows_mid, timing, doc, early, late, " with the midpoint form", name)
     for mu in mus:
         md += cost_sections([r for r in rows_mu if r["mu"] == mu], timing, doc, early, late, f" with mu = {mu:g}", name)
     md += ["## The runs", ""] + runs_table(every) + [""]
@@ -647,7 +651,8 @@ def write(out, doc, all_cases, case_name, early, late, before=None, name="conver
         rev = out / "frozen" / "revision.txt"
         accuracy_page.write_page(rows, timing, doc, early, late, rev.read_text().strip() if rev.exists() else "-",
                                  refinement_note(rows), study=study,
-                                 **({} if study == "v2" else dict(meshes=meshes)))
+                                 **({} if study == "v2" else dict(meshes=meshes,
+                                                                  extra=[(" with the midpoint form", rows_mid)])))
     return 0
 
 
@@ -712,8 +717,8 @@ def rel_error(v, ref):
 def alone_seconds(timing, r, stage):
     """Wall seconds on 2 threads with nothing else running: measured to 0.3 ms (tools/convergence.py
     time); to 5 ms estimated as that times the study's own ratio of its 5 ms and 0.3 ms walls."""
-    t = next((t for t in timing if (t["makeup"], t["fine"], t["safety"]) == (r["makeup"], r["fine"], r["safety"])
-              and t["rc"] == 0), None)
+    t = next((t for t in timing if (t["makeup"], t["fine"], t["safety"], t.get("viscous"))
+              == (r["makeup"], r["fine"], r["safety"], r.get("viscous")) and t["rc"] == 0), None)
     if not t:
         return "-"
     if stage == "early":
