@@ -103,12 +103,12 @@ def cases(variants=True, seeds=SEEDS, jitter=(), midpoint=False):
         # The viscous damping at the central velocity (time.viscous = "midpoint", issue 32) as a
         # series of its own: every size and safety (stage A8 at 1 and 0.5 mm, A9 at 0.25 mm), its
         # own mesh seeds at 0.5 mm (A8), and the 1 mm case on to 5 ms (stage B8) beside the lagged
-        # one (B1).
+        # one (B1), the 0.5 mm one (B9) beside B2's.
         if midpoint:
             for h in SIZES:
                 for s in SAFETIES:
-                    out.append(dict(makeup=mk, fine=h, safety=s, seed=base,
-                                    late="B8" if (h, s) == (0.001, 0.8) else None, viscous="midpoint"))
+                    late = {(0.001, 0.8): "B8", (0.0005, 0.8): "B9"}.get((h, s))
+                    out.append(dict(makeup=mk, fine=h, safety=s, seed=base, late=late, viscous="midpoint"))
             for k in seeds[1:]:
                 out.append(dict(makeup=mk, fine=0.0005, safety=0.8, seed=k, late=None, viscous="midpoint"))
         if not variants:
@@ -130,7 +130,7 @@ def cases(variants=True, seeds=SEEDS, jitter=(), midpoint=False):
 
 # A5: the Coulomb term at every size (safety 0.8, seed 0); A6: its step and mesh-seed cases at 1
 # and 0.5 mm; A7: its 0.25 mm case at safety 0.7; B1m, B2m, Cm: its cases on to 5 ms.
-STAGES = ["A1", "B1", "A2", "A3", "A4", "A5", "A6", "B1m", "B2", "C", "A7", "B2m", "Cm", "A8", "B8", "A9"]
+STAGES = ["A1", "B1", "A2", "A3", "A4", "A5", "A6", "B1m", "B2", "C", "A7", "B2m", "Cm", "A8", "B8", "A9", "B9"]
 
 
 def stage_cases(stage, variants=True, seeds=SEEDS, jitter=(), midpoint=False):
