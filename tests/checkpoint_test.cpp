@@ -91,14 +91,24 @@ TEST(Checkpoint, ResumeIsBitwiseIdenticalToAnUninterruptedRun) {
   EXPECT_GT(full.model.xn_end, full.model.xn_begin);
 }
 
-TEST(Checkpoint, ResumeOfAnotherSceneIsRefused) {
-  const std::string b = tmp("shatter_cp_c.h5"), cp = tmp("shatter_cp_c.checkpoint.h5");
+namespace {
+
+// The checkpoint of the scene's first 10 steps (result and checkpoint named from `stem`).
+std::string ten_step_checkpoint(const std::string& stem) {
+  const std::string cp = tmp((stem + ".checkpoint.h5").c_str());
   World w = world_from(scene());
   RunOptions o;
-  o.output = b;
+  o.output = tmp((stem + ".h5").c_str());
   o.checkpoint = cp;
   o.stop_after_step = 10;
   run_simulation(w, o, nullptr);
+  return cp;
+}
+
+}  // namespace
+
+TEST(Checkpoint, ResumeOfAnotherSceneIsRefused) {
+  const std::string cp = ten_step_checkpoint("shatter_cp_c");
   std::string other = scene();
   other.replace(other.find("friction = 0.2"), 14, "friction = 0.3");
   World x = world_from(other);
@@ -116,13 +126,7 @@ TEST(Checkpoint, ResumeOfAnotherSceneIsRefused) {
 // numbered otherwise (equal counts) is refused; one written before the fingerprint was recorded
 // (2026-12-24) is read as before, on the counts.
 TEST(Checkpoint, ResumeOfAnotherNumberingIsRefused) {
-  const std::string b = tmp("shatter_cp_n.h5"), cp = tmp("shatter_cp_n.checkpoint.h5");
-  World w = world_from(scene());
-  RunOptions o;
-  o.output = b;
-  o.checkpoint = cp;
-  o.stop_after_step = 10;
-  run_simulation(w, o, nullptr);
+  const std::string cp = ten_step_checkpoint("shatter_cp_n");
   auto refusal = [&](World& x) {
     try {
       resume_checkpoint(cp, x);
