@@ -383,6 +383,37 @@ class Missing:
 MISSING = Missing()
 
 
+def default_change_table(before, after, makeup, stage="early"):
+    """The beam scenes' change of 2026-12-24 as two distributions over meshes at 0.5 mm (safety
+    0.8): `before` study v2's analysis (Gmsh's mesh and four moves of it, the lagged damping; its
+    committed convergence.json), `after` this study's midpoint series (five triangulations). Per
+    quantity: each mean and sd, the change of the mean, and that change over the pooled sd and
+    over its standard error (|z| above 2 is a change one would see again)."""
+    b, a = before.get(makeup, {}).get(stage), after.get(f"{makeup} midpoint", {}).get(stage)
+    if not b or not a:
+        return []
+    out = ["| quantity | before: mean, sd (n) | now: mean, sd (n) | change of the mean | change / pooled sd | z |",
+           "|---|---|---|---|---|---|"]
+    for key in NUMERIC:
+        if key not in b or key not in a:
+            continue
+        u = [v for v in b[key]["seeds"] if isinstance(v, (int, float))]
+        w = [v for v in a[key]["seeds"] if isinstance(v, (int, float))]
+        if len(u) < 2 or len(w) < 2:
+            nb, na = len(b[key]["seeds"]), len(a[key]["seeds"])
+            out.append(f"| {LABEL[key]} | occurs on {len(u)} of {nb} | occurs on {len(w)} of {na} | - | - | - |")
+            continue
+        mu, mw = float(np.mean(u)), float(np.mean(w))
+        su, sw = float(np.std(u, ddof=1)), float(np.std(w, ddof=1))
+        pooled = math.sqrt((su * su + sw * sw) / 2)
+        se = math.sqrt(su * su / len(u) + sw * sw / len(w))
+        rel = f"{(mw - mu) / pooled:+.2f}" if pooled > 0 else ("0" if mw == mu else "-")
+        z = f"{(mw - mu) / se:+.2f}" if se > 0 else ("0" if mw == mu else "-")
+        out.append(f"| {LABEL[key]} | {fmt(mu)}, {fmt(su)} ({len(u)}) | {fmt(mw)}, {fmt(sw)} ({len(w)}) | "
+                   f"{mw - mu:+.3g} | {rel} | {z} |")
+    return out
+
+
 def fmt(v):
     if v is MISSING:
         return "-"
@@ -642,6 +673,18 @@ def write(out, doc, all_cases, case_name, early, late, before=None, name="conver
     md += cost_sections(rows_mid, timing, doc, early, late, " with the midpoint form", name)
     for mu in mus:
         md += cost_sections([r for r in rows_mu if r["mu"] == mu], timing, doc, early, late, f" with mu = {mu:g}", name)
+    v2 = doc / "convergence.json"
+    if study == "v3" and v2.exists():
+        before_analysis = json.loads(v2.read_text())
+        for mk in sorted(before_analysis):
+            t = default_change_table(before_analysis, analysis, mk)
+            if t:
+                md += [f"## {mk}: the beam scenes before 2026-12-24 against the scenes now, at 0.5 mm to {early * 1e3:g} ms",
+                       "", "Since 2026-12-24 the beam scenes put the plies and the PVB on the Delaunay mesh (seed 1) and "
+                       "take the glass damping at the central velocity. Before: study v2's five meshes (Gmsh's and four "
+                       "moves of it, the lagged damping; from its committed `convergence.json`, its runs being gone). "
+                       "Now: this study's midpoint series, seeds 1-5 (seed 1 is the scenes' own mesh). z is the change "
+                       "of the mean over its standard error.", ""] + t + [""]
     md += ["## The runs", ""] + runs_table(every) + [""]
     (doc / f"{name}.md").write_text("\n".join(md) + "\n")
     (doc / f"{name}.json").write_text(json.dumps(analysis, indent=1, default=str) + "\n")

@@ -98,6 +98,13 @@ def fine_zone(scene):
     return max(abs(box["min"][0]), abs(box["max"][0])), box.get("transition", 3 * box["size"])
 
 
+# The plies and the PVB on a new triangulation of Gmsh's nodes, the fine part's nodes moved
+# (engine/setup/mesh_delaunay.h, its defaults), since 2026-12-24: Gmsh's Frontal-Delaunay lays
+# rows of edges along the faces that the cracks follow (docs/results/band-mode.md), and the
+# convergence study v3 (docs/results/convergence-v3.md) ran on this mesh, seeds 1-5.
+MESH_KEYS = 'mesh_jitter = "delaunay"\nmesh_seed = 1\n'
+
+
 def impactor_mass_per_thickness(rho=7850.0):
     import math
     shoulder = IMPACTOR_H - IMPACTOR_R
@@ -196,11 +203,16 @@ seed = 1
 # (impactor_total); its section force at the top of its head (load_cell), raw and through a
 # {LOAD_CELL_CUTOFF / 1e3:g} kHz low-pass, the force as the drop weight's instrument sees it.
 # Time step: 0.8 of the estimate (a rigorous bound: element eigenvalues plus joint and contact
-# row sums; every sample step re-checks it against the deformed shapes).
+# row sums; every sample step re-checks it against the deformed shapes). The glass damping at
+# the central velocity (viscous = "midpoint", since 2026-12-24), whose stable step is the
+# undamped one: 1.71 times fewer steps at 0.5 mm, its change to the results inside the spread
+# over meshes (docs/results/convergence-v3.md).
+# Plies and PVB: mesh_jitter = "delaunay", mesh_seed = 1 (a mesh without Gmsh's rows).
 [time]
 end = 5.0e-3
 dt = "auto"
 safety = 0.8
+viscous = "midpoint"
 
 [output]
 file = "results/lg-beam/{name}.h5"
@@ -235,9 +247,9 @@ damping = 0.1
 """
     def rs(ply):
         m = RS_MID_TENSION[ply] if residual else 0.0
-        return f"residual_stress = {{ mid_plane_tension = {m!r} }}\n" if m > 0 else ""
+        return MESH_KEYS + (f"residual_stress = {{ mid_plane_tension = {m!r} }}\n" if m > 0 else "")
     s += body("top", top.lower(), COARSE_GLASS, rect(-L / 2, Y_TOP, L / 2, Y_SURF), fine_top, extra=rs(top)) + "\n"
-    s += body("pvb", "pvb", COARSE_PVB, rect(-L / 2, Y_PVB, L / 2, Y_TOP), fine_pvb) + "\n"
+    s += body("pvb", "pvb", COARSE_PVB, rect(-L / 2, Y_PVB, L / 2, Y_TOP), fine_pvb, extra=MESH_KEYS) + "\n"
     s += body("bottom", bottom.lower(), COARSE_GLASS, rect(-L / 2, 0.0, L / 2, T_GLASS), fine_bot, extra=rs(bottom)) + "\n"
     head = [(-0.012, tip_y, 0.012, tip_y + 0.005, FINE)]
     s += body("impactor", "steel", 0.008,
