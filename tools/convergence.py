@@ -285,17 +285,17 @@ def run_stage(out, stage, jobs, variants=True, seeds=SEEDS, jitter=(), midpoint=
     return 130 if stop["now"] else 0
 
 
-def time_configs(out, sizes, threads=2, seed=0, jitter=(), viscous=None):
+def time_configs(out, sizes, threads=2, seed=0, jitter=(), viscous=None, safeties=SAFETIES):
     """Each configuration of the refinement and step series (the study's base mesh `seed`, its
     `jitter` keys, the lagged damping or `viscous`) on `threads` threads to 0.3 ms, one after
     another, with nothing else of the study running (the runner must be stopped): out/timing.json,
     the process's wall seconds and the stepping seconds of its summary."""
     tp = out / "timing.json"
     rows = json.loads(tp.read_text())["rows"] if tp.exists() else []
-    rows = [r for r in rows if r["fine"] not in sizes or r.get("viscous") != viscous]
+    rows = [r for r in rows if r["fine"] not in sizes or r["safety"] not in safeties or r.get("viscous") != viscous]
     for mk in MAKEUPS:
         for h in sizes:
-            for s in SAFETIES:
+            for s in safeties:
                 c = dict(makeup=mk, fine=h, safety=s, seed=seed, jitter=list(jitter), **({"viscous": viscous} if viscous else {}))
                 d = out / "timing" / case_name(c)
                 shutil.rmtree(d, ignore_errors=True)
@@ -328,13 +328,14 @@ def main():
     ap.add_argument("--stage", choices=STAGES + ["all"], default="all")
     ap.add_argument("--sizes", default=",".join(repr(h) for h in SIZES), help="time: the fine-zone sizes to time")
     ap.add_argument("--viscous", default=None, choices=["midpoint"], help="time: the midpoint series' configurations")
+    ap.add_argument("--safeties", default=",".join(repr(x) for x in SAFETIES), help="time: the step safeties to time")
     a = ap.parse_args()
     study = STUDIES[a.study]
     out = Path(a.out) if a.out else ROOT / "results" / study["out"]
     if a.what == "time":
         seeds = study.get("seeds", SEEDS)
         return time_configs(out, [float(x) for x in a.sizes.split(",")], seed=seeds[0], jitter=study.get("jitter", ()),
-                            viscous=a.viscous)
+                            viscous=a.viscous, safeties=[float(x) for x in a.safeties.split(",")])
     if a.what == "run":
         for st in (STAGES if a.stage == "all" else [a.stage]):
             if run_stage(out, st, a.jobs, study["variants"], study.get("seeds", SEEDS), study.get("jitter", ()),
