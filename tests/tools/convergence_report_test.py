@@ -1,0 +1,62 @@
+"""tools/convergence_report.py's comparisons against hand values: the scenes before against the
+scenes now as two distributions over meshes (default_change_table), and a variant of the base
+run against it in units of the pooled sd of both forms' meshes (step_bound_table)."""
+import math
+import unittest
+
+import convergence_report as cr
+
+
+def analysis(seeds):
+    return {"X": {"early": {k: dict(seeds=v) for k, v in seeds.items()}}}
+
+
+class DefaultChange(unittest.TestCase):
+    def cells(self, before, after):
+        rows = cr.default_change_table(analysis(before), {"X midpoint": analysis(after)["X"]}, "X")
+        return {r.split(" | ")[0].lstrip("| "): r.split(" | ")[1:] for r in rows[2:]}
+
+    def test_means_sds_and_z(self):
+        # before 1, 2, 3: mean 2, sd 1; after 4, 6: mean 5, sd sqrt(2) = 1.414
+        c = self.cells({"peak_force_kN": [1.0, 2.0, 3.0]}, {"peak_force_kN": [4.0, 6.0]})
+        row = c[cr.LABEL["peak_force_kN"]]
+        self.assertEqual(row[0], "2, 1 (3)")
+        self.assertEqual(row[1], "5, 1.41 (2)")
+        self.assertEqual(row[2], "+3")
+        pooled = math.sqrt((1 + 2) / 2)            # 1.2247: change / pooled = 2.449
+        se = math.sqrt(1 / 3 + 2 / 2)              # 1.1547: z = 2.598
+        self.assertEqual(row[3], f"{3 / pooled:+.2f}")
+        self.assertEqual(row[4].rstrip(" |"), f"{3 / se:+.2f}")
+
+    def test_a_quantity_that_does_not_always_occur_is_counted(self):
+        c = self.cells({"first_break_bottom_us": [None, 5.0, None]}, {"first_break_bottom_us": [None, None]})
+        row = c[cr.LABEL["first_break_bottom_us"]]
+        self.assertEqual(row[:2], ["occurs on 1 of 3", "occurs on 0 of 2"])
+
+    def test_a_make_up_missing_from_either_side_gives_no_table(self):
+        self.assertEqual(cr.default_change_table(analysis({"peak_force_kN": [1.0, 2.0]}), {}, "X"), [])
+
+
+def run(seed, value, viscous=None):
+    r = dict(makeup="X", fine=0.0005, safety=0.8, seed=seed, pn=None, early=dict(peak_force_kN=value), late=None)
+    if viscous:
+        r["viscous"] = viscous
+    return r
+
+
+class VariantAgainstTheBase(unittest.TestCase):
+    def test_change_over_the_pooled_sd_of_both_forms_meshes(self):
+        rows = [run(0, 10.0), run(1, 12.0), run(2, 14.0)]                      # lagged: sd 2
+        variants = [run(0, 11.0, "midpoint"), run(1, 11.0, "midpoint"), run(2, 15.0, "midpoint")]  # sd 2.309
+        out = cr.step_bound_table(rows, variants, "X", field="viscous", value="midpoint", names=("lagged", "midpoint"))
+        line = next(r for r in out if r.startswith("| " + cr.LABEL["peak_force_kN"]))
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        self.assertEqual(cells[1:4], ["10", "11", "+1"])
+        self.assertEqual(cells[4], "12, 2 (3 runs)")
+        self.assertEqual(cells[5], "12.3, 2.31 (3 runs)")
+        pooled = math.sqrt((4 + 16 / 3) / 2)       # sd 2 and sqrt(16 / 3)
+        self.assertEqual(cells[6], f"{1 / pooled:+.2f}")
+
+
+if __name__ == "__main__":
+    unittest.main()
