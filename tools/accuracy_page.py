@@ -91,7 +91,7 @@ def question_rows(rows, timing, makeup, stage):
     for key, label in QUESTIONS:
         if key == "contact_ms" and stage == "early":
             out.append(dict(question=label, reference=None, floor="-", cheapest=None,
-                            note="asks for the 5 ms runs (the study's stages B1, B2, C)"))
+                            note="asks for the 5 ms runs (the study's stages B1, B2, C; the midpoint series' B8, B9)"))
             continue
         if key == "peak_force_kN" and stage == "late":
             continue

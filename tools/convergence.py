@@ -111,6 +111,9 @@ def cases(variants=True, seeds=SEEDS, jitter=(), midpoint=False):
                     out.append(dict(makeup=mk, fine=h, safety=s, seed=base, late=late, viscous="midpoint"))
             for k in seeds[1:]:
                 out.append(dict(makeup=mk, fine=0.0005, safety=0.8, seed=k, late=None, viscous="midpoint"))
+            # Its meshes at 1 mm on to 5 ms (stage C8): the spread at 5 ms at the ensembles' size.
+            for k in seeds[1:]:
+                out.append(dict(makeup=mk, fine=0.001, safety=0.8, seed=k, late="C8", viscous="midpoint"))
         if not variants:
             continue
         for pn in PENALTIES:  # the contact penalty, a numerical parameter, at 0.5 mm
@@ -130,7 +133,7 @@ def cases(variants=True, seeds=SEEDS, jitter=(), midpoint=False):
 
 # A5: the Coulomb term at every size (safety 0.8, seed 0); A6: its step and mesh-seed cases at 1
 # and 0.5 mm; A7: its 0.25 mm case at safety 0.7; B1m, B2m, Cm: its cases on to 5 ms.
-STAGES = ["A1", "B1", "A2", "A3", "A4", "A5", "A6", "B1m", "B2", "C", "A7", "B2m", "Cm", "A8", "B8", "A9", "B9"]
+STAGES = ["A1", "B1", "A2", "A3", "A4", "A5", "A6", "B1m", "B2", "C", "A7", "B2m", "Cm", "A8", "B8", "A9", "B9", "C8"]
 
 
 def stage_cases(stage, variants=True, seeds=SEEDS, jitter=(), midpoint=False):
@@ -145,7 +148,7 @@ def stage_cases(stage, variants=True, seeds=SEEDS, jitter=(), midpoint=False):
         todo = [(c, EARLY) for c in every if c["fine"] >= 0.0005 and not c.get("pn") and not c.get("mu")
                 and not c.get("viscous")]
     elif stage == "A8":
-        todo = [(c, EARLY) for c in every if c.get("viscous") and c["fine"] >= 0.0005]
+        todo = [(c, EARLY) for c in every if c.get("viscous") and c["fine"] >= 0.0005 and c["late"] != "C8"]
     elif stage == "A9":
         todo = [(c, EARLY) for c in every if c.get("viscous") and c["fine"] < 0.0005]
     elif stage == "A2":

@@ -266,7 +266,7 @@ LATE_KEYS = ["dt_s", "first_break_top_us", "first_break_bottom_us", "full_peak_k
 
 
 def step_bound_table(rows, variants, makeup, seeds=(0, 1, 2, 3, 4), fine=0.0005, field="bound", value="assembled",
-                     names=("element bounds", "assembled"), stage="early"):
+                     names=("element bounds", "assembled"), stage="early", spread_fine=0.0005):
     """A variant of the study's base run (mesh index 0, safety 0.8) at one size to 0.3 ms against
     that run, beside the spread over the five meshes at 0.5 mm: a change inside 2 sd of that spread
     is below what one run resolves. By default the stable step measured on the assembled mesh
@@ -281,15 +281,16 @@ def step_bound_table(rows, variants, makeup, seeds=(0, 1, 2, 3, 4), fine=0.0005,
     keys = LATE_KEYS if stage == "late" else [
         "dt_s", "first_break_top_us", "first_break_bottom_us", "peak_force_kN", "impulse_Ns", "D1_mm", "D2_mm",
         "broken_length_top_m", "fragments_top", "crossings_top_upper", "crossings_top_lower"]
-    out = [f"| quantity | {names[0]} | {names[1]} | change | {names[0]}, meshes at 0.5 mm: mean, sd | "
-           f"{names[1]}, meshes at 0.5 mm: mean, sd | change / pooled sd |", "|---|---|---|---|---|---|---|"]
+    at = f"{spread_fine * 1e3:g} mm"
+    out = [f"| quantity | {names[0]} | {names[1]} | change | {names[0]}, meshes at {at}: mean, sd | "
+           f"{names[1]}, meshes at {at}: mean, sd | change / pooled sd |", "|---|---|---|---|---|---|---|"]
     for k in keys:
         a, b = base.get(k), q.get(k)
         # The spread over each form's own meshes at 0.5 mm; the change is measured in their pooled sd.
         own = [r for r in variants if r.get(field) == value]
         cells, sds = [], []
         for series in (rows, own):
-            vals = [v.get(k) for v in (pick(series, makeup, 0.0005, 0.8, m, stage) for m in seeds) if v]
+            vals = [v.get(k) for v in (pick(series, makeup, spread_fine, 0.8, m, stage) for m in seeds) if v]
             if k == "dt_s" or len(vals) < 2 or not all(isinstance(v, (int, float)) for v in vals):
                 cells.append("-")
                 continue
@@ -383,6 +384,13 @@ class Missing:
 MISSING = Missing()
 
 
+def late_spread_fine(rows, makeup):
+    """Where a series' meshes reach 5 ms: 0.5 mm if two of them have, else 1 mm (the midpoint
+    series' stage C8)."""
+    n = sum(1 for r in rows if r["makeup"] == makeup and r["fine"] == 0.0005 and r["safety"] == 0.8 and r["late"])
+    return 0.0005 if n >= 2 else 0.001
+
+
 def default_change_table(before, after, makeup, stage="early"):
     """The beam scenes' change of 2026-12-24 as two distributions over meshes at 0.5 mm (safety
     0.8): `before` study v2's analysis (Gmsh's mesh and four moves of it, the lagged damping; its
@@ -460,9 +468,11 @@ def verdict(series, seeds):
     return f"not converged: last change {100 * rel:.0f} % of the finest value", order
 
 
-def table(rows, makeup, stage, sizes):
+def table(rows, makeup, stage, sizes, spread_fine=0.0005):
+    """The refinement series, the step change at 0.5 mm and the spread over the meshes at
+    `spread_fine` (0.5 mm, or 1 mm where a series has its 5 ms meshes there)."""
     out = ["| quantity | " + " | ".join(f"{h * 1e3:g} mm" for h in sizes) + " | change per refinement | "
-           "safety 0.7 - 0.8 (at 0.5 mm) | 5 meshes at 0.5 mm: mean, sd (min-max) | verdict |",
+           f"safety 0.7 - 0.8 (at 0.5 mm) | 5 meshes at {spread_fine * 1e3:g} mm: mean, sd (min-max) | verdict |",
            "|---" * (len(sizes) + 5) + "|"]
     result = {}
     for key in NUMERIC:
@@ -472,7 +482,7 @@ def table(rows, makeup, stage, sizes):
             continue
         runs = [pick(rows, makeup, h, 0.8, 0, stage) for h in sizes]
         ser = [r.get(key) if r else MISSING for r in runs]
-        sd_runs = [pick(rows, makeup, 0.0005, 0.8, k, stage) for k in range(5)]
+        sd_runs = [pick(rows, makeup, spread_fine, 0.8, k, stage) for k in range(5)]
         seeds = [s.get(key) for s in sd_runs if s is not None]
         a, b = pick(rows, makeup, 0.0005, 0.7, 0, stage), pick(rows, makeup, 0.0005, 0.8, 0, stage)
         num = lambda v: v is not None and v is not MISSING
@@ -598,13 +608,14 @@ def write(out, doc, all_cases, case_name, early, late, before=None, name="conver
                    "over both forms where each has its own meshes).", ""]
             md += sb + [""]
         for h, stage, when in ((0.001, "early", early), (0.0005, "early", early), (0.001, "late", late)):
+            at = late_spread_fine(variants, mk) if stage == "late" else 0.0005
             vt = step_bound_table(rows, variants, mk, fine=h, field="viscous", value="midpoint",
-                                  names=("lagged", "midpoint"), stage=stage)
+                                  names=("lagged", "midpoint"), stage=stage, spread_fine=at)
             if vt:
                 md += [f"### {mk}: the viscous term at the central velocity, at {h * 1e3:g} mm to {when * 1e3:g} ms",
                        "", "`time.viscous = \"midpoint\"` (systems/internal_force/viscous_midpoint.h) takes the "
                        "glass damping at the central velocity and the undamped step; the last column is the change "
-                       f"in units of the sd over the meshes at 0.5 mm (to {when * 1e3:g} ms), pooled over both forms' "
+                       f"in units of the sd over the meshes at {at * 1e3:g} mm (to {when * 1e3:g} ms), pooled over both forms' "
                        "own meshes where each has them. These cases ran with their own frozen "
                        "binary (`frozen-midpoint`, revision "
                        + ((out / "frozen-midpoint" / "revision.txt").read_text().strip()
@@ -646,7 +657,8 @@ def write(out, doc, all_cases, case_name, early, late, before=None, name="conver
         for mk in sorted({r["makeup"] for r in rows_mid}):
             for stage, when, sizes in (("early", early, [0.001, 0.0005, 0.00025]), ("late", late, [0.001, 0.0005])):
                 if any(r["makeup"] == mk and r[stage] for r in rows_mid):
-                    lines, res = table(rows_mid, mk, stage, sizes)
+                    at = late_spread_fine(rows_mid, mk) if stage == "late" else 0.0005
+                    lines, res = table(rows_mid, mk, stage, sizes, spread_fine=at)
                     analysis.setdefault(f"{mk} midpoint", {})[stage] = res
                     md += [f"### {mk} with the midpoint form, at {when * 1e3:g} ms", ""] + lines + [""]
     mus = sorted({r["mu"] for r in rows_mu})
