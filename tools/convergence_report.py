@@ -545,6 +545,42 @@ def before_after(rows, before, makeup, late):
 MESHES_V2 = "the mesh seeds (0: Gmsh's mesh, 1-4: interior nodes moved at random)"
 
 
+def midpoint_sections(rows_mid, analysis, early, late):
+    """The midpoint series' tables (its sizes, safeties and own meshes), its analysis into `analysis`."""
+    if not any(r["early"] for r in rows_mid):
+        return []
+    md = ["## The same study with the viscous term at the central velocity (time.viscous = \"midpoint\")", "",
+          "Its refinement series (safety 0.8, the base mesh), its step pair and its own meshes at 0.5 mm, read as "
+          "the lagged series is; its own frozen binary `frozen-midpoint`. A configuration not run shows -.", ""]
+    for mk in sorted({r["makeup"] for r in rows_mid}):
+        for stage, when, sizes in (("early", early, [0.001, 0.0005, 0.00025]), ("late", late, [0.001, 0.0005])):
+            if any(r["makeup"] == mk and r[stage] for r in rows_mid):
+                at = late_spread_fine(rows_mid, mk) if stage == "late" else 0.0005
+                lines, res = table(rows_mid, mk, stage, sizes, spread_fine=at)
+                analysis.setdefault(f"{mk} midpoint", {})[stage] = res
+                md += [f"### {mk} with the midpoint form, at {when * 1e3:g} ms", ""] + lines + [""]
+    return md
+
+
+def default_change_sections(doc, analysis, early):
+    """The scenes before 2026-12-24 (study v2's committed analysis) against the midpoint series."""
+    v2 = doc / "convergence.json"
+    if not v2.exists():
+        return []
+    before = json.loads(v2.read_text())
+    md = []
+    for mk in sorted(before):
+        t = default_change_table(before, analysis, mk)
+        if t:
+            md += [f"## {mk}: the beam scenes before 2026-12-24 against the scenes now, at 0.5 mm to {early * 1e3:g} ms",
+                   "", "Since 2026-12-24 the beam scenes put the plies and the PVB on the Delaunay mesh (seed 1) and "
+                   "take the glass damping at the central velocity. Before: study v2's five meshes (Gmsh's and four "
+                   "moves of it, the lagged damping; from its committed `convergence.json`, its runs being gone). "
+                   "Now: this study's midpoint series, seeds 1-5 (seed 1 is the scenes' own mesh). z is the change "
+                   "of the mean over its standard error.", ""] + t + [""]
+    return md
+
+
 def write(out, doc, all_cases, case_name, early, late, before=None, name="convergence", intro="", study="v2",
           seeds=(0, 1, 2, 3, 4), meshes=MESHES_V2):
     """The report. `seeds` are the study's mesh seeds, its base mesh first: the tables index them
@@ -647,20 +683,9 @@ def write(out, doc, all_cases, case_name, early, late, before=None, name="conver
                    "The exact fracture energy (raised joint penalties, README) and the wider fine zone change "
                    "the beam's results; the earlier run is the one the committed `docs/results/" + mk + "` report "
                    "was made from (results/lg-beam), both measured here alike.", ""] + ba + [""]
-    # The viscous term at the central velocity as its own series: its refinement pair and its own
-    # meshes at 0.5 mm, tabulated as the lagged series is.
+    # The viscous term at the central velocity as its own series, tabulated as the lagged series is.
     rows_mid = [r for r in variants if r.get("viscous") == "midpoint" and not r.get("bound") and not r.get("mu")]
-    if any(r["early"] for r in rows_mid):
-        md += ["## The same study with the viscous term at the central velocity (time.viscous = \"midpoint\")", "",
-               "Its refinement pair (1 and 0.5 mm, safety 0.8, the base mesh) and its own meshes at 0.5 mm, read as "
-               "the lagged series is; its own frozen binary `frozen-midpoint`. A configuration not run shows -.", ""]
-        for mk in sorted({r["makeup"] for r in rows_mid}):
-            for stage, when, sizes in (("early", early, [0.001, 0.0005, 0.00025]), ("late", late, [0.001, 0.0005])):
-                if any(r["makeup"] == mk and r[stage] for r in rows_mid):
-                    at = late_spread_fine(rows_mid, mk) if stage == "late" else 0.0005
-                    lines, res = table(rows_mid, mk, stage, sizes, spread_fine=at)
-                    analysis.setdefault(f"{mk} midpoint", {})[stage] = res
-                    md += [f"### {mk} with the midpoint form, at {when * 1e3:g} ms", ""] + lines + [""]
+    md += midpoint_sections(rows_mid, analysis, early, late)
     mus = sorted({r["mu"] for r in rows_mu})
     for mu in mus:
         md += [f"## The same study with the Coulomb term (fracture.shear_friction = {mu:g} in every glass)", "",
@@ -685,18 +710,8 @@ def write(out, doc, all_cases, case_name, early, late, before=None, name="conver
     md += cost_sections(rows_mid, timing, doc, early, late, " with the midpoint form", name)
     for mu in mus:
         md += cost_sections([r for r in rows_mu if r["mu"] == mu], timing, doc, early, late, f" with mu = {mu:g}", name)
-    v2 = doc / "convergence.json"
-    if study == "v3" and v2.exists():
-        before_analysis = json.loads(v2.read_text())
-        for mk in sorted(before_analysis):
-            t = default_change_table(before_analysis, analysis, mk)
-            if t:
-                md += [f"## {mk}: the beam scenes before 2026-12-24 against the scenes now, at 0.5 mm to {early * 1e3:g} ms",
-                       "", "Since 2026-12-24 the beam scenes put the plies and the PVB on the Delaunay mesh (seed 1) and "
-                       "take the glass damping at the central velocity. Before: study v2's five meshes (Gmsh's and four "
-                       "moves of it, the lagged damping; from its committed `convergence.json`, its runs being gone). "
-                       "Now: this study's midpoint series, seeds 1-5 (seed 1 is the scenes' own mesh). z is the change "
-                       "of the mean over its standard error.", ""] + t + [""]
+    if study == "v3":
+        md += default_change_sections(doc, analysis, early)
     md += ["## The runs", ""] + runs_table(every) + [""]
     (doc / f"{name}.md").write_text("\n".join(md) + "\n")
     (doc / f"{name}.json").write_text(json.dumps(analysis, indent=1, default=str) + "\n")
