@@ -72,14 +72,18 @@ STUDIES = {
     "v3": dict(out="convergence-v3", doc="convergence-v3", variants=False, before=None, seeds=[1, 2, 3, 4, 5],
                jitter=["mesh_jitter=delaunay"], midpoint=True,
                meshes="the mesh seeds (1-5, each a new triangulation; the tables' mesh 0 is seed 1)",
-               intro="Version 3 of the study: the scenes as `tools/lg_beam_scenes.py` writes them, each glass ply and "
-                     "the PVB on a new triangulation (`mesh_jitter = \"delaunay\"` with its defaults: the altitude "
-                     "floor 0.8, only the fine part's nodes moved; `engine/setup/mesh_delaunay.h`), mesh seeds 1-5; "
-                     "the refinement and step series on mesh seed 1. Gmsh's own mesh (versions 1 and 2) lays rows of "
-                     "edges along the faces that the cracks follow (`band-mode.md`)."),
+               intro="Version 3 of the study: the scenes of 2026-12-22 (frozen with the study's binary), each glass "
+                     "ply and the PVB on a new triangulation (`mesh_jitter = \"delaunay\"` with its defaults: the "
+                     "altitude floor 0.8, only the fine part's nodes moved; `engine/setup/mesh_delaunay.h`), mesh "
+                     "seeds 1-5; the refinement and step series on mesh seed 1. Gmsh's own mesh (versions 1 and 2) "
+                     "lays rows of edges along the faces that the cracks follow (`band-mode.md`). Two series: the "
+                     "glass damping lagged (the seed's form) and at the central velocity (`time.viscous = "
+                     "\"midpoint\"`). Since 2026-12-24 the beam scenes are the midpoint series' configuration "
+                     "(seed 1; its runs equal the scenes' bit for bit), so that series is the study of the scenes "
+                     "as `tools/lg_beam_scenes.py` writes them now."),
     "v2": dict(out="convergence-v2", doc="convergence", variants=False, before=None,
-               intro="Version 2 of the study: the scenes as `tools/lg_beam_scenes.py` writes them (fine zone "
-                     "|x| < 150 mm, fracture.shear_friction = 0.9 in every glass). Version 1 (fine zone 50 mm, "
+               intro="Version 2 of the study: the scenes of 2026-12-22 (fine zone |x| < 150 mm, "
+                     "fracture.shear_friction = 0.9 in every glass, Gmsh's mesh, the lagged damping). Version 1 (fine zone 50 mm, "
                      "mu = 0, with variants) is `convergence-v1.md`."),
 }
 
