@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "engine/core/fnv1a.h"
 #include "engine/io/hdf5_file.h"
 #include "engine/run/simulation.h"
 #include "engine/setup/builder.h"
@@ -16,12 +17,6 @@
 
 namespace shatter {
 namespace {
-
-uint64_t fnv1a(uint64_t h, const void* data, std::size_t n) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
-  return h;
-}
 
 TEST(Golden, ShortBeamRunMatchesTheCommittedHash) {
   const std::string dir = SHATTER_SOURCE_DIR;
@@ -36,7 +31,7 @@ TEST(Golden, ShortBeamRunMatchesTheCommittedHash) {
   o.output = testing::temp_path("golden.h5");
   run_simulation(w, o, nullptr);
   H5File f = H5File::open_read(o.output);
-  uint64_t h = 1469598103934665603ull;
+  uint64_t h = kFnv1aStart;
   std::size_t n = 0;
   for (const auto& d : list_datasets(f)) {
     if (d.rfind("/meta", 0) == 0) continue;

@@ -196,17 +196,17 @@ def freeze(out, name="frozen"):
     return f
 
 
-def command(out, c, end, threads=1, d=None):
-    """The case's lg-impact command to `end` (its own folder unless `d`; continued from its
-    checkpoint where one is there)."""
+def command(out, c, end, threads=1, d=None, checkpoints=True):
+    """The case's lg-impact command to `end` (its own folder unless `d`; checkpointing every
+    50 us unless not `checkpoints`, and continued from its checkpoint where one is there)."""
     d = d or out / case_name(c)
     # v1's variants have their own copies (made after its first); a study without them uses its one copy.
     own = ("frozen-step-bound" if c.get("bound") else "frozen-coulomb" if c.get("mu")
            else "frozen-midpoint" if c.get("viscous") else "frozen")
     f = freeze(out, own if (out / own).exists() else "frozen")
     lg = str(f / "lg-impact")
-    common = ["--end-time", repr(end), "--threads", str(threads), "--out-dir", str(d), "--no-pictures", "--quiet",
-              "--checkpoint-every", "5e-5", "--scenes", str(f / "scenes")]
+    common = (["--end-time", repr(end), "--threads", str(threads), "--out-dir", str(d), "--no-pictures", "--quiet"]
+              + (["--checkpoint-every", "5e-5"] if checkpoints else []) + ["--scenes", str(f / "scenes")])
     if (d / f"{c['makeup']}.checkpoint.h5").exists():
         return [lg, c["makeup"], "--resume"] + common
     sets = [f"time.safety={c['safety']!r}"] + [f"bodies.{b}.mesh_seed={c['seed']}" for b in BODIES_JITTERED]
@@ -306,9 +306,7 @@ def time_configs(out, sizes, threads=2, seed=0, jitter=(), viscous=None, safetie
                 c = dict(makeup=mk, fine=h, safety=s, seed=seed, jitter=list(jitter), **({"viscous": viscous} if viscous else {}))
                 d = out / "timing" / case_name(c)
                 shutil.rmtree(d, ignore_errors=True)
-                cmd = command(out, c, EARLY, threads=threads, d=d)
-                cmd.remove("--checkpoint-every")
-                cmd.remove("5e-5")
+                cmd = command(out, c, EARLY, threads=threads, d=d, checkpoints=False)
                 t0 = time.time()
                 rc = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode
                 wall = time.time() - t0

@@ -284,10 +284,10 @@ def step_bound_table(rows, variants, makeup, seeds=(0, 1, 2, 3, 4), fine=0.0005,
     at = f"{spread_fine * 1e3:g} mm"
     out = [f"| quantity | {names[0]} | {names[1]} | change | {names[0]}, meshes at {at}: mean, sd | "
            f"{names[1]}, meshes at {at}: mean, sd | change / pooled sd |", "|---|---|---|---|---|---|---|"]
+    own = [r for r in variants if r.get(field) == value]  # the variant's own runs
     for k in keys:
         a, b = base.get(k), q.get(k)
-        # The spread over each form's own meshes at 0.5 mm; the change is measured in their pooled sd.
-        own = [r for r in variants if r.get(field) == value]
+        # The spread over each form's own meshes; the change is measured in their pooled sd.
         cells, sds = [], []
         for series in (rows, own):
             vals = [v.get(k) for v in (pick(series, makeup, spread_fine, 0.8, m, stage) for m in seeds) if v]
@@ -599,6 +599,8 @@ def write(out, doc, all_cases, case_name, early, late, before=None, name="conver
     rows = [r for r in rows if not r.get("bound") and not r.get("mu") and not r.get("viscous")]
     # The Coulomb term's own series (the same configurations), tabulated as the mu = 0 series is.
     rows_mu = [r for r in variants if r.get("mu") and not r.get("bound")]
+    # The viscous term at the central velocity's series.
+    rows_mid = [r for r in variants if r.get("viscous") == "midpoint" and not r.get("bound") and not r.get("mu")]
     doc.mkdir(parents=True, exist_ok=True)
     flat = []
     for r in every:
@@ -644,7 +646,7 @@ def write(out, doc, all_cases, case_name, early, late, before=None, name="conver
                    "over both forms where each has its own meshes).", ""]
             md += sb + [""]
         for h, stage, when in ((0.001, "early", early), (0.0005, "early", early), (0.001, "late", late)):
-            at = late_spread_fine(variants, mk) if stage == "late" else 0.0005
+            at = late_spread_fine(rows_mid, mk) if stage == "late" else 0.0005
             vt = step_bound_table(rows, variants, mk, fine=h, field="viscous", value="midpoint",
                                   names=("lagged", "midpoint"), stage=stage, spread_fine=at)
             if vt:
@@ -684,7 +686,6 @@ def write(out, doc, all_cases, case_name, early, late, before=None, name="conver
                    "the beam's results; the earlier run is the one the committed `docs/results/" + mk + "` report "
                    "was made from (results/lg-beam), both measured here alike.", ""] + ba + [""]
     # The viscous term at the central velocity as its own series, tabulated as the lagged series is.
-    rows_mid = [r for r in variants if r.get("viscous") == "midpoint" and not r.get("bound") and not r.get("mu")]
     md += midpoint_sections(rows_mid, analysis, early, late)
     mus = sorted({r["mu"] for r in rows_mu})
     for mu in mus:

@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "apps/common/run_scene.h"
+#include "engine/core/fnv1a.h"
 #include "engine/run/simulation.h"
 #include "engine/setup/scene.h"
 
@@ -67,8 +68,8 @@ std::string definition(const EnsembleOptions& o) {
   std::ifstream in(o.scene, std::ios::binary);
   std::ostringstream text;
   text << in.rdbuf();
-  uint64_t h = 1469598103934665603ULL;  // FNV-1a of the scene text
-  for (unsigned char ch : text.str()) h = (h ^ ch) * 1099511628211ULL;
+  const std::string scene_text = text.str();
+  const uint64_t h = fnv1a(kFnv1aStart, scene_text.data(), scene_text.size());
   std::string d = fmt::format("scene {}\nscene_text_fnv1a {:016x}\nfirst_seed {}\nend_time {:.17g}\n",
                               fs::absolute(o.scene).string(), h, o.first_seed, o.end_time);
   for (const auto& s : o.sets) d += "set " + s + "\n";

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "engine/core/fnv1a.h"
 #include "engine/io/hdf5_file.h"
 #include "engine/core/errors.h"
 #include "engine/core/state_columns.h"
@@ -95,11 +96,8 @@ struct Reader {
 // mesher's version, or a build that numbers the same nodes in another order, gives the same
 // counts, and the state would be read onto the wrong nodes.
 std::string mesh_fingerprint(const Model& m) {
-  uint64_t h = 1469598103934665603ULL;
-  auto add = [&h](const auto& column) {
-    const auto* p = reinterpret_cast<const unsigned char*>(column.data());
-    for (std::size_t k = 0; k < column.size() * sizeof(column[0]); ++k) h = (h ^ p[k]) * 1099511628211ULL;
-  };
+  uint64_t h = kFnv1aStart;
+  auto add = [&h](const auto& column) { h = fnv1a(h, column.data(), column.size() * sizeof(column[0])); };
   add(m.nodes.x0);
   add(m.nodes.y0);
   add(m.triangles.n0);

@@ -49,12 +49,12 @@ uint32_t midpoint_plain(const MidpointColumns& c, uint32_t begin, uint32_t end, 
     const auto ua = cd::update(Fxa, Fya, im, vxa, vya, xa, ya, c.gx, c.gy, c.dt, c.dt_v);
     const auto ub = cd::update(Fxb, Fyb, im, vxb, vyb, xb, yb, c.gx, c.gy, c.dt, c.dt_v);
     const auto uc = cd::update(Fxc, Fyc, im, vxc, vyc, xc, yc, c.gx, c.gy, c.dt, c.dt_v);
+    const D* F[3][2] = {{&Fxa, &Fya}, {&Fxb, &Fyb}, {&Fxc, &Fyc}};
+    const cd::UpdateOf<D>* U[3] = {&ua, &ub, &uc};
     for (int l = 0; l < W; ++l) {
       if (!(on >> l & 1)) continue;
       c.damping_dissipated[t + l] += dis[l];
       const uint32_t node[3] = {na[l], nb[l], nc[l]};
-      const D* F[3][2] = {{&Fxa, &Fya}, {&Fxb, &Fyb}, {&Fxc, &Fyc}};
-      const cd::UpdateOf<D>* U[3] = {&ua, &ub, &uc};
       for (int q = 0; q < 3; ++q) {
         const uint32_t k = node[q];
         c.fx[k] = (*F[q][0])[l];
