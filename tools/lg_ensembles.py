@@ -349,6 +349,28 @@ def split_page(page):
     return out
 
 
+def seed_model_paragraph(summary_rows):
+    """What the seed's own simulation gives for the cracking order, beside where the members' interval
+    and the specimens' interval overlap (the rows of the page's first table)."""
+    apart, overlap = [], []
+    for mk, b, _ in summary_rows:
+        k, n = SEED_COUNTS.get(mk, (None, None))
+        if not n:
+            continue
+        lo, hi = wilson(k, n)
+        lo_m, hi_m = b["p_bottom_first_ci95"]
+        (overlap if lo_m <= hi and lo <= hi_m else apart).append(mk)
+    said = ("The seed's own FEM/DEM simulation cannot give the bottom-first order either: in its words the "
+            "glass breakage \"always initiate[s] with the crushing cracks in the top layer\", and its authors give "
+            "that as why their simulated contact lasts longer than measured (section 3.2.3, \"Impact force\", with Fig. 12). ")
+    parts = []
+    if apart:
+        parts.append("the members' interval and the specimens' do not overlap for " + ", ".join(apart))
+    if overlap:
+        parts.append("they overlap for " + ", ".join(overlap))
+    return said + ("Here " + "; ".join(parts) + "." if parts else "")
+
+
 def main():
     args = [a for a in sys.argv[1:]]
     out = "docs/results"
@@ -398,6 +420,7 @@ def main():
         seed = f"{k} of {n} ({fmt(wilson(k, n)[0])}-{fmt(wilson(k, n)[1])})" if n else "not stated"
         table.append(f"| {mk} | {b['done']} of {b['members']} | {nf} | {b['bottom_first']} | {fmt(b['p_bottom_first'])} "
                      f"({fmt(b['p_bottom_first_ci95'][0])}-{fmt(b['p_bottom_first_ci95'][1])}) | {seed} |")
+    table += ["", seed_model_paragraph(summary_rows)]
     if kept:
         table += ["", f"Kept from an earlier generation (their runs are not in {src} here; each section is "
                   f"`{name}/<MAKEUP>.md`, its row from `{name}/<MAKEUP>-beam.csv`): " + ", ".join(kept) + "."]

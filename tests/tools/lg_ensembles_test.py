@@ -54,6 +54,17 @@ class KeptSections(unittest.TestCase):
         self.assertAlmostEqual(b["p_bottom_first"], 0.3)  # over the done members, as beam.json
         self.assertAlmostEqual(b["p_bottom_first_ci95"][1], 0.6032, places=4)
 
+    def test_the_seed_model_paragraph_says_where_the_intervals_meet(self):
+        # Hand values: 0 of 20 gives the Wilson interval 0-0.161; the specimens' 3 of 3 gives
+        # 0.439-1 (apart), 1 of 2 gives 0.0945-0.905 (they meet), 1 of 1 0.207-1 (apart);
+        # FTG-HSG has no stated specimens and is left out.
+        b = {"p_bottom_first_ci95": le.wilson(0, 20)}
+        rows = [(mk, b, 0) for mk in ["FTG-ANG", "FTG-FTG", "HSG-FTG", "FTG-HSG"]]
+        text = le.seed_model_paragraph(rows)
+        self.assertIn("always initiate[s] with the crushing cracks in the top layer", text)
+        self.assertTrue(text.endswith("Here the members' interval and the specimens' do not overlap for "
+                                      "FTG-ANG, HSG-FTG; they overlap for FTG-FTG."), text)
+
     def test_a_page_without_its_runs_keeps_its_sections(self):
         with tempfile.TemporaryDirectory() as t:
             out = os.path.join(t, "docs")
@@ -70,6 +81,7 @@ class KeptSections(unittest.TestCase):
             self.assertIn("## FTG-FTG\n\nsection of FTG-FTG\n", page)
             self.assertIn("| FTG-ANG | 10 of 11 | 1 | 3 | 0.3 (0.108-0.603) | 3 of 3 (0.439-1) |", page)
             self.assertIn("| FTG-FTG | 20 of 20 | 0 | 0 | 0 (0-0.161) | 1 of 2 (0.0945-0.905) |", page)
+            self.assertIn("Here they overlap for FTG-ANG, FTG-FTG.", page)  # 0.108-0.603 meets 0.439-1
             self.assertIn("Kept from an earlier generation", page)
             self.assertIn("Not yet run to the end (no `beam.json` in", page)
             # A second generation reads the section files it wrote and gives the same page.
