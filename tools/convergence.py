@@ -49,6 +49,12 @@ PENALTIES = [2e10, 2e9]                 # the impactor-top pair's normal_penalty
 # joints failing by slip under the contact's pressure; mu = 0.9 (clean glass on glass, as the
 # -weibull scenes) asks whether a pressure-dependent shear strength makes them converge.
 COULOMB = 0.9
+# The exact fracture energy's pre-peak share (fracture.pre_peak_share, README "Exact fracture
+# energy at every joint"): the scenes' 0.5 raises the FTG joints' penalty so far that it sets the
+# step (1.60 times the steps of the materials' own penalties at 1 mm, 1.25 at 0.5 mm); 0.9 needs
+# 1.8 times less penalty (707,440 steps to 5 ms at 1 mm against 890,870; 1,180,032 against
+# 1,419,833 at 0.5 mm, `shatter check`). Stage A10 asks what it changes against the meshes' spread.
+SHARE = 0.9
 
 
 def case_name(c):
@@ -56,6 +62,7 @@ def case_name(c):
     bound = f"-{c['bound']}" if c.get("bound") else ""
     bound += f"-{c['viscous']}" if c.get("viscous") else ""
     mu = f"-mu{c['mu']:g}" if c.get("mu") else ""
+    mu += f"-share{c['share']:g}" if c.get("share") else ""
     return f"{c['makeup']}-h{round(c['fine'] * 1e6)}-s{c['safety']:g}-m{c['seed']}{pn}{bound}{mu}"
 
 
@@ -118,6 +125,9 @@ def cases(variants=True, seeds=SEEDS, jitter=(), midpoint=False):
             # Its meshes at 1 mm on to 5 ms (stage C8): the spread at 5 ms at the ensembles' size.
             for k in seeds[1:]:
                 out.append(dict(makeup=mk, fine=0.001, safety=0.8, seed=k, late="C8", viscous="midpoint"))
+            # The pre-peak share SHARE at 1 and 0.5 mm on its base mesh (stage A10).
+            for h in SIZES[:2]:
+                out.append(dict(makeup=mk, fine=h, safety=0.8, seed=base, late=None, viscous="midpoint", share=SHARE))
         if not variants:
             continue
         for pn in PENALTIES:  # the contact penalty, a numerical parameter, at 0.5 mm
@@ -137,7 +147,8 @@ def cases(variants=True, seeds=SEEDS, jitter=(), midpoint=False):
 
 # A5: the Coulomb term at every size (safety 0.8, seed 0); A6: its step and mesh-seed cases at 1
 # and 0.5 mm; A7: its 0.25 mm case at safety 0.7; B1m, B2m, Cm: its cases on to 5 ms.
-STAGES = ["A1", "B1", "A2", "A3", "A4", "A5", "A6", "B1m", "B2", "C", "A7", "B2m", "Cm", "A8", "B8", "A9", "B9", "C8"]
+STAGES = ["A1", "B1", "A2", "A3", "A4", "A5", "A6", "B1m", "B2", "C", "A7", "B2m", "Cm", "A8", "B8", "A9", "B9", "C8",
+          "A10"]
 
 
 def stage_cases(stage, variants=True, seeds=SEEDS, jitter=(), midpoint=False):
@@ -152,9 +163,12 @@ def stage_cases(stage, variants=True, seeds=SEEDS, jitter=(), midpoint=False):
         todo = [(c, EARLY) for c in every if c["fine"] >= 0.0005 and not c.get("pn") and not c.get("mu")
                 and not c.get("viscous")]
     elif stage == "A8":
-        todo = [(c, EARLY) for c in every if c.get("viscous") and c["fine"] >= 0.0005 and c["late"] != "C8"]
+        todo = [(c, EARLY) for c in every if c.get("viscous") and c["fine"] >= 0.0005 and c["late"] != "C8"
+                and not c.get("share")]
     elif stage == "A9":
         todo = [(c, EARLY) for c in every if c.get("viscous") and c["fine"] < 0.0005]
+    elif stage == "A10":
+        todo = [(c, EARLY) for c in every if c.get("share")]
     elif stage == "A2":
         todo = [(c, EARLY) for c in every if c["fine"] < 0.0005 and not c.get("mu") and not c.get("viscous")]
     elif stage == "A5":
@@ -219,6 +233,8 @@ def command(out, c, end, threads=1, d=None, checkpoints=True):
         sets.append(f"time.viscous={c['viscous']}")
     if c.get("mu"):
         sets += [f"materials.{g}.fracture.shear_friction={c['mu']!r}" for g in ("ang", "hsg", "ftg")]
+    if c.get("share"):
+        sets += [f"materials.{g}.fracture.pre_peak_share={c['share']!r}" for g in ("ang", "hsg", "ftg")]
     return [lg, c["makeup"], "--fine", repr(c["fine"])] + common + ["--set"] + sets
 
 
@@ -259,6 +275,7 @@ def run_stage(out, stage, jobs, variants=True, seeds=SEEDS, jitter=(), midpoint=
     stop = {"now": False}
 
     def on_signal(sig, _):
+        print(f"stage {stage}: stopped by signal {signal.Signals(sig).name}; the runs checkpoint and stop", flush=True)
         stop["now"] = True
         for p, *_ in running:
             p.send_signal(sig)

@@ -562,6 +562,27 @@ def midpoint_sections(rows_mid, analysis, early, late):
     return md
 
 
+def share_sections(rows_mid, rows_share, out, early):
+    """The pre-peak share's runs (fracture.pre_peak_share, stage A10) against the midpoint series'
+    base run at the same size, the change in units of the midpoint meshes' sd at 0.5 mm."""
+    md = []
+    for mk in sorted({r["makeup"] for r in rows_share}):
+        for h in sorted({r["fine"] for r in rows_share if r["makeup"] == mk}, reverse=True):
+            share = next(r["share"] for r in rows_share if r["makeup"] == mk)
+            t = step_bound_table(rows_mid, rows_share, mk, fine=h, field="share", value=share,
+                                 names=("share 0.5", f"share {share:g}"))
+            if not t:
+                continue
+            md += [f"### {mk}: the exact energy's pre-peak share {share:g}, at {h * 1e3:g} mm to {early * 1e3:g} ms", "",
+                   f"`fracture.pre_peak_share = {share:g}` in every glass (README, \"Exact fracture energy at every "
+                   "joint\") lets a joint work that share of G before its peak, so a raised penalty (which goes as "
+                   f"1 / share) is {share / 0.5:g} times lower and the step longer; the midpoint series' "
+                   "base run (share 0.5) against it on the same mesh, the last column in units of the sd over the "
+                   "midpoint series' meshes at 0.5 mm (this variant has no meshes of its own). Same frozen binary "
+                   "(`frozen-midpoint`).", ""] + t + [""]
+    return md
+
+
 def default_change_sections(doc, analysis, early):
     """The scenes before 2026-12-24 (study v2's committed analysis) against the midpoint series."""
     v2 = doc / "convergence.json"
@@ -592,6 +613,11 @@ def write(out, doc, all_cases, case_name, early, late, before=None, name="conver
     for r in rows:
         r["mesh_seed"] = r["seed"]
         r["seed"] = list(seeds).index(r["seed"])
+    # The pre-peak share's runs (stage A10) are a variant of the midpoint series only, tabulated
+    # against it; no other table sees them.
+    rows_share = [r for r in rows if r.get("share")]
+    every_with_share = rows
+    rows = [r for r in rows if not r.get("share")]
     # The step bound's and the damping form's runs are set apart: every other table is made of
     # the element bounds' runs with the lagged damping.
     variants = [r for r in rows if r.get("bound") or r.get("mu") or r.get("viscous")]
@@ -687,6 +713,7 @@ def write(out, doc, all_cases, case_name, early, late, before=None, name="conver
                    "was made from (results/lg-beam), both measured here alike.", ""] + ba + [""]
     # The viscous term at the central velocity as its own series, tabulated as the lagged series is.
     md += midpoint_sections(rows_mid, analysis, early, late)
+    md += share_sections(rows_mid, rows_share, out, early)
     mus = sorted({r["mu"] for r in rows_mu})
     for mu in mus:
         md += [f"## The same study with the Coulomb term (fracture.shear_friction = {mu:g} in every glass)", "",
@@ -713,7 +740,7 @@ def write(out, doc, all_cases, case_name, early, late, before=None, name="conver
         md += cost_sections([r for r in rows_mu if r["mu"] == mu], timing, doc, early, late, f" with mu = {mu:g}", name)
     if study == "v3":
         md += default_change_sections(doc, analysis, early)
-    md += ["## The runs", ""] + runs_table(every) + [""]
+    md += ["## The runs", ""] + runs_table(every_with_share) + [""]
     (doc / f"{name}.md").write_text("\n".join(md) + "\n")
     (doc / f"{name}.json").write_text(json.dumps(analysis, indent=1, default=str) + "\n")
     print(f"wrote {doc / (name + '.md')} ({len(rows)} runs)")

@@ -58,5 +58,20 @@ class VariantAgainstTheBase(unittest.TestCase):
         self.assertEqual(cells[6], f"{1 / pooled:+.2f}")
 
 
+class ShareAgainstTheMidpointSeries(unittest.TestCase):
+    def test_one_run_of_the_variant_measured_in_the_series_sd(self):
+        # The midpoint series: base 10 on mesh 0, meshes 10, 12, 14 (sd 2); the share variant has
+        # one run (13, mesh 0), so its own spread is "-" and the change 3 is measured in sd 2 alone.
+        mid = [run(0, 10.0, "midpoint"), run(1, 12.0, "midpoint"), run(2, 14.0, "midpoint")]
+        var = run(0, 13.0, "midpoint")
+        var["share"] = 0.9
+        md = cr.share_sections(mid, [var], None, 3e-4)
+        self.assertTrue(md[0].startswith("### X: the exact energy's pre-peak share 0.9, at 0.5 mm to 0.3 ms"), md[0])
+        self.assertIn("1.8 times lower", md[2])
+        line = next(r for r in md if r.startswith("| " + cr.LABEL["peak_force_kN"]))
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        self.assertEqual(cells[1:], ["10", "13", "+3", "12, 2 (3 runs)", "-", "+1.50"])
+
+
 if __name__ == "__main__":
     unittest.main()
