@@ -565,21 +565,22 @@ def midpoint_sections(rows_mid, analysis, early, late):
 def share_sections(rows_mid, rows_share, out, early):
     """The pre-peak share's runs (fracture.pre_peak_share, stage A10) against the midpoint series'
     base run at the same size, the change in units of the midpoint meshes' sd at 0.5 mm."""
-    md = []
+    if not rows_share:
+        return []
+    share = rows_share[0]["share"]
+    md = [f"## The exact energy's pre-peak share {share:g} (stage A10)", "",
+          f"`fracture.pre_peak_share = {share:g}` in every glass (README, \"Exact fracture energy at every joint\") "
+          "lets a joint work that share of G before its peak, so a raised penalty (which goes as 1 / share) is "
+          f"{share / 0.5:g} times lower and the step longer. Each table: the midpoint series' base run (share 0.5) "
+          "against the variant on the same mesh and size, the last column in units of the sd over the midpoint "
+          "series' meshes at 0.5 mm (the variant has no meshes of its own, and the 1 mm meshes reach 0.3 ms only "
+          "with stage C8). Same frozen binary (`frozen-midpoint`).", ""]
     for mk in sorted({r["makeup"] for r in rows_share}):
         for h in sorted({r["fine"] for r in rows_share if r["makeup"] == mk}, reverse=True):
-            share = next(r["share"] for r in rows_share if r["makeup"] == mk)
             t = step_bound_table(rows_mid, rows_share, mk, fine=h, field="share", value=share,
                                  names=("share 0.5", f"share {share:g}"))
-            if not t:
-                continue
-            md += [f"### {mk}: the exact energy's pre-peak share {share:g}, at {h * 1e3:g} mm to {early * 1e3:g} ms", "",
-                   f"`fracture.pre_peak_share = {share:g}` in every glass (README, \"Exact fracture energy at every "
-                   "joint\") lets a joint work that share of G before its peak, so a raised penalty (which goes as "
-                   f"1 / share) is {share / 0.5:g} times lower and the step longer; the midpoint series' "
-                   "base run (share 0.5) against it on the same mesh, the last column in units of the sd over the "
-                   "midpoint series' meshes at 0.5 mm (this variant has no meshes of its own). Same frozen binary "
-                   "(`frozen-midpoint`).", ""] + t + [""]
+            if t:
+                md += [f"### {mk} at {h * 1e3:g} mm, to {early * 1e3:g} ms", ""] + t + [""]
     return md
 
 

@@ -66,8 +66,9 @@ class ShareAgainstTheMidpointSeries(unittest.TestCase):
         var = run(0, 13.0, "midpoint")
         var["share"] = 0.9
         md = cr.share_sections(mid, [var], None, 3e-4)
-        self.assertTrue(md[0].startswith("### X: the exact energy's pre-peak share 0.9, at 0.5 mm to 0.3 ms"), md[0])
+        self.assertEqual(md[0], "## The exact energy's pre-peak share 0.9 (stage A10)")
         self.assertIn("1.8 times lower", md[2])
+        self.assertEqual(md[4], "### X at 0.5 mm, to 0.3 ms")
         line = next(r for r in md if r.startswith("| " + cr.LABEL["peak_force_kN"]))
         cells = [c.strip() for c in line.strip("|").split("|")]
         self.assertEqual(cells[1:], ["10", "13", "+3", "12, 2 (3 runs)", "-", "+1.50"])
