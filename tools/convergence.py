@@ -125,9 +125,15 @@ def cases(variants=True, seeds=SEEDS, jitter=(), midpoint=False):
             # Its meshes at 1 mm on to 5 ms (stage C8): the spread at 5 ms at the ensembles' size.
             for k in seeds[1:]:
                 out.append(dict(makeup=mk, fine=0.001, safety=0.8, seed=k, late="C8", viscous="midpoint"))
-            # The pre-peak share SHARE at 1 and 0.5 mm on its base mesh (stage A10).
+            # The pre-peak share SHARE at 1 and 0.5 mm on its base mesh (stage A10); the assembled
+            # step bound there, and both together at 0.5 mm (stage A11).
             for h in SIZES[:2]:
                 out.append(dict(makeup=mk, fine=h, safety=0.8, seed=base, late=None, viscous="midpoint", share=SHARE))
+            for h in SIZES[:2]:
+                out.append(dict(makeup=mk, fine=h, safety=0.8, seed=base, late=None, viscous="midpoint",
+                                bound="assembled"))
+            out.append(dict(makeup=mk, fine=0.0005, safety=0.8, seed=base, late=None, viscous="midpoint",
+                            bound="assembled", share=SHARE))
         if not variants:
             continue
         for pn in PENALTIES:  # the contact penalty, a numerical parameter, at 0.5 mm
@@ -148,7 +154,7 @@ def cases(variants=True, seeds=SEEDS, jitter=(), midpoint=False):
 # A5: the Coulomb term at every size (safety 0.8, seed 0); A6: its step and mesh-seed cases at 1
 # and 0.5 mm; A7: its 0.25 mm case at safety 0.7; B1m, B2m, Cm: its cases on to 5 ms.
 STAGES = ["A1", "B1", "A2", "A3", "A4", "A5", "A6", "B1m", "B2", "C", "A7", "B2m", "Cm", "A8", "B8", "A9", "B9", "C8",
-          "A10"]
+          "A10", "A11"]
 
 
 def stage_cases(stage, variants=True, seeds=SEEDS, jitter=(), midpoint=False):
@@ -164,11 +170,13 @@ def stage_cases(stage, variants=True, seeds=SEEDS, jitter=(), midpoint=False):
                 and not c.get("viscous")]
     elif stage == "A8":
         todo = [(c, EARLY) for c in every if c.get("viscous") and c["fine"] >= 0.0005 and c["late"] != "C8"
-                and not c.get("share")]
+                and not c.get("share") and not c.get("bound")]
     elif stage == "A9":
         todo = [(c, EARLY) for c in every if c.get("viscous") and c["fine"] < 0.0005]
     elif stage == "A10":
-        todo = [(c, EARLY) for c in every if c.get("share")]
+        todo = [(c, EARLY) for c in every if c.get("share") and not c.get("bound")]
+    elif stage == "A11":
+        todo = [(c, EARLY) for c in every if c.get("viscous") and c.get("bound")]
     elif stage == "A2":
         todo = [(c, EARLY) for c in every if c["fine"] < 0.0005 and not c.get("mu") and not c.get("viscous")]
     elif stage == "A5":
@@ -180,7 +188,7 @@ def stage_cases(stage, variants=True, seeds=SEEDS, jitter=(), midpoint=False):
     elif stage == "A3":
         todo = [(c, EARLY) for c in every if c.get("pn")]
     elif stage == "A4":
-        todo = [(c, EARLY) for c in every if c.get("bound")]
+        todo = [(c, EARLY) for c in every if c.get("bound") and not c.get("viscous")]
     else:
         todo = [(c, LATE) for c in every if c["late"] == stage]
     # The refinement series (safety 0.8, seed 0) of every make-up before the step and seed cases.
@@ -215,8 +223,8 @@ def command(out, c, end, threads=1, d=None, checkpoints=True):
     50 us unless not `checkpoints`, and continued from its checkpoint where one is there)."""
     d = d or out / case_name(c)
     # v1's variants have their own copies (made after its first); a study without them uses its one copy.
-    own = ("frozen-step-bound" if c.get("bound") else "frozen-coulomb" if c.get("mu")
-           else "frozen-midpoint" if c.get("viscous") else "frozen")
+    own = ("frozen-midpoint" if c.get("viscous") else "frozen-step-bound" if c.get("bound")
+           else "frozen-coulomb" if c.get("mu") else "frozen")
     f = freeze(out, own if (out / own).exists() else "frozen")
     lg = str(f / "lg-impact")
     common = (["--end-time", repr(end), "--threads", str(threads), "--out-dir", str(d), "--no-pictures", "--quiet"]

@@ -562,25 +562,48 @@ def midpoint_sections(rows_mid, analysis, early, late):
     return md
 
 
-def share_sections(rows_mid, rows_share, out, early):
-    """The pre-peak share's runs (fracture.pre_peak_share, stage A10) against the midpoint series'
-    base run at the same size, the change in units of the midpoint meshes' sd at 0.5 mm."""
-    if not rows_share:
-        return []
-    share = rows_share[0]["share"]
-    md = [f"## The exact energy's pre-peak share {share:g} (stage A10)", "",
-          f"`fracture.pre_peak_share = {share:g}` in every glass (README, \"Exact fracture energy at every joint\") "
-          "lets a joint work that share of G before its peak, so a raised penalty (which goes as 1 / share) is "
-          f"{share / 0.5:g} times lower and the step longer. Each table: the midpoint series' base run (share 0.5) "
-          "against the variant on the same mesh and size, the last column in units of the sd over the midpoint "
-          "series' meshes at 0.5 mm (the variant has no meshes of its own, and the 1 mm meshes reach 0.3 ms only "
-          "with stage C8). Same frozen binary (`frozen-midpoint`).", ""]
-    for mk in sorted({r["makeup"] for r in rows_share}):
-        for h in sorted({r["fine"] for r in rows_share if r["makeup"] == mk}, reverse=True):
-            t = step_bound_table(rows_mid, rows_share, mk, fine=h, field="share", value=share,
-                                 names=("share 0.5", f"share {share:g}"))
-            if t:
-                md += [f"### {mk} at {h * 1e3:g} mm, to {early * 1e3:g} ms", ""] + t + [""]
+def midpoint_variant(r):
+    """A run of a variant of the midpoint series (stages A10, A11): the pre-peak share or the
+    assembled step bound on top of time.viscous = "midpoint"."""
+    return r.get("viscous") == "midpoint" and bool(r.get("share") or r.get("bound"))
+
+
+# The midpoint series' variants: (title, what it changes, test on a run).
+MIDPOINT_VARIANTS = [
+    ("the exact energy's pre-peak share 0.9 (stage A10)",
+     "`fracture.pre_peak_share = 0.9` in every glass (README, \"Exact fracture energy at every joint\") lets a joint "
+     "work that share of G before its peak, so a raised penalty (which goes as 1 / share) is 1.8 times lower and the "
+     "step longer",
+     lambda r: r.get("share") == 0.9 and not r.get("bound")),
+    ("the stable step of the assembled mesh (stage A11)",
+     "`time.step_bound = \"assembled\"` (README, \"The stable step of the assembled mesh\") takes the step the "
+     "power iteration measures on the assembled mesh instead of the element bounds",
+     lambda r: r.get("bound") == "assembled" and not r.get("share")),
+    ("both: the pre-peak share 0.9 and the assembled step (stage A11)",
+     "the two levers above together",
+     lambda r: r.get("bound") == "assembled" and r.get("share") == 0.9),
+]
+
+
+def midpoint_variant_sections(rows_mid, rows_var, early):
+    """Each variant of the midpoint series against its base run (the scenes' form) at the same size
+    and mesh, the change in units of the midpoint meshes' sd at 0.5 mm."""
+    md = []
+    for title, what, test in MIDPOINT_VARIANTS:
+        runs = [r for r in rows_var if test(r)]
+        if not runs:
+            continue
+        md += [f"## The midpoint series with {title}", "",
+               what + ". Each table: the midpoint series' base run (the scenes' configuration) against the variant "
+               "on the same mesh and size, the last column in units of the sd over the midpoint series' meshes at "
+               "0.5 mm (the variant has no meshes of its own, and the 1 mm meshes reach 0.3 ms only with stage "
+               "C8). Same frozen binary (`frozen-midpoint`).", ""]
+        for mk in sorted({r["makeup"] for r in runs}):
+            for h in sorted({r["fine"] for r in runs if r["makeup"] == mk}, reverse=True):
+                t = step_bound_table(rows_mid, runs, mk, fine=h, field="viscous", value="midpoint",
+                                     names=("the scenes", "variant"))
+                if t:
+                    md += [f"### {mk} at {h * 1e3:g} mm, to {early * 1e3:g} ms", ""] + t + [""]
     return md
 
 
@@ -614,11 +637,11 @@ def write(out, doc, all_cases, case_name, early, late, before=None, name="conver
     for r in rows:
         r["mesh_seed"] = r["seed"]
         r["seed"] = list(seeds).index(r["seed"])
-    # The pre-peak share's runs (stage A10) are a variant of the midpoint series only, tabulated
-    # against it; no other table sees them.
-    rows_share = [r for r in rows if r.get("share")]
-    every_with_share = rows
-    rows = [r for r in rows if not r.get("share")]
+    # The midpoint series' variants (stages A10, A11) are tabulated against that series only; no
+    # other table sees them.
+    rows_midvar = [r for r in rows if midpoint_variant(r)]
+    every_with_variants = rows
+    rows = [r for r in rows if not midpoint_variant(r)]
     # The step bound's and the damping form's runs are set apart: every other table is made of
     # the element bounds' runs with the lagged damping.
     variants = [r for r in rows if r.get("bound") or r.get("mu") or r.get("viscous")]
@@ -714,7 +737,7 @@ def write(out, doc, all_cases, case_name, early, late, before=None, name="conver
                    "was made from (results/lg-beam), both measured here alike.", ""] + ba + [""]
     # The viscous term at the central velocity as its own series, tabulated as the lagged series is.
     md += midpoint_sections(rows_mid, analysis, early, late)
-    md += share_sections(rows_mid, rows_share, out, early)
+    md += midpoint_variant_sections(rows_mid, rows_midvar, early)
     mus = sorted({r["mu"] for r in rows_mu})
     for mu in mus:
         md += [f"## The same study with the Coulomb term (fracture.shear_friction = {mu:g} in every glass)", "",
@@ -741,7 +764,7 @@ def write(out, doc, all_cases, case_name, early, late, before=None, name="conver
         md += cost_sections([r for r in rows_mu if r["mu"] == mu], timing, doc, early, late, f" with mu = {mu:g}", name)
     if study == "v3":
         md += default_change_sections(doc, analysis, early)
-    md += ["## The runs", ""] + runs_table(every_with_share) + [""]
+    md += ["## The runs", ""] + runs_table(every_with_variants) + [""]
     (doc / f"{name}.md").write_text("\n".join(md) + "\n")
     (doc / f"{name}.json").write_text(json.dumps(analysis, indent=1, default=str) + "\n")
     print(f"wrote {doc / (name + '.md')} ({len(rows)} runs)")

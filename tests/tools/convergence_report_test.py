@@ -58,20 +58,32 @@ class VariantAgainstTheBase(unittest.TestCase):
         self.assertEqual(cells[6], f"{1 / pooled:+.2f}")
 
 
-class ShareAgainstTheMidpointSeries(unittest.TestCase):
-    def test_one_run_of_the_variant_measured_in_the_series_sd(self):
+class VariantsOfTheMidpointSeries(unittest.TestCase):
+    def test_one_run_of_a_variant_measured_in_the_series_sd(self):
         # The midpoint series: base 10 on mesh 0, meshes 10, 12, 14 (sd 2); the share variant has
         # one run (13, mesh 0), so its own spread is "-" and the change 3 is measured in sd 2 alone.
+        # The assembled step's run (9) and the run with both (16) get sections of their own.
         mid = [run(0, 10.0, "midpoint"), run(1, 12.0, "midpoint"), run(2, 14.0, "midpoint")]
-        var = run(0, 13.0, "midpoint")
-        var["share"] = 0.9
-        md = cr.share_sections(mid, [var], None, 3e-4)
-        self.assertEqual(md[0], "## The exact energy's pre-peak share 0.9 (stage A10)")
+        share, bound, both = run(0, 13.0, "midpoint"), run(0, 9.0, "midpoint"), run(0, 16.0, "midpoint")
+        share["share"] = both["share"] = 0.9
+        bound["bound"] = both["bound"] = "assembled"
+        self.assertTrue(all(cr.midpoint_variant(r) for r in (share, bound, both)))
+        self.assertFalse(any(cr.midpoint_variant(r) for r in mid))
+        md = cr.midpoint_variant_sections(mid, [both, bound, share], 3e-4)
+        heads = [k for k, line in enumerate(md) if line.startswith("## ")]
+        self.assertEqual([md[k] for k in heads], [
+            "## The midpoint series with the exact energy's pre-peak share 0.9 (stage A10)",
+            "## The midpoint series with the stable step of the assembled mesh (stage A11)",
+            "## The midpoint series with both: the pre-peak share 0.9 and the assembled step (stage A11)"])
         self.assertIn("1.8 times lower", md[2])
         self.assertEqual(md[4], "### X at 0.5 mm, to 0.3 ms")
-        line = next(r for r in md if r.startswith("| " + cr.LABEL["peak_force_kN"]))
-        cells = [c.strip() for c in line.strip("|").split("|")]
-        self.assertEqual(cells[1:], ["10", "13", "+3", "12, 2 (3 runs)", "-", "+1.50"])
+
+        def cells(k):
+            line = next(r for r in md[heads[k]:] if r.startswith("| " + cr.LABEL["peak_force_kN"]))
+            return [c.strip() for c in line.strip("|").split("|")][1:]
+        self.assertEqual(cells(0), ["10", "13", "+3", "12, 2 (3 runs)", "-", "+1.50"])
+        self.assertEqual(cells(1), ["10", "9", "-1", "12, 2 (3 runs)", "-", "-0.50"])
+        self.assertEqual(cells(2), ["10", "16", "+6", "12, 2 (3 runs)", "-", "+3.00"])
 
 
 if __name__ == "__main__":
