@@ -105,6 +105,61 @@ TEST(Contact, OutsideEdgesLeftOutGiveTheSameForces) {
   std::printf("outside edges: %d of 20000 pairs touching, %d with boxes overlapping and no force\n", touching, near);
 }
 
+// The pair force leaves out the pairs whose triangles a separating axis holds apart by more than
+// 1e-6 of the longest edge. On 40,000 pairs whose boxes overlap, in the regime where the margin
+// decides (the neighbour across a shared edge moved off along its normal by 10^-10 to 10^-2 of
+// the size, or pressed into it by as much, turned by up to 0.01 rad, and pairs at random offsets
+// and turns), it gives the bits of taking every edge through the clip (tolerance 0), and it
+// leaves out pairs on both sides of the margin's decade.
+TEST(Contact, SeparatedPairsLeftOutGiveTheSameForces) {
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int overlapping = 0, apart = 0, apart_close = 0, kept_close = 0;
+  for (int i = 0; i < 40000; ++i) {
+    double px[6], py[6];
+    const double ax = 0.4 * u(rng), ay = 0.4 * u(rng), size = 1e-3 * (1 + 0.5 * u(rng));
+    px[0] = ax, py[0] = ay;
+    px[1] = ax + size * (1 + 0.3 * u(rng)), py[1] = ay + size * 0.3 * u(rng);
+    px[2] = ax + size * (0.5 + 0.3 * u(rng)), py[2] = ay + size * (0.8 + 0.3 * u(rng));
+    const double gap = std::pow(10.0, -10 + 8 * (0.5 + 0.5 * u(rng))) * (i % 3 == 1 ? -1 : 1);
+    if (i % 3 != 2) {  // the neighbour across edge 0-1, off along its outward normal by `gap` times the size
+      const double ex = px[1] - px[0], ey = py[1] - py[0], el = std::hypot(ex, ey);
+      const double nx = ey / el, ny = -ex / el, th = 0.01 * u(rng), c = std::cos(th), sn = std::sin(th);
+      const double q[3][2] = {{px[1], py[1]}, {px[0], py[0]}, {0.5 * (px[0] + px[1]) + size * 0.3 * u(rng),
+                                                                py[0] - size * (0.8 + 0.3 * u(rng))}};
+      for (int k = 0; k < 3; ++k) {  // turned about the edge's midpoint, then moved
+        const double rx = q[k][0] - 0.5 * (px[0] + px[1]), ry = q[k][1] - 0.5 * (py[0] + py[1]);
+        px[3 + k] = 0.5 * (px[0] + px[1]) + c * rx - sn * ry + gap * size * nx;
+        py[3 + k] = 0.5 * (py[0] + py[1]) + sn * rx + c * ry + gap * size * ny;
+      }
+    } else {  // the same triangle turned and moved by up to its size
+      const double th = M_PI * u(rng), c = std::cos(th), sn = std::sin(th), dx = size * u(rng), dy = size * u(rng);
+      for (int k = 0; k < 3; ++k) {
+        px[3 + k] = ax + dx + c * (px[k] - ax) - sn * (py[k] - ay);
+        py[3 + k] = ay + dy + sn * (px[k] - ax) + c * (py[k] - ay);
+      }
+    }
+    if (boxes_apart(px, py)) continue;
+    ++overlapping;
+    const bool left_out = triangles_apart(px, py);
+    apart += left_out;
+    apart_close += left_out && std::abs(gap) < 1e-5;
+    kept_close += !left_out && gap > 0 && gap < 1e-5 && i % 3 == 0;
+    double fx[6], fy[6], gx[6], gy[6];
+    const double len = pair_normal_force(px, py, 1e10, fx, fy);
+    const double ref = pair_normal_force_every_edge(px, py, 1e10, gx, gy);
+    ASSERT_EQ(std::memcmp(&len, &ref, sizeof len), 0) << i << " gap " << gap;
+    ASSERT_EQ(std::memcmp(fx, gx, sizeof fx), 0) << i << " gap " << gap;
+    ASSERT_EQ(std::memcmp(fy, gy, sizeof fy), 0) << i << " gap " << gap;
+  }
+  EXPECT_GT(overlapping, 20000);
+  EXPECT_GT(apart, 2000);
+  EXPECT_GT(apart_close, 500);   // left out within 1e-5 of the size: the margin's decade is reached
+  EXPECT_GT(kept_close, 500);    // kept below the margin: taken through the clip
+  std::printf("separated pairs: %d of %d overlapping pairs left out, %d of them within 1e-5 of the size; %d kept "
+              "below the margin\n", apart, overlapping, apart_close, kept_close);
+}
+
 // Pairs whose last evaluation left them all +0 skip the pair loop while their boxes stay
 // apart, and skip its friction and writes where the normal force gives none. Two discs collide with friction and separate: the world that skips gives the bits of
 // one that evaluates every pair every step (tolerance 0: the skip only leaves out writes of the
