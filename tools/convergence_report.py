@@ -626,6 +626,60 @@ def default_change_sections(doc, analysis, early):
     return md
 
 
+def variant_sections(rows, variants, rows_mid, mk, out, before, early, late, study):
+    """One make-up's variant tables of the lagged series: the assembled step, the viscous term, the
+    Coulomb term, the contact penalty, the scenes' change (v2) and the earlier 1 mm run."""
+    md = []
+    sb = step_bound_table(rows, variants, mk)
+    if sb:
+        md += [f"### {mk}: the stable step measured on the assembled mesh, at 0.5 mm to {early * 1e3:g} ms", "",
+               "`time.step_bound = \"assembled\"` (engine/core/assembled_step.h) takes a longer step than the "
+               "element bounds; the last column is the change in units of the sd over the meshes at 0.5 mm (pooled "
+               "over both forms where each has its own meshes).", ""]
+        md += sb + [""]
+    for h, stage, when in ((0.001, "early", early), (0.0005, "early", early), (0.001, "late", late)):
+        at = late_spread_fine(rows_mid, mk) if stage == "late" else 0.0005
+        vt = step_bound_table(rows, variants, mk, fine=h, field="viscous", value="midpoint",
+                              names=("lagged", "midpoint"), stage=stage, spread_fine=at)
+        if vt:
+            md += [f"### {mk}: the viscous term at the central velocity, at {h * 1e3:g} mm to {when * 1e3:g} ms",
+                   "", "`time.viscous = \"midpoint\"` (systems/internal_force/viscous_midpoint.h) takes the "
+                   "glass damping at the central velocity and the undamped step; the last column is the change "
+                   f"in units of the sd over the meshes at {at * 1e3:g} mm (to {when * 1e3:g} ms), pooled over both forms' "
+                   "own meshes where each has them. These cases ran with their own frozen "
+                   "binary (`frozen-midpoint`, revision "
+                   + ((out / "frozen-midpoint" / "revision.txt").read_text().strip()
+                      if (out / "frozen-midpoint" / "revision.txt").exists() else "-") + ").", ""] + vt + [""]
+    ct = coulomb_table(rows, variants, mk)
+    if ct:
+        md += [f"### {mk}: the Coulomb term at every size, to {early * 1e3:g} ms", "",
+               "`fracture.shear_friction` (README, \"Shear strength under pressure\") gives a joint in compression "
+               "the shear strength f_s + mu |sigma|. The question: does the top ply's crushing under the impactor, "
+               "which grows under refinement without it, converge with it? (Runs of the study's stage A5, "
+               "their own frozen binary `frozen-coulomb`.)", ""] + ct + [""]
+    pt = penalty_table(rows, mk)
+    if pt:
+        md += [f"### {mk}: the contact penalty at 0.5 mm, to {early * 1e3:g} ms", "",
+               "The impactor's contact penalty on the top ply is a numerical parameter; a converged answer does "
+               "not depend on it.", ""] + pt + [""]
+    sc = scene_change_table(rows, out, out.parent / "convergence", mk) if study == "v2" else []
+    if sc:
+        md += [f"### {mk}: what the scenes' change did, to {early * 1e3:g} ms", "",
+               "The same configuration in study v1 with the Coulomb term (its stage A5, `--set` mu = 0.9, "
+               "the former fine zone |x| < 50 mm) and here (the scenes' |x| < 150 mm): the zone is the only "
+               "difference in the scene. Gmsh meshes the centre anew when the zone changes (the count below the "
+               "table), so the change is a change of mesh as well as of zone; the mesh seeds' sd (last column) "
+               "is the yardstick.",
+               ""] + sc + [""]
+    ba = before_after(rows, before, mk, late) if before else []
+    if ba:
+        md += [f"### {mk}: this round's 1 mm run against the earlier 1 mm run", "",
+               "The exact fracture energy (raised joint penalties, README) and the wider fine zone change "
+               "the beam's results; the earlier run is the one the committed `docs/results/" + mk + "` report "
+               "was made from (results/lg-beam), both measured here alike.", ""] + ba + [""]
+    return md
+
+
 def write(out, doc, all_cases, case_name, early, late, before=None, name="convergence", intro="", study="v2",
           seeds=(0, 1, 2, 3, 4), meshes=MESHES_V2):
     """The report. `seeds` are the study's mesh seeds, its base mesh first: the tables index them
@@ -688,53 +742,7 @@ def write(out, doc, all_cases, case_name, early, late, before=None, name="conver
             lines, res = table(rows, mk, stage, sizes)
             analysis[mk][stage] = res
             md += [f"## {mk}, at {when * 1e3:g} ms", ""] + lines + [""]
-        sb = step_bound_table(rows, variants, mk)
-        if sb:
-            md += [f"### {mk}: the stable step measured on the assembled mesh, at 0.5 mm to {early * 1e3:g} ms", "",
-                   "`time.step_bound = \"assembled\"` (engine/core/assembled_step.h) takes a longer step than the "
-                   "element bounds; the last column is the change in units of the sd over the meshes at 0.5 mm (pooled "
-                   "over both forms where each has its own meshes).", ""]
-            md += sb + [""]
-        for h, stage, when in ((0.001, "early", early), (0.0005, "early", early), (0.001, "late", late)):
-            at = late_spread_fine(rows_mid, mk) if stage == "late" else 0.0005
-            vt = step_bound_table(rows, variants, mk, fine=h, field="viscous", value="midpoint",
-                                  names=("lagged", "midpoint"), stage=stage, spread_fine=at)
-            if vt:
-                md += [f"### {mk}: the viscous term at the central velocity, at {h * 1e3:g} mm to {when * 1e3:g} ms",
-                       "", "`time.viscous = \"midpoint\"` (systems/internal_force/viscous_midpoint.h) takes the "
-                       "glass damping at the central velocity and the undamped step; the last column is the change "
-                       f"in units of the sd over the meshes at {at * 1e3:g} mm (to {when * 1e3:g} ms), pooled over both forms' "
-                       "own meshes where each has them. These cases ran with their own frozen "
-                       "binary (`frozen-midpoint`, revision "
-                       + ((out / "frozen-midpoint" / "revision.txt").read_text().strip()
-                          if (out / "frozen-midpoint" / "revision.txt").exists() else "-") + ").", ""] + vt + [""]
-        ct = coulomb_table(rows, variants, mk)
-        if ct:
-            md += [f"### {mk}: the Coulomb term at every size, to {early * 1e3:g} ms", "",
-                   "`fracture.shear_friction` (README, \"Shear strength under pressure\") gives a joint in compression "
-                   "the shear strength f_s + mu |sigma|. The question: does the top ply's crushing under the impactor, "
-                   "which grows under refinement without it, converge with it? (Runs of the study's stage A5, "
-                   "their own frozen binary `frozen-coulomb`.)", ""] + ct + [""]
-        pt = penalty_table(rows, mk)
-        if pt:
-            md += [f"### {mk}: the contact penalty at 0.5 mm, to {early * 1e3:g} ms", "",
-                   "The impactor's contact penalty on the top ply is a numerical parameter; a converged answer does "
-                   "not depend on it.", ""] + pt + [""]
-        sc = scene_change_table(rows, out, out.parent / "convergence", mk) if study == "v2" else []
-        if sc:
-            md += [f"### {mk}: what the scenes' change did, to {early * 1e3:g} ms", "",
-                   "The same configuration in study v1 with the Coulomb term (its stage A5, `--set` mu = 0.9, "
-                   "the former fine zone |x| < 50 mm) and here (the scenes' |x| < 150 mm): the zone is the only "
-                   "difference in the scene. Gmsh meshes the centre anew when the zone changes (the count below the "
-                   "table), so the change is a change of mesh as well as of zone; the mesh seeds' sd (last column) "
-                   "is the yardstick.",
-                   ""] + sc + [""]
-        ba = before_after(rows, before, mk, late) if before else []
-        if ba:
-            md += [f"### {mk}: this round's 1 mm run against the earlier 1 mm run", "",
-                   "The exact fracture energy (raised joint penalties, README) and the wider fine zone change "
-                   "the beam's results; the earlier run is the one the committed `docs/results/" + mk + "` report "
-                   "was made from (results/lg-beam), both measured here alike.", ""] + ba + [""]
+        md += variant_sections(rows, variants, rows_mid, mk, out, before, early, late, study)
     # The viscous term at the central velocity as its own series, tabulated as the lagged series is.
     md += midpoint_sections(rows_mid, analysis, early, late)
     md += midpoint_variant_sections(rows_mid, rows_midvar, early)
