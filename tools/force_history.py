@@ -250,7 +250,7 @@ def findings(results, base):
         "- **The 2D cut: no correction follows from the seed's model.** The seed's simulation is a 2D section of "
         "plane-stress triangles, as this one is (the seed, section 3: \"modelled with FEM/DEM using triangle plane "
         "stress elements\"), and it compares its force with the experiments only normalised by each signal's "
-        "largest value (section 4, Fig. 12: \"The impact forces are normalized to their largest value\"). So its "
+        "largest value (section 3.2.3, Fig. 12: \"The impact forces are normalized to their largest value\"). So its "
         "model implies no correction of the force's magnitude or timing, and none is offered as a scene choice; "
         "`docs/results/force-normalised.md` compares the shapes the same way. A point contact on the panel differs "
         "from the 2D line contact whose spike the first point estimates; no 3D run was made, so how much of the "

@@ -22,7 +22,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-# The seed's experiments (section 4, Figs 12-13): three specimens per make-up.
+# The seed's experiments (section 3.2.3, Figs 12-13): three specimens per make-up.
 SEED = {
     "FTG-ANG": "bottom (ANG) ply first in all three specimens; contact until 2.39 ms",
     "FTG-FTG": "1st specimen top ply first (plateau near 50 %, contact until 2.04 ms), 2nd bottom ply first "

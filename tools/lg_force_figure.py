@@ -20,7 +20,7 @@ import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 MAKEUPS = ["ANG-FTG", "FTG-ANG", "HSG-FTG", "FTG-HSG", "HSG-HSG", "FTG-FTG"]
-# The seed's figures (section 4): FTG-ANG's measured contact 2.39 ms; its simulation in contact
+# The seed's figures (section 3.2.3): FTG-ANG's measured contact 2.39 ms; its simulation in contact
 # beyond 2.69 ms; with FTG on the impact side a full first peak near 0.25 ms and a plateau near
 # 40 % of it after the first break.
 SEED = {"contact_ms": {"FTG-ANG": 2.39}, "full_peak_ms": 0.25, "plateau": 0.40}
