@@ -129,9 +129,10 @@ def cases(variants=True, seeds=SEEDS, jitter=(), midpoint=False):
             # step bound there, and both together at 0.5 mm (stage A11).
             for h in SIZES[:2]:
                 out.append(dict(makeup=mk, fine=h, safety=0.8, seed=base, late=None, viscous="midpoint", share=SHARE))
+            # The assembled step's 1 mm case goes on to 5 ms (stage B11), beside B8's and C8's.
             for h in SIZES[:2]:
-                out.append(dict(makeup=mk, fine=h, safety=0.8, seed=base, late=None, viscous="midpoint",
-                                bound="assembled"))
+                out.append(dict(makeup=mk, fine=h, safety=0.8, seed=base, late="B11" if h == 0.001 else None,
+                                viscous="midpoint", bound="assembled"))
             out.append(dict(makeup=mk, fine=0.0005, safety=0.8, seed=base, late=None, viscous="midpoint",
                             bound="assembled", share=SHARE))
         if not variants:
@@ -154,7 +155,7 @@ def cases(variants=True, seeds=SEEDS, jitter=(), midpoint=False):
 # A5: the Coulomb term at every size (safety 0.8, seed 0); A6: its step and mesh-seed cases at 1
 # and 0.5 mm; A7: its 0.25 mm case at safety 0.7; B1m, B2m, Cm: its cases on to 5 ms.
 STAGES = ["A1", "B1", "A2", "A3", "A4", "A5", "A6", "B1m", "B2", "C", "A7", "B2m", "Cm", "A8", "B8", "A9", "B9", "C8",
-          "A10", "A11"]
+          "A10", "A11", "B11"]
 
 
 def stage_cases(stage, variants=True, seeds=SEEDS, jitter=(), midpoint=False):

@@ -585,9 +585,11 @@ MIDPOINT_VARIANTS = [
 ]
 
 
-def midpoint_variant_sections(rows_mid, rows_var, early):
+def midpoint_variant_sections(rows_mid, rows_var, early, late=5e-3):
     """Each variant of the midpoint series against its base run (the scenes' form) at the same size
-    and mesh, the change in units of the midpoint meshes' sd at 0.5 mm."""
+    and mesh, the change in units of the midpoint meshes' sd at 0.5 mm; where a variant's run has
+    reached 5 ms (stage B11), against the base run there in units of the sd of the meshes that
+    have (late_spread_fine)."""
     md = []
     for title, what, test in MIDPOINT_VARIANTS:
         runs = [r for r in rows_var if test(r)]
@@ -604,6 +606,12 @@ def midpoint_variant_sections(rows_mid, rows_var, early):
                                      names=("the scenes", "variant"))
                 if t:
                     md += [f"### {mk} at {h * 1e3:g} mm, to {early * 1e3:g} ms", ""] + t + [""]
+                at = late_spread_fine(rows_mid, mk)
+                t = step_bound_table(rows_mid, runs, mk, fine=h, field="viscous", value="midpoint",
+                                     names=("the scenes", "variant"), stage="late", spread_fine=at)
+                if t:
+                    md += [f"### {mk} at {h * 1e3:g} mm, to {late * 1e3:g} ms (the sd of the meshes at "
+                           f"{at * 1e3:g} mm)", ""] + t + [""]
     return md
 
 

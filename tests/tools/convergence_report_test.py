@@ -84,6 +84,23 @@ class VariantsOfTheMidpointSeries(unittest.TestCase):
         self.assertEqual(cells(0), ["10", "13", "+3", "12, 2 (3 runs)", "-", "+1.50"])
         self.assertEqual(cells(1), ["10", "9", "-1", "12, 2 (3 runs)", "-", "-0.50"])
         self.assertEqual(cells(2), ["10", "16", "+6", "12, 2 (3 runs)", "-", "+3.00"])
+        self.assertFalse(any("to 5 ms" in line for line in md))  # no run has reached 5 ms
+
+    def test_a_variant_at_5_ms_is_measured_in_the_sd_of_the_meshes_there(self):
+        # At 5 ms: the base 1 mm run 100, its meshes at 1 mm 100, 104 (sd 2.83; no 0.5 mm meshes
+        # there, so late_spread_fine gives 1 mm), the assembled step's 1 mm run 102: +2 / 2.83.
+        def late(seed, value, fine=0.001):
+            r = run(seed, 0.0, "midpoint")
+            r["fine"], r["late"] = fine, dict(contact_ms=value)
+            return r
+        mid = [late(0, 100.0), late(1, 104.0)]
+        var = late(0, 102.0)
+        var["bound"] = "assembled"
+        md = cr.midpoint_variant_sections(mid, [var], 3e-4)
+        self.assertIn("### X at 1 mm, to 5 ms (the sd of the meshes at 1 mm)", md)
+        line = next(r for r in md if r.startswith("| " + cr.LABEL["contact_ms"]))
+        cells = [c.strip() for c in line.strip("|").split("|")][1:]
+        self.assertEqual(cells, ["100", "102", "+2", "102, 2.83 (2 runs)", "-", f"{2 / math.sqrt(8):+.2f}"])
 
 
 if __name__ == "__main__":
