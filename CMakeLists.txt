@@ -190,10 +190,10 @@ if(SHATTER_BUILD_TESTS)
                        ENVIRONMENT "SHATTER_BINARY=$<TARGET_FILE:shatter>" TIMEOUT 300)
   # The report tools' decisions against hand values: the accuracy page (tools/accuracy_page.py)
   # the crack along the top ply's face (tools/crack_zones.py) and the ensembles page's kept sections
-  # (tools/lg_ensembles.py), the band's measures (tools/band_mode.py) and the convergence report's
-  # comparisons (tools/convergence_report.py).
+  # (tools/lg_ensembles.py), the band's measures (tools/band_mode.py), the convergence report's
+  # comparisons (tools/convergence_report.py) and the contact pairs' counts (tools/contact_pairs.py).
   foreach(tool_test AccuracyPage:accuracy_page CrackZonesBand:crack_zones EnsemblesPageKeepsSections:lg_ensembles BandMode:band_mode
-                    ConvergenceReport:convergence_report)
+                    ConvergenceReport:convergence_report ContactPairs:contact_pairs)
     string(REPLACE ":" ";" parts ${tool_test})
     list(GET parts 0 name)
     list(GET parts 1 file)
