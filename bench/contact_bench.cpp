@@ -2,6 +2,8 @@
 // second, and the whole step on a fragmented mesh (every joint broken, all pairs active).
 #include <benchmark/benchmark.h>
 
+#include <array>
+#include <cmath>
 #include <random>
 
 #include "bench/bench_world.h"
@@ -97,3 +99,46 @@ static void BM_FragmentedWholeStep(benchmark::State& st) {
   st.counters["pairs"] = static_cast<double>(w.state.contact.a.size());
 }
 BENCHMARK(BM_FragmentedWholeStep)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime();
+
+// The pair force on pairs whose boxes overlap, as late in the beam (a cracked ply's neighbours
+// across a broken joint moved off or pressed in by 10^-10 to 10^-2 of their size, turned a little,
+// and fragments at random offsets): path 0 the engine's pair force (the outside-edge skip and the
+// separating-axis test), path 1 every edge through the clip (the oracle, neither). `left_out`: the
+// share of the pairs the axis test returns before the clip.
+static void BM_ContactNearPairs(benchmark::State& st) {
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<std::array<double, 12>> pairs;
+  while (pairs.size() < 4096) {
+    std::array<double, 12> p{};
+    double* px = p.data();
+    double* py = p.data() + 6;
+    const double size = 1e-3, ax = 0.4 * u(rng), ay = 0.4 * u(rng);
+    px[0] = ax, py[0] = ay;
+    px[1] = ax + size * (1 + 0.3 * u(rng)), py[1] = ay + size * 0.3 * u(rng);
+    px[2] = ax + size * (0.5 + 0.3 * u(rng)), py[2] = ay + size * (0.8 + 0.3 * u(rng));
+    const double ex = px[1] - px[0], ey = py[1] - py[0], el = std::hypot(ex, ey);
+    const double gap = std::pow(10.0, -10 + 8 * (0.5 + 0.5 * u(rng))) * (u(rng) < 0 ? -1 : 1), th = 0.002 * u(rng);
+    const double mx = 0.5 * (px[0] + px[1]), my = 0.5 * (py[0] + py[1]);
+    const double q[3][2] = {{px[1], py[1]}, {px[0], py[0]}, {mx + size * 0.3 * u(rng), my - size * (0.8 + 0.3 * u(rng))}};
+    for (int k = 0; k < 3; ++k) {
+      const double rx = q[k][0] - mx, ry = q[k][1] - my;
+      px[3 + k] = mx + std::cos(th) * rx - std::sin(th) * ry + gap * size * ey / el;
+      py[3 + k] = my + std::sin(th) * rx + std::cos(th) * ry - gap * size * ex / el;
+    }
+    if (!boxes_apart(px, py)) pairs.push_back(p);
+  }
+  std::size_t left_out = 0;
+  for (const auto& p : pairs) left_out += triangles_apart(p.data(), p.data() + 6);
+  const bool oracle = st.range(0) == 1;
+  double fx[6], fy[6], sum = 0;
+  for (auto _ : st) {
+    for (const auto& p : pairs)
+      sum += oracle ? pair_normal_force_every_edge(p.data(), p.data() + 6, 1e10, fx, fy)
+                    : pair_normal_force(p.data(), p.data() + 6, 1e10, fx, fy);
+    benchmark::DoNotOptimize(sum);
+  }
+  st.SetItemsProcessed(st.iterations() * static_cast<int64_t>(pairs.size()));
+  st.counters["left_out"] = static_cast<double>(left_out) / static_cast<double>(pairs.size());
+}
+BENCHMARK(BM_ContactNearPairs)->ArgName("path")->Arg(0)->Arg(1);
