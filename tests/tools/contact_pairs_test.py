@@ -30,6 +30,10 @@ class ContactPairsAgainstHandPairs(unittest.TestCase):
             # A-B: boxes [0, 1]^2 and [d, 1 + d]^2 overlap, the diagonal's normal holds them 2 d / sqrt(2)
             # apart (far above 1e-6 of the longest edge, sqrt(2)); A-C: boxes apart; A-D: overlapping.
             self.assertEqual(cp.counts(tri, checkpoint), (3, 2, 1))
+            # Roles and clips (by hand): A-B's six edges each lie outside the other's hypotenuse side,
+            # so its two roles reach no clip; A-D reaches three (A's hypotenuse, and D's lower and left
+            # edges from their corner inside A). The axis test leaves out A-B's two roles.
+            self.assertEqual(cp.clips(tri, checkpoint), [(4, 3), (2, 3)])
 
 
 if __name__ == "__main__":
