@@ -102,9 +102,9 @@ BENCHMARK(BM_FragmentedWholeStep)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTi
 
 // The pair force on pairs whose boxes overlap, as late in the beam (a cracked ply's neighbours
 // across a broken joint moved off or pressed in by 10^-10 to 10^-2 of their size, turned a little,
-// and fragments at random offsets): path 0 the engine's pair force (the outside-edge skip and the
-// separating-axis test), path 1 every edge through the clip (the oracle, neither). `left_out`: the
-// share of the pairs the axis test returns before the clip.
+// and fragments at random offsets): path 0 the engine's pair force (the outside-edge skip), path 1
+// every edge through the clip (its oracle). The separating-axis test tried on 2026-12-24 was
+// measured here too (docs/performance.md, "Tried and not kept").
 static void BM_ContactNearPairs(benchmark::State& st) {
   std::mt19937_64 rng(13);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -128,8 +128,6 @@ static void BM_ContactNearPairs(benchmark::State& st) {
     }
     if (!boxes_apart(px, py)) pairs.push_back(p);
   }
-  std::size_t left_out = 0;
-  for (const auto& p : pairs) left_out += triangles_apart(p.data(), p.data() + 6);
   const bool oracle = st.range(0) == 1;
   double fx[6], fy[6], sum = 0;
   for (auto _ : st) {
@@ -139,6 +137,5 @@ static void BM_ContactNearPairs(benchmark::State& st) {
     benchmark::DoNotOptimize(sum);
   }
   st.SetItemsProcessed(st.iterations() * static_cast<int64_t>(pairs.size()));
-  st.counters["left_out"] = static_cast<double>(left_out) / static_cast<double>(pairs.size());
 }
 BENCHMARK(BM_ContactNearPairs)->ArgName("path")->Arg(0)->Arg(1);

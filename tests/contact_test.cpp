@@ -105,16 +105,15 @@ TEST(Contact, OutsideEdgesLeftOutGiveTheSameForces) {
   std::printf("outside edges: %d of 20000 pairs touching, %d with boxes overlapping and no force\n", touching, near);
 }
 
-// The pair force leaves out the pairs whose triangles a separating axis holds apart by more than
-// 1e-6 of the longest edge. On 40,000 pairs whose boxes overlap, in the regime where the margin
-// decides (the neighbour across a shared edge moved off along its normal by 10^-10 to 10^-2 of
-// the size, or pressed into it by as much, turned by up to 0.01 rad, and pairs at random offsets
-// and turns), it gives the bits of taking every edge through the clip (tolerance 0), and it
-// leaves out pairs on both sides of the margin's decade.
-TEST(Contact, SeparatedPairsLeftOutGiveTheSameForces) {
+// The outside-edge skip where a cracked ply's neighbours lie: on 40,000 pairs whose boxes overlap
+// (the neighbour across a shared edge moved off along its normal by 10^-10 to 10^-2 of the size,
+// or pressed into it by as much, turned by up to 0.01 rad, and pairs at random offsets and
+// turns, at the beam's size and place), the pair force gives the bits of taking every edge
+// through the clip (tolerance 0), touching and not.
+TEST(Contact, NearPairsGiveTheBitsOfEveryEdgeThroughTheClip) {
   std::mt19937_64 rng(12);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  int overlapping = 0, apart = 0, apart_close = 0, kept_close = 0;
+  int overlapping = 0, touching = 0;
   for (int i = 0; i < 40000; ++i) {
     double px[6], py[6];
     const double ax = 0.4 * u(rng), ay = 0.4 * u(rng), size = 1e-3 * (1 + 0.5 * u(rng));
@@ -141,23 +140,18 @@ TEST(Contact, SeparatedPairsLeftOutGiveTheSameForces) {
     }
     if (boxes_apart(px, py)) continue;
     ++overlapping;
-    const bool left_out = triangles_apart(px, py);
-    apart += left_out;
-    apart_close += left_out && std::abs(gap) < 1e-5;
-    kept_close += !left_out && gap > 0 && gap < 1e-5 && i % 3 == 0;
     double fx[6], fy[6], gx[6], gy[6];
     const double len = pair_normal_force(px, py, 1e10, fx, fy);
     const double ref = pair_normal_force_every_edge(px, py, 1e10, gx, gy);
     ASSERT_EQ(std::memcmp(&len, &ref, sizeof len), 0) << i << " gap " << gap;
     ASSERT_EQ(std::memcmp(fx, gx, sizeof fx), 0) << i << " gap " << gap;
     ASSERT_EQ(std::memcmp(fy, gy, sizeof fy), 0) << i << " gap " << gap;
+    touching += len > 0;
   }
   EXPECT_GT(overlapping, 20000);
-  EXPECT_GT(apart, 2000);
-  EXPECT_GT(apart_close, 500);   // left out within 1e-5 of the size: the margin's decade is reached
-  EXPECT_GT(kept_close, 500);    // kept below the margin: taken through the clip
-  std::printf("separated pairs: %d of %d overlapping pairs left out, %d of them within 1e-5 of the size; %d kept "
-              "below the margin\n", apart, overlapping, apart_close, kept_close);
+  EXPECT_GT(touching, 5000);
+  EXPECT_GT(overlapping - touching, 2000);  // boxes overlapping, no force: the skip's own case
+  std::printf("near pairs: %d with overlapping boxes, %d of them touching\n", overlapping, touching);
 }
 
 // Pairs whose last evaluation left them all +0 skip the pair loop while their boxes stay

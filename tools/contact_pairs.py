@@ -1,10 +1,10 @@
 #!/usr/bin/python3
 """How many of a checkpoint's contact pairs reach the clip: the pair loop's box test
 (systems/contact_force/potential.h, boxes_apart: the two boxes apart by more than 1e-9 of their
-size) and the separating-axis test after it (triangles_apart: one of the six edge normals holds
-the triangles apart by more than 1e-6 of the longest edge), repeated here on the checkpoint's
-positions; and the work behind them: the roles taken and the edges that reach the clip, without
-the axis test and with it.
+size), repeated here on the checkpoint's positions, and a separating-axis test after it (one of
+the six edge normals holds the triangles apart by more than 1e-6 of the longest edge: tried in
+the engine on 2026-12-24 and not kept, docs/performance.md); and the work behind them: the roles
+taken and the edges that reach the clip, without the axis test and with it.
 
 Usage: /usr/bin/python3 tools/contact_pairs.py RESULT.h5 CHECKPOINT.h5 [CHECKPOINT.h5 ...]
   RESULT.h5: the run's result (its mesh/triangles); each CHECKPOINT.h5 a checkpoint of that run.
@@ -17,8 +17,7 @@ import numpy as np
 
 def _tests(px, py):
     """Per pair (positions (pairs, 6), the first triangle's nodes then the second's): whether the
-    boxes are apart (boxes_apart) and whether the axis test holds the triangles apart
-    (triangles_apart)."""
+    boxes are apart (boxes_apart) and whether the axis test holds the triangles apart."""
     lo_x, hi_x = px[:, :3].min(1), px[:, :3].max(1)
     lo_y, hi_y = py[:, :3].min(1), py[:, :3].max(1)
     mo_x, mi_x = px[:, 3:].min(1), px[:, 3:].max(1)

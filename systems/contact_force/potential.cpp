@@ -118,7 +118,6 @@ double pair_force(const double px[6], const double py[6], double penalty, double
   // Most candidate pairs are only within the buffer: where the two bounding boxes are apart
   // no edge point of one lies in the other, and both roles would integrate nothing.
   if (boxes_apart(px, py)) return 0;
-  if (kSkipOutside && triangles_apart(px, py)) return 0;
   const int A[3] = {0, 1, 2}, B[3] = {3, 4, 5};
   return role<kSkipOutside>(px, py, A, B, penalty, fx, fy) + role<kSkipOutside>(px, py, B, A, penalty, fx, fy);
 }

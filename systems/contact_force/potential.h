@@ -37,35 +37,6 @@ inline bool boxes_apart(const double px[6], const double py[6]) {
   return ax1 + gap < bx0 || bx1 + gap < ax0 || ay1 + gap < by0 || by1 + gap < ay0;
 }
 
-// Where the boxes overlap (a cracked ply's neighbours across a broken joint, fragments close by:
-// about half of such pairs late in the beam carry no force), the two triangles apart along one
-// of their six edge normals by more than 1e-6 of their longest edge (a separating axis): no
-// edge point of one lies in the other, and the pair carries no normal force. The margin stands
-// about 1e6 times above the round-off of the clip's barycentric coordinates, so a pair it
-// passes is one the clip would give nothing (Contact.SeparatedPairsLeftOutGiveTheSameForces).
-inline bool triangles_apart(const double px[6], const double py[6]) {
-  double longest = 0;  // the longest edge's length squared
-  for (int t = 0; t < 6; t += 3)
-    for (int e = 0; e < 3; ++e) {
-      const int p = t + e, q = t + (e + 1) % 3;
-      longest = std::max(longest, (px[q] - px[p]) * (px[q] - px[p]) + (py[q] - py[p]) * (py[q] - py[p]));
-    }
-  for (int t = 0; t < 6; t += 3)
-    for (int e = 0; e < 3; ++e) {
-      const int p = t + e, q = t + (e + 1) % 3;
-      const double nx = py[q] - py[p], ny = px[p] - px[q];  // the edge's normal times its length
-      double lo0 = nx * px[0] + ny * py[0], hi0 = lo0, lo1 = nx * px[3] + ny * py[3], hi1 = lo1;
-      for (int k = 1; k < 3; ++k) {
-        const double d0 = nx * px[k] + ny * py[k], d1 = nx * px[3 + k] + ny * py[3 + k];
-        lo0 = std::min(lo0, d0), hi0 = std::max(hi0, d0);
-        lo1 = std::min(lo1, d1), hi1 = std::max(hi1, d1);
-      }
-      const double gap = std::max(lo1 - hi0, lo0 - hi1);  // times the edge's length
-      if (gap > 0 && gap * gap > 1e-12 * longest * (nx * nx + ny * ny)) return true;
-    }
-  return false;
-}
-
 // Normal contact forces of one triangle pair (positions of the 3 + 3 nodes, counter-
 // clockwise), both roles; f[0..2] on the first triangle's nodes, f[3..5] on the second's.
 // Returns the length of boundary inside the other triangle (m).
