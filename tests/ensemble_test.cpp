@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -24,6 +25,13 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::string kScene = std::string(SHATTER_SOURCE_DIR) + "/scenes/examples/weibull-bar.toml";
+
+// CPU seconds (user and system) of this process's finished children so far.
+double children_cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_CHILDREN, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
 
 int run_cli(const std::string& args) {
   const int status = std::system((std::string(SHATTER_BINARY) + " " + args + " 2>&1").c_str());
@@ -56,7 +64,9 @@ TEST(Ensemble, MembersEqualTheirSingleRunsAndTheSummaryListsThem) {
   fs::remove_all(dir);
   ASSERT_EQ(run_cli("ensemble " + kScene + " --members 3 --jobs 2 --quiet --out-dir " + dir), 0);
   const std::string single = testing::temp_path("ens_single.h5");
+  const double children_before = children_cpu_seconds();
   ASSERT_EQ(run_cli("run " + kScene + " --quiet --set materials.glass.fracture.strength.seed=2 -o " + single), 0);
+  const double single_cpu = children_cpu_seconds() - children_before;  // member 2's own run, CPU seconds
   expect_same_results(dir + "/member-0002.h5", single);
   const std::string csv = slurp(dir + "/summary.csv");
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "member,seed,status,wall_seconds,first_break_bar,broken_length,energy_error");
@@ -73,9 +83,11 @@ TEST(Ensemble, MembersEqualTheirSingleRunsAndTheSummaryListsThem) {
   const std::string js = slurp(dir + "/summary.json");
   EXPECT_NE(js.find("\"first_break_bar\": {\"n\": 3,"), std::string::npos) << js;
   EXPECT_NE(js.find("\"broke\": 3, \"fraction\": 1"), std::string::npos) << js;
-  // The pool's use of the machine: its members' CPU seconds (from wait4) lie between a third of
-  // their processes' wall seconds (a busy shared machine) and those plus 5 % (one thread each),
-  // and busy is them over elapsed x cores.
+  // The pool's use of the machine: its members' CPU seconds (from wait4) lie between 1.5 times
+  // the single run's (three members of the same scene and end, each of about its work: CPU time,
+  // so however busy the machine is; a pool that counted only some of a member's time would fall
+  // below) and their processes' wall seconds plus 5 % (one thread each), and busy is them over
+  // elapsed x cores.
   const std::string pool = slurp(dir + "/pool.json");
   auto number = [&](const std::string& key) {
     const std::size_t at = pool.find("\"" + key + "\": ");
@@ -84,7 +96,7 @@ TEST(Ensemble, MembersEqualTheirSingleRunsAndTheSummaryListsThem) {
   const double cpu = number("member_cpu_seconds"), elapsed = number("elapsed_seconds"), cores = number("cores");
   const double wall_sum = number("member_wall_seconds");
   EXPECT_EQ(number("members_run"), 3) << pool;
-  EXPECT_GT(cpu, wall_sum / 3) << pool;
+  EXPECT_GT(cpu, 1.5 * single_cpu) << pool << " single run " << single_cpu << " s";
   EXPECT_LT(cpu, 1.05 * wall_sum) << pool;
   EXPECT_NEAR(number("busy"), cpu / (elapsed * cores), 1e-3) << pool;
 }
