@@ -463,8 +463,13 @@ def verdict(series, seeds):
     if len(known) == 2:
         return (f"one refinement so far: its change is {100 * rel:.0f} % of the finer value"
                 + (", beyond 2 sd of the meshes" if sd else " (no mesh spread yet)")), None
-    if order is not None and order > 0:
+    # Converging where each halving of the size shrinks the change by at least sqrt(2) (order 0.5):
+    # below that the changes do not die out within sizes a run can reach.
+    if order is not None and order >= 0.5:
         return f"converging, observed order {order:.2f}; last change {100 * rel:.0f} %", order
+    if order is not None:
+        return (f"not converged: the change per refinement does not shrink (observed order {order:.2f}); last "
+                f"change {100 * rel:.0f} % of the finest value"), order
     return f"not converged: last change {100 * rel:.0f} % of the finest value", order
 
 

@@ -58,6 +58,21 @@ class VariantAgainstTheBase(unittest.TestCase):
         self.assertEqual(cells[6], f"{1 / pooled:+.2f}")
 
 
+class Verdict(unittest.TestCase):
+    def test_an_order_near_zero_is_not_convergence(self):
+        # ANG-FTG's broken length at 1, 0.5, 0.25 mm (study v3, midpoint): changes 0.0425 and 0.043,
+        # beyond 2 sd (0.0258) of the meshes: order log2(0.0425 / 0.043) < 0.
+        text, order = cr.verdict([0.0825, 0.125, 0.168], [0.125, 0.137, 0.155, 0.14, 0.128])
+        self.assertTrue(text.startswith("not converged: the change per refinement does not shrink"), text)
+        self.assertLess(order, 0.5)
+
+    def test_order_one(self):
+        # 1, 1.5, 1.75: changes 0.5 and 0.25, order 1; the meshes' sd 0.01 puts 0.25 beyond 2 sd.
+        text, order = cr.verdict([1.0, 1.5, 1.75], [1.5, 1.51, 1.49])
+        self.assertEqual(text, "converging, observed order 1.00; last change 14 %")
+        self.assertAlmostEqual(order, 1.0)
+
+
 class VariantsOfTheMidpointSeries(unittest.TestCase):
     def test_one_run_of_a_variant_measured_in_the_series_sd(self):
         # The midpoint series: base 10 on mesh 0, meshes 10, 12, 14 (sd 2); the share variant has
