@@ -36,6 +36,26 @@ Momentum momentum(const World& w) {
   return m;
 }
 
+// Nodes 3-5 as nodes 0-2 turned by th about node 0 and moved by (dx, dy).
+void turned_copy(double px[6], double py[6], double th, double dx, double dy) {
+  const double c = std::cos(th), sn = std::sin(th);
+  for (int k = 0; k < 3; ++k) {
+    px[3 + k] = px[0] + dx + c * (px[k] - px[0]) - sn * (py[k] - py[0]);
+    py[3 + k] = py[0] + dy + sn * (px[k] - px[0]) + c * (py[k] - py[0]);
+  }
+}
+
+// The pair force gives the bits of every edge through the clip (tolerance 0); its length in *len.
+::testing::AssertionResult same_as_every_edge(const double px[6], const double py[6], double* len) {
+  double fx[6], fy[6], gx[6], gy[6];
+  *len = pair_normal_force(px, py, 1e10, fx, fy);
+  const double ref = pair_normal_force_every_edge(px, py, 1e10, gx, gy);
+  if (std::memcmp(len, &ref, sizeof ref) != 0) return ::testing::AssertionFailure() << "length " << *len << " against " << ref;
+  if (std::memcmp(fx, gx, sizeof fx) != 0 || std::memcmp(fy, gy, sizeof fy) != 0)
+    return ::testing::AssertionFailure() << "the forces differ";
+  return ::testing::AssertionSuccess();
+}
+
 }  // namespace
 
 // Two undamped glass discs collide head on (5 and -3 m/s): momentum is conserved to 1e-12
@@ -85,18 +105,11 @@ TEST(Contact, OutsideEdgesLeftOutGiveTheSameForces) {
       px[4] = px[0] + e * u(rng), py[4] = py[0] + e * u(rng);
       px[5] = 0.5 * (px[0] + px[1]) + 0.3 * u(rng), py[5] = py[0] - 0.8 + 0.3 * u(rng);
     } else {  // the same triangle turned and moved by up to its size
-      const double th = M_PI * u(rng), c = std::cos(th), sn = std::sin(th), dx = u(rng), dy = u(rng);
-      for (int k = 0; k < 3; ++k) {
-        px[3 + k] = ax + dx + c * (px[k] - ax) - sn * (py[k] - ay);
-        py[3 + k] = ay + dy + sn * (px[k] - ax) + c * (py[k] - ay);
-      }
+      const double th = M_PI * u(rng), dx = u(rng), dy = u(rng);
+      turned_copy(px, py, th, dx, dy);
     }
-    double fx[6], fy[6], gx[6], gy[6];
-    const double len = pair_normal_force(px, py, 1e10, fx, fy);
-    const double ref = pair_normal_force_every_edge(px, py, 1e10, gx, gy);
-    ASSERT_EQ(std::memcmp(&len, &ref, sizeof len), 0) << i;
-    ASSERT_EQ(std::memcmp(fx, gx, sizeof fx), 0) << i;
-    ASSERT_EQ(std::memcmp(fy, gy, sizeof fy), 0) << i;
+    double len = 0;
+    ASSERT_TRUE(same_as_every_edge(px, py, &len)) << i;
     touching += len > 0;
     near += len == 0 && !boxes_apart(px, py);
   }
@@ -132,20 +145,13 @@ TEST(Contact, NearPairsGiveTheBitsOfEveryEdgeThroughTheClip) {
         py[3 + k] = 0.5 * (py[0] + py[1]) + sn * rx + c * ry + gap * size * ny;
       }
     } else {  // the same triangle turned and moved by up to its size
-      const double th = M_PI * u(rng), c = std::cos(th), sn = std::sin(th), dx = size * u(rng), dy = size * u(rng);
-      for (int k = 0; k < 3; ++k) {
-        px[3 + k] = ax + dx + c * (px[k] - ax) - sn * (py[k] - ay);
-        py[3 + k] = ay + dy + sn * (px[k] - ax) + c * (py[k] - ay);
-      }
+      const double th = M_PI * u(rng), dx = size * u(rng), dy = size * u(rng);
+      turned_copy(px, py, th, dx, dy);
     }
     if (boxes_apart(px, py)) continue;
     ++overlapping;
-    double fx[6], fy[6], gx[6], gy[6];
-    const double len = pair_normal_force(px, py, 1e10, fx, fy);
-    const double ref = pair_normal_force_every_edge(px, py, 1e10, gx, gy);
-    ASSERT_EQ(std::memcmp(&len, &ref, sizeof len), 0) << i << " gap " << gap;
-    ASSERT_EQ(std::memcmp(fx, gx, sizeof fx), 0) << i << " gap " << gap;
-    ASSERT_EQ(std::memcmp(fy, gy, sizeof fy), 0) << i << " gap " << gap;
+    double len = 0;
+    ASSERT_TRUE(same_as_every_edge(px, py, &len)) << i << " gap " << gap;
     touching += len > 0;
   }
   EXPECT_GT(overlapping, 20000);

@@ -35,15 +35,19 @@ def _tests(px, py):
     return boxes_apart, apart
 
 
-def counts(triangles, checkpoint):
-    """(pairs, pairs whose boxes overlap, of those the pairs the axis test leaves out)."""
+def positions(triangles, checkpoint):
+    """The pairs' node positions, (pairs, 6) each: the first triangle's nodes, then the second's."""
     c = h5py.File(checkpoint, "r")
     x, y = c["state/nodes/x"][:], c["state/nodes/y"][:]
-    a, b = c["state/contact/a"][:], c["state/contact/b"][:]
-    nodes = np.concatenate([triangles[a], triangles[b]], 1)  # (pairs, 6): the first triangle's, then the second's
-    box, apart = _tests(x[nodes], y[nodes])
+    nodes = np.concatenate([triangles[c["state/contact/a"][:]], triangles[c["state/contact/b"][:]]], 1)
+    return x[nodes], y[nodes]
+
+
+def counts(triangles, checkpoint):
+    """(pairs, pairs whose boxes overlap, of those the pairs the axis test leaves out)."""
+    box, apart = _tests(*positions(triangles, checkpoint))
     overlap = ~box
-    return len(a), int(overlap.sum()), int((overlap & apart).sum())
+    return len(box), int(overlap.sum()), int((overlap & apart).sum())
 
 
 def clips(triangles, checkpoint):
@@ -52,10 +56,7 @@ def clips(triangles, checkpoint):
     edges against the other (two per pair, taken where the target's area is positive); an edge
     reaches the clip unless both its ends lie outside one side of the target (by the role's
     own `tiny`)."""
-    c = h5py.File(checkpoint, "r")
-    x, y = c["state/nodes/x"][:], c["state/nodes/y"][:]
-    a, b = c["state/contact/a"][:], c["state/contact/b"][:]
-    px, py = x[np.concatenate([triangles[a], triangles[b]], 1)], y[np.concatenate([triangles[a], triangles[b]], 1)]
+    px, py = positions(triangles, checkpoint)
     box, left = _tests(px, py)
     out = []
     for sel in (~box, ~box & ~left):
@@ -67,7 +68,7 @@ def clips(triangles, checkpoint):
             roles += int(on.sum())
             for e in range(3):
                 p, q = C[e], C[(e + 1) % 3]
-                outside = np.zeros(len(a), bool)
+                outside = np.zeros(len(px), bool)
                 for k in range(3):
                     u, v = T[(k + 1) % 3], T[(k + 2) % 3]
                     l0 = (px[:, u] - px[:, p]) * (py[:, v] - py[:, p]) - (px[:, v] - px[:, p]) * (py[:, u] - py[:, p])

@@ -125,16 +125,15 @@ def cases(variants=True, seeds=SEEDS, jitter=(), midpoint=False):
             # Its meshes at 1 mm on to 5 ms (stage C8): the spread at 5 ms at the ensembles' size.
             for k in seeds[1:]:
                 out.append(dict(makeup=mk, fine=0.001, safety=0.8, seed=k, late="C8", viscous="midpoint"))
-            # The pre-peak share SHARE at 1 and 0.5 mm on its base mesh (stage A10); the assembled
-            # step bound there, and both together at 0.5 mm (stage A11).
+            # On its base mesh at 1 and 0.5 mm: the pre-peak share SHARE (stage A10) and the assembled
+            # step bound (A11, its 1 mm case on to 5 ms in B11, beside B8's and C8's); both together
+            # at 0.5 mm (A11).
+            mid = dict(makeup=mk, safety=0.8, seed=base, late=None, viscous="midpoint")
             for h in SIZES[:2]:
-                out.append(dict(makeup=mk, fine=h, safety=0.8, seed=base, late=None, viscous="midpoint", share=SHARE))
-            # The assembled step's 1 mm case goes on to 5 ms (stage B11), beside B8's and C8's.
+                out.append(dict(mid, fine=h, share=SHARE))
             for h in SIZES[:2]:
-                out.append(dict(makeup=mk, fine=h, safety=0.8, seed=base, late="B11" if h == 0.001 else None,
-                                viscous="midpoint", bound="assembled"))
-            out.append(dict(makeup=mk, fine=0.0005, safety=0.8, seed=base, late=None, viscous="midpoint",
-                            bound="assembled", share=SHARE))
+                out.append(dict(mid, fine=h, bound="assembled", late="B11" if h == 0.001 else None))
+            out.append(dict(mid, fine=0.0005, bound="assembled", share=SHARE))
         if not variants:
             continue
         for pn in PENALTIES:  # the contact penalty, a numerical parameter, at 0.5 mm
