@@ -173,6 +173,7 @@ if(SHATTER_BUILD_TESTS)
     tests/strength_test.cpp
     tests/ensemble_test.cpp
     tests/mesh_jitter_test.cpp
+    tests/flawless_interior_test.cpp
     tests/mesh_delaunay_test.cpp
     tests/sensors_test.cpp
     tests/energy_test.cpp
@@ -191,9 +192,10 @@ if(SHATTER_BUILD_TESTS)
   # The report tools' decisions against hand values: the accuracy page (tools/accuracy_page.py)
   # the crack along the top ply's face (tools/crack_zones.py) and the ensembles page's kept sections
   # (tools/lg_ensembles.py), the band's measures (tools/band_mode.py), the convergence report's
-  # comparisons (tools/convergence_report.py) and the contact pairs' counts (tools/contact_pairs.py).
+  # comparisons (tools/convergence_report.py), the contact pairs' counts (tools/contact_pairs.py)
+  # and where the plies first break (tools/core_initiation.py).
   foreach(tool_test AccuracyPage:accuracy_page CrackZonesBand:crack_zones EnsemblesPageKeepsSections:lg_ensembles BandMode:band_mode
-                    ConvergenceReport:convergence_report ContactPairs:contact_pairs)
+                    ConvergenceReport:convergence_report ContactPairs:contact_pairs CoreInitiation:core_initiation)
     string(REPLACE ":" ";" parts ${tool_test})
     list(GET parts 0 name)
     list(GET parts 1 file)

@@ -22,6 +22,9 @@ struct CrackLaws {
   std::vector<double> pre_peak_share;    // energy exact: the largest share of G worked before the peak (n_mat)
   std::vector<double> shear_friction;    // mu: a point in compression sigma < 0 has the shear strength f_s + mu |sigma| (n_mat)
   std::vector<double> iz;                // integral of z over D in [0, 1] (n_mat)
+  // 1: the material's interior is flawless (strength.interior = "flawless"): a joint that draws
+  // no surface flaw starts unreached (JointState::unreached) until a crack reaches it (n_mat)
+  std::vector<uint8_t> flawless_interior;
 };
 
 // Improved Xu-Needleman interface laws, one row per [[interfaces]] (physics.md section 4).
@@ -46,6 +49,8 @@ struct InterfaceState {
   std::vector<double> mode_ratio;         // W_I / W_II at break (NaN before), -
 };
 
+inline constexpr uint32_t kNoJoint = 0xffffffffu;
+
 struct JointModel {
   std::vector<uint32_t> i0, i1, j0, j1;  // node ids: side A, side B (n_joint)
   std::vector<uint32_t> tri_a, tri_b;    // the two triangles (n_joint)
@@ -61,6 +66,11 @@ struct JointModel {
   std::vector<double> o_p, s_p;          // peak opening and slip 2 h0 f / p, m (n_joint)
   std::vector<double> o_t, s_t;          // softening extents, m (n_joint)
   std::vector<double> o0, s0;            // initial opening and slip holding a residual stress, m (empty = none)
+  // A flawless interior (CrackLaws::flawless_interior; both empty where no material has one):
+  // 1 for a crack joint of such a material with no flaw share, which starts unreached (n_joint); and
+  // per joint the other crack joints of its two triangles, 4 per joint, kNoJoint where fewer.
+  std::vector<uint8_t> flawless;
+  std::vector<uint32_t> neighbours;
   std::size_t size() const { return i0.size(); }
 };
 
@@ -70,6 +80,11 @@ struct JointState {
   std::vector<uint8_t> failing;             // 1 = the law reports failure this step (n_joint)
   std::vector<double> work;                 // work done on the joint so far, J/m (n_joint)
   std::vector<double> stored;               // recoverable energy at x^n (sample steps), J/m (n_joint)
+  // A flawless interior (both empty where no material has one): unreached = 1 while no crack has
+  // reached the joint: it takes no damage and its tractions go on rising past the peaks
+  // (discrete_crack.h); onset = 1 where damage first came to the joint this step, so that the
+  // fracture update marks its neighbours reached (unreached = 0) and clears it (n_joint each).
+  std::vector<uint8_t> unreached, onset;
   // The discrete crack law's softening factor z(D) of each point, with the damage D it was
   // taken at: {D0, z0, D1, z1, D2, z2} per joint (6 n_joint). A point whose damage has not
   // grown reads its z here instead of an exp and a pow. Derived, not checkpointed: an entry

@@ -15,6 +15,9 @@
 #include "engine/setup/mesher.h"
 #include "engine/setup/scene.h"
 #include "engine/core/state_columns.h"
+#include "engine/run/clock.h"
+#include "engine/run/simulation.h"
+#include "engine/setup/continuation.h"
 
 namespace shatter::testing {
 
@@ -136,6 +139,34 @@ std::vector<std::string> differing_columns(State& a, State& b) {
     if (ca[i].second != cb[i].second) out.push_back(ca[i].first);
   if (ca.size() != cb.size()) out.push_back("(the number of columns)");
   return out;
+}
+
+World ran(const std::string& scene_text, int threads, const std::string& output) {
+  World w = world_from(scene_text);
+  RunOptions o;
+  o.threads = threads;
+  o.output = output;
+  run_simulation(w, o, nullptr);
+  return w;
+}
+
+World resumed_at_half(const std::string& scene_text, int before, int after, const std::string& stem) {
+  const std::string out = temp_path(stem + ".h5"), cp = temp_path(stem + ".checkpoint.h5");
+  World first = world_from(scene_text);
+  RunOptions h;
+  h.threads = before;
+  h.output = out;
+  h.checkpoint = cp;
+  h.stop_after_step = StepClock(first).last_step() / 2;
+  if (!run_simulation(first, h, nullptr).stopped) throw std::runtime_error("resumed_at_half: the first half did not stop");
+  World second = world_from(scene_text);
+  const CheckpointInfo info = resume_checkpoint(cp, second);
+  RunOptions r;
+  r.threads = after;
+  r.output = out;
+  r.resume = &info;
+  run_simulation(second, r, nullptr);
+  return second;
 }
 
 std::string jointed_damped_plate(const std::string& bound, const std::string& viscous) {

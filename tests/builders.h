@@ -52,6 +52,13 @@ double energy_growth(World& world, uint64_t steps, uint64_t sample_every);
 std::vector<std::pair<std::string, std::vector<unsigned char>>> state_bytes(State& s);
 std::vector<std::string> differing_columns(State& a, State& b);
 
+// The scene run to its end on `threads` threads (no result file unless `output` is given).
+World ran(const std::string& scene_text, int threads, const std::string& output = "");
+// The scene run on `before` threads to half its steps with a checkpoint (files named from
+// `stem` in the temporary directory), then rebuilt, resumed from it and run to the end on
+// `after` threads: the world as it ends.
+World resumed_at_half(const std::string& scene_text, int before, int after, const std::string& stem);
+
 // A 40 x 20 mm glass plate, 3 mm mesh refined to 0.8 mm over its left quarter, jointed (joints
 // that never break: 10 GPa, Y-Geo's softening so the penalty is the material's), damped
 // (beta = 1), safety 1, with the given step bound and form of the viscous term (the assembled

@@ -99,7 +99,7 @@ TEST(Determinism, EveryModelColumnOfTwoBuildsOnOneAndTwoThreads) {
       "[materials.glass]\ndensity = 2500.0\nyoung = 70.0e9\npoisson = 0.2\n"
       "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n"
       "[materials.glass.fracture.strength]\ndistribution = \"weibull\"\nmodulus = 7.0\nscale = 6.0e7\n"
-      "flaws = \"surface\"\nreference = 0.01\nseed = 3\n"
+      "flaws = \"surface\"\nreference = 0.01\nseed = 3\ninterior = \"flawless\"\n"
       "[[bodies]]\nname = \"plate\"\nmaterial = \"glass\"\nmesh_size = 0.001\nmesh_seed = 5\n"
       "shape = { type = \"rectangle\", min = [0.0, 0.0], max = [0.03, 0.015] }\n"
       "[[supports]]\nbody = \"plate\"\nmin = [0.0, 0.0]\nmax = [0.03, 0.0]\nvelocity = [0.0, -1.0]\n";

@@ -209,26 +209,8 @@ TEST(ViscousMidpoint, ResumeIsBitwiseTheUninterruptedRun) {
   s.replace(s.find("end = 1\n"), 8, "end = 4e-6\n");
   s += "[[supports]]\nbody = \"plate\"\nmin = [0.0, 0.0]\nmax = [0.0, 0.02]\nfix = [\"x\", \"y\"]\n"
        "[[supports]]\nbody = \"plate\"\nmin = [0.04, 0.0]\nmax = [0.04, 0.02]\nvelocity = [1.0, 0.0]\n";
-  const std::string a = temp_path("midpoint_a.h5"), b = temp_path("midpoint_b.h5"), cp = temp_path("midpoint_b.checkpoint.h5");
-  World full = world_from(s);
-  RunOptions oa;
-  oa.threads = 2;
-  oa.output = a;
-  run_simulation(full, oa, nullptr);
-  World first = world_from(s);
-  RunOptions ob;
-  ob.threads = 1;
-  ob.output = b;
-  ob.checkpoint = cp;
-  ob.stop_after_step = StepClock(first).last_step() / 2;
-  ASSERT_TRUE(run_simulation(first, ob, nullptr).stopped);
-  World second = world_from(s);
-  const CheckpointInfo info = resume_checkpoint(cp, second);
-  RunOptions oc;
-  oc.threads = 2;
-  oc.output = b;
-  oc.resume = &info;
-  run_simulation(second, oc, nullptr);
+  World full = ran(s, 2, temp_path("midpoint_a.h5"));
+  World second = resumed_at_half(s, 1, 2, "midpoint_b");
   EXPECT_TRUE(differing_columns(full.state, second.state).empty());
   EXPECT_GT(full.state.energy.dissipated_damping, 0.0);
 }

@@ -52,6 +52,8 @@ void visit_model(const Model& m, V&& v) {
   v("joints/s_t", J.s_t);
   v("joints/o0", J.o0);
   v("joints/s0", J.s0);
+  v("joints/flawless", J.flawless);
+  v("joints/neighbours", J.neighbours);
   v("incidence/offsets", m.incidence.offsets);
   v("incidence/slots", m.incidence.slots);
   const auto& C = m.contact;

@@ -20,6 +20,7 @@ std::size_t entries(const Model& m, Extent e) {
     case Extent::supports: return m.supports.size();
     case Extent::probes: return m.contact.probe_name.size();
     case Extent::section_filters: return 9 * m.sensors.sections();
+    case Extent::flawless_joints: return m.joints.flawless.empty() ? 0 : nj;
   }
   return 0;
 }

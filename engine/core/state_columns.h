@@ -19,7 +19,8 @@ namespace shatter {
 // grows (events, contact pairs, sensor values), which start empty; section_filters: 9 per
 // section probe.
 enum class Extent : uint8_t {
-  none, nodes, nodes_and_one, triangles, joints, interface_joints, slots, bodies, supports, probes, section_filters
+  none, nodes, nodes_and_one, triangles, joints, interface_joints, slots, bodies, supports, probes, section_filters,
+  flawless_joints  // every joint where a material has a flawless interior, else none
 };
 
 struct Shape {
@@ -69,6 +70,8 @@ void visit_state_shaped(State& s, V&& v) {
   v("joints/failing", s.joints.failing, Shape{Extent::joints, 0});
   v("joints/work", s.joints.work, Shape{Extent::joints, 0});
   v("joints/stored", s.joints.stored, Shape{Extent::joints, 0});
+  v("joints/unreached", s.joints.unreached, Shape{Extent::flawless_joints, 0});  // set after, by the setup
+  v("joints/onset", s.joints.onset, Shape{Extent::flawless_joints, 0});
   for (int q = 0; q < 3; ++q) {
     const std::string p = "interface/" + std::to_string(q) + "/";
     v(p + "kn", s.iface.kn[q], Shape{Extent::interface_joints, 0});

@@ -152,6 +152,7 @@ void fill_crack_laws(const SceneSpec& spec, CrackLaws& C) {
     C.energy_exact.push_back(f.energy == "exact");
     C.pre_peak_share.push_back(f.pre_peak_share);
     C.shear_friction.push_back(f.shear_friction);
+    C.flawless_interior.push_back(f.strength.present && f.strength.interior == "flawless");
     C.iz.push_back(f.present ? crack::softening_integral(f.a, f.b, f.c, form) : 0.0);
   }
 }
@@ -878,6 +879,7 @@ void initial_state(const SceneSpec& spec, const Model& M, State& S) {
   S.contact.ref_x = N.x0;
   S.contact.ref_y = N.y0;
   S.joints.softening.assign(6 * M.joints.size(), 0.0);
+  S.joints.unreached = M.joints.flawless;  // empty where no material has a flawless interior
   double ke = 0;
   for (uint32_t k = 0; k < nn; ++k) ke += 0.5 * N.mass[k] * (S.nodes.vx[k] * S.nodes.vx[k] + S.nodes.vy[k] * S.nodes.vy[k]);
   S.kinetic0 = ke;

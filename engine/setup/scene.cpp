@@ -261,6 +261,9 @@ void read_strength(const Reader& f, const std::string& file, StrengthSpec& st) {
   st.flaws = r.choice("flaws", {"surface", "volume"}, "surface");
   st.reference = r.positive("reference");
   st.seed = r.whole("seed", 1.0);
+  st.interior = r.choice("interior", {"flawed", "flawless"}, "flawed");
+  if (st.interior == "flawless" && st.flaws != "surface")
+    r.fail("interior", "\"flawless\" needs flaws = \"surface\" (with \"volume\" every joint draws a flaw)");
 }
 
 void read_materials(const Reader& root, SceneSpec& s) {

@@ -40,6 +40,9 @@ struct StrengthSpec {
   std::string distribution = "weibull";
   double modulus = 0, scale = 0, reference = 0;
   std::string flaws = "surface";                        // "surface" | "volume"
+  // "flawed" (default): every joint may start a crack; "flawless" (surface flaws only): a joint
+  // that draws no flaw takes no damage until a crack reaches it (JointState::unreached)
+  std::string interior = "flawed";
   uint64_t seed = 1;
   SourcePos pos;
 };

@@ -21,7 +21,7 @@ const std::map<std::string, std::vector<std::string>>& table_keys() {
       {"materials.*.fracture",
        {"model", "tensile_strength", "shear_strength", "fracture_energy", "fracture_energy_shear", "penalty", "softening",
         "softening_form", "energy", "pre_peak_share", "shear_friction", "strength"}},
-      {"materials.*.fracture.strength", {"distribution", "modulus", "scale", "flaws", "reference", "seed"}},
+      {"materials.*.fracture.strength", {"distribution", "modulus", "scale", "flaws", "reference", "seed", "interior"}},
       {"materials.*.fracture.softening", {"a", "b", "c"}},
       {"bodies[]", {"name", "material", "mesh_size", "mesh_seed", "mesh_jitter", "mesh_altitude_floor", "mesh_jitter_within", "velocity", "shape", "refine", "residual_stress"}},
       {"bodies[].shape:rectangle", {"type", "min", "max"}},

@@ -32,7 +32,8 @@ namespace shatter {
 // Fills JointModel::f_t and f_s (the material's strengths, an interface joint its own), and
 // for materials with a strength distribution JointModel::flaw_share and the drawn values.
 // Needs the joints, triangles and nodes numbered (after build_joints). What it finds wrong
-// with the surface is added to `warnings`.
+// with the surface is added to `warnings`. Where a material's interior is flawless
+// (strength.interior), JointModel::flawless and neighbours too.
 void assign_strengths(const SceneSpec& spec, Model& model, std::vector<std::string>& warnings);
 
 // "material NAME: N joints draw ... (surface share S m of the body's L m ...)" per drawing material.

@@ -16,7 +16,30 @@ inline uint64_t flags8(const std::vector<uint8_t>& v, uint32_t i) {
 }
 }  // namespace
 
+namespace {
+// A flawless interior: the joints that damage first reached this step (onset) reach their
+// neighbours (the other crack joints of their two triangles), which may take damage from the
+// next step on. In joint order, so the same on any thread count.
+void reach_neighbours(const Model& model, State& state) {
+  auto& JS = state.joints;
+  if (JS.onset.empty()) return;
+  const auto& nb = model.joints.neighbours;
+  const uint32_t nj = static_cast<uint32_t>(JS.onset.size());
+  for (uint32_t j = 0; j < nj; ++j) {
+    if ((j & 7) == 0 && j + 8 <= nj && flags8(JS.onset, j) == 0) {
+      j += 7;  // none of the eight
+      continue;
+    }
+    if (!JS.onset[j]) continue;
+    JS.onset[j] = 0;
+    for (int k = 0; k < 4; ++k)
+      if (nb[4 * j + k] != kNoJoint) JS.unreached[nb[4 * j + k]] = 0;
+  }
+}
+}  // namespace
+
 void fracture_update(const Model& model, State& state, const StepInfo& step) {
+  reach_neighbours(model, state);
   if (model.any_tearing) {
     const auto& T = model.triangles;
     auto& TS = state.triangles;

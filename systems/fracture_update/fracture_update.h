@@ -3,8 +3,9 @@
 // the triangles whose tearing criterion was met (they carry no stress from the next step;
 // their mass stays on their nodes).
 //
-// Reads:  joints.failing, triangles.tearing, nodes.x/y. Writes: joints.broken,
-//         triangles.alive, events.
+// Reads:  joints.failing, joints.onset, triangles.tearing, nodes.x/y. Writes: joints.broken,
+//         joints.unreached and joints.onset (a flawless interior: the neighbours of a joint
+//         whose damage began this step are reached, discrete_crack.h), triangles.alive, events.
 // Serial, in ascending id (triangles, then joints), after the integrator: the joint laws only set candidate
 // bits in parallel, so topology changes here happen in one fixed order (bitwise the same
 // for any thread count), and never while a kernel iterates.

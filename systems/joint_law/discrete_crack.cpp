@@ -94,15 +94,22 @@ inline double damage(const Law& L, double o, double s) {
 
 // Tractions (normal sigma, shear tau) at one point with damage factor z, and (kEnergy: on
 // sample steps only) its recoverable energy density psi (J/m^2) at that damage. Before the
-// peaks the law of crack_law.h, which the lane kernel runs too.
+// peaks the law of crack_law.h, which the lane kernel runs too. An unreached joint of a
+// flawless interior (z = 1) goes on past a peak at the initial stiffness, sigma = f_t (2 r - 1)
+// with r = o / o_p (continuous at the peak, slope 2 f_t / o_p = p / h0) and elastic: psi =
+// 2/3 f_t o_p + f_t o (o - o_p) / o_p, the integral of sigma from 0; the shear alike.
 template <bool kEnergy>
-inline void traction(const Law& L, double o, double s, double z, double& sigma, double& tau, double& psi) {
+inline void traction(const Law& L, double o, double s, double z, bool unreached, double& sigma, double& tau,
+                     double& psi) {
   if (o <= L.o_p) {
     sigma = crack::normal_before_peak(o, L.o_p, L.f_t, z);
     if (kEnergy) {
       const double r = o / L.o_p;
       psi = o < 0 ? L.f_t * o * o / L.o_p : z * L.f_t * L.o_p * (r * r - r * r * r / 3.0);
     }
+  } else if (unreached) {
+    sigma = L.f_t * (2.0 * (o / L.o_p) - 1.0);
+    if (kEnergy) psi = L.f_t * (2.0 / 3.0 * L.o_p + o * (o - L.o_p) / L.o_p);
   } else {
     sigma = z * L.f_t;
     if (kEnergy) psi = z * L.f_t * (2.0 / 3.0 * L.o_p + (o - L.o_p));
@@ -114,6 +121,9 @@ inline void traction(const Law& L, double o, double s, double z, double& sigma, 
       const double r = as / L.s_p;
       psi += z * L.f_s * L.s_p * (r * r - r * r * r / 3.0);
     }
+  } else if (unreached) {
+    tau = (s < 0 ? -1.0 : 1.0) * L.f_s * (2.0 * (as / L.s_p) - 1.0);
+    if (kEnergy) psi += L.f_s * (2.0 / 3.0 * L.s_p + as * (as - L.s_p) / L.s_p);
   } else {
     tau = (s < 0 ? -1.0 : 1.0) * z * L.f_s;
     if (kEnergy) psi += z * L.f_s * (2.0 / 3.0 * L.s_p + (as - L.s_p));
@@ -134,6 +144,8 @@ struct Columns {
   uint32_t base;       // slot of joint 0
   const double *o0, *si0;  // initial opening and slip of joints holding a residual stress (engine/setup/prestress.h), or null
   double* soft;            // JointState::softening
+  const uint8_t* unreached;  // JointState::unreached, or null where no material has a flawless interior
+  uint8_t* onset;            // JointState::onset, or null alike
   double dt;
 };
 
@@ -160,6 +172,10 @@ inline void crack_one(const Columns& c, uint32_t j) {
     int failed = 0;
     const double oi = c.o0 ? c.o0[j] : 0.0, si = c.si0 ? c.si0[j] : 0.0;
     const double mu = C.shear_friction[m];
+    // A flawless interior: an unreached joint takes no damage; a joint first damaged this step
+    // is reported (onset), so that the fracture update marks its neighbours reached.
+    const bool unreached = c.unreached && c.unreached[j];
+    const bool fresh = c.onset && *dmax[0] == 0 && *dmax[1] == 0 && *dmax[2] == 0;
     for (int q = 0; q < 3; ++q) {
       const double o = px[q] * nx + py[q] * ny + oi, s = px[q] * ux + py[q] * uy + si;
       // The Coulomb term: in compression (sigma = 2 o f_t / o_p < 0) the shear strength is
@@ -174,7 +190,7 @@ inline void crack_one(const Columns& c, uint32_t j) {
         use = &pressed;
       }
       const Law& Lq = *use;
-      const double d = damage(Lq, o, s);
+      const double d = unreached ? 0.0 : damage(Lq, o, s);
       double D = *dmax[q];
       if (d > D) {  // the history grows (written only then)
         D = d;
@@ -191,12 +207,13 @@ inline void crack_one(const Columns& c, uint32_t j) {
         z = e[1];
       }
       double sig, tau, psi = 0;
-      traction<kSample>(Lq, o, s, z, sig, tau, psi);
+      traction<kSample>(Lq, o, s, z, unreached, sig, tau, psi);
       tnx[q] = sig * nx + tau * ux;
       tny[q] = sig * ny + tau * uy;
       if (kSample) psi_total += joint::weight(q, h) * psi;
     }
     JS.failing[j] = failed >= 2;
+    if (fresh && (*dmax[0] > 0 || *dmax[1] > 0 || *dmax[2] > 0)) c.onset[j] = 1;
     // Forces on side A pull it towards B (cohesion); side B takes the reaction.
     joint::forces(h, tnx, tny, fx, fy);
   }
@@ -224,6 +241,8 @@ void crack_range(const Model& model, State& state, double dt, uint32_t begin, ui
                   J.o0.empty() ? nullptr : J.o0.data(),
                   J.s0.empty() ? nullptr : J.s0.data(),
                   JS.softening.data(),
+                  JS.unreached.empty() ? nullptr : JS.unreached.data(),
+                  JS.onset.empty() ? nullptr : JS.onset.data(),
                   dt};
   if (!kernel) {
     for (uint32_t j = begin; j != end; ++j) crack_one<kSample>(c, j);

@@ -2,9 +2,10 @@
 // System `discrete_crack`: Munjiza's discrete crack model on the glass joints
 // (physics.md section 3, seed Eqs 21-24 with the softening function's parenthesis fixed).
 //
-// Reads:  nodes.x/y/vx/vy, joints (Model), crack laws. Writes: slots of its joints (4 per
-//         joint), joints.dmax*, joints.failing, joints.work, joints.stored (sample steps),
-//         joints.softening (z(D) kept with its D, where D has grown).
+// Reads:  nodes.x/y/vx/vy, joints (Model), crack laws, joints.unreached. Writes: slots of its
+//         joints (4 per joint), joints.dmax*, joints.failing, joints.work, joints.stored
+//         (sample steps), joints.softening (z(D) kept with its D, where D has grown),
+//         joints.onset.
 // Parallel shape: parallel_for over its joint range; a joint writes only its own slots and
 // columns. Topology is not changed here: `failing` is a candidate bit that the fracture
 // update applies serially in id order.
@@ -26,6 +27,14 @@
 // With the material's shear_friction mu > 0 (the Coulomb term) a point in compression,
 // sigma = 2 o f_t / o_p < 0, has the shear strength f_s + mu |sigma| and the peak slip
 // s_p (f_s + mu |sigma|) / f_s; such a scene runs every joint on the one-joint path.
+//
+// A flawless interior (strength.interior = "flawless"): an unreached joint (JointState::
+// unreached, a joint that draws no surface flaw and that no crack has reached) takes no
+// damage, and past a peak its traction goes on at the initial stiffness, sigma = f_t (2 o /
+// o_p - 1) and tau = sign(s) f_s (2 |s| / s_p - 1), elastic (stored energy the integral of
+// the traction). A joint whose damage first grows from zero sets joints.onset; the fracture
+// update then marks the other crack joints of its two triangles reached. Before the peaks an
+// unreached joint follows the same law as any other, so the lanes take it as they are.
 //
 // On plain steps W joints go through the lanes of a vector together (systems/lanes/: W = 8,
 // 4 or 2, the widest the CPU has) where they are intact, undamaged and before both peaks at
