@@ -123,7 +123,9 @@ def band_line(src, d, mk, rows):
             f"horizontal joints beyond |x| = {crack_zones.CONE * 1e3:g} mm) in {len(ends)} of {n} members"
             + (f", {min(lengths):.0f}-{max(lengths):.0f} mm long, ending at |x| = {min(ends):.0f}-{max(ends):.0f} mm: {where}"
                if ends else "") + dtext + ". Whether, when and how far it runs changes with the mesh (`zone-edge.md`); on "
-            "Gmsh's mesh it runs in the first row of edges above the lower face (`band-mode.md`).")
+            "Gmsh's mesh it runs in the first row of edges above the lower face (`band-mode.md`). With a flawless "
+            "interior (`strength.interior`, README) FTG-FTG's members 1-5 break no top-ply joint beyond |x| = 10 mm "
+            "(`flawless-interior.md`): there the band starts in the ply's tension core.")
 
 
 def first_dt(log):
