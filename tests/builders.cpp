@@ -141,6 +141,13 @@ std::vector<std::string> differing_columns(State& a, State& b) {
   return out;
 }
 
+double energy_balance(const State& s) {
+  const EnergyTotals& e = s.energy;
+  return (s.kinetic0 + s.energy0 + e.external_work + e.gravity_work) -
+         (e.kinetic + e.strain + e.dissipated_damping + e.joint_stored + e.dissipated_fracture + e.contact +
+          e.dissipated_friction);
+}
+
 World ran(const std::string& scene_text, int threads, const std::string& output) {
   World w = world_from(scene_text);
   RunOptions o;

@@ -47,6 +47,11 @@ void advance(World& world, uint64_t steps, int threads, uint64_t sample_every,
 // stable step grows without bound; a stable one without input never exceeds its start.
 double energy_growth(World& world, uint64_t steps, uint64_t sample_every);
 
+// The energy balance at the last sample: energy in (the start's kinetic and stored energy, the
+// external and gravity work) less energy held and dissipated (J/m); zero but for round-off and
+// the scheme's error.
+double energy_balance(const State& s);
+
 // Every State column (engine/core/state_columns.h) by name, with its bytes; and the names of
 // the columns in which two states differ (the determinism and resume tests' comparison).
 std::vector<std::pair<std::string, std::vector<unsigned char>>> state_bytes(State& s);

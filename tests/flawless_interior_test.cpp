@@ -39,13 +39,6 @@ std::string pulled_plate(const char* interior, double scale) {
          "[[supports]]\nbody = \"plate\"\nmin = [0.0, 0.01]\nmax = [0.02, 0.01]\nvelocity = [0.0, 0.2]\n";
 }
 
-double balance(const State& s) {
-  const EnergyTotals& e = s.energy;
-  return (s.kinetic0 + s.energy0 + e.external_work + e.gravity_work) -
-         (e.kinetic + e.strain + e.dissipated_damping + e.joint_stored + e.dissipated_fracture + e.contact +
-          e.dissipated_friction);
-}
-
 // Surfaces drawing about 1e12 Pa (unbreakable here): with a flawless interior no joint takes
 // damage although the plate's mean stress passes 1.5 times the 45 MPa, and the energy balance
 // closes to 1e-4 of the external work (the bound of Fracture.NotchedPlate..., validation.md).
@@ -72,12 +65,12 @@ TEST(FlawlessInterior, APlatePulledPastTheInteriorStrengthBreaksOnlyWhereAFlawIs
   std::printf("flawless: mean sigma_yy %.4g MPa, %llu broken, %zu damaged, joints store %.3g of W = %.4g J/m, "
               "dissipate %.3g of it, balance %.3g of W\n",
               syy / 1e6, static_cast<unsigned long long>(w.state.events.broken), damaged, e.joint_stored / e.external_work,
-              e.external_work, e.dissipated_fracture / e.external_work, balance(w.state) / e.external_work);
+              e.external_work, e.dissipated_fracture / e.external_work, testing::energy_balance(w.state) / e.external_work);
   EXPECT_GT(syy, 1.5 * 45e6);
   EXPECT_EQ(w.state.events.broken, 0u);
   EXPECT_EQ(damaged, 0u);
   EXPECT_GT(e.joint_stored, 1e-2 * e.external_work);
-  EXPECT_LT(std::abs(balance(w.state)), 1e-4 * e.external_work);
+  EXPECT_LT(std::abs(testing::energy_balance(w.state)), 1e-4 * e.external_work);
   EXPECT_LT(std::abs(e.dissipated_fracture), 1e-4 * e.external_work);
 
   World f = testing::world_from(pulled_plate("flawed", 1e12));

@@ -17,14 +17,8 @@ namespace shatter {
 namespace {
 
 using testing::advance;
+using testing::energy_balance;
 using testing::world_from;
-
-double balance(const State& s) {
-  const EnergyTotals& e = s.energy;
-  return (s.kinetic0 + s.energy0 + e.external_work + e.gravity_work) -
-         (e.kinetic + e.strain + e.dissipated_damping + e.joint_stored + e.dissipated_fracture + e.contact +
-          e.dissipated_friction);
-}
 
 bool all_finite(const State& s) {
   for (const auto* v : {&s.nodes.x, &s.nodes.y, &s.nodes.vx, &s.nodes.vy})
@@ -67,7 +61,7 @@ TEST(HardCases, SliverElementsAtNearlyTheEstimatedStepFor1e5Steps) {
   ASSERT_GE(w.model.joints.size(), 1u);
   double worst = 0, work = 0;
   advance(w, 100000, 2, 500, [&](const World& ww, double) {
-    worst = std::max(worst, std::abs(balance(ww.state)));
+    worst = std::max(worst, std::abs(energy_balance(ww.state)));
     work = std::max(work, std::abs(ww.state.energy.external_work));
   });
   std::printf("%zu triangles (aspect ratio 20), %zu joints, dt %.4g s (0.95 of %.4g): balance error %.3g of W = %.4g J/m\n",
@@ -97,7 +91,7 @@ TEST(HardCases, ImpactAt50MetresPerSecond) {
   World w = world_from(text);
   double worst = 0;
   const uint64_t steps = static_cast<uint64_t>(6e-5 / w.model.dt);
-  advance(w, steps, 2, 50, [&](const World& ww, double) { worst = std::max(worst, std::abs(balance(ww.state))); });
+  advance(w, steps, 2, 50, [&](const World& ww, double) { worst = std::max(worst, std::abs(energy_balance(ww.state))); });
   const double input = w.state.kinetic0;
   std::printf("%llu steps: %llu joints broken, balance error %.3g of the impact energy %.4g J/m, %zu inverted\n",
               static_cast<unsigned long long>(steps), static_cast<unsigned long long>(w.state.events.broken),
@@ -124,7 +118,7 @@ TEST(HardCases, MassiveFragmentation) {
   World w = world_from(text);
   double worst = 0;
   advance(w, static_cast<uint64_t>(3e-5 / w.model.dt), 2, 100,
-          [&](const World& ww, double) { worst = std::max(worst, std::abs(balance(ww.state))); });
+          [&](const World& ww, double) { worst = std::max(worst, std::abs(energy_balance(ww.state))); });
   const auto frag = fragments(w.model, w.state);
   std::set<uint32_t> ids;
   for (std::size_t t = 0; t < frag.size(); ++t)

@@ -43,6 +43,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 PLY_HALF_MM = 4.0  # half the beam's 8 mm glass ply (tools/lg_beam_scenes.py), mm
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..")) + "/"  # stripped from the paths a page shows
 import crack_zones  # noqa: E402  (band: the top ply's crack along its lower face)
+import core_initiation  # noqa: E402  (a ply's first broken joint)
 import lg_report  # noqa: E402  (scene_drift_of: the banner of a run made with an earlier scene)
 
 
@@ -185,20 +186,17 @@ def first_break_joints(d, rows):
                 continue
             names = f["/mesh"].attrs["body_names"]
             names = (names.decode() if isinstance(names, bytes) else names).split(",")
-            t, j, b = (f["/events/joint_breaks/" + k][:] for k in ("time", "joint", "body"))
-            share, ft = f["/mesh/joint_flaw_share"][:], f["/mesh/joint_tensile_strength"][:]
+            e = {k: f["/events/joint_breaks/" + k][()].tolist() for k in ("body", "time", "x", "y", "joint")}
+            share, ft = f["/mesh/joint_flaw_share"][()].tolist(), f["/mesh/joint_tensile_strength"][()].tolist()
             for ply in ("top", "bottom"):
-                if ply not in names:
+                first = core_initiation.first_break(e, names.index(ply), ft, share) if ply in names else None
+                if first is None:
                     continue
-                sel = [i for i in range(len(t)) if b[i] == names.index(ply)]
-                if not sel:
-                    continue
-                i = min(sel, key=lambda k: t[k])
                 o = out.setdefault(ply, {"n": 0, "drawn": 0, "strengths": []})
                 o["n"] += 1
-                if share[j[i]] > 0:
+                if first[4]:
                     o["drawn"] += 1
-                    o["strengths"].append(ft[j[i]] * 1e-6)
+                    o["strengths"].append(first[3] * 1e-6)
     return out
 
 

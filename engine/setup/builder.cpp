@@ -1049,6 +1049,7 @@ World build_world(const SceneSpec& spec, std::vector<RawMesh> meshes) {
   build_incidence(M);
   contact_laws(spec, M);
   contact_participants(spec, M);
+  mark_flawless(M);  // after the flaw shares and each triangle's joints
   check_swept_paths(spec, B, M);
   M.gravity_x = spec.gravity[0];
   M.gravity_y = spec.gravity[1];

@@ -218,8 +218,8 @@ std::size_t apply_ties(const Model& M, State& S, const Ties& ties, std::vector<u
 void reset_crack_damage(const Model& M, State& S) {
   for (auto* v : {&S.joints.dmax0, &S.joints.dmax1, &S.joints.dmax2})
     std::fill(v->begin() + M.crack_begin, v->begin() + M.crack_end, 0.0);
-  // A flawless interior: no crack has reached any of its joints yet.
-  S.joints.unreached = M.joints.flawless;
+  // A flawless interior: the onsets of the search's evaluations are forgotten. Its joints stay
+  // unreached: only the fracture update reaches them, and neither search runs it.
   std::fill(S.joints.onset.begin(), S.joints.onset.end(), uint8_t{0});
 }
 

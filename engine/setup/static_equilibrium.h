@@ -67,9 +67,9 @@ struct StaticReport {
   bool converged = false;      // residual <= max(tolerance * residual0, round_off) and no held tie in tension
 };
 
-// Clears the discrete crack joints' damage history (dmax at both ends and the midpoint), and
-// holds a flawless interior's joints again: the static solve and the relaxation keep damage
-// reversible while they search (prestress.h).
+// Clears the discrete crack joints' damage history (dmax at both ends and the midpoint) and a
+// flawless interior's onsets: the static solve and the relaxation keep damage reversible while
+// they search (prestress.h).
 void reset_crack_damage(const Model& model, State& state);
 
 // Solves for the equilibrium in place (state.nodes.x, y); velocities must be zero. Each round

@@ -99,8 +99,8 @@ void volume_shares(const Model& M, uint32_t mat, std::vector<double>& share) {
       share[j] = T.area0[J.tri_a[j]] / edges[J.tri_a[j]] + T.area0[J.tri_b[j]] / edges[J.tri_b[j]];
 }
 
-// A flawless interior: its joints without a flaw share start unreached, and every crack joint lists
-// the other crack joints of its two triangles (those its damage reaches).
+}  // namespace
+
 void mark_flawless(Model& M) {
   auto& J = M.joints;
   const auto& C = M.crack;
@@ -109,30 +109,18 @@ void mark_flawless(Model& M) {
   if (std::find(C.flawless_interior.begin(), C.flawless_interior.end(), uint8_t{1}) == C.flawless_interior.end()) return;
   const std::size_t nj = J.size();
   J.flawless.assign(nj, 0);
-  std::vector<uint32_t> of(3 * M.triangles.size(), kNoJoint);  // each triangle's crack joints
-  auto add = [&](uint32_t t, uint32_t j) {
-    for (int e = 0; e < 3; ++e)
-      if (of[3 * t + e] == kNoJoint) {
-        of[3 * t + e] = j;
-        return;
-      }
-  };
+  J.neighbours.assign(4 * nj, kNoJoint);
+  const auto& of = M.contact.tri_joints;  // each triangle's joints, ascending, interface joints too
+  auto crack = [&](uint32_t k) { return k != UINT32_MAX && k >= M.crack_begin && k < M.crack_end; };
   for (uint32_t j = M.crack_begin; j < M.crack_end; ++j) {
-    add(J.tri_a[j], j);
-    add(J.tri_b[j], j);
     const bool flaw = !J.flaw_share.empty() && J.flaw_share[j] > 0;
     J.flawless[j] = C.flawless_interior[J.material[j]] && !flaw;
-  }
-  J.neighbours.assign(4 * nj, kNoJoint);
-  for (uint32_t j = M.crack_begin; j < M.crack_end; ++j) {
-    int k = 0;
+    int n = 0;
     for (const uint32_t t : {J.tri_a[j], J.tri_b[j]})
       for (int e = 0; e < 3; ++e)
-        if (of[3 * t + e] != kNoJoint && of[3 * t + e] != j) J.neighbours[4 * j + k++] = of[3 * t + e];
+        if (crack(of[3 * t + e]) && of[3 * t + e] != j) J.neighbours[4 * j + n++] = of[3 * t + e];
   }
 }
-
-}  // namespace
 
 void assign_strengths(const SceneSpec& spec, Model& M, std::vector<std::string>& warnings) {
   auto& J = M.joints;
@@ -169,7 +157,6 @@ void assign_strengths(const SceneSpec& spec, Model& M, std::vector<std::string>&
           "their flaws are not drawn; refine the mesh there if the corners matter",
           spec.materials[m].name, lost, total + lost));
   }
-  mark_flawless(M);
 }
 
 std::string strength_summary(const Model& M) {

@@ -32,9 +32,14 @@ namespace shatter {
 // Fills JointModel::f_t and f_s (the material's strengths, an interface joint its own), and
 // for materials with a strength distribution JointModel::flaw_share and the drawn values.
 // Needs the joints, triangles and nodes numbered (after build_joints). What it finds wrong
-// with the surface is added to `warnings`. Where a material's interior is flawless
-// (strength.interior), JointModel::flawless and neighbours too.
+// with the surface is added to `warnings`.
 void assign_strengths(const SceneSpec& spec, Model& model, std::vector<std::string>& warnings);
+
+// Where a material's interior is flawless (strength.interior): JointModel::flawless (its crack
+// joints without a flaw share) and, for every crack joint, the other crack joints of its two
+// triangles (neighbours, those its damage reaches); both empty otherwise. After
+// assign_strengths and contact_participants (it reads contact.tri_joints).
+void mark_flawless(Model& model);
 
 // "material NAME: N joints draw ... (surface share S m of the body's L m ...)" per drawing material.
 std::string strength_summary(const Model& model);

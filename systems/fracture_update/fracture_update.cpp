@@ -14,9 +14,20 @@ inline uint64_t flags8(const std::vector<uint8_t>& v, uint32_t i) {
   std::memcpy(&w, v.data() + i, 8);
   return w;
 }
-}  // namespace
 
-namespace {
+// body(i) for every i in [0, n) but those of the blocks of eight (from a multiple of eight)
+// whose word(i), the eight entities' flags combined, is zero; body checks its entity itself.
+template <class Word, class Body>
+inline void scan_flags(uint32_t n, Word word, Body body) {
+  for (uint32_t i = 0; i < n; ++i) {
+    if ((i & 7) == 0 && i + 8 <= n && word(i) == 0) {
+      i += 7;  // none of the eight
+      continue;
+    }
+    body(i);
+  }
+}
+
 // A flawless interior: the joints that damage first reached this step (onset) reach their
 // neighbours (the other crack joints of their two triangles), which may take damage from the
 // next step on. In joint order, so the same on any thread count.
@@ -24,17 +35,12 @@ void reach_neighbours(const Model& model, State& state) {
   auto& JS = state.joints;
   if (JS.onset.empty()) return;
   const auto& nb = model.joints.neighbours;
-  const uint32_t nj = static_cast<uint32_t>(JS.onset.size());
-  for (uint32_t j = 0; j < nj; ++j) {
-    if ((j & 7) == 0 && j + 8 <= nj && flags8(JS.onset, j) == 0) {
-      j += 7;  // none of the eight
-      continue;
-    }
-    if (!JS.onset[j]) continue;
+  scan_flags(static_cast<uint32_t>(JS.onset.size()), [&](uint32_t j) { return flags8(JS.onset, j); }, [&](uint32_t j) {
+    if (!JS.onset[j]) return;
     JS.onset[j] = 0;
     for (int k = 0; k < 4; ++k)
       if (nb[4 * j + k] != kNoJoint) JS.unreached[nb[4 * j + k]] = 0;
-  }
+  });
 }
 }  // namespace
 
@@ -44,13 +50,9 @@ void fracture_update(const Model& model, State& state, const StepInfo& step) {
     const auto& T = model.triangles;
     auto& TS = state.triangles;
     auto& E = state.events;
-    const uint32_t nt = static_cast<uint32_t>(T.size());
-    for (uint32_t t = 0; t < nt; ++t) {
-      if ((t & 7) == 0 && t + 8 <= nt && (flags8(TS.tearing, t) & flags8(TS.alive, t)) == 0) {
-        t += 7;  // none of the eight tearing and alive
-        continue;
-      }
-      if (!TS.tearing[t] || !TS.alive[t]) continue;
+    const auto tearing_alive = [&](uint32_t t) { return flags8(TS.tearing, t) & flags8(TS.alive, t); };
+    scan_flags(static_cast<uint32_t>(T.size()), tearing_alive, [&](uint32_t t) {
+      if (!TS.tearing[t] || !TS.alive[t]) return;
       TS.alive[t] = 0;
       E.tear_time.push_back(step.t);
       E.tear_x.push_back((state.nodes.x[T.n0[t]] + state.nodes.x[T.n1[t]] + state.nodes.x[T.n2[t]]) / 3.0);
@@ -59,20 +61,16 @@ void fracture_update(const Model& model, State& state, const StepInfo& step) {
       E.tear_body.push_back(T.body[t]);
       ++E.dead;
       state.contact.refresh = true;
-    }
+    });
   }
   const auto& J = model.joints;
   auto& JS = state.joints;
   auto& E = state.events;
   const auto& x = state.nodes.x;
   const auto& y = state.nodes.y;
-  const uint32_t nj = static_cast<uint32_t>(J.size());
-  for (uint32_t j = 0; j < nj; ++j) {
-    if ((j & 7) == 0 && j + 8 <= nj && (flags8(JS.failing, j) & ~flags8(JS.broken, j)) == 0) {
-      j += 7;  // none of the eight failing and unbroken
-      continue;
-    }
-    if (!JS.failing[j] || JS.broken[j]) continue;
+  const auto failing_unbroken = [&](uint32_t j) { return flags8(JS.failing, j) & ~flags8(JS.broken, j); };
+  scan_flags(static_cast<uint32_t>(J.size()), failing_unbroken, [&](uint32_t j) {
+    if (!JS.failing[j] || JS.broken[j]) return;
     JS.broken[j] = 1;
     const bool interface = j >= model.xn_begin && j < model.xn_end;
     if (interface) {  // mode ratio at break (seed Eq 31): W_I / W_II, > 1 is Mode I dominant
@@ -90,7 +88,7 @@ void fracture_update(const Model& model, State& state, const StepInfo& step) {
     ++E.tri_broken[J.tri_b[j]];
     state.contact.refresh = true;  // the pairs next to it become active
     ++E.broken;
-  }
+  });
 }
 
 namespace {
