@@ -126,7 +126,7 @@ def band_line(src, d, mk, rows):
                if ends else "") + dtext + ". Whether, when and how far it runs changes with the mesh (`zone-edge.md`); on "
             "Gmsh's mesh it runs in the first row of edges above the lower face (`band-mode.md`). With a flawless "
             "interior (`strength.interior`, README) FTG-FTG's members 1-5 break no top-ply joint beyond |x| = 10 mm "
-            "(`flawless-interior.md`): there the band starts in the ply's tension core.")
+            "(`flawless-interior.md`): there the band starts at interior joints no crack has reached.")
 
 
 def first_dt(log):
