@@ -174,6 +174,7 @@ if(SHATTER_BUILD_TESTS)
     tests/ensemble_test.cpp
     tests/mesh_jitter_test.cpp
     tests/flawless_interior_test.cpp
+    tests/time_stop_test.cpp
     tests/mesh_delaunay_test.cpp
     tests/sensors_test.cpp
     tests/energy_test.cpp

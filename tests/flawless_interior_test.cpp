@@ -138,6 +138,52 @@ TEST(FlawlessInterior, TheSameBitsOnOneAndTwoThreadsAndOnResume) {
     ADD_FAILURE() << "resumed: state column " << c << " differs";
 }
 
+// distribution = "fixed" (the deterministic beam scenes): the surface joints are the joints
+// the Weibull form draws at (a share is positive for every joint not parallel to the surface,
+// whatever the modulus), every joint keeps tensile_strength, and the interior is flawless alike.
+// Pulled past 45 MPa, the plate's first broken joint is a surface joint.
+TEST(FlawlessInterior, AFixedStrengthMarksTheSurfaceJointsTheWeibullFormDraws) {
+  std::string fixed = pulled_plate("flawless", 6e7);
+  const std::size_t a = fixed.find("distribution = \"weibull\""), b = fixed.find("flaws = ");
+  fixed.replace(a, b - a, "distribution = \"fixed\"\n");
+  const std::string drawn = "reference = 0.01\nseed = 1\n";
+  fixed.erase(fixed.find(drawn), drawn.size());
+  World f = testing::world_from(fixed), w = testing::world_from(pulled_plate("flawless", 6e7));
+  const JointModel &F = f.model.joints, &W = w.model.joints;
+  ASSERT_EQ(F.size(), W.size());
+  std::size_t surface = 0;
+  for (uint32_t j = f.model.crack_begin; j < f.model.crack_end; ++j) {
+    EXPECT_EQ(F.flaw_share[j] > 0, W.flaw_share[j] > 0) << "joint " << j;
+    EXPECT_EQ(F.flawless[j], W.flawless[j]) << "joint " << j;
+    EXPECT_EQ(F.f_t[j], 45e6) << "joint " << j;
+    surface += F.flaw_share[j] > 0;
+  }
+  EXPECT_GT(surface, 20u);
+  EXPECT_LT(surface, (f.model.crack_end - f.model.crack_begin) / 4);
+  RunOptions o;
+  o.threads = 2;
+  run_simulation(f, o, nullptr);
+  const auto& E = f.state.events;
+  ASSERT_GT(E.time.size(), 0u) << "the plate passed 45 MPa and broke nothing";
+  std::size_t first = 0;
+  for (std::size_t i = 1; i < E.time.size(); ++i)
+    if (E.time[i] < E.time[first]) first = i;
+  std::printf("fixed: %zu surface joints, %zu breaks, the first at (%.4g, %.4g) mm, %.4g us, joint %u\n", surface,
+              E.time.size(), E.x[first] * 1e3, E.y[first] * 1e3, E.time[first] * 1e6, E.joint[first]);
+  EXPECT_GT(F.flaw_share[E.joint[first]], 0.0) << "the first break is an interior joint";
+}
+
+TEST(FlawlessInterior, AFixedStrengthNamesTheKeysItHasNoUseFor) {
+  std::string scene = pulled_plate("flawless", 6e7);
+  scene.replace(scene.find("distribution = \"weibull\""), 24, "distribution = \"fixed\"");
+  try {
+    load_scene_text(scene, "p.toml", {});
+    FAIL() << "a fixed strength with a modulus was accepted";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("materials.glass.fracture.strength.modulus"), std::string::npos) << e.what();
+  }
+}
+
 TEST(FlawlessInterior, AFlawlessInteriorWithVolumeFlawsNamesTheKey) {
   std::string scene = pulled_plate("flawless", 6e7);
   scene.replace(scene.find("flaws = \"surface\""), 17, "flaws = \"volume\"");

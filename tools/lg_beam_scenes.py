@@ -31,7 +31,17 @@ RS_MID_TENSION = {"ANG": 0.0, "HSG": 12.5e6, "FTG": 40.0e6}
 # a face, the central 100 mm), scale = 45 MPa / (-ln 0.95)^(1/7) = 68.8 MPa for reference
 # 0.1 m. The same flaws for HSG and FTG (tempering does not change the flaws; EN 1863-1's
 # 70 MPa and EN 12150-1's 120 MPa characteristic values are the flaw strength plus the surface
-# compression). Interior joints keep 45 MPa, the cohesive strength cracks propagate with.
+# compression).
+# A flawless interior, in every glass of the -rs and -weibull scenes (interior = "flawless";
+# the -rs scenes mark their surface joints with distribution = "fixed", which draws nothing):
+# glass breaks at its surface flaws, so a joint off the surface takes no damage until a crack
+# reaches it (one of its triangles' other joints damaged); reached, it holds 45 MPa, the
+# cohesive strength cracks run with. Why (docs/results/flawless-interior.md, FTG-FTG-weibull
+# at 1 mm to 0.3 ms, members 1-5): with every joint able to start a crack, the FTG bottom ply
+# broke first at a core joint 3 mm above its lower face at 0.108 ms in 5 of 5 members, where
+# the tempering leaves +32 to +40 MPa against 45 MPa, and the top ply grew a horizontal band
+# of 73-134 breaks at |x| >= 10 mm at mid-depth; with the flawless interior the bottom ply
+# broke in 1 of 5 (at a drawn surface flaw) and the band did not form.
 # Shear strength under pressure, in every glass of every scene: fracture.shear_friction = 0.9
 # (the Coulomb term, README "Shear strength under pressure"), the friction of clean glass on glass
 # (commonly tabulated as 0.9-1.0). Two reasons, each from runs:
@@ -162,7 +172,9 @@ def scene(makeup, residual=False, weibull=False):
                     if weibull else "")
     rs_note = weibull_note + ("# With residual (tempering) stress: every ply has the glass's own strength, 45 MPa, and HSG\n"
                "# and FTG plies carry the field sigma_m (1 - 3 zeta^2) (HSG sigma_m 12.5 MPa, FTG 40 MPa; see\n"
-               "# tools/lg_beam_scenes.py), relaxed to equilibrium before t = 0.\n" if residual else "")
+               "# tools/lg_beam_scenes.py), relaxed to equilibrium before t = 0. Every glass interior is\n"
+               "# flawless (interior = \"flawless\"): only joints at a surface start a crack, and a crack\n"
+               "# reaches the others (see tools/lg_beam_scenes.py).\n" if residual else "")
     glass = "".join(f"""[materials.{g.lower()}]
 density = 2500.0
 young = 70.0e9
@@ -180,7 +192,12 @@ scale = {round(WEIBULL_SCALE, -3)!r}
 flaws = "surface"
 reference = {WEIBULL_REFERENCE!r}
 seed = 1
-""" if weibull else "") + "\n" for g in ("ANG", "HSG", "FTG"))
+interior = "flawless"
+""" if weibull else f"""[materials.{g.lower()}.fracture.strength]
+distribution = "fixed"
+flaws = "surface"
+interior = "flawless"
+""" if residual else "") + "\n" for g in ("ANG", "HSG", "FTG"))
     s = f"""# The seed's laminated glass beam, make-up {makeup} ({top} on the impact side, {bottom} below).
 {rs_note}# Written by tools/lg_beam_scenes.py; change the generator, not this file.
 #

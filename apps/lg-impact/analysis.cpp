@@ -249,6 +249,7 @@ BeamReport analyse(const std::string& result, const std::string& makeup, const s
   const auto t = f.read_doubles("/series/time");
   r.samples = t.size();
   r.end_time = t.empty() ? 0 : t.back();
+  if (f.has_attr("/meta", "released_at")) r.released_at = f.read_attr_double("/meta", "released_at");
   for (const auto& d : list_datasets(f))
     if (d.rfind("/series/", 0) == 0) r.finite = r.finite && all_finite(f.read_doubles(d));
   if (f.exists("/mesh/triangle_mass_scale")) {
@@ -368,6 +369,7 @@ std::string to_json(const BeamReport& r) {
   std::string s = "{\n";
   s += fmt::format("  \"makeup\": \"{}\",\n  \"result\": \"{}\",\n  \"samples\": {},\n  \"end_time\": {},\n", r.makeup,
                    r.result, r.samples, num(r.end_time));
+  s += fmt::format("  \"released_at\": {},\n", num(r.released_at));
   const auto& c = r.contact;
   s += fmt::format(
       "  \"contact\": {{\"peak_force\": {}, \"time_of_peak\": {}, \"first\": {}, \"last\": {}, \"duration\": {}, "

@@ -110,6 +110,9 @@ struct BeamReport {
   std::string makeup, result;
   std::size_t samples = 0;
   double end_time = 0;
+  // Where the scene's time.stop ended the run (its probe had no force for time.stop.zero_for):
+  // later contact episodes are not simulated, so the contact ends "for good" only up to here.
+  double released_at = kNaN;
   ContactSummary contact;
   SeedForce seed;                               // from the impactor_total probe (else impact)
   std::vector<ReferencePoint> points;

@@ -20,7 +20,8 @@ namespace shatter {
 // section probe.
 enum class Extent : uint8_t {
   none, nodes, nodes_and_one, triangles, joints, interface_joints, slots, bodies, supports, probes, section_filters,
-  flawless_joints  // every joint where a material has a flawless interior, else none
+  flawless_joints,  // every joint where a material has a flawless interior, else none
+  release_watch     // 2 where the scene has time.stop, else none
 };
 
 struct Shape {
@@ -124,6 +125,7 @@ void visit_state_shaped(State& s, V&& v) {
   v("contact/refresh", s.contact.refresh, Shape{Extent::none, 1});  // search at the first step
   v("contact/probe_fx", s.contact.probe_fx, Shape{Extent::probes, 0});
   v("contact/probe_fy", s.contact.probe_fy, Shape{Extent::probes, 0});
+  v("release/watch", s.release, Shape{Extent::release_watch, kNaN});
   v("energy/kinetic", s.energy.kinetic, Shape{Extent::none, 0});
   v("energy/strain", s.energy.strain, Shape{Extent::none, 0});
   v("energy/dissipated_damping", s.energy.dissipated_damping, Shape{Extent::none, 0});

@@ -113,6 +113,10 @@ struct Model {
   double dt_stable = 0.0;          // estimated stable step (no safety factor), s
   double safety = 0.5;             // fraction of dt_stable used when dt = "auto"
   bool dt_auto = true;             // dt = "auto": the run follows the current shape (engine/run/clock.h)
+  // time.stop: the contact probe whose release ends the run (UINT32_MAX: none), and how long its
+  // force must stay zero after it first rose, s (engine/run/simulation.cpp)
+  uint32_t stop_probe = UINT32_MAX;
+  double stop_zero_for = 0.0;
   uint32_t elastic_begin = 0, elastic_end = 0;  // triangle range of the elastic model
   uint32_t mr_begin = 0, mr_end = 0;            // triangle range of the Mooney-Rivlin model
   bool any_tearing = false;                     // some material has a failure stress
@@ -171,6 +175,9 @@ struct State {
   // inputs and outputs of force_x, then of force_y, and the last sample's time (9 per section;
   // NaN before the first sample).
   std::vector<double> section_filter;
+  // time.stop's watch of its probe: the first and the last sample time with a force on it, s
+  // (NaN before the first; 2 entries where the scene has time.stop, else none).
+  std::vector<double> release;
 };
 
 // What the setup builds (engine/setup/builder.h) and the run steps (engine/run/simulation.h).

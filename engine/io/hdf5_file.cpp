@@ -241,6 +241,10 @@ double H5File::read_attr_double(const std::string& object, const std::string& na
   return v;
 }
 
+bool H5File::has_attr(const std::string& object, const std::string& name) const {
+  return exists(object) && H5Aexists_by_name(id(), object.c_str(), name.c_str(), H5P_DEFAULT) > 0;
+}
+
 std::string H5File::read_string(const std::string& path) const {
   H5Handle ds(checked(H5Dopen2(id(), path.c_str(), H5P_DEFAULT), "open " + path), H5Dclose);
   H5Handle t(H5Dget_type(ds.get()), H5Tclose);

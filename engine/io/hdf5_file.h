@@ -61,6 +61,7 @@ class H5File {
   std::vector<hsize_t> shape(const std::string& path) const;
   std::string read_attr_string(const std::string& object, const std::string& name) const;
   double read_attr_double(const std::string& object, const std::string& name) const;
+  bool has_attr(const std::string& object, const std::string& name) const;
   std::string read_string(const std::string& path) const;
 
  private:

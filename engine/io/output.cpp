@@ -3,6 +3,7 @@
 #include <spdlog/fmt/fmt.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -333,7 +334,7 @@ void ResultWriter::flush(const State& state) {
   write_xdmf();
 }
 
-void ResultWriter::close(const State& state, uint64_t steps, double wall_seconds) {
+void ResultWriter::close(const State& state, uint64_t steps, double wall_seconds, double released_at) {
   flush(state);
   if (n_joints_) {
     if (file_.exists("/events/first_break_time")) file_.remove("/events/first_break_time");
@@ -341,6 +342,7 @@ void ResultWriter::close(const State& state, uint64_t steps, double wall_seconds
   }
   file_.attr("/meta", "steps", static_cast<int64_t>(steps));
   file_.attr("/meta", "wall_seconds", wall_seconds);
+  if (!std::isnan(released_at)) file_.attr("/meta", "released_at", released_at);
   file_.flush();
 }
 

@@ -3,6 +3,7 @@
 // ParaView opens as a temporal collection. Called from the main thread only; the series
 // rows are buffered and appended at each flush, so a crash loses at most one flush
 // interval, and the file on disk is readable up to its last flush.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -29,7 +30,10 @@ class ResultWriter {
   void sample(const Model& model, const State& state, const StepInfo& step);
   void frame(const Model& model, const State& state, double t);
   void flush(const State& state);
-  void close(const State& state, uint64_t steps, double wall_seconds);
+  // `released_at`: where time.stop ended the run (s; NaN: it ran to its end or was stopped),
+  // written as /meta's attribute released_at.
+  void close(const State& state, uint64_t steps, double wall_seconds,
+             double released_at = std::numeric_limits<double>::quiet_NaN());
   std::size_t frames() const { return frame_times_.size(); }
   static std::string xdmf_path(const std::string& h5_path);
 

@@ -112,11 +112,16 @@ class Loop {
     result_.wall_seconds = progress_.elapsed();
     result_.dt_changes = state_.clock.changes - first_changes;
     if (!result_.stopped && options_.checkpoint_every > 0) checkpoint(true);
-    if (writer_) writer_->close(state_, result_.steps, result_.wall_seconds);
-    progress_.finish(result_.stopped ? state_.time : clock_.time(clock_.last_step()), result_.steps);
+    if (result_.released) result_.released_at = clock_.time(state_.step - 1);  // the time of its last sample
+    if (writer_) writer_->close(state_, result_.steps, result_.wall_seconds, result_.released_at);
+    progress_.finish(result_.stopped || result_.released ? state_.time : clock_.time(clock_.last_step()), result_.steps);
     if (log_) {
       const uint64_t ran = result_.steps - first_step;
       const std::string resumed = first_step ? fmt::format("; resumed at step {}, {} steps in this run", first_step, ran) : "";
+      if (result_.released)
+        log_->info("t = {:.6g} s: probe \"{}\" has had no force for {:.6g} s since {:.6g} s: the run ends here "
+                   "(time.stop)", state_.time, model_.contact.probe_name[model_.stop_probe], model_.stop_zero_for,
+                   state_.release[1]);
       log_->info("done: {} steps in {:.3f} s ({:.3g} triangle-steps/s{}){}", result_.steps, result_.wall_seconds,
                  static_cast<double>(ran) * model_.triangles.size() / std::max(result_.wall_seconds, 1e-9), resumed,
                  model_.dt_auto ? fmt::format("; dt changed {} times, last {:.6g} s", result_.dt_changes,
@@ -128,12 +133,24 @@ class Loop {
 
  private:
   void steps() {
+    // A run that time.stop ended is continued as ended: its probe stays released.
+    if (state_.step > 0 && released(state_.time)) {
+      result_.released = true;
+      return;
+    }
     for (uint64_t n = state_.step; n <= clock_.last_step(); ++n) {
       const StepInfo info = clock_.info(n);
       state_.time = info.t;
       schedule_.step(model_, state_, info);
       state_.step = n + 1;
-      if (info.sample) after_sample(info);
+      if (info.sample) {
+        after_sample(info);
+        watch_release(info.t);
+        if (released(info.t)) {
+          result_.released = true;
+          break;
+        }
+      }
       const bool stop = (options_.stop && options_.stop->load()) || n + 1 == options_.stop_after_step;
       if (stop || clock_.checkpoint(n)) checkpoint(false);
       if (stop) {
@@ -141,6 +158,20 @@ class Loop {
         break;
       }
     }
+  }
+
+  // time.stop: the sample times of the probe's first and last force (any component nonzero).
+  void watch_release(double t) {
+    if (model_.stop_probe == UINT32_MAX) return;
+    const uint32_t p = model_.stop_probe;
+    if (state_.contact.probe_fx[p] == 0 && state_.contact.probe_fy[p] == 0) return;
+    if (std::isnan(state_.release[0])) state_.release[0] = t;
+    state_.release[1] = t;
+  }
+  // The probe's force rose and has been zero for time.stop.zero_for at the sample time t.
+  bool released(double t) const {
+    return model_.stop_probe != UINT32_MAX && !std::isnan(state_.release[1]) &&
+           t - state_.release[1] >= model_.stop_zero_for;
   }
 
   void after_sample(const StepInfo& info) {
@@ -173,7 +204,7 @@ class Loop {
     CheckpointInfo info{writer_->samples_written(), writer_->frames(), options_.output};
     info.checkpoint_every = options_.checkpoint_every;
     if (at_end) {
-      const uint64_t last = clock_.last_step();
+      const uint64_t last = state_.step - 1;  // the clock's last step, or the step time.stop ended the run at
       info.end_sample = !clock_.regular_sample(last);
       info.end_frame = !clock_.regular_frame(last);
     }

@@ -41,6 +41,8 @@ struct RunResult {
   double wall_seconds = 0;
   uint64_t dt_changes = 0;     // changes of the auto step in this run (engine/run/clock.h)
   bool stopped = false;        // stopped on request, after writing a checkpoint
+  bool released = false;       // ended by time.stop (its probe released) before the end time
+  double released_at = std::numeric_limits<double>::quiet_NaN();  // when, s
   std::string checkpoint;      // the last checkpoint written
 };
 

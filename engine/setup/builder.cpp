@@ -781,7 +781,9 @@ void contact_participants(const SceneSpec& spec, Model& M) {
     C.probe_name.push_back(pr.name);
     C.probe_a.push_back(pr.a);
     C.probe_b.push_back(pr.b);
+    if (pr.name == spec.stop_probe) M.stop_probe = static_cast<uint32_t>(C.probe_name.size() - 1);
   }
+  M.stop_zero_for = spec.stop_zero_for;
 }
 
 // A body moving towards another with no contact between them would pass through it: the

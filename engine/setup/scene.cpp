@@ -217,6 +217,13 @@ void read_time(const Reader& root, SceneSpec& s) {
     if (!(s.mass_scaling_max > 0)) m.fail("max_added_mass", "must be positive (a fraction of the total mass), got " +
                                                                Reader::num(s.mass_scaling_max));
   }
+  if (t.has("stop")) {
+    Reader r(t.subtable("stop"), t.join("stop"), s.file, t.here());
+    r.allow("time.stop");
+    s.stop_pos = r.here();
+    s.stop_probe = r.string("probe");
+    s.stop_zero_for = r.positive("zero_for");
+  }
 }
 
 void read_output(const Reader& root, SceneSpec& s) {
@@ -255,12 +262,21 @@ void read_strength(const Reader& f, const std::string& file, StrengthSpec& st) {
   r.allow("materials.*.fracture.strength");
   st.present = true;
   st.pos = r.here();
-  st.distribution = r.choice("distribution", {"weibull"}, "weibull");
-  st.modulus = r.positive("modulus");
-  st.scale = r.positive("scale");
+  st.distribution = r.choice("distribution", {"weibull", "fixed"}, "weibull");
   st.flaws = r.choice("flaws", {"surface", "volume"}, "surface");
-  st.reference = r.positive("reference");
-  st.seed = r.whole("seed", 1.0);
+  if (st.distribution == "fixed") {
+    // Every surface joint keeps tensile_strength: nothing is drawn, so nothing to draw with.
+    for (const char* k : {"modulus", "scale", "reference", "seed"})
+      if (r.has(k)) r.fail(k, "has no meaning with distribution = \"fixed\" (the surface joints keep tensile_strength)");
+    if (st.flaws != "surface")
+      r.fail("flaws", "distribution = \"fixed\" marks the joints at the surface; with \"volume\" every joint keeps "
+                      "tensile_strength, which is the scene without this table");
+  } else {
+    st.modulus = r.positive("modulus");
+    st.scale = r.positive("scale");
+    st.reference = r.positive("reference");
+    st.seed = r.whole("seed", 1.0);
+  }
   st.interior = r.choice("interior", {"flawed", "flawless"}, "flawed");
   if (st.interior == "flawless" && st.flaws != "surface")
     r.fail("interior", "\"flawless\" needs flaws = \"surface\" (with \"volume\" every joint draws a flaw)");
@@ -581,6 +597,23 @@ std::pair<uint32_t, uint32_t> body_pair(const Reader& q, const SceneSpec& s, boo
 }
 
 // between = ["A", "B"], or ["A", "*"]: A against every other body.
+// time.stop.probe names a contact_force probe of the scene.
+void check_stop_probe(const SceneSpec& s) {
+  std::vector<std::string> names;
+  for (const auto& p : s.probes)
+    if (p.kind == ProbeSpec::Kind::contact_force) {
+      if (p.name == s.stop_probe) return;
+      names.push_back(p.name);
+    }
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ", ") + ("\"" + n + "\"");
+  const std::string near = detail::nearest(s.stop_probe, names);
+  throw SceneError(s.stop_pos, "time.stop.probe",
+                   "\"" + s.stop_probe + "\" is not a contact_force probe of this scene" +
+                       (names.empty() ? std::string(" (it has none)") : " (it has " + list + ")") +
+                       (near.empty() ? "" : "; did you mean \"" + near + "\"?"));
+}
+
 void read_contact_probe(const Reader& q, const SceneSpec& s, ProbeSpec& ps) {
   for (const char* k : {"body", "above", "cutoff"})
     if (q.has(k)) q.fail(k, "belongs to a probe of kind = \"section_force\"; this one measures a contact force");
@@ -730,6 +763,7 @@ SceneSpec load_scene_text(const std::string& text, const std::string& file,
       s.probes.push_back(ps);
     }
   }
+  if (!s.stop_probe.empty()) check_stop_probe(s);
   if (r.has("gravity")) {
     Reader g(r.subtable("gravity"), "gravity", s.file, r.here());
     g.allow("gravity");

@@ -37,7 +37,7 @@ struct RefineSpec {
 // f = scale (reference / s)^(1/modulus) (-ln U)^(1/modulus), U uniform from (seed, joint).
 struct StrengthSpec {
   bool present = false;
-  std::string distribution = "weibull";
+  std::string distribution = "weibull";                 // "weibull" | "fixed" (surface joints keep tensile_strength)
   double modulus = 0, scale = 0, reference = 0;
   std::string flaws = "surface";                        // "surface" | "volume"
   // "flawed" (default): every joint may start a crack; "flawless" (surface flaws only): a joint
@@ -161,6 +161,11 @@ struct SceneSpec {
   double mass_scaling_step = 0;      // time.mass_scaling.stable_step, s (0: no mass scaling)
   double mass_scaling_max = 0.01;    // time.mass_scaling.max_added_mass, fraction of the total mass
   SourcePos mass_scaling_pos;
+  // time.stop: the run ends once the named contact probe's force has stayed zero for zero_for
+  // seconds after it first rose (the impactor has left); empty: the run goes to end_time.
+  std::string stop_probe;
+  double stop_zero_for = 0;
+  SourcePos stop_pos;
   std::string output_file;
   double series_every = 0, frames_every = 0;
   std::vector<std::string> fields;

@@ -140,13 +140,18 @@ void assign_strengths(const SceneSpec& spec, Model& M, std::vector<std::string>&
     if (!f.present || !f.strength.present) continue;
     const StrengthSpec& st = f.strength;
     if (J.flaw_share.empty()) J.flaw_share.assign(nj, 0.0);
-    const double lost = st.flaws == "surface" ? surface_shares(spec, M, m, st.modulus, J.flaw_share) : 0.0;
+    // "fixed" draws nothing: the shares only mark the surface joints (a share is positive for
+    // every joint not parallel to the surface, whatever the modulus).
+    const bool draw = st.distribution == "weibull";
+    const double lost =
+        st.flaws == "surface" ? surface_shares(spec, M, m, draw ? st.modulus : 1.0, J.flaw_share) : 0.0;
     if (st.flaws == "volume") volume_shares(M, m, J.flaw_share);
     double total = 0;
     uint64_t rank = 0;
     for (uint32_t j = M.crack_begin; j < M.crack_end; ++j) {
       if (J.material[j] != m || !(J.flaw_share[j] > 0)) continue;
       total += J.flaw_share[j];
+      if (!draw) continue;
       const double u = uniform_draw(st.seed, m, rank++);
       J.f_t[j] = st.scale * std::pow(st.reference / J.flaw_share[j], 1.0 / st.modulus) * std::pow(-std::log(u), 1.0 / st.modulus);
       J.f_s[j] = J.f_t[j] * (f.shear_strength / f.tensile_strength);
@@ -165,15 +170,19 @@ std::string strength_summary(const Model& M) {
   if (J.flaw_share.empty()) return out;
   for (uint32_t m = 0; m < M.materials.size(); ++m) {
     std::size_t n = 0;
-    double share = 0, lo = INFINITY, sum = 0;
+    double share = 0, lo = INFINITY, hi = -INFINITY, sum = 0;
     for (uint32_t j = M.crack_begin; j < M.crack_end; ++j)
       if (J.material[j] == m && J.flaw_share[j] > 0) {
         ++n;
         share += J.flaw_share[j];
         lo = std::min(lo, J.f_t[j]);
+        hi = std::max(hi, J.f_t[j]);
         sum += J.f_t[j];
       }
-    if (n)
+    if (n && lo == hi)  // distribution = "fixed"
+      out += fmt::format("{}material \"{}\": {} surface joints (share {:.6g} in all) keep {:.4g} Pa",
+                         out.empty() ? "" : "\n", M.materials.name[m], n, share, lo);
+    else if (n)
       out += fmt::format("{}material \"{}\": {} joints draw their strength (flaw share {:.6g} in all), weakest {:.4g} Pa, "
                          "mean {:.4g} Pa",
                          out.empty() ? "" : "\n", M.materials.name[m], n, share, lo, sum / static_cast<double>(n));

@@ -21,6 +21,10 @@
 // material's drawing joints in the joint order): the same bits on any thread count and on
 // resume (the world is rebuilt from the same scene). Shear strength follows the material's
 // ratio shear_strength / tensile_strength. Other joints keep tensile_strength.
+//
+// distribution = "fixed" draws nothing: the surface joints (as "surface" finds them) keep
+// tensile_strength, and the table only says where the flaws are, for interior = "flawless"
+// (the deterministic beam scenes: glass whose interior is reached only by a running crack).
 #include <cstdint>
 #include <string>
 
