@@ -129,6 +129,30 @@ def band_line(src, d, mk, rows):
             "(`flawless-interior.md`): there the band starts at interior joints no crack has reached.")
 
 
+def release_sentence(d, rows, end_ms):
+    """Where the members ended, for an ensemble run with time.stop (their results' /meta
+    released_at): empty when no member has it."""
+    import h5py
+    at, reached = [], 0
+    for r in rows:
+        if r.get("status") != "done":
+            continue
+        p = os.path.join(d, f"member-{int(r['member']):04d}.h5")
+        if not os.path.exists(p):
+            continue
+        with h5py.File(p, "r") as f:
+            if "released_at" in f["/meta"].attrs:
+                at.append(float(f["/meta"].attrs["released_at"]) * 1e3)
+            else:
+                reached += 1
+    if not at:
+        return ""
+    return (f"Each member ran until the impactor had had no force for `time.stop.zero_for` (the sets in "
+            f"`ensemble.txt`), at most to {end_ms:.3g} ms: {len(at)} members ended so, at {min(at):.3g}-{max(at):.3g} ms "
+            f"(median {sorted(at)[len(at) // 2]:.3g} ms), and {reached} reached the end. Their fragments are counted "
+            "where each run ended, and no contact after that is simulated.")
+
+
 def first_dt(log):
     """The time step a run's log gives (its first "dt = ..." line), s."""
     import re
@@ -278,7 +302,8 @@ def section(src, mk, out, name):
              f"(95 % Wilson interval {fmt(b['p_bottom_first_ci95'][0])}-{fmt(b['p_bottom_first_ci95'][1])}).",
              f"Seed's experiments: {SEED.get(mk, 'none')}." + experiment_sentence(mk, b),
              (f"The runs end at {end_ms:.3g} ms; in {cut} members the contact lasts to within 5 % of the end, so "
-              "their contact figures are cut by it." if end_ms else ""), "",
+              "their contact figures are cut by it." if end_ms else ""),
+             release_sentence(d, rows, end_ms or 0.0), "",
              "| quantity | n | mean | sd | 95 % interval of the mean | quartiles | deterministic | members below / equal / above it |",
              "|---|---|---|---|---|---|---|---|"]
     lines += quantity_rows(b["quantities"], rows, det)

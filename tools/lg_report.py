@@ -275,6 +275,9 @@ def report(s, src, dst, drift):
     cd = ms(c.get("first_episode", c["duration"])) + (" (still in contact)" if c["at_end"] and c.get("episodes", 1) == 1 else "")
     if c.get("episodes", 1) > 1:
         cd += f" (then {c['episodes'] - 1} more contact episode(s), last force at {ms(c['last'])} ms)"
+    if isinstance(s.get("released_at"), (int, float)):
+        cd += (f" (the run ended at {ms(s['released_at'])} ms, once the impactor had no force for the scene's "
+               "time.stop.zero_for: later contact is not simulated)")
     L.append(f"| contact duration, first contact until the force drops to zero (ms) | {cd} | "
              f"{'> 2.69' if top == 'FTG' else 'overestimated'} | {SEED['contact_exp_ms'].get(mk.replace('-rs', ''), '')} |")
     fb = s["first_break"]
