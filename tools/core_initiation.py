@@ -3,12 +3,14 @@
 breaks away from the impact: ensembles side by side (for instance without and with a flawless
 interior, materials.NAME.fracture.strength.interior), member by member.
 
-    /usr/bin/python3 tools/core_initiation.py OUT.md LABEL=DIR [LABEL=DIR ...] [--members N]
+    /usr/bin/python3 tools/core_initiation.py OUT.md LABEL=DIR [LABEL=DIR ...] [--members N] [--until T]
 
 DIR holds member-0001.h5 ... (`shatter ensemble` or `lg-impact --members`). Per member: each
 ply's first broken joint (time, height, its strength, and whether it drew a surface flaw), the
 top ply's broken joints and those at |x| >= 10 mm (away from the impactor), with the median
-height of the latter. Every number is read from the members' results."""
+height of the latter. With --until T only the breaks up to T seconds count, and a member whose
+run has not reached T is left out, so that ensembles run to different ends compare over the same
+time. Every number is read from the members' results."""
 import statistics
 import sys
 import tomllib
@@ -39,12 +41,21 @@ def top_breaks(events, body):
     return len(rows), len(away), (statistics.median(away) if away else None)
 
 
-def member(path):
+def until(events, t):
+    """The events up to time t (all of them where t is None)."""
+    keep = [i for i, s in enumerate(events["time"]) if t is None or s <= t]
+    return {k: [v[i] for i in keep] for k, v in events.items()}
+
+
+def member(path, up_to=None):
+    """A member's first breaks and top-ply breaks up to `up_to` s; None where its run has not reached it."""
     import h5py
     with h5py.File(path, "r") as f:
+        if up_to is not None and not (len(f["series/time"]) and f["series/time"][-1] >= up_to):
+            return None
         scene = f["meta/scene"][()]
         names = body_names(scene.decode() if isinstance(scene, bytes) else str(scene))
-        e = {k: f["events/joint_breaks/" + k][()].tolist() for k in ("body", "time", "x", "y", "joint")}
+        e = until({k: f["events/joint_breaks/" + k][()].tolist() for k in ("body", "time", "x", "y", "joint")}, up_to)
         tensile = f["mesh/joint_tensile_strength"][()].tolist()
         flaw = f["mesh/joint_flaw_share"][()].tolist() if "mesh/joint_flaw_share" in f else []
     top, bottom = names.index("top"), names.index("bottom")
@@ -75,10 +86,14 @@ def table(label, rows):
 
 
 def main(argv):
-    members = 5
+    members, up_to = 5, None
     if "--members" in argv:
         i = argv.index("--members")
         members = int(argv[i + 1])
+        del argv[i:i + 2]
+    if "--until" in argv:
+        i = argv.index("--until")
+        up_to = float(argv[i + 1])
         del argv[i:i + 2]
     out, pairs = Path(argv[0]), [a.split("=", 1) for a in argv[1:]]
     lines = ["# Where the tempered plies start to break: a flawed and a flawless interior", "",
@@ -87,8 +102,9 @@ def main(argv):
              "joint was when it broke: before the impact the bottom ply spans 0-8 mm and the top ply 9.52-17.52 mm, and "
              "the beam deflects (a break on the bottom ply's lower face late reads below 0).", ""]
     for label, d in pairs:
-        rows = [(k, member(Path(d) / f"member-{k:04d}.h5")) for k in range(1, members + 1)
+        rows = [(k, member(Path(d) / f"member-{k:04d}.h5", up_to)) for k in range(1, members + 1)
                 if (Path(d) / f"member-{k:04d}.h5").exists()]
+        rows = [(k, r) for k, r in rows if r is not None]
         lines += table(f"{label} (`{d}`)", rows) + [""]
     out.write_text("\n".join(lines))
 

@@ -34,6 +34,12 @@ class CoreInitiation(unittest.TestCase):
         self.assertAlmostEqual(med, 0.0135)
         self.assertEqual(ci.top_breaks(EVENTS, 1), (0, 0, None))
 
+    def test_until_keeps_the_breaks_up_to_its_time(self):
+        e = ci.until(EVENTS, 5e-5)
+        self.assertEqual(e["joint"], [0, 1, 4, 0])
+        self.assertEqual(ci.first_break(e, 2, TENSILE, FLAW), None)
+        self.assertEqual(ci.until(EVENTS, None), EVENTS)
+
     def test_cells(self):
         self.assertEqual(ci.cell_break(None), "none")
         self.assertEqual(ci.cell_break((1.0831e-4, 0.0015, 0.003017, 45e6, False)),
