@@ -8,6 +8,7 @@
 
 #include <spdlog/fmt/fmt.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -113,7 +114,9 @@ TEST(TimeStop, AMisspeltProbeIsRefusedNamingTheKey) {
     const std::string m = e.what();
     EXPECT_NE(m.find("time.stop.probe"), std::string::npos) << m;
     EXPECT_NE(m.find("did you mean \"hit\""), std::string::npos) << m;
-    EXPECT_NE(m.find("s.toml:"), std::string::npos) << m;
+    // The error points at the line of the probe's key.
+    const std::size_t line = 1 + std::count(scene.begin(), scene.begin() + scene.find("probe = \"hti\""), '\n');
+    EXPECT_NE(m.find("s.toml:" + std::to_string(line) + ":"), std::string::npos) << m << " (line " << line << ")";
   }
 }
 

@@ -220,8 +220,8 @@ void read_time(const Reader& root, SceneSpec& s) {
   if (t.has("stop")) {
     Reader r(t.subtable("stop"), t.join("stop"), s.file, t.here());
     r.allow("time.stop");
-    s.stop_pos = r.here();
     s.stop_probe = r.string("probe");
+    s.stop_pos = r.where(*r.get("probe"));  // the probe's name, checked once the probes are read
     s.stop_zero_for = r.positive("zero_for");
   }
 }
