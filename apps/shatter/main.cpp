@@ -86,6 +86,9 @@ int cmd_check(const std::string& scene, const std::vector<std::string>& sets) {
   std::printf("time step: estimate %.6g s (limited by %s), used %.6g s (safety %.3g), %llu steps to %.6g s\n",
               m.dt_stable, w.report.dt_limiter.c_str(), m.dt, m.dt / m.dt_stable,
               static_cast<unsigned long long>(clock.last_step() + 1), m.end_time);
+  if (m.stop_probe != UINT32_MAX)
+    std::printf("time.stop: the run ends earlier, once probe \"%s\" has had a force and then none for %.6g s\n",
+                m.contact.probe_name[m.stop_probe].c_str(), m.stop_zero_for);
   // Where the step comes from: the spread of the per-triangle limits (a few small or badly
   // shaped triangles far below the median are what time.mass_scaling lifts).
   {
