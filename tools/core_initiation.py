@@ -63,6 +63,15 @@ def member(path, up_to=None):
                 breaks=top_breaks(e, top))
 
 
+def readable(path, up_to):
+    """member(path, up_to), or None where the file is open for writing (a member still running)."""
+    try:
+        return member(path, up_to)
+    except OSError as e:
+        print(f"{path}: left out ({e.strerror or e})", file=sys.stderr)
+        return None
+
+
 def cell_break(b):
     if b is None:
         return "none"
@@ -102,11 +111,11 @@ def main(argv):
              "joint was when it broke: before the impact the bottom ply spans 0-8 mm and the top ply 9.52-17.52 mm, and "
              "the beam deflects (a break on the bottom ply's lower face late reads below 0).", ""]
     for label, d in pairs:
-        rows = [(k, member(Path(d) / f"member-{k:04d}.h5", up_to)) for k in range(1, members + 1)
+        rows = [(k, readable(Path(d) / f"member-{k:04d}.h5", up_to)) for k in range(1, members + 1)
                 if (Path(d) / f"member-{k:04d}.h5").exists()]
         rows = [(k, r) for k, r in rows if r is not None]
         lines += table(f"{label} (`{d}`)", rows) + [""]
-    out.write_text("\n".join(lines))
+    out.write_text("\n".join(lines) + "\n")
 
 
 if __name__ == "__main__":
