@@ -14,6 +14,8 @@
 #include <sstream>
 #include <thread>
 
+#include <spdlog/fmt/fmt.h>
+
 #include "engine/io/hdf5_file.h"
 #include "tests/builders.h"
 
@@ -57,6 +59,44 @@ void expect_same_results(const std::string& a, const std::string& b) {
       ++compared;
     }
   EXPECT_GT(compared, 10u);
+}
+
+// Two blocks collide and fly apart; time.stop ends each run 10 us after the probe's last force.
+constexpr const char* kReleasing =
+    "[time]\nend = 6e-5\n[time.stop]\nprobe = \"hit\"\nzero_for = 1e-5\n[output]\nseries_every = 1e-7\n"
+    "[materials.glass]\ndensity = 2500.0\nyoung = 70.0e9\npoisson = 0.2\n"
+    "[[bodies]]\nname = \"left\"\nmaterial = \"glass\"\nmesh_size = 0.001\nvelocity = [5.0, 0.0]\n"
+    "shape = { type = \"rectangle\", min = [-0.02005, -0.005], max = [-0.00005, 0.005] }\n"
+    "[[bodies]]\nname = \"right\"\nmaterial = \"glass\"\nmesh_size = 0.001\nvelocity = [-3.0, 0.0]\n"
+    "shape = { type = \"rectangle\", min = [0.00005, -0.005], max = [0.02005, 0.005] }\n"
+    "[contact]\npairs = \"all\"\n[[probes]]\nname = \"hit\"\nkind = \"contact_force\"\nbetween = [\"left\", \"right\"]\n";
+
+// Members that time.stop ended list where, in summary.csv's released_at: the member with
+// zero_for 1e-5 s where the single run ends (its /meta released_at, to the 9 digits the summary
+// writes), the one with 1.5e-5 s 5 us later to a sample interval (0.1 us).
+TEST(Ensemble, MembersEndedByTimeStopListWhereTheyEnded) {
+  const std::string scene = testing::temp_path("ens_release.toml"), dir = testing::temp_path("ens_release");
+  std::ofstream(scene) << kReleasing;
+  fs::remove_all(dir);
+  ASSERT_EQ(run_cli("ensemble " + scene + " --members 1 --vary time.stop.zero_for=1e-5,1.5e-5 --jobs 2 --quiet "
+                    "--out-dir " + dir), 0);
+  const std::string single = testing::temp_path("ens_release_single.h5");
+  ASSERT_EQ(run_cli("run " + scene + " --quiet -o " + single), 0);
+  const double at = H5File::open_read(single).read_attr_double("/meta", "released_at");
+  ASSERT_LT(at, 5.9e-5);
+  const std::string csv = slurp(dir + "/summary.csv");
+  const std::string header = csv.substr(0, csv.find('\n'));
+  EXPECT_EQ(header.substr(header.rfind(',') + 1), "released_at") << header;
+  std::istringstream rows(csv);
+  std::string line;
+  std::getline(rows, line);
+  std::vector<double> ended;
+  for (int k = 1; k <= 2; ++k) {
+    ASSERT_TRUE(std::getline(rows, line));
+    ended.push_back(std::stod(line.substr(line.rfind(',') + 1)));
+  }
+  EXPECT_EQ(fmt::format("{:.9g}", ended[0]), fmt::format("{:.9g}", at));
+  EXPECT_NEAR(ended[1] - ended[0], 5e-6, 1.01e-7) << ended[0] << " " << ended[1];
 }
 
 TEST(Ensemble, MembersEqualTheirSingleRunsAndTheSummaryListsThem) {

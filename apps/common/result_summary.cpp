@@ -60,6 +60,7 @@ ResultSummary summarise_result(const std::string& path) {
     scale = std::max(scale, std::abs((kin.empty() ? 0.0 : kin[0]) + work[i]));
   }
   r.values.emplace_back("energy_error", scale > 0 ? e / scale : e);
+  if (f.has_attr("/meta", "released_at")) r.values.emplace_back("released_at", f.read_attr_double("/meta", "released_at"));
   return r;
 }
 
