@@ -15,6 +15,7 @@ import math
 import os
 import re
 import shutil
+import statistics
 import sys
 
 import matplotlib
@@ -32,6 +33,8 @@ SEED = {
     "FTG-HSG": "not stated per specimen",
     "HSG-HSG": "not stated per specimen",
 }
+# The seed's measured contact durations (ms from first contact), where it states them.
+SEED_CONTACT_MS = {"FTG-ANG": [2.39], "FTG-FTG": [2.04, 0.83]}
 # The seed's specimens whose first broken ply it states: (bottom first, stated).
 SEED_COUNTS = {"FTG-ANG": (3, 3), "FTG-FTG": (1, 2), "HSG-FTG": (1, 1)}
 QUANTITIES = [("first_break_top_ms", "first break, top ply (ms)"), ("first_break_bottom_ms", "first break, bottom ply (ms)"),
@@ -257,6 +260,18 @@ def fmt(v, nd=3):
     return "-" if v is None or (isinstance(v, float) and not math.isfinite(v)) else f"{v:.{nd}g}"
 
 
+def contact_sentence(mk, rows):
+    """Where each contact duration the seed measured falls among the members' first contact
+    episodes: the share of members whose episode is shorter."""
+    seed, ep = SEED_CONTACT_MS.get(mk), sorted(values(rows, "first_episode_ms"))
+    if not seed or not ep:
+        return ""
+    parts = [f"{c:.3g} ms is longer than {sum(1 for x in ep if x < c)} of the {len(ep)} members' first contact "
+             f"episodes" for c in seed]
+    return (f" The seed's measured contact: " + "; ".join(parts) +
+            f" (theirs {ep[0]:.3g}-{ep[-1]:.3g} ms, median {statistics.median(ep):.3g} ms).")
+
+
 def experiment_sentence(mk, b):
     """Whether the model's interval for P(bottom first) and the specimens' overlap."""
     if mk not in SEED_COUNTS or not b["done"]:
@@ -300,7 +315,7 @@ def section(src, mk, out, name):
              f"Members done: {b['done']} of {b['members']}. Bottom ply first in {b['bottom_first']}, top ply first "
              f"in {b['top_first']}: P(bottom first) = {fmt(b['p_bottom_first'])} "
              f"(95 % Wilson interval {fmt(b['p_bottom_first_ci95'][0])}-{fmt(b['p_bottom_first_ci95'][1])}).",
-             f"Seed's experiments: {SEED.get(mk, 'none')}." + experiment_sentence(mk, b),
+             f"Seed's experiments: {SEED.get(mk, 'none')}." + experiment_sentence(mk, b) + contact_sentence(mk, rows),
              (f"The runs end at {end_ms:.3g} ms; in {cut} members the contact lasts to within 5 % of the end, so "
               "their contact figures are cut by it." if end_ms else ""),
              release_sentence(d, rows, end_ms or 0.0), "",
