@@ -152,7 +152,7 @@ def release_sentence(d, rows, end_ms):
         return ""
     return (f"Each member ran until the impactor had had no force for `time.stop.zero_for` (the sets in "
             f"`ensemble.txt`), at most to {end_ms:.3g} ms: {len(at)} members ended so, at {min(at):.3g}-{max(at):.3g} ms "
-            f"(median {sorted(at)[len(at) // 2]:.3g} ms), and {reached} reached the end. Their fragments are counted "
+            f"(median {statistics.median(at):.3g} ms), and {reached} reached the end. Their fragments are counted "
             "where each run ended, and no contact after that is simulated.")
 
 
