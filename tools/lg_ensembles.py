@@ -260,10 +260,20 @@ def fmt(v, nd=3):
     return "-" if v is None or (isinstance(v, float) and not math.isfinite(v)) else f"{v:.{nd}g}"
 
 
-def contact_sentence(mk, rows):
+# A first contact episode ends where the force stays below 1 % of its peak for 0.2 ms (lg-impact's
+# gap), so a run shows it whole only if it goes on 0.2 ms past the episode's end; the scenes'
+# impactor first touches the glass at 0.01 ms (0.05 mm at 5 m/s), taken here as 0.011 ms.
+EPISODE_GAP_MS, FIRST_CONTACT_MS = 0.2, 0.011
+
+
+def contact_sentence(mk, rows, end_ms):
     """Where each contact duration the seed measured falls among the members' first contact
-    episodes: the share of members whose episode is shorter."""
-    seed, ep = SEED_CONTACT_MS.get(mk), sorted(values(rows, "first_episode_ms"))
+    episodes: the share of members whose episode is shorter. Only the members whose run shows
+    the episode whole (its end plus the gap before the runs' end, end_ms) count; none, no sentence."""
+    seed = SEED_CONTACT_MS.get(mk)
+    whole = [r for r in rows if r["status"] == "done" and r["first_episode_ms"] != "" and end_ms and
+             float(r["first_episode_ms"]) + FIRST_CONTACT_MS + EPISODE_GAP_MS <= end_ms]
+    ep = sorted(values(whole, "first_episode_ms"))
     if not seed or not ep:
         return ""
     parts = [f"{c:.3g} ms is longer than {sum(1 for x in ep if x < c)} of the {len(ep)} members' first contact "
@@ -315,10 +325,12 @@ def section(src, mk, out, name):
              f"Members done: {b['done']} of {b['members']}. Bottom ply first in {b['bottom_first']}, top ply first "
              f"in {b['top_first']}: P(bottom first) = {fmt(b['p_bottom_first'])} "
              f"(95 % Wilson interval {fmt(b['p_bottom_first_ci95'][0])}-{fmt(b['p_bottom_first_ci95'][1])}).",
-             f"Seed's experiments: {SEED.get(mk, 'none')}." + experiment_sentence(mk, b) + contact_sentence(mk, rows),
+             f"Seed's experiments: {SEED.get(mk, 'none')}." + experiment_sentence(mk, b)
+             + contact_sentence(mk, rows, end_ms),
              (f"The runs end at {end_ms:.3g} ms; in {cut} members the contact lasts to within 5 % of the end, so "
-              "their contact figures are cut by it." if end_ms else ""),
-             release_sentence(d, rows, end_ms or 0.0), "",
+              "their contact figures are cut by it." if end_ms else "")]
+    lines += [x for x in [release_sentence(d, rows, end_ms or 0.0)] if x] + [""]
+    lines += [
              "| quantity | n | mean | sd | 95 % interval of the mean | quartiles | deterministic | members below / equal / above it |",
              "|---|---|---|---|---|---|---|---|"]
     lines += quantity_rows(b["quantities"], rows, det)

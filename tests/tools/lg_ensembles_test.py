@@ -42,14 +42,16 @@ def generate(src, out):
 class KeptSections(unittest.TestCase):
 
     def test_the_seeds_contact_among_the_members_episodes(self):
-        rows = [{"status": "done", "first_episode_ms": v} for v in ("0.4", "1.2", "1.9", "2.5")] + \
-               [{"status": "failed: refused", "first_episode_ms": ""}]
-        self.assertEqual(le.contact_sentence("FTG-FTG", rows),
+        rows = [{"status": "done", "first_episode_ms": v, "contact_ms": v} for v in ("0.4", "1.2", "1.9", "2.5")] + \
+               [{"status": "failed: refused", "first_episode_ms": "", "contact_ms": ""},
+                {"status": "done", "first_episode_ms": "4.8", "contact_ms": "4.8"}]  # its gap would pass the end, 5 ms
+        self.assertEqual(le.contact_sentence("FTG-FTG", rows, 5.0),
                          " The seed's measured contact: 2.04 ms is longer than 3 of the 4 members' first contact "
                          "episodes; 0.83 ms is longer than 1 of the 4 members' first contact episodes (theirs "
                          "0.4-2.5 ms, median 1.55 ms).")
-        self.assertEqual(le.contact_sentence("HSG-HSG", rows), "")
-        self.assertEqual(le.contact_sentence("FTG-ANG", rows[4:]), "")
+        self.assertEqual(le.contact_sentence("HSG-HSG", rows, 5.0), "")
+        self.assertEqual(le.contact_sentence("FTG-ANG", rows[4:], 5.0), "")
+        self.assertEqual(le.contact_sentence("FTG-FTG", rows, 0.3), "")  # runs to 0.3 ms show no episode whole
     def test_wilson_hand_values(self):
         # 3 of 10: centre (0.3 + 1.92/10) / 1.384, half-width 1.96 sqrt(0.021 + 0.00960) / 1.384 = 0.2477
         lo, hi = le.wilson(3, 10)
