@@ -3,6 +3,7 @@
 // against the first P arrival, the breakage order, the energy balance, finiteness, the
 // impactor staying out of the glass, and the report script running on the result.
 #include <gtest/gtest.h>
+#include <spdlog/fmt/fmt.h>
 
 #include <cmath>
 #include <cstdio>
@@ -156,6 +157,33 @@ void ReportScriptRunsOnTheResult(const ReducedBeam& b) {
   EXPECT_TRUE(fs::exists(out + "/ANG-FTG/force.png"));
 }
 
+// lg-impact --members N --analyse-only writes beam.csv from the members done so far: the beam's
+// result as member 1 of an ensemble (status "done"), member 2 not run. Oracle: member 1's row
+// has the single result's own analysis (its top ply's first break, to the 6 digits beam.csv
+// writes); member 2 is listed as not run.
+void EnsembleAnalysisOfTheMembersDone(const ReducedBeam& b) {
+  const auto& [dir_, result_, status_, report_] = b;
+  ASSERT_EQ(status_, 0);
+  const fs::path ens = fs::path(dir_) / "ens" / "ANG-FTG-ensemble";
+  fs::create_directories(ens);
+  fs::copy_file(result_, ens / "member-0001.h5");
+  std::ofstream(ens / "member-0001.status") << "done 1.0\n";
+  const std::string cmd = std::string(LG_IMPACT_BINARY) + " ANG-FTG --members 2 --analyse-only --fine 0.004 --quiet" +
+                          " --out-dir " + (fs::path(dir_) / "ens").string() + " 2> /dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::istringstream csv(read_text((ens / "beam.csv").string()));
+  std::string header, one, two;
+  std::getline(csv, header);
+  std::getline(csv, one);
+  std::getline(csv, two);
+  double top = NAN;
+  for (std::size_t i = 0; i < report_.bodies.size(); ++i)
+    if (report_.bodies[i] == "top") top = report_.first_break[i];
+  ASSERT_TRUE(std::isfinite(top)) << "the reduced beam's top ply did not break";
+  EXPECT_EQ(one.rfind("1,1,done,top," + fmt::format("{:.6g}", top * 1e3) + ",", 0), 0u) << one;
+  EXPECT_EQ(two.rfind("2,2,not run,", 0), 0u) << two;
+}
+
 TEST(LgBeam, ReducedBeamAgainstItsOracles) {
   const ReducedBeam b;
   ASSERT_EQ(b.status_, 0);
@@ -182,6 +210,10 @@ TEST(LgBeam, ReducedBeamAgainstItsOracles) {
   {
     SCOPED_TRACE("ReportScriptRunsOnTheResult");
     ReportScriptRunsOnTheResult(b);
+  }
+  {
+    SCOPED_TRACE("EnsembleAnalysisOfTheMembersDone");
+    EnsembleAnalysisOfTheMembersDone(b);
   }
   if (!::testing::Test::HasFailure()) fs::remove_all(b.dir_);
 }

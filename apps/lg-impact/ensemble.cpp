@@ -106,7 +106,7 @@ void write_beam_files(const BeamEnsemble& e, const std::vector<MemberBeam>& rows
 
 int run_beam_ensemble(const BeamEnsemble& e) {
   const EnsembleOptions& o = e.ensemble;
-  const int status = run_ensemble(o);
+  const int status = e.analyse_only ? 0 : run_ensemble(o);
   if (status == 130) return status;
   const SceneSpec spec = load_scene_file(o.scene, o.sets);
   std::vector<PointSpec> points;

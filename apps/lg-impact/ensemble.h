@@ -20,6 +20,9 @@ struct BeamEnsemble {
   // scene: <MAKEUP>-weibull.toml; out_dir: DIR/<MAKEUP>-ensemble; sets: the fine-zone sizes
   // and the user's --set; self: the shatter executable the members run.
   EnsembleOptions ensemble;
+  // Run nothing: beam.csv and beam.json from the members done so far (an ensemble still
+  // running, or stopped, looked at); the others are listed with their status.
+  bool analyse_only = false;
 };
 
 // Runs (or continues) the ensemble and writes beam.csv and beam.json; returns the exit status

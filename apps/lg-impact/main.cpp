@@ -202,13 +202,15 @@ int run_makeup(const std::string& makeup, const std::string& scenes, const std::
 // --members: each make-up's -weibull scene as an ensemble (apps/lg-impact/ensemble.h).
 int run_ensembles(const std::vector<std::string>& makeups, const std::string& scenes, const std::string& out_dir,
                   double fine, double end_time, const std::vector<std::string>& user_sets, bool quiet,
-                  const std::string& command_line, double checkpoint_every, int members, int jobs, uint64_t first_seed) {
+                  const std::string& command_line, double checkpoint_every, int members, int jobs, uint64_t first_seed,
+                  bool analyse_only) {
   std::error_code ec;
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
   int worst = 0;
   for (const auto& m : makeups) {
     lg::BeamEnsemble be;
     be.makeup = m;
+    be.analyse_only = analyse_only;
     EnsembleOptions& e = be.ensemble;
     e.scene = (fs::path(scenes) / (m + "-weibull.toml")).string();
     if (!fs::exists(e.scene))
@@ -264,7 +266,9 @@ int main(int argc, char** argv) {
   app.add_flag("--no-pictures", no_pictures, "no PNG pictures");
   app.add_flag("--quiet", quiet, "no progress on stderr");
   app.add_option("--checkpoint-every", checkpoint_every, "checkpoint interval, s (DIR/<MAKEUP>.checkpoint.h5)");
-  app.add_flag("--analyse-only", analyse_only, "do not run: analyse and draw the existing DIR/<MAKEUP>.h5");
+  app.add_flag("--analyse-only", analyse_only,
+               "do not run: analyse and draw the existing DIR/<MAKEUP>.h5; with --members, write beam.csv and "
+               "beam.json from the members done so far");
   app.add_flag("--undamped-speeds", undamped,
                "also run the beam without the glass's damping at a 2 mm fine zone to 0.12 ms: its P-front speeds in summary.json "
                "(wave_speeds_undamped), beside the damped precursor's");
@@ -299,7 +303,7 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   try {
     if (members > 0) return run_ensembles(makeups, scenes, out_dir, fine, end_time, sets, quiet, command_line,
-                                          checkpoint_every, members, jobs, first_seed);
+                                          checkpoint_every, members, jobs, first_seed, analyse_only);
     for (const auto& m : makeups) {
       const int status = run_makeup(m, scenes, out_dir, fine, end_time, threads, sets, quiet,
                                     no_pictures ? "" : pictures, command_line, checkpoint_every,
