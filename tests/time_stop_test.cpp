@@ -104,6 +104,35 @@ TEST(TimeStop, TheSameBitsOnResumeAndAReleasedRunTakesNoStep) {
   for (const auto& c : testing::differing_columns(w.state, again.state)) ADD_FAILURE() << "column " << c << " differs";
 }
 
+// A checkpoint written one step before the releasing sample (its time already zero_for past the
+// probe's last force, so only the sample is missing): the resumed run takes that step, samples
+// and ends where the straight run ends, with every state column the same.
+TEST(TimeStop, ACheckpointJustBeforeTheReleaseResumesToTheSameEnd) {
+  const std::string scene = discs(true);
+  World straight = testing::world_from(scene);
+  RunOptions o;
+  o.threads = 2;
+  const RunResult whole = run_simulation(straight, o, nullptr);
+  ASSERT_TRUE(whole.released);
+  const std::string out = testing::temp_path("time_stop_edge.h5"), cp = testing::temp_path("time_stop_edge.checkpoint.h5");
+  World first = testing::world_from(scene);
+  RunOptions h = o;
+  h.output = out;
+  h.checkpoint = cp;
+  h.stop_after_step = whole.steps - 1;
+  ASSERT_TRUE(run_simulation(first, h, nullptr).stopped);
+  World second = testing::world_from(scene);
+  const CheckpointInfo info = resume_checkpoint(cp, second);
+  RunOptions r = o;
+  r.output = out;
+  r.resume = &info;
+  const RunResult rest = run_simulation(second, r, nullptr);
+  EXPECT_TRUE(rest.released);
+  EXPECT_EQ(rest.steps, whole.steps);
+  EXPECT_EQ(rest.released_at, whole.released_at);
+  for (const auto& c : testing::differing_columns(straight.state, second.state)) ADD_FAILURE() << "column " << c << " differs";
+}
+
 TEST(TimeStop, AMisspeltProbeIsRefusedNamingTheKey) {
   std::string scene = discs(true);
   scene.replace(scene.find("probe = \"hit\""), 13, "probe = \"hti\"");

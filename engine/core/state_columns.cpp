@@ -21,7 +21,7 @@ std::size_t entries(const Model& m, Extent e) {
     case Extent::probes: return m.contact.probe_name.size();
     case Extent::section_filters: return 9 * m.sensors.sections();
     case Extent::flawless_joints: return m.joints.flawless.empty() ? 0 : nj;
-    case Extent::release_watch: return m.stop_probe == UINT32_MAX ? 0 : 2;
+    case Extent::release_watch: return m.stop_probe == UINT32_MAX ? 0 : 3;
   }
   return 0;
 }

@@ -21,7 +21,7 @@ namespace shatter {
 enum class Extent : uint8_t {
   none, nodes, nodes_and_one, triangles, joints, interface_joints, slots, bodies, supports, probes, section_filters,
   flawless_joints,  // every joint where a material has a flawless interior, else none
-  release_watch     // 2 where the scene has time.stop, else none
+  release_watch     // 3 where the scene has time.stop, else none
 };
 
 struct Shape {

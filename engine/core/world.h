@@ -175,8 +175,9 @@ struct State {
   // inputs and outputs of force_x, then of force_y, and the last sample's time (9 per section;
   // NaN before the first sample).
   std::vector<double> section_filter;
-  // time.stop's watch of its probe: the first and the last sample time with a force on it, s
-  // (NaN before the first; 2 entries where the scene has time.stop, else none).
+  // time.stop's watch of its probe: the first and the last sample time with a force on it, and
+  // the sample time the run ended at, s (NaN until then; 3 entries where the scene has
+  // time.stop, else none).
   std::vector<double> release;
 };
 

@@ -83,6 +83,8 @@ class Loop {
         clock_(model_, world.settings.output, state_), check_(model_),
         progress_(model_.end_time, options.quiet, state_.time, state_.step) {
     state_.clock = clock_.state();
+    // A checkpoint of the first form of time.stop's watch (its first and last force only).
+    if (model_.stop_probe != UINT32_MAX && state_.release.size() < 3) state_.release.resize(3, std::numeric_limits<double>::quiet_NaN());
     clock_.set_checkpoint_every(options.checkpoint_every);
     if (!options.output.empty()) {
       cp_path_ = options.checkpoint.empty() ? default_checkpoint_path(options.output) : options.checkpoint;
@@ -112,7 +114,7 @@ class Loop {
     result_.wall_seconds = progress_.elapsed();
     result_.dt_changes = state_.clock.changes - first_changes;
     if (!result_.stopped && options_.checkpoint_every > 0) checkpoint(true);
-    if (result_.released) result_.released_at = clock_.time(state_.step - 1);  // the time of its last sample
+    if (result_.released) result_.released_at = state_.release[2];  // the time of its last sample
     if (writer_) writer_->close(state_, result_.steps, result_.wall_seconds, result_.released_at);
     progress_.finish(result_.stopped || result_.released ? state_.time : clock_.time(clock_.last_step()), result_.steps);
     if (log_) {
@@ -133,8 +135,9 @@ class Loop {
 
  private:
   void steps() {
-    // A run that time.stop ended is continued as ended: its probe stays released.
-    if (state_.step > 0 && released(state_.time)) {
+    // A run that time.stop ended is continued as ended (the sample time it ended at is in the
+    // watch: a checkpoint written between samples must not end a run that has not).
+    if (model_.stop_probe != UINT32_MAX && !std::isnan(state_.release[2])) {
       result_.released = true;
       return;
     }
@@ -147,6 +150,7 @@ class Loop {
         after_sample(info);
         watch_release(info.t);
         if (released(info.t)) {
+          state_.release[2] = info.t;
           result_.released = true;
           break;
         }
