@@ -20,6 +20,14 @@
 namespace shatter {
 namespace {
 
+// The index of the earliest break event (the first listed of a tie).
+std::size_t first_break(const FractureEvents& E) {
+  std::size_t first = 0;
+  for (std::size_t i = 1; i < E.time.size(); ++i)
+    if (E.time[i] < E.time[first]) first = i;
+  return first;
+}
+
 std::string glass(const char* interior, double scale) {
   return fmt::format(
       "[materials.glass]\ndensity = 2500.0\nyoung = 70.0e9\npoisson = 0.2\n"
@@ -104,9 +112,7 @@ TEST(FlawlessInterior, ACrackFromANotchRunsThroughTheInteriorWithTheExactEnergy)
   run_simulation(w, o, nullptr);
   const auto& E = w.state.events;
   ASSERT_GT(E.time.size(), 20u) << "no crack";
-  std::size_t first = 0;
-  for (std::size_t i = 1; i < E.time.size(); ++i)
-    if (E.time[i] < E.time[first]) first = i;
+  const std::size_t first = first_break(E);
   EXPECT_LT(std::hypot(E.x[first] - 0.01, E.y[first] - 0.0125), 1.5e-3) << E.x[first] << ", " << E.y[first];
   double far = 0, length = 0, work = 0;
   for (uint32_t j = w.model.crack_begin; j < w.model.crack_end; ++j)
@@ -165,9 +171,7 @@ TEST(FlawlessInterior, AFixedStrengthMarksTheSurfaceJointsTheWeibullFormDraws) {
   run_simulation(f, o, nullptr);
   const auto& E = f.state.events;
   ASSERT_GT(E.time.size(), 0u) << "the plate passed 45 MPa and broke nothing";
-  std::size_t first = 0;
-  for (std::size_t i = 1; i < E.time.size(); ++i)
-    if (E.time[i] < E.time[first]) first = i;
+  const std::size_t first = first_break(E);
   std::printf("fixed: %zu surface joints, %zu breaks, the first at (%.4g, %.4g) mm, %.4g us, joint %u\n", surface,
               E.time.size(), E.x[first] * 1e3, E.y[first] * 1e3, E.time[first] * 1e6, E.joint[first]);
   EXPECT_GT(F.flaw_share[E.joint[first]], 0.0) << "the first break is an interior joint";

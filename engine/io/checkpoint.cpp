@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
 #include <type_traits>
 
@@ -185,6 +186,8 @@ CheckpointInfo read_checkpoint(const std::string& path, const Model& model, Stat
     throw SceneError(where, "--resume", "the checkpoint's mesh (its nodes' places or numbering) differs from this "
                                         "build of the scene");
   visit_state(state, Reader{f.id()});
+  // time.stop's watch in its first form: the probe's first and last force, without the end.
+  if (state.release.size() == 2) state.release.push_back(std::numeric_limits<double>::quiet_NaN());
   state.contact.quiet.assign(state.contact.a.size(), 0);  // derived: each pair evaluates once
   CheckpointInfo info;
   info.series_samples = static_cast<uint64_t>(samples - end_sample);

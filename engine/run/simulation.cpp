@@ -83,8 +83,6 @@ class Loop {
         clock_(model_, world.settings.output, state_), check_(model_),
         progress_(model_.end_time, options.quiet, state_.time, state_.step) {
     state_.clock = clock_.state();
-    // A checkpoint of the first form of time.stop's watch (its first and last force only).
-    if (model_.stop_probe != UINT32_MAX && state_.release.size() < 3) state_.release.resize(3, std::numeric_limits<double>::quiet_NaN());
     clock_.set_checkpoint_every(options.checkpoint_every);
     if (!options.output.empty()) {
       cp_path_ = options.checkpoint.empty() ? default_checkpoint_path(options.output) : options.checkpoint;
@@ -148,9 +146,7 @@ class Loop {
       state_.step = n + 1;
       if (info.sample) {
         after_sample(info);
-        watch_release(info.t);
-        if (released(info.t)) {
-          state_.release[2] = info.t;
+        if (released_at_sample(info.t)) {
           result_.released = true;
           break;
         }
@@ -164,18 +160,21 @@ class Loop {
     }
   }
 
-  // time.stop: the sample times of the probe's first and last force (any component nonzero).
-  void watch_release(double t) {
-    if (model_.stop_probe == UINT32_MAX) return;
+  // time.stop at the sample time t: the watch keeps the probe's first and last force (any
+  // component nonzero); true, with t kept as the end, once the force rose and has been zero for
+  // time.stop.zero_for.
+  bool released_at_sample(double t) {
+    if (model_.stop_probe == UINT32_MAX) return false;
+    auto& w = state_.release;
     const uint32_t p = model_.stop_probe;
-    if (state_.contact.probe_fx[p] == 0 && state_.contact.probe_fy[p] == 0) return;
-    if (std::isnan(state_.release[0])) state_.release[0] = t;
-    state_.release[1] = t;
-  }
-  // The probe's force rose and has been zero for time.stop.zero_for at the sample time t.
-  bool released(double t) const {
-    return model_.stop_probe != UINT32_MAX && !std::isnan(state_.release[1]) &&
-           t - state_.release[1] >= model_.stop_zero_for;
+    if (state_.contact.probe_fx[p] != 0 || state_.contact.probe_fy[p] != 0) {
+      if (std::isnan(w[0])) w[0] = t;
+      w[1] = t;
+      return false;
+    }
+    if (std::isnan(w[1]) || t - w[1] < model_.stop_zero_for) return false;
+    w[2] = t;
+    return true;
   }
 
   void after_sample(const StepInfo& info) {
