@@ -13,7 +13,10 @@
 #include <thread>
 
 #include "engine/io/checkpoint.h"
+#include "engine/setup/builder.h"
 #include "engine/setup/continuation.h"
+#include "engine/setup/prestress.h"
+#include "engine/setup/scene.h"
 #include "engine/run/progress.h"
 #include "engine/io/hdf5_file.h"
 #include "engine/run/simulation.h"
@@ -50,6 +53,29 @@ int run_cli(const std::string& args) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+// Resumes `w` from the checkpoint `cp` and runs it to its end on 2 threads, appending to `out`;
+// the step it resumed at.
+uint64_t resume_to_end(World& w, const std::string& cp, const std::string& out) {
+  const CheckpointInfo info = resume_checkpoint(cp, w);
+  const uint64_t from = w.state.step;
+  RunOptions o;
+  o.threads = 2;
+  o.output = out;
+  o.resume = &info;
+  run_simulation(w, o, nullptr);
+  return from;
+}
+
+// The resumed run against the straight one: every state column and every dataset (non-const:
+// differing_columns visits the states through their columns).
+void expect_same_run(World& straight, World& resumed, const std::string& a, const std::string& b) {
+  for (const auto& c : differing_columns(straight.state, resumed.state)) ADD_FAILURE() << "state column " << c << " differs";
+  H5File fa = H5File::open_read(a), fb = H5File::open_read(b);
+  const auto names = list_datasets(fa);
+  ASSERT_EQ(names, list_datasets(fb));
+  for (const auto& d : names) EXPECT_TRUE(read_raw(fa, d) == read_raw(fb, d)) << "dataset " << d << " differs";
+}
+
 }  // namespace
 
 TEST(Checkpoint, ResumeIsBitwiseIdenticalToAnUninterruptedRun) {
@@ -73,20 +99,8 @@ TEST(Checkpoint, ResumeIsBitwiseIdenticalToAnUninterruptedRun) {
   ASSERT_EQ(r1.checkpoint, cp);
 
   World second = world_from(scene());
-  const CheckpointInfo info = resume_checkpoint(cp, second);
-  EXPECT_EQ(second.state.step, half);
-  RunOptions oc;
-  oc.threads = 2;
-  oc.output = b;
-  oc.resume = &info;
-  run_simulation(second, oc, nullptr);
-
-  for (const auto& c : differing_columns(full.state, second.state)) ADD_FAILURE() << "state column " << c << " differs";
-
-  H5File fa = H5File::open_read(a), fb = H5File::open_read(b);
-  const auto names = list_datasets(fa);
-  ASSERT_EQ(names, list_datasets(fb));
-  for (const auto& d : names) EXPECT_TRUE(read_raw(fa, d) == read_raw(fb, d)) << "dataset " << d << " differs";
+  EXPECT_EQ(resume_to_end(second, cp, b), half);
+  expect_same_run(full, second, a, b);
   EXPECT_GT(full.state.contact.searches, 1u);
   EXPECT_GT(full.model.xn_end, full.model.xn_begin);
 }
@@ -293,4 +307,56 @@ TEST(Checkpoint, ResumedProgressCountsOnlyItsOwnSteps) {
   EXPECT_NEAR(elapsed, 2.0, 0.6) << line;
   EXPECT_NEAR(eta, elapsed, 0.6) << line;  // both rounded to whole seconds
   EXPECT_NEAR(rate, 1000.0 / 1.6, 1000.0 / 1.6 * 0.3) << line;  // sleep jitter of a loaded machine
+}
+
+// A run of a tempered ply resumed without its relaxation (StartState::checkpoint, what
+// `shatter run --resume` builds): the checkpoint holds the relaxed state, so the resumed run
+// ends with every state column and dataset of the uninterrupted run. The oracle is that run;
+// the world before the checkpoint is read is shown to be unrelaxed (it differs from the relaxed
+// state at t = 0), so the checkpoint is what supplies the relaxed state.
+TEST(Checkpoint, AResumedTemperedPlyTakesItsRelaxedStateFromTheCheckpoint) {
+  // A 30 mm strip of 8 mm glass with 20 MPa of mid-plane tension, notched 0.4 mm into its lower
+  // face, held at the left end and drawn at 3 m/s at the right.
+  const std::string text =
+      "[time]\nend = 4e-5\n[output]\nseries_every = 1.0e-7\nframes_every = 1.0e-5\n" + glass_material("glass", 0.1) +
+      "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n"
+      "[[bodies]]\nname = \"ply\"\nmaterial = \"glass\"\nmesh_size = 0.0008\n"
+      "shape = { type = \"polygon\", points = [[0.0, 0.0], [0.0147, 0.0], [0.015, 0.0004], [0.0153, 0.0], "
+      "[0.03, 0.0], [0.03, 0.008], [0.0, 0.008]] }\n"
+      "residual_stress = { mid_plane_tension = 20e6 }\n"
+      "[[supports]]\nbody = \"ply\"\nmin = [0.0, 0.0]\nmax = [0.0, 0.008]\nfix = [\"x\"]\n"
+      "[[supports]]\nbody = \"ply\"\nmin = [0.03, 0.0]\nmax = [0.03, 0.008]\nvelocity = [3.0, 0.0]\n"
+      "directions = [\"x\"]\n";
+  const SceneSpec spec = load_scene_text(text, "test.toml");
+  const std::string a = tmp("shatter_cp_rs_a.h5"), b = tmp("shatter_cp_rs_b.h5"), cp = tmp("shatter_cp_rs_b.checkpoint.h5");
+  World full = build_world(spec);
+  ASSERT_GT(full.report.relax.steps, 0u) << "the scene was not relaxed";
+  EXPECT_FALSE(full.report.relax.from_checkpoint);
+  const State relaxed = full.state;
+  RunOptions oa;
+  oa.threads = 2;
+  oa.output = a;
+  run_simulation(full, oa, nullptr);
+
+  World first = build_world(spec);
+  const uint64_t half = StepClock(first).last_step() / 2;
+  RunOptions ob;
+  ob.threads = 1;
+  ob.output = b;
+  ob.checkpoint = cp;
+  ob.stop_after_step = half;
+  ASSERT_TRUE(run_simulation(first, ob, nullptr).stopped);
+
+  World second = build_world(spec, StartState::checkpoint);
+  EXPECT_EQ(second.report.relax.steps, 0u);
+  EXPECT_TRUE(second.report.relax.from_checkpoint);
+  EXPECT_NE(relax_summary(second.report.relax).find("the checkpoint's"), std::string::npos);
+  EXPECT_NE(second.state.nodes.x, relaxed.nodes.x) << "the unrelaxed world already had the relaxed positions";
+  EXPECT_NE(second.state.energy0, relaxed.energy0);
+  EXPECT_EQ(resume_to_end(second, cp, b), half);
+  std::printf("relaxed in %llu steps; %llu steps in all, resumed at %llu; %llu broken joints\n",
+              static_cast<unsigned long long>(full.report.relax.steps), static_cast<unsigned long long>(full.state.step),
+              static_cast<unsigned long long>(half), static_cast<unsigned long long>(full.state.events.broken));
+  EXPECT_GT(full.state.events.broken, 0u) << "nothing broke: the test would not see the fracture state resumed";
+  expect_same_run(full, second, a, b);
 }

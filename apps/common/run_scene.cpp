@@ -43,7 +43,7 @@ SceneRunResult run_scene(const SceneRun& rq) {
   CheckpointSource source;
   if (!rq.resume.empty()) source = read_checkpoint_source(rq.resume);
   SceneSpec spec = scene_of(rq, rq.resume.empty() ? nullptr : &source);
-  World w = build_world(spec);
+  World w = build_world(spec, rq.resume.empty() ? StartState::relaxed : StartState::checkpoint);
   SceneRunResult res;
   res.result = w.settings.output.file;
   res.dt = w.model.dt;
@@ -66,7 +66,7 @@ SceneRunResult run_scene(const SceneRun& rq) {
   if (const std::string s = step_bound_summary(w); !s.empty()) log.info("{}", s);
   if (const std::string s = viscous_summary(w); !s.empty()) log.info("{}", s);
   if (const std::string s = strength_summary(w.model); !s.empty()) log.info("{}", s);
-  if (w.report.relax.steps) log.info("{}", relax_summary(w.report.relax));
+  if (w.report.relax.steps || w.report.relax.from_checkpoint) log.info("{}", relax_summary(w.report.relax));
   if (w.report.mass_scaling.stable_step > 0) log.info("{}", mass_scaling_summary(w.report.mass_scaling, w.model.bodies));
 
   CheckpointInfo cp;

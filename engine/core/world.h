@@ -52,6 +52,7 @@ struct PrestressReport {
   std::size_t newton_ties = 0, newton_released = 0;  // contact ties held, released in tension
   bool newton_converged = false;
   bool newton_used = false;      // false: the relaxation started unrelaxed
+  bool from_checkpoint = false;  // not relaxed: the world's state comes from a checkpoint (builder.h)
 };
 
 // Crack joints of one material whose penalty was raised above the material's so that the

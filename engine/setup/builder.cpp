@@ -965,7 +965,7 @@ void relax(const SceneSpec& spec, World& w) {
 
 }  // namespace
 
-World build_world(const SceneSpec& spec) { return build_world(spec, mesh_scene(spec)); }
+World build_world(const SceneSpec& spec, StartState start) { return build_world(spec, mesh_scene(spec), start); }
 
 std::string inexact_broken_summary(const World& w) {
   const auto& J = w.model.joints;
@@ -1027,7 +1027,7 @@ std::string penalty_summary(const World& w) {
 }
 
 // The stages, each filling its tables from the scene and what the stages before it left.
-World build_world(const SceneSpec& spec, std::vector<RawMesh> meshes) {
+World build_world(const SceneSpec& spec, std::vector<RawMesh> meshes, StartState start) {
   World w;
   Model& M = w.model;
   Build B;
@@ -1059,7 +1059,10 @@ World build_world(const SceneSpec& spec, std::vector<RawMesh> meshes) {
   apply_mass_scaling(spec, M, w.report.mass_scaling);
   initial_state(spec, M, w.state);
   set_time_step(spec, M, w.report.dt_limiter, w.report.dt_unraised, w.report.assembled);
-  relax(spec, w);
+  if (start == StartState::relaxed)
+    relax(spec, w);
+  else
+    w.report.relax.from_checkpoint = !M.triangles.s0xx.empty();
   return w;
 }
 

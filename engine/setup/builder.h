@@ -9,11 +9,19 @@
 
 namespace shatter {
 
-World build_world(const SceneSpec& spec);
+// Where the state at t = 0 comes from. `relaxed`: the scene's, with a residual stress field
+// relaxed to its static equilibrium (engine/setup/prestress.h). `checkpoint`: a checkpoint the
+// caller reads next (engine/setup/continuation.h) holds it, so the relaxation (the static
+// solve of the tempered plies included) is left out: every state column it would set is
+// overwritten by the checkpoint's, and the relaxed run's check that the field alone damages no
+// joint was made when the checkpoint's run was built. The report says so (relax.from_checkpoint).
+enum class StartState { relaxed, checkpoint };
+
+World build_world(const SceneSpec& spec, StartState start = StartState::relaxed);
 
 // The same from meshes given as tables, one per body in the scene's order (no Gmsh: what tests
 // and benchmarks on made meshes use); the bodies' shapes still place supports and sensors.
-World build_world(const SceneSpec& spec, std::vector<RawMesh> meshes);
+World build_world(const SceneSpec& spec, std::vector<RawMesh> meshes, StartState start = StartState::relaxed);
 
 // Where crack joints took a penalty above their material's to keep the fracture energy exact:
 // a line per such material and the stable step the materials' own penalties would give

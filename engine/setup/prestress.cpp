@@ -235,6 +235,8 @@ RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps,
 }
 
 std::string relax_summary(const PrestressReport& r) {
+  if (r.from_checkpoint)
+    return "residual stress: the relaxed state is the checkpoint's (no static solve or relaxation on resume)";
   const std::string ties =
       r.newton_ties > 0 ? fmt::format(", {} contact ties, {} released in tension, {:.3g} by the plain contact force",
                                       r.newton_ties, r.newton_released, r.newton_contact_residual)
