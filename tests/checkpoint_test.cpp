@@ -347,7 +347,7 @@ TEST(Checkpoint, AResumedTemperedPlyTakesItsRelaxedStateFromTheCheckpoint) {
   ob.stop_after_step = half;
   ASSERT_TRUE(run_simulation(first, ob, nullptr).stopped);
 
-  World second = build_world(spec, StartState::checkpoint);
+  World second = build_world(spec, SetupOptions{StartState::checkpoint, {}});
   EXPECT_EQ(second.report.relax.steps, 0u);
   EXPECT_TRUE(second.report.relax.from_checkpoint);
   EXPECT_NE(relax_summary(second.report.relax).find("the checkpoint's"), std::string::npos);

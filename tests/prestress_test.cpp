@@ -2,6 +2,7 @@
 // and the fragmentation its stored energy drives.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <set>
 #include <tuple>
@@ -292,6 +293,39 @@ TEST(Prestress, DynamicRelaxationClosesInOnTheStaticSolve) {
   EXPECT_LT(longer, 1e-2 * moved);
   EXPECT_LT(stopped, 0.25 * early);
   EXPECT_LT(longer, 0.25 * early);
+}
+
+// The set-up's watch (engine/setup/setup_watch.h): a stop request is polled before each Newton
+// step and every 256 relaxation steps, and the progress line names both stages. The oracle:
+// the same strip relaxes in 20,000 steps after a static solve (AResumedTemperedPly... in
+// checkpoint_test.cpp), so a request already set must end each stage before its first step.
+TEST(Prestress, TheSetUpShowsItsProgressAndStopsOnRequest) {
+  const SceneSpec spec = load_scene_text(ply_scene(20e6, kStrip, 0.001), "test.toml");
+  ::testing::internal::CaptureStderr();
+  const World shown = build_world(spec, SetupOptions{StartState::relaxed, SetupWatch{false, nullptr}});
+  const std::string line = ::testing::internal::GetCapturedStderr();
+  ASSERT_GT(shown.report.relax.steps, 0u);
+  EXPECT_NE(line.find("set-up: static solve of the residual stress, round 1, Newton step 1:"), std::string::npos) << line;
+  EXPECT_NE(line.find("set-up: relaxing the residual stress, step "), std::string::npos) << line;
+  EXPECT_EQ(line.back(), '\n');  // the line is ended once the stage is over
+
+  std::atomic<bool> stop{true};
+  ::testing::internal::CaptureStderr();
+  const World stopped = build_world(spec, SetupOptions{StartState::relaxed, SetupWatch{false, &stop}});
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+  EXPECT_TRUE(stopped.report.relax.stopped);
+  EXPECT_EQ(stopped.report.relax.steps, 0u);
+  EXPECT_EQ(stopped.report.relax.newton_iterations, 0);
+
+  // The relaxation alone (no static solve), on the unrelaxed world a checkpoint's resume builds.
+  World unrelaxed = build_world(spec, SetupOptions{StartState::checkpoint, {}});
+  const RelaxReport r = relax_prestress(unrelaxed, spec, kRelaxMaxSteps, kRelaxTolerance, false, SetupWatch{true, &stop});
+  EXPECT_TRUE(r.stopped);
+  EXPECT_EQ(r.steps, 0u);
+  stop = false;
+  const RelaxReport cut = relax_prestress(unrelaxed, spec, 600, kRelaxTolerance, false, SetupWatch{true, &stop});
+  EXPECT_FALSE(cut.stopped);
+  EXPECT_EQ(cut.steps, 600u);  // the cap, below the relaxation's least (20,000 steps): only the cap ended it
 }
 
 // A notched strip pulled apart: the left end held in x, the right end drawn at 0.3 m/s (slowly: the stress rises by E v / c = 4 MPa per wave transit, so the load is nearly uniform along the strip), a notch

@@ -43,7 +43,10 @@ SceneRunResult run_scene(const SceneRun& rq) {
   CheckpointSource source;
   if (!rq.resume.empty()) source = read_checkpoint_source(rq.resume);
   SceneSpec spec = scene_of(rq, rq.resume.empty() ? nullptr : &source);
-  World w = build_world(spec, rq.resume.empty() ? StartState::relaxed : StartState::checkpoint);
+  SetupOptions setup;
+  setup.start = rq.resume.empty() ? StartState::relaxed : StartState::checkpoint;
+  setup.watch = SetupWatch{rq.quiet, rq.stop};
+  World w = build_world(spec, setup);
   SceneRunResult res;
   res.result = w.settings.output.file;
   res.dt = w.model.dt;
@@ -61,6 +64,12 @@ SceneRunResult run_scene(const SceneRun& rq) {
   log.info("shatter {} ({}{}, {}), scene {}", SHATTER_VERSION, SHATTER_GIT_REVISION, SHATTER_GIT_DIRTY ? "-dirty" : "",
            SHATTER_BUILD_TYPE, rq.scene);
   log.info("command: {}", rq.command_line);
+  if (w.report.relax.stopped) {
+    log.warn("stopped by a signal during the set-up (the residual stress's static solve or relaxation): the run had "
+             "not started and wrote no result; run it again to start over");
+    res.status = 130;
+    return res;
+  }
   for (const auto& warning : w.report.warnings) log.warn("{}", warning);
   if (const std::string s = penalty_summary(w); !s.empty()) log.info("{}", s);
   if (const std::string s = step_bound_summary(w); !s.empty()) log.info("{}", s);

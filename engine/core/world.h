@@ -53,6 +53,7 @@ struct PrestressReport {
   bool newton_converged = false;
   bool newton_used = false;      // false: the relaxation started unrelaxed
   bool from_checkpoint = false;  // not relaxed: the world's state comes from a checkpoint (builder.h)
+  bool stopped = false;          // a stop request ended the set-up during the relaxation (builder.h)
 };
 
 // Crack joints of one material whose penalty was raised above the material's so that the

@@ -937,10 +937,12 @@ void set_time_step(const SceneSpec& spec, Model& M, std::string& limiter, double
 }
 
 // A residual stress field: relax to static equilibrium before t = 0 (engine/setup/prestress.h).
-void relax(const SceneSpec& spec, World& w) {
+void relax(const SceneSpec& spec, World& w, const SetupWatch& watch) {
   if (w.model.triangles.s0xx.empty()) return;
-  const RelaxReport r = relax_prestress(w, spec);
+  const RelaxReport r = relax_prestress(w, spec, kRelaxMaxSteps, kRelaxTolerance, true, watch);
   PrestressReport& P = w.report.relax;
+  P.stopped = r.stopped;
+  if (r.stopped) return;
   P.steps = r.steps;
   P.first_peak = r.first_peak;
   P.last_peak = r.kinetic_peak;
@@ -965,7 +967,9 @@ void relax(const SceneSpec& spec, World& w) {
 
 }  // namespace
 
-World build_world(const SceneSpec& spec, StartState start) { return build_world(spec, mesh_scene(spec), start); }
+World build_world(const SceneSpec& spec, const SetupOptions& options) {
+  return build_world(spec, mesh_scene(spec), options);
+}
 
 std::string inexact_broken_summary(const World& w) {
   const auto& J = w.model.joints;
@@ -1027,7 +1031,7 @@ std::string penalty_summary(const World& w) {
 }
 
 // The stages, each filling its tables from the scene and what the stages before it left.
-World build_world(const SceneSpec& spec, std::vector<RawMesh> meshes, StartState start) {
+World build_world(const SceneSpec& spec, std::vector<RawMesh> meshes, const SetupOptions& options) {
   World w;
   Model& M = w.model;
   Build B;
@@ -1059,8 +1063,8 @@ World build_world(const SceneSpec& spec, std::vector<RawMesh> meshes, StartState
   apply_mass_scaling(spec, M, w.report.mass_scaling);
   initial_state(spec, M, w.state);
   set_time_step(spec, M, w.report.dt_limiter, w.report.dt_unraised, w.report.assembled);
-  if (start == StartState::relaxed)
-    relax(spec, w);
+  if (options.start == StartState::relaxed)
+    relax(spec, w, options.watch);
   else
     w.report.relax.from_checkpoint = !M.triangles.s0xx.empty();
   return w;

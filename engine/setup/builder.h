@@ -6,6 +6,7 @@
 #include "engine/core/world.h"
 #include "engine/setup/mesher.h"
 #include "engine/setup/scene.h"
+#include "engine/setup/setup_watch.h"
 
 namespace shatter {
 
@@ -17,11 +18,19 @@ namespace shatter {
 // joint was made when the checkpoint's run was built. The report says so (relax.from_checkpoint).
 enum class StartState { relaxed, checkpoint };
 
-World build_world(const SceneSpec& spec, StartState start = StartState::relaxed);
+// How the set-up runs: where its state at t = 0 comes from, and what a caller sees of the
+// relaxation and how it stops it (engine/setup/setup_watch.h). Stopped, the world comes back
+// with report.relax.stopped and is not to be run.
+struct SetupOptions {
+  StartState start = StartState::relaxed;
+  SetupWatch watch;
+};
+
+World build_world(const SceneSpec& spec, const SetupOptions& options = {});
 
 // The same from meshes given as tables, one per body in the scene's order (no Gmsh: what tests
 // and benchmarks on made meshes use); the bodies' shapes still place supports and sensors.
-World build_world(const SceneSpec& spec, std::vector<RawMesh> meshes, StartState start = StartState::relaxed);
+World build_world(const SceneSpec& spec, std::vector<RawMesh> meshes, const SetupOptions& options = {});
 
 // Where crack joints took a penalty above their material's to keep the fracture energy exact:
 // a line per such material and the stable step the materials' own penalties would give

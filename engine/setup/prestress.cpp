@@ -88,9 +88,54 @@ constexpr uint64_t kQuietWindow = 20000;
 // then 2.4e-6 J/m against 0.26 J/m from the unrelaxed state; a ply clamped between rubber
 // strips, 1.1e-3: 6.6e-9 J/m against 0.093 J/m).
 constexpr double kStaticUseRatio = 1e-2;
+
+// Nothing may be damaged by the field alone at rest: one evaluation at the relaxed state.
+void check_undamaged_at_rest(const SceneSpec& spec, const Model& M, State& S, const Schedule& schedule, const StepInfo& info) {
+  std::fill(S.nodes.vx.begin(), S.nodes.vx.end(), 0.0);
+  std::fill(S.nodes.vy.begin(), S.nodes.vy.end(), 0.0);
+  for (const System* s : schedule.systems())
+    if (s->phase == Phase::force) s->run(M, S, info, Lanes::widest);
+  for (uint32_t j = M.crack_begin; j < M.crack_end; ++j)
+    if (S.joints.dmax0[j] > 0 || S.joints.dmax1[j] > 0 || S.joints.dmax2[j] > 0) {
+      const uint32_t body = M.triangles.body[M.joints.tri_a[j]];
+      const auto& N = M.nodes;
+      const auto& J = M.joints;
+      throw SceneError(spec.bodies[body].residual_pos, "bodies[" + std::to_string(body) + "].residual_stress",
+                       fmt::format("the residual stress alone damages joint {} of body \"{}\" (at x = {:.5g}, y = {:.5g} m) "
+                                   "in its equilibrium at rest (lower the field)",
+                                   j, M.bodies.name[body], 0.5 * (N.x0[J.i0[j]] + N.x0[J.i1[j]]),
+                                   0.5 * (N.y0[J.i0[j]] + N.y0[J.i1[j]])));
+    }
+}
+
+// The relaxed state is the state at t = 0: at rest, nothing accumulated, the stored energy of
+// the field in state.energy0; the scene's initial velocities vx0, vy0 restored.
+void start_at_rest(const Model& M, State& S, const Schedule& schedule, StepInfo info, const std::vector<double>& vx0,
+                   const std::vector<double>& vy0) {
+  std::fill(S.nodes.vx.begin(), S.nodes.vx.end(), 0.0);
+  std::fill(S.nodes.vy.begin(), S.nodes.vy.end(), 0.0);
+  std::fill(S.triangles.damping_dissipated.begin(), S.triangles.damping_dissipated.end(), 0.0);
+  info.sample = true;
+  for (const System* s : schedule.systems())
+    if (s->phase == Phase::force) s->run(M, S, info, Lanes::widest);
+  S.joints.work = S.joints.stored;
+  auto& C = S.contact;
+  for (auto* v : {&C.slip, &C.normal_work, &C.friction_work, &C.spring_energy, &C.ffx, &C.ffy})
+    std::fill(v->begin(), v->end(), 0.0);
+  C.retired_normal_work = C.retired_friction_work = 0;
+  std::fill(S.slots.fx.begin(), S.slots.fx.end(), 0.0);
+  std::fill(S.slots.fy.begin(), S.slots.fy.end(), 0.0);
+  std::fill(S.supports.external_work.begin(), S.supports.external_work.end(), 0.0);
+  std::fill(S.supports.work_at_sample.begin(), S.supports.work_at_sample.end(), 0.0);
+  S.energy0 = deterministic_sum(S.triangles.strain_energy) + deterministic_sum(S.joints.stored);
+  S.nodes.vx = vx0;
+  S.nodes.vy = vy0;
+}
+
 }  // namespace
 
-RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps, double tolerance, bool static_solve) {
+RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps, double tolerance, bool static_solve,
+                            const SetupWatch& watch) {
   RelaxReport rep;
   Model& M = w.model;
   State& S = w.state;
@@ -148,12 +193,25 @@ RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps,
     std::vector<uint8_t> moving(M.bodies.size(), 0);
     for (std::size_t k = 0; k < nn; ++k)
       if (vx0[k] != 0 || vy0[k] != 0) moving[M.nodes.body[k]] = 1;
-    rep.newton = solve_static_equilibrium(M, S, moving);
+    rep.newton = solve_static_equilibrium(M, S, moving, 25, 1e-8, watch);
+    rep.stopped = rep.newton.stopped;
+    if (rep.stopped) return rep;
     rep.newton_used = rep.newton.converged || rep.newton.residual_contact < kStaticUseRatio * rep.newton.residual0;
     if (!rep.newton_used) S = start;
     f_first = rep.newton.residual0;  // the scale of the report's ratio: the imbalance at the start
   }
+  SetupProgress progress(watch);
   for (; rep.steps < max_steps; ++rep.steps) {
+    if (rep.steps % 256 == 0 && watch.stopped()) {
+      rep.stopped = true;
+      return rep;
+    }
+    if (progress.due() && rep.steps > 0)
+      progress.show(fmt::format("set-up: relaxing the residual stress, step {} of at most {}: last kinetic energy peak "
+                                "{:.3g} J/m (converged below {:.3g}), {:.0f} s, at most {:.0f} s more",
+                                rep.steps, max_steps, last_peak < 1e300 ? last_peak : peak, tolerance * rep.prestress_energy,
+                                progress.elapsed(),
+                                progress.elapsed() * static_cast<double>(max_steps - rep.steps) / rep.steps));
     for (const System* s : run) s->run(M, S, info, Lanes::widest);
     reset_crack_damage(M, S);
     if (f_first < 0) f_first = imbalance();  // without the static solve: the first step's forces
@@ -192,43 +250,8 @@ RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps,
   rep.field_stress = amplitude(rep.prestress_energy);
   rep.imbalance = f_first > 0 ? imbalance() / f_first : 0.0;  // forces of the last relaxation step
 
-  // Nothing may be damaged by the field alone at rest: one evaluation at the relaxed state.
-  std::fill(S.nodes.vx.begin(), S.nodes.vx.end(), 0.0);
-  std::fill(S.nodes.vy.begin(), S.nodes.vy.end(), 0.0);
-  for (const System* s : schedule.systems())
-    if (s->phase == Phase::force) s->run(M, S, info, Lanes::widest);
-  for (uint32_t j = M.crack_begin; j < M.crack_end; ++j)
-    if (S.joints.dmax0[j] > 0 || S.joints.dmax1[j] > 0 || S.joints.dmax2[j] > 0) {
-      const uint32_t body = M.triangles.body[M.joints.tri_a[j]];
-      const auto& N = M.nodes;
-      const auto& J = M.joints;
-      throw SceneError(spec.bodies[body].residual_pos, "bodies[" + std::to_string(body) + "].residual_stress",
-                       fmt::format("the residual stress alone damages joint {} of body \"{}\" (at x = {:.5g}, y = {:.5g} m) "
-                                   "in its equilibrium at rest (lower the field)",
-                                   j, M.bodies.name[body], 0.5 * (N.x0[J.i0[j]] + N.x0[J.i1[j]]),
-                                   0.5 * (N.y0[J.i0[j]] + N.y0[J.i1[j]])));
-    }
-
-  // The relaxed state is the state at t = 0: at rest, nothing accumulated, the stored energy
-  // of the field in state.energy0.
-  std::fill(S.nodes.vx.begin(), S.nodes.vx.end(), 0.0);
-  std::fill(S.nodes.vy.begin(), S.nodes.vy.end(), 0.0);
-  std::fill(S.triangles.damping_dissipated.begin(), S.triangles.damping_dissipated.end(), 0.0);
-  info.sample = true;
-  for (const System* s : schedule.systems())
-    if (s->phase == Phase::force) s->run(M, S, info, Lanes::widest);
-  S.joints.work = S.joints.stored;
-  auto& C = S.contact;
-  for (auto* v : {&C.slip, &C.normal_work, &C.friction_work, &C.spring_energy, &C.ffx, &C.ffy})
-    std::fill(v->begin(), v->end(), 0.0);
-  C.retired_normal_work = C.retired_friction_work = 0;
-  std::fill(S.slots.fx.begin(), S.slots.fx.end(), 0.0);
-  std::fill(S.slots.fy.begin(), S.slots.fy.end(), 0.0);
-  std::fill(S.supports.external_work.begin(), S.supports.external_work.end(), 0.0);
-  std::fill(S.supports.work_at_sample.begin(), S.supports.work_at_sample.end(), 0.0);
-  S.energy0 = deterministic_sum(S.triangles.strain_energy) + deterministic_sum(S.joints.stored);
-  S.nodes.vx = vx0;
-  S.nodes.vy = vy0;
+  check_undamaged_at_rest(spec, M, S, schedule, info);
+  start_at_rest(M, S, schedule, info, vx0, vy0);
   S.step = 0;
   S.time = 0;
   return rep;

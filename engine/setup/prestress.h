@@ -40,6 +40,7 @@ struct RelaxReport {
   bool converged = false;      // two cycles in a row below `tolerance` of the field energy (after 20,000 steps)
   StaticReport newton;         // the static solve before the relaxation
   bool newton_used = false;    // its state is the relaxation's start
+  bool stopped = false;        // ended by the watch's stop request: the state is neither relaxed nor usable
 };
 
 // Static equilibrium of the prestressed world (positions only; velocities, counters and
@@ -63,9 +64,13 @@ struct RelaxReport {
 // cannot settle in `max_steps` (a slow mode excited by what the static solve left: the 1 m
 // beam's first bending period is about 10 ms, 10^6 steps) ends at the step cap with a
 // warning that gives the remaining amplitude.
-// `static_solve` false: the dynamic relaxation alone (the tests compare the two).
-RelaxReport relax_prestress(World& world, const SceneSpec& spec, uint64_t max_steps = 200000, double tolerance = 1e-9,
-                            bool static_solve = true);
+// `static_solve` false: the dynamic relaxation alone (the tests compare the two). `watch`: a
+// progress line for the static solve and the relaxation, and a stop request polled in both.
+constexpr uint64_t kRelaxMaxSteps = 200000;  // the relaxation's step cap
+constexpr double kRelaxTolerance = 1e-9;     // of the field's energy
+RelaxReport relax_prestress(World& world, const SceneSpec& spec, uint64_t max_steps = kRelaxMaxSteps,
+                            double tolerance = kRelaxTolerance,
+                            bool static_solve = true, const SetupWatch& watch = {});
 
 // One line on the relaxation for the log and `shatter check`.
 std::string relax_summary(const PrestressReport& report);

@@ -2,6 +2,7 @@
 
 #include <Eigen/SparseCore>
 #include <Eigen/SparseLU>
+#include <spdlog/fmt/fmt.h>
 
 #include <algorithm>
 #include <chrono>
@@ -229,8 +230,10 @@ namespace {
 // the residual, the Jacobian by coloured central differences and the damped Newton steps.
 class NewtonSolve {
  public:
-  NewtonSolve(const Model& M, State& S, const std::vector<uint8_t>& held_bodies, int max_iterations, double tolerance)
-      : M_(M), S_(S), schedule_(M), max_iterations_(max_iterations), tolerance_(tolerance), iface0_(S.iface) {
+  NewtonSolve(const Model& M, State& S, const std::vector<uint8_t>& held_bodies, int max_iterations, double tolerance,
+              const SetupWatch& watch)
+      : M_(M), S_(S), schedule_(M), max_iterations_(max_iterations), tolerance_(tolerance), iface0_(S.iface),
+        watch_(watch), progress_(watch) {
     const std::size_t nn = M.nodes.size();
     dof_.assign(nn, -1);
     for (std::size_t k = 0; k < nn; ++k)
@@ -273,6 +276,7 @@ class NewtonSolve {
     for (;;) {
       const bool reached = newton();  // false: stalled at the kinks of released pairs
       ++rep.rounds;
+      if (rep.stopped) break;
       std::fill(tense.begin(), tense.end(), 0);
       evaluate();
       const std::size_t n = apply_ties(M_, S_, ties_, &tense);
@@ -295,7 +299,7 @@ class NewtonSolve {
     tied_ = false;
     evaluate();
     rep.residual_contact = rep.residual = residual();
-    if (rep.converged) {
+    if (rep.converged && !rep.stopped) {
       newton();
       rep.residual_contact = rep.residual;
       rep.converged = done();
@@ -436,6 +440,10 @@ class NewtonSolve {
   bool newton() {
     int stalls = 0;
     for (int steps = 0; steps < max_iterations_ && !done();) {
+      if (watch_.stopped()) {
+        rep.stopped = true;
+        break;
+      }
       jacobian();
       if (c_ < 0) {
         first_scales();
@@ -443,6 +451,10 @@ class NewtonSolve {
       }
       const double before = rep.residual;
       if (!step(steps)) break;  // at round-off the residual no longer falls: stop
+      if (progress_.due())
+        progress_.show(fmt::format("set-up: static solve of the residual stress, round {}, Newton step {}: largest "
+                                   "free-node force {:.3g} of its start, {:.0f} s",
+                                   rep.rounds + 1, rep.iterations, rep.residual / rep.residual0, progress_.elapsed()));
       stalls = rep.residual > 0.9 * before ? stalls + 1 : 0;
       if (stalls >= 2) break;
     }
@@ -455,6 +467,8 @@ class NewtonSolve {
   const int max_iterations_;
   const double tolerance_;
   const InterfaceState iface0_;
+  const SetupWatch watch_;
+  SetupProgress progress_;
   std::vector<int64_t> dof_;
   std::size_t nfree_ = 0;
   std::vector<const System*> broadphase_, force_, gather_;
@@ -473,9 +487,9 @@ class NewtonSolve {
 }  // namespace
 
 StaticReport solve_static_equilibrium(const Model& M, State& S, const std::vector<uint8_t>& held_bodies, int max_iterations,
-                                      double tolerance) {
+                                      double tolerance, const SetupWatch& watch) {
   const auto start = std::chrono::steady_clock::now();
-  NewtonSolve solve(M, S, held_bodies, max_iterations, tolerance);
+  NewtonSolve solve(M, S, held_bodies, max_iterations, tolerance, watch);
   if (!solve.anything_free()) return solve.rep;
   if (solve.start()) {
     solve.rounds();

@@ -47,6 +47,7 @@
 #include <vector>
 
 #include "engine/core/world.h"
+#include "engine/setup/setup_watch.h"
 
 namespace shatter {
 
@@ -65,6 +66,7 @@ struct StaticReport {
   int rounds = 0;              // Newton solves (one per release of ties)
   double residual_contact = 0; // the largest free-node force at the end with the plain contact force, N/m
   bool converged = false;      // residual <= max(tolerance * residual0, round_off) and no held tie in tension
+  bool stopped = false;        // ended by the watch's stop request (SetupWatch), not by the solve
 };
 
 // Clears the discrete crack joints' damage history (dmax at both ends and the midpoint) and a
@@ -77,8 +79,10 @@ void reset_crack_damage(const Model& model, State& state);
 // round-off, when a step no longer lowers it, or after `max_iterations` accepted steps.
 // `held_bodies` (per body, may be empty): bodies whose nodes stay where they are. The default 1e-8: the
 // round-off of the prestressed tests' forces lies at 1e-9 of the start, and what is left is
-// judged by the dynamic relaxation that follows (prestress.h) in terms of motion.
+// judged by the dynamic relaxation that follows (prestress.h) in terms of motion. `watch`: a
+// progress line after each Newton step, and a stop request polled before each.
 StaticReport solve_static_equilibrium(const Model& model, State& state, const std::vector<uint8_t>& held_bodies = {},
-                                      int max_iterations = 25, double tolerance = 1e-8);
+                                      int max_iterations = 25, double tolerance = 1e-8,
+                                      const SetupWatch& watch = {});
 
 }  // namespace shatter
