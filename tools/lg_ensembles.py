@@ -282,6 +282,86 @@ def contact_sentence(mk, rows, end_ms):
             f" (theirs {ep[0]:.3g}-{ep[-1]:.3g} ms, median {statistics.median(ep):.3g} ms).")
 
 
+# The impactor's first gap: the first stretch after its first contact in which its force stays
+# below 1 % of the run's peak (the episode test above) for at least GAP_MIN_MS; shorter dips are
+# the rattle of the first contact (0.002-0.023 ms in the v6 FTG-FTG members).
+GAP_MIN_MS = 0.05
+
+
+def contact_gaps(t_ms, force, min_ms=GAP_MIN_MS, frac=0.01):
+    """Every gap of a force history after its first contact, as (start, length, open) in ms; open:
+    it lasts to the run's end, so its length is a lower bound (kept whatever its length)."""
+    peak = max(force, default=0.0)
+    if peak <= 0:
+        return []
+    low = [f < frac * peak for f in force]
+    out, k = [], low.index(False)  # from the first contact
+    while k < len(low):
+        if not low[k]:
+            k += 1
+            continue
+        j = k
+        while j < len(low) and low[j]:
+            j += 1
+        length = (t_ms[j] if j < len(low) else t_ms[-1]) - t_ms[k]
+        if length >= min_ms or j == len(low):
+            out.append((t_ms[k], length, j == len(low)))
+        k = j
+    return out
+
+
+def first_gap(t_ms, force, min_ms=GAP_MIN_MS, frac=0.01):
+    """The first of contact_gaps, or None."""
+    g = contact_gaps(t_ms, force, min_ms, frac)
+    return g[0] if g else None
+
+
+def impactor_force(path):
+    """(times in ms, force magnitudes) of a result's probe impactor_total."""
+    import h5py
+    with h5py.File(path, "r") as f:
+        t = [x * 1e3 for x in f["series/time"][:]]
+        p = f["series/probes/impactor_total"]
+        return t, [math.hypot(a, b) for a, b in zip(p["force_x"][:], p["force_y"][:])]
+
+
+def member_gap(path):
+    """first_gap of a member's impactor force (series/probes/impactor_total), or None."""
+    return first_gap(*impactor_force(path))
+
+
+def gap_sentence(gaps):
+    """What the members' first gaps ({member: (start, length, open)}) say about their first
+    contact episodes: those whose first gap is shorter than the gap that ends an episode
+    (EPISODE_GAP_MS) go on past it, the others end there."""
+    if not gaps:
+        return ""
+    g = list(gaps.values())
+    starts = [x[0] for x in g]
+    back = [x for x in g if x[1] < EPISODE_GAP_MS and not x[2]]
+    gone = [x for x in g if x[1] >= EPISODE_GAP_MS]
+    open_short = [x for x in g if x[1] < EPISODE_GAP_MS and x[2]]
+    s = (f"- the impactor first leaves the glass (its force below 1 % of the peak for at least {GAP_MIN_MS:g} ms) at "
+         f"{min(starts):.3g}-{max(starts):.3g} ms (median {statistics.median(starts):.3g} ms) in {len(g)} of "
+         f"{len(g)} members.")
+    if back:
+        s += (f" In {len(back)} the contact comes back after {min(x[1] for x in back):.3g}-"
+              f"{max(x[1] for x in back):.3g} ms, less than the {EPISODE_GAP_MS:g} ms that ends an episode, so "
+              "their first episode goes on.")
+    if gone:
+        cut = sum(1 for x in gone if x[2])
+        s += (f" In {len(gone)} the gap lasts at least {EPISODE_GAP_MS:g} ms and the first episode ends at it"
+              + (f"; {cut} of these runs ended within that gap, so how long it lasts is not known" if cut else "")
+              + ".")
+    if open_short:
+        s += (f" In {len(open_short)} the run ended within its first gap, {min(x[1] for x in open_short):.3g}-"
+              f"{max(x[1] for x in open_short):.3g} ms after it began: whether the contact comes back is not shown.")
+    if back:
+        s += (f" A first episode thus ends at the first of the impactor's gaps that reaches {EPISODE_GAP_MS:g} ms, "
+              "after the shorter gaps before it; what sets the gaps' lengths is not known.")
+    return s
+
+
 def experiment_sentence(mk, b):
     """Whether the model's interval for P(bottom first) and the specimens' overlap."""
     if mk not in SEED_COUNTS or not b["done"]:
@@ -330,6 +410,8 @@ def section(src, mk, out, name):
              (f"The runs end at {end_ms:.3g} ms; in {cut} members the contact lasts to within 5 % of the end, so "
               "their contact figures are cut by it." if end_ms else "")]
     lines += [x for x in [release_sentence(d, rows, end_ms or 0.0)] if x] + [""]
+    gaps = {int(r["member"]): member_gap(h5) for r in rows if r["status"] == "done"
+            and os.path.exists(h5 := os.path.join(d, f"member-{int(r['member']):04d}.h5"))}
     lines += [
              "| quantity | n | mean | sd | 95 % interval of the mean | quartiles | deterministic | members below / equal / above it |",
              "|---|---|---|---|---|---|---|---|"]
@@ -350,6 +432,9 @@ def section(src, mk, out, name):
                      f"{max(n for _, n, _ in inexact)} broken joints had a penalty held at the step's cap, too low "
                      f"for the exact fracture energy (each dissipated up to {max(e for _, _, e in inexact):.3g} J/m^2 "
                      "more than G; the members' logs).")
+    gs = gap_sentence({k: v for k, v in gaps.items() if v})
+    if gs:
+        lines.append(gs)
     steps = step_sentence(src, d, mk)
     if steps:
         lines.append(steps)

@@ -52,6 +52,34 @@ class KeptSections(unittest.TestCase):
         self.assertEqual(le.contact_sentence("HSG-HSG", rows, 5.0), "")
         self.assertEqual(le.contact_sentence("FTG-ANG", rows[4:], 5.0), "")
         self.assertEqual(le.contact_sentence("FTG-FTG", rows, 0.3), "")  # runs to 0.3 ms show no episode whole
+    def test_the_first_gap_of_a_force_history(self):
+        t = [0.01 * k for k in range(40)]  # ms
+        f = [0, 0, 5, 9, 100, 0, 7, 50, 60] + [0] * 10 + [30, 40] + [0] * 19  # peak 100, low below 1
+        # The dip at 0.05 ms lasts 0.01 ms (< 0.05): rattle. The gap from 0.09 ms lasts to the
+        # return at 0.19 ms: 0.1 ms. The last one, from 0.21 ms, runs to the end: open, 0.18 ms.
+        self.assertEqual(le.first_gap(t, f)[2], False)
+        self.assertAlmostEqual(le.first_gap(t, f)[0], 0.09)
+        self.assertAlmostEqual(le.first_gap(t, f)[1], 0.10)
+        start, length, is_open = le.first_gap(t, f, min_ms=0.15)
+        self.assertAlmostEqual(start, 0.21)
+        self.assertAlmostEqual(length, 0.18)
+        self.assertTrue(is_open)
+        self.assertIsNone(le.first_gap(t, [0.0] * 40))
+
+    def test_the_gap_sentence_splits_the_members_at_the_episode_gap(self):
+        gaps = {1: (0.37, 0.15, False), 2: (0.44, 0.19, False), 3: (0.366, 0.2, True)}
+        s = le.gap_sentence(gaps)
+        self.assertIn("at 0.366-0.44 ms (median 0.37 ms) in 3 of 3 members", s)
+        self.assertIn("In 2 the contact comes back after 0.15-0.19 ms", s)
+        self.assertIn("In 1 the gap lasts at least 0.2 ms and the first episode ends at it; 1 of these runs ended "
+                      "within that gap", s)
+        self.assertIn("ends at the first of the impactor's gaps that reaches 0.2 ms", s)
+        self.assertNotIn("comes back", le.gap_sentence({3: (0.366, 0.25, False)}))
+        self.assertEqual(le.gap_sentence({}), "")
+        cut = le.gap_sentence({1: (0.22, 0.06, False), 2: (0.25, 0.05, True)})
+        self.assertIn("In 1 the contact comes back after 0.06-0.06 ms", cut)
+        self.assertIn("In 1 the run ended within its first gap, 0.05-0.05 ms after it began", cut)
+
     def test_wilson_hand_values(self):
         # 3 of 10: centre (0.3 + 1.92/10) / 1.384, half-width 1.96 sqrt(0.021 + 0.00960) / 1.384 = 0.2477
         lo, hi = le.wilson(3, 10)
