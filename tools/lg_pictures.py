@@ -234,6 +234,9 @@ def main():
         done = set()
         for want in (float(v) for v in a.times.split(",")):
             t, key = min(frames, key=lambda fk: abs(fk[0] - want))
+            if want > frames[-1][0] and t != want:
+                print(f"no frame at {want * 1e3:.4g} ms: the result's last frame, at {frames[-1][0] * 1e3:.4g} ms, "
+                      "stands for it")
             if key in done:
                 continue
             done.add(key)
