@@ -38,7 +38,11 @@ bool same_bits(const std::vector<double>& a, const std::vector<double>& b, std::
 
 TEST(TimeStop, TheRunEndsWhenTheProbeHasHadNoForceForZeroFor) {
   const std::string a = testing::temp_path("time_stop_a.h5"), b = testing::temp_path("time_stop_b.h5");
-  World stopped = testing::world_from(discs(true)), full = testing::world_from(discs(false));
+  // Frames every 15 us: the released run's last regular one is at 30 us, before it ends.
+  auto framed = [](std::string text) {
+    return text.replace(text.find("series_every = 1e-7\n"), 20, "series_every = 1e-7\nframes_every = 1.5e-5\n");
+  };
+  World stopped = testing::world_from(framed(discs(true))), full = testing::world_from(framed(discs(false)));
   RunOptions o;
   o.threads = 2;
   o.output = a;
@@ -66,6 +70,12 @@ TEST(TimeStop, TheRunEndsWhenTheProbeHasHadNoForceForZeroFor) {
   EXPECT_LT(at - last, kZeroFor + kSeries * 1.001);
   EXPECT_LT(at, 0.9 * kEnd);
   EXPECT_FALSE(fb.has_attr("/meta", "released_at"));
+  // Its last frame is the state it ended in (what a picture or a fragment count of the end reads).
+  std::size_t frames = 0;
+  while (fa.exists(fmt::format("/frames/{:06d}", frames))) ++frames;
+  ASSERT_GT(frames, 1u);
+  EXPECT_EQ(fa.read_attr_double(fmt::format("/frames/{:06d}", frames - 1), "time"), at);
+  EXPECT_LT(fa.read_attr_double(fmt::format("/frames/{:06d}", frames - 2), "time"), at);
   // What the stopped run wrote is the start of the full run's series, bit for bit.
   for (const char* d : {"/series/time", "/series/probes/hit/force_x", "/series/energy/kinetic",
                         "/series/energy/balance_error"})

@@ -136,7 +136,7 @@ def release_sentence(d, rows, end_ms):
     """Where the members ended, for an ensemble run with time.stop (their results' /meta
     released_at): empty when no member has it."""
     import h5py
-    at, reached = [], 0
+    at, reached, before = [], 0, []
     for r in rows:
         if r.get("status") != "done":
             continue
@@ -146,14 +146,20 @@ def release_sentence(d, rows, end_ms):
         with h5py.File(p, "r") as f:
             if "released_at" in f["/meta"].attrs:
                 at.append(float(f["/meta"].attrs["released_at"]) * 1e3)
+                last = max((float(g.attrs["time"]) * 1e3 for g in f["frames"].values()), default=at[-1])
+                before.append(at[-1] - last)
             else:
                 reached += 1
     if not at:
         return ""
+    where = ("where each run ended" if max(before) <= 1e-9 else
+             f"at each result's last frame, which lies {min(before):.3g}-{max(before):.3g} ms before the run's end in "
+             f"{sum(1 for b in before if b > 1e-9)} of them (the binary that ran them wrote no frame where time.stop "
+             "ended a run; it does since 2026-12-24)")
     return (f"Each member ran until the impactor had had no force for `time.stop.zero_for` (the sets in "
             f"`ensemble.txt`), at most to {end_ms:.3g} ms: {len(at)} members ended so, at {min(at):.3g}-{max(at):.3g} ms "
             f"(median {statistics.median(at):.3g} ms), and {reached} reached the end. Their fragments are counted "
-            "where each run ended, and no contact after that is simulated.")
+            f"{where}, and no contact after that is simulated.")
 
 
 def first_dt(log):

@@ -147,6 +147,9 @@ class Loop {
       if (info.sample) {
         after_sample(info);
         if (released_at_sample(info.t)) {
+          // The state it ends in is a frame, as a run's last step is (the checkpoint marks it
+          // as written only because the run ended there).
+          if (writer_ && !clock_.frame(n)) writer_->frame(model_, state_, info.t);
           result_.released = true;
           break;
         }
