@@ -434,8 +434,9 @@ def section(src, mk, out, name):
     for k, why in failed:
         lines.append(f"- member {k} failed: `{why[:400]}`")
     if inexact:
-        lines.append(f"- in {len(inexact)} of {b['done']} members, {min(n for _, n, _ in inexact)}-"
-                     f"{max(n for _, n, _ in inexact)} broken joints had a penalty held at the step's cap, too low "
+        lo, hi = min(n for _, n, _ in inexact), max(n for _, n, _ in inexact)
+        count = f"{lo} broken joint{'s' if lo > 1 else ''} each" if lo == hi else f"{lo}-{hi} broken joints"
+        lines.append(f"- in {len(inexact)} of {b['done']} members, {count} had a penalty held at the step's cap, too low "
                      f"for the exact fracture energy (each dissipated up to {max(e for _, _, e in inexact):.3g} J/m^2 "
                      "more than G; the members' logs).")
     gs = gap_sentence({k: v for k, v in gaps.items() if v})
