@@ -328,6 +328,17 @@ TEST(Prestress, TheSetUpShowsItsProgressAndStopsOnRequest) {
   EXPECT_EQ(cut.steps, 600u);  // the cap, below the relaxation's least (20,000 steps): only the cap ended it
 }
 
+// The relaxation's steps run on the run's threads (SetupOptions::threads, `shatter run
+// --threads`): the relaxed state has the same bits on one and on two (the oracle: the one-thread
+// relaxation, as every run's step is the same on any number of threads).
+TEST(Prestress, TheRelaxationGivesTheSameBitsOnTwoThreads) {
+  const SceneSpec spec = load_scene_text(ply_scene(20e6, kStrip, 0.001), "test.toml");
+  World one = build_world(spec), two = build_world(spec, SetupOptions{StartState::relaxed, {}, 2});
+  ASSERT_GT(one.report.relax.steps, 0u);
+  EXPECT_EQ(one.report.relax.steps, two.report.relax.steps);
+  for (const auto& c : testing::differing_columns(one.state, two.state)) ADD_FAILURE() << "state column " << c;
+}
+
 // A notched strip pulled apart: the left end held in x, the right end drawn at 0.3 m/s (slowly: the stress rises by E v / c = 4 MPa per wave transit, so the load is nearly uniform along the strip), a notch
 // 0.4 mm deep in the bottom face at mid-length (into the compressed surface layer only:
 // deeper, its tip would carry the core's tension concentrated and break at rest). Held ends

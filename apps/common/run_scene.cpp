@@ -46,6 +46,7 @@ SceneRunResult run_scene(const SceneRun& rq) {
   SetupOptions setup;
   setup.start = rq.resume.empty() ? StartState::relaxed : StartState::checkpoint;
   setup.watch = SetupWatch{rq.quiet, rq.stop};
+  setup.threads = rq.threads;
   World w = build_world(spec, setup);
   SceneRunResult res;
   res.result = w.settings.output.file;

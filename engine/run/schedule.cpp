@@ -190,9 +190,10 @@ std::vector<std::vector<Run>> Schedule::owned_runs(const Model& model, const Sys
   return own;
 }
 
-void Schedule::step(const Model& model, State& state, const StepInfo& info) const {
+void Schedule::step(const Model& model, State& state, const StepInfo& info, uint32_t phases) const {
+  auto wanted = [phases](const System* s) { return (phases & phase_bit(s->phase)) != 0; };
   for (const System* s : active_)
-    if (s->phase == Phase::broadphase) s->run(model, state, info, lanes_);
+    if (s->phase == Phase::broadphase && wanted(s)) s->run(model, state, info, lanes_);
   // Thread p of P takes part p (engine/core/parts.h). The static partitioner splits [0, P) into
   // P pieces and hands piece p to the arena's slot p: the calling thread keeps part 0.
   const std::size_t parts = static_cast<std::size_t>(tbb::this_task_arena::max_concurrency());
@@ -209,7 +210,7 @@ void Schedule::step(const Model& model, State& state, const StepInfo& info) cons
   const bool owned = parts == parts_;
   std::atomic<std::size_t> next[kMaxForce];  // the shared block counters (no allocation per step)
   for (auto& c : next) c.store(0, std::memory_order_relaxed);
-  if (!force_.empty())
+  if (!force_.empty() && (phases & phase_bit(Phase::force)))
     each_part([&](std::size_t p) {
       for (std::size_t i = 0; i < force_.size(); ++i) {
         const System* s = force_[i];
@@ -224,6 +225,7 @@ void Schedule::step(const Model& model, State& state, const StepInfo& info) cons
   for (std::size_t i = 0; i < passes_.size(); ++i) {
     const auto& pass = passes_[i];
     if (pass[0]->phase == Phase::sample && !info.sample) continue;
+    if (pass.size() == 1 && !wanted(pass[0])) continue;
     if (pass.size() == 1 && !pass_runs_[i].empty()) {
       each_part([&](std::size_t p) {
         Part part{p, parts};
@@ -241,7 +243,8 @@ void Schedule::step(const Model& model, State& state, const StepInfo& info) cons
       const std::size_t n = model.nodes.size();
       const std::size_t end = part_bound(std::size_t{0}, n, p + 1, parts);
       for (std::size_t b = part_bound(std::size_t{0}, n, p, parts); b < end; b += kNodeGrain)
-        for (const System* s : pass) s->nodes(model, state, info, lanes_, b, std::min(end, b + kNodeGrain));
+        for (const System* s : pass)
+          if (wanted(s)) s->nodes(model, state, info, lanes_, b, std::min(end, b + kNodeGrain));
     });
   }
 }

@@ -71,7 +71,12 @@ class Schedule {
   // how the systems with lane paths take their entities (Lanes::one: the one-entity
   // reference that tests and benchmarks compare against), the same bits either way.
   explicit Schedule(const Model& model, std::size_t parts = 0, Lanes lanes = Lanes::widest);
-  void step(const Model& model, State& state, const StepInfo& info) const;
+  // The phases a step runs, as a mask of phase_bit(Phase): all of them, or a subset (the
+  // set-up's relaxation, engine/setup/prestress.h, runs no constraint, topology or sample
+  // phase). A fused node pass runs those of its systems whose phase is in the mask, in order.
+  static constexpr uint32_t phase_bit(Phase p) { return 1u << static_cast<unsigned>(p); }
+  static constexpr uint32_t kEveryPhase = 0xffu;
+  void step(const Model& model, State& state, const StepInfo& info, uint32_t phases = kEveryPhase) const;
   const std::vector<const System*>& systems() const { return active_; }
   std::string describe() const;
 

@@ -11,6 +11,7 @@
 #include <unordered_map>
 
 #include <spdlog/fmt/fmt.h>
+#include <tbb/task_arena.h>
 
 #include "engine/setup/mass_scaling.h"
 #include "engine/core/assembled_step.h"
@@ -937,9 +938,11 @@ void set_time_step(const SceneSpec& spec, Model& M, std::string& limiter, double
 }
 
 // A residual stress field: relax to static equilibrium before t = 0 (engine/setup/prestress.h).
-void relax(const SceneSpec& spec, World& w, const SetupWatch& watch) {
+void relax(const SceneSpec& spec, World& w, const SetupWatch& watch, int threads) {
   if (w.model.triangles.s0xx.empty()) return;
-  const RelaxReport r = relax_prestress(w, spec, kRelaxMaxSteps, kRelaxTolerance, true, watch);
+  RelaxReport r;
+  tbb::task_arena arena(std::max(threads, 1));
+  arena.execute([&] { r = relax_prestress(w, spec, kRelaxMaxSteps, kRelaxTolerance, true, watch); });
   PrestressReport& P = w.report.relax;
   P.stopped = r.stopped;
   if (r.stopped) return;
@@ -1064,7 +1067,7 @@ World build_world(const SceneSpec& spec, std::vector<RawMesh> meshes, const Setu
   initial_state(spec, M, w.state);
   set_time_step(spec, M, w.report.dt_limiter, w.report.dt_unraised, w.report.assembled);
   if (options.start == StartState::relaxed)
-    relax(spec, w, options.watch);
+    relax(spec, w, options.watch, options.threads);
   else
     w.report.relax.from_checkpoint = !M.triangles.s0xx.empty();
   return w;

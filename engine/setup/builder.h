@@ -24,6 +24,7 @@ enum class StartState { relaxed, checkpoint };
 struct SetupOptions {
   StartState start = StartState::relaxed;
   SetupWatch watch;
+  int threads = 1;  // the relaxation's steps on this many threads (the run's; the same bits on any)
 };
 
 World build_world(const SceneSpec& spec, const SetupOptions& options = {});

@@ -156,12 +156,12 @@ RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps,
     ea += E * M.triangles.area0[t];
   }
   auto amplitude = [&](double energy) { return area > 0 ? std::sqrt(2.0 * (ea / area) * energy / area) : 0.0; };
+  // The relaxation's step: the run's phases up to the viscous term, on the current arena's
+  // threads (the run's; the same bits on any number, as a run's step).
   const Schedule schedule(M);
-  std::vector<const System*> run;
-  for (const System* s : schedule.systems())
-    if (s->phase == Phase::broadphase || s->phase == Phase::force || s->phase == Phase::gather ||
-        s->phase == Phase::viscous || s->phase == Phase::integrate)
-      run.push_back(s);
+  constexpr uint32_t relaxing = Schedule::phase_bit(Phase::broadphase) | Schedule::phase_bit(Phase::force) |
+                                Schedule::phase_bit(Phase::gather) | Schedule::phase_bit(Phase::integrate) |
+                                Schedule::phase_bit(Phase::viscous);
   StepInfo info = StepInfo::fixed(M.dt);
   auto kinetic = [&] {
     double ke = 0;
@@ -212,7 +212,7 @@ RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps,
                                 rep.steps, max_steps, last_peak < 1e300 ? last_peak : peak, tolerance * rep.prestress_energy,
                                 progress.elapsed(),
                                 progress.elapsed() * static_cast<double>(max_steps - rep.steps) / rep.steps));
-    for (const System* s : run) s->run(M, S, info, Lanes::widest);
+    schedule.step(M, S, info, relaxing);
     reset_crack_damage(M, S);
     if (f_first < 0) f_first = imbalance();  // without the static solve: the first step's forces
     const double ke = kinetic();
