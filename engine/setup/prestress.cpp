@@ -202,16 +202,19 @@ RelaxReport relax_prestress(World& w, const SceneSpec& spec, uint64_t max_steps,
   }
   SetupProgress progress(watch);
   for (; rep.steps < max_steps; ++rep.steps) {
-    if (rep.steps % 256 == 0 && watch.stopped()) {
-      rep.stopped = true;
-      return rep;
+    // Every 256 steps: the stop request, and the progress line when one is due.
+    if (rep.steps % 256 == 0) {
+      if (watch.stopped()) {
+        rep.stopped = true;
+        return rep;
+      }
+      if (rep.steps > 0 && progress.due())
+        progress.show(fmt::format("set-up: relaxing the residual stress, step {} of at most {}: last kinetic energy "
+                                  "peak {:.3g} J/m (converged below {:.3g}), {:.0f} s, at most {:.0f} s more",
+                                  rep.steps, max_steps, std::isfinite(last_peak) ? last_peak : peak,
+                                  tolerance * rep.prestress_energy, progress.elapsed(),
+                                  progress.elapsed() * static_cast<double>(max_steps - rep.steps) / rep.steps));
     }
-    if (progress.due() && rep.steps > 0)
-      progress.show(fmt::format("set-up: relaxing the residual stress, step {} of at most {}: last kinetic energy peak "
-                                "{:.3g} J/m (converged below {:.3g}), {:.0f} s, at most {:.0f} s more",
-                                rep.steps, max_steps, last_peak < 1e300 ? last_peak : peak, tolerance * rep.prestress_energy,
-                                progress.elapsed(),
-                                progress.elapsed() * static_cast<double>(max_steps - rep.steps) / rep.steps));
     schedule.step(M, S, info, relaxing);
     reset_crack_damage(M, S);
     if (f_first < 0) f_first = imbalance();  // without the static solve: the first step's forces

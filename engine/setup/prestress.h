@@ -43,6 +43,9 @@ struct RelaxReport {
   bool stopped = false;        // ended by the watch's stop request: the state is neither relaxed nor usable
 };
 
+constexpr uint64_t kRelaxMaxSteps = 200000;  // the relaxation's step cap (the builder's)
+constexpr double kRelaxTolerance = 1e-9;     // of the field's energy (the builder's)
+
 // Static equilibrium of the prestressed world (positions only; velocities, counters and
 // accumulated works are reset afterwards, and state.energy0 holds the stored energy at t = 0).
 // First a static Newton solve (static_equilibrium.h: contact by its normal force only), which
@@ -66,8 +69,6 @@ struct RelaxReport {
 // warning that gives the remaining amplitude.
 // `static_solve` false: the dynamic relaxation alone (the tests compare the two). `watch`: a
 // progress line for the static solve and the relaxation, and a stop request polled in both.
-constexpr uint64_t kRelaxMaxSteps = 200000;  // the relaxation's step cap
-constexpr double kRelaxTolerance = 1e-9;     // of the field's energy
 RelaxReport relax_prestress(World& world, const SceneSpec& spec, uint64_t max_steps = kRelaxMaxSteps,
                             double tolerance = kRelaxTolerance,
                             bool static_solve = true, const SetupWatch& watch = {});
