@@ -5,6 +5,8 @@
 #include <cmath>
 #include <filesystem>
 
+#include <spdlog/fmt/fmt.h>
+
 #include "engine/io/hdf5_file.h"
 #include "engine/setup/builder.h"
 #include "engine/run/schedule.h"
@@ -200,13 +202,13 @@ TEST(Fracture, DeterministicWithFracture) {
   for (const auto& d : names) EXPECT_TRUE(read_raw(a, d) == read_raw(b, d)) << "dataset " << d << " differs";
 }
 
-// Drawn strengths (a Weibull surface draw on a 2 mm ANG plate): a joint whose draw needs more
-// than its material's strength would is raised at most to (h0 / tau)^2, tau the smallest
-// h0 / sqrt(p) over the joints at the material's own strength, so that the draws do not
-// shorten the step below what that strength needs. Oracle: the rule written here from the
-// formulas (4/3 h0 f^2 / (s G), s = 1/2), joint by joint; the warning counts the capped joints
-// whose pre-peak work 4/3 h0 f^2 / p still reaches G.
-TEST(Fracture, DrawnStrengthsRaiseThePenaltyOnlyToTheStepOfTheMaterialsOwn) {
+// Drawn strengths (a Weibull surface draw on a 2 mm ANG plate): every joint takes the penalty
+// its own strengths need for the exact energy, max(p, 4/3 h0 f^2 / (s G)), s = 1/2, however
+// far into the tail its draw lies; so its pre-peak work is at most G / 2 and no warning is
+// left. Oracle: that formula, joint by joint. The report counts the joints raised beyond what
+// the material's own 45 MPa needs at their length, and the smallest h0 / sqrt(p) with and
+// without the draws, written here from the same formulas.
+TEST(Fracture, DrawnStrengthsTakeThePenaltyTheirExactEnergyNeeds) {
   const std::string drawn = "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n"
                             "[materials.glass.fracture.strength]\nmodulus = 6.0\nscale = 5.0e7\nflaws = \"surface\"\n"
                             "reference = 0.01\nseed = 1\n";
@@ -215,35 +217,28 @@ TEST(Fracture, DrawnStrengthsRaiseThePenaltyOnlyToTheStepOfTheMaterialsOwn) {
   auto need = [](double h, double ft, double fs) {
     return std::max({700e9, 4.0 / 3.0 * h * ft * ft / 5.0, 4.0 / 3.0 * h * fs * fs / 5.0});
   };
-  double tau = INFINITY;
-  for (std::size_t j = 0; j < J.size(); ++j) tau = std::min(tau, J.h0[j] / std::sqrt(need(J.h0[j], 45e6, 45e6)));
-  std::size_t capped = 0, inexact = 0;
+  std::size_t drawn_above = 0;
   for (std::size_t j = 0; j < J.size(); ++j) {
     const double own = need(J.h0[j], 45e6, 45e6), n = need(J.h0[j], J.f_t[j], J.f_s[j]);
-    const double cap = (J.h0[j] / tau) * (J.h0[j] / tau);
-    const double expected = n <= own || n <= cap ? n : std::max(700e9, cap);
-    EXPECT_NEAR(J.penalty[j], expected, 1e-12 * expected) << "joint " << j << " f_t " << J.f_t[j];
-    if (J.penalty[j] < n * (1 - 1e-12)) ++capped;
-    if (4.0 / 3.0 * J.h0[j] * J.f_t[j] * J.f_t[j] / J.penalty[j] >= 10.0) ++inexact;
+    EXPECT_NEAR(J.penalty[j], n, 1e-12 * n) << "joint " << j << " f_t " << J.f_t[j];
+    EXPECT_LE(4.0 / 3.0 * J.h0[j] * J.f_t[j] * J.f_t[j] / J.penalty[j], 5.0 * (1 + 1e-12)) << "joint " << j;
+    if (J.penalty[j] > own) ++drawn_above;
   }
-  EXPECT_GT(capped, 0u) << "the case should cap some draws";
-  EXPECT_EQ(w.report.penalty[0].capped, capped);
-  EXPECT_EQ(w.report.penalty[0].inexact, inexact);
-  EXPECT_EQ(w.report.warnings.size(), inexact ? 1u : 0u);
+  EXPECT_GT(drawn_above, 0u) << "the case should draw some strengths above the material's";
+  EXPECT_TRUE(w.report.warnings.empty()) << w.report.warnings.front();
+  EXPECT_EQ(w.report.penalty[0].drawn, drawn_above);
+  EXPECT_NE(penalty_summary(w).find(fmt::format("{} of them for a drawn strength", drawn_above)), std::string::npos)
+      << penalty_summary(w);
+  // The step the report gives for the material's own strength is that of the same plate
+  // without the draws (the step reads only the penalties), and the draws' stiffer joints
+  // shorten it.
   const World own = world_from(plate_scene(0.04, 0.01, 0.002, 1e-6,
                                            "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n"));
-  // After a run, the broken ones among the inexact are counted: mark one of them broken.
-  World ran = world_from(plate_scene(0.04, 0.01, 0.002, 1e-6, drawn));
-  EXPECT_TRUE(inexact_broken_summary(ran).empty());
-  for (std::size_t j = 0; j < J.size(); ++j)
-    if (4.0 / 3.0 * J.h0[j] * J.f_t[j] * J.f_t[j] / J.penalty[j] >= 10.0) {
-      ran.state.joints.broken[j] = 1;
-      break;
-    }
-  ASSERT_GT(inexact, 0u) << "the case should leave some draws inexact";
-  EXPECT_EQ(inexact_broken_summary(ran).rfind("1 broken joints", 0), 0u) << inexact_broken_summary(ran);
-  std::printf("%zu of %zu joints capped (%zu inexact); stable step %.4g s with the draws, %.4g s at the material's own "
-              "strength\n", capped, J.size(), inexact, w.model.dt_stable, own.model.dt_stable);
+  EXPECT_EQ(w.report.dt_undrawn, own.model.dt_stable);
+  EXPECT_LT(w.model.dt_stable, w.report.dt_undrawn);
+  EXPECT_EQ(own.report.dt_undrawn, 0.0);
+  std::printf("%zu of %zu joints above the material's own need; stable step %.4g s with the draws, %.4g s at the "
+              "material's own strength\n", drawn_above, J.size(), w.model.dt_stable, own.model.dt_stable);
 }
 
 // The crack systems are scheduled only when a body cracks.

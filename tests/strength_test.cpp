@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numeric>
 
 #include <spdlog/fmt/fmt.h>
@@ -86,7 +87,8 @@ TEST(Strength, UniformVariatesAreUniformAndRepeatable) {
   EXPECT_NE(uniform_draw(7, 2, 11), uniform_draw(7, 3, 11));
 }
 
-// The surface shares weighted by c^(2m) sum to the free surface on any mesh, and the bar's
+// The surface shares weighted by c^(2m) sum to the free surface on any mesh, each on the most
+// nearly normal joint at a face node, and the bar's
 // first-peak stress over 400 seeds follows the weakest link of its surface at both sizes:
 // mean within 4 standard errors (sd / 20), standard deviation within 4 of its standard errors
 // (about sd / sqrt(2 n)), and the Kolmogorov-Smirnov distance below 1.63 / sqrt(n) (the 1 %
@@ -107,6 +109,27 @@ TEST(Strength, BarSurfaceWeakestLinkDoesNotDependOnTheMesh) {
       weighted += J.flaw_share[j] * std::pow(std::abs(uy) / std::hypot(ux, uy), 2 * kM);
     }
     EXPECT_NEAR(weighted, 2 * kL, 1e-12) << "mesh " << mesh;  // the top and bottom faces
+    // Each drawing joint is the most nearly normal joint at one of its ends on a face (the
+    // rule of strength.h), so no joint draws because it barely faces the surface.
+    std::map<uint32_t, double> best;  // face node -> the largest |sin| of its joints to the face
+    auto sine = [&](uint32_t j) {
+      const double ux = M.nodes.x0[J.i1[j]] - M.nodes.x0[J.i0[j]], uy = M.nodes.y0[J.i1[j]] - M.nodes.y0[J.i0[j]];
+      return std::abs(uy) / std::hypot(ux, uy);
+    };
+    auto on_face = [&](uint32_t n) { return M.nodes.y0[n] == 0.0 || M.nodes.y0[n] == kH; };
+    for (uint32_t j = M.crack_begin; j < M.crack_end; ++j)
+      for (uint32_t n : {J.i0[j], J.i1[j]})
+        if (on_face(n)) best[n] = std::max(best[n], sine(j));
+    std::size_t drawing = 0;
+    for (uint32_t j = M.crack_begin; j < M.crack_end; ++j) {
+      if (!(J.flaw_share[j] > 0)) continue;
+      ++drawing;
+      bool wins = false;
+      for (uint32_t n : {J.i0[j], J.i1[j]}) wins = wins || (on_face(n) && sine(j) == best[n]);
+      EXPECT_TRUE(wins) << "joint " << j << " draws but is not the most nearly normal at a face node";
+    }
+    EXPECT_GT(drawing, 0u);
+    EXPECT_LE(drawing, best.size()) << "at most one drawing joint per face node";
     std::vector<double> s(n);
     for (int k = 0; k < n; ++k) {
       spec.materials[0].fracture.strength.seed = static_cast<uint64_t>(k + 1);

@@ -103,7 +103,6 @@ SceneRunResult run_scene(const SceneRun& rq) {
     throw;
   }
   log.info("result: {} (ParaView: {})", res.result, ResultWriter::xdmf_path(res.result));
-  if (const std::string s = inexact_broken_summary(w); !s.empty()) log.warn("{}", s);
   const MemoryUse mem = component_memory(w.model, w.state);
   const double ntri = static_cast<double>(std::max<std::size_t>(w.model.triangles.size(), 1));
   log.info("memory: components {} ({:.0f} bytes per triangle), peak resident {} ({:.0f} bytes per triangle)",

@@ -60,8 +60,7 @@ struct PrestressReport {
 // fracture energy stays exact (crack::extents).
 struct RaisedPenalty {
   std::size_t joints = 0, raised = 0;  // crack joints of the material, those raised
-  std::size_t capped = 0, inexact = 0; // raised less than their drawn strength needs; of those, not exact
-  double needed = 0, excess = 0;       // of the inexact: the largest penalty needed (Pa), work over G (J/m^2)
+  std::size_t drawn = 0;               // raised beyond what the material's own strength needs at their length
   double material_penalty = 0;         // the material's penalty, Pa
   double largest = 0;                  // the largest joint penalty, Pa
 };
@@ -83,6 +82,8 @@ struct SetupReport {
   std::string dt_limiter;          // which entity set the step estimate
   std::vector<RaisedPenalty> penalty;  // per material (engine/setup/builder.cpp joint_extents)
   double dt_unraised = 0;          // the stable step with the materials' own penalties (0: none raised), s
+  double dt_undrawn = 0;           // the stable step with the penalties the materials' own strengths need
+                                   // (0: no drawn strength took more), s
   AssembledLimit assembled;        // time.step_bound = "assembled"
 };
 

@@ -591,53 +591,22 @@ void build_sensors(const SceneSpec& spec, const Build& B, Model& M) {
   build_sections(spec, M);
 }
 
-// The warning for crack joints whose capped penalty is too low for the exact fracture energy:
-// per material, how many, the largest penalty they would need and the largest excess
-// 2/3 f o_p = 4/3 h f^2 / p over G.
-void warn_inexact_joints(const Model& M, const std::vector<RaisedPenalty>& raised, std::vector<std::string>& warnings) {
-  for (uint32_t m = 0; m < M.materials.size(); ++m) {
-    const RaisedPenalty& r = raised[m];
-    if (!r.inexact) continue;
-    warnings.push_back(fmt::format(
-        "material \"{}\": {} joints draw strengths whose exact fracture energy needs a penalty (up to {:.4g} Pa) "
-        "beyond the cap that keeps the step that of the material's own strength; they keep softening that "
-        "dissipates G after the peak, so they dissipate up to {:.4g} J/m^2 more than G = {:.4g} J/m^2 if they break",
-        M.materials.name[m], r.inexact, r.needed, r.excess, M.crack.g1[m]));
-  }
-}
-
-// The step a joint's penalty allows goes as h0 / sqrt(p). Per material, the smallest of that
-// over its joints with the material's own strengths (raised for them): a joint whose drawn
-// strength needs more is raised at most to (h0 / that)^2, so the draws never shorten the step
-// below what the material's own strength needs.
-std::vector<double> step_scale(const Model& M) {
-  std::vector<double> tau(M.materials.size(), std::numeric_limits<double>::infinity());
-  for (uint32_t j = M.crack_begin; j < M.crack_end; ++j) {
-    const uint32_t m = M.joints.material[j];
-    const double p = crack::extents(M.crack, m, M.joints.h0[j]).penalty;
-    tau[m] = std::min(tau[m], M.joints.h0[j] / std::sqrt(p));
-  }
-  return tau;
-}
-
 // The peak and softening extents and the penalty of every crack joint from its own strengths
 // (after assign_strengths); an interface joint's law has no per-joint extents. Per material,
-// how many joints took a penalty above the material's to keep the fracture energy exact.
-void joint_extents(Model& M, std::vector<RaisedPenalty>& raised, std::vector<std::string>& warnings) {
+// how many joints took a penalty above the material's to keep the fracture energy exact, and
+// how many of them for a drawn strength above the material's own.
+void joint_extents(Model& M, std::vector<RaisedPenalty>& raised) {
   auto& J = M.joints;
   const auto& C = M.crack;
   const std::size_t nj = J.size();
   for (auto* v : {&J.penalty, &J.o_p, &J.s_p, &J.o_t, &J.s_t}) v->assign(nj, 0.0);
   raised.assign(M.materials.size(), RaisedPenalty{});
   for (uint32_t m = 0; m < M.materials.size(); ++m) raised[m].material_penalty = C.penalty[m];
-  const std::vector<double> tau = step_scale(M);
   for (uint32_t j = M.crack_begin; j < M.crack_end; ++j) {
     const uint32_t m = J.material[j];
     const double h0 = J.h0[j];
-    const double need = crack::extents(C, m, h0, J.f_t[j], J.f_s[j]).penalty;
-    const double cap = need > crack::extents(C, m, h0).penalty ? (h0 / tau[m]) * (h0 / tau[m])
-                                                                : std::numeric_limits<double>::infinity();
-    const crack::Extents e = crack::extents(C, m, h0, J.f_t[j], J.f_s[j], cap);
+    const crack::Extents e = crack::extents(C, m, h0, J.f_t[j], J.f_s[j]);
+    const double own = crack::extents(C, m, h0).penalty;
     J.penalty[j] = e.penalty;
     J.o_p[j] = e.o_p;
     J.s_p[j] = e.s_p;
@@ -646,15 +615,9 @@ void joint_extents(Model& M, std::vector<RaisedPenalty>& raised, std::vector<std
     RaisedPenalty& r = raised[m];
     ++r.joints;
     if (e.penalty > C.penalty[m]) ++r.raised;
-    if (e.penalty < need) ++r.capped;
+    if (e.penalty > own) ++r.drawn;
     r.largest = std::max(r.largest, e.penalty);
-    if (!e.exact_ok) {
-      ++r.inexact;
-      r.needed = std::max(r.needed, need);
-      r.excess = std::max(r.excess, 2.0 / 3.0 * std::max(J.f_t[j] * e.o_p, J.f_s[j] * e.s_p));
-    }
   }
-  warn_inexact_joints(M, raised, warnings);
 }
 
 // Joints: ids mapped to the new node and triangle numbering, the discrete crack joints first
@@ -908,21 +871,32 @@ DtEstimate step_estimate(const SceneSpec& spec, Model& M, AssembledLimit& assemb
 // The time step: safety times the estimate, or the scene's own (refused above the estimate).
 // The stable step, and where a joint's penalty was raised the step its material's own penalty
 // would give (what the exact fracture energy costs).
-void set_time_step(const SceneSpec& spec, Model& M, std::string& limiter, double& dt_unraised, AssembledLimit& assembled) {
+// The stable step were the crack joints' penalties `penalty` instead (0 where they are the
+// joints' own): the element bounds, with the assembled step scaled by its gain over them (a
+// second measurement would double the setup's cost).
+double step_with_penalties(Model& M, std::vector<double> penalty, const AssembledLimit& assembled) {
+  if (penalty == M.joints.penalty) return 0;
+  std::swap(penalty, M.joints.penalty);
+  std::vector<double> gain = std::move(M.triangles.step_gain);
+  const double dt = estimate_stable_dt(M).dt * (assembled.dt > 0 ? assembled.dt / assembled.element : 1.0);
+  M.triangles.step_gain = std::move(gain);
+  std::swap(penalty, M.joints.penalty);
+  return dt;
+}
+
+void set_time_step(const SceneSpec& spec, Model& M, std::string& limiter, SetupReport& report) {
+  AssembledLimit& assembled = report.assembled;
   const DtEstimate est = step_estimate(spec, M, assembled);
   M.dt_stable = est.dt;
-  dt_unraised = 0;
-  std::vector<double> own(M.joints.penalty.size(), 0.0);
-  for (uint32_t j = M.crack_begin; j < M.crack_end; ++j) own[j] = M.crack.penalty[M.joints.material[j]];
-  if (own != M.joints.penalty) {
-    // The element bounds with the materials' own penalties; with the assembled step, scaled by
-    // its gain over the element bounds (a second measurement would double the setup's cost).
-    std::swap(own, M.joints.penalty);
-    std::vector<double> gain = std::move(M.triangles.step_gain);
-    dt_unraised = estimate_stable_dt(M).dt * (assembled.dt > 0 ? assembled.dt / assembled.element : 1.0);
-    M.triangles.step_gain = std::move(gain);
-    std::swap(own, M.joints.penalty);
+  // What the exact energy costs: the materials' own penalties, and the penalties of the
+  // materials' own strengths (what the drawn strengths add).
+  std::vector<double> own(M.joints.penalty.size(), 0.0), undrawn = M.joints.penalty;
+  for (uint32_t j = M.crack_begin; j < M.crack_end; ++j) {
+    own[j] = M.crack.penalty[M.joints.material[j]];
+    undrawn[j] = crack::extents(M.crack, M.joints.material[j], M.joints.h0[j]).penalty;
   }
+  report.dt_unraised = step_with_penalties(M, std::move(own), assembled);
+  report.dt_undrawn = step_with_penalties(M, std::move(undrawn), assembled);
   limiter = "triangle " + std::to_string(est.triangle) + " of body \"" +
                  M.bodies.name[M.triangles.body[est.triangle]] + "\"";
   M.dt_auto = spec.dt_auto;
@@ -974,24 +948,6 @@ World build_world(const SceneSpec& spec, const SetupOptions& options) {
   return build_world(spec, mesh_scene(spec), options);
 }
 
-std::string inexact_broken_summary(const World& w) {
-  const auto& J = w.model.joints;
-  const auto& C = w.model.crack;
-  std::size_t n = 0;
-  double excess = 0;
-  for (uint32_t j = w.model.crack_begin; j < w.model.crack_end; ++j) {
-    const uint32_t m = J.material[j];
-    if (!w.state.joints.broken[j] || !C.energy_exact[m]) continue;
-    const double pre = 2.0 / 3.0 * std::max(J.f_t[j] * J.o_p[j], J.f_s[j] * J.s_p[j]);
-    if (pre < std::min(C.g1[m], C.g2[m])) continue;
-    ++n;
-    excess = std::max(excess, pre);
-  }
-  return n ? fmt::format("{} broken joints had a capped penalty too low for the exact energy (each dissipated up to "
-                         "{:.4g} J/m^2 more than G)", n, excess)
-           : std::string();
-}
-
 std::string viscous_summary(const World& w) {
   const Materials& Mat = w.model.materials;
   std::string names;
@@ -1023,13 +979,17 @@ std::string penalty_summary(const World& w) {
                        "{:.4g} Pa, so that the work before the peak is at most {:.3g} of G (energy = \"exact\"){}",
                        out.empty() ? "" : "\n", w.model.materials.name[m], P[m].raised, P[m].joints,
                        P[m].material_penalty, P[m].largest, w.model.crack.pre_peak_share[m],
-                       P[m].capped ? fmt::format("; {} joints of drawn strength held at the step's cap ({} of them "
-                                                 "inexact)", P[m].capped, P[m].inexact)
-                                   : std::string());
+                       P[m].drawn ? fmt::format("; {} of them for a drawn strength above the material's own",
+                                                P[m].drawn)
+                                  : std::string());
   }
-  if (w.report.dt_unraised > 0)
+  const SetupReport& r = w.report;
+  if (r.dt_unraised > 0)
     out += fmt::format("\nstable step {:.6g} s; {:.6g} s with the materials' own penalties ({:.3f} times the steps)",
-                       w.model.dt_stable, w.report.dt_unraised, w.report.dt_unraised / w.model.dt_stable);
+                       w.model.dt_stable, r.dt_unraised, r.dt_unraised / w.model.dt_stable);
+  if (r.dt_undrawn > 0)
+    out += fmt::format("; {:.6g} s with the penalties of the materials' own strengths (the draws' exact energy: {:.3f} "
+                       "times the steps)", r.dt_undrawn, r.dt_undrawn / w.model.dt_stable);
   return out;
 }
 
@@ -1053,7 +1013,7 @@ World build_world(const SceneSpec& spec, std::vector<RawMesh> meshes, const Setu
   build_sensors(spec, B, M);
   build_joints(B, M);
   assign_strengths(spec, M, w.report.warnings);  // the materials' strengths, or drawn (engine/setup/strength.h)
-  joint_extents(M, w.report.penalty, w.report.warnings);
+  joint_extents(M, w.report.penalty);
   assign_prestress(spec, M);  // residual stress of tempered plies (none: nothing assigned)
   build_incidence(M);
   contact_laws(spec, M);
@@ -1065,7 +1025,7 @@ World build_world(const SceneSpec& spec, std::vector<RawMesh> meshes, const Setu
   choose_viscous(spec, M, w.report.warnings);  // before the mass scaling, whose limits it changes
   apply_mass_scaling(spec, M, w.report.mass_scaling);
   initial_state(spec, M, w.state);
-  set_time_step(spec, M, w.report.dt_limiter, w.report.dt_unraised, w.report.assembled);
+  set_time_step(spec, M, w.report.dt_limiter, w.report);
   if (options.start == StartState::relaxed)
     relax(spec, w, options.watch, options.threads);
   else

@@ -43,9 +43,6 @@ std::string step_bound_summary(const World& w);
 // The materials whose damping the viscous_midpoint system takes (empty: none).
 std::string viscous_summary(const World& w);
 
-// After a run: how many broken joints were among those penalty_summary calls inexact (empty: none).
-std::string inexact_broken_summary(const World& w);
-
 // Gmsh's meshes of the scene's bodies, as build_world(spec) takes them.
 std::vector<RawMesh> mesh_scene(const SceneSpec& spec);
 

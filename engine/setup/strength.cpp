@@ -40,9 +40,30 @@ bool inside_support(const SceneSpec& spec, uint32_t body, double x, double y) {
   return false;
 }
 
-// The surface shares of the joints of material m (header: each half boundary edge shared by
-// c^(2m) / sum c^(4m) among the joints at its node). Returns the surface no joint could take.
-double surface_shares(const SceneSpec& spec, const Model& M, uint32_t mat, double modulus, std::vector<double>& share) {
+// |sin| of the angle between joint j's edge and the surface direction (tx, ty).
+double surface_sine(const Model& M, uint32_t j, double tx, double ty) {
+  const auto& J = M.joints;
+  const auto& N = M.nodes;
+  const double ux = N.x0[J.i1[j]] - N.x0[J.i0[j]], uy = N.y0[J.i1[j]] - N.y0[J.i0[j]];
+  return std::abs(ux * ty - uy * tx) / std::hypot(ux, uy);
+}
+
+// The joint at a surface point that takes its flaws (header): the one most nearly normal to
+// the surface (the largest c, the first in joint order on a tie), and its c; c 0 where every
+// joint there lies along the surface.
+std::pair<uint32_t, double> most_normal(const Model& M, const std::vector<uint32_t>& joints, double tx, double ty) {
+  std::pair<uint32_t, double> best{0, 0.0};
+  for (uint32_t j : joints)
+    if (const double c = surface_sine(M, j, tx, ty); c > best.second) best = {j, c};
+  return best;
+}
+
+// The surface shares of the joints of material m. Drawing (header): each half boundary edge
+// goes to the most nearly normal joint at its node, by (l/2) / c^(2m). Not drawing
+// (distribution = "fixed", which only marks the surface joints): shared by c^2 / sum c^4
+// among all the joints at the node. Returns the surface no joint could take.
+double surface_shares(const SceneSpec& spec, const Model& M, uint32_t mat, bool draw, double modulus,
+                      std::vector<double>& share) {
   const auto& J = M.joints;
   const auto& T = M.triangles;
   const auto& N = M.nodes;
@@ -67,13 +88,21 @@ double surface_shares(const SceneSpec& spec, const Model& M, uint32_t mat, doubl
       const double len = std::hypot(xb - xa, yb - ya), tx = (xb - xa) / len, ty = (yb - ya) / len;
       for (const PointKey p : {point_key(xa, ya), point_key(xb, yb)}) {
         auto it = at.find(p);
+        if (draw) {
+          const auto [best, c] = it == at.end() ? std::pair<uint32_t, double>{0, 0.0} : most_normal(M, it->second, tx, ty);
+          if (c > 0)
+            share[best] += 0.5 * len / std::pow(c, 2 * modulus);
+          else
+            lost += 0.5 * len;
+          continue;
+        }
         double denom = 0;
         std::vector<double> w;
         if (it != at.end())
           for (uint32_t j : it->second) {
             const double ux = N.x0[J.i1[j]] - N.x0[J.i0[j]], uy = N.y0[J.i1[j]] - N.y0[J.i0[j]];
             const double c = std::abs(ux * ty - uy * tx) / std::hypot(ux, uy);  // |sin| of edge to surface
-            w.push_back(std::pow(c, 2 * modulus));
+            w.push_back(std::pow(c, 2.0));
             denom += w.back() * w.back();
           }
         if (!(denom > 0)) {
@@ -144,7 +173,7 @@ void assign_strengths(const SceneSpec& spec, Model& M, std::vector<std::string>&
     // every joint not parallel to the surface, whatever the modulus).
     const bool draw = st.distribution == "weibull";
     const double lost =
-        st.flaws == "surface" ? surface_shares(spec, M, m, draw ? st.modulus : 1.0, J.flaw_share) : 0.0;
+        st.flaws == "surface" ? surface_shares(spec, M, m, draw, st.modulus, J.flaw_share) : 0.0;
     if (st.flaws == "volume") volume_shares(M, m, J.flaw_share);
     double total = 0;
     uint64_t rank = 0;

@@ -28,27 +28,22 @@ double softening_integral(double a, double b, double c, SofteningForm form) {
 
 double exact_penalty(double h0, double f, double g, double share) { return 4.0 / 3.0 * h0 * f * f / (share * g); }
 
-Extents extents(const CrackLaws& L, uint32_t m, double h0, double f_t, double f_s, double cap) {
+Extents extents(const CrackLaws& L, uint32_t m, double h0, double f_t, double f_s) {
   Extents e;
   e.penalty = L.penalty[m];
-  e.exact_ok = true;
   if (L.energy_exact[m]) {
     // The pre-peak work 2/3 f o_p = 4/3 h0 f^2 / p is at most the share s of G in both modes:
-    // the joint's penalty is raised where its material's is lower, up to the cap.
+    // the joint's penalty is raised where its material's is lower.
     const double s = L.pre_peak_share[m];
-    const double need = std::max({e.penalty, exact_penalty(h0, f_t, L.g1[m], s), exact_penalty(h0, f_s, L.g2[m], s)});
-    e.penalty = need <= cap ? need : std::max(e.penalty, cap);
+    e.penalty = std::max({e.penalty, exact_penalty(h0, f_t, L.g1[m], s), exact_penalty(h0, f_s, L.g2[m], s)});
   }
   e.o_p = 2.0 * h0 * f_t / e.penalty;
   e.s_p = 2.0 * h0 * f_s / e.penalty;
   if (L.energy_exact[m]) {
-    // Mode I work to failure: f_t (2/3 o_p + o_t I_z) = G_I (physics.md section 3). A capped
-    // penalty too low for it keeps the softening that dissipates G after the peak.
-    const double rn = L.g1[m] - 2.0 / 3.0 * f_t * e.o_p;
-    const double rs = L.g2[m] - 2.0 / 3.0 * f_s * e.s_p;
-    e.exact_ok = rn > 0 && rs > 0;
-    e.o_t = (rn > 0 ? rn : L.g1[m]) / (f_t * L.iz[m]);
-    e.s_t = (rs > 0 ? rs : L.g2[m]) / (f_s * L.iz[m]);
+    // Mode I work to failure: f_t (2/3 o_p + o_t I_z) = G_I (physics.md section 3); the rest
+    // after the peak, at least (1 - s) G, is positive because s < 1 (scene.cpp refuses others).
+    e.o_t = (L.g1[m] - 2.0 / 3.0 * f_t * e.o_p) / (f_t * L.iz[m]);
+    e.s_t = (L.g2[m] - 2.0 / 3.0 * f_s * e.s_p) / (f_s * L.iz[m]);
   } else {
     e.o_t = 3.0 * L.g1[m] / f_t;
     e.s_t = 3.0 * L.g2[m] / f_s;

@@ -59,18 +59,16 @@ double softening_integral(double a, double b, double c, SofteningForm form);
 
 // Peak and softening extents of one joint of reference length h0 and strengths f_t, f_s
 // (the joint's own, JointModel::f_t; the three-argument form takes its material's), and its
-// penalty: where energy = "exact", the material's penalty raised where needed, up to `cap`,
-// so that the work before the peak, 2/3 f o_p = 4/3 h0 f^2 / p, is at most pre_peak_share G
-// in either mode; the softening then dissipates the rest, so the work to failure is G. A cap
-// below the need still gives G where 2/3 f o_p < G; beyond that (exact_ok false) the joint
-// keeps the softening that dissipates G after the peak, and works 2/3 f o_p more.
+// penalty: where energy = "exact", the material's penalty raised where needed, so that the
+// work before the peak, 2/3 f o_p = 4/3 h0 f^2 / p, is at most pre_peak_share G in either
+// mode; the softening then dissipates the rest, so the work to failure is G at every joint.
+// (Until 2026-12-24 a drawn strength's raise was capped at the step of the material's own
+// strength, and a joint beyond it worked 2/3 f o_p more than G; README "Exact fracture energy".)
 struct Extents {
   double o_p, s_p, o_t, s_t;
   double penalty;  // the joint's penalty p, Pa (o_p = 2 h0 f_t / p)
-  bool exact_ok;   // false: the capped penalty is too low for the exact energy in this joint
 };
-Extents extents(const CrackLaws& laws, uint32_t material, double h0, double f_t, double f_s,
-                double cap = std::numeric_limits<double>::infinity());
+Extents extents(const CrackLaws& laws, uint32_t material, double h0, double f_t, double f_s);
 Extents extents(const CrackLaws& laws, uint32_t material, double h0);
 
 // The penalty at which the pre-peak work of a joint of length h0 and strength f is the share
