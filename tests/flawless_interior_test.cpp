@@ -28,19 +28,20 @@ std::size_t first_break(const FractureEvents& E) {
   return first;
 }
 
-std::string glass(const char* interior, double scale) {
+// `energy` "exact" (the default) or "y_geo" (the given penalty everywhere).
+std::string glass(const char* interior, double scale, const char* energy = "exact") {
   return fmt::format(
       "[materials.glass]\ndensity = 2500.0\nyoung = 70.0e9\npoisson = 0.2\n"
-      "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n"
+      "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\nenergy = \"{}\"\n"
       "[materials.glass.fracture.strength]\ndistribution = \"weibull\"\nmodulus = 7.0\nscale = {}\n"
       "flaws = \"surface\"\nreference = 0.01\nseed = 1\ninterior = \"{}\"\n",
-      scale, interior);
+      energy, scale, interior);
 }
 
 // A 20 x 10 mm plate whose long faces move apart at 0.2 m/s each, to a strain of 1.28e-3
 // (E eps = 90 MPa, twice the interior's 45 MPa).
-std::string pulled_plate(const char* interior, double scale) {
-  return "[time]\nend = 3.2e-5\n[output]\nseries_every = 1e-6\n" + glass(interior, scale) +
+std::string pulled_plate(const char* interior, double scale, const char* energy = "exact") {
+  return "[time]\nend = 3.2e-5\n[output]\nseries_every = 1e-6\n" + glass(interior, scale, energy) +
          "[[bodies]]\nname = \"plate\"\nmaterial = \"glass\"\nmesh_size = 0.001\n"
          "shape = { type = \"rectangle\", min = [0.0, 0.0], max = [0.02, 0.01] }\n"
          "[[supports]]\nbody = \"plate\"\nmin = [0.0, 0.0]\nmax = [0.02, 0.0]\nvelocity = [0.0, -0.2]\n"
@@ -53,10 +54,13 @@ std::string pulled_plate(const char* interior, double scale) {
 // The joints are elastic, so all the work done on them is stored: the fracture dissipation
 // (work less stored energy) stays within 1e-4 of the external work while they store more than
 // 1 % of it. That is the oracle of the stored energy past the peak: with the plateau's psi in
-// its place (2/3 f_t o_p + f_t (o - o_p)) the joints store 0.187 of W instead of 0.199 and the
-// difference shows as dissipation. With a flawed interior the same plate breaks joints.
+// its place (2/3 f_t o_p + f_t (o - o_p)) the joints stored 0.187 of W instead of 0.199 (measured
+// with the exact energy's raised surface joints; under Y-Geo's they store 0.207) and the
+// difference showed as dissipation. With a flawed interior the same plate breaks joints.
+// Y-Geo's energy keeps every joint at 10 E: the exact energy would give the 1e12 Pa stand-ins
+// a penalty some 1e8 times higher (4/3 h f^2 / (G / 2)) and the plate a step 1e4 times shorter.
 TEST(FlawlessInterior, APlatePulledPastTheInteriorStrengthBreaksOnlyWhereAFlawIs) {
-  World w = testing::world_from(pulled_plate("flawless", 1e12));
+  World w = testing::world_from(pulled_plate("flawless", 1e12, "y_geo"));
   ASSERT_FALSE(w.state.joints.unreached.empty());
   std::size_t unreached = 0;
   for (uint8_t u : w.state.joints.unreached) unreached += u;
@@ -81,7 +85,7 @@ TEST(FlawlessInterior, APlatePulledPastTheInteriorStrengthBreaksOnlyWhereAFlawIs
   EXPECT_LT(std::abs(testing::energy_balance(w.state)), 1e-4 * e.external_work);
   EXPECT_LT(std::abs(e.dissipated_fracture), 1e-4 * e.external_work);
 
-  World f = testing::world_from(pulled_plate("flawed", 1e12));
+  World f = testing::world_from(pulled_plate("flawed", 1e12, "y_geo"));
   EXPECT_TRUE(f.state.joints.unreached.empty());
   run_simulation(f, o, nullptr);
   std::printf("flawed: %llu broken\n", static_cast<unsigned long long>(f.state.events.broken));
@@ -144,10 +148,11 @@ TEST(FlawlessInterior, TheSameBitsOnOneAndTwoThreadsAndOnResume) {
     ADD_FAILURE() << "resumed: state column " << c << " differs";
 }
 
-// distribution = "fixed" (the deterministic beam scenes): the surface joints are the joints
-// the Weibull form draws at (a share is positive for every joint not parallel to the surface,
-// whatever the modulus), every joint keeps tensile_strength, and the interior is flawless alike.
-// Pulled past 45 MPa, the plate's first broken joint is a surface joint.
+// distribution = "fixed" (the deterministic beam scenes): the surface joints are every joint at
+// the surface not parallel to it, each keeps tensile_strength, and the others are flawless. The
+// Weibull form draws at one of them per surface node, the most nearly normal (strength.h): a
+// subset, the rest flawless too. Pulled past 45 MPa, the plate's first broken joint is a
+// surface joint.
 TEST(FlawlessInterior, AFixedStrengthMarksTheSurfaceJointsTheWeibullFormDraws) {
   std::string fixed = pulled_plate("flawless", 6e7);
   const std::size_t a = fixed.find("distribution = \"weibull\""), b = fixed.find("flaws = ");
@@ -157,14 +162,17 @@ TEST(FlawlessInterior, AFixedStrengthMarksTheSurfaceJointsTheWeibullFormDraws) {
   World f = testing::world_from(fixed), w = testing::world_from(pulled_plate("flawless", 6e7));
   const JointModel &F = f.model.joints, &W = w.model.joints;
   ASSERT_EQ(F.size(), W.size());
-  std::size_t surface = 0;
+  std::size_t surface = 0, drawing = 0;
   for (uint32_t j = f.model.crack_begin; j < f.model.crack_end; ++j) {
-    EXPECT_EQ(F.flaw_share[j] > 0, W.flaw_share[j] > 0) << "joint " << j;
-    EXPECT_EQ(F.flawless[j], W.flawless[j]) << "joint " << j;
+    if (W.flaw_share[j] > 0) EXPECT_GT(F.flaw_share[j], 0.0) << "joint " << j << " draws but is not a surface joint";
+    EXPECT_EQ(F.flawless[j], !(F.flaw_share[j] > 0)) << "joint " << j;
+    EXPECT_EQ(W.flawless[j], !(W.flaw_share[j] > 0)) << "joint " << j;
     EXPECT_EQ(F.f_t[j], 45e6) << "joint " << j;
     surface += F.flaw_share[j] > 0;
+    drawing += W.flaw_share[j] > 0;
   }
-  EXPECT_GT(surface, 20u);
+  EXPECT_GT(drawing, 20u);
+  EXPECT_LT(drawing, surface) << "the Weibull form should leave the slanted surface joints out";
   EXPECT_LT(surface, (f.model.crack_end - f.model.crack_begin) / 4);
   RunOptions o;
   o.threads = 2;
