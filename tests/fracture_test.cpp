@@ -239,6 +239,16 @@ TEST(Fracture, DrawnStrengthsTakeThePenaltyTheirExactEnergyNeeds) {
   EXPECT_EQ(own.report.dt_undrawn, 0.0);
   std::printf("%zu of %zu joints above the material's own need; stable step %.4g s with the draws, %.4g s at the "
               "material's own strength\n", drawn_above, J.size(), w.model.dt_stable, own.model.dt_stable);
+  // A stand-in scale of 1e10 Pa (strengths meant never to be reached) makes the step more than
+  // twice shorter: the build says so, naming the material and the cheaper keys.
+  std::string huge = drawn;
+  huge.replace(huge.find("scale = 5.0e7"), 13, "scale = 1.0e10");
+  const World h = world_from(plate_scene(0.04, 0.01, 0.002, 1e-6, huge));
+  ASSERT_GT(h.report.dt_undrawn, 2.0 * h.model.dt_stable);
+  ASSERT_EQ(h.report.warnings.size(), 1u);
+  EXPECT_NE(h.report.warnings[0].find("\"glass\""), std::string::npos) << h.report.warnings[0];
+  EXPECT_NE(h.report.warnings[0].find("fracture.energy = \"y_geo\""), std::string::npos) << h.report.warnings[0];
+  std::printf("%s\n", h.report.warnings[0].c_str());
 }
 
 // The crack systems are scheduled only when a body cracks.

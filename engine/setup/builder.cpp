@@ -993,6 +993,28 @@ std::string penalty_summary(const World& w) {
   return out;
 }
 
+// Where the drawn strengths' exact energy shortens the stable step more than twice against the
+// materials' own strengths (a stand-in strength for "never breaks" drawn at a huge scale does):
+// a warning naming the materials, their strongest draw and largest penalty, and the cheaper ways.
+void warn_costly_draws(const Model& M, SetupReport& r) {
+  constexpr double kCostly = 2.0;  // times the steps; the beam's scenes cost 1.0-1.3 (README)
+  if (!(r.dt_undrawn > kCostly * M.dt_stable)) return;
+  std::string names;
+  for (uint32_t m = 0; m < r.penalty.size(); ++m) {
+    if (!r.penalty[m].drawn) continue;
+    double strongest = 0;
+    for (uint32_t j = M.crack_begin; j < M.crack_end; ++j)
+      if (M.joints.material[j] == m) strongest = std::max(strongest, M.joints.f_t[j]);
+    names += fmt::format("{}\"{}\" (draws up to {:.4g} Pa, penalties up to {:.4g} Pa)", names.empty() ? "" : ", ",
+                         M.materials.name[m], strongest, r.penalty[m].largest);
+  }
+  r.warnings.push_back(fmt::format(
+      "the exact fracture energy of the drawn strengths of {} makes the stable step {:.3g} times shorter than the "
+      "materials' own strengths give ({:.4g} s against {:.4g} s); for joints that are only meant not to break, "
+      "fracture.energy = \"y_geo\" keeps the given penalty, or a lower strength.scale draws less far",
+      names, r.dt_undrawn / M.dt_stable, M.dt_stable, r.dt_undrawn));
+}
+
 // The stages, each filling its tables from the scene and what the stages before it left.
 World build_world(const SceneSpec& spec, std::vector<RawMesh> meshes, const SetupOptions& options) {
   World w;
@@ -1026,6 +1048,7 @@ World build_world(const SceneSpec& spec, std::vector<RawMesh> meshes, const Setu
   apply_mass_scaling(spec, M, w.report.mass_scaling);
   initial_state(spec, M, w.state);
   set_time_step(spec, M, w.report.dt_limiter, w.report);
+  warn_costly_draws(M, w.report);
   if (options.start == StartState::relaxed)
     relax(spec, w, options.watch, options.threads);
   else
