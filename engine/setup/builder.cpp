@@ -868,9 +868,6 @@ DtEstimate step_estimate(const SceneSpec& spec, Model& M, AssembledLimit& assemb
   return e;
 }
 
-// The time step: safety times the estimate, or the scene's own (refused above the estimate).
-// The stable step, and where a joint's penalty was raised the step its material's own penalty
-// would give (what the exact fracture energy costs).
 // The stable step were the crack joints' penalties `penalty` instead (0 where they are the
 // joints' own): the element bounds, with the assembled step scaled by its gain over them (a
 // second measurement would double the setup's cost).
@@ -884,6 +881,9 @@ double step_with_penalties(Model& M, std::vector<double> penalty, const Assemble
   return dt;
 }
 
+// The time step: safety times the estimate, or the scene's own (refused above the estimate).
+// The stable step, and where a joint's penalty was raised the steps its material's own penalty
+// and its material's own strength would give (what the exact fracture energy costs).
 void set_time_step(const SceneSpec& spec, Model& M, std::string& limiter, SetupReport& report) {
   AssembledLimit& assembled = report.assembled;
   const DtEstimate est = step_estimate(spec, M, assembled);
