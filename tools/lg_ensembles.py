@@ -515,8 +515,16 @@ def seed_model_paragraph(summary_rows):
     return said + ("Here " + "; ".join(parts) + "." if parts else "")
 
 
+USAGE = ("usage: lg_ensembles.py [RESULTS_DIR] [--name NAME] [--out DIR]\n"
+         "  RESULTS_DIR: lg-impact --members's --out-dir (default results/lg-ensembles), its\n"
+         "  MK-ensemble/beam.json read; writes DIR/NAME.md (default docs/results/ensembles.md)")
+
+
 def main():
     args = [a for a in sys.argv[1:]]
+    if "-h" in args or "--help" in args:
+        print(USAGE)
+        return
     out = "docs/results"
     if "--out" in args:
         i = args.index("--out")
@@ -527,7 +535,12 @@ def main():
         i = args.index("--name")
         name = args[i + 1]
         del args[i:i + 2]
+    unknown = [a for a in args if a.startswith("-")]
+    if unknown or len(args) > 1:
+        sys.exit(f"lg_ensembles.py: unexpected argument {(unknown or args[1:])[0]!r}\n{USAGE}")
     src = args[0] if args else "results/lg-ensembles"
+    if not os.path.isdir(src):  # a clone without results/: the page keeps the sections it has
+        print(f"lg_ensembles.py: {src}: no such directory; the page keeps its sections", file=sys.stderr)
     os.makedirs(os.path.join(out, name), exist_ok=True)
     for mk, text in split_page(os.path.join(out, name + ".md")).items():
         if not os.path.exists(os.path.join(out, name, mk + ".md")):

@@ -128,6 +128,27 @@ class KeptSections(unittest.TestCase):
             generate(os.path.join(t, "no-runs-here"), out)
             self.assertEqual(open(os.path.join(out, "ens.md")).read(), page)
 
+    def test_an_unknown_option_is_refused_and_writes_nothing(self):
+        # `--help` once wrote the default page from a results directory named "--help".
+        with tempfile.TemporaryDirectory() as t:
+            argv = sys.argv
+            for bad in (["--bogus"], [t, "--outdir", t], [t, t]):
+                sys.argv = ["lg_ensembles.py"] + bad + ["--out", t, "--name", "ens"]
+                try:
+                    with self.assertRaises(SystemExit) as e, contextlib.redirect_stdout(io.StringIO()):
+                        le.main()
+                finally:
+                    sys.argv = argv
+                self.assertIn("unexpected argument", str(e.exception.code), bad)
+            self.assertFalse(os.path.exists(os.path.join(t, "ens.md")))
+            sys.argv = ["lg_ensembles.py", "--help"]
+            try:
+                with contextlib.redirect_stdout(io.StringIO()) as printed:
+                    le.main()
+            finally:
+                sys.argv = argv
+            self.assertIn("usage: lg_ensembles.py", printed.getvalue())
+
 
 if __name__ == "__main__":
     unittest.main()
