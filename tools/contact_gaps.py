@@ -15,8 +15,13 @@ def main(argv):
     paths, min_ms = [], le.GAP_MIN_MS
     it = iter(argv)
     for a in it:
+        if a in ("-h", "--help"):
+            print(__doc__)
+            return
         if a == "--min":
             min_ms = float(next(it))
+        elif a.startswith("-"):
+            sys.exit(f"contact_gaps.py: unexpected option {a!r}\n{__doc__}")
         else:
             paths.append(a)
     if not paths:

@@ -345,6 +345,11 @@ cutoff = {LOAD_CELL_CUTOFF!r}
 
 
 def main():
+    if len(sys.argv) > 2 or any(a.startswith("-") for a in sys.argv[1:]):
+        if sys.argv[1:] in (["-h"], ["--help"]):
+            print("usage: lg_beam_scenes.py [OUT_DIR]   (default scenes/lg-beam): writes the beam's scenes")
+            return
+        sys.exit(f"lg_beam_scenes.py: expected at most one output directory, got {sys.argv[1:]!r}")
     out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..", "scenes", "lg-beam")
     os.makedirs(out, exist_ok=True)
     n = 0

@@ -46,5 +46,26 @@ class CoreInitiation(unittest.TestCase):
                          "0.1083 ms at y = 3.02 mm, 45.0 MPa (fixed strength)")
 
 
+class CommandLine(unittest.TestCase):
+
+    def test_an_option_where_the_page_goes_is_refused(self):
+        # `--help` once became the output page's name.
+        import contextlib, io, os, tempfile
+        with tempfile.TemporaryDirectory() as t:
+            cwd = os.getcwd()
+            os.chdir(t)
+            try:
+                for bad in (["--bogus"], ["out.md", "flawless"], []):
+                    with self.assertRaises(SystemExit) as e:
+                        ci.main(list(bad))
+                    self.assertIn("expected OUT.md LABEL=DIR", str(e.exception.code), bad)
+                with contextlib.redirect_stdout(io.StringIO()) as printed:
+                    ci.main(["--help"])
+                self.assertIn("Where the glass plies", printed.getvalue())
+                self.assertEqual(os.listdir(t), [])
+            finally:
+                os.chdir(cwd)
+
+
 if __name__ == "__main__":
     unittest.main()
