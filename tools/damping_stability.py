@@ -70,7 +70,13 @@ def limit(scheme, xi, top=4.0):
 
 
 def main():
-    xis = [float(a) for a in sys.argv[1:]] or [0.3, 0.609, 1.0]
+    if any(a in ("-h", "--help") for a in sys.argv[1:]):
+        print(__doc__)
+        return
+    try:
+        xis = [float(a) for a in sys.argv[1:]] or [0.3, 0.609, 1.0]
+    except ValueError as e:
+        sys.exit(f"damping_stability.py: expected damping ratios xi (numbers), got {sys.argv[1:]!r}: {e}")
     schemes = ["lagged", "predicted", "previous", "extrapolated", "implicit"]
     print("| xi | closed form (lagged) | " + " | ".join(schemes) + " |")
     print("|---" * (len(schemes) + 2) + "|")

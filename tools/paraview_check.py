@@ -19,6 +19,8 @@ from paraview.simple import (ColorBy, CreateView, ExtractBlock, GetColorTransfer
                              SaveScreenshot, Show, XDMFReader)
 from vtkmodules.util.numpy_support import vtk_to_numpy
 
+if len(sys.argv) != 4 or sys.argv[1] in ("-h", "--help"):
+    sys.exit(__doc__)
 xdmf, h5, out = sys.argv[1], sys.argv[2], sys.argv[3]
 failures = []
 
