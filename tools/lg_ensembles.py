@@ -96,6 +96,51 @@ def deterministic(dirname, makeup):
             "fragments_top": frag.get("top"), "fragments_bottom": frag.get("bottom")}
 
 
+def zone_sentence(members, half_mm):
+    """What the members break outside the fine zone (|x| >= half_mm): members is a list of
+    (member, breaks) with breaks a list of (time_ms, |x| mm) per joint break, the member's first
+    break of each ply among them as (time_ms, |x| mm) pairs under the key "first". None where no
+    member breaks there."""
+    out = [(k, [b for b in br["all"] if b[1] >= half_mm], br["first"]) for k, br in members]
+    hit = [(k, o, first) for k, o, first in out if o]
+    if not hit:
+        return None
+    far = max(x for _, o, _ in hit for _, x in o)
+    early = min(t for _, o, _ in hit for t, _ in o)
+    firsts_out = sum(1 for _, _, first in out if any(x >= half_mm for _, x in first))
+    firsts_far = max((x for _, _, first in out for _, x in first), default=0.0)
+    return (f"- breaks outside the fine zone (|x| >= {half_mm:g} mm, the coarse mesh, `tools/crack_zones.py`): in "
+            f"{len(hit)} of {len(out)} members, {sum(len(o) for _, o, _ in hit)} joints in all, the farthest at "
+            f"{far:.0f} mm, the earliest at {early:.3f} ms; the plies' first breaks lie "
+            + (f"within {firsts_far:.0f} mm of the impact in every member, so the cracking order is not touched, but "
+               "those cracks count in the fragments and the broken length unresolved." if not firsts_out else
+               f"outside it in {firsts_out} member{'' if firsts_out == 1 else 's'}, so their cracking order is taken on the "
+               "coarse mesh."))
+
+
+def zone_line(d, rows):
+    """zone_sentence for an ensemble's finished members."""
+    import h5py
+    members, half = [], None
+    for r in rows:
+        p = os.path.join(d, f"member-{int(r['member']):04d}.h5")
+        if r["status"] != "done" or not os.path.exists(p):
+            continue
+        with h5py.File(p, "r") as f:
+            half = crack_zones.zone_of(f)[0] * 1e3
+            names = f["/mesh"].attrs["body_names"]
+            names = (names.decode() if isinstance(names, bytes) else names).split(",")
+            t, x, b = (f["/events/joint_breaks/" + k][:] for k in ("time", "x", "body"))
+        br = [(float(tt) * 1e3, abs(float(xx)) * 1e3) for tt, xx in zip(t, x)]
+        first = []
+        for ply in ("top", "bottom"):
+            sel = [(tt, xx) for (tt, xx), bb in zip(br, b) if ply in names and bb == names.index(ply)]
+            if sel:
+                first.append(min(sel))
+        members.append((int(r["member"]), {"all": br, "first": first}))
+    return zone_sentence(members, half) if members else None
+
+
 def band_line(src, d, mk, rows):
     """How many members break the top ply along a horizontal band (tools/crack_zones.py), where
     the bands end and at what height (the lower or the upper half of the ply), and the same for
@@ -430,6 +475,9 @@ def section(src, mk, out, name):
     bl = band_line(src, d, mk, rows)
     if bl:
         lines.append(bl)
+    zl = zone_line(d, rows)
+    if zl:
+        lines.append(zl)
     failed, inexact = member_notes(d, rows)
     for k, why in failed:
         lines.append(f"- member {k} failed: `{why[:400]}`")

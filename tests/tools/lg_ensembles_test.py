@@ -128,6 +128,19 @@ class KeptSections(unittest.TestCase):
             generate(os.path.join(t, "no-runs-here"), out)
             self.assertEqual(open(os.path.join(out, "ens.md")).read(), page)
 
+    def test_the_breaks_outside_the_fine_zone_against_hand_values(self):
+        # Member 1 breaks at 10 and 40 mm; member 2 at 5, 160 (0.9 ms) and 284 mm (0.883 ms),
+        # member 3 at 151 mm (1.2 ms); their first breaks (per ply) all inside |x| < 150 mm.
+        members = [(1, {"all": [(0.01, 10.0), (0.2, 40.0)], "first": [(0.01, 10.0)]}),
+                   (2, {"all": [(0.01, 5.0), (0.9, 160.0), (0.883, 284.0)], "first": [(0.01, 5.0), (0.13, 78.0)]}),
+                   (3, {"all": [(0.02, 3.0), (1.2, 151.0)], "first": [(0.02, 3.0)]})]
+        text = le.zone_sentence(members, 150.0)
+        self.assertIn("in 2 of 3 members, 3 joints in all, the farthest at 284 mm, the earliest at 0.883 ms", text)
+        self.assertIn("within 78 mm of the impact in every member", text)
+        self.assertIsNone(le.zone_sentence(members[:1], 150.0))
+        members[2][1]["first"].append((1.2, 151.0))
+        self.assertIn("outside it in 1 member, so", le.zone_sentence(members, 150.0))
+
     def test_an_unknown_option_is_refused_and_writes_nothing(self):
         # `--help` once wrote the default page from a results directory named "--help".
         with tempfile.TemporaryDirectory() as t:
