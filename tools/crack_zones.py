@@ -85,15 +85,22 @@ def zones(x, zone):
     return int(fine.sum()), int(trans.sum()), int((~fine & ~trans).sum())
 
 
-def run_rows(path, name):
+def ply_breaks(path):
+    """A result's fine zone (zone_of), every joint break's time (s) and x (m), and per glass ply
+    ("top", "bottom", those the result has) the mask of its breaks."""
     with h5py.File(path, "r") as f:
         names = f["/mesh"].attrs["body_names"]
         names = (names.decode() if isinstance(names, bytes) else names).split(",")
         t, x, b = (f["/events/joint_breaks/" + k][:] for k in ("time", "x", "body"))
         zone = zone_of(f)
-        rows, firsts = [], []
+    return zone, t, x, {ply: b == names.index(ply) for ply in ("top", "bottom") if ply in names}
+
+
+def run_rows(path, name):
+    zone, t, x, plies = ply_breaks(path)
+    rows, firsts = [], []
     for ply in ("top", "bottom"):
-        sel = b == names.index(ply)
+        sel = plies[ply]
         tx, xx = t[sel], x[sel]
         f_, tr, co = zones(xx, zone)
         ef, etr, eco = zones(xx[tx < EARLY], zone)

@@ -120,23 +120,15 @@ def zone_sentence(members, half_mm):
 
 def zone_line(d, rows):
     """zone_sentence for an ensemble's finished members."""
-    import h5py
     members, half = [], None
     for r in rows:
         p = os.path.join(d, f"member-{int(r['member']):04d}.h5")
         if r["status"] != "done" or not os.path.exists(p):
             continue
-        with h5py.File(p, "r") as f:
-            half = crack_zones.zone_of(f)[0] * 1e3
-            names = f["/mesh"].attrs["body_names"]
-            names = (names.decode() if isinstance(names, bytes) else names).split(",")
-            t, x, b = (f["/events/joint_breaks/" + k][:] for k in ("time", "x", "body"))
+        zone, t, x, plies = crack_zones.ply_breaks(p)
+        half = zone[0] * 1e3
         br = [(float(tt) * 1e3, abs(float(xx)) * 1e3) for tt, xx in zip(t, x)]
-        first = []
-        for ply in ("top", "bottom"):
-            sel = [(tt, xx) for (tt, xx), bb in zip(br, b) if ply in names and bb == names.index(ply)]
-            if sel:
-                first.append(min(sel))
+        first = [min(b for b, m in zip(br, sel) if m) for sel in plies.values() if sel.any()]
         members.append((int(r["member"]), {"all": br, "first": first}))
     return zone_sentence(members, half) if members else None
 

@@ -100,9 +100,7 @@ double surface_shares(const SceneSpec& spec, const Model& M, uint32_t mat, bool 
         std::vector<double> w;
         if (it != at.end())
           for (uint32_t j : it->second) {
-            const double ux = N.x0[J.i1[j]] - N.x0[J.i0[j]], uy = N.y0[J.i1[j]] - N.y0[J.i0[j]];
-            const double c = std::abs(ux * ty - uy * tx) / std::hypot(ux, uy);  // |sin| of edge to surface
-            w.push_back(std::pow(c, 2.0));
+            w.push_back(std::pow(surface_sine(M, j, tx, ty), 2.0));
             denom += w.back() * w.back();
           }
         if (!(denom > 0)) {
