@@ -139,6 +139,14 @@ TEST(Ensemble, MembersEqualTheirSingleRunsAndTheSummaryListsThem) {
   EXPECT_GT(cpu, 1.5 * single_cpu) << pool << " single run " << single_cpu << " s";
   EXPECT_LT(cpu, 1.05 * wall_sum) << pool;
   EXPECT_NEAR(number("busy"), cpu / (elapsed * cores), 1e-3) << pool;
+  // A finished member's result moved away: the summary keeps its row, every digit as it was read
+  // from the result (its kept values, member-0002.summary), and running again does not rerun it.
+  ASSERT_TRUE(fs::exists(dir + "/member-0002.summary"));
+  fs::rename(dir + "/member-0002.h5", dir + "/moved.h5");
+  ASSERT_EQ(run_cli("ensemble " + kScene + " --members 3 --jobs 2 --quiet --out-dir " + dir), 0);
+  EXPECT_FALSE(fs::exists(dir + "/member-0002.h5")) << "the finished member ran again";
+  EXPECT_EQ(slurp(dir + "/summary.csv"), csv);
+  EXPECT_EQ(slurp(dir + "/summary.json"), js);
 }
 
 TEST(Ensemble, AnInterruptedEnsembleContinuesWithoutRerunningFinishedMembers) {

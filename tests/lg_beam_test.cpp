@@ -160,7 +160,7 @@ void ReportScriptRunsOnTheResult(const ReducedBeam& b) {
 // lg-impact --members N --analyse-only writes beam.csv from the members done so far: the beam's
 // result as member 1 of an ensemble (status "done"), member 2 not run. Oracle: member 1's row
 // has the single result's own analysis (its top ply's first break, to the 6 digits beam.csv
-// writes); member 2 is listed as not run.
+// writes); member 2 is listed as not run; and the same tables once member 1's result is gone.
 void EnsembleAnalysisOfTheMembersDone(const ReducedBeam& b) {
   const auto& [dir_, result_, status_, report_] = b;
   ASSERT_EQ(status_, 0);
@@ -182,6 +182,14 @@ void EnsembleAnalysisOfTheMembersDone(const ReducedBeam& b) {
   ASSERT_TRUE(std::isfinite(top)) << "the reduced beam's top ply did not break";
   EXPECT_EQ(one.rfind("1,1,done,top," + fmt::format("{:.6g}", top * 1e3) + ",", 0), 0u) << one;
   EXPECT_EQ(two.rfind("2,2,not run,", 0), 0u) << two;
+  // Its result deleted, member 1 keeps its row from its kept values (member-0001.beam), and
+  // beam.csv and beam.json come out as they were with the result there.
+  const std::string csv_before = read_text((ens / "beam.csv").string()), js_before = read_text((ens / "beam.json").string());
+  ASSERT_TRUE(fs::exists(ens / "member-0001.beam"));
+  fs::remove(ens / "member-0001.h5");
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_EQ(read_text((ens / "beam.csv").string()), csv_before);
+  EXPECT_EQ(read_text((ens / "beam.json").string()), js_before);
 }
 
 TEST(LgBeam, ReducedBeamAgainstItsOracles) {

@@ -118,42 +118,101 @@ def zone_sentence(members, half_mm):
                "coarse mesh."))
 
 
-def zone_line(d, rows):
-    """zone_sentence for an ensemble's finished members."""
-    members, half = [], None
+def member_digest(h5):
+    """What the page reads from a member's result, as plain data: its own scene (TOML text),
+    every joint break's time and x with the plies' masks (crack_zones.ply_breaks), the top
+    ply's breaks (crack_zones.top_ply_breaks, arrays as lists), where time.stop ended it and its
+    last frame's time (s; None where time.stop did not end it), the impactor's first gap
+    (first_gap), and per ply its first broken joint's drawn tensile strength (Pa) and whether
+    it drew one (core_initiation.first_break)."""
+    import h5py
+    zone, t, x, plies = crack_zones.ply_breaks(h5)
+    top = {k: v.tolist() if hasattr(v, "tolist") else v for k, v in crack_zones.top_ply_breaks(h5).items()}
+    with h5py.File(h5, "r") as f:
+        scene = f["meta/scene"][()].decode()
+        released = float(f["/meta"].attrs["released_at"]) if "released_at" in f["/meta"].attrs else None
+        last = max((float(g.attrs["time"]) for g in f["frames"].values()), default=None)
+        firsts = {}
+        if "/mesh/joint_flaw_share" in f and "/events/joint_breaks/time" in f:
+            names = f["/mesh"].attrs["body_names"]
+            names = (names.decode() if isinstance(names, bytes) else names).split(",")
+            e = {k: f["/events/joint_breaks/" + k][()].tolist() for k in ("body", "time", "x", "y", "joint")}
+            share, ft = f["/mesh/joint_flaw_share"][()].tolist(), f["/mesh/joint_tensile_strength"][()].tolist()
+            for ply in ("top", "bottom"):
+                first = core_initiation.first_break(e, names.index(ply), ft, share) if ply in names else None
+                if first is not None:
+                    firsts[ply] = [first[3], first[4]]
+    return dict(scene=scene, zone=list(zone), time=t.tolist(), x=x.tolist(), plies={k: m.tolist() for k, m in plies.items()},
+                top_ply_breaks=top, released_at=released, last_frame=last, gap=member_gap(h5), first_breaks=firsts)
+
+
+def member_digests(d, rows):
+    """{member: member_digest} of an ensemble's finished members. Each digest is kept beside the
+    result as member-KKKK.page.json and read from there once the result is gone (moved, deleted,
+    or an ensemble kept as its tables only: the members' .summary and .beam rows, README), so the
+    page comes out the same without the results."""
+    out = {}
     for r in rows:
-        p = os.path.join(d, f"member-{int(r['member']):04d}.h5")
-        if r["status"] != "done" or not os.path.exists(p):
-            continue
-        zone, t, x, plies = crack_zones.ply_breaks(p)
-        half = zone[0] * 1e3
-        br = [(float(tt) * 1e3, abs(float(xx)) * 1e3) for tt, xx in zip(t, x)]
-        first = [min(b for b, m in zip(br, sel) if m) for sel in plies.values() if sel.any()]
-        members.append((int(r["member"]), {"all": br, "first": first}))
+        if r["status"] == "done":
+            g = kept_digest(os.path.join(d, f"member-{int(r['member']):04d}.h5"))
+            if g is not None:
+                out[int(r["member"])] = g
+    return out
+
+
+def kept_digest(h5):
+    """member_digest of the result h5, written beside it (NAME.page.json); read from there where
+    the result is gone; None where neither is there."""
+    kept = h5[:-len(".h5")] + ".page.json"
+    if os.path.exists(h5):
+        g = member_digest(h5)
+        with open(kept + ".tmp", "w") as f:
+            json.dump(g, f)
+        os.replace(kept + ".tmp", kept)
+        return g
+    if os.path.exists(kept):
+        with open(kept) as f:
+            return json.load(f)
+    return None
+
+
+def band_of(g):
+    """crack_zones.band of a digest's top-ply breaks."""
+    import numpy as np
+    m = {k: np.asarray(v) if isinstance(v, list) else v for k, v in g["top_ply_breaks"].items()}
+    m["mid"], m["horizontal"] = m["mid"].reshape(-1, 2), m["horizontal"].astype(bool)  # none broken: shape (0,)
+    return crack_zones.band(m)
+
+
+def zone_line(digests):
+    """zone_sentence for an ensemble's finished members (member_digests)."""
+    members, half = [], None
+    for k, g in digests.items():
+        half = g["zone"][0] * 1e3
+        br = [(float(tt) * 1e3, abs(float(xx)) * 1e3) for tt, xx in zip(g["time"], g["x"])]
+        first = [min(b for b, m in zip(br, sel) if m) for sel in g["plies"].values() if any(sel)]
+        members.append((k, {"all": br, "first": first}))
     return zone_sentence(members, half) if members else None
 
 
-def band_line(src, d, mk, rows):
+def band_line(src, mk, digests):
     """How many members break the top ply along a horizontal band (tools/crack_zones.py), where
     the bands end and at what height (the lower or the upper half of the ply), and the same for
     the deterministic run."""
     ends, lengths, heights, n = [], [], [], 0
-    for r in rows:
-        p = os.path.join(d, f"member-{int(r['member']):04d}.h5")
-        if r["status"] != "done" or not os.path.exists(p):
-            continue
+    for g in digests.values():
         n += 1
-        b = crack_zones.band(crack_zones.top_ply_breaks(p))
+        b = band_of(g)
         if b["length"] >= crack_zones.BAND_MIN:
             ends.append(b["far"] * 1e3)
             lengths.append(b["length"] * 1e3)
             heights.append(b["height"] * 1e3)
     if not n:
         return None
-    det = os.path.join(src, "deterministic", mk + "-rs.h5")
+    det = kept_digest(os.path.join(src, "deterministic", mk + "-rs.h5"))
     dtext = ""
-    if os.path.exists(det):
-        b = crack_zones.band(crack_zones.top_ply_breaks(det))
+    if det is not None:
+        b = band_of(det)
         dtext = (f"; the deterministic run: {b['length'] * 1e3:.0f} mm to |x| = {b['far'] * 1e3:.0f} mm"
                  if b["length"] >= crack_zones.BAND_MIN else "; the deterministic run: none")
     low = [h for h in heights if h < PLY_HALF_MM]
@@ -169,24 +228,16 @@ def band_line(src, d, mk, rows):
             "(`flawless-interior.md`): there the band starts at interior joints no crack has reached.")
 
 
-def release_sentence(d, rows, end_ms):
+def release_sentence(digests, end_ms):
     """Where the members ended, for an ensemble run with time.stop (their results' /meta
     released_at): empty when no member has it."""
-    import h5py
     at, reached, before = [], 0, []
-    for r in rows:
-        if r.get("status") != "done":
-            continue
-        p = os.path.join(d, f"member-{int(r['member']):04d}.h5")
-        if not os.path.exists(p):
-            continue
-        with h5py.File(p, "r") as f:
-            if "released_at" in f["/meta"].attrs:
-                at.append(float(f["/meta"].attrs["released_at"]) * 1e3)
-                last = max((float(g.attrs["time"]) * 1e3 for g in f["frames"].values()), default=at[-1])
-                before.append(at[-1] - last)
-            else:
-                reached += 1
+    for g in digests.values():
+        if g["released_at"] is not None:
+            at.append(g["released_at"] * 1e3)
+            before.append(at[-1] - (g["last_frame"] * 1e3 if g["last_frame"] is not None else at[-1]))
+        else:
+            reached += 1
     if not at:
         return ""
     where = ("where each run ended" if max(before) <= 1e-9 else
@@ -243,30 +294,20 @@ def deterministic_commands(dirname, record):
     return "; ".join(f"`{c}`" for c in cmds) if cmds else "command not found in DIR/deterministic"
 
 
-def first_break_joints(d, rows):
+def first_break_joints(digests):
     """Per ply, in how many members the first broken joint draws its strength (flaw share > 0),
-    and the range of those joints' drawn strengths (MPa), from the members' results."""
-    import h5py
+    and the range of those joints' drawn strengths (MPa), from the members' digests."""
     out = {}
-    for r in rows:
-        if r["status"] != "done":
-            continue
-        with h5py.File(os.path.join(d, f"member-{int(r['member']):04d}.h5"), "r") as f:
-            if "/mesh/joint_flaw_share" not in f or "/events/joint_breaks/time" not in f:
+    for g in digests.values():
+        for ply in ("top", "bottom"):
+            if ply not in g["first_breaks"]:
                 continue
-            names = f["/mesh"].attrs["body_names"]
-            names = (names.decode() if isinstance(names, bytes) else names).split(",")
-            e = {k: f["/events/joint_breaks/" + k][()].tolist() for k in ("body", "time", "x", "y", "joint")}
-            share, ft = f["/mesh/joint_flaw_share"][()].tolist(), f["/mesh/joint_tensile_strength"][()].tolist()
-            for ply in ("top", "bottom"):
-                first = core_initiation.first_break(e, names.index(ply), ft, share) if ply in names else None
-                if first is None:
-                    continue
-                o = out.setdefault(ply, {"n": 0, "drawn": 0, "strengths": []})
-                o["n"] += 1
-                if first[4]:
-                    o["drawn"] += 1
-                    o["strengths"].append(first[3] * 1e-6)
+            strength, drawn = g["first_breaks"][ply]
+            o = out.setdefault(ply, {"n": 0, "drawn": 0, "strengths": []})
+            o["n"] += 1
+            if drawn:
+                o["drawn"] += 1
+                o["strengths"].append(strength * 1e-6)
     return out
 
 
@@ -443,7 +484,8 @@ def section(src, mk, out, name):
     ens = open(os.path.join(d, "ensemble.txt")).read().replace(ROOT, "").strip().splitlines()
     end_ms = next((float(x.split()[1]) * 1e3 for x in ens if x.startswith("end_time ") and float(x.split()[1]) > 0), None)
     cut = sum(1 for x in values(rows, "contact_ms") if end_ms and x >= 0.95 * end_ms)
-    drift = lg_report.scene_drift_of(os.path.join(d, "member-0001.h5"), "Its members' scene")
+    digests = member_digests(d, rows)
+    drift = lg_report.scene_drift_of_text(digests[1]["scene"], "Its members' scene") if 1 in digests else []
     lines = [f"## {mk}", ""] + drift + ["Ensemble definition (`ensemble.txt`):", "", "    " + "\n    ".join(ens), "",
              f"Members done: {b['done']} of {b['members']}. Bottom ply first in {b['bottom_first']}, top ply first "
              f"in {b['top_first']}: P(bottom first) = {fmt(b['p_bottom_first'])} "
@@ -452,22 +494,21 @@ def section(src, mk, out, name):
              + contact_sentence(mk, rows, end_ms),
              (f"The runs end at {end_ms:.3g} ms; in {cut} members the contact lasts to within 5 % of the end, so "
               "their contact figures are cut by it." if end_ms else "")]
-    lines += [x for x in [release_sentence(d, rows, end_ms or 0.0)] if x] + [""]
-    gaps = {int(r["member"]): member_gap(h5) for r in rows if r["status"] == "done"
-            and os.path.exists(h5 := os.path.join(d, f"member-{int(r['member']):04d}.h5"))}
+    lines += [x for x in [release_sentence(digests, end_ms or 0.0)] if x] + [""]
+    gaps = {k: tuple(g["gap"]) if g["gap"] else None for k, g in digests.items()}
     lines += [
              "| quantity | n | mean | sd | 95 % interval of the mean | quartiles | deterministic | members below / equal / above it |",
              "|---|---|---|---|---|---|---|---|"]
     lines += quantity_rows(b["quantities"], rows, det)
-    for ply, o in first_break_joints(d, rows).items():
+    for ply, o in first_break_joints(digests).items():
         st = o["strengths"]
         lines.append(f"- {ply} ply: the first broken joint draws its strength in {o['drawn']} of {o['n']} members"
                      + (f" (its drawn tensile strength {min(st):.3g}-{max(st):.3g} MPa, to which a tempering stress adds where the ply has one)"
                         if st else "") + f"; in the other {o['n'] - o['drawn']} it is a joint that keeps tensile_strength.")
-    bl = band_line(src, d, mk, rows)
+    bl = band_line(src, mk, digests)
     if bl:
         lines.append(bl)
-    zl = zone_line(d, rows)
+    zl = zone_line(digests)
     if zl:
         lines.append(zl)
     failed, inexact = member_notes(d, rows)

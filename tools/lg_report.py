@@ -226,7 +226,12 @@ def scene_drift_of(path, what="This run's scene"):
     if not os.path.exists(path):
         return []
     with h5py.File(path, "r") as f:
-        scene = tomllib.loads(f["meta/scene"][()].decode())
+        return scene_drift_of_text(f["meta/scene"][()].decode(), what)
+
+
+def scene_drift_of_text(text, what="This run's scene"):
+    """scene_drift for a result's own scene (its /meta/scene, TOML text)."""
+    scene = tomllib.loads(text)
     half = g.fine_zone(scene)[0]
     mu = max(m.get("fracture", {}).get("shear_friction", 0.0) for m in scene["materials"].values())
     if abs(half - g.FINE_HALF) < 1e-9 and abs(mu - g.SHEAR_FRICTION) < 1e-12:

@@ -220,6 +220,10 @@ std::string member_status(const EnsembleMember& m) {
   return word;
 }
 
+std::string member_kept_path(const EnsembleMember& m, const std::string& extension) {
+  return fs::path(m.result).replace_extension("." + extension).string();
+}
+
 namespace {
 
 void write_status(const std::string& path, const std::string& text) {
@@ -232,6 +236,7 @@ void write_status(const std::string& path, const std::string& text) {
 // left), and its status file. Returns the member's exit status.
 int run_member(const EnsembleOptions& o, const EnsembleMember& m) {
   if (member_status(m) == "done") return 0;
+  for (const char* kept : {"summary", "beam"}) fs::remove(member_kept_path(m, kept));
   SceneRun rq;
   rq.scene = o.scene;
   rq.sets = m.sets;
@@ -258,6 +263,11 @@ int run_member(const EnsembleOptions& o, const EnsembleMember& m) {
   if (status == 130) return status;  // stopped: its checkpoint continues it
   std::ifstream segments(fs::path(m.status).replace_extension(".segments"));
   for (double end = 0, earlier = 0; segments >> end >> earlier;) wall += earlier;  // continued to a later end
+  try {
+    if (status == 0) keep_member_summary(m);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: its summary values were not kept: %s\n", fs::path(m.result).filename().c_str(), e.what());
+  }
   write_status(m.status, status == 0 ? fmt::format("done {:.3f}", wall) : fmt::format("failed {} {:.3f} {}", status, wall, why));
   if (status != 0) std::fprintf(stderr, "%s failed (exit %d): %s\n", fs::path(m.result).filename().c_str(), status, why.c_str());
   return status;

@@ -57,6 +57,17 @@ std::vector<EnsembleMember> plan_ensemble(const EnsembleOptions& options);
 // The first word of a member's status file: "done", "failed", or "" (not run, or stopped).
 std::string member_status(const EnsembleMember& member);
 
+// A finished member's outputs kept beside its result, DIR/member-KKKK.EXTENSION
+// ("summary": its summary.csv values; lg-impact's "beam": its beam.csv row), written the first
+// time a table reads its result and read in its stead once the result is gone. So a member's
+// result can be moved or deleted (an ensemble too big to keep, a store of the tables only) and
+// the tables still list it; a member that runs again removes them first.
+std::string member_kept_path(const EnsembleMember& member, const std::string& extension);
+
+// Writes a finished member's kept summary values (member_kept_path "summary") from its result;
+// each member does it as it finishes, so they are there however its ensemble ends.
+void keep_member_summary(const EnsembleMember& member);
+
 // Runs the ensemble as the options say; returns the exit status (0: every member done,
 // 1: some failed, 130: stopped by a signal, members' checkpoints written).
 int run_ensemble(const EnsembleOptions& options);

@@ -32,6 +32,25 @@ struct Row {
 
 std::string num(double v) { return std::isfinite(v) ? fmt::format("{:.9g}", v) : "null"; }
 
+// A finished member's summary values, kept beside its result (one "column value" line each,
+// value to 17 digits or "nan"), so that the summary still lists it once its result is moved
+// or deleted.
+void write_summary_values(const fs::path& p, const ResultSummary& s) {
+  const fs::path tmp = fs::path(p.string() + ".tmp");
+  {
+    std::ofstream out(tmp);
+    for (const auto& [k, v] : s.values) out << k << " " << (std::isfinite(v) ? fmt::format("{:.17g}", v) : "nan") << "\n";
+  }
+  fs::rename(tmp, p);
+}
+
+ResultSummary read_summary_values(const fs::path& p) {
+  ResultSummary s;
+  std::ifstream in(p);
+  for (std::string k, v; in >> k >> v;) s.values.emplace_back(k, v == "nan" ? kNaN : std::stod(v));
+  return s;
+}
+
 Row read_row(const EnsembleMember& m) {
   Row r;
   r.member = &m;
@@ -45,12 +64,17 @@ Row read_row(const EnsembleMember& m) {
     r.status = fmt::format("failed (exit {})", code);
   }
   in >> r.wall;
-  if (word == "done") {
-    try {
+  if (word != "done") return r;
+  const fs::path kept = member_kept_path(m, "summary");
+  try {
+    if (fs::exists(m.result) || !fs::exists(kept)) {
       r.values = summarise_result(m.result);
-    } catch (const std::exception& e) {
-      r.status = "done, result unreadable";
+      write_summary_values(kept, r.values);
+    } else {
+      r.values = read_summary_values(kept);
     }
+  } catch (const std::exception& e) {
+    r.status = "done, result unreadable";
   }
   return r;
 }
@@ -92,6 +116,10 @@ void write_csv(const EnsembleOptions& o, const std::vector<Row>& rows, const std
 }
 
 }  // namespace
+
+void keep_member_summary(const EnsembleMember& m) {
+  write_summary_values(member_kept_path(m, "summary"), summarise_result(m.result));
+}
 
 void write_ensemble_summary(const EnsembleOptions& o, const std::vector<EnsembleMember>& members) {
   std::vector<Row> rows;

@@ -29,6 +29,34 @@ struct MemberBeam {
   double fragments_top = kNaN, fragments_bottom = kNaN;
 };
 
+// The row's values by name, for the member's kept row (DIR/member-KKKK.beam: one "name value"
+// line each, the value to 17 digits or "nan"; apps/common/ensemble.h, member_kept_path).
+std::vector<std::pair<const char*, double*>> kept_values(MemberBeam& b) {
+  return {{"first_break_top", &b.top},      {"first_break_bottom", &b.bottom}, {"first_episode", &b.episode},
+          {"contact", &b.duration},         {"peak_force", &b.peak},           {"peak_time", &b.t_peak},
+          {"fragments_top", &b.fragments_top}, {"fragments_bottom", &b.fragments_bottom}};
+}
+
+void write_kept_row(const std::string& path, MemberBeam b) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << "first_ply " << b.first << "\n";
+    for (const auto& [k, v] : kept_values(b)) out << k << " " << (std::isfinite(*v) ? fmt::format("{:.17g}", *v) : "nan") << "\n";
+  }
+  fs::rename(tmp, path);
+}
+
+void read_kept_row(const std::string& path, MemberBeam& b) {
+  std::ifstream in(path);
+  auto fields = kept_values(b);
+  for (std::string k, v; in >> k >> v;) {
+    if (k == "first_ply") b.first = v;
+    for (auto& [name, x] : fields)
+      if (k == name) *x = v == "nan" ? kNaN : std::stod(v);
+  }
+}
+
 MemberBeam analyse_member(const EnsembleMember& m, const std::string& makeup, const std::vector<PointSpec>& points) {
   MemberBeam b;
   b.index = m.index;
@@ -36,6 +64,11 @@ MemberBeam analyse_member(const EnsembleMember& m, const std::string& makeup, co
   b.status = member_status(m);
   if (b.status.empty()) b.status = "not run";
   if (b.status != "done") return b;
+  const std::string kept = member_kept_path(m, "beam");
+  if (!fs::exists(m.result) && fs::exists(kept)) {
+    read_kept_row(kept, b);
+    return b;
+  }
   const BeamReport r = analyse(m.result, makeup, points);
   for (std::size_t i = 0; i < r.bodies.size(); ++i) {
     if (r.bodies[i] == "top") b.top = r.first_break[i];
@@ -51,6 +84,7 @@ MemberBeam analyse_member(const EnsembleMember& m, const std::string& makeup, co
     if (f.body == "top") b.fragments_top = static_cast<double>(f.count);
     if (f.body == "bottom") b.fragments_bottom = static_cast<double>(f.count);
   }
+  write_kept_row(kept, b);
   return b;
 }
 

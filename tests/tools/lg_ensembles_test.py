@@ -5,6 +5,7 @@ import io
 import contextlib
 import os
 import sys
+import shutil
 import tempfile
 import unittest
 
@@ -26,6 +27,44 @@ def table(plies):
 OLD_PAGE = ("# The beam as a probability (lg-impact --members)\n\nintro\n\n| table |\n\n"
             "## FTG-ANG\n\nsection of FTG-ANG\n\n![FTG-ANG histograms](ens/FTG-ANG.png)\n\n"
             "## FTG-FTG\n\nsection of FTG-FTG\n")
+
+
+SCENE = """[materials.glass.fracture]
+shear_friction = 0.9
+[[bodies]]
+name = "top"
+shape = { type = "rectangle", min = [-0.5, 0.00952], max = [0.5, 0.01752] }
+refine = [{ min = [-0.15, 0.0], max = [0.15, 0.02], size = 0.001, transition = 0.01 }]
+[[bodies]]
+name = "pvb"
+[[bodies]]
+name = "bottom"
+"""
+
+
+def write_member(path):
+    """A member's result with what the page reads: its scene, two broken joints (top ply at
+    x = 1 mm, 10 us, a joint keeping 45 MPa; bottom ply at x = 200 mm, 0.2 ms, drawn at 31 MPa),
+    the impactor's force (contact from 0.01 to 0.6 ms), two frames and time.stop's end, 1.2 ms."""
+    import h5py
+    import numpy as np
+    with h5py.File(path, "w") as f:
+        f["meta/scene"] = np.bytes_(SCENE)
+        f["/meta"].attrs["released_at"] = 1.2e-3
+        f["mesh/nodes"] = np.array([[0.0, 0.012], [0.002, 0.012], [0.2, 0.004], [0.2, 0.006]])
+        f["mesh/joints"] = np.array([[0, 1, 0, 0], [2, 3, 0, 0]], dtype=np.uint32)
+        f["mesh/triangle_body"] = np.array([0, 2], dtype=np.uint32)
+        f["/mesh"].attrs["body_names"] = "top,pvb,bottom"
+        f["mesh/joint_flaw_share"] = np.array([0.0, 0.004])
+        f["mesh/joint_tensile_strength"] = np.array([45e6, 31e6])
+        for k, v in dict(body=[0, 2], time=[1e-5, 2e-4], x=[0.001, 0.2], y=[0.012, 0.005], joint=[0, 1]).items():
+            f["events/joint_breaks/" + k] = np.array(v, dtype=np.uint32 if k in ("body", "joint") else float)
+        t = np.arange(0.0, 1.2e-3 + 1e-9, 1e-5)
+        f["series/time"] = t
+        f["series/probes/impactor_total/force_x"] = np.zeros_like(t)
+        f["series/probes/impactor_total/force_y"] = np.where((t > 1e-5) & (t < 6e-4), 3e5, 0.0)
+        for k, at in enumerate([0.0, 1.2e-3]):
+            f.create_group(f"frames/{k:06d}").attrs["time"] = at
 
 
 def generate(src, out):
@@ -140,6 +179,37 @@ class KeptSections(unittest.TestCase):
         self.assertIsNone(le.zone_sentence(members[:1], 150.0))
         members[2][1]["first"].append((1.2, 151.0))
         self.assertIn("outside it in 1 member, so", le.zone_sentence(members, 150.0))
+
+    def test_the_page_is_the_same_once_the_members_results_are_gone(self):
+        # One FTG-ANG member with a result of its own (a synthetic one: two plies, one broken
+        # joint in each, the bottom one at x = 200 mm, outside the 150 mm fine zone, on a drawn
+        # strength of 31 MPa): the page written with the result there, then again with only its
+        # kept digest (member-0001.page.json), is the same page, and it says what the result says.
+        with tempfile.TemporaryDirectory() as t:
+            d = os.path.join(t, "runs", "FTG-ANG-ensemble")
+            os.makedirs(d)
+            write_member(os.path.join(d, "member-0001.h5"))
+            with open(os.path.join(d, "member-0001.status"), "w") as f:
+                f.write("done 10.0\n")
+            with open(os.path.join(d, "beam.csv"), "w") as f:
+                f.write(HEADER + "1,1,done,top,0.01,0.2,0.9,1.2,300,0.015,2,3\n")
+            with open(os.path.join(d, "beam.json"), "w") as f:
+                f.write('{"members": 1, "done": 1, "top_first": 1, "bottom_first": 0, "p_bottom_first": 0, '
+                        '"p_bottom_first_ci95": [0, 0.79], "quantities": {}}')
+            with open(os.path.join(d, "ensemble.txt"), "w") as f:
+                f.write("members 1\nend_time 0.005\n")
+            out = os.path.join(t, "docs")
+            generate(os.path.join(t, "runs"), out)
+            page = open(os.path.join(out, "ens.md")).read()
+            self.assertIn("1 of 1 members, 1 joints in all, the farthest at 200 mm, the earliest at 0.200 ms", page)
+            self.assertIn("bottom ply: the first broken joint draws its strength in 1 of 1 members (its drawn tensile "
+                          "strength 31-31 MPa", page)
+            self.assertIn("top ply: the first broken joint draws its strength in 0 of 1 members", page)
+            self.assertIn("1 members ended so, at 1.2-1.2 ms", page)
+            os.remove(os.path.join(d, "member-0001.h5"))
+            shutil.rmtree(out)
+            generate(os.path.join(t, "runs"), out)
+            self.assertEqual(open(os.path.join(out, "ens.md")).read(), page)
 
     def test_an_unknown_option_is_refused_and_writes_nothing(self):
         # `--help` once wrote the default page from a results directory named "--help".
