@@ -580,7 +580,7 @@ def seed_model_paragraph(summary_rows):
     apart, overlap = [], []
     for mk, b, _ in summary_rows:
         k, n = SEED_COUNTS.get(mk, (None, None))
-        if not n:
+        if not n or not b["done"]:  # no specimens stated, or no member finished yet
             continue
         lo, hi = wilson(k, n)
         lo_m, hi_m = b["p_bottom_first_ci95"]

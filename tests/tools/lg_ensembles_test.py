@@ -137,8 +137,10 @@ class KeptSections(unittest.TestCase):
         # Hand values: 0 of 20 gives the Wilson interval 0-0.161; the specimens' 3 of 3 gives
         # 0.439-1 (apart), 1 of 2 gives 0.0945-0.905 (they meet), 1 of 1 0.207-1 (apart);
         # FTG-HSG has no stated specimens and is left out.
-        b = {"p_bottom_first_ci95": le.wilson(0, 20)}
+        b = {"p_bottom_first_ci95": le.wilson(0, 20), "done": 20}
         rows = [(mk, b, 0) for mk in ["FTG-ANG", "FTG-FTG", "HSG-FTG", "FTG-HSG"]]
+        # A make-up with no member finished yet (its interval None) is left out too.
+        rows.append(("FTG-FTG", {"p_bottom_first_ci95": [None, None], "done": 0}, 0))
         text = le.seed_model_paragraph(rows)
         self.assertIn("always initiate[s] with the crushing cracks in the top layer", text)
         self.assertTrue(text.endswith("Here the members' interval and the specimens' do not overlap for "
