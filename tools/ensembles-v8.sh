@@ -4,7 +4,8 @@
 # the deterministic -rs run of each make-up the same way; the page is
 # `tools/lg_ensembles.py results/lg-ensembles-1mm-v8 --name ensembles-v8`.
 #
-#   tools/ensembles-v8.sh run MAKEUP...   # e.g. FTG-ANG HSG-FTG: their ensembles, then their -rs runs
+#   tools/ensembles-v8.sh run MAKEUP...   # e.g. FTG-ANG HSG-FTG: each one's ensemble, then its -rs run
+#                                         # (JOBS=2 before it: two members at once, the -rs run on 2 threads)
 #   tools/ensembles-v8.sh keep            # the members' tables into runs/ (to commit), and the page
 #
 # The runs go to results/lg-ensembles-1mm-v8 (not in the repository: the results are too big).
@@ -69,8 +70,8 @@ ensemble() {  # $1: make-up; the rest: extra options
 deterministic() {
   local mk=$1-rs d=results/$OUT/deterministic
   [ -f "$d/$mk/summary.json" ] && return 0
-  local go=(--fine 0.001 --scenes "$SCENES" --out-dir "$OUT/deterministic" "${SETS[@]}" --checkpoint-every 5e-5 --no-pictures)
-  [ -f "$d/$mk.checkpoint.h5" ] && go=(--resume --out-dir "$OUT/deterministic" --no-pictures)
+  local go=(--threads "${JOBS:-1}" --fine 0.001 --scenes "$SCENES" --out-dir "$OUT/deterministic" "${SETS[@]}" --checkpoint-every 5e-5 --no-pictures)
+  [ -f "$d/$mk.checkpoint.h5" ] && go=(--resume --threads "${JOBS:-1}" --out-dir "$OUT/deterministic" --no-pictures)
   (cd results && "bin-$REV/lg-impact" "$mk" "${go[@]}" > "$OUT/deterministic/$mk.out" 2>&1)
 }
 
@@ -81,8 +82,10 @@ case "${1:-}" in
     scenes
     mkdir -p "results/$OUT/deterministic"
     copy_kept "$KEEP" "results/$OUT" no-clobber
-    for mk in "$@"; do ensemble "$mk" --jobs 1 --checkpoint-every 5e-5; done
-    for mk in "$@"; do deterministic "$mk"; done
+    for mk in "$@"; do
+      ensemble "$mk" --jobs "${JOBS:-1}" --checkpoint-every 5e-5
+      deterministic "$mk"
+    done
     ;;
   keep)
     binaries
