@@ -175,8 +175,18 @@ TEST(Ensemble, AnInterruptedEnsembleContinuesWithoutRerunningFinishedMembers) {
   ASSERT_EQ(WEXITSTATUS(ws), 130) << "the ensemble should stop with 130 at a signal";
   ASSERT_FALSE(fs::exists(dir + "/member-0002.status")) << "member 2 finished before the signal; the test needs it running";
   EXPECT_TRUE(fs::exists(dir + "/member-0002.checkpoint.h5")) << "the stopped member should leave its checkpoint";
+  // Its wall so far is kept (member-0002.segments: "-1 WALL"), and the finished member's wall
+  // seconds add it to those of its continuation.
+  double stopped_end = 0, stopped_wall = 0;
+  std::istringstream(slurp(dir + "/member-0002.segments")) >> stopped_end >> stopped_wall;
+  EXPECT_EQ(stopped_end, -1);
+  EXPECT_GT(stopped_wall, 0.05) << "member 2 ran at least the 100 ms waited before the signal";
   const auto kept = fs::last_write_time(dir + "/member-0001.h5");
   ASSERT_EQ(run_cli("ensemble " + args), 0);
+  std::string done_word;
+  double member2_wall = 0;
+  std::istringstream(slurp(dir + "/member-0002.status")) >> done_word >> member2_wall;
+  EXPECT_GT(member2_wall, stopped_wall) << "the continued member's wall should add the stopped segment's";
   EXPECT_EQ(fs::last_write_time(dir + "/member-0001.h5"), kept) << "a finished member was run again";
   const std::string single = testing::temp_path("ens_single_b.h5");
   ASSERT_EQ(run_cli("run " + kScene + " --quiet --set bodies.bar.mesh_size=0.0005 "

@@ -105,7 +105,7 @@ double earlier_end(const EnsembleOptions& o, const std::vector<std::string>& the
 // An ensemble continued to a later end: every finished member goes on from the checkpoint
 // its run ended with (the continuation equals the uninterrupted run bit for bit: shatter run
 // --resume), so its status is moved to DIR/member-KKKK.segments (end and wall seconds of each
-// earlier segment; run_member adds their wall to the member's). The statuses go first, the
+// earlier segment, or -1 for one a signal stopped; run_member adds their wall to the member's). The statuses go first, the
 // new definition after them: a stop between the two leaves members to rerun, never members
 // counted done at the earlier end under the later one.
 void continue_to_later_end(const EnsembleOptions& o, const std::vector<EnsembleMember>& members, double before) {
@@ -260,8 +260,12 @@ int run_member(const EnsembleOptions& o, const EnsembleMember& m) {
     status = 1, why = e.what();
   }
   double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (status == 130) return status;  // stopped: its checkpoint continues it
-  std::ifstream segments(fs::path(m.status).replace_extension(".segments"));
+  const fs::path segments_path = fs::path(m.status).replace_extension(".segments");
+  if (status == 130) {  // stopped: its checkpoint continues it, and its wall so far counts in the member's
+    std::ofstream(segments_path, std::ios::app) << fmt::format("-1 {:.3f}\n", wall);
+    return status;
+  }
+  std::ifstream segments(segments_path);
   for (double end = 0, earlier = 0; segments >> end >> earlier;) wall += earlier;  // continued to a later end
   try {
     if (status == 0) keep_member_summary(m);
