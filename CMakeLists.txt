@@ -194,9 +194,11 @@ if(SHATTER_BUILD_TESTS)
   # the crack along the top ply's face (tools/crack_zones.py) and the ensembles page's kept sections
   # (tools/lg_ensembles.py), the band's measures (tools/band_mode.py), the convergence report's
   # comparisons (tools/convergence_report.py), the contact pairs' counts (tools/contact_pairs.py)
-  # and where the plies first break (tools/core_initiation.py).
+  # where the plies first break (tools/core_initiation.py) and the store of long runs' small files
+  # (tools/run_store.py).
   foreach(tool_test AccuracyPage:accuracy_page CrackZonesBand:crack_zones EnsemblesPageKeepsSections:lg_ensembles BandMode:band_mode
-                    ConvergenceReport:convergence_report ContactPairs:contact_pairs CoreInitiation:core_initiation)
+                    ConvergenceReport:convergence_report ContactPairs:contact_pairs CoreInitiation:core_initiation
+                    RunStore:run_store)
     string(REPLACE ":" ";" parts ${tool_test})
     list(GET parts 0 name)
     list(GET parts 1 file)

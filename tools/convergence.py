@@ -6,6 +6,7 @@
     /usr/bin/python3 tools/convergence.py run [--study v2] [--jobs 2] [--stage A1|B1|A2|B2|C]
     /usr/bin/python3 tools/convergence.py report [--study v2] [--doc docs/results]
     /usr/bin/python3 tools/convergence.py time [--study v2] [--sizes 0.001,0.0005]   # on 2 threads to 0.3 ms, alone
+    /usr/bin/python3 tools/convergence.py keep [--study v2]   # the cases' small files into runs/ (to commit)
 
 --study v2 (the default) is the scenes as tools/lg_beam_scenes.py writes them, in
 results/convergence-v2, reported in docs/results/convergence.md; --study v1 the scenes before
@@ -16,7 +17,12 @@ variant stages A3-A7, B1m, B2m, Cm), reported in docs/results/convergence-v1.md.
 (stage_cases: every case first to 0.3 ms, then the 1 and 0.5 mm refinement and step cases and
 the mesh seeds on to 5 ms). A case continues from its checkpoint (every 50 us of simulated time) if
 one is there, so an interrupted study (SIGINT/SIGTERM: the runs checkpoint and stop) goes on
-where it stopped when run again; a case that has reached its stage's end is not rerun.
+where it stopped when run again; a case that has reached its stage's end is not rerun. `keep`
+copies each case's summary.json, times.json, quantities.json and logs, and the frozen copies'
+scenes and revision (no results, no binaries: tools/run_store.py) to runs/<study>, and `run`
+copies them back first; so a checkout without results/ reports the cases kept and runs only
+the others (a case kept at 0.3 ms that a later stage takes to 5 ms starts again: its checkpoint
+is not kept), with the frozen revision's lg-impact built anew.
 `report` reads what has finished and writes convergence.md, convergence.csv and
 convergence.json: for each quantity the change per refinement, the observed order of
 convergence, the change with the step, and the spread over the mesh seeds.
@@ -32,6 +38,9 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import run_store  # noqa: E402  (keep: the cases' small files in runs/)
 
 ROOT = Path(__file__).resolve().parent.parent
 MAKEUPS = ["ANG-FTG", "FTG-FTG"]
@@ -207,15 +216,33 @@ def freeze(out, name="frozen"):
     """The study's own copy of lg-impact and the beam scenes, made at its first run, so that a
     rebuild or a regenerated scene while it runs changes none of its cases (the revision is
     recorded beside them). The step bound's cases have their own copy (`frozen-step-bound`),
-    and the Coulomb term's theirs (`frozen-coulomb`): the study's first copy predates the keys."""
+    and the Coulomb term's theirs (`frozen-coulomb`): the study's first copy predates the keys.
+    A copy whose scenes and revision came back from the store (runs/, `keep`) without its
+    binary gets that revision's lg-impact, built in a worktree (build_revision)."""
     f = out / name
     if not (f / "lg-impact").exists():
         f.mkdir(parents=True, exist_ok=True)
+        kept = (f / "revision.txt").read_text().strip() if (f / "revision.txt").exists() else None
+        if kept:
+            shutil.copy2(build_revision(kept.removesuffix("-dirty")), f / "lg-impact")
+            return f
         shutil.copy2(ROOT / "build" / "lg-impact", f / "lg-impact")
         shutil.copytree(ROOT / "scenes" / "lg-beam", f / "scenes", dirs_exist_ok=True)
         rev = subprocess.run(["git", "-C", str(ROOT), "describe", "--always", "--dirty"], capture_output=True, text=True)
         (f / "revision.txt").write_text(rev.stdout)
     return f
+
+
+def build_revision(rev):
+    """lg-impact of revision rev, built (Release, without tests) in the worktree results/src-REV."""
+    src = ROOT / "results" / f"src-{rev}"
+    if not src.exists():
+        subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", str(src), rev], check=True)
+    subprocess.run(["cmake", "-S", str(src), "-B", str(src / "build"), "-DCMAKE_BUILD_TYPE=Release",
+                    "-DSHATTER_BUILD_TESTS=OFF", "-DSHATTER_BUILD_BENCH=OFF"], check=True, stdout=subprocess.DEVNULL)
+    subprocess.run(["cmake", "--build", str(src / "build"), "-j2", "--target", "lg-impact"], check=True,
+                   stdout=subprocess.DEVNULL)
+    return src / "build" / "lg-impact"
 
 
 def command(out, c, end, threads=1, d=None, checkpoints=True):
@@ -350,7 +377,7 @@ def time_configs(out, sizes, threads=2, seed=0, jitter=(), viscous=None, safetie
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("what", choices=["run", "report", "time"])
+    ap.add_argument("what", choices=["run", "report", "time", "keep"])
     ap.add_argument("--study", choices=sorted(STUDIES), default="v2")
     ap.add_argument("--out", default=None, help="the study's runs (default results/convergence-v2, v1: results/convergence)")
     ap.add_argument("--doc", default=str(ROOT / "docs" / "results"))
@@ -359,6 +386,7 @@ def main():
     ap.add_argument("--sizes", default=",".join(repr(h) for h in SIZES), help="time: the fine-zone sizes to time")
     ap.add_argument("--viscous", default=None, choices=["midpoint"], help="time: the midpoint series' configurations")
     ap.add_argument("--safeties", default=",".join(repr(x) for x in SAFETIES), help="time: the step safeties to time")
+    ap.add_argument("--force", action="store_true", help="report: write it even from fewer runs than it reports now")
     a = ap.parse_args()
     study = STUDIES[a.study]
     out = Path(a.out) if a.out else ROOT / "results" / study["out"]
@@ -366,7 +394,11 @@ def main():
         seeds = study.get("seeds", SEEDS)
         return time_configs(out, [float(x) for x in a.sizes.split(",")], seed=seeds[0], jitter=study.get("jitter", ()),
                             viscous=a.viscous, safeties=[float(x) for x in a.safeties.split(",")])
+    store = ROOT / "runs" / study["out"]
+    if a.what == "keep":  # the cases' small files (no results) into runs/, to commit
+        return print(f"kept {run_store.copy(out, store)} files of {out} in {store}")
     if a.what == "run":
+        run_store.copy(store, out, no_clobber=True)  # what a checkout without results/ has kept
         for st in (STAGES if a.stage == "all" else [a.stage]):
             if run_stage(out, st, a.jobs, study["variants"], study.get("seeds", SEEDS), study.get("jitter", ()),
                          study.get("midpoint", False)):
@@ -379,7 +411,7 @@ def main():
     meshes = study.get("meshes", convergence_report.MESHES_V2)
     return convergence_report.write(out, Path(a.doc), every, case_name, EARLY, LATE, before,
                                     name=study["doc"], intro=study["intro"], study=a.study,
-                                    seeds=study.get("seeds", SEEDS), meshes=meshes)
+                                    seeds=study.get("seeds", SEEDS), meshes=meshes, force=a.force)
 
 
 if __name__ == "__main__":

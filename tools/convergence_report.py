@@ -4,6 +4,7 @@ every run) and, for the runs that reached it, at 5 ms."""
 import csv
 import json
 import math
+import re
 import tomllib
 from pathlib import Path
 
@@ -693,13 +694,27 @@ def variant_sections(rows, variants, rows_mid, mk, out, before, early, late, stu
     return md
 
 
+def runs_reported(page):
+    """(runs at 0.3 ms, runs at 5 ms) that a report written by write() gives, or None."""
+    m = re.search(r"(\d+) of \d+ runs have reached 0\.3 ms; (\d+) of \d+ planned have reached 5 ms",
+                  page.read_text() if page.exists() else "")
+    return (int(m.group(1)), int(m.group(2))) if m else None
+
+
 def write(out, doc, all_cases, case_name, early, late, before=None, name="convergence", intro="", study="v2",
-          seeds=(0, 1, 2, 3, 4), meshes=MESHES_V2):
+          seeds=(0, 1, 2, 3, 4), meshes=MESHES_V2, force=False):
     """The report. `seeds` are the study's mesh seeds, its base mesh first: the tables index them
     0-4 in that order (row["seed"]; row["mesh_seed"] keeps the seed itself)."""
     rows = collect(out, all_cases, case_name, early, late)
     if not rows:  # the runs stay on the machine that ran them: keep the committed report
         print(f"no runs in {out}; {doc / (name + '.md')} is left as it is")
+        return 1
+    had = runs_reported(doc / (name + ".md"))
+    now = (len(rows), sum(1 for r in rows if r["late"]))
+    if had and (now[0] < had[0] or now[1] < had[1]) and not force:
+        print(f"{out} has {now[0]} runs at 0.3 ms and {now[1]} at 5 ms, fewer than the {had[0]} and {had[1]} "
+              f"{doc / (name + '.md')} reports (runs lost, or not copied back from runs/): it is left as it is "
+              "(--force writes it from these)")
         return 1
     for r in rows:
         r["mesh_seed"] = r["seed"]

@@ -47,19 +47,7 @@ scenes() {
   done
 }
 
-# The kept files from $1 into $2: no results, ParaView files, pictures or half-written files,
-# and of the members only those finished (with a .status; a member still running starts over).
-copy_kept() {
-  [ -d "$1" ] || return 0
-  (cd "$1" && find . -type f ! -name '*.h5' ! -name '*.xdmf' ! -name '*.tmp' ! -name '*.png' -print0) |
-    while IFS= read -r -d '' f; do
-      case "$(basename "$f")" in
-        member-[0-9][0-9][0-9][0-9].*) [ -f "$1/$(dirname "$f")/$(basename "$f" | cut -c1-11).status" ] || continue ;;
-      esac
-      mkdir -p "$2/$(dirname "$f")"
-      if [ "${3:-}" = no-clobber ]; then cp -n "$1/$f" "$2/$f"; else cp "$1/$f" "$2/$f"; fi
-    done
-}
+copy_kept() { /usr/bin/python3 tools/run_store.py copy "$@"; }   # finished members' small files
 
 ensemble() {  # $1: make-up; the rest: extra options
   local mk=$1; shift
@@ -81,7 +69,7 @@ case "${1:-}" in
     binaries
     scenes
     mkdir -p "results/$OUT/deterministic"
-    copy_kept "$KEEP" "results/$OUT" no-clobber
+    copy_kept "$KEEP" "results/$OUT" --no-clobber
     for mk in "$@"; do
       ensemble "$mk" --jobs "${JOBS:-1}" --checkpoint-every 5e-5
       deterministic "$mk"
