@@ -7,6 +7,7 @@
     /usr/bin/python3 tools/convergence.py report [--study v2] [--doc docs/results]
     /usr/bin/python3 tools/convergence.py time [--study v2] [--sizes 0.001,0.0005]   # on 2 threads to 0.3 ms, alone
     /usr/bin/python3 tools/convergence.py keep [--study v2]   # the cases' small files into runs/ (to commit)
+    /usr/bin/python3 tools/convergence.py recover [--study v2]   # cases whose runs are gone, from the committed report
 
 --study v2 (the default) is the scenes as tools/lg_beam_scenes.py writes them, in
 results/convergence-v2, reported in docs/results/convergence.md; --study v1 the scenes before
@@ -224,7 +225,16 @@ def freeze(out, name="frozen"):
         f.mkdir(parents=True, exist_ok=True)
         kept = (f / "revision.txt").read_text().strip() if (f / "revision.txt").exists() else None
         if kept:
-            shutil.copy2(build_revision(kept.removesuffix("-dirty")), f / "lg-impact")
+            rev = kept.removesuffix("-dirty")
+            shutil.copy2(build_revision(rev), f / "lg-impact")
+            if not (f / "scenes").exists():  # the scenes as that revision committed them
+                (f / "scenes").mkdir()
+                names = subprocess.run(["git", "-C", str(ROOT), "ls-tree", "--name-only", rev, "scenes/lg-beam/"],
+                                       capture_output=True, text=True, check=True).stdout.split()
+                for n in names:
+                    (f / "scenes" / Path(n).name).write_text(
+                        subprocess.run(["git", "-C", str(ROOT), "show", f"{rev}:{n}"], capture_output=True, text=True,
+                                       check=True).stdout)
             return f
         shutil.copy2(ROOT / "build" / "lg-impact", f / "lg-impact")
         shutil.copytree(ROOT / "scenes" / "lg-beam", f / "scenes", dirs_exist_ok=True)
@@ -377,7 +387,7 @@ def time_configs(out, sizes, threads=2, seed=0, jitter=(), viscous=None, safetie
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("what", choices=["run", "report", "time", "keep"])
+    ap.add_argument("what", choices=["run", "report", "time", "keep", "recover"])
     ap.add_argument("--study", choices=sorted(STUDIES), default="v2")
     ap.add_argument("--out", default=None, help="the study's runs (default results/convergence-v2, v1: results/convergence)")
     ap.add_argument("--doc", default=str(ROOT / "docs" / "results"))
@@ -397,8 +407,13 @@ def main():
     store = ROOT / "runs" / study["out"]
     if a.what == "keep":  # the cases' small files (no results) into runs/, to commit
         return print(f"kept {run_store.copy(out, store)} files of {out} in {store}")
+    every = cases(study["variants"], study.get("seeds", SEEDS), study.get("jitter", ()), study.get("midpoint", False))
+    if a.what == "recover":  # the kept files of cases whose runs are gone, from the committed report
+        import convergence_recover
+        made = convergence_recover.recover(store, Path(a.doc), study["doc"], every, case_name, EARLY, LATE)
+        return print(f"recovered {len(made)} cases into {store} from {Path(a.doc) / study['doc']}.csv and .md")
+    run_store.copy(store, out, no_clobber=True)  # what a checkout without results/ has kept
     if a.what == "run":
-        run_store.copy(store, out, no_clobber=True)  # what a checkout without results/ has kept
         for st in (STAGES if a.stage == "all" else [a.stage]):
             if run_stage(out, st, a.jobs, study["variants"], study.get("seeds", SEEDS), study.get("jitter", ()),
                          study.get("midpoint", False)):
@@ -407,7 +422,6 @@ def main():
     sys.path.insert(0, str(ROOT / "tools"))
     import convergence_report
     before = ROOT / "results" / study["before"] if study["before"] else None
-    every = cases(study["variants"], study.get("seeds", SEEDS), study.get("jitter", ()), study.get("midpoint", False))
     meshes = study.get("meshes", convergence_report.MESHES_V2)
     return convergence_report.write(out, Path(a.doc), every, case_name, EARLY, LATE, before,
                                     name=study["doc"], intro=study["intro"], study=a.study,

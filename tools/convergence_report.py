@@ -694,6 +694,32 @@ def variant_sections(rows, variants, rows_mid, mk, out, before, early, late, stu
     return md
 
 
+KEPT = ("*Kept as an earlier generation of this page wrote it: its runs are neither in the study's folder nor in "
+        "its store (`runs/`, README).*")
+
+
+def kept_sections(page, prefix):
+    """The sections of an earlier page whose headings start with `prefix` (each to the next "## "),
+    verbatim, each marked KEPT once: a page generated without those runs keeps what they gave."""
+    if not page.exists():
+        return []
+    out, keep, marked = [], False, False
+    for line in page.read_text().splitlines():
+        if line.startswith("## "):
+            keep = line.startswith(prefix)
+            if keep:
+                out += [line, "", KEPT]
+                marked = True
+            continue
+        if not keep or (marked and line in ("", KEPT)):  # the mark and the blank lines around it, once
+            continue
+        marked = False
+        if out[-1] == KEPT:
+            out.append("")
+        out.append(line)
+    return out
+
+
 def runs_reported(page):
     """(runs at 0.3 ms, runs at 5 ms) that a report written by write() gives, or None."""
     m = re.search(r"(\d+) of \d+ runs have reached 0\.3 ms; (\d+) of \d+ planned have reached 5 ms",
@@ -735,7 +761,7 @@ def write(out, doc, all_cases, case_name, early, late, before=None, name="conver
     rows_mid = [r for r in variants if r.get("viscous") == "midpoint" and not r.get("bound") and not r.get("mu")]
     doc.mkdir(parents=True, exist_ok=True)
     flat = []
-    for r in every:
+    for r in every_with_variants:  # every run, the midpoint series' variants too (tools/convergence_recover.py)
         for stage in ("early", "late"):
             if r[stage]:
                 flat.append(dict(case=r["case"], stage=stage, wall_s=round(r["wall_s"], 1), **r[stage]))
@@ -773,7 +799,7 @@ def write(out, doc, all_cases, case_name, early, late, before=None, name="conver
         md += variant_sections(rows, variants, rows_mid, mk, out, before, early, late, study)
     # The viscous term at the central velocity as its own series, tabulated as the lagged series is.
     md += midpoint_sections(rows_mid, analysis, early, late)
-    md += midpoint_variant_sections(rows_mid, rows_midvar, early)
+    md += midpoint_variant_sections(rows_mid, rows_midvar, early) or kept_sections(doc / f"{name}.md", "## The midpoint series with ")
     mus = sorted({r["mu"] for r in rows_mu})
     for mu in mus:
         md += [f"## The same study with the Coulomb term (fracture.shear_friction = {mu:g} in every glass)", "",
@@ -913,7 +939,7 @@ def cost_table(rows, makeup, stage, timing=()):
         q = pick(rows, makeup, h, s, 0, stage)
         r = row_of(rows, makeup, h, s)
         wall = r["wall_early_s"] if stage == "early" else r["wall_s"]
-        out.append(f"| {h * 1e3:g} mm, {s:g} | {wall:.0f} | {alone_seconds(timing, r, stage)} | {order_of_breaks(q)} | " +
+        out.append(f"| {h * 1e3:g} mm, {s:g} | {f'{wall:.0f}' if wall else '-'} | {alone_seconds(timing, r, stage)} | {order_of_breaks(q)} | " +
                    " | ".join(rel_error(q.get(k), ref.get(k)) for k in keys) + " |")
     if len(seeds) >= 3:
         cells = []

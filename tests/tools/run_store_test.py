@@ -1,6 +1,7 @@
 """tools/run_store.py keeps a run's small files and nothing else, and copies them back without
-overwriting; tools/convergence_report.py reports from kept cases alone and will not write a
-page from fewer runs than it reports."""
+overwriting; tools/convergence_report.py reports from kept cases alone, will not write a page
+from fewer runs than it reports, and keeps the sections whose runs are gone;
+tools/convergence_recover.py gives a study's cases back from its committed report."""
 import contextlib
 import io
 import json
@@ -83,3 +84,59 @@ class KeptCases(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+class Recover(unittest.TestCase):
+    def test_a_cases_quantities_and_walls_come_back_from_the_committed_report(self):
+        # Two cases as write() tabulates them (csv.DictWriter of each stage's quantities), the
+        # second with a 5 ms row, and a cost table at 0.3 ms giving the second one's early wall
+        # (138 s of its 2425.4) and a 2-thread timing (84 s): recovered, collect() gives back
+        # every quantity with its type (int, float, None, the crossings' text) and the walls.
+        import csv as csvmod
+        import convergence_recover
+        early = {"dt_s": 3.5e-09, "first_break_top_us": 1.5159733180307273, "fragments_top": 4,
+                 "first_break_bottom_us": None, "crossings_top_upper_mm": "-0.5 0.5", "crossings_top_lower_mm": ""}
+        late = dict(early, fragments_top=9, contact_ms=4.99, full_peak_kN=None)
+        cases = [dict(makeup="ANG-FTG", fine=0.0005, safety=0.8, seed=1, late=None, viscous="midpoint"),
+                 dict(makeup="ANG-FTG", fine=0.001, safety=0.8, seed=1, late="B8", viscous="midpoint")]
+        def name(c):
+            return f"{c['makeup']}-h{round(c['fine'] * 1e6)}-m{c['seed']}"
+
+        with tempfile.TemporaryDirectory() as t:
+            doc, store = Path(t) / "doc", Path(t) / "store"
+            doc.mkdir()
+            flat = [dict(case=name(cases[0]), stage="early", wall_s=616.0, **early),
+                    dict(case=name(cases[1]), stage="early", wall_s=2425.4, **early),
+                    dict(case=name(cases[1]), stage="late", wall_s=2425.4, **late)]
+            with open(doc / "study.csv", "w", newline="") as f:
+                w = csvmod.DictWriter(f, fieldnames=list(dict.fromkeys(k for r in flat for k in r)))
+                w.writeheader()
+                w.writerows(flat)
+            (doc / "study.md").write_text(
+                "... frozen at revision 8c789cd.\n(`frozen-midpoint`, revision f206144)\n## What accuracy costs\n\n"
+                "### ANG-FTG with the midpoint form, at 0.3 ms\n\n| fine zone, safety | wall | alone |\n|---|---|---|\n"
+                "| 1 mm, 0.8 | 138 | 84 | top first |\n\n### ANG-FTG with the midpoint form, at 5 ms\n\n"
+                "| 1 mm, 0.8 | 2425 | ~1476 | top first |\n")
+            made = convergence_recover.recover(store, doc, "study", cases, name, 3e-4, 5e-3)
+            self.assertEqual(made, [name(c) for c in cases])
+            rows = convergence_report.collect(store, cases, name, 3e-4, 5e-3)
+            self.assertEqual([r["early"] for r in rows], [early, early])
+            self.assertEqual([type(v) for v in rows[0]["early"].values()], [type(v) for v in early.values()])
+            self.assertEqual([r["late"] for r in rows], [None, late])
+            self.assertEqual([(r["wall_s"], r["wall_early_s"]) for r in rows], [(616.0, 616.0), (2425.4, 138.0)])
+            timing = json.loads((store / "timing.json").read_text())["rows"]
+            self.assertEqual([(x["fine"], x["safety"], x["viscous"], x["wall_seconds"]) for x in timing],
+                             [(0.001, 0.8, "midpoint", 84.0)])
+            self.assertEqual((store / "frozen" / "revision.txt").read_text(), "8c789cd\n")
+            self.assertEqual((store / "frozen-midpoint" / "revision.txt").read_text(), "f206144\n")
+            # A case the store has is left as it is.
+            self.assertEqual(convergence_recover.recover(store, doc, "study", cases, name, 3e-4, 5e-3), [])
+
+    def test_kept_sections_come_back_marked_once(self):
+        with tempfile.TemporaryDirectory() as t:
+            page = Path(t) / "p.md"
+            page.write_text("# T\n\n## A\n\ntext a\n\n## The midpoint series with X\n\ntable x\n\n## B\n\nb\n")
+            once = convergence_report.kept_sections(page, "## The midpoint series with ")
+            self.assertEqual(once, ["## The midpoint series with X", "", convergence_report.KEPT, "", "table x", ""])
+            page.write_text("\n".join(["# T", ""] + once + ["## B", ""]) + "\n")
+            self.assertEqual(convergence_report.kept_sections(page, "## The midpoint series with "), once)
