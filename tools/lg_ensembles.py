@@ -17,6 +17,7 @@ import re
 import shutil
 import statistics
 import sys
+import tomllib
 
 import matplotlib
 
@@ -294,6 +295,17 @@ def deterministic_commands(dirname, record):
     return "; ".join(f"`{c}`" for c in cmds) if cmds else "command not found in DIR/deterministic"
 
 
+FLAWLESS_FIRST = (" (every glass has a flawless interior: such a joint takes damage only once a neighbour has begun to "
+                  "soften, so the damage it broke by started at a drawing joint)")
+
+
+def flawless_glass(scene_text):
+    """Whether every material with a strength table has a flawless interior (strength.interior)."""
+    tables = [m["fracture"]["strength"] for m in tomllib.loads(scene_text).get("materials", {}).values()
+              if "strength" in m.get("fracture", {})]
+    return bool(tables) and all(t.get("interior") == "flawless" for t in tables)
+
+
 def first_break_joints(digests):
     """Per ply, in how many members the first broken joint draws its strength (flaw share > 0),
     and the range of those joints' drawn strengths (MPa), from the members' digests."""
@@ -483,8 +495,10 @@ def section(src, mk, out, name):
     histograms(mk, rows, det, png)
     ens = open(os.path.join(d, "ensemble.txt")).read().replace(ROOT, "").strip().splitlines()
     end_ms = next((float(x.split()[1]) * 1e3 for x in ens if x.startswith("end_time ") and float(x.split()[1]) > 0), None)
-    cut = sum(1 for x in values(rows, "contact_ms") if end_ms and x >= 0.95 * end_ms)
     digests = member_digests(d, rows)
+    if end_ms is None and digests:  # no --end-time: the scene's own end (a member's scene)
+        end_ms = float(tomllib.loads(next(iter(digests.values()))["scene"]).get("time", {}).get("end", 0)) * 1e3 or None
+    cut = sum(1 for x in values(rows, "contact_ms") if end_ms and x >= 0.95 * end_ms)
     drift = lg_report.scene_drift_of_text(digests[1]["scene"], "Its members' scene") if 1 in digests else []
     lines = [f"## {mk}", ""] + drift + ["Ensemble definition (`ensemble.txt`):", "", "    " + "\n    ".join(ens), "",
              f"Members done: {b['done']} of {b['members']}. Bottom ply first in {b['bottom_first']}, top ply first "
@@ -504,7 +518,9 @@ def section(src, mk, out, name):
         st = o["strengths"]
         lines.append(f"- {ply} ply: the first broken joint draws its strength in {o['drawn']} of {o['n']} members"
                      + (f" (its drawn tensile strength {min(st):.3g}-{max(st):.3g} MPa, to which a tempering stress adds where the ply has one)"
-                        if st else "") + f"; in the other {o['n'] - o['drawn']} it is a joint that keeps tensile_strength.")
+                        if st else "") + f"; in the other {o['n'] - o['drawn']} it is a joint that keeps tensile_strength"
+                     + (FLAWLESS_FIRST if o["n"] > o["drawn"] and digests and flawless_glass(next(iter(digests.values()))["scene"])
+                        else "") + ".")
     bl = band_line(src, mk, digests)
     if bl:
         lines.append(bl)

@@ -29,7 +29,9 @@ OLD_PAGE = ("# The beam as a probability (lg-impact --members)\n\nintro\n\n| tab
             "## FTG-FTG\n\nsection of FTG-FTG\n")
 
 
-SCENE = """[materials.glass.fracture]
+SCENE = """[time]
+end = 5.0e-3
+[materials.glass.fracture]
 shear_friction = 0.9
 [[bodies]]
 name = "top"
@@ -206,12 +208,20 @@ class KeptSections(unittest.TestCase):
             self.assertIn("1 of 1 members, 1 joints in all, the farthest at 200 mm, the earliest at 0.200 ms", page)
             self.assertIn("bottom ply: the first broken joint draws its strength in 1 of 1 members (its drawn tensile "
                           "strength 31-31 MPa", page)
-            self.assertIn("top ply: the first broken joint draws its strength in 0 of 1 members", page)
+            self.assertIn("top ply: the first broken joint draws its strength in 0 of 1 members; in the other 1 it is a "
+                          "joint that keeps tensile_strength.", page)  # the scene has no flawless interior
+            self.assertIn("at most to 5 ms", page)  # no --end-time: the scene's time.end
             self.assertIn("1 members ended so, at 1.2-1.2 ms", page)
             os.remove(os.path.join(d, "member-0001.h5"))
             shutil.rmtree(out)
             generate(os.path.join(t, "runs"), out)
             self.assertEqual(open(os.path.join(out, "ens.md")).read(), page)
+
+    def test_a_flawless_glass_is_every_strength_tables(self):
+        fl = '[materials.ftg.fracture.strength]\ninterior = "flawless"\n'
+        self.assertTrue(le.flawless_glass(fl + '[materials.ang.fracture.strength]\ninterior = "flawless"\n'))
+        self.assertFalse(le.flawless_glass(fl + '[materials.ang.fracture.strength]\ndistribution = "weibull"\n'))
+        self.assertFalse(le.flawless_glass('[materials.steel]\ndensity = 7850.0\n'))
 
     def test_an_unknown_option_is_refused_and_writes_nothing(self):
         # `--help` once wrote the default page from a results directory named "--help".
