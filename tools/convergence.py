@@ -8,6 +8,7 @@
     /usr/bin/python3 tools/convergence.py time [--study v2] [--sizes 0.001,0.0005]   # on 2 threads to 0.3 ms, alone
     /usr/bin/python3 tools/convergence.py keep [--study v2]   # the cases' small files into runs/ (to commit)
     /usr/bin/python3 tools/convergence.py recover [--study v2]   # cases whose runs are gone, from the committed report
+    /usr/bin/python3 tools/convergence.py verify --study v3 --case CASE --out SCRATCH   # a kept case run again to 0.3 ms
 
 --study v2 (the default) is the scenes as tools/lg_beam_scenes.py writes them, in
 results/convergence-v2, reported in docs/results/convergence.md; --study v1 the scenes before
@@ -221,25 +222,24 @@ def freeze(out, name="frozen"):
     A copy whose scenes and revision came back from the store (runs/, `keep`) without its
     binary gets that revision's lg-impact, built in a worktree (build_revision)."""
     f = out / name
-    if not (f / "lg-impact").exists():
+    kept = (f / "revision.txt").read_text().strip().removesuffix("-dirty") if (f / "revision.txt").exists() else None
+    if not kept and not (f / "lg-impact").exists():
         f.mkdir(parents=True, exist_ok=True)
-        kept = (f / "revision.txt").read_text().strip() if (f / "revision.txt").exists() else None
-        if kept:
-            rev = kept.removesuffix("-dirty")
-            shutil.copy2(build_revision(rev), f / "lg-impact")
-            if not (f / "scenes").exists():  # the scenes as that revision committed them
-                (f / "scenes").mkdir()
-                names = subprocess.run(["git", "-C", str(ROOT), "ls-tree", "--name-only", rev, "scenes/lg-beam/"],
-                                       capture_output=True, text=True, check=True).stdout.split()
-                for n in names:
-                    (f / "scenes" / Path(n).name).write_text(
-                        subprocess.run(["git", "-C", str(ROOT), "show", f"{rev}:{n}"], capture_output=True, text=True,
-                                       check=True).stdout)
-            return f
         shutil.copy2(ROOT / "build" / "lg-impact", f / "lg-impact")
         shutil.copytree(ROOT / "scenes" / "lg-beam", f / "scenes", dirs_exist_ok=True)
         rev = subprocess.run(["git", "-C", str(ROOT), "describe", "--always", "--dirty"], capture_output=True, text=True)
         (f / "revision.txt").write_text(rev.stdout)
+        return f
+    if kept and not (f / "lg-impact").exists():
+        shutil.copy2(build_revision(kept), f / "lg-impact")
+    if kept and not (f / "scenes").exists():  # the scenes as that revision committed them
+        (f / "scenes").mkdir()
+        names = subprocess.run(["git", "-C", str(ROOT), "ls-tree", "--name-only", kept, "scenes/lg-beam/"],
+                               capture_output=True, text=True, check=True).stdout.split()
+        for n in names:
+            (f / "scenes" / Path(n).name).write_text(
+                subprocess.run(["git", "-C", str(ROOT), "show", f"{kept}:{n}"], capture_output=True, text=True,
+                               check=True).stdout)
     return f
 
 
@@ -385,9 +385,39 @@ def time_configs(out, sizes, threads=2, seed=0, jitter=(), viscous=None, safetie
     return 0
 
 
+def verify(store, out, every, name):
+    """Runs the kept case `name` again to 0.3 ms in out (a scratch folder: its frozen copy's
+    scenes and revision from the store, the binary built from the revision) and compares its
+    quantities with the kept ones; 0 where every one is equal."""
+    sys.path.insert(0, str(ROOT / "tools"))
+    import convergence_report
+    c = next((c for c in every if case_name(c) == name), None)
+    kept = store / str(name) / "quantities.json"
+    if c is None or not kept.exists():
+        sys.exit(f"convergence.py verify: no kept case {name!r} in {store}")
+    own = "frozen-midpoint" if c.get("viscous") else "frozen-step-bound" if c.get("bound") else "frozen"
+    (out / own).mkdir(parents=True, exist_ok=True)
+    for f in ("revision.txt", "scenes"):
+        src, dst = store / own / f, out / own / f
+        if src.is_dir() and not dst.exists():
+            shutil.copytree(src, dst)
+        elif src.exists() and not dst.exists():
+            shutil.copy2(src, dst)
+    d = out / name
+    t0 = time.time()
+    subprocess.run(command(out, c, EARLY, checkpoints=False), check=True, cwd=ROOT)
+    q = convergence_report.quantities(d / f"{c['makeup']}.h5", d / c["makeup"] / "summary.json", EARLY)
+    old = json.loads(kept.read_text())["early"]
+    differ = {k: (q.get(k), old.get(k)) for k in sorted(set(q) | set(old)) if q.get(k) != old.get(k)}
+    print(f"{name} to {EARLY * 1e3:g} ms again with {own} ({(out / own / 'revision.txt').read_text().strip()}), "
+          f"{time.time() - t0:.0f} s: " + ("every quantity equal to the kept one" if not differ else f"differs: {differ}"))
+    return 1 if differ else 0
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("what", choices=["run", "report", "time", "keep", "recover"])
+    ap.add_argument("what", choices=["run", "report", "time", "keep", "recover", "verify"])
+    ap.add_argument("--case", default=None, help="verify: the kept case to run again to 0.3 ms (its folder's name)")
     ap.add_argument("--study", choices=sorted(STUDIES), default="v2")
     ap.add_argument("--out", default=None, help="the study's runs (default results/convergence-v2, v1: results/convergence)")
     ap.add_argument("--doc", default=str(ROOT / "docs" / "results"))
@@ -412,6 +442,8 @@ def main():
         import convergence_recover
         made = convergence_recover.recover(store, Path(a.doc), study["doc"], every, case_name, EARLY, LATE)
         return print(f"recovered {len(made)} cases into {store} from {Path(a.doc) / study['doc']}.csv and .md")
+    if a.what == "verify":
+        return verify(store, out, every, a.case)
     run_store.copy(store, out, no_clobber=True)  # what a checkout without results/ has kept
     if a.what == "run":
         for st in (STAGES if a.stage == "all" else [a.stage]):
