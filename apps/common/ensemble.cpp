@@ -105,9 +105,9 @@ double earlier_end(const EnsembleOptions& o, const std::vector<std::string>& the
 // An ensemble continued to a later end: every finished member goes on from the checkpoint
 // its run ended with (the continuation equals the uninterrupted run bit for bit: shatter run
 // --resume), so its status is moved to DIR/member-KKKK.segments (end and wall seconds of each
-// earlier segment, or -1 for one a signal stopped; run_member adds their wall to the member's). The statuses go first, the
-// new definition after them: a stop between the two leaves members to rerun, never members
-// counted done at the earlier end under the later one.
+// earlier segment, the end -1 for one that a signal stopped; run_member adds their wall to the
+// member's). The statuses go first, the new definition after them: a stop between the two
+// leaves members to rerun, never members counted done at the earlier end under the later one.
 void continue_to_later_end(const EnsembleOptions& o, const std::vector<EnsembleMember>& members, double before) {
   for (const auto& m : members)
     if (member_status(m) == "done" && !fs::exists(default_checkpoint_path(m.result)))

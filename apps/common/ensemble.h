@@ -58,8 +58,8 @@ std::vector<EnsembleMember> plan_ensemble(const EnsembleOptions& options);
 std::string member_status(const EnsembleMember& member);
 
 // A finished member's outputs kept beside its result, DIR/member-KKKK.EXTENSION
-// ("summary": its summary.csv values; lg-impact's "beam": its beam.csv row), written the first
-// time a table reads its result and read in its stead once the result is gone. So a member's
+// ("summary": its summary.csv values, written as it finishes; lg-impact's "beam": its beam.csv
+// row, written when a table first reads its result), read in the result's stead once it is gone. So a member's
 // result can be moved or deleted (an ensemble too big to keep, a store of the tables only) and
 // the tables still list it; a member that runs again removes them first.
 std::string member_kept_path(const EnsembleMember& member, const std::string& extension);
