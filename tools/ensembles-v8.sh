@@ -6,7 +6,7 @@
 #
 #   tools/ensembles-v8.sh run MAKEUP...   # e.g. FTG-ANG HSG-FTG: each one's ensemble, then its -rs run
 #                                         # (JOBS=2 before it: two members at once, the -rs run on 2 threads)
-#   tools/ensembles-v8.sh keep            # the members' tables into runs/ (to commit), and the page
+#   tools/ensembles-v8.sh keep [--commit] # the members' tables into runs/ (and commit them), and the page
 #
 # The runs go to results/lg-ensembles-1mm-v8 (not in the repository: the results are too big).
 # What the page and the tables need of every finished member is kept beside its result (its
@@ -85,7 +85,13 @@ case "${1:-}" in
     done
     /usr/bin/python3 tools/lg_ensembles.py "results/$OUT" --name ensembles-v8   # each one's .page.json, and the page
     copy_kept "results/$OUT" "$KEEP"
-    echo "kept in $KEEP: $(find "$KEEP" -name '*.status' | wc -l) members' statuses"
+    n=$(find "$KEEP" -name '*.status' | wc -l)
+    echo "kept in $KEEP: $n members' statuses"
+    if [ "${2:-}" = --commit ]; then   # only these paths, so work in progress elsewhere stays out
+      paths=("$KEEP" docs/results/ensembles-v8 docs/results/ensembles-v8.md)
+      git add -- "${paths[@]}" && { git diff --cached --quiet -- "${paths[@]}" ||
+        git commit -q -m "v8 ensembles kept: $n members finished (tools/ensembles-v8.sh keep)" -- "${paths[@]}"; }
+    fi
     ;;
   *)
     sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'
