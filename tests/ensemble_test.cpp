@@ -239,6 +239,27 @@ TEST(Ensemble, AFinishedEnsembleContinuesToALaterEnd) {
       << slurp(out);
 }
 
+// An ensemble whose folder and scene moved (a checkout elsewhere) continues: the scene is
+// known by its file name and its text's hash, so the same text under the same name elsewhere
+// runs no finished member again, and other text under that name is refused, naming the hash.
+TEST(Ensemble, AMovedEnsembleContinuesAndOtherSceneTextIsRefused) {
+  const std::string a = testing::temp_path("ens_moved_a"), b = testing::temp_path("ens_moved_b");
+  fs::remove_all(a), fs::remove_all(b);
+  fs::create_directories(a + "/scenes");
+  fs::copy_file(kScene, a + "/scenes/weibull-bar.toml");
+  ASSERT_EQ(run_cli("ensemble " + a + "/scenes/weibull-bar.toml --members 2 --quiet --out-dir " + a + "/ens"), 0);
+  fs::rename(a, b);
+  const auto kept = fs::last_write_time(b + "/ens/member-0001.h5");
+  ASSERT_EQ(run_cli("ensemble " + b + "/scenes/weibull-bar.toml --members 2 --quiet --out-dir " + b + "/ens"), 0);
+  EXPECT_EQ(fs::last_write_time(b + "/ens/member-0001.h5"), kept) << "a finished member was run again";
+  EXPECT_NE(slurp(b + "/ens/ensemble.txt").find("scene " + b + "/scenes/weibull-bar.toml\n"), std::string::npos)
+      << "the definition should name the scene where it is now";
+  std::ofstream(b + "/scenes/weibull-bar.toml", std::ios::app) << "\n# another text\n";
+  const std::string out = testing::temp_path("ens_moved.txt");
+  EXPECT_EQ(run_cli("ensemble " + b + "/scenes/weibull-bar.toml --members 2 --quiet --out-dir " + b + "/ens > " + out), 2);
+  EXPECT_NE(slurp(out).find("it has \"scene_text_fnv1a "), std::string::npos) << slurp(out);
+}
+
 TEST(Ensemble, AFailedMemberIsReportedAndTheOthersFinish) {
   const std::string dir = testing::temp_path("ens_c");
   fs::remove_all(dir);

@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -89,13 +90,22 @@ double effective_end(const EnsembleOptions& o, double end_time) {
   return end_time > 0 ? end_time : load_scene_file(o.scene, o.sets).end_time;
 }
 
+// Two lines of a definition that define the same members: equal, or the scene named by two
+// paths with one file name (the folder moved, or the checkout is elsewhere: the next line, the
+// scene text's hash, still has to be equal).
+bool same_line(const std::string& a, const std::string& b) {
+  if (a == b) return true;
+  const bool scenes = a.rfind("scene ", 0) == 0 && b.rfind("scene ", 0) == 0;
+  return scenes && fs::path(a.substr(6)).filename() == fs::path(b.substr(6)).filename();
+}
+
 // The earlier end when `theirs` and `mine` differ in their end_time line alone and mine is
 // later (an ensemble continued to a later end); a negative value otherwise.
 double earlier_end(const EnsembleOptions& o, const std::vector<std::string>& theirs, const std::vector<std::string>& mine) {
   if (theirs.size() != mine.size()) return -1;
   double before = -1;
   for (std::size_t i = 0; i < mine.size(); ++i) {
-    if (theirs[i] == mine[i]) continue;
+    if (same_line(theirs[i], mine[i])) continue;
     if (theirs[i].rfind("end_time ", 0) != 0 || mine[i].rfind("end_time ", 0) != 0) return -1;
     before = effective_end(o, std::stod(theirs[i].substr(9)));
   }
@@ -142,15 +152,17 @@ void check_definition(const EnsembleOptions& o, const std::vector<EnsembleMember
   theirs << in.rdbuf();
   if (theirs.str() == mine) return;
   const auto a = text_lines(theirs.str()), b = text_lines(mine);
-  if (const double before = earlier_end(o, a, b); before > 0) {
-    continue_to_later_end(o, members, before);
+  const bool moved = a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), same_line);
+  const double before = moved ? -1 : earlier_end(o, a, b);
+  if (moved || before > 0) {  // the definition is rewritten with this command's scene path and end
+    if (before > 0) continue_to_later_end(o, members, before);
     const std::string tmp = p.string() + ".tmp";
     std::ofstream(tmp) << mine;
     fs::rename(tmp, p);
     return;
   }
   std::size_t i = 0;
-  while (i < a.size() && i < b.size() && a[i] == b[i]) ++i;
+  while (i < a.size() && i < b.size() && same_line(a[i], b[i])) ++i;
   const std::string la = i < a.size() ? a[i] : "(nothing)", lb = i < b.size() ? b[i] : "(nothing)";
   throw SceneError(SourcePos{p.string(), 0, 0}, "--out-dir",
                    fmt::format("this folder holds another ensemble (it has \"{}\" where this command has \"{}\"); "
