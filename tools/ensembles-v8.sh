@@ -15,13 +15,14 @@
 # is there. So a machine without results/ (a fresh checkout) goes on from the members kept
 # and committed, running only the others. The binaries are built from revision REV in a worktree
 # where results/bin-REV lacks them (REV: the engine of f4e2716, the exact energy at every drawn
-# strength, with the kept tables; no change to the results since f4e2716), and the scenes are
+# strength, with the kept tables, the stopped segments' walls and the moved scene; no change to
+# the results since f4e2716: the members of 2026-12-24 ran e84e572's binary, the same engine), and the scenes are
 # SCENE_REV's, in results/scenes-v8: the members' ensemble.txt names the scene by its absolute
 # path and its text's hash, so they stay there.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
-REV=e84e572
+REV=5936323
 SCENE_REV=a55bf7f
 BIN=results/bin-$REV
 SCENES=scenes-v8               # under results/
