@@ -396,13 +396,7 @@ def verify(store, out, every, name):
     if c is None or not kept.exists():
         sys.exit(f"convergence.py verify: no kept case {name!r} in {store}")
     own = "frozen-midpoint" if c.get("viscous") else "frozen-step-bound" if c.get("bound") else "frozen"
-    (out / own).mkdir(parents=True, exist_ok=True)
-    for f in ("revision.txt", "scenes"):
-        src, dst = store / own / f, out / own / f
-        if src.is_dir() and not dst.exists():
-            shutil.copytree(src, dst)
-        elif src.exists() and not dst.exists():
-            shutil.copy2(src, dst)
+    run_store.copy(store / own, out / own, no_clobber=True)  # its revision (and scenes, where kept)
     d = out / name
     t0 = time.time()
     subprocess.run(command(out, c, EARLY, checkpoints=False), check=True, cwd=ROOT)
