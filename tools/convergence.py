@@ -39,6 +39,7 @@ import signal
 import subprocess
 import sys
 import time
+import tomllib
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -66,6 +67,13 @@ COULOMB = 0.9
 # 1.8 times less penalty (707,440 steps to 5 ms at 1 mm against 890,870; 1,180,032 against
 # 1,419,833 at 0.5 mm, `shatter check`). Stage A10 asks what it changes against the meshes' spread.
 SHARE = 0.9
+# The fine zone over the whole beam (stage C9, issue 27's first deliverable at 5 ms): the scenes'
+# zone (|x| < 150 mm, graded over 40 mm to the 3 mm coarse size) holds every crack to 0.3 ms, but
+# ANG-FTG's 1 mm runs to 5 ms break 0.040-0.062 m of top-ply joints on the coarse mesh (cracks
+# at x = -332 to 431 mm, `quantities.json` of ANG-FTG-h1000-s0.8-m2-midpoint). The case asks
+# what the coarse mesh does to the 5 ms answers: the refine boxes of the plies and the PVB run
+# from -SPAN to SPAN, the whole beam, so no crack meets a zone boundary.
+SPAN = 0.5
 
 
 def case_name(c):
@@ -74,6 +82,7 @@ def case_name(c):
     bound += f"-{c['viscous']}" if c.get("viscous") else ""
     mu = f"-mu{c['mu']:g}" if c.get("mu") else ""
     mu += f"-share{c['share']:g}" if c.get("share") else ""
+    mu += f"-span{c['span'] * 1e3:g}" if c.get("span") else ""
     return f"{c['makeup']}-h{round(c['fine'] * 1e6)}-s{c['safety']:g}-m{c['seed']}{pn}{bound}{mu}"
 
 
@@ -145,6 +154,8 @@ def cases(variants=True, seeds=SEEDS, jitter=(), midpoint=False):
             for h in SIZES[:2]:
                 out.append(dict(mid, fine=h, bound="assembled", late="B11" if h == 0.001 else None))
             out.append(dict(mid, fine=0.0005, bound="assembled", share=SHARE))
+            # The whole beam fine at 1 mm (stage C9), on the base mesh to 5 ms.
+            out.append(dict(mid, fine=0.001, span=SPAN, late="C9"))
         if not variants:
             continue
         for pn in PENALTIES:  # the contact penalty, a numerical parameter, at 0.5 mm
@@ -165,7 +176,7 @@ def cases(variants=True, seeds=SEEDS, jitter=(), midpoint=False):
 # A5: the Coulomb term at every size (safety 0.8, seed 0); A6: its step and mesh-seed cases at 1
 # and 0.5 mm; A7: its 0.25 mm case at safety 0.7; B1m, B2m, Cm: its cases on to 5 ms.
 STAGES = ["A1", "B1", "A2", "A3", "A4", "A5", "A6", "B1m", "B2", "C", "A7", "B2m", "Cm", "A8", "B8", "A9", "B9", "C8",
-          "A10", "A11", "B11"]
+          "A10", "A11", "B11", "C9"]
 
 
 def stage_cases(stage, variants=True, seeds=SEEDS, jitter=(), midpoint=False):
@@ -280,7 +291,21 @@ def command(out, c, end, threads=1, d=None, checkpoints=True):
         sets += [f"materials.{g}.fracture.shear_friction={c['mu']!r}" for g in ("ang", "hsg", "ftg")]
     if c.get("share"):
         sets += [f"materials.{g}.fracture.pre_peak_share={c['share']!r}" for g in ("ang", "hsg", "ftg")]
+    if c.get("span"):
+        sets += span_sets((f / "scenes" / f"{c['makeup']}.toml").read_text(), c["span"])
     return [lg, c["makeup"], "--fine", repr(c["fine"])] + common + ["--set"] + sets
+
+
+def span_sets(scene_text, half):
+    """--set values that widen the first refine box of every jittered body to |x| < half, its
+    heights as the scene gives them."""
+    sets = []
+    for b in tomllib.loads(scene_text)["bodies"]:
+        if b["name"] in BODIES_JITTERED:
+            lo, hi = b["refine"][0]["min"], b["refine"][0]["max"]
+            sets += [f"bodies.{b['name']}.refine.0.min=[{-half!r},{lo[1]!r}]",
+                     f"bodies.{b['name']}.refine.0.max=[{half!r},{hi[1]!r}]"]
+    return sets
 
 
 def log_time(out, c, end, wall, rc):

@@ -569,9 +569,9 @@ def midpoint_sections(rows_mid, analysis, early, late):
 
 
 def midpoint_variant(r):
-    """A run of a variant of the midpoint series (stages A10, A11): the pre-peak share or the
-    assembled step bound on top of time.viscous = "midpoint"."""
-    return r.get("viscous") == "midpoint" and bool(r.get("share") or r.get("bound"))
+    """A run of a variant of the midpoint series (stages A10, A11, C9): the pre-peak share, the
+    assembled step bound or the fine zone over the whole beam on top of time.viscous = "midpoint"."""
+    return r.get("viscous") == "midpoint" and bool(r.get("share") or r.get("bound") or r.get("span"))
 
 
 # The midpoint series' variants: (title, what it changes, test on a run).
@@ -588,18 +588,24 @@ MIDPOINT_VARIANTS = [
     ("both: the pre-peak share 0.9 and the assembled step (stage A11)",
      "the two levers above together",
      lambda r: r.get("bound") == "assembled" and r.get("share") == 0.9),
+    ("the fine zone over the whole beam (stage C9)",
+     "the plies' and the PVB's refine boxes run over the whole beam (|x| < 500 mm, tools/convergence.py SPAN) "
+     "instead of the scenes' |x| < 150 mm graded to the 3 mm coarse size over 40 mm, so no crack meets the "
+     "coarse mesh or a zone boundary",
+     lambda r: bool(r.get("span"))),
 ]
 
 
-def midpoint_variant_sections(rows_mid, rows_var, early, late=5e-3):
+def midpoint_variant_sections(rows_mid, rows_var, early, late=5e-3, page=None):
     """Each variant of the midpoint series against its base run (the scenes' form) at the same size
     and mesh, the change in units of the midpoint meshes' sd at 0.5 mm; where a variant's run has
-    reached 5 ms (stage B11), against the base run there in units of the sd of the meshes that
-    have (late_spread_fine)."""
+    reached 5 ms (stages B11, C9), against the base run there in units of the sd of the meshes that
+    have (late_spread_fine). A variant without runs keeps its section of the earlier `page`."""
     md = []
     for title, what, test in MIDPOINT_VARIANTS:
         runs = [r for r in rows_var if test(r)]
         if not runs:
+            md += kept_sections(page, f"## The midpoint series with {title}") if page else []
             continue
         md += [f"## The midpoint series with {title}", "",
                what + ". Each table: the midpoint series' base run (the scenes' configuration) against the variant "
@@ -799,7 +805,7 @@ def write(out, doc, all_cases, case_name, early, late, before=None, name="conver
         md += variant_sections(rows, variants, rows_mid, mk, out, before, early, late, study)
     # The viscous term at the central velocity as its own series, tabulated as the lagged series is.
     md += midpoint_sections(rows_mid, analysis, early, late)
-    md += midpoint_variant_sections(rows_mid, rows_midvar, early) or kept_sections(doc / f"{name}.md", "## The midpoint series with ")
+    md += midpoint_variant_sections(rows_mid, rows_midvar, early, page=doc / f"{name}.md")
     mus = sorted({r["mu"] for r in rows_mu})
     for mu in mus:
         md += [f"## The same study with the Coulomb term (fracture.shear_friction = {mu:g} in every glass)", "",

@@ -117,6 +117,41 @@ class VariantsOfTheMidpointSeries(unittest.TestCase):
         cells = [c.strip() for c in line.strip("|").split("|")][1:]
         self.assertEqual(cells, ["100", "102", "+2", "102, 2.83 (2 runs)", "-", f"{2 / math.sqrt(8):+.2f}"])
 
+    def test_a_variant_without_runs_keeps_its_section_of_the_earlier_page(self):
+        # The page holds the A10 section (runs gone) and nothing of C9; a C9 run at 1 mm to 5 ms
+        # gets its own section, A10's comes back verbatim marked kept, A11's (on neither) is absent.
+        import tempfile
+        from pathlib import Path
+        a10 = "## The midpoint series with the exact energy's pre-peak share 0.9 (stage A10)"
+        with tempfile.TemporaryDirectory() as d:
+            page = Path(d) / "p.md"
+            page.write_text(f"# T\n\n{a10}\n\nold words\n\n| a | b |\n\n## Other\n\nx\n")
+            mid = [run(0, 0.0, "midpoint")]
+            mid[0]["fine"], mid[0]["late"] = 0.001, dict(contact_ms=4.95)
+            span = dict(mid[0], span=0.5, late=dict(contact_ms=4.80))
+            self.assertTrue(cr.midpoint_variant(span))
+            md = cr.midpoint_variant_sections(mid, [span], 3e-4, page=page)
+        heads = [line for line in md if line.startswith("## ")]
+        self.assertEqual(heads, [a10, "## The midpoint series with the fine zone over the whole beam (stage C9)"])
+        self.assertEqual(md[:6], [a10, "", cr.KEPT, "", "old words", ""])
+        line = next(r for r in md if r.startswith("| " + cr.LABEL["contact_ms"]))
+        self.assertEqual([c.strip() for c in line.strip("|").split("|")][1:4], ["4.95", "4.8", "-0.15"])
+
+
+class WholeBeamFineZone(unittest.TestCase):
+    def test_the_span_case_widens_every_jittered_body_s_box_to_the_whole_beam(self):
+        import convergence as cv
+        scene = """[[bodies]]\nname = "top"\n[[bodies.refine]]\nmin = [-0.15, 0.00952]\nmax = [0.15, 0.01752]
+[[bodies]]\nname = "impactor"\n[[bodies.refine]]\nmin = [-0.012, 0.0175]\nmax = [0.012, 0.0225]
+[[bodies]]\nname = "bottom"\n[[bodies.refine]]\nmin = [-0.15, 0.0]\nmax = [0.15, 0.008]\n"""
+        self.assertEqual(cv.span_sets(scene, 0.5), [
+            "bodies.top.refine.0.min=[-0.5,0.00952]", "bodies.top.refine.0.max=[0.5,0.01752]",
+            "bodies.bottom.refine.0.min=[-0.5,0.0]", "bodies.bottom.refine.0.max=[0.5,0.008]"])
+        c9 = [c for c, end in cv.stage_cases("C9", False, cv.STUDIES["v3"]["seeds"], midpoint=True)]
+        self.assertEqual([cv.case_name(c) for c in c9],
+                         ["ANG-FTG-h1000-s0.8-m1-midpoint-span500", "FTG-FTG-h1000-s0.8-m1-midpoint-span500"])
+        self.assertTrue(all(end == cv.LATE for c, end in cv.stage_cases("C9", False, [1, 2], midpoint=True)))
+
 
 if __name__ == "__main__":
     unittest.main()
