@@ -44,6 +44,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import run_store  # noqa: E402  (keep: the cases' small files in runs/)
+import lg_beam_scenes  # noqa: E402  (the bodies the scenes refine over the whole beam)
 
 ROOT = Path(__file__).resolve().parent.parent
 MAKEUPS = ["ANG-FTG", "FTG-FTG"]
@@ -67,12 +68,13 @@ COULOMB = 0.9
 # 1.8 times less penalty (707,440 steps to 5 ms at 1 mm against 890,870; 1,180,032 against
 # 1,419,833 at 0.5 mm, `shatter check`). Stage A10 asks what it changes against the meshes' spread.
 SHARE = 0.9
-# The fine zone over the whole beam (stage C9, issue 27's first deliverable at 5 ms): the scenes'
+# The fine zone over the whole beam (stage C9, issue 27's first deliverable at 5 ms): the study's
 # zone (|x| < 150 mm, graded over 40 mm to the 3 mm coarse size) holds every crack to 0.3 ms, but
 # ANG-FTG's 1 mm runs to 5 ms break 0.040-0.062 m of top-ply joints on the coarse mesh (cracks
 # at x = -332 to 431 mm, `quantities.json` of ANG-FTG-h1000-s0.8-m2-midpoint). The case asks
-# what the coarse mesh does to the 5 ms answers: the refine boxes of the plies and the PVB run
-# from -SPAN to SPAN, the whole beam, so no crack meets a zone boundary.
+# what the coarse mesh does to the 5 ms answers: the refine boxes of the bodies that
+# tools/lg_beam_scenes.py now refines over the whole beam (whole_beam_bodies: the ANG and HSG
+# plies and the PVB) run from -SPAN to SPAN, as the scenes since have them.
 SPAN = 0.5
 
 
@@ -154,8 +156,9 @@ def cases(variants=True, seeds=SEEDS, jitter=(), midpoint=False):
             for h in SIZES[:2]:
                 out.append(dict(mid, fine=h, bound="assembled", late="B11" if h == 0.001 else None))
             out.append(dict(mid, fine=0.0005, bound="assembled", share=SHARE))
-            # The whole beam fine at 1 mm (stage C9), on the base mesh to 5 ms.
-            out.append(dict(mid, fine=0.001, span=SPAN, late="C9"))
+            # The whole beam fine at 1 mm where the scenes now have it (stage C9), base mesh, to 5 ms.
+            if lg_beam_scenes.whole_beam_bodies(mk):
+                out.append(dict(mid, fine=0.001, span=SPAN, late="C9"))
         if not variants:
             continue
         for pn in PENALTIES:  # the contact penalty, a numerical parameter, at 0.5 mm
@@ -292,16 +295,17 @@ def command(out, c, end, threads=1, d=None, checkpoints=True):
     if c.get("share"):
         sets += [f"materials.{g}.fracture.pre_peak_share={c['share']!r}" for g in ("ang", "hsg", "ftg")]
     if c.get("span"):
-        sets += span_sets((f / "scenes" / f"{c['makeup']}.toml").read_text(), c["span"])
+        sets += span_sets((f / "scenes" / f"{c['makeup']}.toml").read_text(), c["span"],
+                          lg_beam_scenes.whole_beam_bodies(c["makeup"]))
     return [lg, c["makeup"], "--fine", repr(c["fine"])] + common + ["--set"] + sets
 
 
-def span_sets(scene_text, half):
-    """--set values that widen the first refine box of every jittered body to |x| < half, its
+def span_sets(scene_text, half, bodies):
+    """--set values that widen the first refine box of each of `bodies` to |x| < half, its
     heights as the scene gives them."""
     sets = []
     for b in tomllib.loads(scene_text)["bodies"]:
-        if b["name"] in BODIES_JITTERED:
+        if b["name"] in bodies:
             lo, hi = b["refine"][0]["min"], b["refine"][0]["max"]
             sets += [f"bodies.{b['name']}.refine.0.min=[{-half!r},{lo[1]!r}]",
                      f"bodies.{b['name']}.refine.0.max=[{half!r},{hi[1]!r}]"]

@@ -25,17 +25,17 @@ def body_names(f):
     return [b["name"] for b in scene["bodies"]]
 
 
-def zone_of(f):
-    """|x| where the run's fine zone ends and where its transition to the coarse size ends (the
-    top ply's first refine box of its own scene, as tools/lg_beam_scenes.py writes it)."""
-    half, width = fine_zone(tomllib.loads(f["meta/scene"][()].decode()))
+def zone_of(f, body="top"):
+    """|x| where a body's fine zone ends and where its transition to the coarse size ends (its
+    first refine box in the run's own scene, as tools/lg_beam_scenes.py writes it)."""
+    half, width = fine_zone(tomllib.loads(f["meta/scene"][()].decode()), body)
     return half, half + width
 
 
 def load(h5):
     """What the quantities need from one result."""
     f = h5py.File(h5, "r")
-    r = dict(names=body_names(f), zone=zone_of(f), nodes=f["mesh/nodes"][:], joints=f["mesh/joints"][:],
+    r = dict(names=body_names(f), zone={p: zone_of(f, p) for p in ("top", "bottom")}, nodes=f["mesh/nodes"][:], joints=f["mesh/joints"][:],
              triangles=f["mesh/triangles"][:],
              law=f["mesh/joint_law"][:], node_body=f["mesh/node_body"][:], tri_body=f["mesh/triangle_body"][:],
              t=f["series/time"][:], fy=f["series/probes/impact/force_y"][:],
@@ -143,7 +143,6 @@ def quantities(h5, summary, when):
             q[f"crossings_{name}_{face}"] = len(xs)
             q[f"crossings_{name}_{face}_mm"] = " ".join(f"{x * 1e3:.1f}" for x in xs)
     lo, hi = faces(r, top)
-    fine_half, graded_half = r["zone"]
     # The top ply's first break split by where it lies: within CONTACT_DEPTH of the impacted face
     # (damage under the head) or in the ply's lower half (a crack through the ply, or one from its
     # lower face). One number for both is bimodal over meshes (the FTG ply's 1-10 us or 60-110 us).
@@ -151,8 +150,9 @@ def quantities(h5, summary, when):
     for key, m in (("contact", r["by"] > hi - CONTACT_DEPTH), ("lower", r["by"] < 0.5 * (lo + hi))):
         tb = r["bt"][sel & m]
         q[f"first_break_top_{key}_us"] = float((tb.min() - t0) * 1e6) if len(tb) else None
-    for zone, (a, b) in (("graded", (fine_half, graded_half)), ("coarse", (graded_half, 1.0))):
-        q[f"broken_length_{zone}_m"] = sum(broken_length(r, ply, when, (a, b)) for ply in (top, bottom))
+    for zone, part in (("graded", lambda z: z), ("coarse", lambda z: (z[1], 1.0))):
+        q[f"broken_length_{zone}_m"] = sum(broken_length(r, ply, when, part(r["zone"][name]))
+                                           for ply, name in ((top, "top"), (bottom, "bottom")))
     q["D1_mm"] = span(crossings(r, top, hi, when))
     q["D2_mm"] = span(crossings(r, top, lo, when))
     m = r["t"] <= when * (1 + 1e-9)
@@ -589,9 +589,9 @@ MIDPOINT_VARIANTS = [
      "the two levers above together",
      lambda r: r.get("bound") == "assembled" and r.get("share") == 0.9),
     ("the fine zone over the whole beam (stage C9)",
-     "the plies' and the PVB's refine boxes run over the whole beam (|x| < 500 mm, tools/convergence.py SPAN) "
-     "instead of the scenes' |x| < 150 mm graded to the 3 mm coarse size over 40 mm, so no crack meets the "
-     "coarse mesh or a zone boundary",
+     "the refine boxes of the ANG and HSG plies and of the PVB run over the whole beam (|x| < 500 mm; "
+     "`whole_beam_bodies` in tools/lg_beam_scenes.py, the scenes' zones since 2026-12-25) instead of the study's "
+     "|x| < 150 mm graded to the 3 mm coarse size over 40 mm, so no crack of those plies meets the coarse mesh",
      lambda r: bool(r.get("span"))),
 ]
 

@@ -71,13 +71,30 @@ def band(m, until=None):
                 height=float(np.median(m["mid"][sel, 1]) - m["face"]), t_far=float(m["time"][sel][k]))
 
 
-def zone_of(f):
-    """(half-width of the fine zone, width of its transition) of a result, from its own scene
-    (the top ply's first refine box, as tools/lg_beam_scenes.py writes it)."""
-    return fine_zone(tomllib.loads(f["meta/scene"][()].decode()))
+def zone_of(f, body="top"):
+    """(half-width of the fine zone, width of its transition) of a result's body, from its own
+    scene (the body's first refine box, as tools/lg_beam_scenes.py writes it)."""
+    return fine_zone(tomllib.loads(f["meta/scene"][()].decode()), body)
 
 
-def zones(x, zone):
+def outside(x, plies, zones):
+    """The breaks (|x| per break, m) outside their own ply's fine zone (plies: per ply the mask of
+    its breaks; zones: per ply (half-width, transition)); a break of no ply (an interface joint)
+    against the top ply's zone."""
+    a = np.abs(x)
+    out = a >= zones["top"][0]
+    for ply, sel in plies.items():
+        out = np.where(sel, a >= zones[ply][0], out)
+    return out
+
+
+def zone_text(zones):
+    """The zones column: "150 + 40" where every ply has the same zone, else per ply."""
+    z = {ply: f"{h * 1e3:g} + {w * 1e3:g}" for ply, (h, w) in zones.items()}
+    return next(iter(z.values())) if len(set(z.values())) == 1 else ", ".join(f"{p} {v}" for p, v in z.items())
+
+
+def counts(x, zone):
     half, width = zone
     a = np.abs(x)
     fine = a < half
@@ -86,24 +103,25 @@ def zones(x, zone):
 
 
 def ply_breaks(path):
-    """A result's fine zone (zone_of), every joint break's time (s) and x (m), and per glass ply
-    ("top", "bottom", those the result has) the mask of its breaks."""
+    """Per glass ply ("top", "bottom", those the result has) its fine zone (zone_of), every joint
+    break's time (s) and x (m), and per ply the mask of its breaks."""
     with h5py.File(path, "r") as f:
         names = f["/mesh"].attrs["body_names"]
         names = (names.decode() if isinstance(names, bytes) else names).split(",")
         t, x, b = (f["/events/joint_breaks/" + k][:] for k in ("time", "x", "body"))
-        zone = zone_of(f)
-    return zone, t, x, {ply: b == names.index(ply) for ply in ("top", "bottom") if ply in names}
+        plies = [ply for ply in ("top", "bottom") if ply in names]
+        zones = {ply: zone_of(f, ply) for ply in plies}
+    return zones, t, x, {ply: b == names.index(ply) for ply in plies}
 
 
 def run_rows(path, name):
-    zone, t, x, plies = ply_breaks(path)
+    zones, t, x, plies = ply_breaks(path)
     rows, firsts = [], []
     for ply in ("top", "bottom"):
-        sel = plies[ply]
+        sel, zone = plies[ply], zones[ply]
         tx, xx = t[sel], x[sel]
-        f_, tr, co = zones(xx, zone)
-        ef, etr, eco = zones(xx[tx < EARLY], zone)
+        f_, tr, co = counts(xx, zone)
+        ef, etr, eco = counts(xx[tx < EARLY], zone)
         outside = np.abs(xx) >= zone[0]
         first_out = f"{tx[outside].min() * 1e3:.3f}" if outside.any() else "-"
         if outside.any():
@@ -123,13 +141,12 @@ def ensemble_rows(edir):
     rows = []
     for mk in MAKEUPS:
         paths = sorted(glob.glob(os.path.join(edir, mk + "-ensemble", "member-[0-9][0-9][0-9][0-9].h5")))
-        far, first, out, zone, ys, bands = [], [], 0, None, [], []
+        far, first, out, zones, ys, bands = [], [], 0, None, [], []
         for p in paths:
             try:
+                zones, t, x, plies = ply_breaks(p)
                 with h5py.File(p, "r") as f:
-                    t, x = f["/events/joint_breaks/time"][:], f["/events/joint_breaks/x"][:]
                     y = f["/events/joint_breaks/y"][:]
-                    zone = zone_of(f)
                     end = float(f["series/time"][-1])
                 b = band(top_ply_breaks(p))
             except (OSError, KeyError):  # a member still running (its result open for writing)
@@ -139,11 +156,12 @@ def ensemble_rows(edir):
                 bands.append(b["far"])
             ys += list(y[a > FAR])
             far.append(a.max() if len(a) else 0.0)
-            if (a >= zone[0]).any():
+            o = outside(x, plies, zones)
+            if o.any():
                 out += 1
-                first.append(t[a >= zone[0]].min())
+                first.append(t[o].min())
         if far:
-            rows.append(f"| {mk} | {zone[0] * 1e3:g} + {zone[1] * 1e3:g} | {len(far)} | {end * 1e3:.3g} | {out} | "
+            rows.append(f"| {mk} | {zone_text(zones)} | {len(far)} | {end * 1e3:.3g} | {out} | "
                         f"{max(far) * 1e3:.0f} | {np.median(far) * 1e3:.0f} | "
                         + (f"{min(first) * 1e3:.3f}" if first else "-") + " | "
                         + (f"{len(ys)}, y {min(ys) * 1e3:.1f}-{max(ys) * 1e3:.1f}" if ys else "0") + " | "

@@ -10,6 +10,7 @@ Usage: /usr/bin/python3 tools/lg_beam_scenes.py [OUT_DIR]   (default scenes/lg-b
 """
 import os
 import sys
+import textwrap
 
 MAKEUPS = ["ANG-FTG", "FTG-ANG", "HSG-FTG", "FTG-HSG", "HSG-HSG", "FTG-FTG", "ANG-ANG"]
 STRENGTH = {"ANG": 45.0e6, "HSG": 70.0e6, "FTG": 150.0e6}  # Table 1, f_t
@@ -82,6 +83,24 @@ FINE_HALF = 0.15                        # fine zone: |x| < 150 mm, the full dept
                                         # (the farthest at 128 mm), and the -rs runs to 5 ms reached
                                         # 67-121 mm (docs/results/crack-zones.md). The Table 1 scenes'
                                         # late cracks near the clamps (to 419 mm) lie in the coarse mesh.
+# The plies whose glass cracks far from the impact by 5 ms have the fine size over the whole beam
+# (issue 27: no crack may meet the coarse mesh or a zone boundary), with the PVB between them:
+# ANG and HSG plies crack to |x| = 249-443 mm (ANG-FTG's top ply at 1 mm to 5 ms: -332 to 431 mm,
+# docs/results/convergence-v3.md's stage C9 case; FTG-ANG's bottom ply to 443 mm in 8 of 20 v8
+# members; the Table 1 scenes' HSG plies to 249-386 mm, docs/results/crack-zones.md). FTG plies
+# (40 MPa of tempering compression at their faces) keep |x| < FINE_HALF: their -rs runs to 5 ms
+# crack to 82-101 mm.
+WHOLE_BEAM_GLASS = ("ANG", "HSG")
+
+
+def whole_beam_bodies(makeup):
+    """The bodies of a make-up whose fine zone is the whole beam: its ANG and HSG plies and, with
+    either, the PVB."""
+    top, bottom = makeup.split("-")
+    plies = [b for b, g in (("top", top), ("bottom", bottom)) if g in WHOLE_BEAM_GLASS]
+    return plies + ["pvb"] if plies else []
+
+
 TRANSITION = 0.04                       # beyond it the size grows linearly to the coarse size over 40 mm
 FINE = 0.0005                           # production fine-zone size (issue: 0.5 mm)
 COARSE_GLASS = 0.003
@@ -100,11 +119,14 @@ GAP_IMPACT = 5.0e-5                     # initial clearance above the glass (t =
 LOAD_CELL_CUTOFF = 2.0e4
 
 
-def fine_zone(scene):
-    """(half-width, transition width) of the fine zone of a parsed scene (tomllib) as this
-    generator writes it: the top ply's first refine box, m. The tools that read a run's own
-    /meta/scene (crack_zones, convergence_report, lg_report) take the zone from here."""
-    box = next(b for b in scene["bodies"] if b["name"] == "top")["refine"][0]
+def fine_zone(scene, body="top"):
+    """(half-width, transition width) of a body's fine zone in a parsed scene (tomllib) as this
+    generator writes it: its first refine box, m (the plies differ since the ANG and HSG ones
+    are fine over the whole beam). The tools that read a run's own /meta/scene (crack_zones,
+    convergence_report, lg_report) take the zone from here. A body without a refine box has the
+    top ply's (as every ply had before the zones differed)."""
+    boxes = {b["name"]: b["refine"][0] for b in scene["bodies"] if b.get("refine")}
+    box = boxes.get(body, boxes["top"])
     return max(abs(box["min"][0]), abs(box["max"][0])), box.get("transition", 3 * box["size"])
 
 
@@ -159,11 +181,21 @@ def scene(makeup, residual=False, weibull=False):
     strength = {k: (STRENGTH["ANG"] if residual else v) for k, v in STRENGTH.items()}
     name = makeup + ("-weibull" if weibull else "-rs" if residual else "")
     m = impactor_mass_per_thickness()
-    hw = FINE_HALF
-    fine_top = [(-hw, Y_TOP, hw, Y_SURF, FINE, TRANSITION)]
-    fine_pvb = [(-hw, Y_PVB, hw, Y_TOP, FINE, TRANSITION)]
-    fine_bot = [(-hw, 0.0, hw, T_GLASS, FINE, TRANSITION)]
+    whole = whole_beam_bodies(makeup)
+    hw = {b: L / 2 if b in whole else FINE_HALF for b in ("top", "pvb", "bottom")}
+    fine_top = [(-hw["top"], Y_TOP, hw["top"], Y_SURF, FINE, TRANSITION)]
+    fine_pvb = [(-hw["pvb"], Y_PVB, hw["pvb"], Y_TOP, FINE, TRANSITION)]
+    fine_bot = [(-hw["bottom"], 0.0, hw["bottom"], T_GLASS, FINE, TRANSITION)]
     tip_y = Y_SURF + GAP_IMPACT
+    names = {"top": f"the top ({top}) ply", "pvb": "the PVB", "bottom": f"the bottom ({bottom}) ply"}
+    part = [names[b] for b in ("top", "pvb", "bottom") if b not in whole]
+    zone = (f"|x| < {FINE_HALF * 1e3:g} mm over the full depth and the impactor's head" if not whole else
+            " and ".join(names[b] for b in ("top", "pvb", "bottom") if b in whole) + " over the whole beam"
+            + (f", {' and '.join(part)} at |x| < {FINE_HALF * 1e3:g} mm" if part else "")
+            + " and the impactor's head (ANG and HSG plies crack far from the impact by 5 ms; see"
+            " tools/lg_beam_scenes.py)")
+    zone_note = textwrap.fill(f"Fine zone, {FINE * 1e3:g} mm (lg-impact --fine SIZE changes every refine size at "
+                              f"once): {zone}.", 95, initial_indent="# ", subsequent_indent="# ")
     weibull_note = ("# Strength as a distribution: the joints at every glass surface draw a Weibull flaw strength\n"
                     f"# (modulus {WEIBULL_MODULUS:g}, 45 MPa the 5 % fractile of {WEIBULL_REFERENCE:g} m of surface; see tools/lg_beam_scenes.py),\n"
                     "# the tempering stress adds to it; the Coulomb term keeps weak slanted surface joints from\n"
@@ -210,9 +242,9 @@ interior = "flawless"
 # Impactor: steel, {IMPACTOR_W * 1e3:g} mm wide, {IMPACTOR_H * 1e3:g} mm tall, 40 mm radius head, 5 m/s, its tip
 # {GAP_IMPACT * 1e3:g} mm above the glass at t = 0. The seed gives no mass; this one is
 # {m:.1f} kg per metre of thickness (about {m * 0.1:.1f} kg on a 100 mm wide strip), glass-steel friction 0.2.
-# Fine zone: |x| < {FINE_HALF * 1e3:g} mm over the full depth and the impactor's head, {FINE * 1e3:g} mm
-# (lg-impact --fine SIZE changes every refine size at once). Penalties: contact E, tangential
-# 10 E, fracture 10 E; damping k_s = 2 h sqrt(E rho) (beta = 1) in glass, as in the seed.
+{zone_note}
+# Penalties: contact E, tangential 10 E, fracture 10 E; damping k_s = 2 h sqrt(E rho) (beta = 1)
+# in glass, as in the seed.
 # Glass joints in compression: shear strength f_s + 0.9 |sigma| (shear_friction; see
 # tools/lg_beam_scenes.py for the runs that chose it).
 # Reference points on the bottom face at 76, 250 and 460 mm from the impact line.

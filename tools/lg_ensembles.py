@@ -97,20 +97,20 @@ def deterministic(dirname, makeup):
             "fragments_top": frag.get("top"), "fragments_bottom": frag.get("bottom")}
 
 
-def zone_sentence(members, half_mm):
-    """What the members break outside the fine zone (|x| >= half_mm): members is a list of
-    (member, breaks) with breaks a list of (time_ms, |x| mm) per joint break, the member's first
-    break of each ply among them as (time_ms, |x| mm) pairs under the key "first". None where no
-    member breaks there."""
-    out = [(k, [b for b in br["all"] if b[1] >= half_mm], br["first"]) for k, br in members]
+def zone_sentence(members, where):
+    """What the members break outside the fine zone (`where` says where that is): members is a
+    list of (member, breaks) with breaks a list of (time_ms, |x| mm, its ply's fine half-width mm)
+    per joint break, the member's first break of each ply among them under the key "first". None
+    where no member breaks outside."""
+    out = [(k, [b[:2] for b in br["all"] if b[1] >= b[2]], br["first"]) for k, br in members]
     hit = [(k, o, first) for k, o, first in out if o]
     if not hit:
         return None
     far = max(x for _, o, _ in hit for _, x in o)
     early = min(t for _, o, _ in hit for t, _ in o)
-    firsts_out = sum(1 for _, _, first in out if any(x >= half_mm for _, x in first))
-    firsts_far = max((x for _, _, first in out for _, x in first), default=0.0)
-    return (f"- breaks outside the fine zone (|x| >= {half_mm:g} mm, the coarse mesh, `tools/crack_zones.py`): in "
+    firsts_out = sum(1 for _, _, first in out if any(x >= h for _, x, h in first))
+    firsts_far = max((x for _, _, first in out for _, x, _ in first), default=0.0)
+    return (f"- breaks outside the fine zone ({where}, the coarse mesh, `tools/crack_zones.py`): in "
             f"{len(hit)} of {len(out)} members, {sum(len(o) for _, o, _ in hit)} joints in all, the farthest at "
             f"{far:.0f} mm, the earliest at {early:.3f} ms; the plies' first breaks lie "
             + (f"within {firsts_far:.0f} mm of the impact in every member, so the cracking order is not touched, but "
@@ -127,7 +127,7 @@ def member_digest(h5):
     (first_gap), and per ply its first broken joint's drawn tensile strength (Pa) and whether
     it drew one (core_initiation.first_break)."""
     import h5py
-    zone, t, x, plies = crack_zones.ply_breaks(h5)
+    zones, t, x, plies = crack_zones.ply_breaks(h5)
     top = {k: v.tolist() if hasattr(v, "tolist") else v for k, v in crack_zones.top_ply_breaks(h5).items()}
     with h5py.File(h5, "r") as f:
         scene = f["meta/scene"][()].decode()
@@ -143,7 +143,7 @@ def member_digest(h5):
                 first = core_initiation.first_break(e, names.index(ply), ft, share) if ply in names else None
                 if first is not None:
                     firsts[ply] = [first[3], first[4]]
-    return dict(scene=scene, zone=list(zone), time=t.tolist(), x=x.tolist(), plies={k: m.tolist() for k, m in plies.items()},
+    return dict(scene=scene, zone=list(zones["top"]), zones={k: list(z) for k, z in zones.items()}, time=t.tolist(), x=x.tolist(), plies={k: m.tolist() for k, m in plies.items()},
                 top_ply_breaks=top, released_at=released, last_frame=last, gap=member_gap(h5), first_breaks=firsts)
 
 
@@ -186,14 +186,28 @@ def band_of(g):
 
 
 def zone_line(digests):
-    """zone_sentence for an ensemble's finished members (member_digests)."""
-    members, half = [], None
+    """zone_sentence for an ensemble's finished members (member_digests; one kept before the
+    plies had zones of their own has the top ply's for every ply)."""
+    members, where = [], None
     for k, g in digests.items():
-        half = g["zone"][0] * 1e3
-        br = [(float(tt) * 1e3, abs(float(xx)) * 1e3) for tt, xx in zip(g["time"], g["x"])]
+        zones = g.get("zones") or {ply: g["zone"] for ply in g["plies"]}
+        half = [zones["top"][0] * 1e3] * len(g["x"])  # a break of no ply: the top ply's zone
+        for ply, sel in g["plies"].items():
+            half = [zones[ply][0] * 1e3 if m else h for h, m in zip(half, sel)]
+        br = [(float(tt) * 1e3, abs(float(xx)) * 1e3, h) for tt, xx, h in zip(g["time"], g["x"], half)]
         first = [min(b for b, m in zip(br, sel) if m) for sel in g["plies"].values() if any(sel)]
         members.append((k, {"all": br, "first": first}))
-    return zone_sentence(members, half) if members else None
+        where = zone_where({ply: z[0] for ply, z in zones.items()})
+    return zone_sentence(members, where) if members else None
+
+
+def zone_where(halves):
+    """Where a member's coarse mesh lies, from its plies' fine half-widths (m): "|x| >= 150 mm"
+    where they agree, else per ply (a ply fine over the whole beam has none)."""
+    if len(set(halves.values())) == 1:
+        return f"|x| >= {next(iter(halves.values())) * 1e3:g} mm"
+    return "; ".join(f"the {ply} ply's |x| >= {h * 1e3:g} mm" if h < 0.5 else f"none in the {ply} ply"
+                     for ply, h in halves.items())
 
 
 def band_line(src, mk, digests):

@@ -230,17 +230,23 @@ def scene_drift_of(path, what="This run's scene"):
 
 
 def scene_drift_of_text(text, what="This run's scene"):
-    """scene_drift for a result's own scene (its /meta/scene, TOML text)."""
+    """scene_drift for a result's own scene (its /meta/scene, TOML text): each ply's fine zone
+    against the one the generator writes now for the ply's glass, and the Coulomb term."""
     scene = tomllib.loads(text)
-    half = g.fine_zone(scene)[0]
+    bodies = {b["name"]: b for b in scene["bodies"]}
+    plies = [p for p in ("top", "bottom") if p in bodies]
+    now = {p: g.L / 2 if bodies[p].get("material", "").upper() in g.WHOLE_BEAM_GLASS else g.FINE_HALF for p in plies}
+    had = {p: g.fine_zone(scene, p)[0] for p in plies}
     mu = max(m.get("fracture", {}).get("shear_friction", 0.0) for m in scene["materials"].values())
-    if abs(half - g.FINE_HALF) < 1e-9 and abs(mu - g.SHEAR_FRICTION) < 1e-12:
+    if all(abs(had[p] - now[p]) < 1e-9 for p in plies) and abs(mu - g.SHEAR_FRICTION) < 1e-12:
         return []
-    return [f"> **Made with an earlier scene.** {what} has the fine zone |x| < {half * 1e3:g} mm and "
-            f"fracture.shear_friction = {mu:g} in its glass; tools/lg_beam_scenes.py now writes |x| < "
-            f"{g.FINE_HALF * 1e3:g} mm and {g.SHEAR_FRICTION:g} (README, \"The scenes' changes of 2026-12-22\"). "
-            "The figures below are of that scene; what the change does at 0.3 ms is in "
-            "`docs/results/convergence.md`.", ""]
+    def zones(z):
+        return ", ".join(f"the {p} ply's |x| < {z[p] * 1e3:g} mm" for p in plies)
+    return [f"> **Made with an earlier scene.** {what} has the fine zones {zones(had)} and "
+            f"fracture.shear_friction = {mu:g} in its glass; tools/lg_beam_scenes.py now writes {zones(now)} "
+            f"and {g.SHEAR_FRICTION:g} (README, \"The scenes' changes of 2026-12-22\" and \"The fine zone over the "
+            "whole beam\"). The figures below are of that scene; what the changes do is in "
+            "`docs/results/convergence.md` (0.3 ms) and `docs/results/convergence-v3.md` (stage C9, 5 ms).", ""]
 
 
 def report(s, src, dst, drift):

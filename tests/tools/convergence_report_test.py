@@ -144,12 +144,18 @@ class WholeBeamFineZone(unittest.TestCase):
         scene = """[[bodies]]\nname = "top"\n[[bodies.refine]]\nmin = [-0.15, 0.00952]\nmax = [0.15, 0.01752]
 [[bodies]]\nname = "impactor"\n[[bodies.refine]]\nmin = [-0.012, 0.0175]\nmax = [0.012, 0.0225]
 [[bodies]]\nname = "bottom"\n[[bodies.refine]]\nmin = [-0.15, 0.0]\nmax = [0.15, 0.008]\n"""
-        self.assertEqual(cv.span_sets(scene, 0.5), [
+        self.assertEqual(cv.span_sets(scene, 0.5, ["top", "bottom"]), [
             "bodies.top.refine.0.min=[-0.5,0.00952]", "bodies.top.refine.0.max=[0.5,0.01752]",
             "bodies.bottom.refine.0.min=[-0.5,0.0]", "bodies.bottom.refine.0.max=[0.5,0.008]"])
+        self.assertEqual(cv.span_sets(scene, 0.5, ["top"])[1], "bodies.top.refine.0.max=[0.5,0.01752]")
+        # The scenes refine ANG and HSG plies over the whole beam, with the PVB; FTG-FTG not at all,
+        # so the study's C9 has ANG-FTG's case alone.
+        self.assertEqual(cv.lg_beam_scenes.whole_beam_bodies("ANG-FTG"), ["top", "pvb"])
+        self.assertEqual(cv.lg_beam_scenes.whole_beam_bodies("FTG-HSG"), ["bottom", "pvb"])
+        self.assertEqual(cv.lg_beam_scenes.whole_beam_bodies("HSG-ANG"), ["top", "bottom", "pvb"])
+        self.assertEqual(cv.lg_beam_scenes.whole_beam_bodies("FTG-FTG"), [])
         c9 = [c for c, end in cv.stage_cases("C9", False, cv.STUDIES["v3"]["seeds"], midpoint=True)]
-        self.assertEqual([cv.case_name(c) for c in c9],
-                         ["ANG-FTG-h1000-s0.8-m1-midpoint-span500", "FTG-FTG-h1000-s0.8-m1-midpoint-span500"])
+        self.assertEqual([cv.case_name(c) for c in c9], ["ANG-FTG-h1000-s0.8-m1-midpoint-span500"])
         self.assertTrue(all(end == cv.LATE for c, end in cv.stage_cases("C9", False, [1, 2], midpoint=True)))
 
 

@@ -45,5 +45,32 @@ class Band(unittest.TestCase):
         self.assertIsNone(b["far"])
 
 
+class PerPlyZones(unittest.TestCase):
+    def test_a_break_is_outside_by_its_own_ply_s_zone(self):
+        # Breaks at x = 0.2 (top), -0.2 (bottom), 0.4 (bottom) and 0.3 m (an interface joint, no
+        # ply): the top ply is fine to 0.15 m, the bottom one over the whole beam (0.5 m), so the
+        # top break and the interface one (judged by the top ply's zone) lie outside.
+        x = np.array([0.2, -0.2, 0.4, 0.3])
+        plies = {"top": np.array([1, 0, 0, 0], bool), "bottom": np.array([0, 1, 1, 0], bool)}
+        zones = {"top": (0.15, 0.04), "bottom": (0.5, 0.04)}
+        self.assertEqual(cz.outside(x, plies, zones).tolist(), [True, False, False, True])
+        self.assertEqual(cz.zone_text(zones), "top 150 + 40, bottom 500 + 40")
+        self.assertEqual(cz.zone_text({"top": (0.15, 0.04), "bottom": (0.15, 0.04)}), "150 + 40")
+
+    def test_the_scene_drift_banner_names_each_ply_s_zone(self):
+        # An ANG-FTG scene with the zones of before (both plies 150 mm): the generator now writes
+        # the ANG ply over the whole beam, so the banner says so; with the zones of now, none.
+        import lg_report
+
+        def scene(top_half):
+            body = "[[bodies]]\nname = \"{}\"\nmaterial = \"{}\"\n[[bodies.refine]]\nmin = [{}, 0.0]\nmax = [{}, 0.01]\nsize = 0.001\n"
+            return ("[materials.ang.fracture]\nshear_friction = 0.9\n[materials.ftg.fracture]\nshear_friction = 0.9\n"
+                    + body.format("top", "ang", -top_half, top_half) + body.format("bottom", "ftg", -0.15, 0.15))
+        banner = lg_report.scene_drift_of_text(scene(0.15), "X")
+        self.assertIn("X has the fine zones the top ply's |x| < 150 mm, the bottom ply's |x| < 150 mm", banner[0])
+        self.assertIn("now writes the top ply's |x| < 500 mm, the bottom ply's |x| < 150 mm", banner[0])
+        self.assertEqual(lg_report.scene_drift_of_text(scene(0.5), "X"), [])
+
+
 if __name__ == "__main__":
     unittest.main()

@@ -174,15 +174,23 @@ class KeptSections(unittest.TestCase):
     def test_the_breaks_outside_the_fine_zone_against_hand_values(self):
         # Member 1 breaks at 10 and 40 mm; member 2 at 5, 160 (0.9 ms) and 284 mm (0.883 ms),
         # member 3 at 151 mm (1.2 ms); their first breaks (per ply) all inside |x| < 150 mm.
-        members = [(1, {"all": [(0.01, 10.0), (0.2, 40.0)], "first": [(0.01, 10.0)]}),
-                   (2, {"all": [(0.01, 5.0), (0.9, 160.0), (0.883, 284.0)], "first": [(0.01, 5.0), (0.13, 78.0)]}),
-                   (3, {"all": [(0.02, 3.0), (1.2, 151.0)], "first": [(0.02, 3.0)]})]
-        text = le.zone_sentence(members, 150.0)
-        self.assertIn("in 2 of 3 members, 3 joints in all, the farthest at 284 mm, the earliest at 0.883 ms", text)
+        # Member 4's break at 300 mm lies in a ply fine over the whole beam (half-width 500 mm).
+        z = 150.0
+        members = [(1, {"all": [(0.01, 10.0, z), (0.2, 40.0, z)], "first": [(0.01, 10.0, z)]}),
+                   (2, {"all": [(0.01, 5.0, z), (0.9, 160.0, z), (0.883, 284.0, z)],
+                        "first": [(0.01, 5.0, z), (0.13, 78.0, z)]}),
+                   (3, {"all": [(0.02, 3.0, z), (1.2, 151.0, z)], "first": [(0.02, 3.0, z)]}),
+                   (4, {"all": [(0.02, 3.0, z), (0.5, 300.0, 500.0)], "first": [(0.02, 3.0, z)]})]
+        text = le.zone_sentence(members, "|x| >= 150 mm")
+        self.assertIn("(|x| >= 150 mm, the coarse mesh", text)
+        self.assertIn("in 2 of 4 members, 3 joints in all, the farthest at 284 mm, the earliest at 0.883 ms", text)
         self.assertIn("within 78 mm of the impact in every member", text)
-        self.assertIsNone(le.zone_sentence(members[:1], 150.0))
-        members[2][1]["first"].append((1.2, 151.0))
-        self.assertIn("outside it in 1 member, so", le.zone_sentence(members, 150.0))
+        self.assertIsNone(le.zone_sentence(members[:1], "x"))
+        self.assertIsNone(le.zone_sentence(members[3:], "x"))
+        members[2][1]["first"].append((1.2, 151.0, z))
+        self.assertIn("outside it in 1 member, so", le.zone_sentence(members, "x"))
+        self.assertEqual(le.zone_where({"top": 0.15, "bottom": 0.15}), "|x| >= 150 mm")
+        self.assertEqual(le.zone_where({"top": 0.15, "bottom": 0.5}), "the top ply's |x| >= 150 mm; none in the bottom ply")
 
     def test_the_page_is_the_same_once_the_members_results_are_gone(self):
         # One FTG-ANG member with a result of its own (a synthetic one: two plies, one broken
