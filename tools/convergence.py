@@ -70,8 +70,9 @@ COULOMB = 0.9
 SHARE = 0.9
 # The fine zone over the whole beam (stage C9, issue 27's first deliverable at 5 ms): the study's
 # zone (|x| < 150 mm, graded over 40 mm to the 3 mm coarse size) holds every crack to 0.3 ms, but
-# ANG-FTG's 1 mm runs to 5 ms break 0.040-0.062 m of top-ply joints on the coarse mesh (cracks
-# at x = -332 to 431 mm, `quantities.json` of ANG-FTG-h1000-s0.8-m2-midpoint). The case asks
+# ANG-FTG's runs to 5 ms break 0.053-0.062 m of top-ply joints on the coarse mesh at 1 mm and
+# 0.040 m at 0.5 mm (cracks at x = -332 to 431 mm and on the zone's edge, 148-157 mm; the cases'
+# `quantities.json`). The case asks
 # what the coarse mesh does to the 5 ms answers: the refine boxes of the bodies that
 # tools/lg_beam_scenes.py now refines over the whole beam (whole_beam_bodies: the ANG and HSG
 # plies and the PVB) run from -SPAN to SPAN, as the scenes since have them.

@@ -85,8 +85,8 @@ FINE_HALF = 0.15                        # fine zone: |x| < 150 mm, the full dept
                                         # late cracks near the clamps (to 419 mm) lie in the coarse mesh.
 # The plies whose glass cracks far from the impact by 5 ms have the fine size over the whole beam
 # (issue 27: no crack may meet the coarse mesh or a zone boundary), with the PVB between them:
-# ANG and HSG plies crack to |x| = 249-443 mm (ANG-FTG's top ply at 1 mm to 5 ms: -332 to 431 mm,
-# docs/results/convergence-v3.md's stage C9 case; FTG-ANG's bottom ply to 443 mm in 8 of 20 v8
+# ANG and HSG plies crack to |x| = 249-443 mm (ANG-FTG's top ply to 5 ms at 1 and 0.5 mm: -332 to
+# 431 mm and on the zone's edge at 148-157 mm, runs/convergence-v3/ANG-FTG-h*-midpoint; FTG-ANG's bottom ply to 443 mm in 8 of 20 v8
 # members; the Table 1 scenes' HSG plies to 249-386 mm, docs/results/crack-zones.md). FTG plies
 # (40 MPa of tempering compression at their faces) keep |x| < FINE_HALF: their -rs runs to 5 ms
 # crack to 82-101 mm.
