@@ -189,13 +189,20 @@ def scene(makeup, residual=False, weibull=False):
     tip_y = Y_SURF + GAP_IMPACT
     names = {"top": f"the top ({top}) ply", "pvb": "the PVB", "bottom": f"the bottom ({bottom}) ply"}
     part = [names[b] for b in ("top", "pvb", "bottom") if b not in whole]
-    zone = (f"|x| < {FINE_HALF * 1e3:g} mm over the full depth and the impactor's head" if not whole else
-            " and ".join(names[b] for b in ("top", "pvb", "bottom") if b in whole) + " over the whole beam"
-            + (f", {' and '.join(part)} at |x| < {FINE_HALF * 1e3:g} mm" if part else "")
-            + " and the impactor's head (ANG and HSG plies crack far from the impact by 5 ms; see"
-            " tools/lg_beam_scenes.py)")
-    zone_note = textwrap.fill(f"Fine zone, {FINE * 1e3:g} mm (lg-impact --fine SIZE changes every refine size at "
-                              f"once): {zone}.", 95, initial_indent="# ", subsequent_indent="# ")
+    penalties = ("Penalties: contact E, tangential 10 E, fracture 10 E; damping k_s = 2 h sqrt(E rho) (beta = 1) in "
+                 "glass, as in the seed.")
+    if not whole:  # the words of the scenes before 2026-12-25, so FTG-FTG's text (and its hash) stays as it was
+        zone_note = (f"# Fine zone: |x| < {FINE_HALF * 1e3:g} mm over the full depth and the impactor's head, "
+                     f"{FINE * 1e3:g} mm\n# (lg-impact --fine SIZE changes every refine size at once). "
+                     + penalties.replace("tangential 10 E, ", "tangential\n# 10 E, "))
+    else:
+        zone = (" and ".join(names[b] for b in ("top", "pvb", "bottom") if b in whole) + " over the whole beam"
+                + (f", {' and '.join(part)} at |x| < {FINE_HALF * 1e3:g} mm" if part else "")
+                + " and the impactor's head (ANG and HSG plies crack far from the impact by 5 ms; see"
+                " tools/lg_beam_scenes.py)")
+        zone_note = textwrap.fill(f"Fine zone, {FINE * 1e3:g} mm (lg-impact --fine SIZE changes every refine size at "
+                                  f"once): {zone}.", 95, initial_indent="# ", subsequent_indent="# ")
+        zone_note += "\n# " + penalties.replace("(beta = 1) in ", "(beta = 1)\n# in ")
     weibull_note = ("# Strength as a distribution: the joints at every glass surface draw a Weibull flaw strength\n"
                     f"# (modulus {WEIBULL_MODULUS:g}, 45 MPa the 5 % fractile of {WEIBULL_REFERENCE:g} m of surface; see tools/lg_beam_scenes.py),\n"
                     "# the tempering stress adds to it; the Coulomb term keeps weak slanted surface joints from\n"
@@ -243,8 +250,6 @@ interior = "flawless"
 # {GAP_IMPACT * 1e3:g} mm above the glass at t = 0. The seed gives no mass; this one is
 # {m:.1f} kg per metre of thickness (about {m * 0.1:.1f} kg on a 100 mm wide strip), glass-steel friction 0.2.
 {zone_note}
-# Penalties: contact E, tangential 10 E, fracture 10 E; damping k_s = 2 h sqrt(E rho) (beta = 1)
-# in glass, as in the seed.
 # Glass joints in compression: shear strength f_s + 0.9 |sigma| (shear_friction; see
 # tools/lg_beam_scenes.py for the runs that chose it).
 # Reference points on the bottom face at 76, 250 and 460 mm from the impact line.
