@@ -13,7 +13,7 @@ already in DST is left as it is (copying a store back into runs that went on sin
 What is kept is what the tables and pages read once the results are gone: an ensemble
 member's .status, .summary, .beam and .page.json (README, "Ensembles kept as their tables"),
 a convergence case's summary.json, times.json and quantities.json (tools/convergence.py), and
-the logs. tools/ensembles-v8.sh and tools/convergence.py keep into runs/ (committed) and copy
+the logs. tools/ensembles.sh and tools/convergence.py keep into runs/ (committed) and copy
 back from it before they run.
 """
 import os
