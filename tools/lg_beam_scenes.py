@@ -175,18 +175,8 @@ def channel_points(side):
     return pts
 
 
-def scene(makeup, residual=False, weibull=False):
-    top, bottom = makeup.split("-")
-    residual = residual or weibull
-    strength = {k: (STRENGTH["ANG"] if residual else v) for k, v in STRENGTH.items()}
-    name = makeup + ("-weibull" if weibull else "-rs" if residual else "")
-    m = impactor_mass_per_thickness()
-    whole = whole_beam_bodies(makeup)
-    hw = {b: L / 2 if b in whole else FINE_HALF for b in ("top", "pvb", "bottom")}
-    fine_top = [(-hw["top"], Y_TOP, hw["top"], Y_SURF, FINE, TRANSITION)]
-    fine_pvb = [(-hw["pvb"], Y_PVB, hw["pvb"], Y_TOP, FINE, TRANSITION)]
-    fine_bot = [(-hw["bottom"], 0.0, hw["bottom"], T_GLASS, FINE, TRANSITION)]
-    tip_y = Y_SURF + GAP_IMPACT
+def fine_zone_note(top, bottom, whole):
+    """The scene's comment lines on its fine zone and penalties; `whole`: whole_beam_bodies."""
     names = {"top": f"the top ({top}) ply", "pvb": "the PVB", "bottom": f"the bottom ({bottom}) ply"}
     part = [names[b] for b in ("top", "pvb", "bottom") if b not in whole]
     penalties = ("Penalties: contact E, tangential 10 E, fracture 10 E; damping k_s = 2 h sqrt(E rho) (beta = 1) in "
@@ -203,18 +193,13 @@ def scene(makeup, residual=False, weibull=False):
         zone_note = textwrap.fill(f"Fine zone, {FINE * 1e3:g} mm (lg-impact --fine SIZE changes every refine size at "
                                   f"once): {zone}.", 95, initial_indent="# ", subsequent_indent="# ")
         zone_note += "\n# " + penalties.replace("(beta = 1) in ", "(beta = 1)\n# in ")
-    weibull_note = ("# Strength as a distribution: the joints at every glass surface draw a Weibull flaw strength\n"
-                    f"# (modulus {WEIBULL_MODULUS:g}, 45 MPa the 5 % fractile of {WEIBULL_REFERENCE:g} m of surface; see tools/lg_beam_scenes.py),\n"
-                    "# the tempering stress adds to it; the Coulomb term keeps weak slanted surface joints from\n"
-                    "# failing at rest under the tempering compression (see tools/lg_beam_scenes.py);\n"
-                    "# run with lg-impact --members N (or shatter ensemble).\n"
-                    if weibull else "")
-    rs_note = weibull_note + ("# With residual (tempering) stress: every ply has the glass's own strength, 45 MPa, and HSG\n"
-               "# and FTG plies carry the field sigma_m (1 - 3 zeta^2) (HSG sigma_m 12.5 MPa, FTG 40 MPa; see\n"
-               "# tools/lg_beam_scenes.py), relaxed to equilibrium before t = 0. Every glass interior is\n"
-               "# flawless (interior = \"flawless\"): only joints at a surface start a crack, and a crack\n"
-               "# reaches the others (see tools/lg_beam_scenes.py).\n" if residual else "")
-    glass = "".join(f"""[materials.{g.lower()}]
+    return zone_note
+
+
+def glass_materials(strength, residual, weibull):
+    """The [materials.ang], .hsg and .ftg tables: the tensile strengths `strength`, and with
+    residual stress or Weibull strengths their strength tables."""
+    return "".join(f"""[materials.{g.lower()}]
 density = 2500.0
 young = 70.0e9
 poisson = 0.2
@@ -237,6 +222,33 @@ distribution = "fixed"
 flaws = "surface"
 interior = "flawless"
 """ if residual else "") + "\n" for g in ("ANG", "HSG", "FTG"))
+
+
+def scene(makeup, residual=False, weibull=False):
+    top, bottom = makeup.split("-")
+    residual = residual or weibull
+    strength = {k: (STRENGTH["ANG"] if residual else v) for k, v in STRENGTH.items()}
+    name = makeup + ("-weibull" if weibull else "-rs" if residual else "")
+    m = impactor_mass_per_thickness()
+    whole = whole_beam_bodies(makeup)
+    hw = {b: L / 2 if b in whole else FINE_HALF for b in ("top", "pvb", "bottom")}
+    fine_top = [(-hw["top"], Y_TOP, hw["top"], Y_SURF, FINE, TRANSITION)]
+    fine_pvb = [(-hw["pvb"], Y_PVB, hw["pvb"], Y_TOP, FINE, TRANSITION)]
+    fine_bot = [(-hw["bottom"], 0.0, hw["bottom"], T_GLASS, FINE, TRANSITION)]
+    tip_y = Y_SURF + GAP_IMPACT
+    zone_note = fine_zone_note(top, bottom, whole)
+    weibull_note = ("# Strength as a distribution: the joints at every glass surface draw a Weibull flaw strength\n"
+                    f"# (modulus {WEIBULL_MODULUS:g}, 45 MPa the 5 % fractile of {WEIBULL_REFERENCE:g} m of surface; see tools/lg_beam_scenes.py),\n"
+                    "# the tempering stress adds to it; the Coulomb term keeps weak slanted surface joints from\n"
+                    "# failing at rest under the tempering compression (see tools/lg_beam_scenes.py);\n"
+                    "# run with lg-impact --members N (or shatter ensemble).\n"
+                    if weibull else "")
+    rs_note = weibull_note + ("# With residual (tempering) stress: every ply has the glass's own strength, 45 MPa, and HSG\n"
+               "# and FTG plies carry the field sigma_m (1 - 3 zeta^2) (HSG sigma_m 12.5 MPa, FTG 40 MPa; see\n"
+               "# tools/lg_beam_scenes.py), relaxed to equilibrium before t = 0. Every glass interior is\n"
+               "# flawless (interior = \"flawless\"): only joints at a surface start a crack, and a crack\n"
+               "# reaches the others (see tools/lg_beam_scenes.py).\n" if residual else "")
+    glass = glass_materials(strength, residual, weibull)
     s = f"""# The seed's laminated glass beam, make-up {makeup} ({top} on the impact side, {bottom} below).
 {rs_note}# Written by tools/lg_beam_scenes.py; change the generator, not this file.
 #
