@@ -728,7 +728,7 @@ def kept_sections(page, prefix):
 
 def runs_reported(page):
     """(runs at 0.3 ms, runs at 5 ms) that a report written by write() gives, or None."""
-    m = re.search(r"(\d+) of \d+ runs have reached 0\.3 ms; (\d+) of \d+ planned have reached 5 ms",
+    m = re.search(r"(\d+) of \d+ runs have reached 0\.3 ms; (\d+) of \d+ planned\s+have reached 5 ms",
                   page.read_text() if page.exists() else "")
     return (int(m.group(1)), int(m.group(2))) if m else None
 
@@ -782,8 +782,9 @@ def write(out, doc, all_cases, case_name, early, late, before=None, name="conver
           f"`/usr/bin/python3 tools/convergence.py run --study {study}` (each through `lg-impact` on one thread, two at "
           "once, on the shared 2-core machine). Every number below is read from those runs; per-run values in "
           f"`{name}.csv`, the analysis in `{name}.json`.", "",
-          f"{len(every)} of {len(all_cases)} runs have reached 0.3 ms; "
-          f"{sum(1 for r in rows if r['late'])} of {sum(1 for c in all_cases if c['late'])} planned have reached 5 ms. "
+          f"{len(every_with_variants)} of {len(all_cases)} runs have reached 0.3 ms; "
+          f"{sum(1 for r in every_with_variants if r['late'])} of {sum(1 for c in all_cases if c['late'])} planned "
+          "have reached 5 ms (every series and variant). "
           "Runs not yet finished are continued by running the study again."
           + (f" The runs use the study's own copy of `lg-impact` and the scenes, frozen at revision "
              f"{(out / 'frozen' / 'revision.txt').read_text().strip()}." if (out / "frozen" / "revision.txt").exists()
