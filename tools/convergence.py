@@ -345,7 +345,7 @@ def progress_line(out, stage, running):
 
 def run_stage(out, stage, jobs, variants=True, seeds=SEEDS, jitter=(), midpoint=False):
     todo = [(c, e) for c, e in stage_cases(stage, variants, seeds, jitter, midpoint) if reached(out, c) < e * (1 - 1e-9)]
-    running, t0, done = [], time.time(), 0
+    running, t0, done, stopped = [], time.time(), 0, 0
     last = time.time()
     stop = {"now": False}
 
@@ -375,11 +375,14 @@ def run_stage(out, stage, jobs, variants=True, seeds=SEEDS, jitter=(), midpoint=
             running.remove(item)
             log.close()
             log_time(out, c, e, time.time() - start, p.returncode)
-            done += 1
+            # A case that a signal stopped (rc 130) or that failed is not done: it continues, or is
+            # reported, on the next run.
+            done += p.returncode == 0
+            stopped += p.returncode == 130
             el = time.time() - t0
-            eta = el / done * (total - done)
+            eta = f"ETA {el / done * (total - done) / 60:.0f} min" if done else "no ETA before a case is done"
             print(f"stage {stage}: {case_name(c)} to {e * 1e3:g} ms rc {p.returncode} in {time.time() - start:.0f} s; "
-                  f"{done}/{total} done, {len(running)} running, elapsed {el / 60:.1f} min, ETA {eta / 60:.0f} min",
+                  f"{done}/{total} done, {stopped} stopped, {len(running)} running, elapsed {el / 60:.1f} min, {eta}",
                   flush=True)
     return 130 if stop["now"] else 0
 
