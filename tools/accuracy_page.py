@@ -47,6 +47,9 @@ def mean_runs(sd, mean):
     return max(1, math.ceil((Z95 * sd / (MEAN_SHARE * abs(mean))) ** 2))
 
 
+CUT_SHARE = 0.01   # a contact until this close to the runs' end (a share of it) is cut by the end
+
+
 def order_row(rows, makeup, stage, cfg):
     ref = cr.order_of_breaks(cr.pick(rows, makeup, *cfg[-1], 0, stage))
     orders = [cr.order_of_breaks(s) for s in (cr.pick(rows, makeup, SEED_FINE, SEED_SAFETY, k, stage) for k in SEEDS) if s]
@@ -80,10 +83,12 @@ def value_row(rows, makeup, stage, cfg, key):
                 runs=mean_runs(sd, mean) if mean else 1, note=note)
 
 
-def question_rows(rows, timing, makeup, stage):
+def question_rows(rows, timing, makeup, stage, end_ms=5.0):
     """One dict per question: reference, floor (text), cheapest configuration (fine, safety) or
     None, runs for the confidence, seconds per run on 2 threads alone (None: not measured) and
-    a note; an empty list where the stage has fewer than two configurations."""
+    a note; an empty list where the stage has fewer than two configurations. A contact that
+    lasts at the reference to within CUT_SHARE of the runs' end (`end_ms`) is longer than the
+    runs: no configuration answers it."""
     cfg = configurations(rows, makeup, stage)
     if len(cfg) < 2:
         return []
@@ -96,6 +101,10 @@ def question_rows(rows, timing, makeup, stage):
         if key == "peak_force_kN" and stage == "late":
             continue
         r = order_row(rows, makeup, stage, cfg) if key == "order" else value_row(rows, makeup, stage, cfg, key)
+        if key == "contact_ms" and isinstance(r["reference"], float) and r["reference"] >= (1 - CUT_SHARE) * end_ms:
+            r.update(reference=f"at least {cr.fmt(r['reference'])} (to the run's end)", cheapest=None,
+                     note=f"the contact lasts to the end of the {end_ms:g} ms runs at the reference, so its duration "
+                     "asks for longer runs")
         r["question"] = label
         if r["cheapest"]:
             r["seconds"] = seconds_alone(timing, rows, makeup, r["cheapest"], stage)

@@ -385,6 +385,13 @@ class Missing:
 MISSING = Missing()
 
 
+def early_spread_fine(rows, makeup, fine):
+    """The meshes whose sd measures a variant at `fine` to 0.3 ms: those at `fine` where two or
+    more have run (safety 0.8), else those at 0.5 mm."""
+    n = len({r["seed"] for r in rows if r["makeup"] == makeup and r["fine"] == fine and r["safety"] == 0.8 and r["early"]})
+    return fine if n >= 2 else 0.0005
+
+
 def late_spread_fine(rows, makeup):
     """Where a series' meshes reach 5 ms: 0.5 mm if two of them have, else 1 mm (the midpoint
     series' stage C8)."""
@@ -610,14 +617,16 @@ def midpoint_variant_sections(rows_mid, rows_var, early, late=5e-3, page=None):
         md += [f"## The midpoint series with {title}", "",
                what + ". Each table: the midpoint series' base run (the scenes' configuration) against the variant "
                "on the same mesh and size, the last column in units of the sd over the midpoint series' meshes at "
-               "0.5 mm (the variant has no meshes of its own, and the 1 mm meshes reach 0.3 ms only with stage "
-               "C8). Same frozen binary (`frozen-midpoint`).", ""]
+               "its size where two or more of them have run, else at 0.5 mm (each table says which; the variant has no "
+               "meshes of its own). Same frozen binary (`frozen-midpoint`).", ""]
         for mk in sorted({r["makeup"] for r in runs}):
             for h in sorted({r["fine"] for r in runs if r["makeup"] == mk}, reverse=True):
+                at = early_spread_fine(rows_mid, mk, h)
                 t = step_bound_table(rows_mid, runs, mk, fine=h, field="viscous", value="midpoint",
-                                     names=("the scenes", "variant"))
+                                     names=("the scenes", "variant"), spread_fine=at)
                 if t:
-                    md += [f"### {mk} at {h * 1e3:g} mm, to {early * 1e3:g} ms", ""] + t + [""]
+                    md += [f"### {mk} at {h * 1e3:g} mm, to {early * 1e3:g} ms (the sd of the meshes at "
+                           f"{at * 1e3:g} mm)", ""] + t + [""]
                 at = late_spread_fine(rows_mid, mk)
                 t = step_bound_table(rows_mid, runs, mk, fine=h, field="viscous", value="midpoint",
                                      names=("the scenes", "variant"), stage="late", spread_fine=at)

@@ -74,6 +74,18 @@ class AccuracyPage(unittest.TestCase):
         self.assertIn("too few meshes", qs["contact duration: until the force is zero for good (ms)"]["note"])
         self.assertIn("too few meshes", qs["which ply breaks first"]["note"])
 
+    def test_a_contact_to_the_runs_end_is_not_answered(self):
+        # Every run's contact lasts 4.99 ms of 5 (within 1 % of the end): the reference says so and
+        # no configuration is offered, though the meshes agree; at 4.9 ms (2 % short) they answer.
+        for value, answered in ((4.99, False), (4.9, True)):
+            late = [dict(r, late=dict(r["early"], contact_ms=value)) for r in ROWS]
+            q = {q["question"]: q for q in ap.question_rows(late, TIMING, "X", "late")}[
+                "contact duration: until the force is zero for good (ms)"]
+            self.assertEqual(q["cheapest"] is not None, answered)
+            if not answered:
+                self.assertEqual(q["reference"], "at least 4.99 (to the run's end)")
+                self.assertIn("asks for longer runs", q["note"])
+
     def test_unmeasured_time_is_none(self):
         q = self.questions()["peak impact force, raw (kN/m)"]
         self.assertEqual(q["cheapest"], (0.001, 0.8))   # every mesh 300: sd 0, the coarsest agrees

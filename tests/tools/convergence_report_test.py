@@ -91,7 +91,7 @@ class VariantsOfTheMidpointSeries(unittest.TestCase):
             "## The midpoint series with the stable step of the assembled mesh (stage A11)",
             "## The midpoint series with both: the pre-peak share 0.9 and the assembled step (stage A11)"])
         self.assertIn("1.8 times lower", md[2])
-        self.assertEqual(md[4], "### X at 0.5 mm, to 0.3 ms")
+        self.assertEqual(md[4], "### X at 0.5 mm, to 0.3 ms (the sd of the meshes at 0.5 mm)")
 
         def cells(k):
             line = next(r for r in md[heads[k]:] if r.startswith("| " + cr.LABEL["peak_force_kN"]))
@@ -136,6 +136,23 @@ class VariantsOfTheMidpointSeries(unittest.TestCase):
         self.assertEqual(md[:6], [a10, "", cr.KEPT, "", "old words", ""])
         line = next(r for r in md if r.startswith("| " + cr.LABEL["contact_ms"]))
         self.assertEqual([c.strip() for c in line.strip("|").split("|")][1:4], ["4.95", "4.8", "-0.15"])
+
+
+    def test_a_1_mm_variant_is_measured_in_the_1_mm_meshes_once_two_have_run(self):
+        # 1 mm meshes 10 and 14 (sd 2.83) to 0.3 ms, 0.5 mm meshes 10, 12, 14 (sd 2): the 1 mm
+        # variant's 13 against the base 10 is +3 / 2.83; with one 1 mm mesh, +3 / 2.
+        def at(seed, value, fine):
+            r = run(seed, value, "midpoint")
+            r["fine"] = fine
+            return r
+        half = [at(k, v, 0.0005) for k, v in ((0, 10.0), (1, 12.0), (2, 14.0))]
+        var = dict(at(0, 13.0, 0.001), span=0.5)
+        for one_mm, sd, where in (([at(0, 10.0, 0.001), at(1, 14.0, 0.001)], math.sqrt(8), "1 mm"),
+                                  ([at(0, 10.0, 0.001)], 2.0, "0.5 mm")):
+            md = cr.midpoint_variant_sections(half + one_mm, [var], 3e-4)
+            self.assertIn(f"### X at 1 mm, to 0.3 ms (the sd of the meshes at {where})", md)
+            line = next(r for r in md if r.startswith("| " + cr.LABEL["peak_force_kN"]))
+            self.assertEqual([c.strip() for c in line.strip("|").split("|")][-1], f"{3 / sd:+.2f}")
 
 
 class WholeBeamFineZone(unittest.TestCase):
