@@ -244,8 +244,8 @@ def scene_drift_of_text(text, what="This run's scene"):
         return ", ".join(f"the {p} ply's |x| < {z[p] * 1e3:g} mm" for p in plies)
     return [f"> **Made with an earlier scene.** {what} has the fine zones {zones(had)} and "
             f"fracture.shear_friction = {mu:g} in its glass; tools/lg_beam_scenes.py now writes {zones(now)} "
-            f"and {g.SHEAR_FRICTION:g} (README, \"The scenes' changes of 2026-12-22\" and \"The fine zone over the "
-            "whole beam\"). The figures below are of that scene; what the changes do is in "
+            f"and {g.SHEAR_FRICTION:g} (README, \"The scenes' changes of 2026-12-22\" and \"The scenes' change of "
+            "2026-12-25\"). The figures below are of that scene; what the changes do is in "
             "`docs/results/convergence.md` (0.3 ms) and `docs/results/convergence-v3.md` (stage C9, 5 ms).", ""]
 
 
