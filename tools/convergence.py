@@ -157,9 +157,11 @@ def cases(variants=True, seeds=SEEDS, jitter=(), midpoint=False):
             for h in SIZES[:2]:
                 out.append(dict(mid, fine=h, bound="assembled", late="B11" if h == 0.001 else None))
             out.append(dict(mid, fine=0.0005, bound="assembled", share=SHARE))
-            # The whole beam fine at 1 mm where the scenes now have it (stage C9), base mesh, to 5 ms.
+            # The whole beam fine where the scenes now have it, on the base mesh: at 1 mm to 5 ms
+            # (stage C9), at 0.5 mm to 0.3 ms (A12, against the five meshes there).
             if lg_beam_scenes.whole_beam_bodies(mk):
                 out.append(dict(mid, fine=0.001, span=SPAN, late="C9"))
+                out.append(dict(mid, fine=0.0005, span=SPAN))
         if not variants:
             continue
         for pn in PENALTIES:  # the contact penalty, a numerical parameter, at 0.5 mm
@@ -180,7 +182,7 @@ def cases(variants=True, seeds=SEEDS, jitter=(), midpoint=False):
 # A5: the Coulomb term at every size (safety 0.8, seed 0); A6: its step and mesh-seed cases at 1
 # and 0.5 mm; A7: its 0.25 mm case at safety 0.7; B1m, B2m, Cm: its cases on to 5 ms.
 STAGES = ["A1", "B1", "A2", "A3", "A4", "A5", "A6", "B1m", "B2", "C", "A7", "B2m", "Cm", "A8", "B8", "A9", "B9", "C8",
-          "A10", "A11", "B11", "C9"]
+          "A10", "A11", "B11", "C9", "A12"]
 
 
 def stage_cases(stage, variants=True, seeds=SEEDS, jitter=(), midpoint=False):
@@ -196,13 +198,15 @@ def stage_cases(stage, variants=True, seeds=SEEDS, jitter=(), midpoint=False):
                 and not c.get("viscous")]
     elif stage == "A8":
         todo = [(c, EARLY) for c in every if c.get("viscous") and c["fine"] >= 0.0005 and c["late"] != "C8"
-                and not c.get("share") and not c.get("bound")]
+                and not c.get("share") and not c.get("bound") and not c.get("span")]
     elif stage == "A9":
         todo = [(c, EARLY) for c in every if c.get("viscous") and c["fine"] < 0.0005]
     elif stage == "A10":
         todo = [(c, EARLY) for c in every if c.get("share") and not c.get("bound")]
     elif stage == "A11":
         todo = [(c, EARLY) for c in every if c.get("viscous") and c.get("bound")]
+    elif stage == "A12":
+        todo = [(c, EARLY) for c in every if c.get("span") and c["late"] is None]
     elif stage == "A2":
         todo = [(c, EARLY) for c in every if c["fine"] < 0.0005 and not c.get("mu") and not c.get("viscous")]
     elif stage == "A5":

@@ -173,6 +173,8 @@ class WholeBeamFineZone(unittest.TestCase):
         self.assertEqual(cv.lg_beam_scenes.whole_beam_bodies("FTG-FTG"), [])
         c9 = [c for c, end in cv.stage_cases("C9", False, cv.STUDIES["v3"]["seeds"], midpoint=True)]
         self.assertEqual([cv.case_name(c) for c in c9], ["ANG-FTG-h1000-s0.8-m1-midpoint-span500"])
+        a12 = cv.stage_cases("A12", False, cv.STUDIES["v3"]["seeds"], midpoint=True)
+        self.assertEqual([(cv.case_name(c), end) for c, end in a12], [("ANG-FTG-h500-s0.8-m1-midpoint-span500", cv.EARLY)])
         self.assertTrue(all(end == cv.LATE for c, end in cv.stage_cases("C9", False, [1, 2], midpoint=True)))
 
 
