@@ -210,6 +210,12 @@ TEST(LgEnsemble, WilsonIntervalMatchesItsClosedForms) {
   EXPECT_NEAR(c.lo, 0.2993, 1e-4);
   EXPECT_NEAR(c.hi, 0.7007, 1e-4);
   EXPECT_TRUE(std::isnan(wilson95(0, 0).lo));
+  // Every n: 0 and 1 exactly at the ends (0 of 11 rounded to 2.8e-17 before).
+  for (std::size_t n = 1; n <= 40; ++n) {
+    EXPECT_EQ(wilson95(0, n).lo, 0.0) << n;
+    EXPECT_EQ(wilson95(n, n).hi, 1.0) << n;
+    EXPECT_NEAR(wilson95(0, n).hi, z2 / (n + z2), 1e-12) << n;
+  }
 }
 
 }  // namespace

@@ -344,7 +344,8 @@ def wilson(k, n, z=1.959964):
     p = k / n
     c = (p + z * z / (2 * n)) / (1 + z * z / n)
     h = z / (1 + z * z / n) * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
-    return (max(0.0, c - h), min(1.0, c + h))
+    # 0 and 1 exactly at k = 0 and k = n (the closed form; c - h rounds to 2.8e-17 for 0 of 11).
+    return (0.0 if k == 0 else max(0.0, c - h), 1.0 if k == n else min(1.0, c + h))
 
 
 def member_notes(d, rows):

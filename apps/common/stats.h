@@ -53,7 +53,9 @@ inline Interval wilson95(std::size_t k, std::size_t n) {
   const double N = static_cast<double>(n), p = static_cast<double>(k) / N, z = 1.96;
   const double c = (p + z * z / (2 * N)) / (1 + z * z / N);
   const double h = z / (1 + z * z / N) * std::sqrt(p * (1 - p) / N + z * z / (4 * N * N));
-  return {std::max(0.0, c - h), std::min(1.0, c + h)};
+  // At k = 0 and k = n the bound is 0 or 1 exactly (the closed form); c - h rounds to some 1e-17
+  // there (2.8e-17 for 0 of 11).
+  return {k == 0 ? 0.0 : std::max(0.0, c - h), k == n ? 1.0 : std::min(1.0, c + h)};
 }
 
 }  // namespace shatter

@@ -126,6 +126,13 @@ class KeptSections(unittest.TestCase):
         lo, hi = le.wilson(3, 10)
         self.assertAlmostEqual(lo, 0.1078, places=4)
         self.assertAlmostEqual(hi, 0.6032, places=4)
+        # 0 of n and n of n end at 0 and 1 exactly (0 of 11 gave 2.8e-17, printed as such), the
+        # other end z^2 / (n + z^2) from them.
+        z2 = 1.959964 ** 2
+        for n in range(1, 41):
+            self.assertEqual(le.wilson(0, n)[0], 0.0)
+            self.assertEqual(le.wilson(n, n)[1], 1.0)
+            self.assertAlmostEqual(le.wilson(0, n)[1], z2 / (n + z2), places=12)
 
     def test_row_from_the_members_table(self):
         rows = [dict(status=s, first_ply=p) for s, p in
