@@ -145,8 +145,11 @@ def cases(variants=True, seeds=SEEDS, jitter=(), midpoint=False):
                     out.append(dict(makeup=mk, fine=h, safety=s, seed=base, late=late, viscous="midpoint"))
             for k in seeds[1:]:
                 out.append(dict(makeup=mk, fine=0.0005, safety=0.8, seed=k, late=None, viscous="midpoint"))
-            # Its meshes at 1 mm on to 5 ms (stage C8): the spread at 5 ms at the ensembles' size.
-            for k in seeds[1:]:
+            # Its meshes at 1 mm on to 5 ms (stage C8): the spread at 5 ms at the ensembles' size. A
+            # make-up the scenes now refine over the whole beam keeps the one C8 case it ran with
+            # the zone of before (seed 2); its other meshes run with the whole-beam zone (C9).
+            whole = lg_beam_scenes.whole_beam_bodies(mk)
+            for k in seeds[1:2] if whole else seeds[1:]:
                 out.append(dict(makeup=mk, fine=0.001, safety=0.8, seed=k, late="C8", viscous="midpoint"))
             # On its base mesh at 1 and 0.5 mm: the pre-peak share SHARE (stage A10) and the assembled
             # step bound (A11, its 1 mm case on to 5 ms in B11, beside B8's and C8's); both together
@@ -157,10 +160,12 @@ def cases(variants=True, seeds=SEEDS, jitter=(), midpoint=False):
             for h in SIZES[:2]:
                 out.append(dict(mid, fine=h, bound="assembled", late="B11" if h == 0.001 else None))
             out.append(dict(mid, fine=0.0005, bound="assembled", share=SHARE))
-            # The whole beam fine where the scenes now have it, on the base mesh: at 1 mm to 5 ms
-            # (stage C9), at 0.5 mm to 0.3 ms (A12, against the five meshes there).
-            if lg_beam_scenes.whole_beam_bodies(mk):
-                out.append(dict(mid, fine=0.001, span=SPAN, late="C9"))
+            # The whole beam fine where the scenes now have it: at 1 mm to 5 ms on every mesh (stage
+            # C9: the spread at 5 ms of the scenes now), at 0.5 mm to 0.3 ms on the base mesh (A12,
+            # against the five meshes there).
+            if whole:
+                for k in seeds:
+                    out.append(dict(mid, seed=k, fine=0.001, span=SPAN, late="C9"))
                 out.append(dict(mid, fine=0.0005, span=SPAN))
         if not variants:
             continue

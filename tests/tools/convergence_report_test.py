@@ -172,7 +172,12 @@ class WholeBeamFineZone(unittest.TestCase):
         self.assertEqual(cv.lg_beam_scenes.whole_beam_bodies("HSG-ANG"), ["top", "bottom", "pvb"])
         self.assertEqual(cv.lg_beam_scenes.whole_beam_bodies("FTG-FTG"), [])
         c9 = [c for c, end in cv.stage_cases("C9", False, cv.STUDIES["v3"]["seeds"], midpoint=True)]
-        self.assertEqual([cv.case_name(c) for c in c9], ["ANG-FTG-h1000-s0.8-m1-midpoint-span500"])
+        self.assertEqual([cv.case_name(c) for c in c9],
+                         [f"ANG-FTG-h1000-s0.8-m{k}-midpoint-span500" for k in (1, 2, 3, 4, 5)])
+        # C8: FTG-FTG's four meshes, ANG-FTG's seed 2 alone (run with the zone of before).
+        c8 = [cv.case_name(c) for c, end in cv.stage_cases("C8", False, cv.STUDIES["v3"]["seeds"], midpoint=True)]
+        self.assertEqual(sorted(c8), ["ANG-FTG-h1000-s0.8-m2-midpoint"]
+                         + [f"FTG-FTG-h1000-s0.8-m{k}-midpoint" for k in (2, 3, 4, 5)])
         a12 = cv.stage_cases("A12", False, cv.STUDIES["v3"]["seeds"], midpoint=True)
         self.assertEqual([(cv.case_name(c), end) for c, end in a12], [("ANG-FTG-h500-s0.8-m1-midpoint-span500", cv.EARLY)])
         self.assertTrue(all(end == cv.LATE for c, end in cv.stage_cases("C9", False, [1, 2], midpoint=True)))
