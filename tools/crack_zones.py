@@ -122,10 +122,10 @@ def run_rows(path, name):
         tx, xx = t[sel], x[sel]
         f_, tr, co = counts(xx, zone)
         ef, etr, eco = counts(xx[tx < EARLY], zone)
-        outside = np.abs(xx) >= zone[0]
-        first_out = f"{tx[outside].min() * 1e3:.3f}" if outside.any() else "-"
-        if outside.any():
-            firsts.append(float(tx[outside].min()))
+        out = np.abs(xx) >= zone[0]
+        first_out = f"{tx[out].min() * 1e3:.3f}" if out.any() else "-"
+        if out.any():
+            firsts.append(float(tx[out].min()))
         far = f"{np.abs(xx).max() * 1e3:.0f}" if len(xx) else "-"
         bd = band(top_ply_breaks(path)) if ply == "top" else None
         band_text = "-" if bd is None else (f"{bd['length'] * 1e3:.0f} mm to {bd['far'] * 1e3:.0f}" if bd["length"] >= BAND_MIN
