@@ -93,6 +93,11 @@ FINE_HALF = 0.15                        # fine zone: |x| < 150 mm, the full dept
 WHOLE_BEAM_GLASS = ("ANG", "HSG")
 
 
+def fine_half(glass):
+    """The fine zone's half-width (m) this generator gives a ply of `glass` ("ANG", "HSG", "FTG")."""
+    return L / 2 if glass.upper() in WHOLE_BEAM_GLASS else FINE_HALF
+
+
 def whole_beam_bodies(makeup):
     """The bodies of a make-up whose fine zone is the whole beam: its ANG and HSG plies and, with
     either, the PVB."""

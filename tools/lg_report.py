@@ -235,7 +235,7 @@ def scene_drift_of_text(text, what="This run's scene"):
     scene = tomllib.loads(text)
     bodies = {b["name"]: b for b in scene["bodies"]}
     plies = [p for p in ("top", "bottom") if p in bodies]
-    now = {p: g.L / 2 if bodies[p].get("material", "").upper() in g.WHOLE_BEAM_GLASS else g.FINE_HALF for p in plies}
+    now = {p: g.fine_half(bodies[p].get("material", "")) for p in plies}
     had = {p: g.fine_zone(scene, p)[0] for p in plies}
     mu = max(m.get("fracture", {}).get("shear_friction", 0.0) for m in scene["materials"].values())
     if all(abs(had[p] - now[p]) < 1e-9 for p in plies) and abs(mu - g.SHEAR_FRICTION) < 1e-12:
