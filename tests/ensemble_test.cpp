@@ -165,8 +165,11 @@ TEST(Ensemble, AnInterruptedEnsembleContinuesWithoutRerunningFinishedMembers) {
   const auto t0 = std::chrono::steady_clock::now();
   while (!fs::exists(dir + "/member-0001.status") && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  while (!fs::exists(dir + "/member-0002.out") && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));  // member 2 started (its output file made at its start)
+  // Member 2 is stepping once its result file exists: the member's clock starts before its run
+  // opens the result, so from here its wall reaches the 100 ms waited below. (Its .out file is made
+  // by the spawn, before the process has loaded, and on a busy machine that can be 50 ms earlier.)
+  while (!fs::exists(dir + "/member-0002.h5") && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   kill(pid, SIGTERM);
   int ws = 0;
@@ -180,7 +183,7 @@ TEST(Ensemble, AnInterruptedEnsembleContinuesWithoutRerunningFinishedMembers) {
   double stopped_end = 0, stopped_wall = 0;
   std::istringstream(slurp(dir + "/member-0002.segments")) >> stopped_end >> stopped_wall;
   EXPECT_EQ(stopped_end, -1);
-  EXPECT_GT(stopped_wall, 0.05) << "member 2 ran at least the 100 ms waited before the signal";
+  EXPECT_GT(stopped_wall, 0.09) << "member 2 ran at least the 100 ms waited before the signal";
   const auto kept = fs::last_write_time(dir + "/member-0001.h5");
   ASSERT_EQ(run_cli("ensemble " + args), 0);
   std::string done_word;
