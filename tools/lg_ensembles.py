@@ -19,6 +19,8 @@ import statistics
 import sys
 import tomllib
 
+import numpy as np
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -49,6 +51,7 @@ ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..")) + "/"  # s
 import crack_zones  # noqa: E402  (band: the top ply's crack along its lower face)
 import core_initiation  # noqa: E402  (a ply's first broken joint)
 import lg_report  # noqa: E402  (scene_drift_of: the banner of a run made with an earlier scene)
+import lg_beam_scenes  # noqa: E402  (L: a fine half-width of half the beam is the whole beam)
 
 
 def read_rows(path):
@@ -99,16 +102,16 @@ def deterministic(dirname, makeup):
 
 def zone_sentence(members, where):
     """What the members break outside the fine zone (`where` says where that is): members is a
-    list of (member, breaks) with breaks a list of (time_ms, |x| mm, its ply's fine half-width mm)
+    list of (member, breaks) with breaks a list of (time_ms, |x| mm, outside its ply's fine zone)
     per joint break, the member's first break of each ply among them under the key "first". None
     where no member breaks outside."""
-    out = [(k, [b[:2] for b in br["all"] if b[1] >= b[2]], br["first"]) for k, br in members]
+    out = [(k, [b[:2] for b in br["all"] if b[2]], br["first"]) for k, br in members]
     hit = [(k, o, first) for k, o, first in out if o]
     if not hit:
         return None
     far = max(x for _, o, _ in hit for _, x in o)
     early = min(t for _, o, _ in hit for t, _ in o)
-    firsts_out = sum(1 for _, _, first in out if any(x >= h for _, x, h in first))
+    firsts_out = sum(1 for _, _, first in out if any(o for _, _, o in first))
     firsts_far = max((x for _, _, first in out for _, x, _ in first), default=0.0)
     return (f"- breaks outside the fine zone ({where}, the coarse mesh, `tools/crack_zones.py`): in "
             f"{len(hit)} of {len(out)} members, {sum(len(o) for _, o, _ in hit)} joints in all, the farthest at "
@@ -191,10 +194,9 @@ def zone_line(digests):
     members, where = [], None
     for k, g in digests.items():
         zones = g.get("zones") or {ply: g["zone"] for ply in g["plies"]}
-        half = [zones["top"][0] * 1e3] * len(g["x"])  # a break of no ply: the top ply's zone
-        for ply, sel in g["plies"].items():
-            half = [zones[ply][0] * 1e3 if m else h for h, m in zip(half, sel)]
-        br = [(float(tt) * 1e3, abs(float(xx)) * 1e3, h) for tt, xx, h in zip(g["time"], g["x"], half)]
+        plies = {ply: np.asarray(sel, dtype=bool) for ply, sel in g["plies"].items()}
+        far = crack_zones.outside(np.asarray(g["x"], dtype=float), plies, zones)
+        br = [(float(tt) * 1e3, abs(float(xx)) * 1e3, bool(o)) for tt, xx, o in zip(g["time"], g["x"], far)]
         first = [min(b for b, m in zip(br, sel) if m) for sel in g["plies"].values() if any(sel)]
         members.append((k, {"all": br, "first": first}))
         where = zone_where({ply: z[0] for ply, z in zones.items()})
@@ -206,7 +208,7 @@ def zone_where(halves):
     where they agree, else per ply (a ply fine over the whole beam has none)."""
     if len(set(halves.values())) == 1:
         return f"|x| >= {next(iter(halves.values())) * 1e3:g} mm"
-    return "; ".join(f"the {ply} ply's |x| >= {h * 1e3:g} mm" if h < 0.5 else f"none in the {ply} ply"
+    return "; ".join(f"the {ply} ply's |x| >= {h * 1e3:g} mm" if h < lg_beam_scenes.L / 2 else f"none in the {ply} ply"
                      for ply, h in halves.items())
 
 

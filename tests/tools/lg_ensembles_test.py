@@ -182,22 +182,38 @@ class KeptSections(unittest.TestCase):
         # Member 1 breaks at 10 and 40 mm; member 2 at 5, 160 (0.9 ms) and 284 mm (0.883 ms),
         # member 3 at 151 mm (1.2 ms); their first breaks (per ply) all inside |x| < 150 mm.
         # Member 4's break at 300 mm lies in a ply fine over the whole beam (half-width 500 mm).
-        z = 150.0
-        members = [(1, {"all": [(0.01, 10.0, z), (0.2, 40.0, z)], "first": [(0.01, 10.0, z)]}),
-                   (2, {"all": [(0.01, 5.0, z), (0.9, 160.0, z), (0.883, 284.0, z)],
-                        "first": [(0.01, 5.0, z), (0.13, 78.0, z)]}),
-                   (3, {"all": [(0.02, 3.0, z), (1.2, 151.0, z)], "first": [(0.02, 3.0, z)]}),
-                   (4, {"all": [(0.02, 3.0, z), (0.5, 300.0, 500.0)], "first": [(0.02, 3.0, z)]})]
+        # Each break is (ms, |x| mm, outside its ply's zone): inside below 150 mm, and member 4's
+        # 300 mm inside too.
+        members = [(1, {"all": [(0.01, 10.0, False), (0.2, 40.0, False)], "first": [(0.01, 10.0, False)]}),
+                   (2, {"all": [(0.01, 5.0, False), (0.9, 160.0, True), (0.883, 284.0, True)],
+                        "first": [(0.01, 5.0, False), (0.13, 78.0, False)]}),
+                   (3, {"all": [(0.02, 3.0, False), (1.2, 151.0, True)], "first": [(0.02, 3.0, False)]}),
+                   (4, {"all": [(0.02, 3.0, False), (0.5, 300.0, False)], "first": [(0.02, 3.0, False)]})]
         text = le.zone_sentence(members, "|x| >= 150 mm")
         self.assertIn("(|x| >= 150 mm, the coarse mesh", text)
         self.assertIn("in 2 of 4 members, 3 joints in all, the farthest at 284 mm, the earliest at 0.883 ms", text)
         self.assertIn("within 78 mm of the impact in every member", text)
         self.assertIsNone(le.zone_sentence(members[:1], "x"))
         self.assertIsNone(le.zone_sentence(members[3:], "x"))
-        members[2][1]["first"].append((1.2, 151.0, z))
+        members[2][1]["first"].append((1.2, 151.0, True))
         self.assertIn("outside it in 1 member, so", le.zone_sentence(members, "x"))
         self.assertEqual(le.zone_where({"top": 0.15, "bottom": 0.15}), "|x| >= 150 mm")
         self.assertEqual(le.zone_where({"top": 0.15, "bottom": 0.5}), "the top ply's |x| >= 150 mm; none in the bottom ply")
+
+    def test_zone_line_judges_each_break_by_its_own_plys_zone(self):
+        # The top ply fine at |x| < 150 mm, the bottom ply over the whole beam: the bottom ply's
+        # break at 300 mm is inside, the top ply's at -200 mm outside, and a break of neither ply
+        # (an interface joint, at 160 mm) is judged by the top ply's zone, so outside.
+        g = {"zones": {"top": [0.15, 0.04], "bottom": [0.5, 0.04]},
+             "time": [1e-5, 2e-4, 3e-4, 4e-4], "x": [0.002, 0.3, -0.2, 0.16],
+             "plies": {"top": [True, False, True, False], "bottom": [False, True, False, False]}}
+        text = le.zone_line({1: g})
+        self.assertIn("(the top ply's |x| >= 150 mm; none in the bottom ply, the coarse mesh", text)
+        self.assertIn("in 1 of 1 members, 2 joints in all, the farthest at 200 mm, the earliest at 0.300 ms", text)
+        self.assertIn("within 300 mm of the impact in every member", text)  # the bottom ply's first, inside its zone
+        g["plies"]["bottom"][1] = False
+        g["plies"]["top"][1] = True  # now the 300 mm break is the top ply's: outside, and the sentence says 300 mm
+        self.assertIn("3 joints in all, the farthest at 300 mm", le.zone_line({1: g}))
 
     def test_the_page_is_the_same_once_the_members_results_are_gone(self):
         # One FTG-ANG member with a result of its own (a synthetic one: two plies, one broken
