@@ -220,6 +220,7 @@ if(SHATTER_BUILD_BENCH)
                  bench/discrete_crack_bench.cpp bench/mooney_rivlin_bench.cpp bench/contact_bench.cpp
                  bench/xu_needleman_bench.cpp bench/scaling_bench.cpp bench/static_bench.cpp
                  bench/mass_scaling_bench.cpp bench/machine_bench.cpp bench/assembled_step_bench.cpp
+                 bench/gather_bench.cpp
                  tests/builders.cpp)
   target_link_libraries(shatter_bench PRIVATE shatter_setup benchmark::benchmark_main)
   target_compile_definitions(shatter_bench PRIVATE SHATTER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
