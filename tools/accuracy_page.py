@@ -50,28 +50,48 @@ def mean_runs(sd, mean):
 CUT_SHARE = 0.01   # a contact until this close to the runs' end (a share of it) is cut by the end
 
 
+MIN_MESHES = 3   # meshes that make a floor
+
+
+def floor_fine(rows, makeup, stage):
+    """The size whose meshes give the floor: 0.5 mm where at least MIN_MESHES of its meshes reached
+    the stage, else the finest size of the configurations that has them (at 5 ms the 1 mm meshes
+    run first: the 0.5 mm ones cost twice the time), else 0.5 mm (too few meshes)."""
+    sizes = sorted({c[0] for c in configurations(rows, makeup, stage)} | {SEED_FINE})
+    have = [h for h in sizes if sum(1 for k in SEEDS if cr.pick(rows, makeup, h, SEED_SAFETY, k, stage)) >= MIN_MESHES]
+    return SEED_FINE if SEED_FINE in have or not have else have[0]
+
+
 def order_row(rows, makeup, stage, cfg):
     ref = cr.order_of_breaks(cr.pick(rows, makeup, *cfg[-1], 0, stage))
-    orders = [cr.order_of_breaks(s) for s in (cr.pick(rows, makeup, SEED_FINE, SEED_SAFETY, k, stage) for k in SEEDS) if s]
-    if len(orders) < 3:
+    at = floor_fine(rows, makeup, stage)
+    orders = [cr.order_of_breaks(s) for s in (cr.pick(rows, makeup, at, SEED_SAFETY, k, stage) for k in SEEDS) if s]
+    if len(orders) < MIN_MESHES:
         return dict(reference=ref, floor=f"{len(orders)} meshes run", cheapest=None, note="too few meshes for a floor")
     k = orders.count(ref)
     lo, hi = cr.wilson(k, len(orders))
     cheapest = next(c for c in cfg if cr.order_of_breaks(cr.pick(rows, makeup, *c, 0, stage)) == ref)
-    return dict(reference=ref, floor=f"{ref}: {k} of {len(orders)} meshes (95 % {lo:.2f}-{hi:.2f})",
+    return dict(reference=ref, floor=f"{ref}: {k} of {len(orders)} meshes{floor_size_text(at)} (95 % {lo:.2f}-{hi:.2f})",
                 cheapest=cheapest, runs=order_runs(k / len(orders)),
-                note="the probability to +-0.10 at 95 %; the meshes' spread is measured at 0.5 mm only")
+                note=f"the probability to +-0.10 at 95 %; the meshes' spread is measured at {at * 1e3:g} mm only")
+
+
+def floor_size_text(at):
+    """What a floor measured at another size than 0.5 mm says of itself (the table's column is the
+    0.5 mm meshes')."""
+    return "" if at == SEED_FINE else f" at {at * 1e3:g} mm"
 
 
 def value_row(rows, makeup, stage, cfg, key):
     ref = cr.pick(rows, makeup, *cfg[-1], 0, stage).get(key)
-    seeds = [s.get(key) for s in (cr.pick(rows, makeup, SEED_FINE, SEED_SAFETY, k, stage) for k in SEEDS) if s]
+    at = floor_fine(rows, makeup, stage)
+    seeds = [s.get(key) for s in (cr.pick(rows, makeup, at, SEED_SAFETY, k, stage) for k in SEEDS) if s]
     vals = [v for v in seeds if v is not None]
     if ref is None or len(vals) < len(seeds):
         occurs = f"occurs on {len(vals)} of {len(seeds)} meshes"
         return dict(reference=ref, floor=occurs, cheapest=None,
                     note="no value to converge: " + ("none at the reference" if ref is None else occurs))
-    if len(vals) < 3:
+    if len(vals) < MIN_MESHES:
         return dict(reference=ref, floor=f"{len(vals)} meshes run", cheapest=None, note="too few meshes for a floor")
     sd, mean = float(np.std(vals, ddof=1)), float(np.mean(vals))
     within = [c for c in cfg if (q := cr.pick(rows, makeup, *c, 0, stage).get(key)) is not None and abs(q - ref) <= 2 * sd]
@@ -79,7 +99,10 @@ def value_row(rows, makeup, stage, cfg, key):
     if mean and sd > abs(mean):
         note += (f"; the meshes scatter by more than the mean (sd / mean = {sd / abs(mean):.2g}, values "
                  f"{cr.fmt(min(vals))}-{cr.fmt(max(vals))}), so the answer is their distribution, not a value")
-    return dict(reference=ref, floor=f"sd {cr.fmt(sd)} (mean {cr.fmt(mean)})", cheapest=within[0],
+    if at != SEED_FINE:
+        note += (f"; the floor is the {at * 1e3:g} mm meshes' spread (too few 0.5 mm meshes reached this time), which "
+                 "may be wider than the finer meshes'")
+    return dict(reference=ref, floor=f"sd {cr.fmt(sd)} (mean {cr.fmt(mean)}){floor_size_text(at)}", cheapest=within[0],
                 runs=mean_runs(sd, mean) if mean else 1, note=note)
 
 
@@ -122,7 +145,7 @@ def question_table(rows, timing, makeup, stage):
         return []
     ref = configurations(rows, makeup, stage)[-1]
     out = [f"Reference: {ref[0] * 1e3:g} mm at safety {ref[1]:g}, mesh seed 0.", "",
-           "| question | at the reference | spread over the meshes at 0.5 mm | cheapest within 2 sd of the reference "
+           "| question | at the reference | spread over the meshes at 0.5 mm (or where it says) | cheapest within 2 sd of the reference "
            "| minutes per run (2 threads alone) | runs for the confidence | minutes in all | confidence |",
            "|---|---|---|---|---|---|---|---|"]
     for q in qs:

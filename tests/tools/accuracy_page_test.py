@@ -86,6 +86,28 @@ class AccuracyPage(unittest.TestCase):
                 self.assertEqual(q["reference"], "at least 4.99 (to the run's end)")
                 self.assertIn("asks for longer runs", q["note"])
 
+    def test_the_floor_at_5_ms_falls_back_to_the_1_mm_meshes(self):
+        # To 5 ms: the five 1 mm meshes (contact 4.0, 4.1, 4.2, 4.3, 4.4 ms: sd 0.158, 2 sd 0.316)
+        # and one 0.5 mm run, the reference. At 4.3 ms the 1 mm base mesh (4.0) lies 0.3 off, inside
+        # 2 sd; at 4.4 ms it lies 0.4 off, outside, so the cheapest is the reference itself.
+        def late_row(fine, seed, contact):
+            q = dict(first_break_top_us=10.0, first_break_bottom_us=None, first_break_top_lower_us=10.0, contact_ms=contact)
+            return dict(makeup="X", fine=fine, safety=0.8, seed=seed, early=q, late=q, wall_s=100.0, wall_early_s=100.0)
+        for ref, cheapest in ((4.3, (0.001, 0.8)), (4.4, (0.0005, 0.8))):
+            rows = [late_row(0.001, k, 4.0 + 0.1 * k) for k in range(5)] + [late_row(0.0005, 0, ref)]
+            self.assertEqual(ap.floor_fine(rows, "X", "late"), 0.001)
+            qs = {q["question"]: q for q in ap.question_rows(rows, TIMING, "X", "late")}
+            q = qs["contact duration: until the force is zero for good (ms)"]
+            self.assertEqual(q["cheapest"], cheapest)
+            self.assertEqual(q["floor"], "sd 0.158 (mean 4.2) at 1 mm")
+            self.assertIn("the 1 mm meshes' spread", q["note"])
+            self.assertIn("5 of 5 meshes at 1 mm", qs["which ply breaks first"]["floor"])
+        # With three 0.5 mm meshes as well, the floor is theirs.
+        rows += [late_row(0.0005, k, 4.4) for k in (1, 2)]
+        self.assertEqual(ap.floor_fine(rows, "X", "late"), 0.0005)
+        # Two meshes of each size: too few anywhere, and the floor is said to be the 0.5 mm one's.
+        self.assertEqual(ap.floor_fine(rows[:2] + rows[5:7], "X", "late"), 0.0005)
+
     def test_unmeasured_time_is_none(self):
         q = self.questions()["peak impact force, raw (kN/m)"]
         self.assertEqual(q["cheapest"], (0.001, 0.8))   # every mesh 300: sd 0, the coarsest agrees
