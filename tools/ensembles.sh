@@ -14,7 +14,9 @@
 #   v9  5936323, a4817cb: the scenes of 2026-12-25 (ANG and HSG plies and the PVB beside them fine
 #       over the whole beam, README "The scenes' change of 2026-12-25"). FTG-FTG's scenes are the
 #       same text in both, so a v9 run of FTG-FTG first takes v8's finished members (same binary,
-#       same scene text: the same members) instead of running them again.
+#       same scene text, same sets: the same members) instead of running them again;
+#   v10 v9 with `time.step_bound = "assembled"` set on every run (1.21x fewer steps; its effect
+#       against the meshes' spread: README "The ensembles v10").
 #
 # The runs go to results/lg-ensembles-1mm-VERSION (not in the repository: the results are too
 # big). What the page and the tables need of every finished member is kept beside its result
@@ -30,9 +32,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 VERSION=${1:-}
 case "$VERSION" in
-  v8) REV=5936323 SCENE_REV=a55bf7f EARLIER=() ;;
-  v9) REV=5936323 SCENE_REV=a4817cb EARLIER=(v8) ;;
-  *) sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit 2 ;;
+  v8) REV=5936323 SCENE_REV=a55bf7f EARLIER=() EXTRA=() ;;
+  v9) REV=5936323 SCENE_REV=a4817cb EARLIER=(v8) EXTRA=() ;;
+  v10) REV=5936323 SCENE_REV=a4817cb EARLIER=() EXTRA=(--set time.step_bound=assembled) ;;
+  *) sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; exit 2 ;;
 esac
 shift
 BIN=results/bin-$REV
@@ -40,7 +43,7 @@ SCENES=scenes-$VERSION             # under results/
 OUT=lg-ensembles-1mm-$VERSION      # under results/
 KEEP=runs/lg-ensembles-1mm-$VERSION
 NAME=ensembles-$VERSION
-SETS=(--set time.stop.probe=impactor_total --set time.stop.zero_for=2e-4)
+SETS=(--set time.stop.probe=impactor_total --set time.stop.zero_for=2e-4 "${EXTRA[@]}")
 
 binaries() {
   [ -x "$BIN/lg-impact" ] && [ -x "$BIN/shatter" ] && return
@@ -68,6 +71,7 @@ same_runs() {  # $1: make-up
   local mk=$1 u
   for u in "${EARLIER[@]}"; do
     [ "$("$0" "$u" rev)" = "$REV" ] || continue
+    [ "$("$0" "$u" sets)" = "${SETS[*]}" ] || continue   # the same keys set on every run
     local theirs mine
     theirs=$(git show "$("$0" "$u" scene-rev):scenes/lg-beam/$mk-weibull.toml" | sha256sum)
     mine=$(sha256sum < "results/$SCENES/$mk-weibull.toml")
@@ -103,6 +107,7 @@ deterministic() {
 case "${1:-}" in
   rev) echo "$REV" ;;
   scene-rev) echo "$SCENE_REV" ;;
+  sets) echo "${SETS[*]}" ;;
   run)
     shift
     binaries
