@@ -619,6 +619,7 @@ def midpoint_variant_sections(rows_mid, rows_var, early, late=5e-3, page=None):
                "on the same mesh and size, the last column in units of the sd over the midpoint series' meshes at "
                "its size where two or more of them have run, else at 0.5 mm (each table says which; the variant has no "
                "meshes of its own). Same frozen binary (`frozen-midpoint`).", ""]
+        have = len(md)
         for mk in sorted({r["makeup"] for r in runs}):
             for h in sorted({r["fine"] for r in runs if r["makeup"] == mk}, reverse=True):
                 at = early_spread_fine(rows_mid, mk, h)
@@ -633,7 +634,33 @@ def midpoint_variant_sections(rows_mid, rows_var, early, late=5e-3, page=None):
                 if t:
                     md += [f"### {mk} at {h * 1e3:g} mm, to {late * 1e3:g} ms (the sd of the meshes at "
                            f"{at * 1e3:g} mm)", ""] + t + [""]
+        md += kept_tables(page, f"## The midpoint series with {title}", md[have:]) if page else []
     return md
+
+
+KEPT_TABLE = "*Kept as an earlier generation of this page wrote it: this table's runs are gone.*"
+
+
+def table_key(heading):
+    """A variant table's heading without its note on the meshes' sd: "### MK at H mm, to T ms"."""
+    return heading.split(" (the sd")[0]
+
+
+def kept_tables(page, section, now):
+    """The tables ("### " subsections) of the earlier page's `section` that the lines `now` do not
+    give again (their runs gone), verbatim, each marked KEPT_TABLE once."""
+    made = {table_key(ln) for ln in now if ln.startswith("### ")}
+    out, keep = [], False
+    for line in kept_sections(page, section):
+        if line.startswith("### "):
+            keep = table_key(line) not in made
+            if keep:
+                out += [line, "", KEPT_TABLE, ""]
+            continue
+        if line.startswith("## ") or not keep or line in (KEPT, KEPT_TABLE) or (line == "" and out[-1] == ""):
+            continue
+        out.append(line)
+    return out
 
 
 def default_change_sections(doc, analysis, early):

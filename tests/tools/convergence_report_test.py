@@ -138,6 +138,28 @@ class VariantsOfTheMidpointSeries(unittest.TestCase):
         self.assertEqual([c.strip() for c in line.strip("|").split("|")][1:4], ["4.95", "4.8", "-0.15"])
 
 
+    def test_a_variant_keeps_the_tables_of_the_earlier_page_it_does_not_make_again(self):
+        # The page's C9 section has a 1 mm and a 0.5 mm table; now only the 1 mm run is there: the
+        # 1 mm table is made anew, the 0.5 mm one comes back verbatim, marked once, and a second
+        # generation from the page written so gives the same lines.
+        import tempfile
+        from pathlib import Path
+        c9 = "## The midpoint series with the fine zone over the whole beam (stage C9)"
+        with tempfile.TemporaryDirectory() as d:
+            page = Path(d) / "p.md"
+            page.write_text(f"# T\n\n{c9}\n\nwords\n\n### X at 1 mm, to 5 ms\n\n| old 1 mm |\n\n"
+                            "### X at 0.5 mm, to 0.3 ms\n\n| old 0.5 mm |\n| row 2 |\n\n## Other\n\nx\n")
+            mid = [run(0, 0.0, "midpoint")]
+            mid[0]["fine"], mid[0]["late"] = 0.001, dict(contact_ms=4.95)
+            span = dict(mid[0], span=0.5, late=dict(contact_ms=4.80))
+            md = cr.midpoint_variant_sections(mid, [span], 3e-4, page=page)
+            self.assertNotIn("| old 1 mm |", md)
+            i = md.index("### X at 0.5 mm, to 0.3 ms")
+            self.assertEqual(md[i:i + 6], ["### X at 0.5 mm, to 0.3 ms", "", cr.KEPT_TABLE, "", "| old 0.5 mm |", "| row 2 |"])
+            self.assertEqual(md.count(cr.KEPT_TABLE), 1)
+            page.write_text("# T\n\n" + "\n".join(md) + "\n")
+            self.assertEqual(cr.midpoint_variant_sections(mid, [span], 3e-4, page=page), md)
+
     def test_a_1_mm_variant_is_measured_in_the_1_mm_meshes_once_two_have_run(self):
         # 1 mm meshes 10 and 14 (sd 2.83) to 0.3 ms, 0.5 mm meshes 10, 12, 14 (sd 2): the 1 mm
         # variant's 13 against the base 10 is +3 / 2.83; with one 1 mm mesh, +3 / 2.
