@@ -14,6 +14,7 @@ with the study's frozen binary and scenes, in a folder of its own, and reports w
 """
 import argparse
 import json
+import re
 import shutil
 import signal
 import subprocess
@@ -99,33 +100,60 @@ def episodes(t, f):
     return [(float(t[a]), float(t[b])) for a, b in zip(firsts, lasts)]
 
 
+def impactor_force(h5):
+    """(time, |force|) of the impactor's whole contact (the probe `impactor_total`, as lg-impact's
+    contact duration takes it; `impact` where the result lacks it), from the result's series: so
+    a run still going (read with HDF5_USE_FILE_LOCKING=FALSE) gives what it has reached."""
+    import h5py
+    with h5py.File(h5, "r") as f:
+        p = "impactor_total" if "series/probes/impactor_total" in f else "impact"
+        t = f["series/time"][:]
+        fx, fy = f[f"series/probes/{p}/force_x"][:], f[f"series/probes/{p}/force_y"][:]
+    n = min(len(t), len(fx), len(fy))
+    return t[:n], np.hypot(fx[:n], fy[:n])
+
+
+def steps_reached(d, summ):
+    """The steps the run has taken: its summary's where it has finished, else its log's last
+    checkpoint line."""
+    log = (d / f"{MAKEUP}.log").read_text(errors="replace")
+    hits = re.findall(r"checkpoint at step (\d+) \(t = ([0-9.eE+-]+) s\)", log)
+    s = json.loads(summ.read_text())
+    if hits and float(hits[-1][1]) > s["end_time"] + 1e-9:
+        return int(hits[-1][0])
+    return s["run"]["steps"]
+
+
 def report(end):
     d = case_dir(end)
     summ = d / MAKEUP / "summary.json"
     if not summ.exists():
         sys.exit(f"past_5ms: {summ} is missing: run `tools/past_5ms.py run` first")
-    s = json.loads(summ.read_text())
-    reached = s["end_time"]
-    force = np.loadtxt(d / MAKEUP / "force.csv", delimiter=",", skiprows=1)
-    t, f = force[:, 0], force[:, 1]
+    t, f = impactor_force(d / f"{MAKEUP}.h5")
+    reached = float(t[-1])
     last, cut = contact_end(t, f, reached)
-    t0 = s["contact"]["first"]
     eps = episodes(t, f)
+    t0 = eps[0][0] if eps else 0.0
     late = [e for e in eps if e[1] > 5e-3]
     # A time counts as reached within a sample of the force history (its series, 0.25 us).
     q = {when: convergence_report.quantities(d / f"{MAKEUP}.h5", summ, when) for when in TIMES if when <= reached + 1e-6}
-    source = json.loads((STUDY / SOURCE / MAKEUP / "summary.json").read_text())["run"]["steps"] \
-        if (STUDY / SOURCE / MAKEUP / "summary.json").exists() else None
+    src = STUDY / SOURCE / MAKEUP / "summary.json"
+    source = json.loads(src.read_text())["run"]["steps"] if src.exists() else None
     times = json.loads((d / "times.json").read_text()) if (d / "times.json").exists() else []
-    cost = (s["run"]["steps"] - source if source is not None else None, sum(r["wall_seconds"] for r in times))
+    steps = steps_reached(d, summ)
+    cost = (steps - source if source is not None else None, sum(r["wall_seconds"] for r in times))
     KEEP.mkdir(parents=True, exist_ok=True)
-    shutil.copy2(summ, KEEP / "summary.json")
     (KEEP / "quantities.json").write_text(json.dumps({f"{k * 1e3:g}": v for k, v in q.items()}, indent=1) + "\n")
-    shutil.copy2(d / f"{MAKEUP}.log", KEEP / f"{MAKEUP}.log")
-    if (d / "times.json").exists():
-        shutil.copy2(d / "times.json", KEEP / "times.json")
+    (KEEP / "contact.json").write_text(json.dumps(dict(reached=reached, last_force=last, cut=bool(cut), first=t0,
+                                                       episodes=eps), indent=1) + "\n")
+    for name in (f"{MAKEUP}.log", "times.json", "lg-impact.out"):
+        if (d / name).exists():
+            shutil.copy2(d / name, KEEP / name)
     figure(t, f, DOC.with_suffix(".png"))
     lines = page(reached, last, cut, t0, eps, late, q, cost)
+    if reached < end - 1e-6:
+        lines[2:2] = [f"*The run has reached {reached * 1e3:.3f} of {end * 1e3:g} ms; `tools/past_5ms.py run` continues "
+                      "it from its checkpoint, and this page is written again from what it has then reached.*", ""]
     DOC.write_text("\n".join(lines) + "\n")
     print(f"wrote {DOC.relative_to(ROOT)} (reached {reached * 1e3:.3f} ms)")
 
@@ -142,8 +170,9 @@ def page(reached, last, cut, t0, eps, late, q, cost):
              "with size are not measured past 5 ms.", "",
              f"- Run reached {reached * 1e3:.3f} ms; the continuation took "
              + (f"{cost[0]:,} steps" if cost[0] is not None else "steps not known (the source's summary is gone)")
-             + f" in {cost[1]:.0f} s of wall on one thread (its segments' `times.json`; other runs of ours beside it).",
-             f"- Contact until zero for good: {until}.",
+             + f" in {cost[1]:.0f} s of wall on one thread in its finished segments (`times.json`; a segment still "
+             "running is not counted; other runs of ours beside it).",
+             f"- Contact until zero for good (the probe `impactor_total`: the impactor against every body): {until}.",
              f"- Contact episodes (runs of nonzero impactor force): {len(eps)} in all, {len(late)} of them after 5 ms"
              + (": " + ", ".join(f"{a * 1e3:.3f}-{b * 1e3:.3f} ms" for a, b in late[:8])
                 + (" ..." if len(late) > 8 else "") if late else "") + ".",
@@ -156,7 +185,8 @@ def page(reached, last, cut, t0, eps, late, q, cost):
         lines.append(f"| {convergence_report.LABEL.get(key, key)} | "
                      + " | ".join("None" if v is None else f"{v:.4g}" for v in vals) + " |")
     lines += ["", f"![impactor force](contact-past-5ms.png)", "",
-              "The small files (the summary, the quantities, the run's log) are kept in `runs/contact-past-5ms/`."]
+              "The small files (the contact figures, the quantities, the run's log and walls) are kept in "
+              "`runs/contact-past-5ms/`."]
     return lines
 
 
@@ -168,8 +198,8 @@ def figure(t, f, path):
     ax.plot(t * 1e3, f * 1e-3, lw=0.6)
     ax.axvline(5.0, color="0.6", ls="--", lw=0.8)
     ax.set_xlabel("time (ms)")
-    ax.set_ylabel("impactor force (kN/m)")
-    ax.set_title("ANG-FTG, 1 mm, mesh seed 1: the study's run to 5 ms (left of the line) and its continuation")
+    ax.set_ylabel("impactor force, all contacts (kN/m)")
+    ax.set_title("ANG-FTG, 1 mm, mesh seed 1: the study's run to 5 ms (left of the line), then continued", fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
