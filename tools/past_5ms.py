@@ -151,7 +151,9 @@ def report(end):
             shutil.copy2(d / name, KEEP / name)
     figure(t, f, DOC.with_suffix(".png"))
     lines = page(reached, last, cut, t0, eps, late, q, cost)
-    if reached < end - 1e-6:
+    if reached < end - 1e-6:  # a run still going: its last force may not be the last
+        lines = [ln.replace("- Contact until zero for good (", "- Contact until zero for good so far, to the time reached ("
+                            ) for ln in lines]
         lines[2:2] = [f"*The run has reached {reached * 1e3:.3f} of {end * 1e3:g} ms; `tools/past_5ms.py run` continues "
                       "it from its checkpoint, and this page is written again from what it has then reached.*", ""]
     DOC.write_text("\n".join(lines) + "\n")
