@@ -919,14 +919,16 @@ def cost_sections(rows, timing, doc, early, late, tag, name):
 
 
 def wilson(k, n, z=1.96):
-    """The 95 % Wilson interval of a proportion k / n."""
+    """The 95 % Wilson interval of a proportion k / n (the tools' one; lg_ensembles takes it with
+    its own z)."""
     if n == 0:
         return (0.0, 1.0)
     p = k / n
     d = 1 + z * z / n
     c = (p + z * z / (2 * n)) / d
     h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
-    return (max(0.0, c - h), min(1.0, c + h))
+    # 0 and 1 exactly at k = 0 and k = n (the closed form; c - h rounds to 2.8e-17 for 0 of 11).
+    return (0.0 if k == 0 else max(0.0, c - h), 1.0 if k == n else min(1.0, c + h))
 
 
 COST_KEYS = ["first_break_top_us", "first_break_top_lower_us", "first_break_bottom_us", "contact_ms", "peak_force_kN", "impulse_Ns", "D1_mm",

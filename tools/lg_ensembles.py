@@ -52,6 +52,7 @@ import crack_zones  # noqa: E402  (band: the top ply's crack along its lower fac
 import core_initiation  # noqa: E402  (a ply's first broken joint)
 import lg_report  # noqa: E402  (scene_drift_of: the banner of a run made with an earlier scene)
 import lg_beam_scenes  # noqa: E402  (L: a fine half-width of half the beam is the whole beam)
+import convergence_report  # noqa: E402  (wilson: the tools' one interval)
 
 
 def read_rows(path):
@@ -340,14 +341,8 @@ def first_break_joints(digests):
 
 
 def wilson(k, n, z=1.959964):
-    """95 % Wilson score interval of k successes in n."""
-    if n == 0:
-        return (0.0, 1.0)
-    p = k / n
-    c = (p + z * z / (2 * n)) / (1 + z * z / n)
-    h = z / (1 + z * z / n) * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
-    # 0 and 1 exactly at k = 0 and k = n (the closed form; c - h rounds to 2.8e-17 for 0 of 11).
-    return (0.0 if k == 0 else max(0.0, c - h), 1.0 if k == n else min(1.0, c + h))
+    """95 % Wilson score interval of k successes in n (convergence_report.wilson, at this page's z)."""
+    return convergence_report.wilson(k, n, z)
 
 
 def member_notes(d, rows):
