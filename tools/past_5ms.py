@@ -150,17 +150,16 @@ def report(end):
         if (d / name).exists():
             shutil.copy2(d / name, KEEP / name)
     figure(t, f, DOC.with_suffix(".png"))
-    lines = page(reached, last, cut, t0, eps, late, q, cost)
-    if reached < end - 1e-6:  # a run still going: its last force may not be the last
-        lines = [ln.replace("- Contact until zero for good (", "- Contact until zero for good so far, to the time reached ("
-                            ) for ln in lines]
+    partial = reached < end - 1e-6  # a run still going: its last force may not be the last
+    lines = page(reached, last, cut, t0, eps, late, q, cost, partial)
+    if partial:
         lines[2:2] = [f"*The run has reached {reached * 1e3:.3f} of {end * 1e3:g} ms; `tools/past_5ms.py run` continues "
                       "it from its checkpoint, and this page is written again from what it has then reached.*", ""]
     DOC.write_text("\n".join(lines) + "\n")
     print(f"wrote {DOC.relative_to(ROOT)} (reached {reached * 1e3:.3f} ms)")
 
 
-def page(reached, last, cut, t0, eps, late, q, cost):
+def page(reached, last, cut, t0, eps, late, q, cost, partial=False):
     until = (f"at least {(last - t0) * 1e3:.2f} ms after first contact (force still on at the run's end, "
              f"{reached * 1e3:.2f} ms)" if cut else f"{(last - t0) * 1e3:.2f} ms after first contact (the last force at "
              f"{last * 1e3:.3f} ms; none after it to the run's end, {reached * 1e3:.2f} ms)")
@@ -174,7 +173,8 @@ def page(reached, last, cut, t0, eps, late, q, cost):
              + (f"{cost[0]:,} steps" if cost[0] is not None else "steps not known (the source's summary is gone)")
              + f" in {cost[1]:.0f} s of wall on one thread in its finished segments (`times.json`; a segment still "
              "running is not counted; other runs of ours beside it).",
-             f"- Contact until zero for good (the probe `impactor_total`: the impactor against every body): {until}.",
+             f"- Contact until zero for good{' so far, to the time reached' if partial else ''} (the probe "
+             f"`impactor_total`: the impactor against every body): {until}.",
              f"- Contact episodes (runs of nonzero impactor force): {len(eps)} in all, {len(late)} of them after 5 ms"
              + (": " + ", ".join(f"{a * 1e3:.3f}-{b * 1e3:.3f} ms" for a, b in late[:8])
                 + (" ..." if len(late) > 8 else "") if late else "") + ".",
