@@ -229,6 +229,117 @@ interior = "flawless"
 """ if residual else "") + "\n" for g in ("ANG", "HSG", "FTG"))
 
 
+def scene_notes(residual, weibull):
+    """The scene head's lines on drawn strengths and on residual stress."""
+    weibull_note = ("# Strength as a distribution: the joints at every glass surface draw a Weibull flaw strength\n"
+                    f"# (modulus {WEIBULL_MODULUS:g}, 45 MPa the 5 % fractile of {WEIBULL_REFERENCE:g} m of surface; see tools/lg_beam_scenes.py),\n"
+                    "# the tempering stress adds to it; the Coulomb term keeps weak slanted surface joints from\n"
+                    "# failing at rest under the tempering compression (see tools/lg_beam_scenes.py);\n"
+                    "# run with lg-impact --members N (or shatter ensemble).\n"
+                    if weibull else "")
+    return weibull_note + ("# With residual (tempering) stress: every ply has the glass's own strength, 45 MPa, and HSG\n"
+                           "# and FTG plies carry the field sigma_m (1 - 3 zeta^2) (HSG sigma_m 12.5 MPa, FTG 40 MPa; see\n"
+                           "# tools/lg_beam_scenes.py), relaxed to equilibrium before t = 0. Every glass interior is\n"
+                           "# flawless (interior = \"flawless\"): only joints at a surface start a crack, and a crack\n"
+                           "# reaches the others (see tools/lg_beam_scenes.py).\n" if residual else "")
+
+
+def scene_bodies(top, bottom, residual, fine_top, fine_pvb, fine_bot, tip_y):
+    """The plies, the PVB, the impactor, the rubber strips and the channels."""
+    s = ""
+    def rs(ply):
+        m = RS_MID_TENSION[ply] if residual else 0.0
+        return MESH_KEYS + (f"residual_stress = {{ mid_plane_tension = {m!r} }}\n" if m > 0 else "")
+    s += body("top", top.lower(), COARSE_GLASS, rect(-L / 2, Y_TOP, L / 2, Y_SURF), fine_top, extra=rs(top)) + "\n"
+    s += body("pvb", "pvb", COARSE_PVB, rect(-L / 2, Y_PVB, L / 2, Y_TOP), fine_pvb, extra=MESH_KEYS) + "\n"
+    s += body("bottom", bottom.lower(), COARSE_GLASS, rect(-L / 2, 0.0, L / 2, T_GLASS), fine_bot, extra=rs(bottom)) + "\n"
+    head = [(-0.012, tip_y, 0.012, tip_y + 0.005, FINE)]
+    s += body("impactor", "steel", 0.008,
+              f'{{ type = "impactor", tip = [0.0, {tip_y!r}], width = {IMPACTOR_W!r}, '
+              f'height = {IMPACTOR_H!r}, radius = {IMPACTOR_R!r} }}', head, velocity=(0.0, -5.0)) + "\n"
+    for side, tag in ((-1, "left"), (1, "right")):
+        xe = side * L / 2
+        x0, x1 = sorted((xe, xe - side * GRIP))
+        s += body(f"rubber_{tag}_low", "rubber", 0.0015, rect(x0, -T_RUBBER, x1, 0.0)) + "\n"
+        s += body(f"rubber_{tag}_high", "rubber", 0.0015, rect(x0, Y_SURF, x1, Y_SURF + T_RUBBER)) + "\n"
+        pts = ", ".join(f"[{x!r}, {y!r}]" for x, y in channel_points(side))
+        s += body(f"channel_{tag}", "steel", 0.004, f'{{ type = "polygon", points = [{pts}] }}') + "\n"
+    return s
+
+
+def scene_coupling():
+    """The glass/PVB interfaces and the contact pairs."""
+    s = ""
+    for a, b in (("top", "pvb"), ("pvb", "bottom")):
+        s += f"""[[interfaces]]
+between = ["{a}", "{b}"]
+model = "xu_needleman"
+normal_strength = 5.0e6
+shear_strength = 2.0e6
+g1c = 450.0
+g2c = 450.0
+plastic_limit_normal = "auto"
+plastic_limit_shear = "auto"
+
+"""
+    pairs = [("impactor", "top", 0.2), ("top", "top", 0.2), ("bottom", "bottom", 0.2),
+             ("top", "pvb", 0.5), ("pvb", "bottom", 0.5), ("impactor", "pvb", 0.5),
+             ("impactor", "bottom", 0.2)]
+    for tag in ("left", "right"):
+        pairs += [(f"rubber_{tag}_low", "bottom", 0.5), (f"rubber_{tag}_high", "top", 0.5),
+                  (f"rubber_{tag}_low", f"channel_{tag}", 0.5), (f"rubber_{tag}_high", f"channel_{tag}", 0.5),
+                  ("top", f"channel_{tag}", 0.2), ("bottom", f"channel_{tag}", 0.2), ("pvb", f"channel_{tag}", 0.5)]
+    s += "[contact]\npairs = [\n"
+    s += ",\n".join(f'  {{ between = ["{a}", "{b}"], friction = {f!r} }}' for a, b, f in pairs)
+    s += "\n]\n\n"
+    return s
+
+
+def scene_fixtures(tip_y):
+    """The channels' supports, the sensors and the probes."""
+    s = ""
+    for tag, side in (("left", -1), ("right", 1)):
+        pts = channel_points(side)
+        xs = [p[0] for p in pts]
+        ys = [p[1] for p in pts]
+        x_out = min(xs) if side < 0 else max(xs)
+        for (x0, y0, x1, y1) in ((x_out, min(ys), x_out, max(ys)),
+                                 (min(xs), min(ys), max(xs), min(ys)),
+                                 (min(xs), max(ys), max(xs), max(ys))):
+            s += f"""[[supports]]
+body = "channel_{tag}"
+min = [{x0!r}, {y0!r}]
+max = [{x1!r}, {y1!r}]
+fix = ["x", "y"]
+
+"""
+    for name, x in (("RF1", 0.076), ("RF2", 0.25), ("RF3", 0.46)):
+        s += f"""[[sensors]]
+name = "{name}"
+point = [{x!r}, 0.0]
+quantities = ["max_principal_stress", "stress", "acceleration", "velocity"]
+
+"""
+    s += f"""[[probes]]
+name = "impact"
+kind = "contact_force"
+between = ["impactor", "top"]
+
+[[probes]]
+name = "impactor_total"
+kind = "contact_force"
+between = ["impactor", "*"]
+
+[[probes]]
+name = "load_cell"
+kind = "section_force"
+body = "impactor"
+above = {tip_y + IMPACTOR_R!r}
+cutoff = {LOAD_CELL_CUTOFF!r}
+"""
+    return s
+
+
 def scene(makeup, residual=False, weibull=False):
     top, bottom = makeup.split("-")
     residual = residual or weibull
@@ -242,17 +353,7 @@ def scene(makeup, residual=False, weibull=False):
     fine_bot = [(-hw["bottom"], 0.0, hw["bottom"], T_GLASS, FINE, TRANSITION)]
     tip_y = Y_SURF + GAP_IMPACT
     zone_note = fine_zone_note(top, bottom, whole)
-    weibull_note = ("# Strength as a distribution: the joints at every glass surface draw a Weibull flaw strength\n"
-                    f"# (modulus {WEIBULL_MODULUS:g}, 45 MPa the 5 % fractile of {WEIBULL_REFERENCE:g} m of surface; see tools/lg_beam_scenes.py),\n"
-                    "# the tempering stress adds to it; the Coulomb term keeps weak slanted surface joints from\n"
-                    "# failing at rest under the tempering compression (see tools/lg_beam_scenes.py);\n"
-                    "# run with lg-impact --members N (or shatter ensemble).\n"
-                    if weibull else "")
-    rs_note = weibull_note + ("# With residual (tempering) stress: every ply has the glass's own strength, 45 MPa, and HSG\n"
-               "# and FTG plies carry the field sigma_m (1 - 3 zeta^2) (HSG sigma_m 12.5 MPa, FTG 40 MPa; see\n"
-               "# tools/lg_beam_scenes.py), relaxed to equilibrium before t = 0. Every glass interior is\n"
-               "# flawless (interior = \"flawless\"): only joints at a surface start a crack, and a crack\n"
-               "# reaches the others (see tools/lg_beam_scenes.py).\n" if residual else "")
+    rs_note = scene_notes(residual, weibull)
     glass = glass_materials(strength, residual, weibull)
     s = f"""# The seed's laminated glass beam, make-up {makeup} ({top} on the impact side, {bottom} below).
 {rs_note}# Written by tools/lg_beam_scenes.py; change the generator, not this file.
@@ -316,85 +417,9 @@ idealisation = "plane_stress"
 damping = 0.1
 
 """
-    def rs(ply):
-        m = RS_MID_TENSION[ply] if residual else 0.0
-        return MESH_KEYS + (f"residual_stress = {{ mid_plane_tension = {m!r} }}\n" if m > 0 else "")
-    s += body("top", top.lower(), COARSE_GLASS, rect(-L / 2, Y_TOP, L / 2, Y_SURF), fine_top, extra=rs(top)) + "\n"
-    s += body("pvb", "pvb", COARSE_PVB, rect(-L / 2, Y_PVB, L / 2, Y_TOP), fine_pvb, extra=MESH_KEYS) + "\n"
-    s += body("bottom", bottom.lower(), COARSE_GLASS, rect(-L / 2, 0.0, L / 2, T_GLASS), fine_bot, extra=rs(bottom)) + "\n"
-    head = [(-0.012, tip_y, 0.012, tip_y + 0.005, FINE)]
-    s += body("impactor", "steel", 0.008,
-              f'{{ type = "impactor", tip = [0.0, {tip_y!r}], width = {IMPACTOR_W!r}, '
-              f'height = {IMPACTOR_H!r}, radius = {IMPACTOR_R!r} }}', head, velocity=(0.0, -5.0)) + "\n"
-    for side, tag in ((-1, "left"), (1, "right")):
-        xe = side * L / 2
-        x0, x1 = sorted((xe, xe - side * GRIP))
-        s += body(f"rubber_{tag}_low", "rubber", 0.0015, rect(x0, -T_RUBBER, x1, 0.0)) + "\n"
-        s += body(f"rubber_{tag}_high", "rubber", 0.0015, rect(x0, Y_SURF, x1, Y_SURF + T_RUBBER)) + "\n"
-        pts = ", ".join(f"[{x!r}, {y!r}]" for x, y in channel_points(side))
-        s += body(f"channel_{tag}", "steel", 0.004, f'{{ type = "polygon", points = [{pts}] }}') + "\n"
-    for a, b in (("top", "pvb"), ("pvb", "bottom")):
-        s += f"""[[interfaces]]
-between = ["{a}", "{b}"]
-model = "xu_needleman"
-normal_strength = 5.0e6
-shear_strength = 2.0e6
-g1c = 450.0
-g2c = 450.0
-plastic_limit_normal = "auto"
-plastic_limit_shear = "auto"
-
-"""
-    pairs = [("impactor", "top", 0.2), ("top", "top", 0.2), ("bottom", "bottom", 0.2),
-             ("top", "pvb", 0.5), ("pvb", "bottom", 0.5), ("impactor", "pvb", 0.5),
-             ("impactor", "bottom", 0.2)]
-    for tag in ("left", "right"):
-        pairs += [(f"rubber_{tag}_low", "bottom", 0.5), (f"rubber_{tag}_high", "top", 0.5),
-                  (f"rubber_{tag}_low", f"channel_{tag}", 0.5), (f"rubber_{tag}_high", f"channel_{tag}", 0.5),
-                  ("top", f"channel_{tag}", 0.2), ("bottom", f"channel_{tag}", 0.2), ("pvb", f"channel_{tag}", 0.5)]
-    s += "[contact]\npairs = [\n"
-    s += ",\n".join(f'  {{ between = ["{a}", "{b}"], friction = {f!r} }}' for a, b, f in pairs)
-    s += "\n]\n\n"
-    for tag, side in (("left", -1), ("right", 1)):
-        pts = channel_points(side)
-        xs = [p[0] for p in pts]
-        ys = [p[1] for p in pts]
-        x_out = xs[0] if side < 0 else max(xs)
-        x_out = min(xs) if side < 0 else max(xs)
-        for (x0, y0, x1, y1) in ((x_out, min(ys), x_out, max(ys)),
-                                 (min(xs), min(ys), max(xs), min(ys)),
-                                 (min(xs), max(ys), max(xs), max(ys))):
-            s += f"""[[supports]]
-body = "channel_{tag}"
-min = [{x0!r}, {y0!r}]
-max = [{x1!r}, {y1!r}]
-fix = ["x", "y"]
-
-"""
-    for name, x in (("RF1", 0.076), ("RF2", 0.25), ("RF3", 0.46)):
-        s += f"""[[sensors]]
-name = "{name}"
-point = [{x!r}, 0.0]
-quantities = ["max_principal_stress", "stress", "acceleration", "velocity"]
-
-"""
-    s += f"""[[probes]]
-name = "impact"
-kind = "contact_force"
-between = ["impactor", "top"]
-
-[[probes]]
-name = "impactor_total"
-kind = "contact_force"
-between = ["impactor", "*"]
-
-[[probes]]
-name = "load_cell"
-kind = "section_force"
-body = "impactor"
-above = {tip_y + IMPACTOR_R!r}
-cutoff = {LOAD_CELL_CUTOFF!r}
-"""
+    s += scene_bodies(top, bottom, residual, fine_top, fine_pvb, fine_bot, tip_y)
+    s += scene_coupling()
+    s += scene_fixtures(tip_y)
     return s
 
 
