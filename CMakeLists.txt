@@ -195,11 +195,12 @@ if(SHATTER_BUILD_TESTS)
   # (tools/lg_ensembles.py), the band's measures (tools/band_mode.py), the convergence report's
   # comparisons (tools/convergence_report.py), the contact pairs' counts (tools/contact_pairs.py)
   # where the plies first break (tools/core_initiation.py) and the store of long runs' small files
-  # (tools/run_store.py), the contact past 5 ms (tools/past_5ms.py), and the beam's scenes as the
-  # generator writes them (tools/lg_beam_scenes.py).
+  # (tools/run_store.py), the contact past 5 ms (tools/past_5ms.py), the beam's scenes as the
+  # generator writes them (tools/lg_beam_scenes.py), and the raw peak's sampling (tools/peak_sampling.py).
   foreach(tool_test AccuracyPage:accuracy_page CrackZonesBand:crack_zones EnsemblesPageKeepsSections:lg_ensembles BandMode:band_mode
                     ConvergenceReport:convergence_report ContactPairs:contact_pairs CoreInitiation:core_initiation
-                    RunStore:run_store ContactPast5ms:past_5ms BeamScenes:lg_beam_scenes)
+                    RunStore:run_store ContactPast5ms:past_5ms BeamScenes:lg_beam_scenes
+                    PeakSampling:peak_sampling)
     string(REPLACE ":" ";" parts ${tool_test})
     list(GET parts 0 name)
     list(GET parts 1 file)
