@@ -58,7 +58,7 @@ def main(argv):
     kept = force[0::k]
     print(f"{a.every_step}: step {t[1] - t[0]:.5g} s, a sample every {k} steps")
     print(f"  largest over every step: {force[i]:.1f} kN/m at {t[i] * 1e3:.5f} ms")
-    print(f"  largest over the samples kept (every {k}th step from t = 0): {kept.max():.1f} kN/m "
+    print(f"  largest over the samples kept (one every {k} steps from t = 0): {kept.max():.1f} kN/m "
           f"at {t[int(np.argmax(kept)) * k] * 1e3:.5f} ms")
     print(f"  largest over each of the {k} phases: {phases.min():.1f}-{phases.max():.1f} kN/m "
           f"(median {np.median(phases):.1f})")
