@@ -76,6 +76,7 @@ add_library(shatter_systems STATIC
   systems/supports/supports.cpp
   systems/sensors/sensors.cpp
   systems/energy/energy.cpp
+  systems/probe_peak/probe_peak.cpp
   systems/lanes/kernels.cpp
   systems/lanes/kernels_w2.cpp
 )
@@ -177,6 +178,7 @@ if(SHATTER_BUILD_TESTS)
     tests/time_stop_test.cpp
     tests/mesh_delaunay_test.cpp
     tests/sensors_test.cpp
+    tests/probe_peak_test.cpp
     tests/energy_test.cpp
     tests/golden_test.cpp
   )

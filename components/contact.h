@@ -59,6 +59,10 @@ struct ContactState {
   uint64_t searches = 0;                      // broadphase runs so far
   bool refresh = true;                        // search at the next step (start, or a joint broke)
   std::vector<double> probe_fx, probe_fy;     // probe forces at the last sample, N/m (n_probes)
+  // Each probe's largest |F| (N/m, n_probes): over the steps since the last sample on the
+  // output's cadence, that sample left out (probe_peak_run), and over those up to the latest
+  // sample, it included (probe_peak: the series' probes/NAME/peak). systems/probe_peak.
+  std::vector<double> probe_peak_run, probe_peak;
 };
 
 }  // namespace shatter

@@ -108,7 +108,7 @@ TEST(Schedule, FullBeamRunsEverySystem) {
   std::set<std::string> all;
   for (const System& s : system_catalogue()) all.insert(s.name);
   EXPECT_EQ(scheduled(w), all);
-  EXPECT_EQ(all.size(), 13u);
+  EXPECT_EQ(all.size(), 14u);
 }
 
 // The gather and the integrator run as one pass over node blocks; the oracle is the step

@@ -263,6 +263,14 @@ BeamReport analyse(const std::string& result, const std::string& makeup, const s
     const auto force = magnitude(f.read_doubles("/series/probes/impact/force_x"),
                                  f.read_doubles("/series/probes/impact/force_y"));
     r.contact = contact_summary(t, force, 0.01);
+    if (f.exists("/series/probes/impact/peak")) {
+      const auto peak = f.read_doubles("/series/probes/impact/peak");
+      for (std::size_t i = 0; i < peak.size() && i < t.size(); ++i) {
+        if (std::isnan(peak[i]) || peak[i] <= r.contact.largest) continue;  // NaN: a sample before the column
+        r.contact.largest = peak[i];
+        r.contact.t_largest = t[i];
+      }
+    }
     // The impactor against everything it touches where the scene has that probe.
     const std::string p = f.exists("/series/probes/impactor_total/force_y") ? "impactor_total" : "impact";
     r.seed = seed_force(t, magnitude(f.read_doubles("/series/probes/" + p + "/force_x"),
@@ -373,9 +381,10 @@ std::string to_json(const BeamReport& r) {
   const auto& c = r.contact;
   s += fmt::format(
       "  \"contact\": {{\"peak_force\": {}, \"time_of_peak\": {}, \"first\": {}, \"last\": {}, \"duration\": {}, "
-      "\"at_end\": {}, \"episodes\": {}, \"first_episode_end\": {}, \"first_episode\": {}}},\n",
+      "\"at_end\": {}, \"episodes\": {}, \"first_episode_end\": {}, \"first_episode\": {}, "
+      "\"largest_force\": {}, \"time_of_largest\": {}}},\n",
       num(c.peak), num(c.t_peak), num(c.first), num(c.last), num(c.duration), c.at_end ? "true" : "false", c.episodes,
-      num(c.first_episode_end), num(c.first_episode));
+      num(c.first_episode_end), num(c.first_episode), num(c.largest), num(c.t_largest));
   const auto& e = r.seed;
   s += fmt::format(
       "  \"seed_force\": {{\"first\": {}, \"zero_for_good\": {}, \"duration\": {}, \"full_peak\": {}, "

@@ -55,6 +55,10 @@ struct ContactSummary {
   // `gap` (the seed's "drops to zero"); a later re-contact (rebound) is a new episode.
   double first_episode_end = kNaN, first_episode = kNaN;
   int episodes = 0;
+  // The largest force over every step (the series' probes/impact/peak, results since
+  // 2026-12-25; NaN before) and the sample whose interval holds it: `peak` is only the largest
+  // sample, up to 5 % lower on the beam (README, "The ensembles v10").
+  double largest = kNaN, t_largest = kNaN;
 };
 ContactSummary contact_summary(const std::vector<double>& t, const std::vector<double>& force, double fraction,
                                double gap = 2e-4);

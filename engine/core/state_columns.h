@@ -125,6 +125,8 @@ void visit_state_shaped(State& s, V&& v) {
   v("contact/refresh", s.contact.refresh, Shape{Extent::none, 1});  // search at the first step
   v("contact/probe_fx", s.contact.probe_fx, Shape{Extent::probes, 0});
   v("contact/probe_fy", s.contact.probe_fy, Shape{Extent::probes, 0});
+  v("contact/probe_peak_run", s.contact.probe_peak_run, Shape{Extent::probes, 0});
+  v("contact/probe_peak", s.contact.probe_peak, Shape{Extent::probes, 0});
   v("release/watch", s.release, Shape{Extent::release_watch, kNaN});
   v("energy/kinetic", s.energy.kinetic, Shape{Extent::none, 0});
   v("energy/strain", s.energy.strain, Shape{Extent::none, 0});

@@ -73,13 +73,19 @@ struct Writer {
   }
 };
 
+bool added_later(const std::string& name) {
+  return name == "contact/probe_peak_run" || name == "contact/probe_peak";
+}
+
 struct Reader {
   hid_t file;
   template <class T>
   void operator()(const std::string& name, std::vector<T>& v) const {
     // A column this world does not have (allocated empty, as a flawless interior's where no
-    // material has one) may be missing from a checkpoint written before the column existed.
-    if (v.empty() && H5Lexists(file, ("/state/" + name).c_str(), H5P_DEFAULT) <= 0) return;
+    // material has one) may be missing from a checkpoint written before the column existed, and
+    // so may the probes' peaks (2026-12-25), which keep their start (0: the first interval after
+    // such a resume covers the steps from the resume on).
+    if ((v.empty() || added_later(name)) && H5Lexists(file, ("/state/" + name).c_str(), H5P_DEFAULT) <= 0) return;
     v.resize(read_size(file, "/state/" + name));
     if (!v.empty()) read_into(file, "/state/" + name, mem_type<T>(), v.data());
   }

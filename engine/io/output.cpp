@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "gitinfo.h"
 #include "systems/fracture_update/fracture_update.h"
@@ -142,6 +143,7 @@ void ResultWriter::set_columns(const Model& model) {
     for (const auto& p : model.contact.probe_name) {
       columns_.push_back({"probes/" + p + "/force_x", "N/m"});
       columns_.push_back({"probes/" + p + "/force_y", "N/m"});
+      columns_.push_back({"probes/" + p + "/peak", "N/m"});  // max |F| over the steps since the last sample
     }
   }
   if (has_gravity_) columns_.push_back({"energy/gravity_work", "J/m"});
@@ -163,7 +165,18 @@ ResultWriter::ResultWriter(const World& w, const std::string& path, uint64_t ser
   n_joints_ = model.joints.size();
   set_columns(model);
   pending_.resize(columns_.size());
-  for (const auto& c : columns_) file_.truncate("/series/" + c.path, series_samples);
+  for (const auto& c : columns_) {
+    const std::string p = "/series/" + c.path;
+    if (file_.exists(p)) {
+      file_.truncate(p, series_samples);
+      continue;
+    }
+    // A column added after the result was begun (the probes' peaks, 2026-12-25): NaN for the
+    // samples written before, which it did not record.
+    file_.create_series(p, c.units, 256);
+    const std::vector<double> unknown(series_samples, std::numeric_limits<double>::quiet_NaN());
+    if (series_samples) file_.append(p, unknown.data(), series_samples);
+  }
   samples_written_ = series_samples;
   for (std::size_t i = 0;; ++i) {
     const std::string g = frame_group(i);
@@ -209,6 +222,7 @@ void ResultWriter::sample(const Model& model, const State& state, const StepInfo
     for (std::size_t p = 0; p < state.contact.probe_fx.size(); ++p) {
       pending_[c++].push_back(state.contact.probe_fx[p]);
       pending_[c++].push_back(state.contact.probe_fy[p]);
+      pending_[c++].push_back(state.contact.probe_peak[p]);
     }
   }
   if (has_gravity_) pending_[c++].push_back(e.gravity_work);

@@ -16,6 +16,7 @@
 #include "systems/fracture_update/fracture_update.h"
 #include "systems/joint_law/discrete_crack.h"
 #include "systems/joint_law/xu_needleman.h"
+#include "systems/probe_peak/probe_peak.h"
 #include "systems/gather/gather.h"
 #include "systems/integrator/central_difference.h"
 #include "systems/internal_force/elastic.h"
@@ -131,6 +132,10 @@ const std::vector<System>& system_catalogue() {
         "joints/onset"},
        [](const Model& m) { return m.joints.size() > 0 || m.any_tearing; },
        [](const Model& m, State& s, const StepInfo& i, Lanes) { fracture_update(m, s, i); }},
+      {"probe_peak", Phase::update, {"contact/a", "contact/b", "contact/fx", "contact/fy", "contact/probe_peak_run"},
+       {"contact/probe_peak_run", "contact/probe_peak"},
+       [](const Model& m) { return !m.contact.probe_name.empty(); },
+       [](const Model& m, State& s, const StepInfo& i, Lanes) { track_probe_peaks(m, s, i); }},
       {"energy", Phase::sample, {"sample/", "triangles/strain_energy", "triangles/damping_dissipated", "joints/work",
                                  "joints/stored", "supports/work_at_sample", "contact/", "triangles/unstable"},
        {"energy/", "contact/probe_fx", "contact/probe_fy"},

@@ -328,6 +328,8 @@ void search(const Model& model, State& state) {
   next.refresh = false;
   next.probe_fx = S.probe_fx;
   next.probe_fy = S.probe_fy;
+  next.probe_peak_run = S.probe_peak_run;
+  next.probe_peak = S.probe_peak;
   S = std::move(next);
 }
 

@@ -6,6 +6,7 @@
 #include <functional>
 
 #include "engine/core/step.h"
+#include "systems/probe_peak/probe_peak.h"
 
 namespace shatter {
 
@@ -45,27 +46,9 @@ void sum_energy(const Model& model, State& state) {
         },
         std::plus<double>());
   }
-  // Probes: the force on body a from body b over their pairs (contactor side 0..2, target 3..5);
-  // b = kAnyProbeBody: from every other body (a's pairs with itself are internal and left out).
-  const auto& L = model.contact;
-  for (std::size_t p = 0; p < L.probe_name.size(); ++p) {
-    double fx = 0, fy = 0;
-    const uint32_t pa = L.probe_a[p], pb = L.probe_b[p];
-    const bool any = pb == kAnyProbeBody;
-    for (std::size_t k = 0; k < C.a.size(); ++k) {
-      const uint32_t ba = model.triangles.body[C.a[k]], bb = model.triangles.body[C.b[k]];
-      int side = -1;
-      if (ba == pa && (any ? bb != pa : bb == pb)) side = 0;
-      else if (bb == pa && (any ? ba != pa : ba == pb)) side = 3;
-      if (side < 0) continue;
-      for (int i = 0; i < 3; ++i) {
-        fx += C.fx[6 * k + side + i];
-        fy += C.fy[6 * k + side + i];
-      }
-    }
-    state.contact.probe_fx[p] = fx;
-    state.contact.probe_fy[p] = fy;
-  }
+  // Probes: the force on body a from body b over their pairs (systems/probe_peak).
+  for (std::size_t p = 0; p < model.contact.probe_name.size(); ++p)
+    contact_probe_force(model, state, p, state.contact.probe_fx[p], state.contact.probe_fy[p]);
   uint64_t unstable = 0;
   for (uint32_t t = model.mr_begin; t < model.mr_end; ++t) unstable += state.triangles.unstable[t];
   state.energy.unstable_elements = unstable;
