@@ -829,7 +829,11 @@ def write(out, doc, all_cases, case_name, early, late, before=None, name="conver
           f"order* is log2 of their ratio where both have the same sign; {meshes} give the spread at 0.5 mm, "
           "the error floor: a change below 2 sd of "
           "it is not resolved by any one run, and the quantity is reported as a distribution with the number "
-          "of runs that gives its mean to +-10 % at 95 % (n = (1.96 sd / 0.1 mean)^2).", ""]
+          "of runs that gives its mean to +-10 % at 95 % (n = (1.96 sd / 0.1 mean)^2). The raw peak is the "
+          "largest of a run's samples (one every 0.25 us), not of its steps: for three FTG-ANG ensemble members "
+          "at 1 mm the largest sample over the phases such a sampling can have spans 364-383, 366-388 and 373-394 "
+          "kN/m (README, \"The ensembles v10\"); how much the sampling moves this study's rows is not measured. "
+          "Results since 2026-12-25 also keep the largest over every step (README, \"Output\").", ""]
     analysis = {}
     for mk in sorted({r["makeup"] for r in rows}):
         analysis[mk] = {}

@@ -662,7 +662,8 @@ def main():
              "end time, `DIR/deterministic/`, with the same Coulomb term as the members (the scenes have it since "
              "2026-12-22; before, it was given by `--set`): " + commands + "). Times are from t = 0 (the impactor's tip 0.05 mm above "
              "the glass, contact at about 0.01 ms). A failed member is one the model refused or that stopped with "
-             "an error; it counts in neither ply's share.", ""]
+             "an error; it counts in neither ply's share. The peak force is the largest of a member's samples (one "
+             "every 0.25 us), not of its steps, which can be up to 5 % higher (README, \"The ensembles v10\").", ""]
     found = {d[:-len("-ensemble")] for d in os.listdir(src) if d.endswith("-ensemble")} if os.path.isdir(src) else set()
     summary_rows, kept = [], []
     head = len(lines)
