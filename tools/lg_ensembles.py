@@ -103,17 +103,23 @@ def deterministic(dirname, makeup):
 
 def zone_sentence(members, where):
     """What the members break outside the fine zone (`where` says where that is): members is a
-    list of (member, breaks) with breaks a list of (time_ms, |x| mm, outside its ply's fine zone)
-    per joint break, the member's first break of each ply among them under the key "first". None
-    where no member breaks outside."""
+    list of (member, breaks) with breaks a list of (time_ms, |x| mm, outside its ply's fine zone
+    [, that zone's half-width mm]) per joint break, the member's first break of each ply among
+    them under the key "first". Where no member breaks outside, how close to its zone's edge the
+    farthest break of a ply whose zone ends comes (the half-widths given)."""
     out = [(k, [b[:2] for b in br["all"] if b[2]], br["first"]) for k, br in members]
     hit = [(k, o, first) for k, o, first in out if o]
     if not hit:
-        return None
+        inside = [(b[3] - b[1], b[1]) for _, br in members for b in br["all"] if len(b) > 3 and b[3] < lg_beam_scenes.L / 2 * 1e3]
+        line = f"- breaks outside the fine zone ({where}, `tools/crack_zones.py`): none in {len(out)} members"
+        if not inside:
+            return line + "."
+        margin, x = min(inside)
+        return line + f"; the break nearest a zone's edge lies at {x:.0f} mm, {margin:.0f} mm inside it."
     far = max(x for _, o, _ in hit for _, x in o)
     early = min(t for _, o, _ in hit for t, _ in o)
-    firsts_out = sum(1 for _, _, first in out if any(o for _, _, o in first))
-    firsts_far = max((x for _, _, first in out for _, x, _ in first), default=0.0)
+    firsts_out = sum(1 for _, _, first in out if any(b[2] for b in first))
+    firsts_far = max((b[1] for _, _, first in out for b in first), default=0.0)
     return (f"- breaks outside the fine zone ({where}, the coarse mesh, `tools/crack_zones.py`): in "
             f"{len(hit)} of {len(out)} members, {sum(len(o) for _, o, _ in hit)} joints in all, the farthest at "
             f"{far:.0f} mm, the earliest at {early:.3f} ms; the plies' first breaks lie "
@@ -197,7 +203,11 @@ def zone_line(digests):
         zones = g.get("zones") or {ply: g["zone"] for ply in g["plies"]}
         plies = {ply: np.asarray(sel, dtype=bool) for ply, sel in g["plies"].items()}
         far = crack_zones.outside(np.asarray(g["x"], dtype=float), plies, zones)
-        br = [(float(tt) * 1e3, abs(float(xx)) * 1e3, bool(o)) for tt, xx, o in zip(g["time"], g["x"], far)]
+        # Each break's zone: its ply's, a break of neither ply the top ply's (crack_zones.outside).
+        half = np.full(len(g["x"]), float(zones.get("top", next(iter(zones.values())))[0]))
+        for ply, sel in plies.items():
+            half[sel] = float(zones[ply][0])
+        br = [(float(tt) * 1e3, abs(float(xx)) * 1e3, bool(o), h * 1e3) for tt, xx, o, h in zip(g["time"], g["x"], far, half)]
         first = [min(b for b, m in zip(br, sel) if m) for sel in g["plies"].values() if any(sel)]
         members.append((k, {"all": br, "first": first}))
         where = zone_where({ply: z[0] for ply, z in zones.items()})

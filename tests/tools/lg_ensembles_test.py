@@ -193,8 +193,14 @@ class KeptSections(unittest.TestCase):
         self.assertIn("(|x| >= 150 mm, the coarse mesh", text)
         self.assertIn("in 2 of 4 members, 3 joints in all, the farthest at 284 mm, the earliest at 0.883 ms", text)
         self.assertIn("within 78 mm of the impact in every member", text)
-        self.assertIsNone(le.zone_sentence(members[:1], "x"))
-        self.assertIsNone(le.zone_sentence(members[3:], "x"))
+        self.assertEqual(le.zone_sentence(members[:1], "x"), "- breaks outside the fine zone (x, `tools/crack_zones.py`): none in 1 members.")
+        self.assertEqual(le.zone_sentence(members[3:], "x"), "- breaks outside the fine zone (x, `tools/crack_zones.py`): none in 1 members.")
+        # With the zones' half-widths: member 1's 40 mm break in a 150 mm zone is 110 mm inside its
+        # edge, nearer than its 10 mm one (140 mm); member 4's 300 mm break lies in a whole-beam zone.
+        near = [(1, {"all": [(0.01, 10.0, False, 150.0), (0.2, 40.0, False, 150.0)], "first": []}),
+                (4, {"all": [(0.5, 300.0, False, 500.0)], "first": []})]
+        self.assertTrue(le.zone_sentence(near, "x").endswith(
+            "none in 2 members; the break nearest a zone's edge lies at 40 mm, 110 mm inside it."))
         members[2][1]["first"].append((1.2, 151.0, True))
         self.assertIn("outside it in 1 member, so", le.zone_sentence(members, "x"))
         self.assertEqual(le.zone_where({"top": 0.15, "bottom": 0.15}), "|x| >= 150 mm")
