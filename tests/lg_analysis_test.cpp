@@ -126,6 +126,22 @@ TEST(LgAnalysis, ContactSummaryOfAHalfSinePulse) {
 // not count, and the samples whose window meets a gap or the half-sine are fewer than half on
 // either side); tolerances: one sample of 1e-8 s, 1e-3 of the peak for the window's rounding
 // to samples, 1e-9 for the cumulative sums' rounding.
+// The largest force over every step from a probe's peak series: the largest entry and its
+// sample's time; NaN entries (samples from before the column) left out, so a series of NaN only
+// leaves it NaN.
+TEST(LgAnalysis, LargestForceFromThePeakSeries) {
+  const auto t = times(0.5, 5);
+  const double nan = std::nan("");
+  ContactSummary c;
+  largest_force(t, {nan, nan, 3.0, 7.5, 2.0}, c);
+  EXPECT_EQ(c.largest, 7.5);
+  EXPECT_EQ(c.t_largest, 1.5);
+  ContactSummary d;
+  largest_force(t, {nan, nan, nan, nan, nan}, d);
+  EXPECT_TRUE(std::isnan(d.largest));
+  EXPECT_TRUE(std::isnan(d.t_largest));
+}
+
 TEST(LgAnalysis, SeedForceMeasuresFullPeakPlateauAndZeroForGood) {
   const double dt = 1e-8, t0 = 1e-4, T = 5e-4, w = 1e-4;
   const auto t = times(dt, 250000);

@@ -101,6 +101,14 @@ double first_clear_extremum(const std::vector<double>& t, const std::vector<doub
   return kNaN;
 }
 
+void largest_force(const std::vector<double>& t, const std::vector<double>& peak, ContactSummary& c) {
+  for (std::size_t i = 0; i < peak.size() && i < t.size(); ++i) {
+    if (std::isnan(peak[i]) || peak[i] <= c.largest) continue;  // NaN: a sample before the column
+    c.largest = peak[i];
+    c.t_largest = t[i];
+  }
+}
+
 ContactSummary contact_summary(const std::vector<double>& t, const std::vector<double>& f, double fraction,
                                double gap) {
   ContactSummary c;
@@ -263,14 +271,7 @@ BeamReport analyse(const std::string& result, const std::string& makeup, const s
     const auto force = magnitude(f.read_doubles("/series/probes/impact/force_x"),
                                  f.read_doubles("/series/probes/impact/force_y"));
     r.contact = contact_summary(t, force, 0.01);
-    if (f.exists("/series/probes/impact/peak")) {
-      const auto peak = f.read_doubles("/series/probes/impact/peak");
-      for (std::size_t i = 0; i < peak.size() && i < t.size(); ++i) {
-        if (std::isnan(peak[i]) || peak[i] <= r.contact.largest) continue;  // NaN: a sample before the column
-        r.contact.largest = peak[i];
-        r.contact.t_largest = t[i];
-      }
-    }
+    if (f.exists("/series/probes/impact/peak")) largest_force(t, f.read_doubles("/series/probes/impact/peak"), r.contact);
     // The impactor against everything it touches where the scene has that probe.
     const std::string p = f.exists("/series/probes/impactor_total/force_y") ? "impactor_total" : "impact";
     r.seed = seed_force(t, magnitude(f.read_doubles("/series/probes/" + p + "/force_x"),

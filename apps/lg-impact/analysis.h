@@ -62,6 +62,9 @@ struct ContactSummary {
 };
 ContactSummary contact_summary(const std::vector<double>& t, const std::vector<double>& force, double fraction,
                                double gap = 2e-4);
+// c.largest and c.t_largest from a probe's peak series (NaN entries, samples from before the
+// series had the column, left out).
+void largest_force(const std::vector<double>& t, const std::vector<double>& peak, ContactSummary& c);
 
 // The force history measured as the seed measures it (issue 29), from the impactor's force
 // against everything it touches:
