@@ -77,15 +77,19 @@ def zone_of(f, body="top"):
     return fine_zone(tomllib.loads(f["meta/scene"][()].decode()), body)
 
 
-def outside(x, plies, zones):
-    """The breaks (|x| per break, m) outside their own ply's fine zone (plies: per ply the mask of
-    its breaks; zones: per ply (half-width, transition)); a break of no ply (an interface joint)
-    against the top ply's zone."""
-    a = np.abs(x)
-    out = a >= zones["top"][0]
+def break_halves(n, plies, zones):
+    """Each of n breaks' fine-zone half-width (m): its own ply's (plies: per ply the mask of its
+    breaks; zones: per ply (half-width, transition)); a break of no ply (an interface joint) the
+    top ply's."""
+    half = np.full(n, float(zones["top"][0]))
     for ply, sel in plies.items():
-        out = np.where(sel, a >= zones[ply][0], out)
-    return out
+        half = np.where(sel, float(zones[ply][0]), half)
+    return half
+
+
+def outside(x, plies, zones):
+    """The breaks (|x| per break, m) outside their own ply's fine zone (break_halves)."""
+    return np.abs(x) >= break_halves(len(x), plies, zones)
 
 
 def zone_text(zones):

@@ -202,11 +202,9 @@ def zone_line(digests):
     for k, g in digests.items():
         zones = g.get("zones") or {ply: g["zone"] for ply in g["plies"]}
         plies = {ply: np.asarray(sel, dtype=bool) for ply, sel in g["plies"].items()}
-        far = crack_zones.outside(np.asarray(g["x"], dtype=float), plies, zones)
-        # Each break's zone: its ply's, a break of neither ply the top ply's (crack_zones.outside).
-        half = np.full(len(g["x"]), float(zones.get("top", next(iter(zones.values())))[0]))
-        for ply, sel in plies.items():
-            half[sel] = float(zones[ply][0])
+        x = np.asarray(g["x"], dtype=float)
+        far = crack_zones.outside(x, plies, zones)
+        half = crack_zones.break_halves(len(x), plies, zones)
         br = [(float(tt) * 1e3, abs(float(xx)) * 1e3, bool(o), h * 1e3) for tt, xx, o, h in zip(g["time"], g["x"], far, half)]
         first = [min(b for b, m in zip(br, sel) if m) for sel in g["plies"].values() if any(sel)]
         members.append((k, {"all": br, "first": first}))
