@@ -152,6 +152,10 @@ void ReportScriptRunsOnTheResult(const ReducedBeam& b) {
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   const std::string rep = read_text(out + "/ANG-FTG/report.md");
   EXPECT_NE(rep.find("| peak impact force (kN/m) |"), std::string::npos);
+  // The largest force over every step, as the run's own analysis has it (4 digits, kN/m).
+  EXPECT_NE(rep.find("| largest impact force over every step (kN/m) | " +
+                     fmt::format("{:.4g}", report_.contact.largest * 1e-3) + " in the sample interval ending "),
+            std::string::npos);
   EXPECT_NE(rep.find("## Where we disagree with the seed"), std::string::npos);
   EXPECT_NE(read_text(out + "/summary.md").find("[ANG-FTG](ANG-FTG/report.md)"), std::string::npos);
   EXPECT_TRUE(fs::exists(out + "/ANG-FTG/force.png"));
@@ -159,8 +163,8 @@ void ReportScriptRunsOnTheResult(const ReducedBeam& b) {
 
 // lg-impact --members N --analyse-only writes beam.csv from the members done so far: the beam's
 // result as member 1 of an ensemble (status "done"), member 2 not run. Oracle: member 1's row
-// has the single result's own analysis (its top ply's first break, to the 6 digits beam.csv
-// writes); member 2 is listed as not run; and the same tables once member 1's result is gone.
+// has the single result's own analysis (its top ply's first break and its largest force, to the
+// 6 digits beam.csv writes); member 2 is listed as not run; and the same tables once member 1's result is gone.
 void EnsembleAnalysisOfTheMembersDone(const ReducedBeam& b) {
   const auto& [dir_, result_, status_, report_] = b;
   ASSERT_EQ(status_, 0);
@@ -182,6 +186,12 @@ void EnsembleAnalysisOfTheMembersDone(const ReducedBeam& b) {
   ASSERT_TRUE(std::isfinite(top)) << "the reduced beam's top ply did not break";
   EXPECT_EQ(one.rfind("1,1,done,top," + fmt::format("{:.6g}", top * 1e3) + ",", 0), 0u) << one;
   EXPECT_EQ(two.rfind("2,2,not run,", 0), 0u) << two;
+  // Its last column, the largest force over every step, is the result's own (kN/m, 6 digits),
+  // and no lower than the largest sample (the peak_force column).
+  ASSERT_GT(report_.contact.largest, 0.0);
+  EXPECT_EQ(header.substr(header.rfind(',') + 1), "largest_force_kN_per_m");
+  EXPECT_EQ(one.substr(one.rfind(',') + 1), fmt::format("{:.6g}", report_.contact.largest * 1e-3)) << one;
+  EXPECT_GE(report_.contact.largest, report_.contact.peak);
   // Its result deleted, member 1 keeps its row from its kept values (member-0001.beam), and
   // beam.csv and beam.json come out as they were with the result there.
   const std::string csv_before = read_text((ens / "beam.csv").string()), js_before = read_text((ens / "beam.json").string());

@@ -161,3 +161,39 @@ TEST(ProbePeak, AResultFromBeforeTheColumnContinuesWithNaNBeforeTheResume) {
   for (std::size_t i = 0; i < peak.size(); ++i)
     EXPECT_EQ(std::isnan(peak[i]), i < info.series_samples) << "sample " << i;
 }
+
+// Probes are summed in groups of 16 over one pass of the pairs. With 18 probes, some the force
+// on the disc from the block (probe 0's) and the others the force on the block from the disc,
+// the two of the second group the other way round from the first group's first two (so a group
+// that took the first group's probes would fail), every probe's force at every step is probe
+// 0's bit for bit (the same sum), or its negation (Newton's third law: a pair's slot forces on
+// its two sides cancel, to the rounding of each side's sum: the tolerance, 1e-9 of |F|, is far
+// above that rounding of a few hundred terms and far below the 2 |F| of a probe taking the
+// wrong side).
+TEST(ProbePeak, EveryProbeOfEveryGroupTakesItsOwnSide) {
+  auto reversed = [](int k) { return (k % 2 == 1) != (k >= 16); };
+  std::string s = scene(1.5e-5);
+  for (int k = 1; k < 18; ++k)
+    s += "[[probes]]\nname = \"p" + std::to_string(k) + "\"\nbetween = " +
+         (reversed(k) ? "[\"block\", \"disc\"]" : "[\"disc\", \"block\"]") + "\n";
+  World w = shatter::testing::world_from(s);
+  ASSERT_EQ(w.model.contact.probe_name.size(), 18u);
+  int touching = 0;
+  shatter::testing::advance(w, 1500, 1, 1, [&](const World& v, double) {
+    const auto& C = v.state.contact;
+    touching += C.probe_fy[0] != 0;
+    const double tol = 1e-9 * std::hypot(C.probe_fx[0], C.probe_fy[0]);
+    for (int k = 1; k < 18; ++k) {
+      if (reversed(k)) {
+        EXPECT_NEAR(-C.probe_fx[k], C.probe_fx[0], tol) << "probe " << k << " step " << v.state.step;
+        EXPECT_NEAR(-C.probe_fy[k], C.probe_fy[0], tol) << "probe " << k << " step " << v.state.step;
+        EXPECT_EQ(C.probe_peak[k], C.probe_peak[1]) << "probe " << k;
+      } else {
+        EXPECT_EQ(C.probe_fx[k], C.probe_fx[0]) << "probe " << k << " step " << v.state.step;
+        EXPECT_EQ(C.probe_fy[k], C.probe_fy[0]) << "probe " << k << " step " << v.state.step;
+        EXPECT_EQ(C.probe_peak[k], C.probe_peak[0]) << "probe " << k;
+      }
+    }
+  });
+  EXPECT_GT(touching, 100) << "the disc never hit the block";
+}

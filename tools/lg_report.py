@@ -283,6 +283,10 @@ def report(s, src, dst, drift):
     L.append("| quantity | shatter | seed (simulation) | seed (experiment) |")
     L.append("|---|---|---|---|")
     L.append(f"| peak impact force (kN/m) | {fmt(c['peak_force'], 1e-3)} at {ms(c['time_of_peak'])} ms | | |")
+    if isinstance(c.get("largest_force"), (int, float)):
+        # The largest force over every step (probes/impact/peak), not only at the samples above.
+        L.append(f"| largest impact force over every step (kN/m) | {fmt(c['largest_force'], 1e-3)} in the sample "
+                 f"interval ending {ms(c['time_of_largest'])} ms | | |")
     cd = ms(c.get("first_episode", c["duration"])) + (" (still in contact)" if c["at_end"] and c.get("episodes", 1) == 1 else "")
     if c.get("episodes", 1) > 1:
         cd += f" (then {c['episodes'] - 1} more contact episode(s), last force at {ms(c['last'])} ms)"

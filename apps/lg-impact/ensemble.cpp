@@ -26,6 +26,7 @@ struct MemberBeam {
   double top = kNaN, bottom = kNaN;     // first break of each ply, s
   std::string first = "none";           // "top", "bottom", "none"
   double episode = kNaN, duration = kNaN, peak = kNaN, t_peak = kNaN;
+  double largest = kNaN;                // the largest force over every step (NaN: a result before the column)
   double fragments_top = kNaN, fragments_bottom = kNaN;
 };
 
@@ -34,7 +35,8 @@ struct MemberBeam {
 std::vector<std::pair<const char*, double*>> kept_values(MemberBeam& b) {
   return {{"first_break_top", &b.top},      {"first_break_bottom", &b.bottom}, {"first_episode", &b.episode},
           {"contact", &b.duration},         {"peak_force", &b.peak},           {"peak_time", &b.t_peak},
-          {"fragments_top", &b.fragments_top}, {"fragments_bottom", &b.fragments_bottom}};
+          {"fragments_top", &b.fragments_top}, {"fragments_bottom", &b.fragments_bottom},
+          {"largest_force", &b.largest}};  // a row kept before 2026-12-25 lacks it: NaN
 }
 
 void write_kept_row(const std::string& path, MemberBeam b) {
@@ -80,6 +82,7 @@ MemberBeam analyse_member(const EnsembleMember& m, const std::string& makeup, co
   b.duration = r.contact.duration;
   b.peak = r.contact.peak;
   b.t_peak = r.contact.t_peak;
+  if (r.contact.largest > 0) b.largest = r.contact.largest;
   for (const auto& f : r.fragments) {
     if (f.body == "top") b.fragments_top = static_cast<double>(f.count);
     if (f.body == "bottom") b.fragments_bottom = static_cast<double>(f.count);
@@ -103,7 +106,7 @@ std::string stats(const std::string& name, const std::vector<double>& values) {
 void write_beam_files(const BeamEnsemble& e, const std::vector<MemberBeam>& rows) {
   std::ofstream csv(fs::path(e.ensemble.out_dir) / "beam.csv");
   csv << "member,seed,status,first_ply,first_break_top_ms,first_break_bottom_ms,first_episode_ms,contact_ms,"
-         "peak_force_kN_per_m,peak_time_ms,fragments_top,fragments_bottom\n";
+         "peak_force_kN_per_m,peak_time_ms,fragments_top,fragments_bottom,largest_force_kN_per_m\n";
   auto ms = [](double s) { return std::isfinite(s) ? fmt::format("{:.6g}", s * 1e3) : std::string(); };
   auto plain = [](double s) { return std::isfinite(s) ? fmt::format("{:.6g}", s) : std::string(); };
   std::size_t done = 0, bottom_first = 0, top_first = 0;
@@ -111,7 +114,8 @@ void write_beam_files(const BeamEnsemble& e, const std::vector<MemberBeam>& rows
   for (const auto& r : rows) {
     csv << r.index << "," << r.seed << "," << r.status << "," << (r.status == "done" ? r.first : "") << "," << ms(r.top)
         << "," << ms(r.bottom) << "," << ms(r.episode) << "," << ms(r.duration) << "," << plain(r.peak * 1e-3) << ","
-        << ms(r.t_peak) << "," << plain(r.fragments_top) << "," << plain(r.fragments_bottom) << "\n";
+        << ms(r.t_peak) << "," << plain(r.fragments_top) << "," << plain(r.fragments_bottom) << ","
+        << plain(r.largest * 1e-3) << "\n";
     if (r.status != "done") continue;
     ++done;
     bottom_first += r.first == "bottom";
@@ -121,6 +125,7 @@ void write_beam_files(const BeamEnsemble& e, const std::vector<MemberBeam>& rows
     q["first_episode_ms"].push_back(r.episode * 1e3);
     q["contact_ms"].push_back(r.duration * 1e3);
     q["peak_force_kN_per_m"].push_back(r.peak * 1e-3);
+    q["largest_force_kN_per_m"].push_back(r.largest * 1e-3);
     q["fragments_top"].push_back(r.fragments_top);
     q["fragments_bottom"].push_back(r.fragments_bottom);
   }

@@ -27,6 +27,9 @@ enum class Extent : uint8_t {
 struct Shape {
   Extent extent;
   double initial;  // a scalar's or every entry's value at the start (positions and velocities: set after, by the setup)
+  // A column added after checkpoints were written: one that lacks it continues with the
+  // column at `initial` (the checkpoint reader), so its first entries after the resume say so.
+  bool added_later = false;
 };
 
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -125,8 +128,10 @@ void visit_state_shaped(State& s, V&& v) {
   v("contact/refresh", s.contact.refresh, Shape{Extent::none, 1});  // search at the first step
   v("contact/probe_fx", s.contact.probe_fx, Shape{Extent::probes, 0});
   v("contact/probe_fy", s.contact.probe_fy, Shape{Extent::probes, 0});
-  v("contact/probe_peak_run", s.contact.probe_peak_run, Shape{Extent::probes, 0});
-  v("contact/probe_peak", s.contact.probe_peak, Shape{Extent::probes, 0});
+  // Added 2026-12-25: an older checkpoint's first interval after its resume covers the steps
+  // from the resume on (a result's earlier peaks are NaN, engine/io/output.cpp).
+  v("contact/probe_peak_run", s.contact.probe_peak_run, Shape{Extent::probes, 0, true});
+  v("contact/probe_peak", s.contact.probe_peak, Shape{Extent::probes, 0, true});
   v("release/watch", s.release, Shape{Extent::release_watch, kNaN});
   v("energy/kinetic", s.energy.kinetic, Shape{Extent::none, 0});
   v("energy/strain", s.energy.strain, Shape{Extent::none, 0});

@@ -73,24 +73,19 @@ struct Writer {
   }
 };
 
-bool added_later(const std::string& name) {
-  return name == "contact/probe_peak_run" || name == "contact/probe_peak";
-}
-
 struct Reader {
   hid_t file;
   template <class T>
-  void operator()(const std::string& name, std::vector<T>& v) const {
+  void operator()(const std::string& name, std::vector<T>& v, Shape shape) const {
     // A column this world does not have (allocated empty, as a flawless interior's where no
     // material has one) may be missing from a checkpoint written before the column existed, and
-    // so may the probes' peaks (2026-12-25), which keep their start (0: the first interval after
-    // such a resume covers the steps from the resume on).
-    if ((v.empty() || added_later(name)) && H5Lexists(file, ("/state/" + name).c_str(), H5P_DEFAULT) <= 0) return;
+    // so may a column added later (Shape::added_later), which keeps its start.
+    if ((v.empty() || shape.added_later) && H5Lexists(file, ("/state/" + name).c_str(), H5P_DEFAULT) <= 0) return;
     v.resize(read_size(file, "/state/" + name));
     if (!v.empty()) read_into(file, "/state/" + name, mem_type<T>(), v.data());
   }
   template <class T>
-  void operator()(const std::string& name, T& x) const {
+  void operator()(const std::string& name, T& x, Shape) const {
     if constexpr (std::is_same_v<T, bool>) {
       uint8_t b = 0;
       read_into(file, "/state/" + name, H5T_NATIVE_UINT8, &b);
@@ -191,7 +186,7 @@ CheckpointInfo read_checkpoint(const std::string& path, const Model& model, Stat
   if (fingerprinted && f.read_attr_string("/state", "mesh_fnv1a") != mesh_fingerprint(model))
     throw SceneError(where, "--resume", "the checkpoint's mesh (its nodes' places or numbering) differs from this "
                                         "build of the scene");
-  visit_state(state, Reader{f.id()});
+  visit_state_shaped(state, Reader{f.id()});
   // time.stop's watch in its first form: the probe's first and last force, without the end.
   if (state.release.size() == 2) state.release.push_back(std::numeric_limits<double>::quiet_NaN());
   state.contact.quiet.assign(state.contact.a.size(), 0);  // derived: each pair evaluates once

@@ -6,7 +6,6 @@
 #include <functional>
 
 #include "engine/core/step.h"
-#include "systems/probe_peak/probe_peak.h"
 
 namespace shatter {
 
@@ -46,9 +45,6 @@ void sum_energy(const Model& model, State& state) {
         },
         std::plus<double>());
   }
-  // Probes: the force on body a from body b over their pairs (systems/probe_peak).
-  for (std::size_t p = 0; p < model.contact.probe_name.size(); ++p)
-    contact_probe_force(model, state, p, state.contact.probe_fx[p], state.contact.probe_fy[p]);
   uint64_t unstable = 0;
   for (uint32_t t = model.mr_begin; t < model.mr_end; ++t) unstable += state.triangles.unstable[t];
   state.energy.unstable_elements = unstable;

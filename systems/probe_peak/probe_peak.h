@@ -7,9 +7,11 @@
 // the output's cadence.
 //
 // Reads:  contact pairs and their slot forces (contact/a, contact/b, contact/fx, contact/fy).
-// Writes: contact/probe_peak_run, contact/probe_peak.
-// Parallel shape: one serial pass over the pairs (a max is exact in any order, and the loop is
-// a small part of a step: one comparison of bodies per pair and probe).
+// Writes: contact/probe_peak_run, contact/probe_peak, and at a sample contact/probe_fx and
+// contact/probe_fy (the series' probes/NAME/fx, fy: the force is summed once a step, here).
+// Parallel shape: one serial pass over the pairs for up to 16 probes (a max is exact in any
+// order; each probe's sum runs over the pairs in their order, so it is the same bits as one
+// pass per probe; the loop is a small part of a step).
 #include <cstddef>
 
 #include "engine/core/step.h"
@@ -17,9 +19,11 @@
 
 namespace shatter {
 
-// The force on probe p's body a from its body b (or from every other body) over the contact
-// pairs now: the sum of their slot forces on a's side, N/m. The `energy` system's probe force.
-void contact_probe_force(const Model& model, const State& state, std::size_t p, double& fx, double& fy);
+// The force on each of probes first .. first + count - 1, on its body a from its body b (or from
+// every other body), over the contact pairs now: the sum of their slot forces on a's side, N/m,
+// into fx[q], fy[q] for probe first + q.
+void contact_probe_forces(const Model& model, const State& state, std::size_t first, std::size_t count, double* fx,
+                          double* fy);
 
 // probe_peak_run: max |F| since the last cadence sample (that sample left out); at a sample,
 // probe_peak takes the max with this step's |F|, and a cadence sample starts the run again. A
