@@ -263,6 +263,29 @@ TEST(Ensemble, AMovedEnsembleContinuesAndOtherSceneTextIsRefused) {
   EXPECT_NE(slurp(out).find("it has \"scene_text_fnv1a "), std::string::npos) << slurp(out);
 }
 
+// The progress line's ETA takes every finished member at its status's wall (all its segments),
+// also those finished before this invocation. Member 1 is made a 100 s member (its status
+// rewritten) and members 2 and 3 are run again one at a time: the first line, before either
+// finishes, gives 100 s x (1 waiting + half of 1 running) / 1 job = 150 s, "2.5 min". (Until
+// 2026-12-25 it took only members finished in this invocation, so a continued ensemble's
+// resumed members, finishing a last segment, made the rest look short.)
+TEST(Ensemble, TheEtaCountsTheMembersFinishedBefore) {
+  const std::string dir = testing::temp_path("ens_eta");
+  fs::remove_all(dir);
+  const std::string args = kScene + " --members 3 --jobs 1 --out-dir " + dir;
+  ASSERT_EQ(run_cli("ensemble " + args + " --quiet"), 0);
+  std::ofstream(dir + "/member-0001.status") << "done 100.000\n";
+  for (const char* k : {"0002", "0003"})
+    for (const char* ext : {".status", ".h5", ".summary"}) fs::remove(dir + "/member-" + k + ext);
+  const std::string out = testing::temp_path("ens_eta.txt");
+  ASSERT_EQ(run_cli("ensemble " + args + " > " + out), 0);
+  const std::string text = slurp(out);
+  const std::string first = text.substr(text.find("ensemble: 1/3 done"), text.find('\n', text.find("ensemble: 1/3 done")) -
+                                                                            text.find("ensemble: 1/3 done"));
+  EXPECT_EQ(first.rfind("ensemble: 1/3 done, 1 running, 0 failed, 1 waiting; ", 0), 0u) << text;
+  EXPECT_EQ(first.substr(first.find(" elapsed, ")), " elapsed, ETA 2.5 min") << text;
+}
+
 TEST(Ensemble, AFailedMemberIsReportedAndTheOthersFinish) {
   const std::string dir = testing::temp_path("ens_c");
   fs::remove_all(dir);

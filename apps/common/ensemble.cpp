@@ -127,10 +127,7 @@ void continue_to_later_end(const EnsembleOptions& o, const std::vector<EnsembleM
                                    fs::path(m.result).filename().string(), before));
   for (const auto& m : members) {
     if (member_status(m) != "done") continue;
-    std::ifstream in(m.status);
-    std::string word;
-    double wall = 0;
-    in >> word >> wall;
+    const double wall = member_wall(m);
     std::ofstream(fs::path(m.status).replace_extension(".segments"), std::ios::app) << fmt::format("{:.17g} {:.3f}\n", before, wall);
     fs::remove(m.status);
   }
@@ -232,6 +229,14 @@ std::string member_status(const EnsembleMember& m) {
   return word;
 }
 
+double member_wall(const EnsembleMember& m) {
+  std::ifstream in(m.status);
+  std::string word;
+  double wall = 0;
+  in >> word >> wall;
+  return wall;
+}
+
 std::string member_kept_path(const EnsembleMember& m, const std::string& extension) {
   return fs::path(m.result).replace_extension("." + extension).string();
 }
@@ -293,8 +298,13 @@ struct Pool {
   std::map<pid_t, int> running;        // pid -> member index
   std::map<int, std::chrono::steady_clock::time_point> started;
   int done = 0, failed = 0, total = 0;
-  int finished_here = 0;               // done in this invocation (the ETA's sample)
-  double wall_done = 0;                // their member-seconds
+  int finished_here = 0;               // done in this invocation
+  double wall_done = 0;                // their member-seconds in this invocation
+  // The ETA's sample: every member done, here or before, at the wall its status gives (all its
+  // segments), so that a continued ensemble's first members, which finish only their last
+  // segment here, do not make the others look short.
+  int eta_members = 0;
+  double eta_wall = 0;
   double cpu = 0;                      // CPU seconds (user + system) of every member process reaped here
   std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
 };
@@ -355,8 +365,8 @@ std::string minutes(double s) {
 void print_progress(const Pool& p, std::size_t pending, int jobs, bool final) {
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - p.t0).count();
   std::string eta = "ETA after the first member";
-  if (p.finished_here > 0) {
-    const double per = p.wall_done / p.finished_here;
+  if (p.eta_members > 0) {
+    const double per = p.eta_wall / p.eta_members;
     eta = "ETA " + minutes(per * (static_cast<double>(pending) + 0.5 * static_cast<double>(p.running.size())) / jobs);
   }
   std::fprintf(stderr, "%sensemble: %d/%d done, %zu running, %d failed, %zu waiting; %s elapsed, %s%s",
@@ -374,6 +384,10 @@ void reap(const EnsembleOptions& o, const std::vector<EnsembleMember>& members, 
     ++(s == "done" ? p.done : p.failed);
     ++p.finished_here;
     p.wall_done += std::chrono::duration<double>(std::chrono::steady_clock::now() - p.started[k]).count();
+  }
+  if (s == "done") {
+    ++p.eta_members;
+    p.eta_wall += member_wall(members[k - 1]);
   }
   if (s == "failed") {
     std::ifstream in(members[k - 1].status);
@@ -396,9 +410,15 @@ int run_pool(const EnsembleOptions& o, const std::vector<EnsembleMember>& member
   std::vector<int> pending;
   for (const auto& m : members) {
     const std::string s = member_status(m);
-    if (s == "done") ++p.done;
-    else if (s == "failed") ++p.failed;
-    else pending.push_back(m.index);
+    if (s == "done") {
+      ++p.done;
+      ++p.eta_members;
+      p.eta_wall += member_wall(m);
+    } else if (s == "failed") {
+      ++p.failed;
+    } else {
+      pending.push_back(m.index);
+    }
   }
   std::size_t next = 0;
   bool stopping = false;

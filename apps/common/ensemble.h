@@ -57,6 +57,10 @@ std::vector<EnsembleMember> plan_ensemble(const EnsembleOptions& options);
 // The first word of a member's status file: "done", "failed", or "" (not run, or stopped).
 std::string member_status(const EnsembleMember& member);
 
+// A finished member's wall seconds, from its status ("done WALL": every segment of its run;
+// 0 where the status has none).
+double member_wall(const EnsembleMember& member);
+
 // A finished member's outputs kept beside its result, DIR/member-KKKK.EXTENSION
 // ("summary": its summary.csv values, written as it finishes; lg-impact's "beam": its beam.csv
 // row, written when a table first reads its result), read in the result's stead once it is gone. So a member's
