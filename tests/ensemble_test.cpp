@@ -286,6 +286,33 @@ TEST(Ensemble, TheEtaCountsTheMembersFinishedBefore) {
   EXPECT_EQ(first.substr(first.find(" elapsed, ")), " elapsed, ETA 2.5 min") << text;
 }
 
+// --mesh-seeds: member k sets every `mesh_seed` key to its seed as well, so the members differ
+// in their meshes too. Oracle: member 2 equals the single run with both seeds set to 2, bit for
+// bit, and its nodes differ from member 1's (the bar's interior nodes moved by another seed);
+// the option is part of the ensemble's definition (an ensemble without it is refused in that
+// folder), and a scene without a mesh_seed key is refused, naming the option.
+TEST(Ensemble, MeshSeedsGiveEachMemberItsOwnMesh) {
+  const std::string dir = testing::temp_path("ens_mesh"), scene = testing::temp_path("ens_mesh.toml");
+  fs::remove_all(dir);
+  std::string text = slurp(kScene);
+  const std::string body = "name = \"bar\"\n";
+  ASSERT_NE(text.find(body), std::string::npos);
+  text.insert(text.find(body) + body.size(), "mesh_seed = 7\n");
+  std::ofstream(scene) << text;
+  ASSERT_EQ(run_cli("ensemble " + scene + " --members 2 --jobs 2 --mesh-seeds --quiet --out-dir " + dir), 0);
+  const std::string single = testing::temp_path("ens_mesh_single.h5");
+  ASSERT_EQ(run_cli("run " + scene + " --quiet --set materials.glass.fracture.strength.seed=2 "
+                    "--set bodies.0.mesh_seed=2 -o " + single), 0);
+  expect_same_results(dir + "/member-0002.h5", single);
+  H5File one = H5File::open_read(dir + "/member-0001.h5"), two = H5File::open_read(dir + "/member-0002.h5");
+  EXPECT_FALSE(read_raw(one, "/mesh/nodes") == read_raw(two, "/mesh/nodes")) << "the members share one mesh";
+  const std::string out = testing::temp_path("ens_mesh.txt");
+  EXPECT_EQ(run_cli("ensemble " + scene + " --members 2 --quiet --out-dir " + dir + " > " + out), 2);
+  EXPECT_NE(slurp(out).find("mesh_seeds"), std::string::npos) << slurp(out);
+  EXPECT_EQ(run_cli("ensemble " + kScene + " --members 2 --mesh-seeds --quiet --out-dir " + dir + "_bare > " + out), 2);
+  EXPECT_NE(slurp(out).find("--mesh-seeds: the scene has no `mesh_seed` key"), std::string::npos) << slurp(out);
+}
+
 TEST(Ensemble, AFailedMemberIsReportedAndTheOthersFinish) {
   const std::string dir = testing::temp_path("ens_c");
   fs::remove_all(dir);

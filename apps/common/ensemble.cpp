@@ -75,6 +75,7 @@ std::string definition(const EnsembleOptions& o) {
                               fs::absolute(o.scene).string(), h, o.first_seed, o.end_time);
   for (const auto& s : o.sets) d += "set " + s + "\n";
   for (const auto& v : o.vary) d += "vary " + v + "\n";
+  if (o.mesh_seeds) d += "mesh_seeds\n";  // only where given: an ensemble from before the option keeps its text
   return d;
 }
 
@@ -185,6 +186,11 @@ std::vector<EnsembleMember> plan_ensemble(const EnsembleOptions& o) {
       throw SceneError(SourcePos{o.scene, 0, 0}, "seed",
                        "the scene has no `seed` key, so every member would be the same run; give a material a "
                        "[materials.NAME.fracture.strength] table, or vary a key with --vary");
+    const std::vector<std::string> meshes = o.mesh_seeds ? keys_named(spec.text, "mesh_seed") : std::vector<std::string>{};
+    if (o.mesh_seeds && meshes.empty())
+      throw SceneError(SourcePos{o.scene, 0, 0}, "--mesh-seeds",
+                       "the scene has no `mesh_seed` key, so the members' meshes would not differ; give the bodies "
+                       "whose mesh should vary a `mesh_seed` (docs/reference.md, `mesh_seed`)");
     for (int i = 0; i < o.members; ++i) {
       EnsembleMember m;
       m.index = static_cast<int>(c) * o.members + i + 1;
@@ -192,6 +198,7 @@ std::vector<EnsembleMember> plan_ensemble(const EnsembleOptions& o) {
       m.varied = values;
       m.sets = sets;
       for (const auto& key : seeds) m.sets.push_back(fmt::format("{}={}", key, m.seed));
+      for (const auto& key : meshes) m.sets.push_back(fmt::format("{}={}", key, m.seed));
       m.result = (fs::path(o.out_dir) / (member_name(m.index) + ".h5")).string();
       m.status = (fs::path(o.out_dir) / (member_name(m.index) + ".status")).string();
       out.push_back(std::move(m));
@@ -203,6 +210,7 @@ std::vector<EnsembleMember> plan_ensemble(const EnsembleOptions& o) {
 std::vector<std::string> ensemble_arguments(const EnsembleOptions& o) {
   std::vector<std::string> a = {"ensemble", fs::absolute(o.scene).string(), "--members", std::to_string(o.members),
                                 "--first-seed", std::to_string(o.first_seed), "--out-dir", fs::absolute(o.out_dir).string()};
+  if (o.mesh_seeds) a.push_back("--mesh-seeds");
   if (o.end_time > 0) a.insert(a.end(), {"--end-time", fmt::format("{:.17g}", o.end_time)});
   if (o.checkpoint_every > 0) a.insert(a.end(), {"--checkpoint-every", fmt::format("{:.17g}", o.checkpoint_every)});
   for (const auto& s : o.sets) a.insert(a.end(), {"--set", s});

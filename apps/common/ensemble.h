@@ -28,6 +28,7 @@ struct EnsembleOptions {
   std::vector<std::string> vary;       // KEY=V1,V2,... (values split at commas)
   int members = 0;                     // per case
   uint64_t first_seed = 1;
+  bool mesh_seeds = false;             // every `mesh_seed` key takes the member's seed too (--mesh-seeds)
   int jobs = 0;                        // members at once (0: the cores)
   std::string out_dir;
   double end_time = -1;                // s; negative: the scene's
@@ -51,7 +52,8 @@ struct EnsembleMember {
 };
 
 // The members, checked: the scene loads with every case's overrides, and has a `seed` key or
-// a --vary (else its members would all be one run). Throws SceneError naming the key.
+// a --vary (else its members would all be one run), and a `mesh_seed` key where mesh_seeds
+// asks for one. Throws SceneError naming the key or the option.
 std::vector<EnsembleMember> plan_ensemble(const EnsembleOptions& options);
 
 // The first word of a member's status file: "done", "failed", or "" (not run, or stopped).

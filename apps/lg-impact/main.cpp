@@ -1,7 +1,7 @@
 // lg-impact: the seed's laminated glass beam for one make-up or all of them.
 //   lg-impact [MAKEUP... | all] [--fine SIZE] [--end-time T] [--threads N] [--out-dir DIR]
 //             [--scenes DIR] [--set KEY=VALUE]... [--pictures T1,T2,...] [--no-pictures] [--quiet]
-//             [--checkpoint-every T] [--analyse-only] [--undamped-speeds] [--members N [--jobs J] [--first-seed S]]
+//             [--checkpoint-every T] [--analyse-only] [--undamped-speeds] [--members N [--jobs J] [--first-seed S] [--mesh-seeds]]
 // For each make-up it runs scenes/lg-beam/<MAKEUP>.toml with every refinement size set to
 // SIZE (the fine zone), and writes beside the result DIR/<MAKEUP>.h5 a folder DIR/<MAKEUP>/
 // with summary.json (impact force peak and contact duration, peak stress and acceleration
@@ -200,10 +200,10 @@ int run_makeup(const std::string& makeup, const std::string& scenes, const std::
 }
 
 // --members: each make-up's -weibull scene as an ensemble (apps/lg-impact/ensemble.h).
+// `base` carries what every make-up's ensemble shares (members, jobs, seeds, end, checkpoints,
+// the user's --set, quiet, the command line); each gets its scene, fine zone and folder here.
 int run_ensembles(const std::vector<std::string>& makeups, const std::string& scenes, const std::string& out_dir,
-                  double fine, double end_time, const std::vector<std::string>& user_sets, bool quiet,
-                  const std::string& command_line, double checkpoint_every, int members, int jobs, uint64_t first_seed,
-                  bool analyse_only) {
+                  double fine, const EnsembleOptions& base, bool analyse_only) {
   std::error_code ec;
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
   int worst = 0;
@@ -212,24 +212,17 @@ int run_ensembles(const std::vector<std::string>& makeups, const std::string& sc
     be.makeup = m;
     be.analyse_only = analyse_only;
     EnsembleOptions& e = be.ensemble;
+    e = base;
     e.scene = (fs::path(scenes) / (m + "-weibull.toml")).string();
     if (!fs::exists(e.scene))
       throw SceneError(SourcePos{e.scene, 0, 0}, "--members",
                        "no strength-distribution scene for " + m + " (tools/lg_beam_scenes.py writes <MAKEUP>-weibull.toml)");
-    e.sets = user_sets;
     if (fine > 0)
-      for (const auto& set : fine_zone_sets(load_scene_file(e.scene, user_sets), fine)) e.sets.push_back(set);
+      for (const auto& set : fine_zone_sets(load_scene_file(e.scene, base.sets), fine)) e.sets.push_back(set);
     e.out_dir = (fs::path(out_dir) / (m + "-ensemble")).string();
-    e.members = members;
-    e.jobs = jobs;
-    e.first_seed = first_seed;
-    e.end_time = end_time;
-    e.checkpoint_every = checkpoint_every;
-    e.quiet = quiet;
     e.self = (self.parent_path() / "shatter").string();
-    e.command_line = command_line;
     e.stop = &g_stop;
-    std::fprintf(stderr, "lg-impact %s: %d members of %s in %s\n", m.c_str(), members, e.scene.c_str(), e.out_dir.c_str());
+    std::fprintf(stderr, "lg-impact %s: %d members of %s in %s\n", m.c_str(), e.members, e.scene.c_str(), e.out_dir.c_str());
     const int status = lg::run_beam_ensemble(be);
     if (status == 130) return status;
     worst = std::max(worst, status);
@@ -281,6 +274,9 @@ int main(int argc, char** argv) {
   app.add_option("--jobs", jobs, "with --members: members at once, one thread each (default: the cores)")
       ->check(CLI::Range(1, 4096));
   app.add_option("--first-seed", first_seed, "with --members: the seed of member 1 (default 1)");
+  bool mesh_seeds = false;
+  app.add_flag("--mesh-seeds", mesh_seeds, "with --members: each member's plies and PVB on the mesh of its own seed "
+               "(every mesh_seed key set to the member's seed) as well as its own strengths");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -302,8 +298,19 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    if (members > 0) return run_ensembles(makeups, scenes, out_dir, fine, end_time, sets, quiet, command_line,
-                                          checkpoint_every, members, jobs, first_seed, analyse_only);
+    if (members > 0) {
+      EnsembleOptions base;
+      base.sets = sets;
+      base.members = members;
+      base.jobs = jobs;
+      base.first_seed = first_seed;
+      base.mesh_seeds = mesh_seeds;
+      base.end_time = end_time;
+      base.checkpoint_every = checkpoint_every;
+      base.quiet = quiet;
+      base.command_line = command_line;
+      return run_ensembles(makeups, scenes, out_dir, fine, base, analyse_only);
+    }
     for (const auto& m : makeups) {
       const int status = run_makeup(m, scenes, out_dir, fine, end_time, threads, sets, quiet,
                                     no_pictures ? "" : pictures, command_line, checkpoint_every,

@@ -1,6 +1,6 @@
 // shatter: the command line (design.md section 6).
 //   shatter run SCENE.toml [-o OUT.h5] [--threads N] [--end-time T] [--set KEY=VALUE]... [--quiet]
-//   shatter ensemble SCENE.toml --members N [--first-seed S] [--jobs J] --out-dir DIR [--set KEY=VALUE]...
+//   shatter ensemble SCENE.toml --members N [--first-seed S] [--mesh-seeds] [--jobs J] --out-dir DIR [--set KEY=VALUE]...
 //                    [--vary KEY=V1,V2,...]... [--end-time T] [--checkpoint-every T] [--quiet]
 //                    [--slurm [--partition P] [--time T]]   (apps/common/ensemble.h)
 //   shatter check SCENE.toml
@@ -181,6 +181,8 @@ int main(int argc, char** argv) {
   ens->add_option("scene", eo.scene, "scene file (TOML)")->required();
   ens->add_option("--members", eo.members, "members (per --vary case)")->required()->check(CLI::Range(1, 1000000));
   ens->add_option("--first-seed", eo.first_seed, "seed of member 1 (default 1)");
+  ens->add_flag("--mesh-seeds", eo.mesh_seeds, "every `mesh_seed` key takes the member's seed too: members differ "
+                "in their meshes as well as their strengths");
   ens->add_option("--jobs", eo.jobs, "members at once, one thread each (default: the cores)")->check(CLI::Range(1, 4096));
   ens->add_option("--out-dir", eo.out_dir, "folder of the members' results and the summary")->required();
   ens->add_option("--set", eo.sets, "override a scene value for every member: KEY=VALUE");
