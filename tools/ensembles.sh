@@ -16,7 +16,12 @@
 #       same text in both, so a v9 run of FTG-FTG first takes v8's finished members (same binary,
 #       same scene text, same sets: the same members) instead of running them again;
 #   v10 v9 with `time.step_bound = "assembled"` set on every run (1.21x fewer steps; its effect
-#       against the meshes' spread: README "The ensembles v10").
+#       against the meshes' spread: README "The ensembles v10");
+#   v11 v10 with each member on a mesh of its own (`--mesh-seeds`: every mesh_seed key set to the
+#       member's seed; README "What decides whether the top ply crushes under the head"). Its
+#       binary, ad1143b, gives v10's bits (FTG-ANG-weibull at 4 mm to 30 us, seed 3, h5diff rc 0
+#       but for the probes' peak series it adds), so its -rs runs are v10's: taken from v10's kept
+#       ones where they are there (RS_FROM).
 #
 # The runs go to results/lg-ensembles-1mm-VERSION (not in the repository: the results are too
 # big). What the page and the tables need of every finished member is kept beside its result
@@ -35,8 +40,11 @@ case "$VERSION" in
   v8) REV=5936323 SCENE_REV=a55bf7f EARLIER=() EXTRA=() ;;
   v9) REV=5936323 SCENE_REV=a4817cb EARLIER=(v8) EXTRA=() ;;
   v10) REV=5936323 SCENE_REV=a4817cb EARLIER=() EXTRA=(--set time.step_bound=assembled) ;;
-  *) sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; exit 2 ;;
+  v11) REV=ad1143b SCENE_REV=a4817cb EARLIER=() EXTRA=(--set time.step_bound=assembled) ENS=(--mesh-seeds) RS_FROM=v10 ;;
+  *) sed -n '2,24p' "$0" | sed 's/^# \{0,1\}//'; exit 2 ;;
 esac
+ENS=("${ENS[@]+"${ENS[@]}"}")   # options of the ensembles alone (not of the -rs runs)
+RS_FROM=${RS_FROM:-}
 shift
 BIN=results/bin-$REV
 SCENES=scenes-$VERSION             # under results/
@@ -93,12 +101,19 @@ same_runs() {  # $1: make-up
 ensemble() {  # $1: make-up; the rest: extra options
   local mk=$1; shift
   (cd results && "bin-$REV/lg-impact" "$mk" --members 20 --fine 0.001 --scenes "$SCENES" --out-dir "$OUT" \
-    "${SETS[@]}" --no-pictures "$@")
+    "${SETS[@]}" "${ENS[@]+"${ENS[@]}"}" --no-pictures "$@")
 }
 
 deterministic() {
   local mk=$1-rs d=results/$OUT/deterministic
   [ -f "$d/$mk/summary.json" ] && return 0
+  local from=runs/lg-ensembles-1mm-$RS_FROM/deterministic
+  if [ -n "$RS_FROM" ] && [ -f "$from/$mk/summary.json" ]; then   # the same binary's bits: the same run
+    copy_kept "$from/$mk" "$d/$mk" --no-clobber
+    local f
+    for f in "$from/$mk.log" "$from/$mk.out" "$from/$mk.page.json"; do [ -f "$f" ] && cp -n "$f" "$d/"; done
+    return 0
+  fi
   local go=(--threads "${JOBS:-1}" --fine 0.001 --scenes "$SCENES" --out-dir "$OUT/deterministic" "${SETS[@]}" --checkpoint-every 5e-5 --no-pictures)
   [ -f "$d/$mk.checkpoint.h5" ] && go=(--resume --threads "${JOBS:-1}" --out-dir "$OUT/deterministic" --no-pictures)
   (cd results && "bin-$REV/lg-impact" "$mk" "${go[@]}" > "$OUT/deterministic/$mk.out" 2>&1)
@@ -139,7 +154,7 @@ case "${1:-}" in
     fi
     ;;
   *)
-    sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'
+    sed -n '2,24p' "$0" | sed 's/^# \{0,1\}//'
     exit 2
     ;;
 esac
