@@ -16,6 +16,7 @@ with the Weibull probability of that draw.
   tools/head_joints.py DIR [--ply top]   # DIR: an ensemble's folder of member-KKKK.h5
 """
 import argparse
+import hashlib
 import os
 from collections import Counter
 from pathlib import Path
@@ -50,7 +51,8 @@ def member(path, ply):
         if sel.any():
             i = int(np.argmin(np.where(sel, e["time"][:], np.inf)))
             first = (int(e["joint"][i]), float(e["time"][i]), float(e["x"][i]), float(e["y"][i]))
-        return dict(first=first, strength=f["mesh/joint_tensile_strength"][:], share=f["mesh/joint_flaw_share"][:])
+        return dict(first=first, strength=f["mesh/joint_tensile_strength"][:], share=f["mesh/joint_flaw_share"][:],
+                    mesh=hashlib.sha256(f["mesh/nodes"][:].tobytes() + f["mesh/joints"][:].tobytes()).hexdigest())
 
 
 def split(rows, joint, drawing):
@@ -62,6 +64,12 @@ def split(rows, joint, drawing):
         other = [r["strength"][k] for r in rows.values() if not (r["first"] and r["first"][0] == joint)]
         out[k] = ((min(at), max(at)) if at else None, (min(other), max(other)) if other else None)
     return out
+
+
+def one_mesh(rows):
+    """0 where every member has the same mesh (nodes and joints), else how many meshes there are."""
+    n = len(set(r["mesh"] for r in rows.values()))
+    return 0 if n <= 1 else n
 
 
 def rule(rows, joint, drawing):
@@ -101,6 +109,10 @@ def main():
         if status.exists() and status.read_text().startswith("done"):
             rows[int(p.stem.split("-")[1])] = member(p, a.ply)
             done.append(p)
+    meshes = one_mesh(rows)
+    if meshes:
+        raise SystemExit(f"head_joints.py: the members' meshes differ ({meshes} meshes; an ensemble run with "
+                         "--mesh-seeds), so a joint's number is not the same joint in two members")
     firsts = Counter(r["first"][0] for r in rows.values() if r["first"])
     if not firsts:
         print(f"no member breaks its {a.ply} ply")

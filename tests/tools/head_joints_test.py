@@ -35,6 +35,12 @@ class HeadJoints(unittest.TestCase):
         # No member elsewhere: no rule.
         self.assertEqual(head_joints.rule({1: rows[1]}, 0, [1, 2]), (None, None))
 
+    def test_members_on_meshes_of_their_own_are_refused(self):
+        rows = {1: dict(row(0, [45, 1, 1, 0]), mesh="a"), 2: dict(row(0, [45, 1, 1, 0]), mesh="a")}
+        self.assertEqual(head_joints.one_mesh(rows), 0)
+        rows[3] = dict(row(0, [45, 1, 1, 0]), mesh="b")
+        self.assertEqual(head_joints.one_mesh(rows), 2)
+
     def test_survival_is_the_weakest_link_law_the_draw_follows(self):
         law = {"reference": 0.1, "scale": 5e7, "modulus": 7.0}
         # A joint of the reference share draws at least the scale with probability exp(-1).
