@@ -13,7 +13,8 @@ draws, and its drawing neighbours) the range of its strength in each group; and 
 at the joint draw every one of them at least as strong as the weakest a member elsewhere has,
 with the Weibull probability of that draw.
 
-  tools/head_joints.py DIR [--ply top]   # DIR: an ensemble's folder of member-KKKK.h5
+  tools/head_joints.py DIR [--ply top] [--figure PNG]   # DIR: an ensemble's folder of member-KKKK.h5
+  (--figure: where two joints draw, each member's two strengths, marked by where its first break is)
 """
 import argparse
 import hashlib
@@ -98,10 +99,34 @@ def ply_law(path, ply):
     return scene["materials"][mat]["fracture"]["strength"]
 
 
+def figure(rows, joint, drawing, low, path):
+    """The two drawing joints' strengths of every member, at the joint or elsewhere, with the
+    corner of both at least their lowest elsewhere."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    a, b = drawing
+    fig, ax = plt.subplots(figsize=(5, 4))
+    for at, mark, label in ((True, "x", f"first break at joint {joint}"), (False, "o", "first break elsewhere")):
+        pts = [(r["strength"][a] / 1e6, r["strength"][b] / 1e6) for r in rows.values()
+               if bool(r["first"] and r["first"][0] == joint) == at]
+        if pts:
+            ax.scatter(*zip(*pts), marker=mark, label=f"{label} ({len(pts)})")
+    ax.axvline(low[a] / 1e6, color="grey", lw=0.8, ls="--")
+    ax.axhline(low[b] / 1e6, color="grey", lw=0.8, ls="--")
+    ax.set_xlabel(f"joint {a}: drawn strength (MPa)")
+    ax.set_ylabel(f"joint {b}: drawn strength (MPa)")
+    ax.legend(fontsize=8)
+    ax.set_title(f"{len(rows)} members: the two drawing neighbours of joint {joint}", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("dir")
     ap.add_argument("--ply", default="top")
+    ap.add_argument("--figure")
     a = ap.parse_args()
     rows, done = {}, []
     for p in sorted(Path(a.dir).glob("member-*.h5")):
@@ -146,6 +171,8 @@ def main():
               f"probability that a member draws all of those at least (m {law['modulus']:g}, scale "
               f"{law['scale'] / 1e6:.4g} MPa at {law['reference']:g} m): {p:.3f}; members elsewhere: "
               f"{len(rows) - at} of {len(rows)}")
+        if a.figure and len(drawing) == 2:
+            figure(rows, joint, drawing, low, a.figure)
 
 
 if __name__ == "__main__":
