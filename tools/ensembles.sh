@@ -144,11 +144,12 @@ case "${1:-}" in
       ensemble "$mk" --analyse-only --quiet   # each finished member's .beam
     done
     /usr/bin/python3 tools/lg_ensembles.py "results/$OUT" --name "$NAME"   # each one's .page.json, and the page
+    /usr/bin/python3 tools/ensembles_index.py   # every version's row in docs/results/ensembles-index.md
     copy_kept "results/$OUT" "$KEEP"
     n=$(find "$KEEP" -name '*.status' | wc -l)
     echo "kept in $KEEP: $n members' statuses"
     if [ "${2:-}" = --commit ]; then   # only these paths, so work in progress elsewhere stays out
-      paths=("$KEEP" "docs/results/$NAME" "docs/results/$NAME.md")
+      paths=("$KEEP" "docs/results/$NAME" "docs/results/$NAME.md" docs/results/ensembles-index.md)
       git add -- "${paths[@]}" && { git diff --cached --quiet -- "${paths[@]}" ||
         git commit -q -m "$VERSION ensembles kept: $n members finished (tools/ensembles.sh $VERSION keep)" -- "${paths[@]}"; }
     fi
