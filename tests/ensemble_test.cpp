@@ -280,9 +280,11 @@ TEST(Ensemble, TheEtaCountsTheMembersFinishedBefore) {
   const std::string out = testing::temp_path("ens_eta.txt");
   ASSERT_EQ(run_cli("ensemble " + args + " > " + out), 0);
   const std::string text = slurp(out);
-  const std::string first = text.substr(text.find("ensemble: 1/3 done"), text.find('\n', text.find("ensemble: 1/3 done")) -
-                                                                            text.find("ensemble: 1/3 done"));
+  const std::size_t at = text.find("ensemble: 1/3 done");
+  ASSERT_NE(at, std::string::npos) << text;
+  const std::string first = text.substr(at, text.find('\n', at) - at);
   EXPECT_EQ(first.rfind("ensemble: 1/3 done, 1 running, 0 failed, 1 waiting; ", 0), 0u) << text;
+  ASSERT_NE(first.find(" elapsed, "), std::string::npos) << first;
   EXPECT_EQ(first.substr(first.find(" elapsed, ")), " elapsed, ETA 2.5 min") << text;
 }
 
