@@ -139,6 +139,7 @@ if(SHATTER_BUILD_TESTS)
   include(GoogleTest)
   add_executable(shatter_tests
     tests/builders.cpp
+    tests/temp_cleanup.cpp
     tests/elastic_test.cpp
     tests/vibration_test.cpp
     tests/wave_test.cpp

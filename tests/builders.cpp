@@ -1,6 +1,5 @@
 #include "tests/builders.h"
 
-#include <gtest/gtest.h>
 #include <tbb/task_arena.h>
 #include <unistd.h>
 
@@ -42,29 +41,6 @@ std::string plate_scene(double width, double height, double mesh_size, double en
 std::string temp_path(const std::string& name) {
   return (std::filesystem::temp_directory_path() / ("shatter_" + std::to_string(::getpid()) + "_" + name)).string();
 }
-
-namespace {
-
-// At the end of a test process whose tests all passed, its temp_path files and folders go
-// (a failed test's are kept to look at). Until 2026-12-25 every run left them in the temp
-// folder, a few hundred over the sessions here.
-class RemoveTempFiles : public ::testing::Environment {
- public:
-  void TearDown() override {
-    if (!::testing::UnitTest::GetInstance()->Passed()) return;
-    const std::string prefix = "shatter_" + std::to_string(::getpid()) + "_";
-    std::error_code ec;
-    std::vector<std::filesystem::path> mine;
-    for (const auto& e : std::filesystem::directory_iterator(std::filesystem::temp_directory_path(), ec))
-      if (e.path().filename().string().rfind(prefix, 0) == 0) mine.push_back(e.path());
-    for (const auto& p : mine) std::filesystem::remove_all(p, ec);
-  }
-};
-
-[[maybe_unused]] ::testing::Environment* const kRemoveTempFiles =
-    ::testing::AddGlobalTestEnvironment(new RemoveTempFiles);
-
-}  // namespace
 
 std::string disc_body(const std::string& name, double cx, double cy, double r, double vx, double vy, double mesh) {
   std::string pts;
