@@ -42,6 +42,12 @@ class EnsemblesIndex(unittest.TestCase):
                       "3 of 3 (0.439-1) | 0.02 | 0.11 | 1.3 | until the impactor has had no force for 0.2 ms; "
                       "assembled step bound; a mesh per member |", text)
 
+    def test_no_member_done_gives_no_share(self):
+        rows = [dict(status="not run", first_ply="", first_break_top_ms="", first_break_bottom_ms="",
+                     first_episode_ms="")]
+        self.assertTrue(ensembles_index.row("ensembles-v11", "HSG-FTG", rows, []).startswith(
+            "| [ensembles-v11](ensembles-v11.md) | HSG-FTG | 0 of 1 | - | - | 1 of 1 (0.207-1) | - | - | - |"))
+
     def test_a_fixed_end_cuts_the_episode(self):
         defn = ensembles_index.definition("Ensemble definition (`ensemble.txt`):\n\n    end_time 0.0003\n"
                                           "    set bodies.top.refine.0.size=0.001\n\nMembers done\n")
