@@ -16,7 +16,8 @@
 #       same text in both, so a v9 run of FTG-FTG first takes v8's finished members (same binary,
 #       same scene text, same sets: the same members) instead of running them again;
 #   v10 v9 with `time.step_bound = "assembled"` set on every run (1.21x fewer steps; its effect
-#       against the meshes' spread: README "The ensembles v10");
+#       against the meshes' spread: README "The ensembles v10"); FTG-ANG alone, the other
+#       make-ups run as v11;
 #   v11 v10 with each member on a mesh of its own (`--mesh-seeds`: every mesh_seed key set to the
 #       member's seed; README "What decides whether the top ply crushes under the head"). Its
 #       binary, ad1143b, gives v10's bits (FTG-ANG-weibull at 4 mm to 30 us, seed 3, h5diff rc 0
@@ -41,7 +42,7 @@ case "$VERSION" in
   v9) REV=5936323 SCENE_REV=a4817cb EARLIER=(v8) EXTRA=() ;;
   v10) REV=5936323 SCENE_REV=a4817cb EARLIER=() EXTRA=(--set time.step_bound=assembled) ;;
   v11) REV=ad1143b SCENE_REV=a4817cb EARLIER=() EXTRA=(--set time.step_bound=assembled) ENS=(--mesh-seeds) RS_FROM=v10 ;;
-  *) sed -n '2,24p' "$0" | sed 's/^# \{0,1\}//'; exit 2 ;;
+  *) sed -n '2,25p' "$0" | sed 's/^# \{0,1\}//'; exit 2 ;;
 esac
 ENS=("${ENS[@]+"${ENS[@]}"}")   # options of the ensembles alone (not of the -rs runs)
 RS_FROM=${RS_FROM:-}
@@ -155,7 +156,7 @@ case "${1:-}" in
     fi
     ;;
   *)
-    sed -n '2,24p' "$0" | sed 's/^# \{0,1\}//'
+    sed -n '2,25p' "$0" | sed 's/^# \{0,1\}//'
     exit 2
     ;;
 esac
