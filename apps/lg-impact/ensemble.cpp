@@ -156,9 +156,11 @@ int run_beam_ensemble(const BeamEnsemble& e) {
   std::size_t done = 0, bottom = 0;
   for (const auto& r : rows) done += r.status == "done", bottom += r.status == "done" && r.first == "bottom";
   const Interval ci = wilson95(bottom, done);
-  std::fprintf(stderr, "lg-impact %s: %zu of %zu members done; bottom ply first in %zu (p = %.2f, 95 %% interval %.2f-%.2f); %s\n",
-               e.makeup.c_str(), done, rows.size(), bottom, done ? double(bottom) / double(done) : 0.0, ci.lo, ci.hi,
-               (fs::path(o.out_dir) / "beam.json").c_str());
+  const std::string share = done ? fmt::format("bottom ply first in {} (p = {:.2f}, 95 % interval {:.2f}-{:.2f})", bottom,
+                                               double(bottom) / double(done), ci.lo, ci.hi)
+                                 : std::string("no order yet");
+  std::fprintf(stderr, "lg-impact %s: %zu of %zu members done; %s; %s\n", e.makeup.c_str(), done, rows.size(),
+               share.c_str(), (fs::path(o.out_dir) / "beam.json").c_str());
   return status;
 }
 
