@@ -52,6 +52,7 @@ add_custom_target(layers ALL
 add_library(shatter_core STATIC
   engine/core/errors.cpp
   engine/core/timestep.cpp
+  engine/core/subcycling.cpp
   engine/core/assembled_step.cpp
   engine/core/memory_use.cpp
   engine/core/state_columns.cpp

@@ -71,6 +71,9 @@ struct JointModel {
   // per joint the other crack joints of its two triangles, 4 per joint, kNoJoint where fewer.
   std::vector<uint8_t> flawless;
   std::vector<uint32_t> neighbours;
+  // Subcycling: evaluated every 2^level steps, the lowest level of its four nodes
+  // (engine/core/subcycling.h; n_joint; empty = no subcycling).
+  std::vector<uint8_t> level;
   std::size_t size() const { return i0.size(); }
 };
 

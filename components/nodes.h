@@ -16,6 +16,9 @@ struct NodeModel {
   // velocity: that system integrates it, the integrator's node pass leaves it (n_nodes; empty
   // where no material has time.viscous = "midpoint").
   std::vector<uint8_t> midpoint;
+  // Subcycling (time.subcycling, engine/core/subcycling.h): the node's velocity is updated every
+  // 2^level steps (n_nodes; empty = no subcycling).
+  std::vector<uint8_t> level;
   std::size_t size() const { return x0.size(); }
 };
 

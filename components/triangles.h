@@ -18,6 +18,9 @@ struct TriangleModel {
   // The stable step of the triangle's patch over its element bound, in the reference shape
   // (engine/core/patch_step.h; n_tri; empty = the element bounds alone, time.step_bound = "element").
   std::vector<double> step_gain;
+  // Subcycling: the force is evaluated every 2^level steps, the lowest level of its nodes
+  // (engine/core/subcycling.h; n_tri; empty = no subcycling).
+  std::vector<uint8_t> level;
   std::size_t size() const { return n0.size(); }
 };
 

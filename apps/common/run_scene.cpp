@@ -8,6 +8,7 @@
 #include <ctime>
 #include <filesystem>
 
+#include "engine/core/subcycling.h"
 #include "engine/setup/builder.h"
 #include "engine/setup/continuation.h"
 #include "engine/setup/mass_scaling.h"
@@ -74,6 +75,7 @@ SceneRunResult run_scene(const SceneRun& rq) {
   for (const auto& warning : w.report.warnings) log.warn("{}", warning);
   if (const std::string s = penalty_summary(w); !s.empty()) log.info("{}", s);
   if (const std::string s = step_bound_summary(w); !s.empty()) log.info("{}", s);
+  if (const std::string s = subcycling_summary(w.model); !s.empty()) log.info("{}", s);
   if (const std::string s = viscous_summary(w); !s.empty()) log.info("{}", s);
   if (const std::string s = strength_summary(w.model); !s.empty()) log.info("{}", s);
   if (w.report.relax.steps || w.report.relax.from_checkpoint) log.info("{}", relax_summary(w.report.relax));

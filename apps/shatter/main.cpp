@@ -18,6 +18,7 @@
 
 #include "apps/common/ensemble.h"
 #include "apps/common/run_scene.h"
+#include "engine/core/subcycling.h"
 #include "engine/setup/mass_scaling.h"
 #include "engine/core/memory_use.h"
 #include "engine/core/timestep.h"
@@ -78,6 +79,7 @@ int cmd_check(const std::string& scene, const std::vector<std::string>& sets) {
   for (const auto& warning : w.report.warnings) std::printf("warning: %s\n", warning.c_str());
   if (const std::string s = penalty_summary(w); !s.empty()) std::printf("%s\n", s.c_str());
   if (const std::string s = step_bound_summary(w); !s.empty()) std::printf("%s\n", s.c_str());
+  if (const std::string s = subcycling_summary(m); !s.empty()) std::printf("%s\n", s.c_str());
   if (const std::string s = viscous_summary(w); !s.empty()) std::printf("%s\n", s.c_str());
   if (const std::string s = strength_summary(m); !s.empty()) std::printf("%s\n", s.c_str());
   if (w.report.relax.steps) std::printf("%s\n", relax_summary(w.report.relax).c_str());

@@ -18,6 +18,7 @@ void visit_model(const Model& m, V&& v) {
   v("nodes/inv_mass", N.inv_mass);
   v("nodes/body", N.body);
   v("nodes/constrained", N.constrained);
+  v("nodes/level", N.level);
   const auto& T = m.triangles;
   v("triangles/n0", T.n0);
   v("triangles/n1", T.n1);
@@ -33,6 +34,7 @@ void visit_model(const Model& m, V&& v) {
   v("triangles/s0xx", T.s0xx);
   v("triangles/mass_scale", T.mass_scale);
   v("triangles/step_gain", T.step_gain);
+  v("triangles/level", T.level);
   const auto& J = m.joints;
   v("joints/i0", J.i0);
   v("joints/i1", J.i1);
@@ -54,6 +56,7 @@ void visit_model(const Model& m, V&& v) {
   v("joints/s0", J.s0);
   v("joints/flawless", J.flawless);
   v("joints/neighbours", J.neighbours);
+  v("joints/level", J.level);
   v("incidence/offsets", m.incidence.offsets);
   v("incidence/slots", m.incidence.slots);
   const auto& C = m.contact;

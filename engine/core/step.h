@@ -1,5 +1,6 @@
 #pragma once
 #include <atomic>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -27,7 +28,12 @@ struct StepInfo {
   // past this end leaves its output out (engine/io/checkpoint.h), so no state that later
   // samples build on (the section probes' filters) may advance on it.
   bool end_only = false;
-  double velocity_dt() const { return dt_mid > 0 ? dt_mid : dt; }
+  // Subcycling (time.subcycling, engine/core/subcycling.h): the entities a call takes advance
+  // every 2^level steps, so their velocity update and the work they account for span 2^level dt
+  // (span()); the positions still move every step by dt. 0 outside subcycling.
+  uint8_t level = 0;
+  double span() const { return level ? std::ldexp(dt, level) : dt; }
+  double velocity_dt() const { return dt_mid > 0 ? dt_mid : span(); }
   // Step n of a fixed step dt (t = n dt): what tests, benchmarks and the setup's own loops
   // step with; a run takes each step's StepInfo from its clock (engine/run/clock.h), which
   // gives these same values while dt has not changed.

@@ -250,11 +250,14 @@ CurrentLimit StepCheck::limit(const Model& model, const State& state, double thr
       tbb::blocked_range<uint32_t>(0, static_cast<uint32_t>(T.size()), 1024), none,
       [&](const tbb::blocked_range<uint32_t>& r, CurrentLimit found) {
         DtEstimate e;
+        const uint8_t* level = T.level.empty() ? nullptr : T.level.data();
         for (uint32_t t = r.begin(); t < r.end(); ++t) {
           if (!state.triangles.alive[t]) continue;
-          const int k = check_triangle(model, state, rows_, t, threshold, e);
+          // Subcycling: the triangle steps 2^level dt, so its limit counts over 2^level.
+          const double steps = level ? std::ldexp(1.0, level[t]) : 1.0;
+          const int k = check_triangle(model, state, rows_, t, threshold * steps, e);
           if (k == 1) return smaller(found, CurrentLimit{0, t, true});
-          if (k == 2) found = smaller(found, CurrentLimit{e.dt, t, false});
+          if (k == 2) found = smaller(found, CurrentLimit{e.dt / steps, t, false});
         }
         return found;
       },
@@ -275,6 +278,13 @@ std::string StepCheck::diagnose(const Model& model, const State& state, const Cu
   const auto& y = state.nodes.y;
   const double area = 0.5 * ((x[T.n1[t]] - x[T.n0[t]]) * (y[T.n2[t]] - y[T.n0[t]]) -
                              (x[T.n2[t]] - x[T.n0[t]]) * (y[T.n1[t]] - y[T.n0[t]]));
+  if (!T.level.empty() && T.level[t] > 0)  // subcycling: the triangle's own step against its own limit
+    return fmt::format(
+        "the step {:.6g} s of subcycling level {} (time.subcycling) exceeds the stable step {:.6g} s of triangle {} of "
+        "body \"{}\" in its current shape (area ratio {:.3g}); large deformation shortened its stable step. Rerun with "
+        "a smaller time.safety (for instance --set time.safety={:.3g}) or fewer levels",
+        std::ldexp(dt, T.level[t]), T.level[t], std::ldexp(l.dt, T.level[t]), t, model.bodies.name[T.body[t]],
+        area / T.area0[t], 0.5 * model.safety * l.dt / dt);
   return fmt::format(
       "the time step {:.6g} s exceeds the stable step {:.6g} s of triangle {} of body \"{}\" in its current "
       "shape (area ratio {:.3g}); large deformation shortened its stable step. Rerun with a smaller time.safety "

@@ -116,6 +116,9 @@ struct Model {
   double dt_stable = 0.0;          // estimated stable step (no safety factor), s
   double safety = 0.5;             // fraction of dt_stable used when dt = "auto"
   bool dt_auto = true;             // dt = "auto": the run follows the current shape (engine/run/clock.h)
+  // time.subcycling: the highest level (steps of up to 2^subcycling dt; 0: none). The levels are
+  // in nodes.level, triangles.level and joints.level (engine/core/subcycling.h).
+  int subcycling = 0;
   // time.stop: the contact probe whose release ends the run (UINT32_MAX: none), and how long its
   // force must stay zero after it first rose, s (engine/run/simulation.cpp)
   uint32_t stop_probe = UINT32_MAX;

@@ -6,7 +6,8 @@
 namespace shatter {
 
 StepClock::StepClock(const Model& model, const OutputSettings& output, const State& state)
-    : end_(model.end_time), series_every_(output.series_every), frames_every_(output.frames_every) {
+    : end_(model.end_time), series_every_(output.series_every), frames_every_(output.frames_every),
+      cycle_(uint64_t{1} << model.subcycling) {
   c_ = state.clock;
   if (!(c_.dt > 0)) c_ = ClockState{model.dt, 0, 0, 0, 0};
   derive();
@@ -18,6 +19,9 @@ namespace {
 uint64_t stride(double every, double dt) {
   return every > 0 ? std::max<uint64_t>(1, static_cast<uint64_t>(std::llround(every / dt))) : 0;
 }
+// v up to a multiple of `cycle` (a power of two), and to the nearest one (at least one cycle).
+uint64_t whole_cycles(uint64_t v, uint64_t cycle) { return (v + cycle - 1) & ~(cycle - 1); }
+uint64_t nearest_cycles(uint64_t v, uint64_t cycle) { return v ? std::max(cycle, (v + cycle / 2) & ~(cycle - 1)) : 0; }
 }  // namespace
 
 void StepClock::derive() {
@@ -26,6 +30,12 @@ void StepClock::derive() {
   series_stride_ = std::max<uint64_t>(1, stride(series_every_, c_.dt));
   frame_stride_ = stride(frames_every_, c_.dt);
   cp_stride_ = stride(checkpoint_every_, c_.dt);
+  if (cycle_ > 1) {  // subcycling: whole cycles, where every level is due (engine/core/subcycling.h)
+    last_step_ = whole_cycles(last_step_, cycle_);
+    series_stride_ = nearest_cycles(series_stride_, cycle_);
+    frame_stride_ = nearest_cycles(frame_stride_, cycle_);
+    cp_stride_ = nearest_cycles(cp_stride_, cycle_);
+  }
 }
 
 void StepClock::set_checkpoint_every(double seconds) {

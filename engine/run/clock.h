@@ -14,6 +14,9 @@
 //    between the setup's estimate and the current-shape bound cannot move the step);
 //  - raises it to min(dt_first, safety L) where that exceeds dt by more than 10 % (a band, so
 //    that a shape oscillating around one limit does not change the step every sample).
+// Under subcycling (engine/core/subcycling.h; the step is then fixed) the strides of the
+// samples, frames and checkpoints are rounded to the nearest whole number of cycles of
+// 2^Model::subcycling steps (at least one), and the last step up to a whole cycle.
 // The forced sample at the last step does not adapt: a run continued past its end then takes
 // the steps of the uninterrupted run.
 #include <cstdint>
@@ -57,6 +60,7 @@ class StepClock {
   double end_ = 0, series_every_ = 0, frames_every_ = 0, checkpoint_every_ = 0;
   ClockState c_;
   uint64_t last_step_ = 0, series_stride_ = 1, frame_stride_ = 0, cp_stride_ = 0;
+  uint64_t cycle_ = 1;  // subcycling: the strides and the last step are multiples of 2^Model::subcycling
 };
 
 // What the auto step asks for after a check that found the smallest current limit `limit`

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "engine/core/parts.h"
+#include "engine/core/subcycling.h"
 #include "systems/contact_broadphase/nbs.h"
 #include "systems/contact_force/potential.h"
 #include "systems/energy/energy.h"
@@ -60,7 +61,8 @@ const std::vector<System>& system_catalogue() {
          elastic_force(m, s, i, m.elastic_begin, m.elastic_end, l, p);
        },
        [](const Model& m) { return Run{m.elastic_begin, m.elastic_end}; },
-       [](const Model& m, uint32_t t) { return m.triangles.n0[t]; }},
+       [](const Model& m, uint32_t t) { return m.triangles.n0[t]; },
+       [](const Model& m, uint32_t t) { return m.triangles.level[t]; }},
       {"mooney_rivlin", Phase::force, {"nodes/x", "nodes/y", "nodes/vx", "nodes/vy", "triangles/alive", "triangles/stretch3"},
        {"slots/fx", "slots/fy", "triangles/sxx", "triangles/syy", "triangles/sxy", "triangles/strain_energy",
         "triangles/damping_dissipated", "triangles/stretch3", "triangles/tearing", "triangles/unstable"},
@@ -69,7 +71,8 @@ const std::vector<System>& system_catalogue() {
        nullptr,
        [](const Model& m, State& s, const StepInfo& i, Lanes, Part p) { mooney_rivlin(m, s, i, p); },
        [](const Model& m) { return Run{m.mr_begin, m.mr_end}; },
-       [](const Model& m, uint32_t t) { return m.triangles.n0[t]; }},
+       [](const Model& m, uint32_t t) { return m.triangles.n0[t]; },
+       [](const Model& m, uint32_t t) { return m.triangles.level[t]; }},
       {"discrete_crack", Phase::force, {"nodes/x", "nodes/y", "nodes/vx", "nodes/vy", "joints/broken", "joints/dmax0",
                                          "joints/dmax1", "joints/dmax2", "joints/unreached"},
        {"slots/fx", "slots/fy", "joints/dmax0", "joints/dmax1", "joints/dmax2", "joints/failing", "joints/work",
@@ -79,7 +82,8 @@ const std::vector<System>& system_catalogue() {
        nullptr,
        [](const Model& m, State& s, const StepInfo& i, Lanes l, Part p) { discrete_crack(m, s, i, l, p); },
        [](const Model& m) { return Run{m.crack_begin, m.crack_end}; },
-       [](const Model& m, uint32_t j) { return m.joints.i0[j]; }},
+       [](const Model& m, uint32_t j) { return m.joints.i0[j]; },
+       [](const Model& m, uint32_t j) { return m.joints.level[j]; }},
       {"potential_contact", Phase::force, {"nodes/x", "nodes/y", "nodes/vx", "nodes/vy", "triangles/alive", "contact/a",
                                             "contact/b", "contact/law", "contact/slip"},
        {"contact/fx", "contact/fy", "contact/ffx", "contact/ffy", "contact/slip", "contact/normal_work",
@@ -95,7 +99,8 @@ const std::vector<System>& system_catalogue() {
        nullptr,
        [](const Model& m, State& s, const StepInfo& i, Lanes, Part p) { xu_needleman(m, s, i, p); },
        [](const Model& m) { return Run{m.xn_begin, m.xn_end}; },
-       [](const Model& m, uint32_t j) { return m.joints.i0[j]; }},
+       [](const Model& m, uint32_t j) { return m.joints.i0[j]; },
+       [](const Model& m, uint32_t j) { return m.joints.level[j]; }},
       {"gather", Phase::gather, {"slots/fx", "slots/fy", "contact/fx", "contact/fy", "contact/offsets", "contact/slots"},
        {"nodes/fx", "nodes/fy"},
        [](const Model& m) { return m.nodes.size() > 0; },
@@ -120,7 +125,8 @@ const std::vector<System>& system_catalogue() {
        nullptr,
        [](const Model& m, State& s, const StepInfo& i, Lanes l, Part p) { viscous_midpoint(m, s, i, l, p); },
        [](const Model& m) { return Run{m.elastic_begin, m.elastic_end}; },
-       [](const Model& m, uint32_t t) { return m.triangles.n0[t]; }},
+       [](const Model& m, uint32_t t) { return m.triangles.n0[t]; },
+       [](const Model& m, uint32_t t) { return m.triangles.level[t]; }},
       {"supports", Phase::constrain, {"nodes/fx", "nodes/fy", "supports/external_work"},
        {"nodes/x", "nodes/y", "nodes/vx", "nodes/vy", "sample/", "supports/external_work", "supports/work_at_sample"},
        [](const Model& m) { return m.supports.size() > 0; },
@@ -163,6 +169,9 @@ Schedule::Schedule(const Model& model, std::size_t parts, Lanes lanes) : lanes_(
   parts_ = parts ? parts : static_cast<std::size_t>(tbb::this_task_arena::max_concurrency());
   const std::size_t n = model.nodes.size();
   for (const System* s : force_) runs_.push_back(owned_runs(model, *s, n));
+  if (!model.nodes.level.empty()) levels_ = model.subcycling;
+  for (std::size_t i = 0; levels_ && i < force_.size(); ++i)
+    force_levels_.push_back(split_by_level(model, *force_[i], runs_[i]));
   for (const System* s : active_) {
     if (s->phase == Phase::force || s->phase == Phase::broadphase) continue;
     const bool fuse = s->nodes && !passes_.empty() && passes_.back().back()->nodes &&
@@ -175,8 +184,19 @@ Schedule::Schedule(const Model& model, std::size_t parts, Lanes lanes) : lanes_(
     // A pass of one system over entities fixed to nodes (viscous_midpoint) takes the force
     // phase's parts too.
     pass_runs_.push_back(s->part && s->entities ? owned_runs(model, *s, n) : std::vector<std::vector<Run>>{});
+    if (levels_) pass_levels_.push_back(split_by_level(model, *s, pass_runs_.back()));
   }
 }
+
+namespace {
+// Entity e after the runs (a run grows where e follows it).
+void append(std::vector<Run>& runs, uint32_t e) {
+  if (!runs.empty() && runs.back().end == e)
+    ++runs.back().end;
+  else
+    runs.push_back({e, e + 1});
+}
+}  // namespace
 
 std::vector<std::vector<Run>> Schedule::owned_runs(const Model& model, const System& s, std::size_t n) const {
   std::vector<std::vector<Run>> own(parts_);
@@ -186,13 +206,38 @@ std::vector<std::vector<Run>> Schedule::owned_runs(const Model& model, const Sys
     const std::size_t k = s.first_node(model, e);
     std::size_t p = 0;
     while (p + 1 < parts_ && part_bound(std::size_t{0}, n, p + 1, parts_) <= k) ++p;
-    std::vector<Run>& r = own[p];
-    if (!r.empty() && r.back().end == e)
-      ++r.back().end;
-    else
-      r.push_back({e, e + 1});
+    append(own[p], e);
   }
   return own;
+}
+
+Schedule::LevelRuns Schedule::split_by_level(const Model& model, const System& s,
+                                             const std::vector<std::vector<Run>>& owned) const {
+  LevelRuns r;
+  if (!s.entities || owned.empty()) return r;
+  if (!s.level) throw std::logic_error(std::string("schedule: system ") + s.name + " names no entity level");
+  const auto L = static_cast<std::size_t>(levels_) + 1;
+  r.owned.assign(owned.size(), std::vector<std::vector<Run>>(L));
+  r.all.resize(L);
+  for (std::size_t p = 0; p < owned.size(); ++p)
+    for (const Run& run : owned[p])
+      for (uint32_t e = run.begin; e != run.end; ++e) append(r.owned[p][s.level(model, e)], e);
+  const Run range = s.entities(model);
+  for (uint32_t e = range.begin; e != range.end; ++e) append(r.all[s.level(model, e)], e);
+  return r;
+}
+
+void Schedule::run_levels(const Model& model, State& state, const StepInfo& info, const System& s, const LevelRuns& r,
+                          std::size_t p, std::size_t parts) const {
+  const bool owned = parts == parts_;
+  if (!owned && p != 0) return;
+  StepInfo at = info;
+  Part part{p, parts};
+  for (int k = 0; k <= due_levels(info.n, levels_); ++k) {
+    part.runs = owned ? &r.owned[p][k] : &r.all[k];
+    at.level = static_cast<uint8_t>(k);
+    if (!part.runs->empty()) s.part(model, state, at, lanes_, part);
+  }
 }
 
 void Schedule::step(const Model& model, State& state, const StepInfo& info, uint32_t phases) const {
@@ -220,10 +265,14 @@ void Schedule::step(const Model& model, State& state, const StepInfo& info, uint
       for (std::size_t i = 0; i < force_.size(); ++i) {
         const System* s = force_[i];
         Part part{p, parts};
-        if (!s->entities)
+        if (!s->entities) {
           part.next = &next[i];
-        else if (owned)
+        } else if (levels_) {  // subcycling: the entities of each level due at this step
+          run_levels(model, state, info, *s, force_levels_[i], p, parts);
+          continue;
+        } else if (owned) {
           part.runs = &runs_[i][p];
+        }
         s->part(model, state, info, lanes_, part);
       }
     });
@@ -231,6 +280,10 @@ void Schedule::step(const Model& model, State& state, const StepInfo& info, uint
     const auto& pass = passes_[i];
     if (pass[0]->phase == Phase::sample && !info.sample) continue;
     if (pass.size() == 1 && !wanted(pass[0])) continue;
+    if (pass.size() == 1 && !pass_runs_[i].empty() && levels_) {
+      each_part([&](std::size_t p) { run_levels(model, state, info, *pass[0], pass_levels_[i], p, parts); });
+      continue;
+    }
     if (pass.size() == 1 && !pass_runs_[i].empty()) {
       each_part([&](std::size_t p) {
         Part part{p, parts};

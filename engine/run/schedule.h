@@ -59,6 +59,10 @@ struct System {
   // own nodes). Without them (contact pairs) it takes equal contiguous parts.
   Run (*entities)(const Model&) = nullptr;
   uint32_t (*first_node)(const Model&, uint32_t entity) = nullptr;
+  // Under subcycling (engine/core/subcycling.h) such a system also names an entity's level: the
+  // schedule then gives it, at step n, the runs of each level due at n, one call per level with
+  // that level in StepInfo::level. Without it (contact pairs) every entity every step.
+  uint8_t (*level)(const Model&, uint32_t entity) = nullptr;
 };
 
 // Every system this build has, in phase order (constant data).
@@ -86,6 +90,19 @@ class Schedule {
   std::size_t parts_ = 1;
   Lanes lanes_ = Lanes::widest;
   std::vector<std::vector<std::vector<Run>>> runs_;  // [force system][part]: its owned runs
+  // Subcycling: the highest level (0: none), and per force system and per one-system pass with
+  // owned runs the runs of each level ([part][level]; `all`: [level], every part's, for steps on
+  // another number of threads, which part 0 then takes).
+  struct LevelRuns {
+    std::vector<std::vector<std::vector<Run>>> owned;
+    std::vector<std::vector<Run>> all;
+  };
+  int levels_ = 0;
+  std::vector<LevelRuns> force_levels_, pass_levels_;
+  LevelRuns split_by_level(const Model& model, const System& s, const std::vector<std::vector<Run>>& owned) const;
+  // System s's call on part p of `parts` at each level due at this step.
+  void run_levels(const Model& model, State& state, const StepInfo& info, const System& s, const LevelRuns& r,
+                  std::size_t p, std::size_t parts) const;
   static constexpr std::size_t kMaxForce = 8;         // force systems a schedule can hold
   // The phases after the force phase, in order: one system, or consecutive node-local
   // systems fused into one pass.

@@ -23,6 +23,7 @@
 #include "engine/setup/strength.h"
 #include "engine/core/state_columns.h"
 #include "engine/core/timestep.h"
+#include "engine/core/subcycling.h"
 #include "systems/internal_force/mooney_rivlin.h"
 #include "systems/internal_force/elastic.h"
 #include "systems/joint_law/discrete_crack.h"
@@ -899,7 +900,9 @@ void set_time_step(const SceneSpec& spec, Model& M, std::string& limiter, SetupR
   report.dt_undrawn = step_with_penalties(M, std::move(undrawn), assembled);
   limiter = "triangle " + std::to_string(est.triangle) + " of body \"" +
                  M.bodies.name[M.triangles.body[est.triangle]] + "\"";
-  M.dt_auto = spec.dt_auto;
+  // Subcycling's levels are fixed by dt, so with it "auto" holds the estimate (subcycling.h).
+  M.subcycling = spec.subcycling;
+  M.dt_auto = spec.dt_auto && spec.subcycling == 0;
   if (spec.dt_auto) {
     M.dt = spec.safety * est.dt;
     return;
@@ -1053,6 +1056,7 @@ World build_world(const SceneSpec& spec, std::vector<RawMesh> meshes, const Setu
     relax(spec, w, options.watch, options.threads);
   else
     w.report.relax.from_checkpoint = !M.triangles.s0xx.empty();
+  assign_levels(M);  // after the relaxation, which steps without subcycling
   return w;
 }
 

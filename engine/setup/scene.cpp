@@ -11,6 +11,7 @@
 #include <tuple>
 #include <unistd.h>
 
+#include "engine/core/subcycling.h"
 #include "components/contact.h"
 #include "components/sensors.h"
 #include "engine/setup/scene_detail.h"
@@ -197,6 +198,11 @@ void read_time(const Reader& root, SceneSpec& s) {
   if (!(s.safety > 0 && s.safety <= 1)) t.fail("safety", "must lie in (0, 1], got " + Reader::num(s.safety));
   s.assembled_step = t.choice("step_bound", {"element", "assembled"}, "element") == "assembled";
   s.viscous_midpoint = t.choice("viscous", {"lagged", "midpoint"}, "lagged") == "midpoint";
+  const uint64_t levels = t.whole("subcycling", 0);
+  if (levels > static_cast<uint64_t>(kMaxSubcycling))
+    t.fail("subcycling", "must be a level from 0 (none) to " + std::to_string(kMaxSubcycling) + " (steps of up to " +
+                             std::to_string(1 << kMaxSubcycling) + " dt), got " + std::to_string(levels));
+  s.subcycling = static_cast<int>(levels);
   if (const toml::node* n = t.get("dt")) {
     s.dt_pos = t.where(*n);
     if (n->is_string()) {

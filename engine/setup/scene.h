@@ -158,6 +158,7 @@ struct SceneSpec {
   bool viscous_midpoint = false;     // time.viscous: "lagged" (elastic.h) or "midpoint" (viscous_midpoint.h)
   bool assembled_step = false;       // time.step_bound: "element" (engine/core/timestep.h) or "assembled" (assembled_step.h)
   SourcePos dt_pos;
+  int subcycling = 0;                // time.subcycling: the highest level (engine/core/subcycling.h; 0: none)
   double mass_scaling_step = 0;      // time.mass_scaling.stable_step, s (0: no mass scaling)
   double mass_scaling_max = 0.01;    // time.mass_scaling.max_added_mass, fraction of the total mass
   SourcePos mass_scaling_pos;

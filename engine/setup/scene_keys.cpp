@@ -12,7 +12,7 @@ namespace shatter::detail {
 const std::map<std::string, std::vector<std::string>>& table_keys() {
   static const std::map<std::string, std::vector<std::string>> keys{
       {"", {"time", "output", "materials", "bodies", "interfaces", "contact", "supports", "sensors", "probes", "gravity"}},
-      {"time", {"end", "dt", "safety", "step_bound", "viscous", "mass_scaling", "stop"}},
+      {"time", {"end", "dt", "safety", "step_bound", "viscous", "subcycling", "mass_scaling", "stop"}},
       {"time.stop", {"probe", "zero_for"}},
       {"time.mass_scaling", {"stable_step", "max_added_mass"}},
       {"output", {"file", "series_every", "frames_every", "fields"}},

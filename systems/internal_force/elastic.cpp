@@ -93,7 +93,7 @@ void elastic_force(const Model& model, State& state, const StepInfo& step, uint3
   const auto& T = model.triangles;
   const auto& M = model.materials;
   auto& TS = state.triangles;
-  const double dt = step.dt;
+  const double dt = step.span();  // the interval its work stands for (StepInfo::level)
   const bool sample = step.sample;
   const double* s0 = T.s0xx.empty() ? nullptr : T.s0xx.data();  // residual stress (prestress.h)
   const LaneKernels* kernels = sample ? nullptr : lane_kernels(lanes);

@@ -268,7 +268,7 @@ void mooney_rivlin(const Model& model, State& state, const StepInfo& step, Part 
   double* sfx = state.slots.fx.data();
   double* sfy = state.slots.fy.data();
   auto& TS = state.triangles;
-  const double dt = step.dt;
+  const double dt = step.span();  // the interval its work stands for (StepInfo::level)
   const bool sample = step.sample;
 
   for_part(model.mr_begin, model.mr_end, kTriangleGrain / 4, part, [&](uint32_t b, uint32_t e) {

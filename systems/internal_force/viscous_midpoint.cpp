@@ -37,7 +37,7 @@ void midpoint_one(const Model& model, State& state, const StepInfo& step, uint32
   S.fx[a] += m.g00 + m.g01;
   S.fy[a] += m.g10 + m.g11;
   auto& TS = state.triangles;
-  TS.damping_dissipated[t] += step.dt * m.area * ks * (m.dxx * m.dxx + m.dyy * m.dyy + 2.0 * m.dxy * m.dxy);
+  TS.damping_dissipated[t] += step.span() * m.area * ks * (m.dxx * m.dxx + m.dyy * m.dyy + 2.0 * m.dxy * m.dxy);
   if (step.sample) {
     TS.sxx[t] += ks * m.dxx;
     TS.syy[t] += ks * m.dyy;
@@ -70,6 +70,7 @@ void viscous_midpoint(const Model& model, State& state, const StepInfo& step, La
                           .fy = state.nodes.fy.data(),
                           .dt = step.dt,
                           .dt_v = step.velocity_dt(),
+                          .span = step.span(),
                           .inv_mass = model.nodes.inv_mass.data(),
                           .constrained = model.nodes.constrained.data(),
                           .gx = model.gravity_x,

@@ -40,7 +40,7 @@ uint32_t midpoint_plain(const MidpointColumns& c, uint32_t begin, uint32_t end, 
     const D xa = gather<W>(c.x, na), ya = gather<W>(c.y, na);
     const D xb = gather<W>(c.x, nb), yb = gather<W>(c.y, nb), xc = gather<W>(c.x, nc), yc = gather<W>(c.y, nc);
     const auto m = midpoint_law::force(xb - xa, xc - xa, yb - ya, yc - ya, w00, w01, w10, w11, ks, half);
-    const D dis = c.dt * m.area * ks * (m.dxx * m.dxx + m.dyy * m.dyy + 2.0 * m.dxy * m.dxy);
+    const D dis = c.span * m.area * ks * (m.dxx * m.dxx + m.dyy * m.dyy + 2.0 * m.dxy * m.dxy);
     // The nodes' whole forces (viscous_midpoint.cpp's order of operations), then the
     // integrator's update of each (the same template as integrate_node).
     const D Fxb = fxb - m.g00, Fyb = fyb - m.g10, Fxc = fxc - m.g01, Fyc = fyc - m.g11;

@@ -275,7 +275,7 @@ void crack_range(const Model& model, State& state, double dt, uint32_t begin, ui
 }  // namespace
 
 void discrete_crack(const Model& model, State& state, const StepInfo& step, Lanes lanes, Part part) {
-  const double dt = step.dt;
+  const double dt = step.span();  // the interval its work stands for (StepInfo::level)
   const bool sample = step.sample;
   const LaneKernels* kernels = lane_kernels(lanes);
   const bool coulomb = std::any_of(model.crack.shear_friction.begin(), model.crack.shear_friction.end(),

@@ -92,7 +92,7 @@ void xu_needleman(const Model& model, State& state, const StepInfo& step, Part p
   double* sfx = state.slots.fx.data();
   double* sfy = state.slots.fy.data();
   const uint32_t base = model.joint_slot_base, first = model.xn_begin;
-  const double dt = step.dt;
+  const double dt = step.span();  // the interval its work stands for (StepInfo::level)
   const bool sample = step.sample;
 
   for_part(model.xn_begin, model.xn_end, kTriangleGrain, part, [&](uint32_t b, uint32_t e) {

@@ -74,6 +74,7 @@ struct MidpointColumns {
   double *x, *y, *vx, *vy;  // x^n, v^{n-1/2}, then x^{n+1}, v^{n+1/2}
   double *fx, *fy;
   double dt, dt_v;
+  double span;  // the interval the dissipated work stands for (StepInfo::span: dt outside subcycling)
   // The integrator's update of the three nodes (central_difference_law.h), once their forces
   // are whole: the nodes' inverse masses and flags, and gravity.
   const double* inv_mass;
