@@ -146,6 +146,7 @@ if(SHATTER_BUILD_TESTS)
     tests/wave_test.cpp
     tests/timestep_test.cpp
     tests/assembled_step_test.cpp
+    tests/subcycling_test.cpp
     tests/viscous_midpoint_test.cpp
     tests/accuracy_floor_test.cpp
     tests/clock_test.cpp

@@ -18,13 +18,16 @@ uint8_t own_level(double limit, double dt_stable, int levels) {
   return static_cast<uint8_t>(k);
 }
 
-// Each aligned block of kLevelBlock entries takes its lowest level.
-void block_min(std::vector<uint8_t>& level) {
-  for (std::size_t b = 0; b < level.size(); b += kLevelBlock) {
-    const auto e = level.begin() + static_cast<std::ptrdiff_t>(std::min(level.size(), b + kLevelBlock));
-    const auto s = level.begin() + static_cast<std::ptrdiff_t>(b);
-    const uint8_t low = *std::min_element(s, e);
-    std::fill(s, e, low);
+// Each block takes its lowest level: the blocks are the aligned runs of kLevelBlock entries,
+// split where the entity's body changes (so that one body's level never lowers another's).
+template <class BodyOf>
+void block_min(std::vector<uint8_t>& level, const BodyOf& body) {
+  for (std::size_t b = 0; b < level.size();) {
+    std::size_t e = b + 1;
+    while (e < level.size() && e % kLevelBlock != 0 && body(e) == body(b)) ++e;
+    const auto first = level.begin() + static_cast<std::ptrdiff_t>(b), last = level.begin() + static_cast<std::ptrdiff_t>(e);
+    std::fill(first, last, *std::min_element(first, last));
+    b = e;
   }
 }
 
@@ -68,10 +71,10 @@ void assign_levels(Model& m) {
   for (bool fell = true; fell;) {
     for (uint32_t t = 0; t < T.size(); ++t)
       T.level[t] = std::min({N.level[T.n0[t]], N.level[T.n1[t]], N.level[T.n2[t]]});
-    block_min(T.level);
+    block_min(T.level, [&](std::size_t t) { return T.body[t]; });
     for (uint32_t j = 0; j < J.size(); ++j)
       J.level[j] = std::min({N.level[J.i0[j]], N.level[J.i1[j]], N.level[J.j0[j]], N.level[J.j1[j]]});
-    block_min(J.level);
+    block_min(J.level, [&](std::size_t j) { return T.body[J.tri_a[j]]; });
     fell = false;
     for (uint32_t t = m.elastic_begin; t < m.elastic_end; ++t) {
       if (!m.materials.viscous_midpoint[T.material[t]]) continue;

@@ -29,7 +29,8 @@ namespace shatter {
 
 inline constexpr int kMaxSubcycling = 6;  // steps of at most 64 dt
 // The levels are equal over aligned blocks of this many triangles and of joints (the lowest of
-// the block), so that the force systems' lane paths take whole vectors of one level.
+// the block; a block ends early where the body changes), so that the force systems' lane paths
+// take whole vectors of one level.
 inline constexpr std::size_t kLevelBlock = 8;
 
 // Whether an entity of `level` is due at step n (its velocity update or its evaluation).
