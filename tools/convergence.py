@@ -77,6 +77,11 @@ SHARE = 0.9
 # tools/lg_beam_scenes.py now refines over the whole beam (whole_beam_bodies: the ANG and HSG
 # plies and the PVB) run from -SPAN to SPAN, as the scenes since have them.
 SPAN = 0.5
+# Subcycling by power-of-two levels (time.subcycling, issue 32's lever; engine/core/subcycling.h):
+# on the midpoint series' base mesh at 1 and 0.5 mm to 0.3 ms (stage A13) and its 1 mm case on to
+# 5 ms (B13), against the base run on the same mesh in units of the meshes' sd. Its own frozen
+# copy (`frozen-subcycling`): the midpoint copy's scenes, lg-impact of a revision with the key.
+SUBCYCLING = 3
 
 
 def case_name(c):
@@ -86,6 +91,7 @@ def case_name(c):
     mu = f"-mu{c['mu']:g}" if c.get("mu") else ""
     mu += f"-share{c['share']:g}" if c.get("share") else ""
     mu += f"-span{c['span'] * 1e3:g}" if c.get("span") else ""
+    mu += f"-sub{c['sub']}" if c.get("sub") else ""
     return f"{c['makeup']}-h{round(c['fine'] * 1e6)}-s{c['safety']:g}-m{c['seed']}{pn}{bound}{mu}"
 
 
@@ -160,6 +166,8 @@ def cases(variants=True, seeds=SEEDS, jitter=(), midpoint=False):
             for h in SIZES[:2]:
                 out.append(dict(mid, fine=h, bound="assembled", late="B11" if h == 0.001 else None))
             out.append(dict(mid, fine=0.0005, bound="assembled", share=SHARE))
+            for h in SIZES[:2]:
+                out.append(dict(mid, fine=h, sub=SUBCYCLING, late="B13" if h == 0.001 else None))
             # The whole beam fine where the scenes now have it: at 1 mm to 5 ms on every mesh (stage
             # C9: the spread at 5 ms of the scenes now), at 0.5 mm to 0.3 ms on the base mesh (A12,
             # against the five meshes there).
@@ -187,7 +195,7 @@ def cases(variants=True, seeds=SEEDS, jitter=(), midpoint=False):
 # A5: the Coulomb term at every size (safety 0.8, seed 0); A6: its step and mesh-seed cases at 1
 # and 0.5 mm; A7: its 0.25 mm case at safety 0.7; B1m, B2m, Cm: its cases on to 5 ms.
 STAGES = ["A1", "B1", "A2", "A3", "A4", "A5", "A6", "B1m", "B2", "C", "A7", "B2m", "Cm", "A8", "B8", "A9", "B9", "C8",
-          "A10", "A11", "B11", "C9", "A12"]
+          "A10", "A11", "B11", "C9", "A12", "A13", "B13"]
 
 
 def stage_cases(stage, variants=True, seeds=SEEDS, jitter=(), midpoint=False):
@@ -210,6 +218,8 @@ def stage_cases(stage, variants=True, seeds=SEEDS, jitter=(), midpoint=False):
         todo = [(c, EARLY) for c in every if c.get("share") and not c.get("bound")]
     elif stage == "A11":
         todo = [(c, EARLY) for c in every if c.get("viscous") and c.get("bound")]
+    elif stage == "A13":
+        todo = [(c, EARLY) for c in every if c.get("sub")]
     elif stage == "A12":
         todo = [(c, EARLY) for c in every if c.get("span") and c["late"] is None]
     elif stage == "A2":
@@ -279,13 +289,18 @@ def build_revision(rev):
     return src / "build" / "lg-impact"
 
 
+def frozen_name(c, coulomb=False):
+    """The frozen copy a case runs with: its variant's own where it has one."""
+    return ("frozen-subcycling" if c.get("sub") else "frozen-midpoint" if c.get("viscous")
+            else "frozen-step-bound" if c.get("bound") else "frozen-coulomb" if coulomb and c.get("mu") else "frozen")
+
+
 def command(out, c, end, threads=1, d=None, checkpoints=True):
     """The case's lg-impact command to `end` (its own folder unless `d`; checkpointing every
     50 us unless not `checkpoints`, and continued from its checkpoint where one is there)."""
     d = d or out / case_name(c)
     # v1's variants have their own copies (made after its first); a study without them uses its one copy.
-    own = ("frozen-midpoint" if c.get("viscous") else "frozen-step-bound" if c.get("bound")
-           else "frozen-coulomb" if c.get("mu") else "frozen")
+    own = frozen_name(c, coulomb=True)
     f = freeze(out, own if (out / own).exists() else "frozen")
     lg = str(f / "lg-impact")
     common = (["--end-time", repr(end), "--threads", str(threads), "--out-dir", str(d), "--no-pictures", "--quiet"]
@@ -300,6 +315,8 @@ def command(out, c, end, threads=1, d=None, checkpoints=True):
         sets.append(f"time.step_bound={c['bound']}")
     if c.get("viscous"):
         sets.append(f"time.viscous={c['viscous']}")
+    if c.get("sub"):
+        sets.append(f"time.subcycling={c['sub']}")
     if c.get("mu"):
         sets += [f"materials.{g}.fracture.shear_friction={c['mu']!r}" for g in ("ang", "hsg", "ftg")]
     if c.get("share"):
@@ -437,7 +454,7 @@ def verify(store, out, every, name):
     kept = store / str(name) / "quantities.json"
     if c is None or not kept.exists():
         sys.exit(f"convergence.py verify: no kept case {name!r} in {store}")
-    own = "frozen-midpoint" if c.get("viscous") else "frozen-step-bound" if c.get("bound") else "frozen"
+    own = frozen_name(c)
     run_store.copy(store / own, out / own, no_clobber=True)  # its revision (and scenes, where kept)
     d = out / name
     t0 = time.time()

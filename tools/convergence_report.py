@@ -576,9 +576,10 @@ def midpoint_sections(rows_mid, analysis, early, late):
 
 
 def midpoint_variant(r):
-    """A run of a variant of the midpoint series (stages A10, A11, C9): the pre-peak share, the
-    assembled step bound or the fine zone over the whole beam on top of time.viscous = "midpoint"."""
-    return r.get("viscous") == "midpoint" and bool(r.get("share") or r.get("bound") or r.get("span"))
+    """A run of a variant of the midpoint series (stages A10, A11, C9, A13): the pre-peak share, the
+    assembled step bound, the fine zone over the whole beam or subcycling on top of time.viscous =
+    "midpoint"."""
+    return r.get("viscous") == "midpoint" and bool(r.get("share") or r.get("bound") or r.get("span") or r.get("sub"))
 
 
 # The midpoint series' variants: (title, what it changes, test on a run).
@@ -600,6 +601,12 @@ MIDPOINT_VARIANTS = [
      "`whole_beam_bodies` in tools/lg_beam_scenes.py, the scenes' zones since 2026-12-25) instead of the study's "
      "|x| < 150 mm graded to the 3 mm coarse size over 40 mm, so no crack of those plies meets the coarse mesh",
      lambda r: bool(r.get("span"))),
+    ("subcycling by power-of-two levels (stages A13, B13)",
+     "`time.subcycling = 3` (README, \"Subcycling\"; engine/core/subcycling.h) lets a triangle whose stable limit is "
+     "at least 2^k times the step's step 2^k dt (k at most 3): its nodes' velocities are updated, and it and its "
+     "joints evaluated, every 2^k steps, every position moving every step; contact pairs every step. Its runs use "
+     "their own frozen copy (`frozen-subcycling`: the midpoint copy's scenes, lg-impact of a revision with the key)",
+     lambda r: bool(r.get("sub"))),
 ]
 
 
@@ -618,7 +625,8 @@ def midpoint_variant_sections(rows_mid, rows_var, early, late=5e-3, page=None):
                what + ". Each table: the midpoint series' base run (the scenes' configuration) against the variant "
                "on the same mesh and size, the last column in units of the sd over the midpoint series' meshes at "
                "its size where two or more of them have run, else at 0.5 mm (each table says which; the variant has no "
-               "meshes of its own). Same frozen binary (`frozen-midpoint`).", ""]
+               "meshes of its own)." + ("" if "frozen-subcycling" in what else " Same frozen binary (`frozen-midpoint`)."),
+               ""]
         have = len(md)
         for mk in sorted({r["makeup"] for r in runs}):
             for h in sorted({r["fine"] for r in runs if r["makeup"] == mk}, reverse=True):

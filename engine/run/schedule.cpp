@@ -105,7 +105,7 @@ const std::vector<System>& system_catalogue() {
        {"nodes/fx", "nodes/fy"},
        [](const Model& m) { return m.nodes.size() > 0; },
        [](const Model& m, State& s, const StepInfo&, Lanes) { gather_forces(m, s); },
-       [](const Model& m, State& s, const StepInfo&, Lanes, std::size_t b, std::size_t e) { gather_nodes(m, s, b, e); }},
+       [](const Model& m, State& s, const StepInfo& i, Lanes, std::size_t b, std::size_t e) { gather_nodes(m, s, b, e, i.n); }},
       {"central_difference", Phase::integrate, {"nodes/fx", "nodes/fy"},
        {"nodes/x", "nodes/y", "nodes/vx", "nodes/vy", "sample/"},
        [](const Model& m) { return m.nodes.size() > 0; },

@@ -1,4 +1,5 @@
 #include "systems/gather/gather.h"
+#include "engine/core/subcycling.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -7,7 +8,7 @@
 
 namespace shatter {
 
-void gather_nodes(const Model& model, State& state, std::size_t begin, std::size_t end) {
+void gather_nodes(const Model& model, State& state, std::size_t begin, std::size_t end, uint64_t step) {
   const uint32_t* off = model.incidence.offsets.data();
   const uint32_t* slot = model.incidence.slots.data();
   const double* sfx = state.slots.fx.data();
@@ -20,7 +21,9 @@ void gather_nodes(const Model& model, State& state, std::size_t begin, std::size
   const uint32_t* cslot = state.contact.slots.data();
   const double* cfx = state.contact.fx.data();
   const double* cfy = state.contact.fy.data();
+  const uint8_t* level = model.nodes.level.empty() ? nullptr : model.nodes.level.data();
   for (std::size_t k = begin; k != end; ++k) {
+    if (level && !due(level[k], step)) continue;  // subcycling: its force is read only where it is due
     double sx = 0, sy = 0;
     for (uint32_t i = off[k]; i < off[k + 1]; ++i) {
       sx += sfx[slot[i]];
