@@ -48,12 +48,13 @@ World& plate_of(double triangles) {
   });
 }
 
-World& beam_of(double fine, bool midpoint = false) {
-  return cached(1e9 + fine + (midpoint ? 0.5 : 0.0), [&] {
+World& beam_of(double fine, bool midpoint = false, int subcycling = 0) {
+  return cached(1e9 + fine + (midpoint ? 0.5 : 0.0) + 1e3 * subcycling, [&] {
     std::vector<std::string> sets;
     for (const char* body : {"top", "pvb", "bottom", "impactor"})
       sets.push_back(fmt::format("bodies.{}.refine.0.size={}", body, fine));
     if (midpoint) sets.push_back("time.viscous=midpoint");
+    if (subcycling) sets.push_back(fmt::format("time.subcycling={}", subcycling));
     World w = build_world(load_scene_file(SHATTER_SOURCE_DIR "/scenes/lg-beam/ANG-FTG.toml", sets));
     testing::advance(w, static_cast<uint64_t>(std::ceil(60e-6 / w.model.dt)), 2, 0);
     return w;
@@ -104,6 +105,31 @@ static void BM_BeamViscous(benchmark::State& st) {
 BENCHMARK(BM_BeamViscous)
     ->ArgNames({"midpoint", "threads"})
     ->Args({0, 1})->Args({1, 1})->Args({0, 2})->Args({1, 2})
+    ->UseRealTime()->Unit(benchmark::kMicrosecond);
+
+// Subcycling (time.subcycling: 0 none, 3 steps of up to 8 dt; engine/core/subcycling.h) on the beam
+// at 2 mm after 60 us, on 1 and 2 threads: an iteration is one whole cycle of 8 steps (steps 8 to
+// 15, so that each level is due as often as in a run), the time per step its eighth.
+static void BM_BeamSubcycling(benchmark::State& st) {
+  World& w = beam_of(20 * 1e-4, false, static_cast<int>(st.range(0)));
+  const int threads = static_cast<int>(st.range(1));
+  const Schedule schedule(w.model, static_cast<std::size_t>(threads));
+  tbb::task_arena arena(threads);
+  StepInfo info = bench::step_info(w, false);
+  for (auto _ : st)
+    arena.execute([&] {
+      for (uint64_t n = 8; n < 16; ++n) {
+        info.n = n;
+        schedule.step(w.model, w.state, info);
+      }
+    });
+  st.SetItemsProcessed(st.iterations() * 8 * static_cast<int64_t>(w.model.triangles.size()));
+  st.counters["per_step_us"] = benchmark::Counter(8e-6, benchmark::Counter::kIsIterationInvariantRate |
+                                                           benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_BeamSubcycling)
+    ->ArgNames({"subcycling", "threads"})
+    ->Args({0, 1})->Args({3, 1})->Args({0, 2})->Args({3, 2})
     ->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 // The production fine zone (0.5 mm, 20,058 triangles) after 60 us, on 1 and 2 threads, with
