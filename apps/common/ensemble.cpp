@@ -313,6 +313,10 @@ struct Pool {
   // segment here, do not make the others look short.
   int eta_members = 0;
   double eta_wall = 0;
+  void count_for_eta(const EnsembleMember& m) {
+    ++eta_members;
+    eta_wall += member_wall(m);
+  }
   double cpu = 0;                      // CPU seconds (user + system) of every member process reaped here
   std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
 };
@@ -393,10 +397,7 @@ void reap(const EnsembleOptions& o, const std::vector<EnsembleMember>& members, 
     ++p.finished_here;
     p.wall_done += std::chrono::duration<double>(std::chrono::steady_clock::now() - p.started[k]).count();
   }
-  if (s == "done") {
-    ++p.eta_members;
-    p.eta_wall += member_wall(members[k - 1]);
-  }
+  if (s == "done") p.count_for_eta(members[k - 1]);
   if (s == "failed") {
     std::ifstream in(members[k - 1].status);
     std::string line;
@@ -420,8 +421,7 @@ int run_pool(const EnsembleOptions& o, const std::vector<EnsembleMember>& member
     const std::string s = member_status(m);
     if (s == "done") {
       ++p.done;
-      ++p.eta_members;
-      p.eta_wall += member_wall(m);
+      p.count_for_eta(m);
     } else if (s == "failed") {
       ++p.failed;
     } else {
