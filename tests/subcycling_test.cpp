@@ -223,3 +223,36 @@ TEST(Subcycling, TheClockKeepsWholeCycles) {
   StepClock series(w.model, out, State{});
   for (uint64_t n = 0; n < series.last_step(); ++n) EXPECT_EQ(series.regular_sample(n), n % 16 == 0) << n;
 }
+
+// The run's check of the current shapes tests each triangle against its own level's step: a
+// triangle at level 2 or more, flattened step by step (a corner moved towards the opposite edge:
+// its stiffness grows as one over its altitude, its mass stays), is first diagnosed
+// while the same shape still passes at level 0 (its limit between dt and 2^level dt), and the
+// diagnosis names its level and the triangle. (Safety 0.9: at safety 1 the limiting triangle's
+// own limit equals dt, and the check's closed form may put it a rounding below.)
+TEST(Subcycling, TheStepCheckTestsATriangleAgainstItsLevelsStep) {
+  std::string scene = with_subcycling(jointed_damped_plate("element", "lagged"), 3);
+  scene.replace(scene.find("safety = 1.0"), 12, "safety = 0.9");
+  World w = world_from(scene);
+  const auto& T = w.model.triangles;
+  uint32_t t = 0;
+  while (t < T.size() && T.level[t] < 2) ++t;
+  ASSERT_LT(t, T.size());
+  EXPECT_EQ(check_current_step(w.model, w.state), "");
+  Model plain = w.model;
+  plain.triangles.level.assign(T.size(), 0);
+  const uint32_t n[3] = {T.n0[t], T.n1[t], T.n2[t]};
+  auto& x = w.state.nodes.x;
+  auto& y = w.state.nodes.y;
+  const double mx = 0.5 * (x[n[1]] + x[n[2]]), my = 0.5 * (y[n[1]] + y[n[2]]);
+  const double x0 = x[n[0]], y0 = y[n[0]];
+  std::string why;
+  for (double flatten = 1.0; flatten > 1e-3 && why.empty(); flatten *= 0.9) {
+    x[n[0]] = mx + flatten * (x0 - mx);
+    y[n[0]] = my + flatten * (y0 - my);
+    why = check_current_step(w.model, w.state);
+  }
+  EXPECT_NE(why.find("subcycling level " + std::to_string(T.level[t])), std::string::npos) << why;
+  EXPECT_NE(why.find("triangle " + std::to_string(t)), std::string::npos) << why;
+  EXPECT_EQ(check_current_step(plain, w.state), "") << "the same shape at level 0";
+}
