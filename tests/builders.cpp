@@ -193,15 +193,32 @@ void shake(World& w) {
   }
 }
 
-double abs_energy_growth(World& w, uint64_t steps) {
+double abs_energy_growth(World& w, uint64_t steps, uint64_t sample_every) {
   double first = -1, worst = 0;
-  advance(w, steps, 1, 100, [&](const World& wd, double) {
+  advance(w, steps, 1, sample_every, [&](const World& wd, double) {
     const auto& E = wd.state.energy;
     const double e = std::abs(E.kinetic) + E.strain + E.joint_stored;
     if (first < 0) first = e;
     worst = std::isfinite(e) ? std::max(worst, e / first) : INFINITY;
   });
   return worst;
+}
+
+std::string fracture_interface_scene(double pvb_top) {
+  const std::string top = fmt::format("{}", pvb_top);
+  return std::string("[time]\nend = 1.6e-5\n") +
+         "[materials.glass]\ndensity = 2500.0\nyoung = 70.0e9\npoisson = 0.2\n"
+         "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n"
+         "[materials.pvb]\nmodel = \"mooney_rivlin\"\ndensity = 1100.0\n"
+         "[[bodies]]\nname = \"plate\"\nmaterial = \"glass\"\nmesh_size = 0.001\n"
+         "shape = { type = \"rectangle\", min = [0.0, 0.0], max = [0.03, 0.015] }\n"
+         "[[bodies]]\nname = \"pvb\"\nmaterial = \"pvb\"\nmesh_size = 0.001\n"
+         "shape = { type = \"rectangle\", min = [0.0, 0.015], max = [0.03, " + top + "] }\n"
+         "[[interfaces]]\nbetween = [\"plate\", \"pvb\"]\nnormal_strength = 5e6\nshear_strength = 2e6\ng1c = 450.0\n"
+         "g2c = 450.0\n"
+         "[[supports]]\nbody = \"plate\"\nmin = [0.0, 0.0]\nmax = [0.03, 0.0]\nvelocity = [0.0, -10.0]\n"
+         "[[supports]]\nbody = \"pvb\"\nmin = [0.0, " + top + "]\nmax = [0.03, " + top + "]\nvelocity = [0.0, 10.0]\n"
+         "[contact]\npairs = \"all\"\nfriction = 0.2\n";
 }
 
 }  // namespace shatter::testing

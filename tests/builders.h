@@ -74,8 +74,13 @@ std::string jointed_damped_plate(const std::string& bound, const std::string& vi
 void shake(World& w);
 
 // The largest |kinetic| + strain + joint energy over its value after the first step, over
-// `steps` steps (sampled every 100). The kinetic energy is taken in absolute value: from the
-// half-step velocities, an alternating mode that grows makes it negative.
-double abs_energy_growth(World& w, uint64_t steps);
+// `steps` steps (sampled every `sample_every`). The kinetic energy is taken in absolute value:
+// from the half-step velocities, an alternating mode that grows makes it negative.
+double abs_energy_growth(World& w, uint64_t steps, uint64_t sample_every = 100);
+
+// A 30 x 15 mm glass plate that fractures, a Mooney-Rivlin layer above it to y = `pvb_top` on
+// an interface, both pulled apart by supports, with contact and friction, to 16 us (the
+// determinism tests' scene: every kind of State column moves).
+std::string fracture_interface_scene(double pvb_top = 0.0165);
 
 }  // namespace shatter::testing

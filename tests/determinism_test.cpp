@@ -65,19 +65,7 @@ TEST(Determinism, OneAndTwoThreadsAndRerunAreBitwiseIdentical) {
 // fracture, an interface, a Mooney-Rivlin layer and contact gives every State column
 // bitwise the same on 1 and 2 threads; a difference names the column.
 TEST(Determinism, EveryStateColumnOnOneAndTwoThreads) {
-  const std::string scene =
-      std::string("[time]\nend = 1.6e-5\n") +
-      "[materials.glass]\ndensity = 2500.0\nyoung = 70.0e9\npoisson = 0.2\n"
-      "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n"
-      "[materials.pvb]\nmodel = \"mooney_rivlin\"\ndensity = 1100.0\n"
-      "[[bodies]]\nname = \"plate\"\nmaterial = \"glass\"\nmesh_size = 0.001\n"
-      "shape = { type = \"rectangle\", min = [0.0, 0.0], max = [0.03, 0.015] }\n"
-      "[[bodies]]\nname = \"pvb\"\nmaterial = \"pvb\"\nmesh_size = 0.001\n"
-      "shape = { type = \"rectangle\", min = [0.0, 0.015], max = [0.03, 0.0165] }\n"
-      "[[interfaces]]\nbetween = [\"plate\", \"pvb\"]\nnormal_strength = 5e6\nshear_strength = 2e6\ng1c = 450.0\ng2c = 450.0\n"
-      "[[supports]]\nbody = \"plate\"\nmin = [0.0, 0.0]\nmax = [0.03, 0.0]\nvelocity = [0.0, -10.0]\n"
-      "[[supports]]\nbody = \"pvb\"\nmin = [0.0, 0.0165]\nmax = [0.03, 0.0165]\nvelocity = [0.0, 10.0]\n"
-      "[contact]\npairs = \"all\"\nfriction = 0.2\n";
+  const std::string scene = fracture_interface_scene();
   World a = world_from(scene), b = world_from(scene);
   RunOptions o1, o2;
   o1.threads = 1;

@@ -150,16 +150,8 @@ TEST(Subcycling, ABodyAtLevelThreeStepsAsThatBodyAloneAtEightTimesTheStep) {
 // never gains; the same plate with every level one higher than its limit allows (the fine
 // quarter at 2 dt) grows without bound, so the test tells a level too high.
 TEST(Subcycling, AGradedPlateAtSafetyOneStaysStableAndOneLevelMoreDoesNot) {
-  auto growth = [](World& w, uint64_t steps) {
-    double first = -1, worst = 0;
-    advance(w, steps, 1, 128, [&](const World& wd, double) {
-      const auto& E = wd.state.energy;
-      const double e = std::abs(E.kinetic) + E.strain + E.joint_stored;
-      if (first < 0) first = e;
-      worst = std::isfinite(e) ? std::max(worst, e / first) : INFINITY;
-    });
-    return worst;
-  };
+  // Sampled every 128 steps: the samples on whole cycles, as a run's (engine/run/clock.h).
+  auto growth = [](World& w, uint64_t steps) { return abs_energy_growth(w, steps, 128); };
   for (const std::string viscous : {"lagged", "midpoint"}) {
     World w = world_from(with_subcycling(jointed_damped_plate("element", viscous), 3));
     shake(w);
@@ -177,21 +169,7 @@ TEST(Subcycling, AGradedPlateAtSafetyOneStaysStableAndOneLevelMoreDoesNot) {
 // the steps (which is not a whole cycle); the PVB layer (6 mm here, so that most of its
 // triangles are off its supported edge, whose nodes step dt) steps at least 2 dt.
 TEST(Subcycling, SameBitsOnOneAndTwoThreadsAndOnResume) {
-  const std::string scene = with_subcycling(
-      std::string("[time]\nend = 1.6e-5\n") +
-          "[materials.glass]\ndensity = 2500.0\nyoung = 70.0e9\npoisson = 0.2\n"
-          "[materials.glass.fracture]\ntensile_strength = 45e6\nfracture_energy = 10.0\n"
-          "[materials.pvb]\nmodel = \"mooney_rivlin\"\ndensity = 1100.0\n"
-          "[[bodies]]\nname = \"plate\"\nmaterial = \"glass\"\nmesh_size = 0.001\n"
-          "shape = { type = \"rectangle\", min = [0.0, 0.0], max = [0.03, 0.015] }\n"
-          "[[bodies]]\nname = \"pvb\"\nmaterial = \"pvb\"\nmesh_size = 0.001\n"
-          "shape = { type = \"rectangle\", min = [0.0, 0.015], max = [0.03, 0.021] }\n"
-          "[[interfaces]]\nbetween = [\"plate\", \"pvb\"]\nnormal_strength = 5e6\nshear_strength = 2e6\ng1c = 450.0\n"
-          "g2c = 450.0\n"
-          "[[supports]]\nbody = \"plate\"\nmin = [0.0, 0.0]\nmax = [0.03, 0.0]\nvelocity = [0.0, -10.0]\n"
-          "[[supports]]\nbody = \"pvb\"\nmin = [0.0, 0.021]\nmax = [0.03, 0.021]\nvelocity = [0.0, 10.0]\n"
-          "[contact]\npairs = \"all\"\nfriction = 0.2\n",
-      3);
+  const std::string scene = with_subcycling(fracture_interface_scene(0.021), 3);
   World a = ran(scene, 1), b = ran(scene, 2);
   ASSERT_GT(a.state.events.broken, 0u) << "no fracture: the test would compare little";
   int pvb_above = 0;
