@@ -206,8 +206,8 @@ TEST(Subcycling, TheClockKeepsWholeCycles) {
 // triangle at level 2 or more, flattened step by step (a corner moved towards the opposite edge:
 // its stiffness grows as one over its altitude, its mass stays), is first diagnosed
 // while the same shape still passes at level 0 (its limit between dt and 2^level dt), and the
-// diagnosis names its level and the triangle. (Safety 0.9: at safety 1 the limiting triangle's
-// own limit equals dt, and the check's closed form may put it a rounding below.)
+// diagnosis names its level and the triangle (at safety 0.9, so that nothing else is near its
+// limit).
 TEST(Subcycling, TheStepCheckTestsATriangleAgainstItsLevelsStep) {
   std::string scene = with_subcycling(jointed_damped_plate("element", "lagged"), 3);
   scene.replace(scene.find("safety = 1.0"), 12, "safety = 0.9");
@@ -233,4 +233,9 @@ TEST(Subcycling, TheStepCheckTestsATriangleAgainstItsLevelsStep) {
   EXPECT_NE(why.find("subcycling level " + std::to_string(T.level[t])), std::string::npos) << why;
   EXPECT_NE(why.find("triangle " + std::to_string(t)), std::string::npos) << why;
   EXPECT_EQ(check_current_step(plain, w.state), "") << "the same shape at level 0";
+  // dt = "auto" held at the estimate: at safety 1 the check allows the auto step's rounding slack,
+  // so the plate runs (the limiting triangle's closed-form limit lies a rounding below dt).
+  std::string edge = with_subcycling(jointed_damped_plate("element", "lagged"), 3);
+  edge.replace(edge.find("end = 1\n"), 8, "end = 2e-7\n");
+  EXPECT_NO_THROW(ran(edge, 1));
 }

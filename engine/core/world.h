@@ -119,6 +119,9 @@ struct Model {
   // time.subcycling: the highest level (steps of up to 2^subcycling dt; 0: none). The levels are
   // in nodes.level, triangles.level and joints.level (engine/core/subcycling.h).
   int subcycling = 0;
+  // dt = "auto" held at the estimate because of subcycling: the step check then allows the auto
+  // step's 1e-3 of rounding between the estimate and the current-shape bound (engine/run/clock.h).
+  bool dt_held = false;
   // time.stop: the contact probe whose release ends the run (UINT32_MAX: none), and how long its
   // force must stay zero after it first rose, s (engine/run/simulation.cpp)
   uint32_t stop_probe = UINT32_MAX;

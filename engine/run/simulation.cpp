@@ -42,7 +42,10 @@ void check_step(const Model& model, State& state, const StepCheck& check, StepCl
     throw RuntimeFailure("t = " + std::to_string(clock.time(n)) + " s: " + why + " (system check_current_step)");
   };
   if (!model.dt_auto) {
-    if (const std::string why = check(model, state); !why.empty()) fail(why);
+    // A step held at the estimate (subcycling) takes the auto step's slack for rounding.
+    const double dt = model.dt_held ? model.dt / (1 + 1e-3) : model.dt;
+    if (const std::string why = check.diagnose(model, state, check.limit(model, state, dt), dt); !why.empty())
+      fail(why);
     return;
   }
   if (!clock.regular_sample(n)) return;

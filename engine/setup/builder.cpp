@@ -903,6 +903,7 @@ void set_time_step(const SceneSpec& spec, Model& M, std::string& limiter, SetupR
   // Subcycling's levels are fixed by dt, so with it "auto" holds the estimate (subcycling.h).
   M.subcycling = spec.subcycling;
   M.dt_auto = spec.dt_auto && spec.subcycling == 0;
+  M.dt_held = spec.dt_auto && spec.subcycling > 0;
   if (spec.dt_auto) {
     M.dt = spec.safety * est.dt;
     return;
