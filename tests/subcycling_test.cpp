@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <spdlog/fmt/fmt.h>
+#include <tbb/task_arena.h>
 
 #include <cmath>
 #include <map>
@@ -238,4 +239,25 @@ TEST(Subcycling, TheStepCheckTestsATriangleAgainstItsLevelsStep) {
   std::string edge = with_subcycling(jointed_damped_plate("element", "lagged"), 3);
   edge.replace(edge.find("end = 1\n"), 8, "end = 2e-7\n");
   EXPECT_NO_THROW(ran(edge, 1));
+}
+
+// A schedule made for two parts stepped on one thread takes every level's entities on that thread
+// (Schedule::run_levels without owned runs): the same bits as a schedule made for one.
+TEST(Subcycling, AScheduleForTwoPartsOnOneThreadGivesTheSameBits) {
+  const std::string scene = with_subcycling(fracture_interface_scene(0.021), 3);
+  World a = world_from(scene), b = world_from(scene);
+  auto step = [](World& w, std::size_t parts) {
+    const Schedule schedule(w.model, parts);
+    tbb::task_arena arena(1);
+    arena.execute([&] {
+      for (uint64_t n = 0; n < 400; ++n) {
+        schedule.step(w.model, w.state, StepInfo::fixed(w.model.dt, n, n % 64 == 0));
+        w.state.step = n + 1;
+      }
+    });
+  };
+  step(a, 1);
+  step(b, 2);
+  for (const auto& c : differing_columns(a.state, b.state)) ADD_FAILURE() << "state column " << c << " differs";
+  EXPECT_NE(a.state.nodes.x, world_from(scene).state.nodes.x) << "the steps moved nothing";
 }
