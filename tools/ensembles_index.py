@@ -74,13 +74,15 @@ def fixed_end_ms(defn):
 def row(page, makeup, rows, defn):
     done = [r for r in rows if r["status"] == "done"]
     bottom = sum(r["first_ply"] == "bottom" for r in done)
-    lo, hi = wilson(bottom, len(done)) if done else (0.0, 1.0)  # no member done: no share
     spec = SEED_COUNTS.get(makeup)
     seed = "not stated"
     if spec:
         slo, shi = wilson(spec[0], spec[1])
         seed = f"{spec[0]} of {spec[1]} ({slo:.3g}-{shi:.3g})"
-    share = f"{bottom / len(done):.3g} ({lo:.3g}-{hi:.3g})" if done else "-"
+    share = "-"  # no member done: no share
+    if done:
+        lo, hi = wilson(bottom, len(done))
+        share = f"{bottom / len(done):.3g} ({lo:.3g}-{hi:.3g})"
     return (f"| [{page}]({page}.md) | {makeup} | {len(done)} of {len(rows)} | {bottom if done else '-'} | {share} | {seed} | "
             f"{median_ms(rows, 'first_break_top_ms')} | {median_ms(rows, 'first_break_bottom_ms')} | "
             f"{median_ms(rows, 'first_episode_ms', fixed_end_ms(defn))} | {setting(defn)} |")

@@ -38,9 +38,7 @@ std::vector<uint8_t> node_levels(const Model& m) {
   std::vector<uint8_t> level(N.size(), static_cast<uint8_t>(m.subcycling)), in_triangle(N.size(), 0);
   const std::vector<double> rows = stiffness_row_sums(m);
   for (uint32_t t = 0; t < T.size(); ++t) {
-    double limit = triangle_limit(m, rows, t).dt;
-    if (!T.step_gain.empty()) limit *= T.step_gain[t];
-    const uint8_t k = own_level(limit, m.dt_stable, m.subcycling);
+    const uint8_t k = own_level(stepping_limit(m, rows, t), m.dt_stable, m.subcycling);
     for (uint32_t n : {T.n0[t], T.n1[t], T.n2[t]}) {
       level[n] = std::min(level[n], k);
       in_triangle[n] = 1;

@@ -278,18 +278,16 @@ std::string StepCheck::diagnose(const Model& model, const State& state, const Cu
   const auto& y = state.nodes.y;
   const double area = 0.5 * ((x[T.n1[t]] - x[T.n0[t]]) * (y[T.n2[t]] - y[T.n0[t]]) -
                              (x[T.n2[t]] - x[T.n0[t]]) * (y[T.n1[t]] - y[T.n0[t]]));
-  if (!T.level.empty() && T.level[t] > 0)  // subcycling: the triangle's own step against its own limit
-    return fmt::format(
-        "the step {:.6g} s of subcycling level {} (time.subcycling) exceeds the stable step {:.6g} s of triangle {} of "
-        "body \"{}\" in its current shape (area ratio {:.3g}); large deformation shortened its stable step. Rerun with "
-        "a smaller time.safety (for instance --set time.safety={:.3g}) or fewer levels",
-        std::ldexp(dt, T.level[t]), T.level[t], std::ldexp(l.dt, T.level[t]), t, model.bodies.name[T.body[t]],
-        area / T.area0[t], 0.5 * model.safety * l.dt / dt);
+  // Subcycling: a triangle at level k is checked at its own step 2^k dt against its own limit.
+  const int k = T.level.empty() ? 0 : T.level[t];
+  const std::string step = k ? fmt::format("the step {:.6g} s of subcycling level {} (time.subcycling)", std::ldexp(dt, k), k)
+                             : fmt::format("the time step {:.6g} s", dt);
   return fmt::format(
-      "the time step {:.6g} s exceeds the stable step {:.6g} s of triangle {} of body \"{}\" in its current "
-      "shape (area ratio {:.3g}); large deformation shortened its stable step. Rerun with a smaller time.safety "
-      "(for instance --set time.safety={:.3g}), or with dt = \"auto\", which follows the shape",
-      dt, l.dt, t, model.bodies.name[T.body[t]], area / T.area0[t], 0.5 * model.safety * l.dt / dt);
+      "{} exceeds the stable step {:.6g} s of triangle {} of body \"{}\" in its current shape (area ratio {:.3g}); "
+      "large deformation shortened its stable step. Rerun with a smaller time.safety (for instance --set "
+      "time.safety={:.3g}), {}",
+      step, std::ldexp(l.dt, k), t, model.bodies.name[T.body[t]], area / T.area0[t], 0.5 * model.safety * l.dt / dt,
+      k ? "or fewer levels" : "or with dt = \"auto\", which follows the shape");
 }
 
 std::string check_current_step(const Model& model, const State& state) { return StepCheck(model)(model, state); }
@@ -316,6 +314,11 @@ DtEstimate triangle_limit_at(const Model& model, uint32_t t, double density, dou
 
 DtEstimate triangle_limit(const Model& model, const std::vector<double>& rows, uint32_t t) {
   return triangle_limit_at(model, t, inertial_density(model, t), joint_term(model, rows, t));
+}
+
+double stepping_limit(const Model& model, const std::vector<double>& rows, uint32_t t) {
+  const double dt = triangle_limit(model, rows, t).dt;
+  return model.triangles.step_gain.empty() ? dt : dt * model.triangles.step_gain[t];
 }
 
 DtEstimate estimate_stable_dt(const Model& model) {

@@ -67,6 +67,9 @@ std::vector<double> stiffness_row_sums(const Model& model);
 std::vector<double> contact_row_sums(const Model& model);  // the contact's part alone
 double joint_row(const Model& model, uint32_t j);           // joint j's row sum (its larger penalty), Pa
 DtEstimate triangle_limit(const Model& model, const std::vector<double>& rows, uint32_t t);
+// That limit times the triangle's step gain (time.step_bound = "assembled"): what it may step
+// at in the reference shape (estimate_stable_dt takes the least of them; subcycling's levels).
+double stepping_limit(const Model& model, const std::vector<double>& rows, uint32_t t);
 // Its two mass-dependent inputs: the joint and contact term (the largest row sum over node
 // mass among the triangle's nodes, 1/s^2), and the limit for a given density and term.
 double joint_term(const Model& model, const std::vector<double>& rows, uint32_t t);

@@ -38,6 +38,10 @@ void integrate_node(const Model& model, State& state, const StepInfo& step, std:
   S.y[k] = u.y;
 }
 
+namespace {
+
+// Under subcycling (engine/core/subcycling.h) a node not due at this step is only moved,
+// x += dt v (its velocity stays); the viscous_midpoint system's nodes too.
 void advance_node(const Model& model, State& state, const StepInfo& step, std::size_t k) {
   if (model.nodes.constrained[k]) return;
   auto& S = state.nodes;
@@ -55,49 +59,50 @@ void advance_node(const Model& model, State& state, const StepInfo& step, std::s
   S.y[k] += step.dt * S.vy[k];
 }
 
-namespace {
-
-IntegrateColumns columns(const Model& model, State& state, const StepInfo& step, const uint8_t* skip) {
+// The nodes [begin, end) but those another system integrates, at `step`: through the lanes
+// where `kernels` are given (plain steps), else one at a time.
+void integrate_range(const Model& model, State& state, const StepInfo& step, const LaneKernels* kernels,
+                     const uint8_t* skip, std::size_t begin, std::size_t end) {
+  auto one = [&](std::size_t k) {
+    if (!skip || !skip[k]) integrate_node(model, state, step, k);
+  };
+  if (!kernels) {
+    for (std::size_t k = begin; k != end; ++k) one(k);
+    return;
+  }
   auto& S = state.nodes;
-  return IntegrateColumns{.fx = S.fx.data(),
-                          .fy = S.fy.data(),
-                          .inv_mass = model.nodes.inv_mass.data(),
-                          .constrained = model.nodes.constrained.data(),
-                          .skip = skip,
-                          .x = S.x.data(),
-                          .y = S.y.data(),
-                          .vx = S.vx.data(),
-                          .vy = S.vy.data(),
-                          .gx = model.gravity_x,
-                          .gy = model.gravity_y,
-                          .dt = step.dt,
-                          .dt_v = step.velocity_dt()};
+  const IntegrateColumns c{.fx = S.fx.data(),
+                           .fy = S.fy.data(),
+                           .inv_mass = model.nodes.inv_mass.data(),
+                           .constrained = model.nodes.constrained.data(),
+                           .skip = skip,
+                           .x = S.x.data(),
+                           .y = S.y.data(),
+                           .vx = S.vx.data(),
+                           .vy = S.vy.data(),
+                           .gx = model.gravity_x,
+                           .gy = model.gravity_y,
+                           .dt = step.dt,
+                           .dt_v = step.velocity_dt()};
+  through_lanes(kernels->integrate, c, static_cast<uint32_t>(begin), static_cast<uint32_t>(end),
+                [&](uint32_t k) { one(k); });
 }
 
-// Subcycling (engine/core/subcycling.h): each run of consecutive nodes of one level is
-// integrated at its level where it is due (through the lanes on plain steps), else only moved;
-// the nodes another system integrates are moved here too where they are not due.
+// Subcycling: each run of consecutive nodes of one level is integrated at its level where it is
+// due, else only moved (the nodes another system integrates too).
 void subcycled_nodes(const Model& model, State& state, const StepInfo& step, const LaneKernels* kernels,
                      const uint8_t* skip, std::size_t begin, std::size_t end) {
   for (std::size_t b = begin; b < end;) {
     const uint8_t level = model.nodes.level[b];
     std::size_t e = b + 1;
     while (e != end && model.nodes.level[e] == level) ++e;
-    if (!due(level, step.n)) {
+    if (due(level, step.n)) {
+      StepInfo at = step;
+      at.level = level;
+      integrate_range(model, state, at, kernels, skip, b, e);
+    } else {
       for (std::size_t k = b; k != e; ++k) advance_node(model, state, step, k);
-      b = e;
-      continue;
     }
-    StepInfo at = step;
-    at.level = level;
-    auto one = [&](std::size_t k) {
-      if (!skip || !skip[k]) integrate_node(model, state, at, k);
-    };
-    if (kernels)
-      through_lanes(kernels->integrate, columns(model, state, at, skip), static_cast<uint32_t>(b),
-                    static_cast<uint32_t>(e), [&](uint32_t k) { one(k); });
-    else
-      for (std::size_t k = b; k != e; ++k) one(k);
     b = e;
   }
 }
@@ -108,19 +113,10 @@ void central_difference_nodes(const Model& model, State& state, const StepInfo& 
                               std::size_t end) {
   const LaneKernels* kernels = step.sample ? nullptr : lane_kernels(lanes);
   const uint8_t* skip = model.nodes.midpoint.empty() ? nullptr : model.nodes.midpoint.data();
-  if (!model.nodes.level.empty()) {
+  if (model.nodes.level.empty())
+    integrate_range(model, state, step, kernels, skip, begin, end);
+  else
     subcycled_nodes(model, state, step, kernels, skip, begin, end);
-    return;
-  }
-  auto one = [&](std::size_t k) {
-    if (!skip || !skip[k]) integrate_node(model, state, step, k);
-  };
-  if (!kernels) {
-    for (std::size_t k = begin; k != end; ++k) one(k);
-    return;
-  }
-  through_lanes(kernels->integrate, columns(model, state, step, skip), static_cast<uint32_t>(begin),
-                static_cast<uint32_t>(end), [&](uint32_t k) { one(k); });
 }
 
 void central_difference(const Model& model, State& state, const StepInfo& step, Lanes lanes) {

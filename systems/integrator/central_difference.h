@@ -11,7 +11,8 @@
 //         velocity, acceleration, kinetic energy m v^{n-1/2}.v^{n+1/2}/2, which is the energy the
 //         scheme conserves for linear undamped motion).
 // Under subcycling (engine/core/subcycling.h) node k is integrated at the steps its level is due,
-// with the velocity step 2^level dt (StepInfo::level), and between them only moved.
+// with the velocity step 2^level dt (StepInfo::level), and between them only moved, x += dt v
+// (the viscous_midpoint system's nodes too: it integrates them only where they are due).
 // Parallel shape: parallel_for over nodes, each node independent. Constrained nodes are
 // left to the supports system. On plain steps W nodes at a time in the lanes of a vector
 // (systems/lanes/: the same operations, bitwise the same; a constrained node's lane stores
@@ -28,10 +29,6 @@ void central_difference(const Model& model, State& state, const StepInfo& step, 
 // One node's update, whatever its flags but `constrained` (what the viscous_midpoint system
 // calls for the nodes it integrates itself; the node pass leaves those, NodeModel::midpoint).
 void integrate_node(const Model& model, State& state, const StepInfo& step, std::size_t k);
-
-// Under subcycling (engine/core/subcycling.h) a node not due at this step is only moved,
-// x += dt v (its velocity stays), by the node pass (the viscous_midpoint system's nodes too).
-void advance_node(const Model& model, State& state, const StepInfo& step, std::size_t k);
 
 // The nodes [begin, end) only (what the schedule's fused node pass calls per block).
 void central_difference_nodes(const Model& model, State& state, const StepInfo& step, Lanes lanes, std::size_t begin,
